@@ -1,0 +1,38 @@
+# floorcast: offline map toolchain + lean localization runtime.
+# One CMake library per component; the linker enforces the layering (docs/architecture in README).
+cmake_minimum_required(VERSION 3.25)
+project(floorcast VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FLOORCAST_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FLOORCAST_BENCHMARKS "Build Google Benchmark targets" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Dependencies)
+include(Warnings)
+include(Testing)
+
+if(FLOORCAST_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Where the real test material lives (never copied into the repository). Tests that use it
+# skip with a message when it is absent. Overridable at test time with FLOORCAST_DATASETS.
+set(FLOORCAST_DATASETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACHE PATH "shared datasets")
+
+enable_testing()
+
+add_subdirectory(pipeline)
+foreach(component map-tools raycast-gen runtime sim tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()

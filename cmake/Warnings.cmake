@@ -1,0 +1,10 @@
+# A curated list of warnings, as errors, for floorcast's own code (never for dependencies,
+# whose headers are included as SYSTEM).
+function(floorcast_warnings target)
+  target_compile_options(${target} PRIVATE
+    -Wall -Wextra -Wpedantic -Werror
+    -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
+    -Wmisleading-indentation -Wduplicated-cond -Wlogical-op -Wuseless-cast
+    -Wno-error=maybe-uninitialized)
+endfunction()

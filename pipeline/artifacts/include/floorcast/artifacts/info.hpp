@@ -1,0 +1,12 @@
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace floorcast {
+
+// Opens any floorcast artifact (grid.h5, rays.h5, navmesh.h5), validates it fully with its
+// reader, and returns a human-readable description of its metadata. Throws floorcast::Error
+// naming the file and the problem.
+std::string describe_artifact(const std::filesystem::path& path);
+
+}  // namespace floorcast

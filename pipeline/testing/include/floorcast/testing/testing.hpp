@@ -1,0 +1,63 @@
+#pragma once
+// Test helpers: a scratch directory per test, and the shared real-world datasets.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <string>
+
+namespace floorcast::testing {
+
+// A fresh directory under the system temp dir, removed with everything in it at scope exit.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = std::filesystem::temp_directory_path() /
+            ("floorcast-test-" + std::to_string(rd()) + "-" + std::to_string(rd()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// ../shared/datasets (or $FLOORCAST_DATASETS) if present.
+inline std::optional<std::filesystem::path> datasets_dir() {
+  const char* env = std::getenv("FLOORCAST_DATASETS");
+  std::filesystem::path p = env ? env : "../shared/datasets";
+  if (std::filesystem::is_directory(p)) return p;
+  return std::nullopt;
+}
+
+// Files in the directory other than `keep`, e.g. temporaries an aborted write left behind.
+inline int count_files(const std::filesystem::path& dir) {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
+  return n;
+}
+
+}  // namespace floorcast::testing
+
+// Skips the current test with a message unless datasets/<sub> exists; binds `var` to its path.
+#define FLOORCAST_DATASET_OR_SKIP(var, sub)                                              \
+  const auto var##_root = ::floorcast::testing::datasets_dir();                          \
+  if (!var##_root || !std::filesystem::exists(*var##_root / (sub)))                      \
+    GTEST_SKIP() << "dataset " << (sub) << " not found (set FLOORCAST_DATASETS or place " \
+                 << "../shared/datasets beside the project)";                            \
+  const std::filesystem::path var = *var##_root / (sub)
