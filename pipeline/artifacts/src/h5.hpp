@@ -1,0 +1,85 @@
+#pragma once
+// A thin RAII layer over the HDF5 C API, private to floorcast::artifacts. Every failure throws
+// floorcast::Error naming the file and the object; HDF5's own error stack printing is turned off.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace floorcast::h5 {
+
+class Handle {
+ public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = o.id_;
+      close_ = o.close_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
+  ~Handle() { reset(); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  void reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+
+ private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+// An open HDF5 file and the name used in messages.
+class File {
+ public:
+  // Creates (truncating) a file; alignment > 0 aligns objects of >= alignment bytes to it.
+  static File create(const std::filesystem::path& path, const std::string& display_name,
+                     std::size_t alignment = 0);
+  static File open_read(const std::filesystem::path& path);
+  hid_t id() const { return file_.get(); }
+  const std::string& name() const { return name_; }
+  void close();
+
+  // --- attributes on the root group ---
+  bool has_attr(const std::string& attr) const;
+  void set_string(const std::string& attr, const std::string& value);
+  void set_int(const std::string& attr, std::int64_t value);
+  void set_double(const std::string& attr, double value);
+  void set_doubles(const std::string& attr, const std::vector<double>& values);
+  std::string get_string(const std::string& attr) const;
+  std::int64_t get_int(const std::string& attr) const;
+  double get_double(const std::string& attr) const;  // finite, or throws
+  std::vector<double> get_doubles(const std::string& attr, std::size_t expected_count) const;
+
+  // --- datasets ---
+  // Writes a whole contiguous dataset of the given native type and shape.
+  void write_dataset(const std::string& path, hid_t mem_type, const std::vector<hsize_t>& shape,
+                     const void* data);
+  // Checks the dataset exists, has the expected class/size of element and rank; returns its
+  // shape. Throws naming file and dataset otherwise.
+  std::vector<hsize_t> dataset_shape(const std::string& path, H5T_class_t cls,
+                                     std::size_t element_size, int rank) const;
+  // Reads a whole dataset into `out` (caller sized it from dataset_shape, after its own checks).
+  void read_dataset(const std::string& path, hid_t mem_type, void* out) const;
+  void create_group(const std::string& path);
+  bool exists(const std::string& path) const;
+
+ private:
+  Handle file_;
+  std::string name_;
+};
+
+// Silences HDF5's automatic error printing for the life of the process (errors are reported
+// through floorcast::Error instead).
+void quiet();
+
+}  // namespace floorcast::h5
