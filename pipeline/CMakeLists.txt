@@ -3,7 +3,7 @@
 add_subdirectory(core)
 add_subdirectory(testing)
 add_subdirectory(artifacts)
-#add_subdirectory(manifest)
+add_subdirectory(manifest)
 foreach(component rosmap)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
