@@ -1,0 +1,55 @@
+#pragma once
+// What each map-tools subcommand does, as library calls the CLI and the tests share: options
+// from building.yaml, the run, its outputs (written atomically), and the one-line summary.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "floorcast/manifest/building.hpp"
+#include "floorcast/maptools/navmesh_build.hpp"
+#include "floorcast/maptools/plan_grid.hpp"
+
+namespace floorcast {
+
+// A ring from a CSV (the first polyline of the file), in metres.
+Ring read_ring_csv(const std::filesystem::path& path, LengthUnit unit);
+
+// A module's grid options from building.yaml: plan scale, resolution, gap, origin, seeds,
+// boundary (read with the module's csv_units).
+PlanGridOptions plan_grid_options(const ModuleSpec& module);
+// A module's polygon options: erosion robot_radius_m + clearance_m, boundary, seeds, portals.
+NavMeshOptions navmesh_options(const Building& building, const ModuleSpec& module);
+
+struct GridJob {
+  std::filesystem::path plan;                     // CAD print, or
+  std::optional<std::filesystem::path> from_ros;  // a ROS map_server YAML to import
+  bool ignore_yaw = false;
+  PlanGridOptions options;
+  double ros_resolution_m = 0;  // --res for an imported ROS map (0 = keep its resolution)
+  int module = -1;
+  std::filesystem::path out_dir;
+};
+
+// Writes DIR/grid.h5, DIR/grid.pgm + DIR/grid.yaml (ROS trinary) and DIR/preview.png, and
+// returns the summary line. On a leak it writes only DIR/preview.png (showing the leak) and
+// throws, naming the opening's location and width.
+std::string run_grid_job(const GridJob& job);
+
+struct PolygonsJob {
+  std::filesystem::path walls;
+  LengthUnit units = LengthUnit::Metre;
+  bool units_explicit = false;
+  NavMeshOptions options;
+  std::optional<std::filesystem::path>
+      grid;  // compare with this grid (default DIR/grid.h5 if present)
+  std::filesystem::path out_dir;
+};
+
+// Writes DIR/navmesh.h5 and DIR/navmesh.png; reports agreement with the grid when there is one.
+std::string run_polygons_job(const PolygonsJob& job);
+
+// `map-tools fit`: the fitted, repaired rings as a keyed CSV in metres (written atomically).
+std::string run_fit_job(const std::filesystem::path& walls, LengthUnit units, bool units_explicit,
+                        const FitOptions& fit, const std::filesystem::path& out);
+
+}  // namespace floorcast

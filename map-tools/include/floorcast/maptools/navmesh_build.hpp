@@ -1,0 +1,53 @@
+#pragma once
+// Polyline CSV -> navigation mesh (navmesh.h5): rings fitted and repaired (rings.hpp), free space
+// as polygons with holes (CGAL, exact), eroded by the robot radius with rounded corners, and
+// triangulated (constrained Delaunay, marked domain) with adjacency, plus the module's portals.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "floorcast/artifacts/navmesh.hpp"
+#include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/maptools/rings.hpp"
+
+namespace floorcast {
+
+struct NavMeshOptions {
+  FitOptions fit;
+  double erosion_m = 0.2;        // robot radius + clearance
+  std::optional<Ring> boundary;  // the building outline (map frame); else see build_navmesh
+  std::vector<Vec2> seeds;       // if given, keep only the free regions holding a seed
+  int module = -1;
+  std::vector<Portal> portals;
+};
+
+struct NavMeshBuild {
+  NavMesh mesh;
+  std::size_t ring_count = 0;
+  std::string outline;  // "boundary", "polyline <id>" or "enclosed by the rings"
+};
+
+// The outline is the boundary if given; else the largest ring if it encloses the centroids of all
+// the others; else the free space is what the rings enclose (the holes of their union, e.g.
+// rooms between wall polygons). Every other ring is an obstacle. Throws naming the source file
+// and polyline for rings that cannot be repaired, and for a seed lying in no free region.
+NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMeshOptions& options,
+                           const std::string& source);
+
+bool contains(const PolygonWithHoles& p, Vec2 q);  // inside the outer ring and no hole
+
+// How well a grid's free space and polygons agree, on the grid's cells (a cell is "in" the
+// polygons when its centre is): IoU of the free sets, and the largest offset, the symmetric
+// Hausdorff distance between the two free-space boundaries.
+struct Agreement {
+  double iou = 0;
+  double largest_offset_m = 0;
+  std::size_t grid_free = 0, polygon_free = 0, both = 0;
+};
+Agreement compare_free_space(const OccupancyGrid& grid, const std::vector<PolygonWithHoles>& free);
+
+// navmesh.png: the grid (if given) underneath, the drawn free space outlined blue, the eroded
+// space filled light green, the triangles in dark green, the portals red. PNG bytes.
+std::string render_navmesh_preview(const NavMesh& mesh, const OccupancyGrid* grid);
+
+}  // namespace floorcast

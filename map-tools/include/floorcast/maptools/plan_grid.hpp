@@ -1,0 +1,75 @@
+#pragma once
+// CAD print -> occupancy grid: the appendix VI workflow of the reference notes ("Preparing maps
+// for robotics": crop at the origin, close the polylines, fill obstacles with a paint bucket,
+// save a monochrome bitmap) done by a program. Steps, in order:
+//   1. decode (PNG/BMP/PGM; gray, palette, RGB, RGBA over white paper; 8/16 bit; 1-bit BMP),
+//   2. threshold the darkness of anti-aliased strokes into ink,
+//   3. remove specks (ink components smaller than speck_size_m),
+//   4. crop to the ink's extent; its lower-left corner is origin_m in the map frame,
+//   5. draw the optional boundary ring (everything outside it becomes obstacle),
+//   6. close breaks up to gap_close_m: the flood below runs on ink dilated by half the gap,
+//   7. flood free space from the seeds (or the largest enclosed region); a flood that reaches the
+//      drawing's edge is a leak, reported with the narrowest opening it passes,
+//   8. grow the flood back by the dilation radius (minus ink) so rooms keep their true size,
+//   9. resample: a cell is occupied if any non-free pixel overlaps it.
+// Conventions: docs/map-preparation.md.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "floorcast/artifacts/navmesh.hpp"
+#include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/core/geometry.hpp"
+
+namespace floorcast {
+
+struct PlanGridOptions {
+  double pixel_size_m = 0.01;    // metres per pixel of the print
+  double resolution_m = 0.0;     // grid cell size; 0 = the pixel size
+  double ink_threshold = 0.35;   // a pixel is ink when its darkness (1 - luminance) >= this
+  double speck_size_m = 0.03;    // ink components whose bounding box is smaller are removed
+  double gap_close_m = 0.05;     // breaks in polylines up to this length are closed
+  bool crop = true;              // crop to the drawing's extent (else keep the whole image)
+  Vec2 origin_m;                 // map-frame position of the (cropped) drawing's lower-left corner
+  std::vector<Vec2> seeds;       // free-space seeds, map frame; empty = largest enclosed region
+  std::optional<Ring> boundary;  // closes the outline; outside of it is obstacle (map frame)
+
+  void validate() const;  // throws naming the option
+  double effective_resolution_m() const { return resolution_m > 0 ? resolution_m : pixel_size_m; }
+  std::string describe() const;  // canonical "key=value ..." text recorded in provenance
+};
+
+// The narrowest opening a leaking flood passes on its way from a seed to the drawing's edge:
+// closing it (or giving a boundary) stops the leak.
+struct Leak {
+  Vec2 location_m;  // centre of the opening, map frame
+  double width_m;   // approximate clear width between the ink on both sides
+  Vec2 edge_m;      // where the flood reaches the drawing's edge
+};
+
+struct PlanGridResult {
+  OccupancyGrid grid;
+  std::optional<Leak> leak;   // when set, `grid` shows the leaking flood and must not be used
+  std::vector<Vec2> seeds_m;  // the seeds used (the chosen one when none was given)
+  int image_width = 0, image_height = 0;                        // decoded print, pixels
+  int crop_x = 0, crop_y = 0, crop_width = 0, crop_height = 0;  // kept window, image pixels
+  long specks_removed = 0;
+  double free_fraction() const;
+};
+
+// Runs steps 1-9 on an image file. Throws floorcast::Error naming the file (and pixel, or
+// seed) for undecodable or oversized images, blank drawings, seeds outside the drawing or inside
+// a wall, and a flood with no enclosed region.
+PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGridOptions& options);
+
+// Resamples `grid` to cells of `resolution_m` covering the same extent: a coarse cell is
+// occupied if any overlapped fine cell is, else unknown if any is, else free.
+OccupancyGrid resample_grid(const OccupancyGrid& grid, double resolution_m);
+
+// preview.png: free white, occupied dark grey, unknown mid grey, seeds green, a leak red (circle
+// at the opening, line to where it reaches the edge). PNG bytes.
+std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec2>& seeds,
+                                const std::optional<Leak>& leak);
+
+}  // namespace floorcast

@@ -1,0 +1,90 @@
+#include <iostream>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "floorcast/manifest/building.hpp"
+#include "floorcast/maptools/jobs.hpp"
+
+namespace floorcast {
+namespace {
+
+struct GridArgs {
+  std::string plan, building, from_ros, out, pixel_size, res, speck, gap_close, origin, boundary;
+  std::string units = "m";
+  std::vector<std::string> seeds;
+  int module = -1;
+  double threshold = 0;
+  bool no_crop = false, ignore_yaw = false;
+};
+
+}  // namespace
+
+void add_grid_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "grid",
+      "CAD print (PNG/BMP/PGM) or ROS map -> DIR/grid.h5, grid.pgm, grid.yaml, preview.png");
+  auto a = std::make_shared<GridArgs>();
+  cmd->add_option("PLAN", a->plan, "CAD print (omit with --building or --from-ros)");
+  cmd->add_option("--building", a->building, "building.yaml supplying the module's options");
+  cmd->add_option("--module", a->module, "module id in building.yaml");
+  cmd->add_option("--out", a->out, "output directory")->required();
+  cmd->add_option("--pixel-size", a->pixel_size, "metres per pixel of the print (0.01, 1cm)");
+  cmd->add_option("--res", a->res, "grid cell size (default: the pixel size)");
+  cmd->add_option("--threshold", a->threshold, "ink darkness threshold in (0, 1] (default 0.35)");
+  cmd->add_option("--speck", a->speck, "remove ink components smaller than this (default 3cm)");
+  cmd->add_option("--gap-close", a->gap_close,
+                  "close polyline breaks up to this length (default 5cm)");
+  cmd->add_option("--origin", a->origin,
+                  "map-frame x,y of the cropped drawing's lower-left corner (default 0,0)");
+  cmd->add_option("--seed", a->seeds, "free-space seed x,y in metres (repeatable)");
+  cmd->add_option("--boundary", a->boundary, "CSV ring closing the outline");
+  cmd->add_option("--units", a->units, "units of the --boundary CSV: mm, cm, m (default m)");
+  cmd->add_flag("--no-crop", a->no_crop, "keep the whole image (origin at its lower-left corner)");
+  cmd->add_option("--from-ros", a->from_ros, "import a ROS map_server YAML instead of a print");
+  cmd->add_flag("--ignore-yaw", a->ignore_yaw, "with --from-ros: take the image axes as map axes");
+  cmd->callback([a, cmd] {
+    GridJob job;
+    job.out_dir = a->out;
+    if (!a->building.empty()) {
+      if (a->module < 0) fail("--building needs --module N");
+      const Building b = load_building(a->building);
+      const ModuleSpec& m = b.module(a->module);
+      job.plan = m.plan;
+      job.options = plan_grid_options(m);
+      job.module = m.id;
+    } else if (a->module >= 0) {
+      job.module = a->module;
+    }
+    if (!a->plan.empty()) job.plan = a->plan;
+    if (!a->from_ros.empty()) job.from_ros = a->from_ros;
+    if (job.plan.empty() && !job.from_ros)
+      fail("grid: give PLAN, --building with --module, or --from-ros");
+    job.ignore_yaw = a->ignore_yaw;
+    PlanGridOptions& o = job.options;
+    if (!a->pixel_size.empty()) o.pixel_size_m = parse_length_m(a->pixel_size, "--pixel-size");
+    if (!a->res.empty()) {
+      o.resolution_m = parse_length_m(a->res, "--res");
+      job.ros_resolution_m = o.resolution_m;
+    }
+    if (cmd->count("--threshold")) o.ink_threshold = a->threshold;
+    if (!a->speck.empty()) o.speck_size_m = parse_length_m(a->speck, "--speck");
+    if (!a->gap_close.empty()) o.gap_close_m = parse_length_m(a->gap_close, "--gap-close");
+    if (!a->origin.empty()) o.origin_m = cli::parse_point(a->origin, "--origin");
+    if (!a->seeds.empty()) {
+      o.seeds.clear();
+      for (const auto& s : a->seeds) o.seeds.push_back(cli::parse_point(s, "--seed"));
+    }
+    if (!a->boundary.empty()) {
+      const double scale = unit_scale_m(a->units, "--units");
+      const LengthUnit u = scale == 0.001  ? LengthUnit::Millimetre
+                           : scale == 0.01 ? LengthUnit::Centimetre
+                                           : LengthUnit::Metre;
+      o.boundary = read_ring_csv(a->boundary, u);
+    }
+    if (a->no_crop) o.crop = false;
+    std::cout << run_grid_job(job) << std::endl;
+  });
+}
+
+}  // namespace floorcast

@@ -1,0 +1,17 @@
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "floorcast/artifacts/info.hpp"
+
+namespace floorcast {
+
+void add_info_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "info", "Validate an artifact (grid.h5, rays.h5, navmesh.h5) and print its metadata");
+  auto file = std::make_shared<std::string>();
+  cmd->add_option("FILE", *file, "artifact file")->required();
+  cmd->callback([file] { std::cout << describe_artifact(*file) << std::flush; });
+}
+
+}  // namespace floorcast

@@ -1,0 +1,244 @@
+#include "floorcast/maptools/navmesh_build.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cgal_ops.hpp"
+#include "floorcast/core/error.hpp"
+
+namespace floorcast {
+namespace {
+
+// Crossing-number test (Jordan curve); points on the boundary may go either way.
+bool in_ring(const Ring& r, Vec2 q) {
+  bool in = false;
+  for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+    const Vec2 a = r[i], b = r[j];
+    if ((a.y > q.y) != (b.y > q.y) && q.x < (b.x - a.x) * (q.y - a.y) / (b.y - a.y) + a.x) in = !in;
+  }
+  return in;
+}
+
+Vec2 centroid(const Ring& r) {
+  Vec2 c;
+  for (const Vec2& v : r) c = c + v;
+  return (1.0 / double(r.size())) * c;
+}
+
+}  // namespace
+
+bool contains(const PolygonWithHoles& p, Vec2 q) {
+  if (!in_ring(p.outer, q)) return false;
+  for (const Ring& h : p.holes)
+    if (in_ring(h, q)) return false;
+  return true;
+}
+
+NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMeshOptions& opt,
+                           const std::string& source) {
+  opt.fit.validate();
+  if (!std::isfinite(opt.erosion_m) || opt.erosion_m < 0)
+    fail("erosion radius ", opt.erosion_m, " must be >= 0");
+  std::vector<NamedRing> rings;
+  rings.reserve(polylines.size());
+  for (const Polyline& pl : polylines) rings.push_back(fit_ring(pl, opt.fit, source));
+
+  NavMeshBuild out;
+  out.ring_count = rings.size();
+  std::optional<Ring> outline;
+  std::vector<Ring> obstacles;
+  if (opt.boundary) {
+    Polyline b{"boundary", *opt.boundary, {}, {}};
+    outline = fit_ring(b, opt.fit, "boundary").ring;
+    out.outline = "boundary";
+    for (NamedRing& r : rings) obstacles.push_back(std::move(r.ring));
+  } else {
+    std::size_t largest = 0;
+    for (std::size_t i = 1; i < rings.size(); ++i)
+      if (signed_area(rings[i].ring) > signed_area(rings[largest].ring)) largest = i;
+    bool encloses = true;
+    for (std::size_t i = 0; i < rings.size() && encloses; ++i)
+      if (i != largest) encloses = in_ring(rings[largest].ring, centroid(rings[i].ring));
+    if (encloses && rings.size() > 0) {
+      outline = rings[largest].ring;
+      out.outline = "polyline " + rings[largest].id;
+    } else {
+      out.outline = "enclosed by the rings";
+    }
+    for (std::size_t i = 0; i < rings.size(); ++i)
+      if (!(outline && i == largest)) obstacles.push_back(std::move(rings[i].ring));
+  }
+
+  cgal::FreeSpace fs =
+      cgal::build_free_space(outline, obstacles, opt.erosion_m, opt.fit.tolerance_m);
+  if (!opt.seeds.empty()) {
+    // Keep the regions that hold a seed, and the eroded parts inside them.
+    std::vector<PolygonWithHoles> kept;
+    for (const PolygonWithHoles& p : fs.drawn)
+      if (std::any_of(opt.seeds.begin(), opt.seeds.end(), [&](Vec2 s) { return contains(p, s); }))
+        kept.push_back(p);
+    for (const Vec2& s : opt.seeds)
+      if (std::none_of(fs.drawn.begin(), fs.drawn.end(),
+                       [&](const auto& p) { return contains(p, s); }))
+        fail(source, ": seed (", s.x, ", ", s.y,
+             ") m lies in no free region of the polygons (inside an "
+             "obstacle or outside the outline)");
+    std::vector<PolygonWithHoles> eroded;
+    for (const PolygonWithHoles& e : fs.eroded)
+      if (std::any_of(kept.begin(), kept.end(), [&](const auto& p) {
+            return contains(p, centroid(e.outer)) || contains(p, e.outer.front());
+          }))
+        eroded.push_back(e);
+    fs.drawn = std::move(kept);
+    fs.eroded = std::move(eroded);
+  }
+  if (fs.drawn.empty())
+    fail(source, ": the polygons leave no free space (outline: ", out.outline, ")");
+
+  cgal::Triangulation t = cgal::triangulate(fs.eroded);
+  NavMesh& m = out.mesh;
+  m.module = opt.module;
+  m.robot_radius_m = opt.erosion_m;
+  m.free_space = std::move(fs.drawn);
+  m.eroded = std::move(fs.eroded);
+  m.vertices = std::move(t.vertices);
+  m.triangles = std::move(t.triangles);
+  m.adjacency = std::move(t.adjacency);
+  m.portals = opt.portals;
+  m.validate();
+  return out;
+}
+
+namespace {
+
+// Polygons onto the grid's cells: cell (row, col)'s centre is pixel (col, rows - 1 - row) of the
+// raster; fillPoly (even-odd over all rings) fills the pixels whose centres are inside.
+cv::Mat rasterize(const GridGeometry& g, const std::vector<PolygonWithHoles>& polys) {
+  constexpr int kShift = 8;
+  std::vector<std::vector<cv::Point>> contours;
+  auto add = [&](const Ring& r) {
+    std::vector<cv::Point> c;
+    for (const Vec2& v : r) {
+      const double u = (v.x - g.origin_m().x) / g.resolution_m() - 0.5;
+      const double w = g.rows() - 1 - ((v.y - g.origin_m().y) / g.resolution_m() - 0.5);
+      c.emplace_back(int(std::lround(u * (1 << kShift))), int(std::lround(w * (1 << kShift))));
+    }
+    contours.push_back(std::move(c));
+  };
+  for (const PolygonWithHoles& p : polys) {
+    add(p.outer);
+    for (const Ring& h : p.holes) add(h);
+  }
+  cv::Mat m(g.rows(), g.cols(), CV_8UC1, cv::Scalar(0));
+  if (!contours.empty()) cv::fillPoly(m, contours, cv::Scalar(255), cv::LINE_8, kShift);
+  return m;
+}
+
+cv::Mat boundary_of(const cv::Mat& region) {
+  cv::Mat eroded, b;
+  cv::erode(region, eroded, cv::Mat(), {-1, -1}, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::subtract(region, eroded, b);
+  return b;
+}
+
+// Largest distance from a pixel of `from` to the nearest pixel of `to` (pixels).
+double directed_hausdorff(const cv::Mat& from, const cv::Mat& to) {
+  if (cv::countNonZero(to) == 0 || cv::countNonZero(from) == 0) return 0;
+  cv::Mat inv, dist;
+  cv::bitwise_not(to, inv);
+  cv::distanceTransform(inv, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  double mx = 0;
+  cv::minMaxLoc(dist, nullptr, &mx, nullptr, nullptr, from);
+  return mx;
+}
+
+}  // namespace
+
+Agreement compare_free_space(const OccupancyGrid& grid, const std::vector<PolygonWithHoles>& free) {
+  const GridGeometry& g = grid.geometry();
+  cv::Mat a(g.rows(), g.cols(), CV_8UC1);
+  for (int r = 0; r < g.rows(); ++r)
+    for (int c = 0; c < g.cols(); ++c)
+      a.at<std::uint8_t>(g.rows() - 1 - r, c) = grid.at({r, c}) == Cell::Free ? 255 : 0;
+  const cv::Mat b = rasterize(g, free);
+  cv::Mat both, either;
+  cv::bitwise_and(a, b, both);
+  cv::bitwise_or(a, b, either);
+  Agreement out;
+  out.grid_free = std::size_t(cv::countNonZero(a));
+  out.polygon_free = std::size_t(cv::countNonZero(b));
+  out.both = std::size_t(cv::countNonZero(both));
+  const int n_either = cv::countNonZero(either);
+  out.iou = n_either ? double(out.both) / n_either : 1.0;
+  const cv::Mat ba = boundary_of(a), bb = boundary_of(b);
+  out.largest_offset_m =
+      std::max(directed_hausdorff(ba, bb), directed_hausdorff(bb, ba)) * g.resolution_m();
+  return out;
+}
+
+std::string render_navmesh_preview(const NavMesh& mesh, const OccupancyGrid* grid) {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  auto extend = [&](Vec2 v) {
+    x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+  };
+  for (const auto& p : mesh.free_space)
+    for (const Vec2& v : p.outer) extend(v);
+  if (grid) {
+    extend(grid->geometry().origin_m());
+    extend(grid->geometry().origin_m() +
+           Vec2{grid->geometry().width_m(), grid->geometry().height_m()});
+  }
+  if (x0 > x1) x0 = y0 = 0, x1 = y1 = 1;
+  const double margin = 0.25;
+  x0 -= margin, y0 -= margin, x1 += margin, y1 += margin;
+  const double scale = 1600.0 / std::max(x1 - x0, y1 - y0);  // pixels per metre
+  const int w = std::max(1, int((x1 - x0) * scale)), h = std::max(1, int((y1 - y0) * scale));
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](Vec2 v) { return cv::Point(int((v.x - x0) * scale), int((y1 - v.y) * scale)); };
+  if (grid) {
+    const GridGeometry& g = grid->geometry();
+    for (int r = 0; r < g.rows(); ++r)
+      for (int c = 0; c < g.cols(); ++c) {
+        if (grid->at({r, c}) == Cell::Free) continue;
+        const Vec2 lo = g.cell_lower_left({r, c});
+        cv::rectangle(img, px(lo), px(lo + Vec2{g.resolution_m(), g.resolution_m()}),
+                      grid->at({r, c}) == Cell::Occupied ? cv::Scalar(120, 120, 120)
+                                                         : cv::Scalar(190, 170, 170),
+                      cv::FILLED);
+      }
+  }
+  auto contour = [&](const Ring& r) {
+    std::vector<cv::Point> c;
+    for (const Vec2& v : r) c.push_back(px(v));
+    return c;
+  };
+  std::vector<std::vector<cv::Point>> eroded;
+  for (const auto& p : mesh.eroded) {
+    eroded.push_back(contour(p.outer));
+    for (const Ring& hole : p.holes) eroded.push_back(contour(hole));
+  }
+  if (!eroded.empty()) {
+    cv::Mat layer = img.clone();
+    cv::fillPoly(layer, eroded, cv::Scalar(170, 235, 170));
+    cv::addWeighted(layer, 0.6, img, 0.4, 0, img);
+  }
+  for (const auto& t : mesh.triangles) {
+    const std::vector<cv::Point> tri{px(mesh.vertices[std::size_t(t[0])]),
+                                     px(mesh.vertices[std::size_t(t[1])]),
+                                     px(mesh.vertices[std::size_t(t[2])])};
+    cv::polylines(img, tri, true, cv::Scalar(40, 120, 40), 1, cv::LINE_AA);
+  }
+  for (const auto& p : mesh.free_space) {
+    cv::polylines(img, contour(p.outer), true, cv::Scalar(200, 60, 0), 2, cv::LINE_AA);
+    for (const Ring& hole : p.holes)
+      cv::polylines(img, contour(hole), true, cv::Scalar(200, 60, 0), 2, cv::LINE_AA);
+  }
+  for (const Portal& p : mesh.portals) cv::line(img, px(p.a), px(p.b), cv::Scalar(0, 0, 230), 4);
+  std::vector<std::uint8_t> buf;
+  if (!cv::imencode(".png", img, buf)) fail("navmesh preview: PNG encoding failed");
+  return std::string(buf.begin(), buf.end());
+}
+
+}  // namespace floorcast
