@@ -56,7 +56,9 @@ int disc_sides(double radius_m, double tolerance_m) {
   // Circumscribed n-gon: vertices at radius / cos(pi / n); need radius / cos(pi / n) - radius
   // <= tolerance, i.e. n >= pi / acos(radius / (radius + tolerance)).
   const double n = std::numbers::pi / std::acos(radius_m / (radius_m + tolerance_m));
-  return std::max(8, int(std::ceil(n - 1e-9)));
+  // A multiple of 4, so that (with the half-step rotation below) four sides face the axes and
+  // axis-parallel walls are eroded by exactly the radius.
+  return std::max(8, 4 * int(std::ceil(n / 4 - 1e-9)));
 }
 
 FreeSpace build_free_space(const std::optional<Ring>& outer, const std::vector<Ring>& obstacles,
@@ -114,7 +116,7 @@ FreeSpace build_free_space(const std::optional<Ring>& outer, const std::vector<R
   const double rv = radius_m / std::cos(std::numbers::pi / n);
   Polygon disc;
   for (int k = 0; k < n; ++k) {
-    const double a = 2 * std::numbers::pi * k / n;
+    const double a = 2 * std::numbers::pi * (k + 0.5) / n;
     disc.push_back(Point(rv * std::cos(a), rv * std::sin(a)));
   }
   std::vector<Pwh> grown;

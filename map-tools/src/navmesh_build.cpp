@@ -113,26 +113,35 @@ NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMesh
 
 namespace {
 
-// Polygons onto the grid's cells: cell (row, col)'s centre is pixel (col, rows - 1 - row) of the
-// raster; fillPoly (even-odd over all rings) fills the pixels whose centres are inside.
+// Polygons onto the grid's cells, exactly: a cell is in when its centre is inside (even-odd
+// over every ring), by a scanline through each row of centres. Raster row 0 is the top row.
 cv::Mat rasterize(const GridGeometry& g, const std::vector<PolygonWithHoles>& polys) {
-  constexpr int kShift = 8;
-  std::vector<std::vector<cv::Point>> contours;
+  std::vector<std::pair<Vec2, Vec2>> edges;
   auto add = [&](const Ring& r) {
-    std::vector<cv::Point> c;
-    for (const Vec2& v : r) {
-      const double u = (v.x - g.origin_m().x) / g.resolution_m() - 0.5;
-      const double w = g.rows() - 1 - ((v.y - g.origin_m().y) / g.resolution_m() - 0.5);
-      c.emplace_back(int(std::lround(u * (1 << kShift))), int(std::lround(w * (1 << kShift))));
-    }
-    contours.push_back(std::move(c));
+    for (std::size_t i = 0; i < r.size(); ++i) edges.emplace_back(r[i], r[(i + 1) % r.size()]);
   };
   for (const PolygonWithHoles& p : polys) {
     add(p.outer);
     for (const Ring& h : p.holes) add(h);
   }
   cv::Mat m(g.rows(), g.cols(), CV_8UC1, cv::Scalar(0));
-  if (!contours.empty()) cv::fillPoly(m, contours, cv::Scalar(255), cv::LINE_8, kShift);
+  std::vector<double> xs;
+  for (int r = 0; r < g.rows(); ++r) {
+    const double y = g.cell_center({r, 0}).y;
+    xs.clear();
+    for (const auto& [a, b] : edges)
+      if ((a.y > y) != (b.y > y)) xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+    std::sort(xs.begin(), xs.end());
+    std::uint8_t* out = m.ptr<std::uint8_t>(g.rows() - 1 - r);
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      // Cells whose centre x lies in (xs[k], xs[k+1]).
+      const double c0 = (xs[k] - g.origin_m().x) / g.resolution_m() - 0.5;
+      const double c1 = (xs[k + 1] - g.origin_m().x) / g.resolution_m() - 0.5;
+      const int from = std::max(0, int(std::floor(c0)) + 1),
+                to = std::min(g.cols() - 1, int(std::ceil(c1)) - 1);
+      for (int c = from; c <= to; ++c) out[c] = 255;
+    }
+  }
   return m;
 }
 

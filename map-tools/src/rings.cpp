@@ -201,10 +201,7 @@ NamedRing fit_ring(const Polyline& pl, const FitOptions& opt, const std::string&
     i = j;
   } while (i != start);
   if (fitted.size() < 3) fitted = ring;
-  // 4. Orientation and validity.
-  const double area = signed_area(fitted);
-  if (std::abs(area) < 1e-12) fail(where, " encloses no area (all points on a line)");
-  if (area < 0) std::reverse(fitted.begin(), fitted.end());
+  // 4. Validity and orientation.
   if (const auto x = find_self_intersection(fitted)) {
     const std::size_t m = fitted.size();
     fail(where, " intersects itself at (", x->point.x, ", ", x->point.y, "): edge (",
@@ -213,6 +210,9 @@ NamedRing fit_ring(const Polyline& pl, const FitOptions& opt, const std::string&
          fitted[x->edge_b].y, ")-(", fitted[(x->edge_b + 1) % m].x, ", ",
          fitted[(x->edge_b + 1) % m].y, "); a ring must be simple");
   }
+  const double area = signed_area(fitted);
+  if (std::abs(area) < 1e-12) fail(where, " encloses no area (all points on a line)");
+  if (area < 0) std::reverse(fitted.begin(), fitted.end());
   return {pl.id, line, std::move(fitted)};
 }
 

@@ -1,1 +1,88 @@
+#include "floorcast/maptools/rings.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "floorcast/core/error.hpp"
+
+namespace floorcast {
+namespace {
+
+double distance_to_ring(Vec2 p, const Ring& r) {
+  double best = 1e300;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const Vec2 a = r[i], b = r[(i + 1) % r.size()];
+    const Vec2 ab = b - a;
+    const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+    best = std::min(best, norm(p - (a + t * ab)));
+  }
+  return best;
+}
+
+TEST(Rings, BulgeArcFittedWithinToleranceAndSpacing) {
+  // A semicircle of radius 1 from (1, 0) to (-1, 0), counter-clockwise: bulge tan(pi / 4) = 1.
+  const double spacing = 0.1, tol = 0.002;
+  const auto pts = arc_points({1, 0}, {-1, 0}, 1.0, spacing, tol);
+  ASSERT_GT(pts.size(), 20u);
+  std::vector<Vec2> all{{1, 0}};
+  all.insert(all.end(), pts.begin(), pts.end());
+  all.push_back({-1, 0});
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_NEAR(norm(all[i]), 1.0, 1e-12);  // nodes on the circle
+    EXPECT_GE(all[i].y, -1e-12);            // counter-clockwise: the upper half
+    if (i + 1 < all.size()) {
+      const Vec2 mid = 0.5 * (all[i] + all[i + 1]);
+      EXPECT_LE(norm(all[i + 1] - all[i]), spacing + 1e-12);
+      EXPECT_LE(1.0 - norm(mid), tol + 1e-12);  // sagitta: chord's deviation from the arc
+    }
+  }
+  // Negative bulge: clockwise, the lower half.
+  for (const Vec2& p : arc_points({1, 0}, {-1, 0}, -1.0, spacing, tol)) EXPECT_LE(p.y, 1e-12);
+}
+
+TEST(Rings, DenseCurveSimplifiedWithinTolerance) {
+  // A circle of radius 2 sampled every ~6 mm (the export of a curved wall).
+  Polyline pl{"7", {}, {}, {}};
+  for (int k = 0; k < 2000; ++k) {
+    const double a = 2 * std::numbers::pi * k / 2000;
+    pl.points.push_back({2 * std::cos(a), 2 * std::sin(a)});
+    pl.lines.push_back(k + 1);
+  }
+  FitOptions fit;
+  fit.tolerance_m = 0.005;
+  const NamedRing r = fit_ring(pl, fit, "c.csv");
+  EXPECT_LT(r.ring.size(), 200u);
+  EXPECT_GT(r.ring.size(), 20u);
+  for (const Vec2& p : pl.points) EXPECT_LE(distance_to_ring(p, r.ring), fit.tolerance_m + 1e-9);
+  EXPECT_GT(signed_area(r.ring), 0);
+}
+
+TEST(Rings, RepairsDuplicatesClosureAndOrientation) {
+  Polyline pl{"w", {{0, 0}, {0, 1}, {0, 1}, {2, 1}, {2, 0}, {0.004, 0.0}}, {}, {3, 4, 5, 6, 7, 8}};
+  const NamedRing r = fit_ring(pl, FitOptions{}, "w.csv");
+  EXPECT_EQ(r.ring.size(), 4u);       // duplicate and closing vertex dropped
+  EXPECT_GT(signed_area(r.ring), 0);  // clockwise input reversed
+  EXPECT_EQ(r.line, 3);
+}
+
+TEST(Rings, RefusesWhatCannotBeRepaired) {
+  auto expect_error = [](Polyline pl, const std::string& needle) {
+    try {
+      fit_ring(pl, FitOptions{}, "walls.csv");
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error({"P2", {{0, 0}, {1, 1}}, {}, {10, 11}},
+               "walls.csv:10: polyline P2 has 2 distinct points");
+  expect_error({"L", {{0, 0}, {1, 1}, {2, 2}}, {}, {1, 2, 3}}, "no area");
+  // A bow tie: edges (0,0)-(2,2) and (2,0)-(0,2) cross at (1, 1).
+  expect_error({"bow", {{0, 0}, {2, 2}, {2, 0}, {0, 2}}, {}, {5, 6, 7, 8}},
+               "polyline bow intersects itself at (1, 1)");
+}
+
+}  // namespace
+}  // namespace floorcast
