@@ -1,2 +1,86 @@
+// map-tools performance targets (issue 3), on this 2-core machine:
+//   BM_PlanToGrid:      a 9600 x 6784 px print (1 cm px) to a 5 cm grid, file to grid, <= 2 s
+//   BM_PolygonsNavMesh: polygons + erosion + triangulation for 500 wall polygons,   <= 1 s
 #include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "floorcast/core/atomic_file.hpp"
+#include "floorcast/maptools/navmesh_build.hpp"
+#include "floorcast/maptools/plan_grid.hpp"
+
+namespace floorcast {
+namespace {
+
+// A synthetic floor: outer wall, a grid of rooms with doorways, anti-aliased 1 px strokes.
+std::filesystem::path make_print(int w, int h) {
+  const auto path =
+      std::filesystem::temp_directory_path() / ("floorcast-bench-" + std::to_string(w) + ".png");
+  if (std::filesystem::exists(path)) return path;
+  cv::Mat img(h, w, CV_8UC1, cv::Scalar(255));
+  const int m = 100;
+  cv::rectangle(img, {m, m}, {w - m, h - m}, cv::Scalar(0), 1, cv::LINE_AA);
+  for (int x = m + 600; x < w - m; x += 600)
+    for (int y = m; y < h - m; y += 500)
+      cv::line(img, {x, y}, {x, std::min(h - m, y + 400)}, cv::Scalar(0), 1, cv::LINE_AA);
+  for (int y = m + 500; y < h - m; y += 500)
+    for (int x = m; x < w - m; x += 600)
+      cv::line(img, {x, y}, {std::min(w - m, x + 480), y}, cv::Scalar(0), 1, cv::LINE_AA);
+  std::vector<std::uint8_t> buf;
+  cv::imencode(".png", img, buf);
+  write_file_atomically(path, std::string(buf.begin(), buf.end()));
+  return path;
+}
+
+void BM_PlanToGrid(benchmark::State& state) {
+  // 9600 x 6784 px @ 1 cm -> 1920 x 1357 cells @ 5 cm, seeded.
+  const auto path = make_print(9600, 6784);
+  PlanGridOptions o;
+  o.pixel_size_m = 0.01;
+  o.resolution_m = 0.05;
+  o.seeds = {{3.0, 2.5}};
+  std::size_t free = 0;
+  for (auto _ : state) {
+    const PlanGridResult r = build_plan_grid(path, o);
+    free = r.grid.count(Cell::Free);
+    benchmark::DoNotOptimize(free);
+  }
+  state.counters["free_cells"] = double(free);
+}
+BENCHMARK(BM_PlanToGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_PolygonsNavMesh(benchmark::State& state) {
+  // 500 wall polygons: a 50 x 10 arrangement of 0.1 m thick rectangles with doorway gaps,
+  // inside a 60 x 25 m outline; erosion 0.2 m (Roomba radius + clearance).
+  std::vector<Polyline> pls;
+  pls.push_back({"outline", {{0, 0}, {60, 0}, {60, 25}, {0, 25}}, {}, {}});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.05, 0.05);
+  int id = 0;
+  for (int i = 0; i < 50 && id < 500; ++i)
+    for (int j = 0; j < 10 && id < 500; ++j, ++id) {
+      const double x = 0.6 + i * 1.18, y = 0.6 + j * 2.4 + jitter(rng);
+      const double len = 1.8;  // vertical wall segments leave 0.6 m doorways between them
+      pls.push_back(
+          {std::to_string(id), {{x, y}, {x + 0.1, y}, {x + 0.1, y + len}, {x, y + len}}, {}, {}});
+    }
+  NavMeshOptions o;
+  o.erosion_m = 0.2;
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const NavMeshBuild b = build_navmesh(pls, o, "bench");
+    triangles = b.mesh.triangles.size();
+    benchmark::DoNotOptimize(triangles);
+  }
+  state.counters["polygons"] = double(pls.size() - 1);
+  state.counters["triangles"] = double(triangles);
+}
+BENCHMARK(BM_PolygonsNavMesh)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace floorcast
+
 BENCHMARK_MAIN();

@@ -70,21 +70,46 @@ struct Frame {
 
 cv::Mat disc(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
 
+// Removes ink components whose bounding box is smaller than speck_px on both sides. Labelling
+// a full print (65 M pixels) is the slowest step, so components are labelled on a copy pooled by
+// k = speck_px (any ink in a k x k block): 8-connected ink stays connected when pooled, so each
+// fine component lies inside one pooled one. A pooled component of at most 2 x 2 blocks is a
+// candidate; its fine ink is measured exactly and removed when smaller than speck_px. (Ink
+// within k pixels of other ink pools together with it and stays: a speck touching a wall is
+// harmless.)
 long remove_specks(cv::Mat& ink, int speck_px) {
   if (speck_px <= 1) return 0;
+  const int k = speck_px;
+  const int pw = (ink.cols + k - 1) / k, ph = (ink.rows + k - 1) / k;
+  cv::Mat pooled(ph, pw, CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < ink.rows; ++r) {
+    const std::uint8_t* px = ink.ptr<std::uint8_t>(r);
+    std::uint8_t* out = pooled.ptr<std::uint8_t>(r / k);
+    for (int c = 0; c < ink.cols; ++c) out[c / k] |= px[c];
+  }
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(ink, labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(pooled, labels, stats, centroids, 8, CV_32S);
   long removed = 0;
   for (int l = 1; l < n; ++l) {
     const int x = stats.at<int>(l, cv::CC_STAT_LEFT), y = stats.at<int>(l, cv::CC_STAT_TOP);
     const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
-    if (std::max(w, h) >= speck_px) continue;
+    if (w > 2 || h > 2) continue;
+    // Exact fine extent of the ink in this component's blocks.
+    int x0 = ink.cols, y0 = ink.rows, x1 = -1, y1 = -1;
+    for (int r = y * k; r < std::min(ink.rows, (y + h) * k); ++r) {
+      const std::uint8_t* px = ink.ptr<std::uint8_t>(r);
+      const int* lab = labels.ptr<int>(r / k);
+      for (int c = x * k; c < std::min(ink.cols, (x + w) * k); ++c)
+        if (px[c] && lab[c / k] == l)
+          x0 = std::min(x0, c), x1 = std::max(x1, c), y0 = std::min(y0, r), y1 = std::max(y1, r);
+    }
+    if (x1 < 0 || std::max(x1 - x0 + 1, y1 - y0 + 1) >= speck_px) continue;
     ++removed;
-    for (int r = y; r < y + h; ++r) {
-      const int* lab = labels.ptr<int>(r);
+    for (int r = y0; r <= y1; ++r) {
       std::uint8_t* px = ink.ptr<std::uint8_t>(r);
-      for (int c = x; c < x + w; ++c)
-        if (lab[c] == l) px[c] = 0;
+      const int* lab = labels.ptr<int>(r / k);
+      for (int c = x0; c <= x1; ++c)
+        if (lab[c / k] == l) px[c] = 0;
     }
   }
   return removed;
