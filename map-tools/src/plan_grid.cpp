@@ -51,10 +51,8 @@ double PlanGridResult::free_fraction() const {
 
 namespace {
 
-constexpr std::uint8_t kWall = 255;    // ink dilated by the gap radius
-constexpr std::uint8_t kFlood = 128;   // reached from a seed
-constexpr std::uint8_t kOutside = 64;  // reached from the drawing's edge (seedless search)
-constexpr std::uint8_t kVisited = 32;  // an enclosed region already measured
+constexpr std::uint8_t kWall = 255;   // ink dilated by the gap radius
+constexpr std::uint8_t kFlood = 128;  // reached from a seed
 
 // Pixel <-> map frame for the (cropped) print of W x H pixels: continuous image coordinates
 // (u right, v down, pixel (col, row) covers [col, col+1) x [row, row+1)) and map metres
@@ -85,7 +83,11 @@ long remove_specks(cv::Mat& ink, int speck_px) {
   for (int r = 0; r < ink.rows; ++r) {
     const std::uint8_t* px = ink.ptr<std::uint8_t>(r);
     std::uint8_t* out = pooled.ptr<std::uint8_t>(r / k);
-    for (int c = 0; c < ink.cols; ++c) out[c / k] |= px[c];
+    for (int c0 = 0, b = 0; c0 < ink.cols; c0 += k, ++b) {
+      std::uint8_t any = 0;
+      for (int c = c0, e = std::min(ink.cols, c0 + k); c < e; ++c) any |= px[c];
+      out[b] |= any;
+    }
   }
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(pooled, labels, stats, centroids, 8, CV_32S);
@@ -270,11 +272,10 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   opt.validate();
   const std::string name = image.string();
   const double p = opt.pixel_size_m;
-  const cv::Mat dark = read_darkness(image);
-  PlanGridResult res{OccupancyGrid(GridGeometry(1, 1, 1.0)), {}, {}, dark.cols, dark.rows};
-
-  cv::Mat ink;
-  cv::threshold(dark, ink, std::ceil(opt.ink_threshold * 255.0) - 1.0, 255, cv::THRESH_BINARY);
+  cv::Mat ink = read_darkness(image);
+  PlanGridResult res{OccupancyGrid(GridGeometry(1, 1, 1.0)), {}, {}, ink.cols, ink.rows};
+  // In place: the darkness buffer becomes the ink mask (no second 65 MB image).
+  cv::threshold(ink, ink, std::ceil(opt.ink_threshold * 255.0) - 1.0, 255, cv::THRESH_BINARY);
   res.specks_removed = remove_specks(ink, int(std::ceil(opt.speck_size_m / p - 1e-9)));
 
   cv::Rect crop(0, 0, ink.cols, ink.rows);
@@ -283,7 +284,9 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
     if (crop.area() == 0)
       fail(name, ": no drawing found: no pixel is darker than the ink threshold ",
            opt.ink_threshold, " (after removing ", res.specks_removed, " specks)");
-    ink = ink(crop).clone();
+    // A view, not a copy: outside the crop there is only paper, so filters that look past the
+    // view's edge see the same as they would at an image border of paper.
+    ink = ink(crop);
   }
   res.crop_x = crop.x;
   res.crop_y = crop.y;
@@ -363,21 +366,29 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
     }
     res.seeds_m = opt.seeds;
   } else {
-    // The largest enclosed region: mark what the drawing's edge reaches, then measure every
-    // remaining clear region and keep the largest.
-    auto flood_edge = [&](int x, int y) {
-      if (fill.at<std::uint8_t>(y, x) == 0) cv::floodFill(fill, {x, y}, kOutside, nullptr, 0, 0, 4);
-    };
-    for (int c = 0; c < fr.w; ++c) flood_edge(c, 0), flood_edge(c, fr.h - 1);
-    for (int rr = 0; rr < fr.h; ++rr) flood_edge(0, rr), flood_edge(fr.w - 1, rr);
+    // The largest enclosed region: label the clear pixels once (4-connected, as the flood),
+    // keep the largest component whose bounding box stays off the drawing's edge (a component
+    // touches the edge exactly when its box does), and flood it from a pixel of its top row.
+    cv::Mat clear, labels, stats, centroids;
+    cv::compare(fill, 0, clear, cv::CMP_EQ);
+    const int n = cv::connectedComponentsWithStats(clear, labels, stats, centroids, 4, CV_32S);
+    clear.release();
     cv::Point best(-1, -1);
-    int best_area = 0;
-    for (int rr = 0; rr < fr.h; ++rr) {
-      const std::uint8_t* row = fill.ptr<std::uint8_t>(rr);
-      for (int c = 0; c < fr.w; ++c)
-        if (row[c] == 0) {
-          const int area = cv::floodFill(fill, {c, rr}, kVisited, nullptr, 0, 0, 4);
-          if (area > best_area) best_area = area, best = {c, rr};
+    int best_area = 0, best_label = -1;
+    for (int l = 1; l < n; ++l) {
+      const int x = stats.at<int>(l, cv::CC_STAT_LEFT), y = stats.at<int>(l, cv::CC_STAT_TOP);
+      const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
+      if (x == 0 || y == 0 || x + w == fr.w || y + h == fr.h) continue;
+      if (stats.at<int>(l, cv::CC_STAT_AREA) > best_area)
+        best_area = stats.at<int>(l, cv::CC_STAT_AREA), best_label = l;
+    }
+    if (best_label > 0) {
+      const int y = stats.at<int>(best_label, cv::CC_STAT_TOP);
+      const int* row = labels.ptr<int>(y);
+      for (int c = stats.at<int>(best_label, cv::CC_STAT_LEFT); c < fr.w; ++c)
+        if (row[c] == best_label) {
+          best = {c, y};
+          break;
         }
     }
     if (best.x < 0)
@@ -403,12 +414,14 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   // Grow the flood back by r pixel steps (8-neighbour, geodesic: never across ink), so rooms
   // keep their drawn size up to the ink, corners included, while a sealed gap stays sealed:
   // the growth reaches at most r steps into it, and the outside stays outside.
-  cv::Mat free = fill == kFlood;
-  cv::Mat not_ink;
-  cv::bitwise_not(ink, not_ink);
+  // (In place, one scratch buffer: fresh 65 MB images cost more in page faults than the passes.)
+  cv::Mat& free = fill;
+  cv::compare(fill, kFlood, free, cv::CMP_EQ);
+  cv::Mat grown(free.size(), CV_8UC1);
   for (int k = 0; k < r; ++k) {
-    cv::dilate(free, free, cv::Mat());
-    cv::bitwise_and(free, not_ink, free);
+    cv::dilate(free, grown, cv::Mat());
+    grown.setTo(0, ink);
+    std::swap(free, grown);
   }
   res.grid = resample_free(free, fr, opt.effective_resolution_m());
   return res;

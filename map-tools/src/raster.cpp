@@ -1,7 +1,8 @@
 #include "raster.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
@@ -26,31 +27,30 @@ cv::Mat decode_darkness(const std::string& bytes, const std::string& name) {
   if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 257.0);
   if (img.depth() != CV_8U) fail(name, ": unsupported sample type: expected 8 or 16 bit");
 
-  cv::Mat gray;
-  switch (img.channels()) {
-    case 1:
-      gray = img;
-      break;
-    case 3:
-      cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-      break;
-    case 4: {
-      // Composite over white paper: gray' = a * gray + (1 - a) * 255, i.e. darkness scales
-      // with alpha. A fully transparent background is paper.
-      cv::Mat bgr;
-      cv::cvtColor(img, gray, cv::COLOR_BGRA2GRAY);
-      cv::Mat alpha;
-      cv::extractChannel(img, alpha, 3);
-      cv::Mat dark;
-      cv::subtract(cv::Scalar(255), gray, dark);
-      cv::multiply(dark, alpha, dark, 1.0 / 255.0);
-      return dark;
+  // Darkness = 255 - the smallest colour channel: any colour that is not white paper is ink
+  // (CAD programs print layers in colour; a cyan stroke has a luminance of 70 %, but its red
+  // channel is 0), and for gray it is plain 255 - gray.
+  // One fused pass (a 9600 x 6784 RGBA print is 260 MB: every extra pass costs).
+  const int ch = img.channels();
+  if (ch != 1 && ch != 3 && ch != 4) fail(name, ": unsupported channel count ", ch);
+  cv::Mat dark(img.rows, img.cols, CV_8UC1);
+  for (int r = 0; r < img.rows; ++r) {
+    const std::uint8_t* p = img.ptr<std::uint8_t>(r);
+    std::uint8_t* out = dark.ptr<std::uint8_t>(r);
+    if (ch == 1) {
+      for (int c = 0; c < img.cols; ++c) out[c] = std::uint8_t(255 - p[c]);
+    } else if (ch == 3) {
+      for (int c = 0; c < img.cols; ++c, p += 3)
+        out[c] = std::uint8_t(255 - std::min(p[0], std::min(p[1], p[2])));
+    } else {
+      // Composite over white paper: darkness scales with alpha, so a fully transparent
+      // background (whatever its colour) is paper. (d * a + 127) / 255 rounds.
+      for (int c = 0; c < img.cols; ++c, p += 4) {
+        const int d = 255 - std::min(p[0], std::min(p[1], p[2]));
+        out[c] = std::uint8_t((d * p[3] + 127) / 255);
+      }
     }
-    default:
-      fail(name, ": unsupported channel count ", img.channels());
   }
-  cv::Mat dark;
-  cv::subtract(cv::Scalar(255), gray, dark);
   return dark;
 }
 
