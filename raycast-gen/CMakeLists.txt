@@ -1,0 +1,24 @@
+# raycast-gen: the ray table generator (docs/raycast.md). Embree, TBB and OpenCV are PRIVATE:
+# users of floorcast::raycast see value types, casters and cast_table, never their headers.
+add_library(floorcast_raycast STATIC
+  src/scene.cpp src/casters.cpp src/embree_scene.cpp src/cast_table.cpp src/verify.cpp
+  src/plot.cpp src/cli.cpp)
+add_library(floorcast::raycast ALIAS floorcast_raycast)
+target_include_directories(floorcast_raycast PUBLIC include)
+target_link_libraries(floorcast_raycast
+  PUBLIC floorcast::artifacts floorcast::core
+  PRIVATE embree TBB::tbb floorcast::opencv CLI11::CLI11)
+floorcast_warnings(floorcast_raycast)
+
+add_executable(raycast-gen src/main.cpp)
+target_link_libraries(raycast-gen PRIVATE floorcast::raycast)
+floorcast_warnings(raycast-gen)
+
+floorcast_test(raycast_test
+  SOURCES src/scene_test.cpp src/casters_test.cpp src/embree_scene_test.cpp
+          src/cast_table_test.cpp src/verify_test.cpp src/cli_test.cpp src/test_maps.cpp
+  LIBS floorcast::raycast TBB::tbb)
+
+floorcast_benchmark(raycast_benchmark
+  SOURCES bench/raycast_benchmark.cpp src/test_maps.cpp
+  LIBS floorcast::raycast)

@@ -1,0 +1,192 @@
+// raycast-gen benchmarks (docs/performance.md#raycast-gen). Scenario of the issue: a synthetic
+// office floor plan of 1000 x 1000 cells at 5 cm (about half free), 360 bins, 12 m, uint16.
+//   build/bench/raycast_benchmark --benchmark_filter=Table   (one configuration per line)
+// Each table benchmark casts the whole table once into a slab buffer (no file); TableToFile
+// adds the HDF5 write, the fsync and the rename, i.e. what `raycast-gen` does end to end.
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "../src/test_maps.hpp"
+#include "floorcast/raycast/cast_table.hpp"
+#include "floorcast/raycast/casters.hpp"
+
+namespace fc = floorcast;
+namespace rc = floorcast::raycast;
+
+namespace {
+
+const fc::OccupancyGrid& floor_map(int side) {
+  static std::map<int, fc::OccupancyGrid> maps;
+  auto it = maps.find(side);
+  if (it == maps.end())
+    it = maps.emplace(side, rc::testmaps::floor_plan(side, side, 0.05, 1)).first;
+  return it->second;
+}
+
+enum Variant {
+  kDefault,         // Embree, 16 same-angle neighbouring cells, merged runs, robust off, high
+  kAnglesSameCell,  // Embree, 16 angles from one cell (the "straightforward" packet)
+  kUnmerged,        // one primitive per unit cell edge
+  kAllCells,        // also cast the cells that are not free
+  kRobust,          // RTC_SCENE_FLAG_ROBUST
+  kLowQuality,      // RTC_BUILD_QUALITY_LOW
+  kMediumQuality,   // RTC_BUILD_QUALITY_MEDIUM
+  kStream,          // rtcIntersect1M per row and angle
+  kSingle,          // rtcIntersect1
+  kIncoherent,      // context flag incoherent
+  kBaseline,        // straightforward: angles-same-cell, unmerged, all cells
+  kDda,             // exact 2D grid traversal, no Embree
+  kAvx2,            // Embree restricted to AVX2 (8-wide)
+};
+
+rc::CastOptions options_for(Variant v) {
+  rc::CastOptions o;
+  switch (v) {
+    case kDefault:
+      break;
+    case kAnglesSameCell:
+      o.layout = rc::RayLayout::AnglesSameCell;
+      break;
+    case kUnmerged:
+      o.merge_segments = false;
+      break;
+    case kAllCells:
+      o.cast_blocked_cells = true;
+      break;
+    case kRobust:
+      o.embree.robust = true;
+      break;
+    case kLowQuality:
+      o.embree.quality = rc::BuildQuality::Low;
+      break;
+    case kMediumQuality:
+      o.embree.quality = rc::BuildQuality::Medium;
+      break;
+    case kStream:
+      o.layout = rc::RayLayout::Stream;
+      break;
+    case kSingle:
+      o.layout = rc::RayLayout::Single;
+      break;
+    case kIncoherent:
+      o.embree.coherent = false;
+      break;
+    case kBaseline:
+      o.layout = rc::RayLayout::AnglesSameCell;
+      o.merge_segments = false;
+      o.cast_blocked_cells = true;
+      break;
+    case kDda:
+      o.caster = rc::CasterKind::Dda;
+      break;
+    case kAvx2:
+      o.embree.device_config = "isa=avx2";
+      break;
+  }
+  return o;
+}
+
+// Casts every row of the table into a slab buffer: the casting work without the file.
+void BM_Table(benchmark::State& state) {
+  const int side = int(state.range(0));
+  const auto variant = Variant(state.range(1));
+  const fc::OccupancyGrid& grid = floor_map(side);
+  rc::CastOptions o = options_for(variant);
+  double seconds = 0, build = 0;
+  std::uint64_t rays = 0, settled = 0;
+  std::size_t segments = 0, cast = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    rc::TableCaster caster(grid, o);
+    build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto& meta = caster.meta();
+    const int slab = 16;
+    std::vector<std::uint16_t> buf(std::size_t(slab) * meta.geometry.cols() * meta.angles.count());
+    for (int r = 0; r < meta.geometry.rows(); r += slab)
+      caster.cast_rows(r, std::min(slab, meta.geometry.rows() - r), buf.data());
+    benchmark::DoNotOptimize(buf.data());
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rays = caster.rays_cast();
+    settled = caster.rays_settled_exactly();
+    segments = caster.segment_count();
+    cast = std::size_t(std::count(caster.cast_mask().begin(), caster.cast_mask().end(), 1));
+  }
+  state.counters["seconds"] = seconds;
+  state.counters["setup_s"] = build;
+  state.counters["Mrays_s"] = double(rays) / seconds / 1e6;
+  state.counters["free_frac"] = double(cast) / double(grid.geometry().cell_count());
+  state.counters["segments"] = double(segments);
+  state.counters["fallback_frac"] = rays ? double(settled) / double(rays) : 0.0;
+}
+
+// The whole command: cast + HDF5 write + fsync + rename; peak RSS of the process after it.
+void BM_TableToFile(benchmark::State& state) {
+  const int side = int(state.range(0));
+  const fc::OccupancyGrid& grid = floor_map(side);
+  rc::CastOptions o;
+  o.encoding = state.range(1) ? fc::RangeEncoding::U8 : fc::RangeEncoding::U16;
+  const auto out = std::filesystem::temp_directory_path() / "floorcast-bench-rays.h5";
+  rc::CastSummary s;
+  for (auto _ : state) s = rc::cast_table(grid, o, out);
+  std::filesystem::remove(out);
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["seconds"] = s.seconds;
+  state.counters["Mrays_s"] = double(s.rays) / s.seconds / 1e6;
+  state.counters["table_MiB"] = double(s.bytes) / (1 << 20);
+  state.counters["peak_rss_MiB"] = double(ru.ru_maxrss) / 1024.0;
+}
+
+// The reference caster on the same map: per-ray time on a seeded sample of the table's rays,
+// and the time it would take for the whole table at that rate on both cores.
+void BM_ReferenceCaster(benchmark::State& state) {
+  const int side = int(state.range(0));
+  const fc::OccupancyGrid& grid = floor_map(side);
+  const rc::ReferenceGridCaster ref(grid, rc::Border::Wall, 12.0);
+  std::vector<std::pair<fc::Vec2, double>> rays;
+  std::mt19937_64 rng(3);
+  const auto& g = grid.geometry();
+  std::size_t free = grid.count(fc::Cell::Free);
+  while (rays.size() < 2000) {
+    const fc::CellIndex c{int(rng() % unsigned(g.rows())), int(rng() % unsigned(g.cols()))};
+    if (grid.at(c) != fc::Cell::Free) continue;
+    rays.push_back({g.cell_center(c), double(rng() % 360) * M_PI / 180});
+  }
+  double sum = 0;
+  for (auto _ : state)
+    for (const auto& [p, th] : rays) sum += ref.range_m(p, th);
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(rays.size()));
+  state.counters["us_per_ray"] =
+      benchmark::Counter(double(rays.size()) * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+  state.counters["table_s_2cores"] = benchmark::Counter(
+      double(rays.size()) / (double(free) * 360.0 * 2.0),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+// 1000 x 1000 @ 5 cm, 360 bins, 12 m.
+BENCHMARK(BM_Table)
+    ->ArgNames({"side", "variant"})
+    ->ArgsProduct({{1000},
+                   {kDefault, kAnglesSameCell, kUnmerged, kAllCells, kRobust, kLowQuality,
+                    kMediumQuality, kStream, kSingle, kIncoherent, kBaseline, kDda, kAvx2}})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK(BM_TableToFile)
+    ->ArgNames({"side", "uint8"})
+    ->ArgsProduct({{1000}, {0, 1}})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK(BM_ReferenceCaster)->ArgNames({"side"})->Arg(1000)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,125 @@
+#pragma once
+// Building a ray table (docs/raycast.md): for every table cell whose centre lies in free space
+// and every angle bin k (heading k * 2 pi / angle_count), the exact range from the cell's centre
+// to the obstacle geometry, capped at the max range, streamed row by row into rays.h5 with
+// floorcast::RayTableWriter. Cells not cast read 0.
+//
+// Usage from a test (e.g. the MCL's), with a small grid:
+//   raycast::CastOptions opt;             // 360 bins, 12 m, border wall, uint16 mm, Embree
+//   opt.angle_count = 72;
+//   RayTable table = raycast::build_table(grid, opt, dir / "rays.h5");
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "floorcast/artifacts/navmesh.hpp"
+#include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/core/range_source.hpp"
+#include "floorcast/raycast/embree_scene.hpp"
+#include "floorcast/raycast/scene.hpp"
+
+namespace floorcast::raycast {
+
+enum class GeometrySource { Grid, Polygons };
+const char* to_string(GeometrySource g);  // "grid" | "polygons"
+GeometrySource geometry_source_from_string(const std::string& s);
+
+// Which caster fills the table. Embree (the default) is the fast path; Dda (GridDdaCaster, exact
+// grid traversal) is the pure-2D alternative for grids; Reference is the slow oracle (tests).
+enum class CasterKind { Embree, Dda, Reference };
+const char* to_string(CasterKind k);  // "embree" | "dda" | "reference"
+CasterKind caster_kind_from_string(const std::string& s);
+
+// How Embree rays are grouped (the benchmark compares them; docs/performance.md#raycast-gen).
+enum class RayLayout {
+  CellsSameAngle,  // rtcIntersect16: 16 neighbouring free cells of a row, one angle (default)
+  AnglesSameCell,  // rtcIntersect16: one cell, 16 consecutive angles
+  Stream,          // rtcIntersect1M over a row's cells for one angle
+  Single,          // rtcIntersect1 per ray
+};
+
+struct CastProgress {
+  int rows_done = 0, rows_total = 0;
+  std::uint64_t rays_done = 0;
+  double seconds = 0;
+};
+
+struct CastOptions {
+  double resolution_m = 0.0;  // table cell size; 0 = the grid's (see table_lattice)
+  int angle_count = 360;      // 1..3600
+  double max_range_m = 12.0;  // > 0, finite
+  Border border = Border::Wall;
+  RangeEncoding encoding = RangeEncoding::U16;  // uint16 mm, or uint8 in table cells
+  GeometrySource geometry = GeometrySource::Grid;
+  std::vector<PolygonWithHoles> polygons;  // the free space, for GeometrySource::Polygons
+  CasterKind caster = CasterKind::Embree;
+  RayLayout layout = RayLayout::CellsSameAngle;
+  EmbreeTuning embree;
+  bool merge_segments = true;  // merge unit boundary edges into maximal runs (benchmark: false)
+  // Benchmark baseline only: also cast the cells that are not free (their rays are thrown away,
+  // they still read 0), to measure what "cast only free cells" saves.
+  bool cast_blocked_cells = false;
+  int threads = 0;                                    // 0 = all cores
+  int module = -1;                                    // recorded in the table
+  std::function<void(const CastProgress&)> progress;  // called after each slab of rows
+};
+
+struct CastSummary {
+  std::size_t cells = 0, cells_cast = 0;
+  std::uint64_t rays = 0;
+  std::uint64_t rays_settled_exactly = 0;  // by a fallback exact caster (Embree grazing a corner)
+  std::size_t segments = 0;
+  double seconds = 0;
+  std::uint64_t bytes = 0;  // the table's range data
+  // "cells cast 512345/1000000, rays 184444200, 3.21 s, 57.5 Mrays/s, 686.6 MiB"
+  std::string line() const;
+};
+
+// Checks options against the grid (resolution, angle count, max range, the encoding's reach,
+// polygons present) and throws floorcast::Error naming the option.
+void validate(const CastOptions& options, const OccupancyGrid& grid);
+
+// The metadata a table cast from `grid` with `options` carries.
+RayTableMeta table_meta(const OccupancyGrid& grid, const CastOptions& options);
+
+// The casting engine without the file: the lattice, the mask of cells to cast, the geometry and
+// the caster. cast_rows fills table rows [row0, row0 + n) in parallel (TBB), row-major, theta
+// innermost, values of the options' encoding. The result does not depend on the thread count:
+// the rays of a row are grouped into packets by the row alone, and every entry is settled by
+// the same exact arithmetic whichever packet it sits in.
+class TableCaster {
+ public:
+  TableCaster(const OccupancyGrid& grid, const CastOptions& options);
+  ~TableCaster();
+  const RayTableMeta& meta() const { return meta_; }
+  const std::vector<std::uint8_t>& cast_mask() const { return mask_; }
+  std::size_t segment_count() const;
+  void cast_rows(int row0, int n, void* out);
+  std::uint64_t rays_cast() const;
+  std::uint64_t rays_settled_exactly() const;
+
+ private:
+  struct Impl;
+  RayTableMeta meta_;
+  std::vector<std::uint8_t> mask_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Casts the whole table and writes it atomically to `out` (no partial file on any error).
+CastSummary cast_table(const OccupancyGrid& grid, const CastOptions& options,
+                       const std::filesystem::path& out);
+// cast_table, then RayTable::open of the result.
+RayTable build_table(const OccupancyGrid& grid, const CastOptions& options,
+                     const std::filesystem::path& out);
+
+// The exact RangeSource for a grid or polygon geometry as `options` describe it (the oracle
+// for verify and for other components' tests): ReferenceGridCaster or SegmentCaster.
+std::unique_ptr<RangeSource> reference_caster(const OccupancyGrid& grid,
+                                              const CastOptions& options);
+
+}  // namespace floorcast::raycast

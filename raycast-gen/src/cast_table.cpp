@@ -1,0 +1,329 @@
+#include "floorcast/raycast/cast_table.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <future>
+#include <numbers>
+
+#include "floorcast/core/error.hpp"
+#include "floorcast/core/version.hpp"
+#include "floorcast/raycast/casters.hpp"
+
+namespace floorcast::raycast {
+
+const char* to_string(GeometrySource g) { return g == GeometrySource::Grid ? "grid" : "polygons"; }
+GeometrySource geometry_source_from_string(const std::string& s) {
+  if (s == "grid") return GeometrySource::Grid;
+  if (s == "polygons") return GeometrySource::Polygons;
+  fail("unknown geometry '", s, "': expected grid or polygons");
+}
+
+const char* to_string(CasterKind k) {
+  switch (k) {
+    case CasterKind::Embree:
+      return "embree";
+    case CasterKind::Dda:
+      return "dda";
+    case CasterKind::Reference:
+      return "reference";
+  }
+  return "?";
+}
+CasterKind caster_kind_from_string(const std::string& s) {
+  if (s == "embree") return CasterKind::Embree;
+  if (s == "dda") return CasterKind::Dda;
+  if (s == "reference") return CasterKind::Reference;
+  fail("unknown caster '", s, "': expected embree, dda or reference");
+}
+
+std::string CastSummary::line() const {
+  const double mrays = seconds > 0 ? double(rays) / seconds / 1e6 : 0.0;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "cells cast %zu/%zu, rays %llu, %.2f s, %.1f Mrays/s, %.1f MiB",
+                cells_cast, cells, static_cast<unsigned long long>(rays), seconds, mrays,
+                double(bytes) / (1024.0 * 1024.0));
+  return buf;
+}
+
+void validate(const CastOptions& o, const OccupancyGrid& grid) {
+  if (o.angle_count < 1 || o.angle_count > AngleBins::kMaxCount)
+    fail("--angles ", o.angle_count, " is out of range: expected 1..", AngleBins::kMaxCount);
+  if (!std::isfinite(o.max_range_m) || o.max_range_m <= 0.0)
+    fail("--max-range ", o.max_range_m, " m is invalid: expected a finite length > 0");
+  const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
+  const TableLattice lat = table_lattice(grid.geometry(), res);
+  if (o.encoding == RangeEncoding::U16 && o.max_range_m / 0.001 > 65535.0)
+    fail("--max-range ", o.max_range_m, " m exceeds uint16's reach of 65.535 m at 1 mm");
+  if (o.encoding == RangeEncoding::U8 && o.max_range_m / lat.geometry.resolution_m() > 255.0 + 1e-9)
+    fail("--max-range ", o.max_range_m, " m exceeds uint8's reach of 255 cells of ",
+         lat.geometry.resolution_m(), " m = ", 255 * lat.geometry.resolution_m(),
+         " m: use --encoding uint16 or a smaller --max-range");
+  if (o.geometry == GeometrySource::Polygons && o.polygons.empty())
+    fail("--geometry polygons needs free-space polygons (--navmesh): none given");
+  if (o.geometry == GeometrySource::Polygons && o.caster == CasterKind::Dda)
+    fail("--caster dda works on grids only: use --caster embree with --geometry polygons");
+  if (o.threads < 0) fail("--threads ", o.threads, " is negative");
+}
+
+RayTableMeta table_meta(const OccupancyGrid& grid, const CastOptions& o) {
+  validate(o, grid);
+  const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
+  RayTableMeta m;
+  m.geometry = table_lattice(grid.geometry(), res).geometry;
+  m.angles = AngleBins(o.angle_count);
+  m.max_range_m = o.max_range_m;
+  m.encoding = o.encoding;
+  m.range_scale_m = o.encoding == RangeEncoding::U16 ? 0.001 : m.geometry.resolution_m();
+  m.grid_sha256 = grid.content_sha256();
+  m.geometry_source = to_string(o.geometry);
+  m.border = to_string(o.border);
+  m.generator = std::string("raycast-gen ") + kVersion;
+  m.module = o.module;
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+struct TableCaster::Impl {
+  const OccupancyGrid& grid;
+  CastOptions opt;
+  TableLattice lattice;
+  std::vector<Vec2> dirs;
+  std::unique_ptr<EmbreeScene> scene;
+  std::unique_ptr<GridDdaCaster> dda;
+  std::unique_ptr<SegmentCaster> segments;
+  std::unique_ptr<ReferenceGridCaster> reference;
+  std::unique_ptr<tbb::global_control> threads;
+  std::atomic<std::uint64_t> rays{0}, settled{0};
+  double scale;
+
+  Impl(const OccupancyGrid& g, const CastOptions& o, const RayTableMeta& meta)
+      : grid(g),
+        opt(o),
+        lattice(table_lattice(g.geometry(), meta.geometry.resolution_m())),
+        scale(meta.range_scale_m) {
+    opt.progress = nullptr;
+    for (int k = 0; k < o.angle_count; ++k) {
+      const double th = meta.angles.angle(k);
+      dirs.push_back({std::cos(th), std::sin(th)});
+    }
+    if (o.threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      std::size_t(o.threads));
+    std::vector<Segment> segs;
+    if (o.geometry == GeometrySource::Grid) {
+      segs = o.merge_segments ? grid_boundary_segments(g, o.border)
+                              : grid_boundary_unit_edges(g, o.border);
+      dda = std::make_unique<GridDdaCaster>(g, o.border, o.max_range_m);
+      if (o.caster == CasterKind::Reference)
+        reference = std::make_unique<ReferenceGridCaster>(g, o.border, o.max_range_m);
+    } else {
+      segs = polygon_segments(o.polygons, o.border == Border::Wall ? &g.geometry() : nullptr);
+      segments = std::make_unique<SegmentCaster>(segs, o.max_range_m);
+    }
+    if (o.caster == CasterKind::Embree)
+      scene = std::make_unique<EmbreeScene>(std::move(segs), g.geometry(), o.embree);
+  }
+
+  // The exact answer for one ray, from whichever exact caster fits the geometry.
+  double exact(Vec2 origin, Vec2 dir) const {
+    if (reference) return reference->range_m(origin, std::atan2(dir.y, dir.x));
+    return dda ? dda->cast(origin, dir) : segments->cast(origin, dir);
+  }
+
+  template <class T>
+  T encode(double r) const {
+    constexpr double kMax = double(std::numeric_limits<T>::max());
+    return T(std::min(std::round(r / scale), kMax));
+  }
+
+  template <class T>
+  void cast_row(int row, const std::vector<std::uint8_t>& mask, T* out) {
+    const GridGeometry& tg = lattice.geometry;
+    const int cols = tg.cols(), A = opt.angle_count;
+    std::fill(out, out + std::size_t(cols) * A, T(0));
+    std::vector<int> cells;
+    for (int c = 0; c < cols; ++c)
+      if (mask[tg.linear({row, c})] || opt.cast_blocked_cells) cells.push_back(c);
+    auto store = [&](int c, int k, double r) {
+      if (mask[tg.linear({row, c})]) out[std::size_t(c) * A + k] = encode<T>(r);
+    };
+    std::uint64_t n_settled = 0;
+    auto settle = [&](Vec2 o, Vec2 d, double r) {
+      if (r != kUnsettled) return r;
+      ++n_settled;
+      return exact(o, d);
+    };
+    const int n = int(cells.size());
+    if (!scene) {
+      for (int c : cells) {
+        const Vec2 o = tg.cell_center({row, c});
+        for (int k = 0; k < A; ++k) store(c, k, exact(o, dirs[k]));
+      }
+    } else if (opt.layout == RayLayout::CellsSameAngle) {
+      Vec2 origins[16];
+      double r[16];
+      for (int i0 = 0; i0 < n; i0 += 16) {
+        const int m = std::min(16, n - i0);
+        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center({row, cells[i0 + i]});
+        for (int k = 0; k < A; ++k) {
+          scene->cast_same_direction16(origins, m, dirs[k], opt.max_range_m, r);
+          for (int i = 0; i < m; ++i) store(cells[i0 + i], k, settle(origins[i], dirs[k], r[i]));
+        }
+      }
+    } else if (opt.layout == RayLayout::AnglesSameCell) {
+      double r[16];
+      for (int c : cells) {
+        const Vec2 o = tg.cell_center({row, c});
+        for (int k0 = 0; k0 < A; k0 += 16) {
+          const int m = std::min(16, A - k0);
+          scene->cast_same_origin16(o, &dirs[k0], m, opt.max_range_m, r);
+          for (int i = 0; i < m; ++i) store(c, k0 + i, settle(o, dirs[k0 + i], r[i]));
+        }
+      }
+    } else if (opt.layout == RayLayout::Stream) {
+      constexpr int S = EmbreeScene::kStreamMax;
+      Vec2 origins[S], ds[S];
+      double r[S];
+      for (int i0 = 0; i0 < n; i0 += S) {
+        const int m = std::min(S, n - i0);
+        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center({row, cells[i0 + i]});
+        for (int k = 0; k < A; ++k) {
+          std::fill(ds, ds + m, dirs[k]);
+          scene->cast_stream(origins, ds, m, opt.max_range_m, r);
+          for (int i = 0; i < m; ++i) store(cells[i0 + i], k, settle(origins[i], dirs[k], r[i]));
+        }
+      }
+    } else {
+      for (int c : cells) {
+        const Vec2 o = tg.cell_center({row, c});
+        for (int k = 0; k < A; ++k)
+          store(c, k, settle(o, dirs[k], scene->cast1(o, dirs[k], opt.max_range_m)));
+      }
+    }
+    rays += std::uint64_t(n) * std::uint64_t(A);
+    settled += n_settled;
+  }
+};
+
+TableCaster::TableCaster(const OccupancyGrid& grid, const CastOptions& options)
+    : meta_(table_meta(grid, options)) {
+  const GridGeometry& src = grid.geometry();
+  const TableLattice lat = table_lattice(src, meta_.geometry.resolution_m());
+  mask_.assign(meta_.geometry.cell_count(), 0);
+  std::size_t cast = 0;
+  for (int r = 0; r < meta_.geometry.rows(); ++r)
+    for (int c = 0; c < meta_.geometry.cols(); ++c) {
+      const CellIndex t{r, c};
+      bool free = false;
+      if (options.geometry == GeometrySource::Grid) {
+        const CellIndex s = lat.source_cell(t);
+        free = src.contains(s) && grid.at(s) == Cell::Free;
+      } else {
+        const Vec2 p = meta_.geometry.cell_center(t);
+        free = src.cell_containing(p).has_value() && inside_any(options.polygons, p);
+      }
+      mask_[meta_.geometry.linear(t)] = free ? 1 : 0;
+      cast += free;
+    }
+  if (cast == 0)
+    fail(options.geometry == GeometrySource::Grid
+             ? "the grid has no free cell at the table's cell centres: nothing to cast"
+             : "no table cell centre lies inside the free-space polygons: nothing to cast");
+  impl_ = std::make_unique<Impl>(grid, options, meta_);
+}
+
+TableCaster::~TableCaster() = default;
+
+std::size_t TableCaster::segment_count() const {
+  return impl_->scene ? impl_->scene->segment_count()
+                      : (impl_->segments ? impl_->segments->segments().size() : 0);
+}
+std::uint64_t TableCaster::rays_cast() const { return impl_->rays; }
+std::uint64_t TableCaster::rays_settled_exactly() const { return impl_->settled; }
+
+void TableCaster::cast_rows(int row0, int n, void* out) {
+  if (row0 < 0 || n < 0 || row0 + n > meta_.geometry.rows())
+    fail("rows [", row0, ", ", row0 + n, ") outside the table's ", meta_.geometry.rows(), " rows");
+  const std::size_t row_values = std::size_t(meta_.geometry.cols()) * meta_.angles.count();
+  // One task per row: packets are formed within a row, so the output cannot depend on how TBB
+  // splits the range.
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& range) {
+    for (int i = range.begin(); i < range.end(); ++i) {
+      if (meta_.encoding == RangeEncoding::U16)
+        impl_->cast_row(row0 + i, mask_,
+                        static_cast<std::uint16_t*>(out) + std::size_t(i) * row_values);
+      else
+        impl_->cast_row(row0 + i, mask_,
+                        static_cast<std::uint8_t*>(out) + std::size_t(i) * row_values);
+    }
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+CastSummary cast_table(const OccupancyGrid& grid, const CastOptions& options,
+                       const std::filesystem::path& out) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  TableCaster caster(grid, options);
+  const RayTableMeta& meta = caster.meta();
+  RayTableWriter writer(out, meta, caster.cast_mask());
+  const int rows = meta.geometry.rows();
+  const std::size_t row_bytes =
+      std::size_t(meta.geometry.cols()) * meta.angles.count() * meta.bytes_per_range();
+  // Slabs of about 8 MiB: big contiguous writes, little memory (two slabs in flight: one being
+  // cast while the previous one is written).
+  const int slab =
+      int(std::clamp<std::size_t>((std::size_t{8} << 20) / row_bytes, 1, std::size_t(rows)));
+  std::vector<std::uint8_t> buf[2];
+  buf[0].resize(row_bytes * std::size_t(slab));
+  buf[1].resize(row_bytes * std::size_t(slab));
+  std::future<void> pending;
+  int which = 0;
+  for (int row0 = 0; row0 < rows; row0 += slab) {
+    const int n = std::min(slab, rows - row0);
+    caster.cast_rows(row0, n, buf[which].data());
+    if (pending.valid()) pending.get();
+    pending = std::async(std::launch::async, [&writer, row0, n, data = buf[which].data()] {
+      writer.write_rows(row0, n, data);
+    });
+    which ^= 1;
+    if (options.progress)
+      options.progress({row0 + n, rows, caster.rays_cast(),
+                        std::chrono::duration<double>(Clock::now() - t0).count()});
+  }
+  if (pending.valid()) pending.get();
+  writer.commit();
+  CastSummary s;
+  s.cells = meta.geometry.cell_count();
+  s.cells_cast = std::size_t(std::count(caster.cast_mask().begin(), caster.cast_mask().end(), 1));
+  s.rays = caster.rays_cast();
+  s.rays_settled_exactly = caster.rays_settled_exactly();
+  s.segments = caster.segment_count();
+  s.bytes = meta.table_bytes();
+  s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return s;
+}
+
+RayTable build_table(const OccupancyGrid& grid, const CastOptions& options,
+                     const std::filesystem::path& out) {
+  cast_table(grid, options, out);
+  return RayTable::open(out, {grid.content_sha256(), std::nullopt, options.angle_count});
+}
+
+std::unique_ptr<RangeSource> reference_caster(const OccupancyGrid& grid, const CastOptions& o) {
+  if (o.geometry == GeometrySource::Grid)
+    return std::make_unique<ReferenceGridCaster>(grid, o.border, o.max_range_m);
+  const GridGeometry g = grid.geometry();
+  auto polygons = o.polygons;
+  return std::make_unique<SegmentCaster>(
+      polygon_segments(o.polygons, o.border == Border::Wall ? &grid.geometry() : nullptr),
+      o.max_range_m, [polygons, g](Vec2 p) { return inside_any(polygons, p); });
+}
+
+}  // namespace floorcast::raycast

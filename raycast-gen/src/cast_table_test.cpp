@@ -1,0 +1,245 @@
+#include "floorcast/raycast/cast_table.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "floorcast/core/error.hpp"
+#include "floorcast/core/version.hpp"
+#include "floorcast/raycast/casters.hpp"
+#include "floorcast/testing/testing.hpp"
+#include "test_maps.hpp"
+
+namespace floorcast::raycast {
+namespace {
+
+using floorcast::testing::TempDir;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(CastTable, AnalyticRoomAndMetadata) {
+  TempDir dir;
+  const OccupancyGrid grid(GridGeometry(60, 40, 0.05), Cell::Free);  // 2 m x 3 m, border wall
+  CastOptions o;
+  o.angle_count = 4;
+  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  const RayTableMeta& m = t.meta();
+  EXPECT_EQ(m.grid_sha256, grid.content_sha256());
+  EXPECT_EQ(m.generator, std::string("raycast-gen ") + kVersion);
+  EXPECT_EQ(m.geometry_source, "grid");
+  EXPECT_EQ(m.border, "wall");
+  EXPECT_EQ(m.encoding, RangeEncoding::U16);
+  EXPECT_DOUBLE_EQ(m.range_scale_m, 0.001);
+  EXPECT_EQ(m.geometry, grid.geometry());
+  for (int r = 0; r < 60; ++r)
+    for (int c = 0; c < 40; ++c) {
+      const Vec2 p = m.geometry.cell_center({r, c});
+      const double expect[4] = {2 - p.x, 3 - p.y, p.x, p.y};  // 0, 90, 180, 270 degrees
+      ASSERT_TRUE(t.was_cast(m.geometry.linear({r, c})));
+      for (int k = 0; k < 4; ++k)
+        ASSERT_NEAR(t.range_m(CellIndex{r, c}, k), expect[k], 0.0005 + 1e-6) << r << "," << c;
+    }
+}
+
+TEST(CastTable, ObstacleCellsReadZeroAndMaxRangeCaps) {
+  TempDir dir;
+  OccupancyGrid grid = testmaps::room(40, 40, 0.1);  // walls one cell thick
+  grid.set({20, 20}, Cell::Occupied);
+  grid.set({10, 10}, Cell::Unknown);
+  CastOptions o;
+  o.angle_count = 36;
+  o.max_range_m = 1.0;
+  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  for (CellIndex c : {CellIndex{0, 0}, CellIndex{20, 20}, CellIndex{10, 10}, CellIndex{39, 5}}) {
+    EXPECT_FALSE(t.was_cast(t.meta().geometry.linear(c)));
+    for (int k = 0; k < 36; ++k) EXPECT_EQ(t.raw(t.meta().geometry.linear(c), k), 0);
+  }
+  // Cell (30, 30) has its centre at (3.05, 3.05): the east and north walls (x, y = 3.9) are
+  // 0.85 m away, the south wall (y = 0.1) 2.95 m: capped at 1 m.
+  const std::size_t cell = t.meta().geometry.linear({30, 30});
+  EXPECT_NEAR(t.range_m(cell, 0), 0.85, 0.0006);
+  EXPECT_NEAR(t.range_m(cell, 9), 0.85, 0.0006);
+  EXPECT_FLOAT_EQ(t.range_m(cell, 18 + 9), 1.0);  // 270 deg: 2.05 m away, capped
+}
+
+TEST(CastTable, IdenticalWhateverTheThreadCount) {
+  TempDir dir;
+  const OccupancyGrid grid = testmaps::floor_plan(120, 90, 0.05, 11);
+  CastOptions o;
+  o.angle_count = 90;
+  o.threads = 1;
+  const RayTable a = build_table(grid, o, dir / "a.h5");
+  o.threads = 2;
+  const RayTable b = build_table(grid, o, dir / "b.h5");
+  o.threads = 7;  // oversubscribed: more tasks in flight than cores
+  const RayTable c = build_table(grid, o, dir / "c.h5");
+  const std::size_t n = a.meta().entry_count();
+  EXPECT_EQ(std::memcmp(a.u16_cell(0), b.u16_cell(0), n * 2), 0);
+  EXPECT_EQ(std::memcmp(a.u16_cell(0), c.u16_cell(0), n * 2), 0);
+}
+
+// >= 99.9% of entries within 1 mm of the exact range (all entries checked on a small map, the
+// oracle being the obviously-correct reference caster).
+TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
+  TempDir dir;
+  const OccupancyGrid grid = testmaps::floor_plan(80, 70, 0.05, 3);
+  const ReferenceGridCaster ref(grid, Border::Wall, 12.0);
+  for (CasterKind kind : {CasterKind::Embree, CasterKind::Dda}) {
+    CastOptions o;
+    o.angle_count = 120;
+    o.caster = kind;
+    const RayTable t = build_table(grid, o, dir / (std::string(to_string(kind)) + ".h5"));
+    const GridGeometry& g = t.meta().geometry;
+    std::size_t n = 0, within = 0;
+    for (std::size_t i = 0; i < g.cell_count(); i += 3) {
+      if (!t.was_cast(i)) continue;
+      const Vec2 p = g.cell_center(g.cell_at(i));
+      for (int k = 0; k < 120; ++k) {
+        ++n;
+        within +=
+            std::abs(double(t.range_m(i, k)) - ref.range_m(p, t.meta().angles.angle(k))) <= 0.001;
+      }
+    }
+    EXPECT_GT(n, 50000u);
+    EXPECT_GE(double(within), 0.999 * double(n)) << to_string(kind);
+  }
+}
+
+// A 1 cm source cast into a 5 cm table keeps the walls where the 1 cm grid has them: the same
+// table as the 5 cm grid of the same plan, whose boundaries are the same lines.
+TEST(CastTable, CoarserTableKeepsTheSourceGeometry) {
+  TempDir dir;
+  const OccupancyGrid coarse = testmaps::floor_plan(40, 36, 0.05, 9);
+  const OccupancyGrid fine = testmaps::refine(coarse, 5);
+  CastOptions o;
+  o.angle_count = 72;
+  const RayTable a = build_table(coarse, o, dir / "a.h5");
+  o.resolution_m = 0.05;
+  const RayTable b = build_table(fine, o, dir / "b.h5");
+  EXPECT_EQ(b.meta().geometry.rows(), 40);
+  EXPECT_DOUBLE_EQ(b.meta().geometry.resolution_m(), 0.05);
+  EXPECT_EQ(a.cast_mask(), b.cast_mask());
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < a.meta().entry_count(); ++i)
+    off += std::abs(int(a.u16_cell(0)[i]) - int(b.u16_cell(0)[i])) > 1;
+  EXPECT_EQ(off, 0u);
+  // A wall 1 cm thick in the fine grid (invisible at 5 cm) stops the rays of the 5 cm table.
+  OccupancyGrid thin(GridGeometry(50, 50, 0.01), Cell::Free);
+  for (int r = 0; r < 50; ++r) thin.set({r, 37}, Cell::Occupied);
+  const RayTable c = build_table(thin, o, dir / "c.h5");
+  const std::size_t cell = c.meta().geometry.linear({5, 2});  // centre x = 0.125
+  EXPECT_NEAR(c.range_m(cell, 0), 0.37 - 0.125, 0.0006);
+}
+
+TEST(CastTable, Uint8InCellUnits) {
+  TempDir dir;
+  const OccupancyGrid grid(GridGeometry(60, 40, 0.05), Cell::Free);
+  CastOptions o;
+  o.angle_count = 4;
+  o.encoding = RangeEncoding::U8;
+  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  EXPECT_EQ(t.meta().encoding, RangeEncoding::U8);
+  EXPECT_DOUBLE_EQ(t.meta().range_scale_m, 0.05);
+  const std::size_t cell = t.meta().geometry.linear({10, 4});  // centre (0.225, 0.525)
+  EXPECT_EQ(t.raw(cell, 0), std::lround((2 - 0.225) / 0.05));
+  EXPECT_EQ(t.raw(cell, 3), std::lround(0.525 / 0.05));
+  o.max_range_m = 13.0;
+  EXPECT_NE(error_of([&] { cast_table(grid, o, dir / "x.h5"); }).find("uint8"), std::string::npos);
+}
+
+TEST(CastTable, OpenBorderReadsMaxRange) {
+  TempDir dir;
+  const OccupancyGrid grid(GridGeometry(20, 20, 0.05), Cell::Free);
+  CastOptions o;
+  o.angle_count = 8;
+  o.border = Border::MaxRange;
+  o.max_range_m = 3.0;
+  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  EXPECT_EQ(t.meta().border, "max-range");
+  for (std::size_t i = 0; i < t.meta().geometry.cell_count(); ++i)
+    for (int k = 0; k < 8; ++k) ASSERT_EQ(t.raw(i, k), 3000);
+}
+
+TEST(CastTable, PolygonGeometry) {
+  TempDir dir;
+  const OccupancyGrid grid(GridGeometry(40, 60, 0.05), Cell::Free);  // 3 m x 2 m
+  PolygonWithHoles room;
+  room.outer = {{0.5, 0.5}, {2.5, 0.5}, {2.5, 1.5}, {0.5, 1.5}};
+  room.holes = {{{1.0, 0.8}, {1.0, 1.2}, {1.4, 1.2}, {1.4, 0.8}}};
+  CastOptions o;
+  o.angle_count = 4;
+  o.geometry = GeometrySource::Polygons;
+  o.polygons = {room};
+  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  EXPECT_EQ(t.meta().geometry_source, "polygons");
+  const GridGeometry& g = t.meta().geometry;
+  const std::size_t c = g.linear({10, 40});  // (2.025, 0.525)
+  ASSERT_TRUE(t.was_cast(c));
+  EXPECT_NEAR(t.range_m(c, 0), 2.5 - 2.025, 0.0006);
+  EXPECT_NEAR(t.range_m(c, 1), 1.5 - 0.525, 0.0006);
+  const std::size_t d = g.linear({19, 16});  // (0.825, 0.975): west of the hole
+  EXPECT_NEAR(t.range_m(d, 0), 1.0 - 0.825, 0.0006);
+  EXPECT_FALSE(t.was_cast(g.linear({20, 24})));  // (1.225, 1.025): in the hole
+  EXPECT_FALSE(t.was_cast(g.linear({2, 2})));    // outside the room
+  o.polygons.clear();
+  EXPECT_NE(error_of([&] { cast_table(grid, o, dir / "x.h5"); }).find("polygons"),
+            std::string::npos);
+}
+
+TEST(CastTable, BadInputIsRefusedAndLeavesNoFile) {
+  TempDir dir;
+  const OccupancyGrid grid = testmaps::room(20, 20, 0.05);
+  auto err = [&](const CastOptions& o) {
+    return error_of([&] { cast_table(grid, o, dir / "rays.h5"); });
+  };
+  CastOptions o;
+  o.angle_count = 0;
+  EXPECT_NE(err(o).find("--angles"), std::string::npos);
+  o.angle_count = 3601;
+  EXPECT_NE(err(o).find("--angles"), std::string::npos);
+  o = {};
+  o.max_range_m = 0;
+  EXPECT_NE(err(o).find("--max-range"), std::string::npos);
+  o.max_range_m = NAN;
+  EXPECT_NE(err(o).find("--max-range"), std::string::npos);
+  o.max_range_m = -1;
+  EXPECT_NE(err(o).find("--max-range"), std::string::npos);
+  o = {};
+  o.resolution_m = 0.1;
+  EXPECT_NE(err(o).find("even multiple"), std::string::npos);
+  o.resolution_m = 0.01;
+  EXPECT_NE(err(o).find("finer"), std::string::npos);
+  const OccupancyGrid solid(GridGeometry(10, 10, 0.05), Cell::Occupied);
+  EXPECT_NE(error_of([&] { cast_table(solid, {}, dir / "rays.h5"); }).find("no free cell"),
+            std::string::npos);
+  EXPECT_EQ(floorcast::testing::count_files(dir.path()), 0);
+  // Unwritable target: a missing directory.
+  EXPECT_NE(error_of([&] { cast_table(grid, {}, dir / "missing" / "rays.h5"); }), "no error");
+  EXPECT_EQ(floorcast::testing::count_files(dir.path()), 0);
+}
+
+// A directory the tool may not write to: a clear error and nothing left behind.
+TEST(CastTable, ReadOnlyDirectoryLeavesNothing) {
+  TempDir dir;
+  const auto ro = dir / "ro";
+  std::filesystem::create_directories(ro);
+  std::filesystem::permissions(
+      ro, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  if (::access(ro.c_str(), W_OK) == 0) GTEST_SKIP() << "running as root: permissions not enforced";
+  const OccupancyGrid grid = testmaps::room(20, 20, 0.05);
+  EXPECT_NE(error_of([&] { cast_table(grid, {}, ro / "rays.h5"); }), "no error");
+  EXPECT_EQ(floorcast::testing::count_files(ro), 0);
+}
+
+}  // namespace
+}  // namespace floorcast::raycast

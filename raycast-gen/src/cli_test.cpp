@@ -1,0 +1,125 @@
+#include "floorcast/raycast/cli.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <vector>
+
+#include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/core/file_io.hpp"
+#include "floorcast/testing/testing.hpp"
+#include "test_maps.hpp"
+
+namespace floorcast::raycast {
+namespace {
+
+using floorcast::testing::TempDir;
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+Outcome run(std::vector<std::string> args) {
+  args.insert(args.begin(), "raycast-gen");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = run_cli(int(argv.size()), argv.data(), out, err, false);
+  return {code, out.str(), err.str()};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    write_grid_file(dir / "grid.h5", testmaps::floor_plan(60, 50, 0.05, 4),
+                    {"test", "", "test", 3});
+  }
+  TempDir dir;
+  std::string grid() const { return (dir / "grid.h5").string(); }
+  std::string rays() const { return (dir / "rays.h5").string(); }
+};
+
+TEST_F(Cli, CastsVerifiesAndPlots) {
+  const Outcome c = run(
+      {"--grid", grid(), "--res", "5cm", "--angles", "90", "--max-range", "6m", "--out", rays()});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("cells cast"), std::string::npos);
+  EXPECT_NE(c.out.find("Mrays/s"), std::string::npos);
+  EXPECT_NE(c.out.find("MiB"), std::string::npos);
+  EXPECT_EQ(c.err, "");  // no progress when stderr is not a terminal
+  const RayTable t = RayTable::open(rays());
+  EXPECT_EQ(t.meta().module, 3);
+  EXPECT_EQ(t.meta().angles.count(), 90);
+  EXPECT_DOUBLE_EQ(t.meta().max_range_m, 6.0);
+
+  const Outcome v = run({"verify", rays(), "--samples", "2000"});
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  EXPECT_NE(v.out.find("PASS"), std::string::npos);
+
+  const auto png = (dir / "rays.png").string();
+  const Outcome p = run({"plot", rays(), "--cell", "20,25", "--out", png, "--size", "300"});
+  ASSERT_EQ(p.code, 0) << p.err;
+  const std::string bytes = read_file(png);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
+TEST_F(Cli, Uint8) {
+  const Outcome c =
+      run({"--grid", grid(), "--encoding", "uint8", "--angles", "36", "--out", rays()});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(RayTable::open(rays()).meta().encoding, RangeEncoding::U8);
+  EXPECT_EQ(run({"verify", rays(), "--samples", "500"}).code, 0);
+}
+
+TEST_F(Cli, BadInputExitsOneWithAMessage) {
+  auto fails = [&](std::vector<std::string> args, const std::string& needle) {
+    const Outcome r = run(std::move(args));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.err.rfind("raycast-gen: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  };
+  fails({"--grid", grid(), "--angles", "0", "--out", rays()}, "--angles");
+  fails({"--grid", grid(), "--angles", "3601", "--out", rays()}, "--angles");
+  fails({"--grid", grid(), "--max-range", "0", "--out", rays()}, "--max-range");
+  fails({"--grid", grid(), "--max-range", "nan", "--out", rays()}, "--max-range");
+  fails({"--grid", grid(), "--max-range", "-2m", "--out", rays()}, "--max-range");
+  fails({"--grid", grid(), "--res", "10cm", "--out", rays()}, "even multiple");
+  fails({"--grid", grid(), "--res", "7cm", "--out", rays()}, "integer multiple");
+  fails({"--grid", grid(), "--res", "1cm", "--out", rays()}, "finer");
+  fails({"--grid", grid(), "--res", "5 parsecs", "--out", rays()}, "--res");
+  fails({"--grid", grid(), "--out", (dir / "no" / "rays.h5").string()}, "no");
+  fails({"--grid", (dir / "missing.h5").string(), "--out", rays()}, "missing.h5");
+  fails({"--grid", grid()}, "--out");
+  fails({"--grid", grid(), "--border", "open", "--out", rays()}, "border");
+  fails({"--grid", grid(), "--geometry", "polygons", "--out", rays()}, "--navmesh");
+  fails({"--frobnicate"}, "frobnicate");
+  EXPECT_EQ(floorcast::testing::count_files(dir.path()), 1);  // grid.h5 only: nothing partial
+  write_grid_file(dir / "solid.h5", OccupancyGrid(GridGeometry(10, 10, 0.05), Cell::Occupied), {});
+  fails({"--grid", (dir / "solid.h5").string(), "--out", rays()}, "no free cell");
+}
+
+TEST_F(Cli, StaleTableIsRefused) {
+  ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
+  // The grid changes after the table was cast.
+  write_grid_file(dir / "grid.h5", testmaps::floor_plan(60, 50, 0.05, 5), {});
+  const Outcome v = run({"verify", rays()});
+  EXPECT_EQ(v.code, 1);
+  EXPECT_NE(v.err.find("another grid"), std::string::npos) << v.err;
+  const Outcome p = run({"plot", rays(), "--cell", "10,10", "--out", (dir / "x.png").string()});
+  EXPECT_EQ(p.code, 1);
+}
+
+TEST_F(Cli, PlotRefusesBadCells) {
+  ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
+  const auto png = (dir / "x.png").string();
+  EXPECT_NE(run({"plot", rays(), "--cell", "500,2", "--out", png}).err.find("outside"),
+            std::string::npos);
+  EXPECT_NE(run({"plot", rays(), "--cell", "0,0", "--out", png}).err.find("not cast"),
+            std::string::npos);
+  EXPECT_NE(run({"plot", rays(), "--cell", "a,b", "--out", png}).err.find("X,Y"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace floorcast::raycast

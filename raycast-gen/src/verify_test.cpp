@@ -1,0 +1,69 @@
+#include "floorcast/raycast/verify.hpp"
+
+#include <gtest/gtest.h>
+
+#include "floorcast/core/error.hpp"
+#include "floorcast/raycast/cast_table.hpp"
+#include "floorcast/testing/testing.hpp"
+#include "test_maps.hpp"
+
+namespace floorcast::raycast {
+namespace {
+
+using floorcast::testing::TempDir;
+
+TEST(Verify, PassesOnAGoodTable) {
+  TempDir dir;
+  const OccupancyGrid grid = testmaps::floor_plan(60, 50, 0.05, 2);
+  CastOptions o;
+  o.angle_count = 90;
+  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  VerifyOptions vo;
+  vo.samples = 3000;
+  const VerifyReport r = verify_table(t, grid, {}, vo);
+  EXPECT_EQ(r.samples, 3000u);
+  EXPECT_TRUE(r.passed()) << r.text();
+  EXPECT_DOUBLE_EQ(r.allowed_m, 0.001);
+  EXPECT_LE(r.p99, 0.0005 + 1e-6);
+  EXPECT_NE(r.text().find("PASS"), std::string::npos);
+}
+
+// A table whose values are wrong (here: written by hand, every range 1 m) must fail.
+TEST(Verify, CatchesWrongRangesAndMasks) {
+  TempDir dir;
+  const OccupancyGrid grid = testmaps::room(30, 30, 0.05);
+  CastOptions o;
+  o.angle_count = 8;
+  const RayTableMeta meta = table_meta(grid, o);
+  const TableCaster rule(grid, o);
+  {
+    std::vector<std::uint8_t> mask = rule.cast_mask();
+    mask[0] = 1;  // a wall cell marked as cast
+    RayTableWriter w(dir / "bad.h5", meta, mask);
+    std::vector<std::uint16_t> v(meta.entry_count(), 1000);
+    w.write_rows(0, meta.geometry.rows(), v.data());
+    w.commit();
+  }
+  const RayTable t = RayTable::open(dir / "bad.h5");
+  VerifyOptions vo;
+  vo.samples = 500;
+  const VerifyReport r = verify_table(t, grid, {}, vo);
+  EXPECT_FALSE(r.passed());
+  EXPECT_LT(r.fraction_within(), 0.5);
+  EXPECT_EQ(r.mask_mismatches, 1u);
+  EXPECT_GT(r.uncast_nonzero, 0u);
+  EXPECT_NE(r.text().find("FAIL"), std::string::npos);
+}
+
+TEST(Verify, RefusesATableOfAnotherGrid) {
+  TempDir dir;
+  OccupancyGrid grid = testmaps::room(30, 30, 0.05);
+  CastOptions o;
+  o.angle_count = 8;
+  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  grid.set({10, 10}, Cell::Occupied);
+  EXPECT_THROW(verify_table(t, grid, {}, {}), StaleArtifactError);
+}
+
+}  // namespace
+}  // namespace floorcast::raycast
