@@ -20,6 +20,15 @@ namespace rc = floorcast::raycast;
 
 namespace {
 
+// CPU seconds of the whole process (all threads): on a shared machine, CPU / 2 is what the
+// wall time would be on two idle cores; both are reported.
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
 const fc::OccupancyGrid& floor_map(int side) {
   static std::map<int, fc::OccupancyGrid> maps;
   auto it = maps.find(side);
@@ -28,35 +37,51 @@ const fc::OccupancyGrid& floor_map(int side) {
   return it->second;
 }
 
+// The optimisation steps of docs/performance.md, in order, then one change at a time from the
+// default.
 enum Variant {
-  kDefault,         // Embree, 16 same-angle neighbouring cells, merged runs, robust off, high
-  kAnglesSameCell,  // Embree, 16 angles from one cell (the "straightforward" packet)
-  kUnmerged,        // one primitive per unit cell edge
-  kAllCells,        // also cast the cells that are not free
-  kRobust,          // RTC_SCENE_FLAG_ROBUST
-  kLowQuality,      // RTC_BUILD_QUALITY_LOW
-  kMediumQuality,   // RTC_BUILD_QUALITY_MEDIUM
-  kStream,          // rtcIntersect1M per row and angle
-  kSingle,          // rtcIntersect1
-  kIncoherent,      // context flag incoherent
-  kBaseline,        // straightforward: angles-same-cell, unmerged, all cells
-  kDda,             // exact 2D grid traversal, no Embree
-  kAvx2,            // Embree restricted to AVX2 (8-wide)
+  kStep0Baseline,  // straightforward: 16 angles from one cell, unit-edge quads, every cell
+  kStep1FreeOnly,  // + cast only free cells
+  kStep2Merged,    // + merged wall runs (one primitive per run)
+  kStep3Row16,     // + packets of 16 same-angle neighbouring cells of a row
+  kStep4Tile4x4,   // + packets of 4 x 4 same-angle cells (the default)
+  kTile2x8,        // default with 2 x 8 tiles
+  kTile8x2,        // default with 8 x 2 tiles
+  kRobust,         // default + RTC_SCENE_FLAG_ROBUST
+  kLowQuality,     // default with RTC_BUILD_QUALITY_LOW
+  kMediumQuality,  // default with RTC_BUILD_QUALITY_MEDIUM
+  kIncoherent,     // default with the incoherent context flag
+  kAvx2,           // default with Embree restricted to AVX2 (8-wide packets emulate 16)
+  kStream,         // rtcIntersect1M per row and angle
+  kSingle,         // rtcIntersect1 per ray
+  kDda,            // exact 2D grid traversal, no Embree
 };
 
 rc::CastOptions options_for(Variant v) {
   rc::CastOptions o;
   switch (v) {
-    case kDefault:
-      break;
-    case kAnglesSameCell:
+    case kStep0Baseline:
       o.layout = rc::RayLayout::AnglesSameCell;
+      o.merge_segments = false;
+      o.cast_blocked_cells = true;
       break;
-    case kUnmerged:
+    case kStep1FreeOnly:
+      o.layout = rc::RayLayout::AnglesSameCell;
       o.merge_segments = false;
       break;
-    case kAllCells:
-      o.cast_blocked_cells = true;
+    case kStep2Merged:
+      o.layout = rc::RayLayout::AnglesSameCell;
+      break;
+    case kStep3Row16:
+      o.tile_rows = 1;
+      break;
+    case kStep4Tile4x4:
+      break;
+    case kTile2x8:
+      o.tile_rows = 2;
+      break;
+    case kTile8x2:
+      o.tile_rows = 8;
       break;
     case kRobust:
       o.embree.robust = true;
@@ -67,40 +92,35 @@ rc::CastOptions options_for(Variant v) {
     case kMediumQuality:
       o.embree.quality = rc::BuildQuality::Medium;
       break;
+    case kIncoherent:
+      o.embree.coherent = false;
+      break;
+    case kAvx2:
+      o.embree.device_config = "isa=avx2";
+      break;
     case kStream:
       o.layout = rc::RayLayout::Stream;
       break;
     case kSingle:
       o.layout = rc::RayLayout::Single;
       break;
-    case kIncoherent:
-      o.embree.coherent = false;
-      break;
-    case kBaseline:
-      o.layout = rc::RayLayout::AnglesSameCell;
-      o.merge_segments = false;
-      o.cast_blocked_cells = true;
-      break;
     case kDda:
       o.caster = rc::CasterKind::Dda;
-      break;
-    case kAvx2:
-      o.embree.device_config = "isa=avx2";
       break;
   }
   return o;
 }
 
 // Casts every row of the table into a slab buffer: the casting work without the file.
-void BM_Table(benchmark::State& state) {
+void BM_Table(benchmark::State& state, Variant variant) {
   const int side = int(state.range(0));
-  const auto variant = Variant(state.range(1));
   const fc::OccupancyGrid& grid = floor_map(side);
   rc::CastOptions o = options_for(variant);
-  double seconds = 0, build = 0;
+  double seconds = 0, build = 0, cpu = 0;
   std::uint64_t rays = 0, settled = 0;
   std::size_t segments = 0, cast = 0;
   for (auto _ : state) {
+    const double c0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     rc::TableCaster caster(grid, o);
     build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -111,12 +131,14 @@ void BM_Table(benchmark::State& state) {
       caster.cast_rows(r, std::min(slab, meta.geometry.rows() - r), buf.data());
     benchmark::DoNotOptimize(buf.data());
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu = cpu_seconds() - c0;
     rays = caster.rays_cast();
     settled = caster.rays_settled_exactly();
     segments = caster.segment_count();
     cast = std::size_t(std::count(caster.cast_mask().begin(), caster.cast_mask().end(), 1));
   }
   state.counters["seconds"] = seconds;
+  state.counters["cpu_s"] = cpu;
   state.counters["setup_s"] = build;
   state.counters["Mrays_s"] = double(rays) / seconds / 1e6;
   state.counters["free_frac"] = double(cast) / double(grid.geometry().cell_count());
@@ -132,11 +154,17 @@ void BM_TableToFile(benchmark::State& state) {
   o.encoding = state.range(1) ? fc::RangeEncoding::U8 : fc::RangeEncoding::U16;
   const auto out = std::filesystem::temp_directory_path() / "floorcast-bench-rays.h5";
   rc::CastSummary s;
-  for (auto _ : state) s = rc::cast_table(grid, o, out);
+  double cpu = 0;
+  for (auto _ : state) {
+    const double c0 = cpu_seconds();
+    s = rc::cast_table(grid, o, out);
+    cpu = cpu_seconds() - c0;
+  }
   std::filesystem::remove(out);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   state.counters["seconds"] = s.seconds;
+  state.counters["cpu_s"] = cpu;
   state.counters["Mrays_s"] = double(s.rays) / s.seconds / 1e6;
   state.counters["table_MiB"] = double(s.bytes) / (1 << 20);
   state.counters["peak_rss_MiB"] = double(ru.ru_maxrss) / 1024.0;
@@ -172,12 +200,79 @@ void BM_ReferenceCaster(benchmark::State& state) {
 
 }  // namespace
 
-// 1000 x 1000 @ 5 cm, 360 bins, 12 m.
-BENCHMARK(BM_Table)
-    ->ArgNames({"side", "variant"})
-    ->ArgsProduct({{1000},
-                   {kDefault, kAnglesSameCell, kUnmerged, kAllCells, kRobust, kLowQuality,
-                    kMediumQuality, kStream, kSingle, kIncoherent, kBaseline, kDda, kAvx2}})
+// 1000 x 1000 @ 5 cm, 360 bins, 12 m, uint16.
+BENCHMARK_CAPTURE(BM_Table, step0_baseline, kStep0Baseline)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, step1_free_only, kStep1FreeOnly)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, step2_merged, kStep2Merged)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, step3_row16, kStep3Row16)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, step4_tile4x4, kStep4Tile4x4)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, tile2x8, kTile2x8)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, tile8x2, kTile8x2)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, robust, kRobust)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, quality_low, kLowQuality)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, quality_medium, kMediumQuality)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, incoherent, kIncoherent)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, avx2, kAvx2)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, stream1M, kStream)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, single, kSingle)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, dda, kDda)
+    ->Arg(1000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -69,6 +69,9 @@ void validate(const CastOptions& o, const OccupancyGrid& grid) {
   if (o.geometry == GeometrySource::Polygons && o.caster == CasterKind::Dda)
     fail("--caster dda works on grids only: use --caster embree with --geometry polygons");
   if (o.threads < 0) fail("--threads ", o.threads, " is negative");
+  if (o.tile_rows != 1 && o.tile_rows != 2 && o.tile_rows != 4 && o.tile_rows != 8 &&
+      o.tile_rows != 16)
+    fail("packet tile height ", o.tile_rows, " is not 1, 2, 4, 8 or 16");
 }
 
 RayTableMeta table_meta(const OccupancyGrid& grid, const CastOptions& o) {
@@ -142,16 +145,29 @@ struct TableCaster::Impl {
     return T(std::min(std::round(r / scale), kMax));
   }
 
+  // Casts table rows [row0, row0 + h) into out (h rows, theta innermost). The band's castable
+  // cells are listed tile by tile (tile_rows x 16 / tile_rows cells), so 16 consecutive list
+  // entries are neighbours: one coherent packet.
   template <class T>
-  void cast_row(int row, const std::vector<std::uint8_t>& mask, T* out) {
+  void cast_band(int row0, int h, const std::vector<std::uint8_t>& mask, T* out) {
     const GridGeometry& tg = lattice.geometry;
     const int cols = tg.cols(), A = opt.angle_count;
-    std::fill(out, out + std::size_t(cols) * A, T(0));
-    std::vector<int> cells;
-    for (int c = 0; c < cols; ++c)
-      if (mask[tg.linear({row, c})] || opt.cast_blocked_cells) cells.push_back(c);
-    auto store = [&](int c, int k, double r) {
-      if (mask[tg.linear({row, c})]) out[std::size_t(c) * A + k] = encode<T>(r);
+    const int th = opt.tile_rows, tw = 16 / opt.tile_rows;
+    std::fill(out, out + std::size_t(h) * std::size_t(cols) * std::size_t(A), T(0));
+    std::vector<CellIndex> cells;
+    for (int c0 = 0; c0 < cols; c0 += tw)
+      for (int r = row0; r < row0 + std::min(h, th); ++r)
+        for (int c = c0; c < std::min(cols, c0 + tw); ++c)
+          if (mask[tg.linear({r, c})] || opt.cast_blocked_cells) cells.push_back({r, c});
+    for (int r0 = row0 + th; r0 < row0 + h; r0 += th)  // h > th only for tile_rows == 1
+      for (int c0 = 0; c0 < cols; c0 += tw)
+        for (int r = r0; r < std::min(row0 + h, r0 + th); ++r)
+          for (int c = c0; c < std::min(cols, c0 + tw); ++c)
+            if (mask[tg.linear({r, c})] || opt.cast_blocked_cells) cells.push_back({r, c});
+    auto store = [&](CellIndex c, int k, double r) {
+      if (mask[tg.linear(c)])
+        out[(std::size_t(c.row - row0) * std::size_t(cols) + std::size_t(c.col)) * A + k] =
+            encode<T>(r);
     };
     std::uint64_t n_settled = 0;
     auto settle = [&](Vec2 o, Vec2 d, double r) {
@@ -161,8 +177,8 @@ struct TableCaster::Impl {
     };
     const int n = int(cells.size());
     if (!scene) {
-      for (int c : cells) {
-        const Vec2 o = tg.cell_center({row, c});
+      for (CellIndex c : cells) {
+        const Vec2 o = tg.cell_center(c);
         for (int k = 0; k < A; ++k) store(c, k, exact(o, dirs[k]));
       }
     } else if (opt.layout == RayLayout::CellsSameAngle) {
@@ -170,7 +186,7 @@ struct TableCaster::Impl {
       double r[16];
       for (int i0 = 0; i0 < n; i0 += 16) {
         const int m = std::min(16, n - i0);
-        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center({row, cells[i0 + i]});
+        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center(cells[i0 + i]);
         for (int k = 0; k < A; ++k) {
           scene->cast_same_direction16(origins, m, dirs[k], opt.max_range_m, r);
           for (int i = 0; i < m; ++i) store(cells[i0 + i], k, settle(origins[i], dirs[k], r[i]));
@@ -178,8 +194,8 @@ struct TableCaster::Impl {
       }
     } else if (opt.layout == RayLayout::AnglesSameCell) {
       double r[16];
-      for (int c : cells) {
-        const Vec2 o = tg.cell_center({row, c});
+      for (CellIndex c : cells) {
+        const Vec2 o = tg.cell_center(c);
         for (int k0 = 0; k0 < A; k0 += 16) {
           const int m = std::min(16, A - k0);
           scene->cast_same_origin16(o, &dirs[k0], m, opt.max_range_m, r);
@@ -192,7 +208,7 @@ struct TableCaster::Impl {
       double r[S];
       for (int i0 = 0; i0 < n; i0 += S) {
         const int m = std::min(S, n - i0);
-        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center({row, cells[i0 + i]});
+        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center(cells[i0 + i]);
         for (int k = 0; k < A; ++k) {
           std::fill(ds, ds + m, dirs[k]);
           scene->cast_stream(origins, ds, m, opt.max_range_m, r);
@@ -200,8 +216,8 @@ struct TableCaster::Impl {
         }
       }
     } else {
-      for (int c : cells) {
-        const Vec2 o = tg.cell_center({row, c});
+      for (CellIndex c : cells) {
+        const Vec2 o = tg.cell_center(c);
         for (int k = 0; k < A; ++k)
           store(c, k, settle(o, dirs[k], scene->cast1(o, dirs[k], opt.max_range_m)));
       }
@@ -251,18 +267,22 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
   if (row0 < 0 || n < 0 || row0 + n > meta_.geometry.rows())
     fail("rows [", row0, ", ", row0 + n, ") outside the table's ", meta_.geometry.rows(), " rows");
   const std::size_t row_values = std::size_t(meta_.geometry.cols()) * meta_.angles.count();
-  // One task per row: packets are formed within a row, so the output cannot depend on how TBB
-  // splits the range.
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& range) {
-    for (int i = range.begin(); i < range.end(); ++i) {
-      if (meta_.encoding == RangeEncoding::U16)
-        impl_->cast_row(row0 + i, mask_,
-                        static_cast<std::uint16_t*>(out) + std::size_t(i) * row_values);
-      else
-        impl_->cast_row(row0 + i, mask_,
-                        static_cast<std::uint8_t*>(out) + std::size_t(i) * row_values);
-    }
-  });
+  const int th = impl_->opt.tile_rows;
+  const int bands = (n + th - 1) / th;
+  // One task per band of tile_rows rows: packets are formed within a band from the band alone,
+  // so the output cannot depend on how TBB splits the range.
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& range) {
+        for (int b = range.begin(); b < range.end(); ++b) {
+          const int r = b * th, h = std::min(th, n - r);
+          if (meta_.encoding == RangeEncoding::U16)
+            impl_->cast_band(row0 + r, h, mask_,
+                             static_cast<std::uint16_t*>(out) + std::size_t(r) * row_values);
+          else
+            impl_->cast_band(row0 + r, h, mask_,
+                             static_cast<std::uint8_t*>(out) + std::size_t(r) * row_values);
+        }
+      });
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -37,7 +37,7 @@ CasterKind caster_kind_from_string(const std::string& s);
 
 // How Embree rays are grouped (the benchmark compares them; docs/performance.md#raycast-gen).
 enum class RayLayout {
-  CellsSameAngle,  // rtcIntersect16: 16 neighbouring free cells of a row, one angle (default)
+  CellsSameAngle,  // rtcIntersect16: a tile of 16 neighbouring free cells, one angle (default)
   AnglesSameCell,  // rtcIntersect16: one cell, 16 consecutive angles
   Stream,          // rtcIntersect1M over a row's cells for one angle
   Single,          // rtcIntersect1 per ray
@@ -59,6 +59,9 @@ struct CastOptions {
   std::vector<PolygonWithHoles> polygons;  // the free space, for GeometrySource::Polygons
   CasterKind caster = CasterKind::Embree;
   RayLayout layout = RayLayout::CellsSameAngle;
+  // Packet tile for CellsSameAngle: tile_rows x (16 / tile_rows) neighbouring cells (1, 2, 4,
+  // 8 or 16 rows). 4 x 4 is the most compact, hence the most coherent (performance.md).
+  int tile_rows = 4;
   EmbreeTuning embree;
   bool merge_segments = true;  // merge unit boundary edges into maximal runs (benchmark: false)
   // Benchmark baseline only: also cast the cells that are not free (their rays are thrown away,
