@@ -30,6 +30,10 @@ set(FLOORCAST_DATASETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACH
 
 enable_testing()
 
+# Components are picked up when their folder has a CMakeLists.txt; re-configure when one appears.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/pipeline)
+
 add_subdirectory(pipeline)
 foreach(component map-tools raycast-gen runtime sim tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
