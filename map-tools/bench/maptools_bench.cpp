@@ -52,6 +52,16 @@ void BM_PlanToGrid(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanToGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+void BM_PlanDecodeOnly(benchmark::State& state) {
+  // The PNG decode alone (9600 x 6784 gray), the part no algorithm can save.
+  const auto path = make_print(9600, 6784);
+  for (auto _ : state) {
+    cv::Mat m = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    benchmark::DoNotOptimize(m.data);
+  }
+}
+BENCHMARK(BM_PlanDecodeOnly)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 void BM_PolygonsNavMesh(benchmark::State& state) {
   // 500 wall polygons: a 50 x 10 arrangement of 0.1 m thick rectangles with doorway gaps,
   // inside a 60 x 25 m outline; erosion 0.2 m (Roomba radius + clearance).
