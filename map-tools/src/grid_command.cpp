@@ -10,7 +10,8 @@ namespace floorcast {
 namespace {
 
 struct GridArgs {
-  std::string plan, building, from_ros, out, pixel_size, res, speck, gap_close, origin, boundary;
+  std::string plan, building, from_ros, out, pixel_size, res, speck, gap_close, origin, boundary,
+      close_openings;
   std::string units = "m";
   std::vector<std::string> seeds;
   int module = -1;
@@ -39,6 +40,8 @@ void add_grid_command(CLI::App& app) {
                   "map-frame x,y of the cropped drawing's lower-left corner (default 0,0)");
   cmd->add_option("--seed", a->seeds, "free-space seed x,y in metres (repeatable)");
   cmd->add_option("--boundary", a->boundary, "CSV ring closing the outline");
+  cmd->add_option("--close-openings", a->close_openings,
+                  "close outer-wall openings up to this width (default: report them as leaks)");
   cmd->add_option("--units", a->units, "units of the --boundary CSV: mm, cm, m (default m)");
   cmd->add_flag("--no-crop", a->no_crop, "keep the whole image (origin at its lower-left corner)");
   cmd->add_option("--from-ros", a->from_ros, "import a ROS map_server YAML instead of a print");
@@ -82,6 +85,8 @@ void add_grid_command(CLI::App& app) {
                                            : LengthUnit::Metre;
       o.boundary = read_ring_csv(a->boundary, u);
     }
+    if (!a->close_openings.empty())
+      o.close_openings_m = parse_length_m(a->close_openings, "--close-openings");
     if (a->no_crop) o.crop = false;
     std::cout << run_grid_job(job) << std::endl;
   });

@@ -72,6 +72,7 @@ std::string run_grid_job(const GridJob& job) {
   GridProvenance prov;
   prov.module = job.module;
   std::vector<Vec2> seeds;
+  std::vector<ClosedOpening> closed;
   std::string input;
   if (job.from_ros) {
     RosMap ros = load_ros_map(*job.from_ros);
@@ -94,11 +95,12 @@ std::string run_grid_job(const GridJob& job) {
            fmt(2, r.leak->location_m.y), ") m, reaching the drawing's edge at (",
            fmt(2, r.leak->edge_m.x), ", ", fmt(2, r.leak->edge_m.y),
            ") m; close the opening in the plan, give a boundary ring (--boundary or the module's "
-           "boundary in building.yaml), or raise --gap-close; see ",
+           "boundary in building.yaml), pass --close-openings WIDTH, or raise --gap-close; see ",
            (job.out_dir / "preview.png").string());
     }
     grid = r.grid;
     seeds = r.seeds_m;
+    closed = r.closed_openings;
     prov.source = job.plan.string();
     prov.source_sha256 = sha256_file(job.plan);
     prov.generator = str_cat("map-tools ", kVersion, " grid ", job.options.describe());
@@ -109,12 +111,17 @@ std::string run_grid_job(const GridJob& job) {
   write_grid_file(job.out_dir / "grid.h5", grid, prov);
   write_ros_map(grid, job.out_dir / "grid.pgm", job.out_dir / "grid.yaml");
   write_file_atomically(job.out_dir / "preview.png",
-                        render_grid_preview(grid, seeds, std::nullopt));
+                        render_grid_preview(grid, seeds, std::nullopt, closed));
   const GridGeometry& g = grid.geometry();
   const double free = 100.0 * double(grid.count(Cell::Free)) / double(g.cell_count());
+  std::string closures;
+  for (const ClosedOpening& o : closed)
+    closures +=
+        str_cat(closures.empty() ? ", closed outer openings at" : ",", " (", fmt(2, o.centre_m.x),
+                ", ", fmt(2, o.centre_m.y), ") ~", fmt(2, o.width_m), " m");
   return str_cat("map-tools grid: ", input, " -> ", g.cols(), "x", g.rows(), " cells @ ",
-                 g.resolution_m(), " m, free ", fmt(1, free), " %, ", fmt(2, seconds_since(t0)),
-                 " s -> ", job.out_dir.string());
+                 g.resolution_m(), " m, free ", fmt(1, free), " %", closures, ", ",
+                 fmt(2, seconds_since(t0)), " s -> ", job.out_dir.string());
 }
 
 std::string run_polygons_job(const PolygonsJob& job) {

@@ -164,6 +164,11 @@ TEST(MapToolsCli, BadInputExitsNonZeroAndWritesNothing) {
   ASSERT_TRUE(cv::imwrite((dir / "leak.png").string(), img));
   refuse("grid " + (dir / "leak.png").string() + " --seed 1,1", "leaks to the outside");
   EXPECT_TRUE(std::filesystem::exists(dir / "bad/preview.png"));
+  // ... and closing outer openings up to 1 m seals the 0.8 m one.
+  const CliRun closed = run("grid " + (dir / "leak.png").string() +
+                            " --seed 1,1 --close-openings 1m --out " + (dir / "closed").string());
+  EXPECT_EQ(closed.status, 0) << closed.out;
+  EXPECT_NE(closed.out.find("closed outer openings at (1.4"), std::string::npos) << closed.out;
 }
 
 }  // namespace

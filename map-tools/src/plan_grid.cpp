@@ -26,6 +26,8 @@ void PlanGridOptions::validate() const {
     fail("speck size ", speck_size_m, " must be >= 0");
   if (!std::isfinite(gap_close_m) || gap_close_m < 0)
     fail("gap close ", gap_close_m, " must be >= 0");
+  if (!std::isfinite(close_openings_m) || close_openings_m < 0)
+    fail("close openings ", close_openings_m, " must be a length >= 0");
   if (!std::isfinite(origin_m.x) || !std::isfinite(origin_m.y)) fail("origin must be finite");
   for (const Vec2& s : seeds)
     if (!std::isfinite(s.x) || !std::isfinite(s.y)) fail("seed point is not finite");
@@ -42,6 +44,7 @@ std::string PlanGridOptions::describe() const {
     s += str_cat(i ? "," : "", "(", seeds[i].x, ",", seeds[i].y, ")");
   s += "]";
   if (boundary) s += str_cat(" boundary=", boundary->size(), "pts");
+  if (close_openings_m > 0) s += str_cat(" close_openings_m=", close_openings_m);
   return s;
 }
 
@@ -51,8 +54,9 @@ double PlanGridResult::free_fraction() const {
 
 namespace {
 
-constexpr std::uint8_t kWall = 255;   // ink dilated by the gap radius
-constexpr std::uint8_t kFlood = 128;  // reached from a seed
+constexpr std::uint8_t kWall = 255;    // ink dilated by the gap radius
+constexpr std::uint8_t kFlood = 128;   // reached from a seed
+constexpr std::uint8_t kClosed = 200;  // an outer opening closed by close_openings_m
 
 // Pixel <-> map frame for the (cropped) print of W x H pixels: continuous image coordinates
 // (u right, v down, pixel (col, row) covers [col, col+1) x [row, row+1)) and map metres
@@ -117,6 +121,100 @@ long remove_specks(cv::Mat& ink, int speck_px) {
   return removed;
 }
 
+// Leak analysis and opening closure run on the wall mask pooled to about 2 cm blocks.
+int pool_factor(const Frame& fr) { return std::max(1, int(std::lround(0.02 / fr.p))); }
+
+// 255 where an f x f block holds no wall pixel.
+cv::Mat pooled_clear(const cv::Mat& walls, int f) {
+  const int cw = (walls.cols + f - 1) / f, ch = (walls.rows + f - 1) / f;
+  cv::Mat clear(ch, cw, CV_8UC1, cv::Scalar(255));
+  for (int r = 0; r < walls.rows; ++r) {
+    const std::uint8_t* w = walls.ptr<std::uint8_t>(r);
+    std::uint8_t* out = clear.ptr<std::uint8_t>(r / f);
+    for (int c = 0; c < walls.cols; ++c)
+      if (w[c]) out[c / f] = 0;
+  }
+  return clear;
+}
+
+// Closes the openings of the outer wall up to `width_m`: a ball of radius R (half the opening's
+// clear width) rolled in from the drawing's edge cannot pass them, so everything within R of
+// where it can roll (a morphological opening of the outside) is outside. That region's edge
+// runs along the walls' outer faces and spans each narrower opening with an arc of radius R
+// (bulging at most R - sqrt(R^2 - w^2/4) past the outer face). It is marked as wall in `fill`
+// and as ink (apply_closure); distance-based, it never reaches past a wall into the building.
+// Returns the closed outside at block resolution.
+cv::Mat outside_closure(const cv::Mat& fill, const Frame& fr, int gap_radius_px, double width_m) {
+  const int f = pool_factor(fr);
+  const cv::Mat walls = fill == 255;
+  const double radius = std::max(1.0, (width_m / 2 - gap_radius_px * fr.p) / (f * fr.p));
+  // Beyond the drawing's edge is open paper: pad by more than the ball, so it can roll past
+  // an opening that lies on the edge itself.
+  const int pad = int(std::ceil(radius)) + 2;
+  cv::Mat clear;
+  cv::copyMakeBorder(pooled_clear(walls, f), clear, pad, pad, pad, pad, cv::BORDER_CONSTANT,
+                     cv::Scalar(255));
+  cv::Mat dist;
+  cv::distanceTransform(clear, dist, cv::DIST_L2, cv::DIST_MASK_5);
+  cv::Mat roll = dist > radius;  // where the ball's centre fits
+  for (int c = 0; c < roll.cols; ++c)
+    for (int r : {0, roll.rows - 1})
+      if (roll.at<std::uint8_t>(r, c) == 255) cv::floodFill(roll, {c, r}, 128, nullptr, 0, 0, 4);
+  for (int r = 0; r < roll.rows; ++r)
+    for (int c : {0, roll.cols - 1})
+      if (roll.at<std::uint8_t>(r, c) == 255) cv::floodFill(roll, {c, r}, 128, nullptr, 0, 0, 4);
+  cv::Mat not_reached = roll != 128;
+  cv::Mat to_outside;
+  cv::distanceTransform(not_reached, to_outside, cv::DIST_L2, cv::DIST_MASK_5);
+  // + 2 blocks: where the ball touches a dilated door jamb the two are tangent, and the
+  // discrete cusp between them would leave a one-block channel.
+  const cv::Mat outside = to_outside <= radius + 2;
+  return outside(cv::Rect(pad, pad, clear.cols - 2 * pad, clear.rows - 2 * pad)).clone();
+}
+
+// Marks the closed outside's clear pixels (not the walls' dilation, so rooms along the outer
+// walls keep their size) as kClosed in `fill` and as ink, which the growth never crosses.
+void apply_closure(cv::Mat& fill, cv::Mat& ink, const cv::Mat& outside, const Frame& fr) {
+  const int f = pool_factor(fr);
+  for (int r = 0; r < fill.rows; ++r) {
+    const std::uint8_t* o = outside.ptr<std::uint8_t>(r / f);
+    std::uint8_t* fl = fill.ptr<std::uint8_t>(r);
+    std::uint8_t* in = ink.ptr<std::uint8_t>(r);
+    for (int c = 0; c < fill.cols; ++c)
+      if (o[c / f] && fl[c] != kWall) fl[c] = kClosed, in[c] = 255;
+  }
+}
+
+// Where the closed outside touches the seeds' new flood: one component per closed opening.
+std::vector<ClosedOpening> closures(const cv::Mat& fill, const Frame& fr) {
+  const int f = pool_factor(fr);
+  const cv::Size size((fill.cols + f - 1) / f, (fill.rows + f - 1) / f);
+  cv::Mat flood(size, CV_8UC1, cv::Scalar(0)), closed(size, CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < fill.rows; ++r) {
+    const std::uint8_t* fl = fill.ptr<std::uint8_t>(r);
+    std::uint8_t* fo = flood.ptr<std::uint8_t>(r / f);
+    std::uint8_t* co = closed.ptr<std::uint8_t>(r / f);
+    for (int c = 0; c < fill.cols; ++c) {
+      if (fl[c] == kFlood) fo[c / f] = 255;
+      if (fl[c] == kClosed) co[c / f] = 255;
+    }
+  }
+  cv::Mat near_flood, touch;
+  cv::dilate(flood, near_flood, cv::Mat());
+  cv::bitwise_and(near_flood, closed, touch);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(touch, labels, stats, centroids, 8, CV_32S);
+  std::vector<ClosedOpening> out;
+  for (int l = 1; l < n; ++l) {
+    const double w =
+        std::hypot(stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
+    out.push_back(
+        {fr.to_map((centroids.at<double>(l, 0) + 0.5) * f, (centroids.at<double>(l, 1) + 0.5) * f),
+         w * f * fr.p});
+  }
+  return out;
+}
+
 // Union-find for the widest-path search.
 struct DisjointSets {
   std::vector<int> parent;
@@ -138,15 +236,9 @@ struct DisjointSets {
 // joins them is the bottleneck and twice its clearance the opening's width.
 Leak find_leak(const cv::Mat& walls, const Frame& fr, const std::vector<cv::Point>& seed_px,
                int gap_radius_px) {
-  const int f = std::max(1, int(std::lround(0.02 / fr.p)));
-  const int cw = (walls.cols + f - 1) / f, ch = (walls.rows + f - 1) / f;
-  cv::Mat coarse_clear(ch, cw, CV_8UC1, cv::Scalar(255));
-  for (int r = 0; r < walls.rows; ++r) {
-    const std::uint8_t* w = walls.ptr<std::uint8_t>(r);
-    std::uint8_t* out = coarse_clear.ptr<std::uint8_t>(r / f);
-    for (int c = 0; c < walls.cols; ++c)
-      if (w[c]) out[c / f] = 0;
-  }
+  const int f = pool_factor(fr);
+  const cv::Mat coarse_clear = pooled_clear(walls, f);
+  const int cw = coarse_clear.cols, ch = coarse_clear.rows;
   cv::Mat dist;
   cv::distanceTransform(coarse_clear, dist, cv::DIST_L2, cv::DIST_MASK_5);
   const std::size_t n = std::size_t(cw) * std::size_t(ch);
@@ -273,7 +365,7 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   const std::string name = image.string();
   const double p = opt.pixel_size_m;
   cv::Mat ink = read_darkness(image);
-  PlanGridResult res{OccupancyGrid(GridGeometry(1, 1, 1.0)), {}, {}, ink.cols, ink.rows};
+  PlanGridResult res{OccupancyGrid(GridGeometry(1, 1, 1.0)), {}, {}, {}, ink.cols, ink.rows};
   // In place: the darkness buffer becomes the ink mask (no second 65 MB image).
   cv::threshold(ink, ink, std::ceil(opt.ink_threshold * 255.0) - 1.0, 255, cv::THRESH_BINARY);
   res.specks_removed = remove_specks(ink, int(std::ceil(opt.speck_size_m / p - 1e-9)));
@@ -403,8 +495,32 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   const bool leaks = flood_box.x == 0 || flood_box.y == 0 ||
                      flood_box.x + flood_box.width == fr.w ||
                      flood_box.y + flood_box.height == fr.h;
-  if (leaks) {
-    cv::Mat walls = fill == kWall;
+  bool leaks_now = leaks;
+  if (leaks && opt.close_openings_m > 0) {
+    // Close the outer openings, then flood again from the seeds. If the rolling ball reaches
+    // a seed, an opening is wider than close_openings_m: nothing is closed, the leak stands.
+    const cv::Mat outside = outside_closure(fill, fr, r, opt.close_openings_m);
+    const int f = pool_factor(fr);
+    const bool reaches_seed = std::any_of(seed_px.begin(), seed_px.end(), [&](cv::Point s) {
+      return outside.at<std::uint8_t>(s.y / f, s.x / f) != 0;
+    });
+    if (!reaches_seed) {
+      fill.setTo(0, fill == kFlood);
+      apply_closure(fill, ink, outside, fr);
+      flood_box = {};
+      for (const cv::Point& s : seed_px) {
+        if (fill.at<std::uint8_t>(s) != 0) continue;
+        cv::Rect box;
+        cv::floodFill(fill, s, kFlood, &box, 0, 0, 4);
+        flood_box = flood_box.area() ? (flood_box | box) : box;
+      }
+      leaks_now = flood_box.x == 0 || flood_box.y == 0 || flood_box.x + flood_box.width == fr.w ||
+                  flood_box.y + flood_box.height == fr.h;
+      if (!leaks_now) res.closed_openings = closures(fill, fr);
+    }
+  }
+  if (leaks_now) {
+    cv::Mat walls = (fill == kWall) | (fill == kClosed);
     Leak leak = find_leak(walls, fr, seed_px, r);
     const cv::Point e = find_edge_pixel(fill, kFlood);
     leak.edge_m = fr.pixel_centre(e.x, e.y);
@@ -428,7 +544,8 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
 }
 
 std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec2>& seeds,
-                                const std::optional<Leak>& leak) {
+                                const std::optional<Leak>& leak,
+                                const std::vector<ClosedOpening>& closed) {
   const GridGeometry& g = grid.geometry();
   const int longest = std::max(g.rows(), g.cols());
   const int s = std::clamp(800 / std::max(1, longest), 1, 16);  // small grids are magnified
@@ -454,6 +571,10 @@ std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec
     cv::circle(img, to_px(leak->location_m), radius, {0, 0, 255}, std::max(2, mark / 2));
     cv::line(img, to_px(leak->location_m), to_px(leak->edge_m), {0, 0, 255}, std::max(1, mark / 3));
   }
+  for (const ClosedOpening& o : closed)
+    cv::circle(img, to_px(o.centre_m),
+               std::max(mark * 2, int(o.width_m / g.resolution_m() * s / 2)), {200, 0, 200},
+               std::max(2, mark / 2));
   std::vector<std::uint8_t> buf;
   if (!cv::imencode(".png", img, buf)) fail("preview: PNG encoding failed");
   return std::string(buf.begin(), buf.end());

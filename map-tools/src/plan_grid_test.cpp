@@ -341,3 +341,64 @@ TEST(GridPreview, IsAPngOfTheGridMagnified) {
 
 }  // namespace
 }  // namespace floorcast
+
+namespace floorcast {
+namespace {
+
+TEST(PlanGrid, OuterOpeningsClosedInteriorDoorwaysKept) {
+  TempDir dir;
+  cv::Mat img(320, 620, CV_8UC1, cv::Scalar(255));
+  auto line = [&](int x0, int y0, int x1, int y1) {
+    cv::line(img, {x0, y0}, {x1, y1}, cv::Scalar(0), 1);
+  };
+  // 6 x 3 m outline (image x 10..609, y 10..309) with a 0.8 m opening in the bottom wall at
+  // x = 100..180 and a 1 m interior doorway in the wall at x = 310 (y = 110..210).
+  line(10, 10, 609, 10);
+  line(609, 10, 609, 309);
+  line(609, 309, 180, 309);
+  line(100, 309, 10, 309);
+  line(10, 309, 10, 10);
+  line(310, 10, 310, 110);
+  line(310, 210, 310, 309);
+  const auto path = dir / "open.png";
+  ASSERT_TRUE(cv::imwrite(path.string(), img));
+  PlanGridOptions o;
+  o.pixel_size_m = 0.01;
+  o.resolution_m = 0.05;
+  o.seeds = {{1.0, 1.5}};
+  ASSERT_TRUE(build_plan_grid(path, o).leak);
+  o.close_openings_m = 0.5;  // narrower than the opening: still a leak
+  ASSERT_TRUE(build_plan_grid(path, o).leak);
+  o.close_openings_m = 1.2;
+  const PlanGridResult r = build_plan_grid(path, o);
+  ASSERT_FALSE(r.leak);
+  ASSERT_EQ(r.closed_openings.size(), 1u);
+  // The opening's centre: image x 140 -> map x 1.30, on the bottom wall (y = 0).
+  EXPECT_NEAR(r.closed_openings[0].centre_m.x, 1.30, 0.1);
+  EXPECT_NEAR(r.closed_openings[0].centre_m.y, 0.0, 0.15);
+  EXPECT_NEAR(r.closed_openings[0].width_m, 0.8, 0.3);
+  const GridGeometry& g = r.grid.geometry();
+  // The interior doorway stays open: the right room is free.
+  EXPECT_EQ(r.grid.at(*g.cell_containing({4.5, 1.5})), Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({3.0, 1.5})), Cell::Free);
+  // The closure bulges at most a few centimetres into the room (R = 0.6 m, w = 0.8 m:
+  // 0.6 - sqrt(0.36 - 0.16) = 0.15 m past the wall line at its middle).
+  EXPECT_EQ(r.grid.at(*g.cell_containing({1.3, 0.3})), Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({0.5, 0.1})), Cell::Free);
+  // Rooms along the outer walls keep their size: same cells as with a boundary ring.
+  PlanGridOptions b = o;
+  b.close_openings_m = 0;
+  b.boundary = Ring{{0.0, 0.0}, {6.0, 0.0}, {6.0, 3.0}, {0.0, 3.0}};
+  const PlanGridResult ring = build_plan_grid(path, b);
+  ASSERT_FALSE(ring.leak);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < ring.grid.cells().size(); ++i)
+    differ += ring.grid.cells()[i] != r.grid.cells()[i];
+  // Only the arc's cap differs: a circular segment over the 0.8 m opening, about
+  // (2/3) * 0.8 m * 0.15 m = 0.08 m^2 = 32 cells of 5 cm (plus a block of rounding).
+  EXPECT_LE(differ, 40u) << "cells differing from the boundary-ring result";
+  EXPECT_GT(differ, 0u);
+}
+
+}  // namespace
+}  // namespace floorcast

@@ -10,6 +10,7 @@
 //   6. close breaks up to gap_close_m: the flood below runs on ink dilated by half the gap,
 //   7. flood free space from the seeds (or the largest enclosed region); a flood that reaches the
 //      drawing's edge is a leak, reported with the narrowest opening it passes,
+//      (optionally: close outer openings up to close_openings_m and flood again),
 //   8. grow the flood back by the dilation radius (minus ink) so rooms keep their true size,
 //   9. resample: a cell is occupied if any non-free pixel overlaps it.
 // Conventions: docs/map-preparation.md.
@@ -34,6 +35,9 @@ struct PlanGridOptions {
   Vec2 origin_m;                 // map-frame position of the (cropped) drawing's lower-left corner
   std::vector<Vec2> seeds;       // free-space seeds, map frame; empty = largest enclosed region
   std::optional<Ring> boundary;  // closes the outline; outside of it is obstacle (map frame)
+  // Openings in the outer wall up to this width are closed automatically (0: never; a leak is
+  // then reported). Interior doorways are never touched: only what the outside reaches is.
+  double close_openings_m = 0.0;
 
   void validate() const;  // throws naming the option
   double effective_resolution_m() const { return resolution_m > 0 ? resolution_m : pixel_size_m; }
@@ -48,10 +52,17 @@ struct Leak {
   Vec2 edge_m;      // where the flood reaches the drawing's edge
 };
 
+// An opening in the outer wall that close_openings_m closed.
+struct ClosedOpening {
+  Vec2 centre_m;
+  double width_m;  // extent of the closure (about the opening's width)
+};
+
 struct PlanGridResult {
   OccupancyGrid grid;
   std::optional<Leak> leak;   // when set, `grid` shows the leaking flood and must not be used
   std::vector<Vec2> seeds_m;  // the seeds used (the chosen one when none was given)
+  std::vector<ClosedOpening> closed_openings;
   int image_width = 0, image_height = 0;                        // decoded print, pixels
   int crop_x = 0, crop_y = 0, crop_width = 0, crop_height = 0;  // kept window, image pixels
   long specks_removed = 0;
@@ -68,8 +79,9 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
 OccupancyGrid resample_grid(const OccupancyGrid& grid, double resolution_m);
 
 // preview.png: free white, occupied dark grey, unknown mid grey, seeds green, a leak red (circle
-// at the opening, line to where it reaches the edge). PNG bytes.
+// at the opening, line to where it reaches the edge), closed openings magenta. PNG bytes.
 std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec2>& seeds,
-                                const std::optional<Leak>& leak);
+                                const std::optional<Leak>& leak,
+                                const std::vector<ClosedOpening>& closed = {});
 
 }  // namespace floorcast
