@@ -33,7 +33,8 @@ cv::Mat decode_darkness(const std::string& bytes, const std::string& name) {
   // One fused pass (a 9600 x 6784 RGBA print is 260 MB: every extra pass costs).
   const int ch = img.channels();
   if (ch != 1 && ch != 3 && ch != 4) fail(name, ": unsupported channel count ", ch);
-  cv::Mat dark(img.rows, img.cols, CV_8UC1);
+  // Gray images are converted in place (the decoded buffer is ours): no second image.
+  cv::Mat dark = ch == 1 ? img : cv::Mat(img.rows, img.cols, CV_8UC1);
   for (int r = 0; r < img.rows; ++r) {
     const std::uint8_t* p = img.ptr<std::uint8_t>(r);
     std::uint8_t* out = dark.ptr<std::uint8_t>(r);
