@@ -236,6 +236,31 @@ std::string one_bit_bmp(const cv::Mat& bw) {
   return b;
 }
 
+// An 8-bit palette BMP: index 0 white paper, index 1 cyan ink (luminance 70 %, red 0).
+std::string palette_bmp(const cv::Mat& bw) {
+  const int w = bw.cols, h = bw.rows, stride = ((w + 3) / 4) * 4;
+  const int data = 14 + 40 + 256 * 4, size = data + stride * h;
+  std::string b(std::size_t(size), '\0');
+  auto put32 = [&](int at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) b[std::size_t(at + k)] = char((v >> (8 * k)) & 0xff);
+  };
+  b[0] = 'B', b[1] = 'M';
+  put32(2, std::uint32_t(size));
+  put32(10, std::uint32_t(data));
+  put32(14, 40);
+  put32(18, std::uint32_t(w));
+  put32(22, std::uint32_t(h));
+  b[26] = 1, b[28] = 8;
+  put32(34, std::uint32_t(stride * h));
+  put32(54, 0xffffff);  // white
+  put32(58, 0x00ffff);  // B G R order in the file: cyan = (255, 255, 0)
+  for (int k = 2; k < 256; ++k) put32(54 + 4 * k, 0xffffff);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+      b[std::size_t(data + r * stride + c)] = bw.at<std::uint8_t>(h - 1 - r, c) ? 0 : 1;
+  return b;
+}
+
 TEST(PlanGrid, DecodesOneBitBmpRgbaAnd16Bit) {
   TempDir dir;
   Print p(120, 80);
@@ -261,8 +286,10 @@ TEST(PlanGrid, DecodesOneBitBmpRgbaAnd16Bit) {
   ASSERT_TRUE(cv::imwrite((dir / "g16.png").string(), g16));
   EXPECT_EQ(build_plan_grid(dir / "g16.png", o).grid, reference);
 
-  cv::Mat bgr;
-  cv::cvtColor(p.img, bgr, cv::COLOR_GRAY2BGR);
+  // A palette print with coloured strokes: cyan is ink.
+  floorcast::testing::write_text(dir / "palette.bmp", palette_bmp(p.img));
+  EXPECT_EQ(build_plan_grid(dir / "palette.bmp", o).grid, reference);
+
   ASSERT_TRUE(cv::imwrite((dir / "plan.pgm").string(), p.img));
   EXPECT_EQ(build_plan_grid(dir / "plan.pgm", o).grid, reference);
 }
