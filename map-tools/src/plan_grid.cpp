@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/sha256.hpp"
 #include "raster.hpp"
 
 namespace floorcast {
@@ -43,7 +44,12 @@ std::string PlanGridOptions::describe() const {
   for (std::size_t i = 0; i < seeds.size(); ++i)
     s += str_cat(i ? "," : "", "(", seeds[i].x, ",", seeds[i].y, ")");
   s += "]";
-  if (boundary) s += str_cat(" boundary=", boundary->size(), "pts");
+  if (boundary) {
+    // The ring's coordinates, hashed: a changed boundary file changes the provenance.
+    std::string pts;
+    for (const Vec2& v : *boundary) pts += str_cat(v.x, ",", v.y, ";");
+    s += str_cat(" boundary=", boundary->size(), "pts:", sha256_hex(pts).substr(0, 16));
+  }
   if (close_openings_m > 0) s += str_cat(" close_openings_m=", close_openings_m);
   return s;
 }
