@@ -16,7 +16,8 @@ floorcast_warnings(raycast-gen)
 
 floorcast_test(raycast_test
   SOURCES src/scene_test.cpp src/casters_test.cpp src/embree_scene_test.cpp
-          src/cast_table_test.cpp src/verify_test.cpp src/cli_test.cpp src/test_maps.cpp
+          src/cast_table_test.cpp src/verify_test.cpp src/cli_test.cpp src/real_map_test.cpp
+          src/test_maps.cpp
   LIBS floorcast::raycast TBB::tbb)
 
 floorcast_benchmark(raycast_benchmark

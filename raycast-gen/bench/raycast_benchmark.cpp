@@ -193,8 +193,9 @@ void BM_ReferenceCaster(benchmark::State& state) {
   state.counters["us_per_ray"] =
       benchmark::Counter(double(rays.size()) * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
                                                          benchmark::Counter::kInvert);
+  // seconds per iteration / (rays per iteration) * (free cells * 360) / 2 cores.
   state.counters["table_s_2cores"] = benchmark::Counter(
-      double(rays.size()) / (double(free) * 360.0 * 2.0),
+      double(rays.size()) * 2.0 / (double(free) * 360.0),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 

@@ -339,11 +339,10 @@ RayTable build_table(const OccupancyGrid& grid, const CastOptions& options,
 std::unique_ptr<RangeSource> reference_caster(const OccupancyGrid& grid, const CastOptions& o) {
   if (o.geometry == GeometrySource::Grid)
     return std::make_unique<ReferenceGridCaster>(grid, o.border, o.max_range_m);
-  const GridGeometry g = grid.geometry();
   auto polygons = o.polygons;
   return std::make_unique<SegmentCaster>(
       polygon_segments(o.polygons, o.border == Border::Wall ? &grid.geometry() : nullptr),
-      o.max_range_m, [polygons, g](Vec2 p) { return inside_any(polygons, p); });
+      o.max_range_m, [polygons](Vec2 p) { return inside_any(polygons, p); });
 }
 
 }  // namespace floorcast::raycast

@@ -28,9 +28,8 @@ RangeEncoding encoding_from_cli(const std::string& s) {
   fail("--encoding '", s, "' is unknown: expected uint16 or uint8");
 }
 
-std::vector<PolygonWithHoles> load_polygons(const fs::path& navmesh, const OccupancyGrid& grid) {
+std::vector<PolygonWithHoles> load_polygons(const fs::path& navmesh) {
   const NavMeshFile nm = read_navmesh_file(navmesh);
-  (void)grid;
   if (nm.mesh.free_space.empty()) fail(navmesh.string(), ": has no free-space polygons");
   return nm.mesh.free_space;
 }
@@ -44,12 +43,11 @@ OccupancyGrid grid_for(const fs::path& rays, const std::string& grid_opt) {
 }
 
 std::vector<PolygonWithHoles> polygons_for(const RayTable& t, const fs::path& rays,
-                                           const std::string& navmesh_opt,
-                                           const OccupancyGrid& grid) {
+                                           const std::string& navmesh_opt) {
   if (t.meta().geometry_source != "polygons") return {};
   const fs::path n =
       navmesh_opt.empty() ? rays.parent_path() / "navmesh.h5" : fs::path(navmesh_opt);
-  return load_polygons(n, grid);
+  return load_polygons(n);
 }
 
 struct Progress {
@@ -135,7 +133,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (verify->parsed()) {
       const RayTable table = RayTable::open(v_rays);
       const OccupancyGrid grid = grid_for(v_rays, v_grid);
-      const auto polys = polygons_for(table, v_rays, v_navmesh, grid);
+      const auto polys = polygons_for(table, v_rays, v_navmesh);
       VerifyOptions vo;
       vo.samples = samples;
       vo.seed = seed;
@@ -150,7 +148,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (plot->parsed()) {
       const RayTable table = RayTable::open(p_rays);
       const OccupancyGrid grid = grid_for(p_rays, p_grid);
-      const auto polys = polygons_for(table, p_rays, p_navmesh, grid);
+      const auto polys = polygons_for(table, p_rays, p_navmesh);
       PlotOptions po;
       int x = 0, y = 0;
       char tail = 0;
@@ -179,7 +177,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     o.module = gf.provenance.module;
     if (o.geometry == GeometrySource::Polygons) {
       if (navmesh.empty()) fail("--geometry polygons needs --navmesh navmesh.h5");
-      o.polygons = load_polygons(navmesh, gf.grid);
+      o.polygons = load_polygons(navmesh);
     } else if (!navmesh.empty()) {
       fail("--navmesh is only used with --geometry polygons");
     }

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
@@ -20,12 +21,12 @@ struct Outcome {
   std::string out, err;
 };
 
-Outcome run(std::vector<std::string> args) {
+Outcome run(std::vector<std::string> args, bool terminal = false) {
   args.insert(args.begin(), "raycast-gen");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   std::ostringstream out, err;
-  const int code = run_cli(int(argv.size()), argv.data(), out, err, false);
+  const int code = run_cli(int(argv.size()), argv.data(), out, err, terminal);
   return {code, out.str(), err.str()};
 }
 
@@ -119,6 +120,37 @@ TEST_F(Cli, PlotRefusesBadCells) {
             std::string::npos);
   EXPECT_NE(run({"plot", rays(), "--cell", "a,b", "--out", png}).err.find("X,Y"),
             std::string::npos);
+}
+
+TEST_F(Cli, ProgressOnATerminal) {
+  const Outcome c = run({"--grid", grid(), "--angles", "36", "--out", rays()}, true);
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.err.find("100.0%"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("Mrays/s"), std::string::npos);
+  EXPECT_NE(c.err.find("ETA"), std::string::npos);
+}
+
+TEST_F(Cli, PolygonGeometryFromANavmesh) {
+  NavMesh mesh;
+  mesh.module = 3;
+  PolygonWithHoles room;
+  room.outer = {{0.3, 0.3}, {2.2, 0.3}, {2.2, 2.7}, {0.3, 2.7}};
+  mesh.free_space = {room};
+  mesh.eroded = {room};
+  write_navmesh_file(dir / "navmesh.h5", mesh, {"test", "", "test"});
+  const Outcome c = run({"--grid", grid(), "--geometry", "polygons", "--navmesh",
+                         (dir / "navmesh.h5").string(), "--angles", "36", "--out", rays()});
+  ASSERT_EQ(c.code, 0) << c.err;
+  const RayTable t = RayTable::open(rays());
+  EXPECT_EQ(t.meta().geometry_source, "polygons");
+  const std::size_t cell = t.meta().geometry.linear({10, 10});  // (0.525, 0.525)
+  EXPECT_NEAR(t.range_m(cell, 0), 2.2 - 0.525, 0.0006);
+  // verify and plot find navmesh.h5 beside the table.
+  const Outcome v = run({"verify", rays(), "--samples", "1000"});
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  EXPECT_EQ(run({"plot", rays(), "--cell", "10,10", "--out", (dir / "p.png").string()}).code, 0);
+  EXPECT_EQ(
+      run({"--grid", grid(), "--navmesh", (dir / "navmesh.h5").string(), "--out", rays()}).code, 1);
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ void error_callback(void*, RTCError code, const char* message) {
 }  // namespace
 
 struct EmbreeScene::Impl {
-  std::vector<Segment> segments;  // map frame, double: what hits are settled against
+  std::vector<Segment> segments;      // map frame, double: what hits are settled against
+  std::vector<double> end_tolerance;  // 1 nm in units of each segment's parameter
   Vec2 centre;
   double eps = 0;
   RTCDevice device = nullptr;
@@ -65,7 +66,7 @@ struct EmbreeScene::Impl {
     const double t = cross(w, e) / denom, u = cross(w, dir) / denom;
     // Within 1 nm of the segment's ends counts as a hit on the closed segment; further out the
     // ray met only the extension: let an exact caster decide.
-    const double tol = 1e-9 / norm(e);
+    const double tol = end_tolerance[prim];
     if (!(u >= -tol && u <= 1.0 + tol) || t < 0.0) return kUnsettled;
     return std::min(t, max_range);
   }
@@ -76,6 +77,7 @@ EmbreeScene::EmbreeScene(std::vector<Segment> segments, const GridGeometry& exte
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.segments = std::move(segments);
+  for (const Segment& s : m.segments) m.end_tolerance.push_back(1e-9 / norm(s.b - s.a));
   m.coherent = tuning.coherent;
   m.centre = extent.origin_m() + 0.5 * Vec2{extent.width_m(), extent.height_m()};
   const double half = 0.5 * std::max(extent.width_m(), extent.height_m());
