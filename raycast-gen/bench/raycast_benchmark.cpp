@@ -40,21 +40,22 @@ const fc::OccupancyGrid& floor_map(int side) {
 // The optimisation steps of docs/performance.md, in order, then one change at a time from the
 // default.
 enum Variant {
-  kStep0Baseline,  // straightforward: 16 angles from one cell, unit-edge quads, every cell
-  kStep1FreeOnly,  // + cast only free cells
-  kStep2Merged,    // + merged wall runs (one primitive per run)
-  kStep3Row16,     // + packets of 16 same-angle neighbouring cells of a row
-  kStep4Tile4x4,   // + packets of 4 x 4 same-angle cells (the default)
-  kTile2x8,        // default with 2 x 8 tiles
-  kTile8x2,        // default with 8 x 2 tiles
-  kRobust,         // default + RTC_SCENE_FLAG_ROBUST
-  kLowQuality,     // default with RTC_BUILD_QUALITY_LOW
-  kMediumQuality,  // default with RTC_BUILD_QUALITY_MEDIUM
-  kIncoherent,     // default with the incoherent context flag
-  kAvx2,           // default with Embree restricted to AVX2 (8-wide packets emulate 16)
-  kStream,         // rtcIntersect1M per row and angle
-  kSingle,         // rtcIntersect1 per ray
-  kDda,            // exact 2D grid traversal, no Embree
+  kStep0Baseline,   // straightforward: 16 angles from one cell, unit-edge quads, every cell
+  kStep1FreeOnly,   // + cast only free cells
+  kStep2Merged,     // + merged wall runs (one primitive per run)
+  kStep3Row16,      // + packets of 16 same-angle neighbouring cells of a row
+  kStep4Tile4x4,    // + packets of 4 x 4 same-angle cells (the default)
+  kStep5Clearance,  // + rays start at the cell's clearance (no gain: off by default)
+  kTile2x8,         // default with 2 x 8 tiles
+  kTile8x2,         // default with 8 x 2 tiles
+  kRobust,          // default + RTC_SCENE_FLAG_ROBUST
+  kLowQuality,      // default with RTC_BUILD_QUALITY_LOW
+  kMediumQuality,   // default with RTC_BUILD_QUALITY_MEDIUM
+  kIncoherent,      // default with the incoherent context flag
+  kAvx2,            // default with Embree restricted to AVX2 (8-wide packets emulate 16)
+  kStream,          // rtcIntersect1M per row and angle
+  kSingle,          // rtcIntersect1 per ray
+  kDda,             // exact 2D grid traversal, no Embree
 };
 
 rc::CastOptions options_for(Variant v) {
@@ -76,6 +77,9 @@ rc::CastOptions options_for(Variant v) {
       o.tile_rows = 1;
       break;
     case kStep4Tile4x4:
+      break;
+    case kStep5Clearance:
+      o.clearance_tnear = true;
       break;
     case kTile2x8:
       o.tile_rows = 2;
@@ -223,6 +227,11 @@ BENCHMARK_CAPTURE(BM_Table, step3_row16, kStep3Row16)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Table, step4_tile4x4, kStep4Tile4x4)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, step5_clearance, kStep5Clearance)
     ->Arg(1000)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)

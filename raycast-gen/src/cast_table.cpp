@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <limits>
 #include <numbers>
 
 #include "floorcast/core/error.hpp"
@@ -104,6 +105,9 @@ struct TableCaster::Impl {
   std::unique_ptr<tbb::global_control> threads;
   std::atomic<std::uint64_t> rays{0}, settled{0};
   double scale;
+  // Per table cell: a distance every ray from its centre travels before it can touch a
+  // blocking square (0 when unknown), minus a safety margin for Embree's float error.
+  std::vector<float> clearance;
 
   Impl(const OccupancyGrid& g, const CastOptions& o, const RayTableMeta& meta)
       : grid(g),
@@ -131,6 +135,61 @@ struct TableCaster::Impl {
     }
     if (o.caster == CasterKind::Embree)
       scene = std::make_unique<EmbreeScene>(std::move(segs), g.geometry(), o.embree);
+    if (scene && o.clearance_tnear && o.geometry == GeometrySource::Grid)
+      clearance = clearances(g, o.border, lattice, scene->extension_m());
+  }
+
+  // Chessboard distance transform (two passes, Rosenfeld & Pfaltz 1966) of the blocking cells:
+  // D = 1 for a cell next to a blocking one. The nearest blocking square is then at least
+  // (D - 1/2) cells from the centre in the L-infinity norm, hence in the Euclidean one.
+  static std::vector<float> clearances(const OccupancyGrid& g, Border border,
+                                       const TableLattice& lat, double eps) {
+    const GridGeometry& geo = g.geometry();
+    const int R = geo.rows(), C = geo.cols();
+    const int big = std::numeric_limits<int>::max() / 4;
+    std::vector<int> d(geo.cell_count());
+    for (int r = 0; r < R; ++r)
+      for (int c = 0; c < C; ++c) {
+        int v = blocks(g.at({r, c})) ? 0 : big;
+        if (border == Border::Wall) v = std::min({v, r + 1, c + 1, R - r, C - c});
+        d[geo.linear({r, c})] = v;
+      }
+    auto at = [&](int r, int c) -> int& {
+      return d[std::size_t(r) * std::size_t(C) + std::size_t(c)];
+    };
+    for (int r = 0; r < R; ++r)
+      for (int c = 0; c < C; ++c) {
+        int& v = at(r, c);
+        if (c > 0) v = std::min(v, at(r, c - 1) + 1);
+        if (r > 0) {
+          v = std::min(v, at(r - 1, c) + 1);
+          if (c > 0) v = std::min(v, at(r - 1, c - 1) + 1);
+          if (c + 1 < C) v = std::min(v, at(r - 1, c + 1) + 1);
+        }
+      }
+    for (int r = R - 1; r >= 0; --r)
+      for (int c = C - 1; c >= 0; --c) {
+        int& v = at(r, c);
+        if (c + 1 < C) v = std::min(v, at(r, c + 1) + 1);
+        if (r + 1 < R) {
+          v = std::min(v, at(r + 1, c) + 1);
+          if (c + 1 < C) v = std::min(v, at(r + 1, c + 1) + 1);
+          if (c > 0) v = std::min(v, at(r + 1, c - 1) + 1);
+        }
+      }
+    const GridGeometry& tg = lat.geometry;
+    std::vector<float> out(tg.cell_count(), 0.0f);
+    for (int r = 0; r < tg.rows(); ++r)
+      for (int c = 0; c < tg.cols(); ++c) {
+        const CellIndex s = lat.source_cell({r, c});
+        if (!geo.contains(s)) continue;
+        const int v = at(s.row, s.col);
+        if (v <= 0 || v >= big) continue;
+        // Margin: the extension eps plus float rounding of Embree's t.
+        const double lower = (v - 0.5) * geo.resolution_m() - 2 * eps - 1e-6;
+        out[tg.linear({r, c})] = lower > 0 ? float(lower * (1.0 - 1e-5)) : 0.0f;
+      }
+    return out;
   }
 
   // The exact answer for one ray, from whichever exact caster fits the geometry.
@@ -184,11 +243,16 @@ struct TableCaster::Impl {
     } else if (opt.layout == RayLayout::CellsSameAngle) {
       Vec2 origins[16];
       double r[16];
+      float tnear[16] = {};
       for (int i0 = 0; i0 < n; i0 += 16) {
         const int m = std::min(16, n - i0);
-        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center(cells[i0 + i]);
+        for (int i = 0; i < m; ++i) {
+          origins[i] = tg.cell_center(cells[i0 + i]);
+          if (!clearance.empty()) tnear[i] = clearance[tg.linear(cells[i0 + i])];
+        }
         for (int k = 0; k < A; ++k) {
-          scene->cast_same_direction16(origins, m, dirs[k], opt.max_range_m, r);
+          scene->cast_same_direction16(origins, m, dirs[k], opt.max_range_m, r,
+                                       clearance.empty() ? nullptr : tnear);
           for (int i = 0; i < m; ++i) store(cells[i0 + i], k, settle(origins[i], dirs[k], r[i]));
         }
       }

@@ -86,6 +86,17 @@ TEST(CastTable, IdenticalWhateverTheThreadCount) {
   const std::size_t n = a.meta().entry_count();
   EXPECT_EQ(std::memcmp(a.u16_cell(0), b.u16_cell(0), n * 2), 0);
   EXPECT_EQ(std::memcmp(a.u16_cell(0), c.u16_cell(0), n * 2), 0);
+  // Neither do the packet tiles nor starting rays at their clearance change a value by more
+  // than a unit (every entry is settled in double against the hit segment).
+  for (int tile_rows : {1, 16}) {
+    o.tile_rows = tile_rows;
+    o.clearance_tnear = tile_rows == 16;
+    const RayTable d = build_table(grid, o, dir / "d.h5");
+    int off = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      off += std::abs(int(a.u16_cell(0)[i]) - int(d.u16_cell(0)[i])) > 1;
+    EXPECT_EQ(off, 0) << tile_rows;
+  }
 }
 
 // >= 99.9% of entries within 1 mm of the exact range (all entries checked on a small map, the

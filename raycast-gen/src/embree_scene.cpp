@@ -144,7 +144,7 @@ float far_of(double max_range_m) { return float(max_range_m * (1.0 + 1e-6) + 1e-
 }  // namespace
 
 void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, double max_range_m,
-                                        double* out) const {
+                                        double* out, const float* tnear) const {
   const Impl& m = *impl_;
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[16];
@@ -155,7 +155,7 @@ void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, do
     rh.ray.org_x[i] = float(o.x);
     rh.ray.org_y[i] = float(o.y);
     rh.ray.org_z[i] = kRayZ;
-    rh.ray.tnear[i] = 0.0f;
+    rh.ray.tnear[i] = (tnear && i < n) ? tnear[i] : 0.0f;
     rh.ray.dir_x[i] = dx;
     rh.ray.dir_y[i] = dy;
     rh.ray.dir_z[i] = 0.0f;

@@ -63,7 +63,11 @@ struct CastOptions {
   // 8 or 16 rows). 4 x 4 is the most compact, hence the most coherent (performance.md).
   int tile_rows = 4;
   EmbreeTuning embree;
-  bool merge_segments = true;  // merge unit boundary edges into maximal runs (benchmark: false)
+  bool merge_segments = true;
+  // Start each Embree ray at its cell's clearance (a lower bound of its range from a chessboard
+  // distance transform of the source grid) instead of 0. Measured: no gain (performance.md), so
+  // off by default; kept for the benchmark.
+  bool clearance_tnear = false;  // merge unit boundary edges into maximal runs (benchmark: false)
   // Benchmark baseline only: also cast the cells that are not free (their rays are thrown away,
   // they still read 0), to measure what "cast only free cells" saves.
   bool cast_blocked_cells = false;

@@ -47,9 +47,11 @@ class EmbreeScene {
   double extension_m() const;
 
   // Up to 16 rays with one common unit direction from origins[0..n) (rtcIntersect16): out[i] is
-  // the exact range capped at max_range_m, or kUnsettled.
-  void cast_same_direction16(const Vec2* origins, int n, Vec2 dir, double max_range_m,
-                             double* out) const;
+  // the exact range capped at max_range_m, or kUnsettled. tnear (optional) gives each ray a
+  // distance it certainly travels before any hit (a clearance): Embree then skips the BVH nodes
+  // the ray leaves before it.
+  void cast_same_direction16(const Vec2* origins, int n, Vec2 dir, double max_range_m, double* out,
+                             const float* tnear = nullptr) const;
   // Up to 16 rays from one origin with directions dirs[0..n) (rtcIntersect16).
   void cast_same_origin16(Vec2 origin, const Vec2* dirs, int n, double max_range_m,
                           double* out) const;
