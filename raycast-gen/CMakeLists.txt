@@ -18,7 +18,7 @@ floorcast_test(raycast_test
   SOURCES src/scene_test.cpp src/casters_test.cpp src/embree_scene_test.cpp
           src/cast_table_test.cpp src/verify_test.cpp src/cli_test.cpp src/real_map_test.cpp
           src/test_maps.cpp
-  LIBS floorcast::raycast TBB::tbb)
+  LIBS floorcast::raycast floorcast::hdf5)
 
 floorcast_benchmark(raycast_benchmark
   SOURCES bench/raycast_benchmark.cpp src/test_maps.cpp

@@ -1,6 +1,7 @@
 #include "floorcast/raycast/cli.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <sstream>
 #include <vector>
@@ -109,6 +110,27 @@ TEST_F(Cli, StaleTableIsRefused) {
   EXPECT_NE(v.err.find("another grid"), std::string::npos) << v.err;
   const Outcome p = run({"plot", rays(), "--cell", "10,10", "--out", (dir / "x.png").string()});
   EXPECT_EQ(p.code, 1);
+}
+
+// A grid whose recorded hash is not its content's (edited behind the tool's back) is refused.
+TEST_F(Cli, StaleGridHashIsRefused) {
+  const hid_t f = H5Fopen(grid().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Adelete(f, "grid_sha256"), 0);
+  const std::string bogus(64, 'a');
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, bogus.size());
+  const hid_t sp = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(f, "grid_sha256", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, t, bogus.data());
+  H5Aclose(a);
+  H5Sclose(sp);
+  H5Tclose(t);
+  H5Fclose(f);
+  const Outcome c = run({"--grid", grid(), "--angles", "8", "--out", rays()});
+  EXPECT_EQ(c.code, 1);
+  EXPECT_NE(c.err.find("raycast-gen: "), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(rays()));
 }
 
 TEST_F(Cli, PlotRefusesBadCells) {
