@@ -240,7 +240,18 @@ struct TableCaster::Impl {
         const Vec2 o = tg.cell_center(c);
         for (int k = 0; k < A; ++k) store(c, k, exact(o, dirs[k]));
       }
-    } else if (opt.layout == RayLayout::CellsSameAngle) {
+    } else if (opt.layout == RayLayout::CellsSameAngle && clearance.empty()) {
+      Vec2 origins[16];
+      std::vector<double> r(std::size_t(A) * 16);
+      for (int i0 = 0; i0 < n; i0 += 16) {
+        const int m = std::min(16, n - i0);
+        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center(cells[i0 + i]);
+        scene->cast_tile16(origins, m, dirs.data(), A, opt.max_range_m, r.data());
+        for (int i = 0; i < m; ++i)
+          for (int k = 0; k < A; ++k)
+            store(cells[i0 + i], k, settle(origins[i], dirs[k], r[std::size_t(k) * 16 + i]));
+      }
+    } else if (opt.layout == RayLayout::CellsSameAngle) {  // with clearances
       Vec2 origins[16];
       double r[16];
       float tnear[16] = {};

@@ -173,6 +173,42 @@ void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, do
     out[i] = m.settle(origins[i], dir, rh.hit.geomID[i], rh.hit.primID[i], max_range_m);
 }
 
+void EmbreeScene::cast_tile16(const Vec2* origins, int n, const Vec2* dirs, int count,
+                              double max_range_m, double* out) const {
+  const Impl& m = *impl_;
+  alignas(64) RTCRayHit16 rh;
+  alignas(64) int valid[16];
+  const float tfar = far_of(max_range_m);
+  for (int i = 0; i < 16; ++i) {
+    valid[i] = i < n ? -1 : 0;
+    const Vec2 o = i < n ? origins[i] - m.centre : Vec2{};
+    rh.ray.org_x[i] = float(o.x);
+    rh.ray.org_y[i] = float(o.y);
+    rh.ray.org_z[i] = kRayZ;
+    rh.ray.dir_z[i] = 0.0f;
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = ~0u;
+    rh.ray.id[i] = unsigned(i);
+    rh.ray.flags[i] = 0;
+  }
+  RTCIntersectContext ctx = m.context();
+  for (int k = 0; k < count; ++k) {
+    const float dx = float(dirs[k].x), dy = float(dirs[k].y);
+    for (int i = 0; i < 16; ++i) {
+      rh.ray.tnear[i] = 0.0f;
+      rh.ray.dir_x[i] = dx;
+      rh.ray.dir_y[i] = dy;
+      rh.ray.tfar[i] = tfar;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, m.scene, &ctx, &rh);
+    for (int i = 0; i < n; ++i)
+      out[k * 16 + i] =
+          m.settle(origins[i], dirs[k], rh.hit.geomID[i], rh.hit.primID[i], max_range_m);
+  }
+}
+
 void EmbreeScene::cast_same_origin16(Vec2 origin, const Vec2* dirs, int n, double max_range_m,
                                      double* out) const {
   const Impl& m = *impl_;

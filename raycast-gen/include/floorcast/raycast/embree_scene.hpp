@@ -52,6 +52,10 @@ class EmbreeScene {
   // the ray leaves before it.
   void cast_same_direction16(const Vec2* origins, int n, Vec2 dir, double max_range_m, double* out,
                              const float* tnear = nullptr) const;
+  // The same for every direction of dirs[0..count): out[k * 16 + i] for ray i, direction k.
+  // One packet set up once for all directions (what the table builder calls per tile).
+  void cast_tile16(const Vec2* origins, int n, const Vec2* dirs, int count, double max_range_m,
+                   double* out) const;
   // Up to 16 rays from one origin with directions dirs[0..n) (rtcIntersect16).
   void cast_same_origin16(Vec2 origin, const Vec2* dirs, int n, double max_range_m,
                           double* out) const;
