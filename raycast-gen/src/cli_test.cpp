@@ -66,6 +66,22 @@ TEST_F(Cli, CastsVerifiesAndPlots) {
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
 }
 
+// A 1 cm source into a 5 cm table, on one thread.
+TEST_F(Cli, CoarserTableFromAFineGrid) {
+  OccupancyGrid fine(GridGeometry(100, 80, 0.01), Cell::Free);
+  for (int r = 0; r < 100; ++r) fine.set({r, 61}, Cell::Occupied);  // a 1 cm wall at x = 0.61
+  write_grid_file(dir / "fine.h5", fine, {});
+  const Outcome c = run({"--grid", (dir / "fine.h5").string(), "--res", "50mm", "--angles", "4",
+                         "--threads", "1", "--out", rays()});
+  ASSERT_EQ(c.code, 0) << c.err;
+  const RayTable t = RayTable::open(rays());
+  EXPECT_EQ(t.meta().geometry.rows(), 20);
+  EXPECT_EQ(t.meta().geometry.cols(), 16);
+  EXPECT_NEAR(t.range_m(CellIndex{3, 2}, 0), 0.61 - 0.125, 0.0006);  // centre x = 0.125
+  EXPECT_EQ(run({"verify", rays(), "--grid", (dir / "fine.h5").string(), "--samples", "500"}).code,
+            0);
+}
+
 TEST_F(Cli, Uint8) {
   const Outcome c =
       run({"--grid", grid(), "--encoding", "uint8", "--angles", "36", "--out", rays()});

@@ -73,5 +73,44 @@ TEST(EmbreeScene, AgreesWithTheExactTraversal) {
   }
 }
 
+// The general path: arbitrary segments (a star-shaped room with a rotated square hole), every
+// Embree answer settled or recast, against the brute-force SegmentCaster.
+TEST(EmbreeScene, ArbitrarySegmentsAgreeWithBruteForce) {
+  PolygonWithHoles room;
+  for (int i = 0; i < 14; ++i) {
+    const double a = 2 * kPi * i / 14, r = (i % 2 ? 2.2 : 3.6);
+    room.outer.push_back({5 + r * std::cos(a), 5 + r * std::sin(a)});
+  }
+  Ring hole;
+  for (int i = 3; i >= 0; --i) {
+    const double a = 0.3 + kPi / 2 * i;
+    hole.push_back({5.3 + 0.6 * std::cos(a), 4.8 + 0.6 * std::sin(a)});
+  }
+  room.holes = {hole};
+  const GridGeometry extent(200, 200, 0.05);
+  const auto segs = polygon_segments({room}, &extent);
+  const SegmentCaster exact(segs, 12.0);
+  const EmbreeScene scene(segs, extent, {});
+  int n = 0, bad = 0, unsettled = 0;
+  for (int r = 3; r < 200; r += 7)
+    for (int c = 3; c < 200; c += 7) {
+      const Vec2 p = extent.cell_center({r, c});
+      if (!inside(room, p)) continue;
+      for (int k = 0; k < 360; k += 3) {
+        const Vec2 d{std::cos(k * kPi / 180), std::sin(k * kPi / 180)};
+        const double e = scene.cast1(p, d, 12.0);
+        ++n;
+        if (e == kUnsettled) {
+          ++unsettled;
+          continue;
+        }
+        bad += std::abs(e - exact.cast(p, d)) > 1e-9;
+      }
+    }
+  EXPECT_GT(n, 20000);
+  EXPECT_EQ(bad, 0);
+  EXPECT_LE(unsettled, n / 100);
+}
+
 }  // namespace
 }  // namespace floorcast::raycast
