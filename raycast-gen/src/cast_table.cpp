@@ -372,9 +372,11 @@ CastSummary cast_table(const OccupancyGrid& grid, const CastOptions& options,
   const std::size_t row_bytes =
       std::size_t(meta.geometry.cols()) * meta.angles.count() * meta.bytes_per_range();
   // Slabs of about 8 MiB: big contiguous writes, little memory (two slabs in flight: one being
-  // cast while the previous one is written).
-  const int slab =
-      int(std::clamp<std::size_t>((std::size_t{8} << 20) / row_bytes, 1, std::size_t(rows)));
+  // cast while the previous one is written). A multiple of the tile height, so that no packet
+  // tile is cut by a slab boundary.
+  const std::size_t th = std::size_t(options.tile_rows);
+  const int slab = int(
+      std::clamp<std::size_t>((std::size_t{8} << 20) / row_bytes / th * th, th, std::size_t(rows)));
   std::vector<std::uint8_t> buf[2];
   buf[0].resize(row_bytes * std::size_t(slab));
   buf[1].resize(row_bytes * std::size_t(slab));
