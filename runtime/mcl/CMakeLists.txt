@@ -1,0 +1,26 @@
+# floorcast::mcl: Monte Carlo Localization over a ray table view. Depends on core and Eigen only
+# (the configuration file reader on yaml-cpp, privately).
+add_library(floorcast_mcl STATIC
+  src/config.cpp src/motion_model.cpp src/beam_model.cpp src/likelihood_field.cpp
+  src/resampling.cpp src/particle_filter.cpp)
+add_library(floorcast::mcl ALIAS floorcast_mcl)
+target_include_directories(floorcast_mcl PUBLIC include)
+target_link_libraries(floorcast_mcl PUBLIC floorcast::core Eigen3::Eigen PRIVATE yaml-cpp)
+floorcast_warnings(floorcast_mcl)
+
+# Test-only helpers: synthetic grids, the exact caster and in-memory tables.
+add_library(floorcast_mcl_testing INTERFACE)
+add_library(floorcast::mcl_testing ALIAS floorcast_mcl_testing)
+target_include_directories(floorcast_mcl_testing INTERFACE testing/include)
+target_link_libraries(floorcast_mcl_testing INTERFACE floorcast::mcl)
+
+floorcast_test(mcl_test
+  SOURCES src/config_test.cpp src/motion_model_test.cpp src/beam_model_test.cpp
+          src/likelihood_field_test.cpp src/resampling_test.cpp src/particle_filter_test.cpp
+          src/test_table_test.cpp
+  LIBS floorcast::mcl floorcast::mcl_testing)
+
+
+# Its own binary: it replaces the global operator new to count allocations.
+floorcast_test(mcl_allocation_test SOURCES src/allocation_test.cpp
+  LIBS floorcast::mcl floorcast::mcl_testing)

@@ -1,0 +1,103 @@
+#include "floorcast/mcl/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "floorcast/core/error.hpp"
+
+namespace floorcast::mcl {
+namespace {
+
+TEST(Config, DefaultsAreValidAndTheAppendicesChoices) {
+  MclConfig c;
+  EXPECT_NO_THROW(c.validate());
+  EXPECT_EQ(c.particles.count, 500);
+  EXPECT_EQ(c.sensor.beams, 36);
+}
+
+TEST(Config, ParsesSectionsAndDegrees) {
+  const MclConfig c = parse_config_yaml(
+      "motion:\n  alpha1: 0.1\n  noise: triangular\nsensor:\n  beams: 60\n  mount_yaw_deg: 90\n"
+      "gating:\n  min_angle_deg: 10\nseed: 42\n",
+      "test.yaml");
+  EXPECT_DOUBLE_EQ(c.motion.alpha1, 0.1);
+  EXPECT_EQ(c.motion.noise, MotionNoise::Triangular);
+  EXPECT_EQ(c.sensor.beams, 60);
+  EXPECT_NEAR(c.sensor.mount_yaw_rad, M_PI / 2, 1e-12);
+  EXPECT_NEAR(c.gating.min_angle_rad, M_PI / 18, 1e-12);
+  EXPECT_EQ(c.seed, 42u);
+}
+
+TEST(Config, UnknownKeyIsAnErrorNamingKeyAndLine) {
+  try {
+    parse_config_yaml("sensor:\n  beams: 36\n  beamz: 3\n", "x.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.yaml:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sensor.beamz"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_config_yaml("nosuch: 1\n", "x.yaml"), Error);
+  EXPECT_THROW(parse_config_yaml("sensor:\n  beams: many\n", "x.yaml"), Error);
+  EXPECT_THROW(parse_config_yaml("motion:\n  noise: pink\n", "x.yaml"), Error);
+  EXPECT_THROW(parse_config_yaml("[1, 2", "x.yaml"), Error);
+}
+
+TEST(Config, ValidationNamesTheKey) {
+  auto expect_invalid = [](const std::string& assignment, const std::string& key) {
+    MclConfig c;
+    apply_config_override(c, assignment);
+    try {
+      c.validate();
+      ADD_FAILURE() << assignment << " validated";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_invalid("sensor.z_hit=0.9", "z_hit + z_short");  // sum 1.05
+  expect_invalid("sensor.sigma_hit_m=0", "sensor.sigma_hit_m");
+  expect_invalid("sensor.beams=0", "sensor.beams");
+  {
+    MclConfig c;  // no-returns dropped: z_max must be 0
+    apply_config_override(c, "sensor.z_max=0.05");
+    apply_config_override(c, "sensor.z_rand=0.05");
+    EXPECT_THROW(c.validate(), Error);
+  }
+  expect_invalid("particles.count=0", "particles.count");
+  expect_invalid("resampling.neff_fraction=1.5", "resampling.neff_fraction");
+  expect_invalid("recovery.alpha_slow=0.5", "recovery.alpha_slow");
+  expect_invalid("motion.alpha1=-1", "motion.alpha1");
+  EXPECT_THROW({ MclConfig c; apply_config_override(c, "sensor.beams"); }, Error);
+  EXPECT_THROW({ MclConfig c; apply_config_override(c, "nope=1"); }, Error);
+}
+
+TEST(Config, YamlRoundTripsEveryField) {
+  MclConfig c;
+  apply_config_override(c, "motion.noise=triangular");
+  apply_config_override(c, "sensor.model=likelihood_field");
+  apply_config_override(c, "particles.kld=true");
+  apply_config_override(c, "sensor.mount_yaw_deg=12.5");
+  apply_config_override(c, "seed=123456789");
+  const std::string yaml = config_to_yaml(c);
+  const MclConfig back = parse_config_yaml(yaml, "printed");
+  EXPECT_EQ(config_to_yaml(back), yaml);
+  EXPECT_EQ(back.seed, 123456789u);
+  EXPECT_EQ(back.sensor.model, SensorModelKind::LikelihoodField);
+  EXPECT_NEAR(back.sensor.mount_yaw_rad, 12.5 * M_PI / 180, 1e-12);
+}
+
+// Every parameter has its row in docs/mcl.md (meaning, unit and default are documented).
+TEST(Config, EveryFieldIsDocumented) {
+  std::ifstream in(std::filesystem::exists("../../docs/mcl.md") ? "../../docs/mcl.md" : "docs/mcl.md");
+  ASSERT_TRUE(in) << "docs/mcl.md not found from " << std::filesystem::current_path();
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  for (const auto& f : config_fields())
+    EXPECT_NE(doc.find("`" + f.path + "`"), std::string::npos) << f.path << " is not in docs/mcl.md";
+}
+
+}  // namespace
+}  // namespace floorcast::mcl
