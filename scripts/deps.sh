@@ -10,6 +10,7 @@ packages=(
   libembree-dev libtbb-dev
   libhdf5-dev libeigen3-dev libcli11-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  zlib1g-dev
   rsync
 )
 
