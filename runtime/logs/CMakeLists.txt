@@ -1,0 +1,11 @@
+# floorcast::logs: CARMEN and floorcast log readers, the floorcast log writer, track.csv and its
+# evaluation, and the renderer behind `map-tools from-log`. zlib reads .gz logs (PRIVATE).
+find_package(ZLIB REQUIRED)
+add_library(floorcast_logs STATIC src/log.cpp src/track.cpp src/render.cpp)
+add_library(floorcast::logs ALIAS floorcast_logs)
+target_include_directories(floorcast_logs PUBLIC include)
+target_link_libraries(floorcast_logs PUBLIC floorcast::core PRIVATE ZLIB::ZLIB)
+floorcast_warnings(floorcast_logs)
+
+floorcast_test(logs_test SOURCES src/log_test.cpp src/track_test.cpp src/render_test.cpp
+  LIBS floorcast::logs ZLIB::ZLIB)

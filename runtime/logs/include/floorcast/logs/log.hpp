@@ -1,0 +1,80 @@
+#pragma once
+// Robot logs in memory, and the two formats floorcast reads: CARMEN (the Intel Research Lab
+// log and most public laser logs) and floorcast's own (docs/log-format.md), which the runtime
+// records and `floorcast replay` reads back.
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "floorcast/core/pose.hpp"
+
+namespace floorcast::logs {
+
+struct OdometryRecord {
+  double t = 0.0;  // seconds
+  Pose2 pose;      // odometry frame, metres and radians
+  double v_mps = 0.0;
+  double w_radps = 0.0;
+};
+
+struct ScanRecord {
+  double t = 0.0;
+  // Bearing of reading i: angle_min_rad + i * angle_increment_rad, LIDAR frame, counter-clockwise.
+  double angle_min_rad = 0.0;
+  double angle_increment_rad = 0.0;
+  std::vector<float> ranges;        // metres; 0 = no return
+  std::optional<Pose2> reference;   // pose in the map frame (CARMEN: corrected pose)
+  std::optional<Pose2> odometry;    // odometry pose at the scan (CARMEN: odom_x, odom_y, odom_theta)
+};
+
+struct HazardRecord {
+  double t = 0.0;
+  bool bump_left = false, bump_right = false;
+  bool wheel_drop_left = false, wheel_drop_right = false;
+  bool cliff_left = false, cliff_front_left = false, cliff_front_right = false, cliff_right = false;
+  friend bool operator==(const HazardRecord&, const HazardRecord&) = default;
+};
+
+struct EstimateRecord {
+  double t = 0.0;
+  Pose2 pose;  // map frame
+  double var_x = 0, cov_xy = 0, var_y = 0, var_theta = 0;  // m^2, m^2, m^2, rad^2
+  double lost = 0.0;                                       // the filter's health, 0..1
+};
+
+struct Log {
+  std::string format;  // "carmen" or "floorcast"
+  std::vector<OdometryRecord> odometry;
+  std::vector<ScanRecord> scans;
+  std::vector<HazardRecord> hazards;
+  std::vector<EstimateRecord> estimates;
+  std::size_t skipped_lines = 0;  // comments, PARAM, NEFF, SYNC and other message types
+};
+
+// CARMEN: ODOM, FLASER (any beam count), ROBOTLASER1; '#' comments, PARAM, NEFF and any other
+// message type are skipped (counted). FLASER has no field of view: 180 degrees is assumed,
+// spread as CARMEN's logger wrote them: an even count n from -90 degrees in steps of 180/n
+// (180 beams: -90..+89), an odd count including both ends (181: -90..+90, 361: 0.5 degrees).
+// Timestamps are the ipc_timestamp field; one printed in exponent form (1.13486e+09, 10 s
+// resolution) is replaced by the logger timestamp when that one is finer. Ranges at or beyond
+// `no_return_m` (CARMEN's max range marker, 81.83 m in the Intel log) become 0.
+Log read_carmen(std::istream& in, std::string_view name, double no_return_m = 81.0);
+
+// floorcast's own format (docs/log-format.md).
+Log read_floorcast_log(std::istream& in, std::string_view name);
+void write_floorcast_log(std::ostream& out, const Log& log);
+void write_floorcast_log_file(const std::filesystem::path& path, const Log& log);  // atomically
+
+// Reads either format from a file, gzip-compressed or not (by its magic bytes); the format is
+// floorcast's when the first line is its header, CARMEN otherwise.
+Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m = 81.0);
+
+// The odometry pose at time t, linearly interpolated (heading along the shorter arc) between
+// the records around t; clamped to the first/last record. Throws when there is none.
+Pose2 odometry_at(const std::vector<OdometryRecord>& odometry, double t);
+
+}  // namespace floorcast::logs

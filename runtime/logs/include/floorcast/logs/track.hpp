@@ -1,0 +1,51 @@
+#pragma once
+// track.csv (header `t,x,y,theta`, one row per scan: seconds, metres and radians in the map
+// frame) and the evaluation of a track against a reference.
+#include <filesystem>
+#include <iosfwd>
+#include <string_view>
+#include <vector>
+
+#include "floorcast/core/pose.hpp"
+
+namespace floorcast::logs {
+
+struct TrackRow {
+  double t = 0.0;
+  Pose2 pose;
+};
+
+void write_track(std::ostream& out, const std::vector<TrackRow>& rows);
+void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows);
+std::vector<TrackRow> read_track(std::istream& in, std::string_view name);
+std::vector<TrackRow> read_track_file(const std::filesystem::path& path);
+
+struct EvalOptions {
+  double max_dt_s = 0.05;              // a track row matches the reference row nearest in time
+  double converged_position_m = 0.3;  // converged: error below both thresholds...
+  double converged_heading_rad = 0.1745329251994330;  // 10 degrees
+  int converged_hold = 5;             // ...for this many consecutive rows
+  double lost_position_m = 1.0;       // after convergence, rows beyond this count as lost
+};
+
+struct EvalResult {
+  std::size_t rows = 0;     // track rows
+  std::size_t matched = 0;  // with a reference row within max_dt
+  bool converged = false;
+  std::size_t rows_to_converge = 0;  // matched rows before the converged stretch starts
+  double time_to_converge_s = 0.0;   // from the first matched row
+  // Over the matched rows from convergence on:
+  std::size_t evaluated = 0;
+  double position_rmse_m = 0.0;
+  double heading_rmse_rad = 0.0;
+  double max_position_error_m = 0.0;
+  double max_heading_error_rad = 0.0;
+  double time_lost_s = 0.0;  // duration of rows with position error > lost_position_m
+  std::size_t rows_lost = 0;
+};
+
+EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<TrackRow>& reference,
+                          const EvalOptions& options = {});
+void print_eval(std::ostream& out, const EvalResult& r);
+
+}  // namespace floorcast::logs

@@ -1,0 +1,341 @@
+#include "floorcast/logs/log.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <istream>
+#include <numbers>
+#include <ostream>
+#include <sstream>
+
+#include "floorcast/core/atomic_file.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
+
+namespace floorcast::logs {
+namespace {
+
+constexpr std::size_t kMaxReadings = 100000;  // per scan: guards allocations from a bad count
+
+// Splits a line into whitespace-separated fields (views into `line`).
+void split(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const std::size_t j = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > j) out.push_back(line.substr(j, i - j));
+  }
+}
+
+struct LineParser {
+  std::string_view name;
+  std::size_t line_no = 0;
+  const std::vector<std::string_view>* f = nullptr;
+
+  [[noreturn]] void error(const std::string& what) const { fail(name, ":", line_no, ": ", what); }
+  void need(std::size_t n) const {
+    if (f->size() < n)
+      error(str_cat((*f)[0], ": ", f->size(), " fields, expected at least ", n));
+  }
+  double num(std::size_t i, const char* field) const {
+    if (i >= f->size()) error(str_cat((*f)[0], ": missing field ", field));
+    const std::string_view s = (*f)[i];
+    double v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
+      error(str_cat((*f)[0], ": field ", field, " = '", s, "' is not a finite number"));
+    return v;
+  }
+  std::size_t count(std::size_t i, const char* field) const {
+    const double v = num(i, field);
+    if (v < 0 || v != std::floor(v) || v > double(kMaxReadings))
+      error(str_cat((*f)[0], ": ", field, " = ", v, " is not a count in 0..", kMaxReadings));
+    return std::size_t(v);
+  }
+  bool flag(std::size_t i, const char* field) const {
+    const double v = num(i, field);
+    if (v != 0 && v != 1) error(str_cat((*f)[0], ": ", field, " = ", v, ": expected 0 or 1"));
+    return v == 1;
+  }
+};
+
+bool coarse(std::string_view s) { return s.find_first_of("eE") != std::string_view::npos; }
+
+double carmen_time(const LineParser& p, std::size_t ipc, std::size_t logger) {
+  const double t = p.num(ipc, "ipc_timestamp");
+  if (logger < p.f->size() && coarse((*p.f)[ipc]) && !coarse((*p.f)[logger]))
+    return p.num(logger, "logger_timestamp");
+  return t;
+}
+
+std::vector<float> read_ranges(const LineParser& p, std::size_t first, std::size_t n, double no_return_m) {
+  std::vector<float> r(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = p.num(first + i, "range");
+    if (v < 0) p.error(str_cat("range ", i, " = ", v, " is negative"));
+    r[i] = v >= no_return_m ? 0.0f : float(v);
+  }
+  return r;
+}
+
+}  // namespace
+
+Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
+  Log log;
+  log.format = "carmen";
+  std::string line;
+  std::vector<std::string_view> f;
+  LineParser p{name, 0, &f};
+  while (std::getline(in, line)) {
+    ++p.line_no;
+    split(line, f);
+    if (f.empty()) continue;
+    const std::string_view type = f[0];
+    if (type[0] == '#') {
+      ++log.skipped_lines;
+    } else if (type == "ODOM") {
+      // ODOM x y theta tv rv accel ipc_timestamp ipc_hostname logger_timestamp
+      p.need(8);
+      OdometryRecord o;
+      o.pose = {p.num(1, "x"), p.num(2, "y"), wrap_angle(p.num(3, "theta"))};
+      o.v_mps = p.num(4, "tv");
+      o.w_radps = p.num(5, "rv");
+      o.t = carmen_time(p, 7, 9);
+      log.odometry.push_back(o);
+    } else if (type == "FLASER" || type == "RLASER") {
+      // FLASER n r1..rn x y theta odom_x odom_y odom_theta ipc_timestamp host logger_timestamp
+      p.need(2);
+      const std::size_t n = p.count(1, "num_readings");
+      p.need(2 + n + 7);
+      ScanRecord s;
+      s.ranges = read_ranges(p, 2, n, no_return_m);
+      const std::size_t b = 2 + n;
+      s.reference = Pose2{p.num(b, "x"), p.num(b + 1, "y"), wrap_angle(p.num(b + 2, "theta"))};
+      s.odometry = Pose2{p.num(b + 3, "odom_x"), p.num(b + 4, "odom_y"), wrap_angle(p.num(b + 5, "odom_theta"))};
+      s.t = carmen_time(p, b + 6, b + 8);
+      const double fov = std::numbers::pi;
+      s.angle_min_rad = -fov / 2;
+      s.angle_increment_rad = n % 2 == 0 ? fov / double(std::max<std::size_t>(n, 1))
+                                         : fov / double(std::max<std::size_t>(n - 1, 1));
+      if (type == "RLASER") s.angle_min_rad += std::numbers::pi;  // the rear laser looks backwards
+      log.scans.push_back(std::move(s));
+    } else if (type == "ROBOTLASER1") {
+      // ROBOTLASER1 laser_type start_angle fov angular_res max_range accuracy remission_mode
+      //   n r1..rn n_remissions rem1..remk laser_x laser_y laser_theta robot_x robot_y
+      //   robot_theta tv rv forward_safety side_safety turn_axis ipc_timestamp host logger_timestamp
+      p.need(9);
+      ScanRecord s;
+      s.angle_min_rad = p.num(2, "start_angle");
+      s.angle_increment_rad = p.num(4, "angular_resolution");
+      const double max_range = p.num(5, "maximum_range");
+      const std::size_t n = p.count(8, "num_readings");
+      p.need(9 + n + 1);
+      s.ranges = read_ranges(p, 9, n, std::min(no_return_m, max_range > 0 ? max_range : no_return_m));
+      const std::size_t nrem = p.count(9 + n, "num_remissions");
+      const std::size_t b = 9 + n + 1 + nrem;
+      p.need(b + 12);
+      // The robot pose is the reference (and the odometry, as CARMEN logs only one pose here).
+      const Pose2 robot{p.num(b + 3, "robot_x"), p.num(b + 4, "robot_y"), wrap_angle(p.num(b + 5, "robot_theta"))};
+      s.reference = robot;
+      s.odometry = robot;
+      s.t = carmen_time(p, b + 11, b + 13);
+      log.scans.push_back(std::move(s));
+    } else {
+      ++log.skipped_lines;  // PARAM, NEFF, SYNC, TRUEPOS and anything else
+    }
+  }
+  return log;
+}
+
+Log read_floorcast_log(std::istream& in, std::string_view name) {
+  Log log;
+  log.format = "floorcast";
+  std::string line;
+  std::vector<std::string_view> f;
+  LineParser p{name, 0, &f};
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++p.line_no;
+    split(line, f);
+    if (f.empty() || f[0][0] == '#') continue;
+    if (!header) {
+      if (f.size() != 2 || f[0] != "floorcast-log")
+        p.error("expected the header 'floorcast-log 1'");
+      if (f[1] != "1") p.error(str_cat("format version ", f[1], " is not supported (expected 1)"));
+      header = true;
+      continue;
+    }
+    const std::string_view type = f[0];
+    if (type == "ODOM") {
+      p.need(7);
+      log.odometry.push_back({p.num(1, "t"), {p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))},
+                              p.num(5, "v"), p.num(6, "w")});
+    } else if (type == "SCAN") {
+      p.need(5);
+      ScanRecord s;
+      s.t = p.num(1, "t");
+      s.angle_min_rad = p.num(2, "angle_min");
+      s.angle_increment_rad = p.num(3, "angle_increment");
+      const std::size_t n = p.count(4, "n");
+      if (f.size() != 5 + n) p.error(str_cat("SCAN: ", f.size() - 5, " ranges, header says ", n));
+      s.ranges = read_ranges(p, 5, n, std::numeric_limits<double>::infinity());
+      log.scans.push_back(std::move(s));
+    } else if (type == "REF") {
+      p.need(5);
+      const double t = p.num(1, "t");
+      if (log.scans.empty() || log.scans.back().t != t)
+        p.error("REF must follow the SCAN with the same timestamp");
+      log.scans.back().reference = Pose2{p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))};
+    } else if (type == "HAZARD") {
+      p.need(10);
+      HazardRecord h;
+      h.t = p.num(1, "t");
+      h.bump_left = p.flag(2, "bump_left");
+      h.bump_right = p.flag(3, "bump_right");
+      h.wheel_drop_left = p.flag(4, "wheel_drop_left");
+      h.wheel_drop_right = p.flag(5, "wheel_drop_right");
+      h.cliff_left = p.flag(6, "cliff_left");
+      h.cliff_front_left = p.flag(7, "cliff_front_left");
+      h.cliff_front_right = p.flag(8, "cliff_front_right");
+      h.cliff_right = p.flag(9, "cliff_right");
+      log.hazards.push_back(h);
+    } else if (type == "EST") {
+      p.need(10);
+      EstimateRecord e;
+      e.t = p.num(1, "t");
+      e.pose = {p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))};
+      e.var_x = p.num(5, "var_x");
+      e.cov_xy = p.num(6, "cov_xy");
+      e.var_y = p.num(7, "var_y");
+      e.var_theta = p.num(8, "var_theta");
+      e.lost = p.num(9, "lost");
+      log.estimates.push_back(e);
+    } else {
+      p.error(str_cat("unknown record type '", type, "' (expected ODOM, SCAN, REF, HAZARD, EST)"));
+    }
+  }
+  if (!header) fail(name, ": empty log (no 'floorcast-log 1' header)");
+  return log;
+}
+
+void write_floorcast_log(std::ostream& out, const Log& log) {
+  // Records are written in time order, as the runtime records them.
+  struct Item {
+    double t;
+    int kind;
+    std::size_t i;
+  };
+  std::vector<Item> items;
+  for (std::size_t i = 0; i < log.odometry.size(); ++i) items.push_back({log.odometry[i].t, 0, i});
+  for (std::size_t i = 0; i < log.scans.size(); ++i) items.push_back({log.scans[i].t, 1, i});
+  for (std::size_t i = 0; i < log.hazards.size(); ++i) items.push_back({log.hazards[i].t, 2, i});
+  for (std::size_t i = 0; i < log.estimates.size(); ++i) items.push_back({log.estimates[i].t, 3, i});
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.t < b.t; });
+  out << "floorcast-log 1\n";
+  char buf[256];
+  for (const Item& it : items) {
+    switch (it.kind) {
+      case 0: {
+        const auto& o = log.odometry[it.i];
+        std::snprintf(buf, sizeof buf, "ODOM %.6f %.6f %.6f %.6f %.4f %.4f\n", o.t, o.pose.x, o.pose.y,
+                      o.pose.theta, o.v_mps, o.w_radps);
+        out << buf;
+        break;
+      }
+      case 1: {
+        const auto& s = log.scans[it.i];
+        std::snprintf(buf, sizeof buf, "SCAN %.6f %.9f %.9f %zu", s.t, s.angle_min_rad,
+                      s.angle_increment_rad, s.ranges.size());
+        out << buf;
+        for (float r : s.ranges) {
+          std::snprintf(buf, sizeof buf, " %.4f", double(r));
+          out << buf;
+        }
+        out << "\n";
+        if (s.reference) {
+          std::snprintf(buf, sizeof buf, "REF %.6f %.6f %.6f %.6f\n", s.t, s.reference->x,
+                        s.reference->y, s.reference->theta);
+          out << buf;
+        }
+        break;
+      }
+      case 2: {
+        const auto& h = log.hazards[it.i];
+        std::snprintf(buf, sizeof buf, "HAZARD %.6f %d %d %d %d %d %d %d %d\n", h.t, h.bump_left,
+                      h.bump_right, h.wheel_drop_left, h.wheel_drop_right, h.cliff_left,
+                      h.cliff_front_left, h.cliff_front_right, h.cliff_right);
+        out << buf;
+        break;
+      }
+      default: {
+        const auto& e = log.estimates[it.i];
+        std::snprintf(buf, sizeof buf, "EST %.6f %.6f %.6f %.6f %.9g %.9g %.9g %.9g %.6f\n", e.t,
+                      e.pose.x, e.pose.y, e.pose.theta, e.var_x, e.cov_xy, e.var_y, e.var_theta, e.lost);
+        out << buf;
+      }
+    }
+  }
+}
+
+void write_floorcast_log_file(const std::filesystem::path& path, const Log& log) {
+  std::ostringstream out;
+  write_floorcast_log(out, log);
+  write_file_atomically(path, out.str());
+}
+
+Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m) {
+  std::string bytes = read_file(path);
+  if (bytes.size() >= 2 && std::uint8_t(bytes[0]) == 0x1f && std::uint8_t(bytes[1]) == 0x8b) {
+    gzFile gz = gzopen(path.c_str(), "rb");
+    if (!gz) fail(path.string(), ": cannot open as gzip");
+    std::string out;
+    char buf[1 << 16];
+    for (;;) {
+      const int n = gzread(gz, buf, sizeof buf);
+      if (n < 0) {
+        int err = 0;
+        const std::string msg = gzerror(gz, &err);
+        gzclose(gz);
+        fail(path.string(), ": gzip: ", msg);
+      }
+      if (n == 0) break;
+      out.append(buf, std::size_t(n));
+      if (out.size() > (std::size_t{1} << 32)) {
+        gzclose(gz);
+        fail(path.string(), ": decompresses to more than 4 GiB");
+      }
+    }
+    gzclose(gz);
+    bytes = std::move(out);
+  }
+  std::istringstream in(bytes);
+  std::string first;
+  while (std::getline(in, first)) {
+    const auto pos = first.find_first_not_of(" \t\r");
+    if (pos != std::string::npos && first[pos] != '#') break;
+  }
+  in.clear();
+  in.seekg(0);
+  if (first.rfind("floorcast-log", 0) == 0) return read_floorcast_log(in, path.string());
+  return read_carmen(in, path.string(), carmen_no_return_m);
+}
+
+Pose2 odometry_at(const std::vector<OdometryRecord>& odo, double t) {
+  if (odo.empty()) fail("odometry_at: the log has no odometry");
+  if (t <= odo.front().t) return odo.front().pose;
+  if (t >= odo.back().t) return odo.back().pose;
+  const auto it = std::upper_bound(odo.begin(), odo.end(), t,
+                                   [](double v, const OdometryRecord& o) { return v < o.t; });
+  const OdometryRecord& b = *it;
+  const OdometryRecord& a = *(it - 1);
+  const double s = b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0;
+  return {a.pose.x + s * (b.pose.x - a.pose.x), a.pose.y + s * (b.pose.y - a.pose.y),
+          wrap_angle(a.pose.theta + s * angle_diff(b.pose.theta, a.pose.theta))};
+}
+
+}  // namespace floorcast::logs

@@ -1,0 +1,183 @@
+#include "floorcast/logs/log.hpp"
+
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "floorcast/core/error.hpp"
+#include "floorcast/testing/testing.hpp"
+
+namespace floorcast::logs {
+namespace {
+
+std::string flaser(int n, double r, const char* ts, const char* logger_ts, double x = 1, double y = 2) {
+  std::ostringstream s;
+  s << "FLASER " << n;
+  for (int i = 0; i < n; ++i) s << " " << (i == 0 ? 81.83 : r);
+  s << " " << x << " " << y << " 0.5 " << x + 0.1 << " " << y << " 0.5 " << ts << " host " << logger_ts << "\n";
+  return s.str();
+}
+
+TEST(Carmen, ReadsTheQuirks) {
+  std::istringstream in(
+      "# message formats defined: PARAM SYNC ODOM FLASER\n"
+      "PARAM robot_frontlaser_offset 0.0 nohost 0\n"
+      "ODOM 0.5 0.25 -0.1 0.3 0.01 0 12.5 pippo 12.5\n" +
+      flaser(180, 2.0, "13.0", "13.0") + "NEFF 15\n" + flaser(360, 3.0, "14.5", "14.5") +
+      flaser(361, 4.0, "1.13486e+09", "1134860001.25") + flaser(181, 1.5, "15.5", "15.5") +
+      "SYNC whatever\n");
+  const Log log = read_carmen(in, "t.log");
+  EXPECT_EQ(log.format, "carmen");
+  ASSERT_EQ(log.odometry.size(), 1u);
+  EXPECT_DOUBLE_EQ(log.odometry[0].t, 12.5);
+  EXPECT_DOUBLE_EQ(log.odometry[0].pose.x, 0.5);
+  ASSERT_EQ(log.scans.size(), 4u);
+  EXPECT_EQ(log.skipped_lines, 4u);  // comment, PARAM, NEFF, SYNC
+  const double deg = std::numbers::pi / 180;
+  // 180 beams: 1 degree from -90 (to +89).
+  EXPECT_EQ(log.scans[0].ranges.size(), 180u);
+  EXPECT_NEAR(log.scans[0].angle_min_rad, -90 * deg, 1e-12);
+  EXPECT_NEAR(log.scans[0].angle_increment_rad, 1 * deg, 1e-12);
+  EXPECT_EQ(log.scans[0].ranges[0], 0.0f);  // 81.83 = no return
+  EXPECT_FLOAT_EQ(log.scans[0].ranges[1], 2.0f);
+  ASSERT_TRUE(log.scans[0].reference && log.scans[0].odometry);
+  EXPECT_DOUBLE_EQ(log.scans[0].reference->y, 2.0);
+  EXPECT_DOUBLE_EQ(log.scans[0].odometry->x, 1.1);
+  EXPECT_DOUBLE_EQ(log.scans[0].t, 13.0);
+  // 360: half degrees from -90 to +89.5; 361 and 181 include both ends.
+  EXPECT_NEAR(log.scans[1].angle_increment_rad, 0.5 * deg, 1e-12);
+  EXPECT_NEAR(log.scans[2].angle_increment_rad, 0.5 * deg, 1e-12);
+  EXPECT_NEAR(log.scans[2].angle_min_rad + 360 * log.scans[2].angle_increment_rad, 90 * deg, 1e-12);
+  EXPECT_NEAR(log.scans[3].angle_increment_rad, 1 * deg, 1e-12);
+  // A coarse exponent-form ipc timestamp yields to the finer logger timestamp.
+  EXPECT_DOUBLE_EQ(log.scans[2].t, 1134860001.25);
+}
+
+TEST(Carmen, ReadsRobotLaser1) {
+  std::istringstream in(
+      "ROBOTLASER1 0 -1.5707963 3.1415927 0.0174533 50 0.01 0 3 1.0 2.0 60.0 2 5 6 "
+      "1 2 0.1 1.5 2.5 0.2 0.3 0.0 0.5 0.5 0 100.25 host 100.25\n");
+  const Log log = read_carmen(in, "r.log");
+  ASSERT_EQ(log.scans.size(), 1u);
+  const auto& s = log.scans[0];
+  EXPECT_NEAR(s.angle_min_rad, -1.5707963, 1e-9);
+  EXPECT_NEAR(s.angle_increment_rad, 0.0174533, 1e-9);
+  ASSERT_EQ(s.ranges.size(), 3u);
+  EXPECT_EQ(s.ranges[2], 0.0f);  // beyond the laser's maximum range (50 m)
+  EXPECT_DOUBLE_EQ(s.reference->x, 1.5);
+  EXPECT_NEAR(s.reference->theta, 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(s.t, 100.25);
+}
+
+TEST(Carmen, ErrorsNameLineAndField) {
+  auto error_of = [](const std::string& text) {
+    std::istringstream in(text);
+    try {
+      read_carmen(in, "bad.log");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of("ODOM 1 2\n").find("bad.log:1"), std::string::npos);
+  EXPECT_NE(error_of("# c\nODOM 1 2 x 0 0 0 1 h 1\n").find("bad.log:2: ODOM: field theta"), std::string::npos);
+  EXPECT_NE(error_of("FLASER 5 1 2\n").find("at least"), std::string::npos);
+  EXPECT_NE(error_of("FLASER 1e12 1\n").find("num_readings"), std::string::npos);
+  EXPECT_NE(error_of("FLASER 2 1 -2 0 0 0 0 0 0 1 h 1\n").find("negative"), std::string::npos);
+}
+
+TEST(FloorcastLog, RoundTrips) {
+  Log log;
+  log.odometry.push_back({1.0, {0.1, 0.2, 0.3}, 0.2, 0.1});
+  log.odometry.push_back({2.0, {0.3, 0.2, -3.0}, 0.2, -0.1});
+  ScanRecord s;
+  s.t = 1.5;
+  s.angle_min_rad = 0;
+  s.angle_increment_rad = 2 * std::numbers::pi / 4;
+  s.ranges = {1.0f, 0.0f, 2.5f, 3.25f};
+  s.reference = Pose2{4, 5, 0.25};
+  log.scans.push_back(s);
+  s.t = 1.8;
+  s.reference.reset();
+  log.scans.push_back(s);
+  HazardRecord h;
+  h.t = 1.6;
+  h.bump_left = true;
+  h.cliff_front_right = true;
+  log.hazards.push_back(h);
+  log.estimates.push_back({1.7, {4, 5, 0.25}, 0.01, 0.001, 0.02, 0.003, 0.25});
+  std::ostringstream out;
+  write_floorcast_log(out, log);
+  std::istringstream in(out.str());
+  const Log back = read_floorcast_log(in, "x");
+  EXPECT_EQ(back.format, "floorcast");
+  ASSERT_EQ(back.odometry.size(), 2u);
+  EXPECT_DOUBLE_EQ(back.odometry[1].pose.theta, -3.0);
+  ASSERT_EQ(back.scans.size(), 2u);
+  EXPECT_EQ(back.scans[0].ranges, log.scans[0].ranges);
+  EXPECT_NEAR(back.scans[0].angle_increment_rad, s.angle_increment_rad, 1e-9);
+  ASSERT_TRUE(back.scans[0].reference);
+  EXPECT_DOUBLE_EQ(back.scans[0].reference->theta, 0.25);
+  EXPECT_FALSE(back.scans[1].reference);
+  ASSERT_EQ(back.hazards.size(), 1u);
+  EXPECT_EQ(back.hazards[0], h);
+  ASSERT_EQ(back.estimates.size(), 1u);
+  EXPECT_DOUBLE_EQ(back.estimates[0].lost, 0.25);
+  EXPECT_DOUBLE_EQ(back.estimates[0].var_theta, 0.003);
+  // Files: written atomically, read back by read_log_file (format detected by the header).
+  testing::TempDir dir;
+  write_floorcast_log_file(dir / "a.log", log);
+  EXPECT_EQ(read_log_file(dir / "a.log").scans.size(), 2u);
+}
+
+TEST(FloorcastLog, RefusesBadInput) {
+  auto bad = [](const std::string& text, const std::string& want) {
+    std::istringstream in(text);
+    try {
+      read_floorcast_log(in, "f.log");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  };
+  bad("", "header");
+  bad("floorcast-log 2\n", "version 2");
+  bad("floorcast-log 1\nSCAN 1 0 0.1 3 1 2\n", "f.log:2: SCAN: 2 ranges, header says 3");
+  bad("floorcast-log 1\nREF 1 0 0 0\n", "REF must follow");
+  bad("floorcast-log 1\nHAZARD 1 0 2 0 0 0 0 0 0\n", "bump_right");
+  bad("floorcast-log 1\nWHAT 1\n", "unknown record type");
+}
+
+TEST(Logs, ReadsGzipAndInterpolatesOdometry) {
+  testing::TempDir dir;
+  const std::string text = "ODOM 0 0 0 0 0 0 1.0 h 1.0\nODOM 1 0 3.0 0 0 0 2.0 h 2.0\n";
+  gzFile gz = gzopen((dir / "x.log.gz").c_str(), "wb");
+  ASSERT_TRUE(gz);
+  gzwrite(gz, text.data(), unsigned(text.size()));
+  gzclose(gz);
+  const Log log = read_log_file(dir / "x.log.gz");
+  ASSERT_EQ(log.odometry.size(), 2u);
+  const Pose2 mid = odometry_at(log.odometry, 1.5);
+  EXPECT_DOUBLE_EQ(mid.x, 0.5);
+  // Heading along the shorter arc: 0 -> 3.0 rad.
+  EXPECT_NEAR(mid.theta, 1.5, 1e-12);
+  EXPECT_DOUBLE_EQ(odometry_at(log.odometry, 0.0).x, 0.0);
+  EXPECT_DOUBLE_EQ(odometry_at(log.odometry, 9.0).x, 1.0);
+  EXPECT_THROW(odometry_at({}, 1.0), Error);
+}
+
+// The real log, when present: 910 FLASER scans of 180 beams, 14,541 ODOM lines.
+TEST(Logs, ReadsTheIntelLog) {
+  FLOORCAST_DATASET_OR_SKIP(path, "logs/intel-corrected.log.gz");
+  const Log log = read_log_file(path);
+  EXPECT_EQ(log.scans.size(), 910u);
+  EXPECT_EQ(log.odometry.size(), 14541u);
+  EXPECT_EQ(log.scans[0].ranges.size(), 180u);
+  EXPECT_EQ(log.skipped_lines, 2u + 2u + 910u);  // comments, PARAM, NEFF
+}
+
+}  // namespace
+}  // namespace floorcast::logs

@@ -1,0 +1,129 @@
+#include "floorcast/logs/track.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+#include "floorcast/core/atomic_file.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
+
+namespace floorcast::logs {
+
+void write_track(std::ostream& out, const std::vector<TrackRow>& rows) {
+  out << "t,x,y,theta\n";
+  char buf[160];
+  for (const auto& r : rows) {
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f\n", r.t, r.pose.x, r.pose.y, r.pose.theta);
+    out << buf;
+  }
+}
+
+void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows) {
+  std::ostringstream out;
+  write_track(out, rows);
+  write_file_atomically(path, out.str());
+}
+
+std::vector<TrackRow> read_track(std::istream& in, std::string_view name) {
+  std::string line;
+  std::size_t n = 0;
+  if (!std::getline(in, line)) fail(name, ": empty track (expected the header t,x,y,theta)");
+  ++n;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "t,x,y,theta") fail(name, ":1: header is '", line, "', expected 't,x,y,theta'");
+  std::vector<TrackRow> rows;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    double v[4];
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
+    for (int k = 0; k < 4; ++k) {
+      const auto [q, ec] = std::from_chars(p, end, v[k]);
+      if (ec != std::errc() || !std::isfinite(v[k]) || (k < 3 ? (q == end || *q != ',') : q != end))
+        fail(name, ":", n, ": expected four numbers t,x,y,theta, got '", line, "'");
+      p = q + 1;
+    }
+    if (!rows.empty() && v[0] < rows.back().t)
+      fail(name, ":", n, ": time ", v[0], " goes backwards (previous row ", rows.back().t, ")");
+    rows.push_back({v[0], {v[1], v[2], v[3]}});
+  }
+  return rows;
+}
+
+std::vector<TrackRow> read_track_file(const std::filesystem::path& path) {
+  std::istringstream in(read_file(path));
+  return read_track(in, path.string());
+}
+
+EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<TrackRow>& ref,
+                          const EvalOptions& o) {
+  EvalResult r;
+  r.rows = track.size();
+  struct Err {
+    double t, pos, head;
+  };
+  std::vector<Err> errs;
+  for (const auto& row : track) {
+    auto it = std::lower_bound(ref.begin(), ref.end(), row.t,
+                               [](const TrackRow& a, double t) { return a.t < t; });
+    const TrackRow* best = nullptr;
+    if (it != ref.end()) best = &*it;
+    if (it != ref.begin() && (!best || row.t - (it - 1)->t < best->t - row.t)) best = &*(it - 1);
+    if (!best || std::abs(best->t - row.t) > o.max_dt_s) continue;
+    errs.push_back({row.t, std::hypot(row.pose.x - best->pose.x, row.pose.y - best->pose.y),
+                    std::abs(angle_diff(row.pose.theta, best->pose.theta))});
+  }
+  r.matched = errs.size();
+  std::size_t start = errs.size();
+  for (std::size_t i = 0; i + std::size_t(o.converged_hold) <= errs.size(); ++i) {
+    bool ok = true;
+    for (std::size_t k = i; k < i + std::size_t(o.converged_hold) && ok; ++k)
+      ok = errs[k].pos < o.converged_position_m && errs[k].head < o.converged_heading_rad;
+    if (ok) {
+      start = i;
+      break;
+    }
+  }
+  if (start == errs.size()) return r;
+  r.converged = true;
+  r.rows_to_converge = start;
+  r.time_to_converge_s = errs[start].t - errs.front().t;
+  double sp = 0, sh = 0;
+  for (std::size_t i = start; i < errs.size(); ++i) {
+    sp += errs[i].pos * errs[i].pos;
+    sh += errs[i].head * errs[i].head;
+    r.max_position_error_m = std::max(r.max_position_error_m, errs[i].pos);
+    r.max_heading_error_rad = std::max(r.max_heading_error_rad, errs[i].head);
+    if (errs[i].pos > o.lost_position_m) {
+      ++r.rows_lost;
+      if (i + 1 < errs.size()) r.time_lost_s += errs[i + 1].t - errs[i].t;
+    }
+  }
+  r.evaluated = errs.size() - start;
+  r.position_rmse_m = std::sqrt(sp / double(r.evaluated));
+  r.heading_rmse_rad = std::sqrt(sh / double(r.evaluated));
+  return r;
+}
+
+void print_eval(std::ostream& out, const EvalResult& r) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "rows: %zu\nmatched: %zu\nconverged: %s\nscans_to_converge: %zu\n"
+                "time_to_converge_s: %.3f\nevaluated: %zu\nposition_rmse_m: %.4f\n"
+                "heading_rmse_deg: %.3f\nmax_position_error_m: %.4f\nmax_heading_error_deg: %.3f\n"
+                "time_lost_s: %.3f\nrows_lost: %zu\n",
+                r.rows, r.matched, r.converged ? "yes" : "no", r.rows_to_converge,
+                r.time_to_converge_s, r.evaluated, r.position_rmse_m, r.heading_rmse_rad * kDeg,
+                r.max_position_error_m, r.max_heading_error_rad * kDeg, r.time_lost_s, r.rows_lost);
+  out << buf;
+}
+
+}  // namespace floorcast::logs
