@@ -90,6 +90,7 @@ const std::vector<Field>& fields() {
     i("resampling.interval", "updates", "consider resampling every n-th sensor update", [](MclConfig& c) -> int& { return c.resampling.interval; });
     d("recovery.alpha_slow", "1", "augmented MCL: decay of the long-term likelihood average", [](MclConfig& c) -> double& { return c.recovery.alpha_slow; });
     d("recovery.alpha_fast", "1", "augmented MCL: decay of the short-term likelihood average", [](MclConfig& c) -> double& { return c.recovery.alpha_fast; });
+    b("recovery.inject", "inject uniform particles with probability max(0, 1 - w_fast / w_slow)", [](MclConfig& c) -> bool& { return c.recovery.inject; });
     d("gating.min_distance_m", "m", "motion needed before a scan updates the filter", [](MclConfig& c) -> double& { return c.gating.min_distance_m; });
     d("gating.min_angle_deg", "deg", "rotation needed before a scan updates the filter", [](MclConfig& c) -> double& { return c.gating.min_angle_rad; }, kDeg);
     d("estimate.cluster_xy_m", "m", "cluster bin size in x and y", [](MclConfig& c) -> double& { return c.estimate.cluster_xy_m; });
@@ -307,12 +308,11 @@ void MclConfig::validate() const {
     fail("config: resampling.neff_fraction = ", resampling.neff_fraction, ": expected in (0, 1]");
   if (resampling.interval < 1)
     fail("config: resampling.interval = ", resampling.interval, ": expected >= 1");
-  if (!(recovery.alpha_slow >= 0 && recovery.alpha_fast <= 1 &&
+  if (!(recovery.alpha_slow > 0 && recovery.alpha_fast <= 1 &&
         recovery.alpha_slow <= recovery.alpha_fast))
     fail("config: recovery.alpha_slow = ", recovery.alpha_slow, ", alpha_fast = ",
-         recovery.alpha_fast, ": expected 0 <= alpha_slow <= alpha_fast <= 1");
-  if (recovery.alpha_slow == 0 && recovery.alpha_fast > 0)
-    fail("config: recovery.alpha_slow = 0 with alpha_fast > 0: set both to 0 to disable recovery");
+         recovery.alpha_fast, ": expected 0 < alpha_slow <= alpha_fast <= 1 (recovery.inject: false"
+         " disables injection)");
   non_negative(gating.min_distance_m, "gating.min_distance_m");
   non_negative(gating.min_angle_rad, "gating.min_angle_deg");
   positive(estimate.cluster_xy_m, "estimate.cluster_xy_m");

@@ -68,6 +68,7 @@ TEST(Config, ValidationNamesTheKey) {
   expect_invalid("particles.count=0", "particles.count");
   expect_invalid("resampling.neff_fraction=1.5", "resampling.neff_fraction");
   expect_invalid("recovery.alpha_slow=0.5", "recovery.alpha_slow");
+  expect_invalid("recovery.alpha_slow=0", "recovery.alpha_slow");
   expect_invalid("motion.alpha1=-1", "motion.alpha1");
   EXPECT_THROW({ MclConfig c; apply_config_override(c, "sensor.beams"); }, Error);
   EXPECT_THROW({ MclConfig c; apply_config_override(c, "nope=1"); }, Error);

@@ -50,6 +50,7 @@ ParticleFilter::ParticleFilter(const MclConfig& config, const RangeTableView& ta
   const auto cap = std::size_t(capacity_);
   for (auto* v : {&x_, &y_, &t_, &w_, &logw_, &loglik_, &x2_, &y2_, &t2_, &cdf_}) v->resize(cap);
   pick_.resize(cap);
+  injected_flag_.assign(cap, 0);
   particle_bin_.resize(cap);
   parent_.resize(cap);
   bin_ix_.resize(cap);
@@ -89,6 +90,7 @@ void ParticleFilter::init_global() {
   initialised_ = true;
   have_odometry_ = false;
   w_slow_ = w_fast_ = 0.0;
+  std::fill(injected_flag_.begin(), injected_flag_.end(), std::uint8_t{0});
   compute_estimate();
 }
 
@@ -117,6 +119,7 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
   initialised_ = true;
   have_odometry_ = false;
   w_slow_ = w_fast_ = 0.0;
+  std::fill(injected_flag_.begin(), injected_flag_.end(), std::uint8_t{0});
   compute_estimate();
 }
 
@@ -135,6 +138,7 @@ void ParticleFilter::set_particles(std::span<const Pose2> poses, std::span<const
     s += w_[std::size_t(i)];
   }
   if (!(s > 0)) fail("mcl: weights sum to ", s);
+  std::fill(injected_flag_.begin(), injected_flag_.end(), std::uint8_t{0});
   for (int i = 0; i < n_; ++i) w_[std::size_t(i)] /= s;
   initialised_ = true;
   compute_estimate();
@@ -199,6 +203,7 @@ void ParticleFilter::weigh_beam_model(const T* ranges) {
     // sensor exactly on a cell edge.
     const double fc = std::floor((lx - ox) / res), fr = std::floor((ly - oy) / res);
     double l = outside;
+    ++outside_count_;  // undone below when the sensor is in free space
     if (fr >= 0 && fr < rows && fc >= 0 && fc < cols) {
       const std::size_t cell = std::size_t(fr) * std::size_t(cols) + std::size_t(fc);
       if (table_.cast_mask[cell]) {
@@ -215,6 +220,7 @@ void ParticleFilter::weigh_beam_model(const T* ranges) {
           sum += columns[j][r];
         }
         l = double(sum);
+        --outside_count_;
       }
     }
     loglik_[pi] = l;
@@ -229,10 +235,20 @@ void ParticleFilter::weigh_likelihood_field() {
   const double mx = config_.sensor.mount_x_m, my = config_.sensor.mount_y_m;
   const int nb = beams_.count;
   const float out = field_->log_p_outside();
+  const double outside = nb * (double(out) - kOutsidePenaltyPerBeam);
   for (int i = 0; i < n_; ++i) {
     const auto pi = std::size_t(i);
     const double c = std::cos(t_[pi]), s = std::sin(t_[pi]);
     const double lx = x_[pi] + c * mx - s * my, ly = y_[pi] + s * mx + c * my;
+    {
+      const double fc = std::floor((lx - ox) / g.resolution_m()), fr = std::floor((ly - oy) / g.resolution_m());
+      if (!(fr >= 0 && fr < rows && fc >= 0 && fc < cols) ||
+          !table_.cast_mask[std::size_t(fr) * std::size_t(cols) + std::size_t(fc)]) {
+        ++outside_count_;
+        loglik_[pi] = outside;
+        continue;
+      }
+    }
     float sum = 0.0f;
     for (int j = 0; j < nb; ++j) {
       const double bx = beam_ex_[std::size_t(j)], by = beam_ey_[std::size_t(j)];
@@ -262,6 +278,7 @@ void ParticleFilter::correct(const ScanView& scan) {
     beam_ex_[k] = beams_.is_max[k] ? 0.0 : z * std::cos(beams_.bearing_rad[k]);
     beam_ey_[k] = beams_.is_max[k] ? 0.0 : z * std::sin(beams_.bearing_rad[k]);
   }
+  outside_count_ = 0;
   if (field_) {
     weigh_likelihood_field();
   } else if (table_.u16) {
@@ -272,11 +289,24 @@ void ParticleFilter::correct(const ScanView& scan) {
   // Augmented MCL (Table 8.3): w_avg is the mean measurement likelihood. It is taken per beam
   // (the geometric mean over the beams, exp(log p / K)) so that it stays in floating range for
   // any K and means the same for 36 or 360 beams.
+  // Particles injected at the last resampling are left out: they are random poses that fit
+  // badly by design, and counting them pulls w_avg down by the injected share, which raises
+  // the injection rate, which pulls w_avg down further (the feedback that makes ROS AMCL
+  // reset both averages after every injection).
   double w_avg = 0;
-  for (int i = 0; i < n_; ++i) w_avg += std::exp(loglik_[std::size_t(i)] / nb);
-  w_avg /= n_;
+  int counted = 0;
+  for (int i = 0; i < n_; ++i) {
+    if (injected_flag_[std::size_t(i)]) continue;
+    w_avg += std::exp(loglik_[std::size_t(i)] / nb);
+    ++counted;
+  }
+  if (counted == 0) {
+    for (int i = 0; i < n_; ++i) w_avg += std::exp(loglik_[std::size_t(i)] / nb);
+    counted = n_;
+  }
+  w_avg /= counted;
   last_w_avg_ = w_avg;
-  if (config_.recovery.alpha_fast > 0) {
+  {
     if (w_slow_ == 0.0) {
       // Both averages start at the first measurement, not at 0 (Table 8.3 leaves this open;
       // starting at 0 makes w_fast / w_slow = alpha_fast / alpha_slow for the first hundreds
@@ -418,7 +448,10 @@ void ParticleFilter::compute_estimate() {
 }
 
 bool ParticleFilter::resample_if_needed() {
-  if (estimate_.n_eff >= config_.resampling.neff_fraction * n_) return false;
+  // Also when most sensors sit in walls or off the map: those particles all score the same
+  // penalty, so N_eff stays high although the cloud has left the free space.
+  if (estimate_.n_eff >= config_.resampling.neff_fraction * n_ && 2 * outside_count_ <= n_)
+    return false;
   resample();
   return true;
 }
@@ -477,7 +510,8 @@ void ParticleFilter::resample() {
     }
   }
   // Augmented MCL: each slot is a random free pose with probability max(0, 1 - w_fast/w_slow).
-  const double p_inject = w_slow_ > 0 ? std::max(0.0, 1.0 - w_fast_ / w_slow_) : 0.0;
+  const double p_inject =
+      config_.recovery.inject && w_slow_ > 0 ? std::max(0.0, 1.0 - w_fast_ / w_slow_) : 0.0;
   int n_random = 0;
   if (p_inject > 0)
     for (int m = 0; m < n_out; ++m) n_random += rng_.uniform() < p_inject ? 1 : 0;
@@ -494,12 +528,14 @@ void ParticleFilter::resample() {
     x2_[std::size_t(m)] = x_[i];
     y2_[std::size_t(m)] = y_[i];
     t2_[std::size_t(m)] = t_[i];
+    injected_flag_[std::size_t(m)] = 0;
   }
   for (int m = n_keep; m < n_out; ++m) {
     const Pose2 p = random_free_pose();
     x2_[std::size_t(m)] = p.x;
     y2_[std::size_t(m)] = p.y;
     t2_[std::size_t(m)] = p.theta;
+    injected_flag_[std::size_t(m)] = 1;
   }
   std::swap(x_, x2_);
   std::swap(y_, y2_);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 #include "filter_fixture.hpp"
@@ -25,7 +26,7 @@ struct RunResult {
 // Drives the room with odometry = truth increments perturbed by the motion model (alpha 0.01),
 // 360-beam scans with 2 cm noise, and returns the final error.
 RunResult drive(ParticleFilter& f, const std::vector<Pose2>& truth, const Pose2& mount = {},
-                std::uint64_t seed = 99, std::size_t kidnap_at = 0, Pose2 kidnap_to = {}) {
+                std::uint64_t seed = 99, std::size_t kidnap_at = 0, std::size_t kidnap_skip = 0) {
   const auto& w = room_world();
   Rng rng(seed);
   MotionConfig mc;
@@ -35,9 +36,10 @@ RunResult drive(ParticleFilter& f, const std::vector<Pose2>& truth, const Pose2&
   RunResult r;
   std::vector<Pose2> path = truth;
   if (kidnap_at > 0) {
-    // After kidnap_at the robot is carried to kidnap_to and then drives the same increments.
-    for (std::size_t i = kidnap_at; i < path.size(); ++i)
-      path[i] = kidnap_to.compose(truth[kidnap_at].between(truth[i]));
+    // At kidnap_at the robot is carried kidnap_skip poses ahead along its route (odometry sees
+    // nothing) and drives on from there.
+    path.resize(truth.size() - kidnap_skip);
+    for (std::size_t i = kidnap_at; i < path.size(); ++i) path[i] = truth[i + kidnap_skip];
   }
   for (std::size_t i = 0; i < path.size(); ++i) {
     if (i > 0) {
@@ -50,6 +52,10 @@ RunResult drive(ParticleFilter& f, const std::vector<Pose2>& truth, const Pose2&
     const auto ranges = simulate_scan(w.grid, path[i], mount, 360, 0.0, kDeg, 12.0, 0.02, rng);
     f.update(odom, ScanView{0.0, kDeg, ranges});
     r.estimates.push_back(f.estimate().pose);
+    if (std::getenv("FLOORCAST_DEBUG_DRIVE"))
+      std::printf("%zu err %.2f lost %.2f inj %d n %d neff %.0f\n", i,
+                  std::hypot(f.estimate().pose.x - path[i].x, f.estimate().pose.y - path[i].y),
+                  f.estimate().lost, f.injected_last_resample(), f.size(), f.estimate().n_eff);
   }
   const Pose2 e = f.estimate().pose;
   r.pos_err = std::hypot(e.x - path.back().x, e.y - path.back().y);
@@ -155,7 +161,7 @@ TEST(ParticleFilter, SymmetricMapKeepsTwoModes) {
   const testing::InMemoryTable t(g, 360, 12.0);
   MclConfig c = base_config();
   c.particles.count = 4000;
-  c.recovery.alpha_slow = c.recovery.alpha_fast = 0;
+  c.recovery.inject = false;
   ParticleFilter f(c, t.view);
   Rng rng(3);
   const Pose2 truth{3.0, 2.0, 0.3};
@@ -200,10 +206,12 @@ TEST(ParticleFilter, RecoversFromAKidnapping) {
   c.particles.count = 2000;
   ParticleFilter f(c, room_world().table.view);
   init_near(f, truth[0]);
-  const std::size_t kidnap = truth.size() / 3;
-  const Pose2 to{-1.0 + 7.5, -2.0 + 6.5, -2.0};
-  std::vector<double> lost;
-  const auto r = drive(f, truth, {}, 5, kidnap, to);
+  // Two laps; carried a quarter lap ahead (round a corner: another wall, another heading)
+  // after a third of the first lap.
+  const std::size_t lap = truth.size() / 2;
+  const auto r = drive(f, truth, {}, 5, lap / 3, lap / 4);
+  EXPECT_GT(std::hypot(truth[lap / 3].x - truth[lap / 3 + lap / 4].x,
+                       truth[lap / 3].y - truth[lap / 3 + lap / 4].y), 2.0);
   EXPECT_LT(r.pos_err, 0.15);
   EXPECT_LT(r.heading_err, 5 * kDeg);
 }

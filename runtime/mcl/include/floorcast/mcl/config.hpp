@@ -76,10 +76,11 @@ struct ResamplingConfig {
 };
 
 struct RecoveryConfig {
-  // Augmented MCL (Thrun et al. 2005, p. 258): 0 <= alpha_slow << alpha_fast. Both 0 disables
-  // injection (the "lost" value is then still published, as 0).
+  // Augmented MCL (Thrun et al. 2005, p. 258): 0 < alpha_slow << alpha_fast <= 1. The averages
+  // always run (they give the published "lost" value); inject = false only stops the injection.
   double alpha_slow = 0.001;
   double alpha_fast = 0.1;
+  bool inject = true;
 };
 
 struct GatingConfig {

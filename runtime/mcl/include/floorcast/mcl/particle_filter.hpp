@@ -103,6 +103,7 @@ class ParticleFilter {
   std::vector<double> x_, y_, t_, w_, logw_, loglik_;
   std::vector<double> x2_, y2_, t2_, cdf_;
   std::vector<int> pick_;
+  std::vector<std::uint8_t> injected_flag_;  // 1: injected at the last resampling
   std::vector<std::uint32_t> free_cells_;
   SelectedBeams beams_;
   std::vector<int> beam_col_;          // likelihood table column per selected beam
@@ -124,6 +125,7 @@ class ParticleFilter {
   Pose2 updated_pose_;  // the estimate at the last update, which gated scans propagate
   long sensor_updates_ = 0;
   int injected_ = 0;
+  int outside_count_ = 0;  // particles whose sensor was outside free space at the last correct()
   Estimate estimate_;
 };
 

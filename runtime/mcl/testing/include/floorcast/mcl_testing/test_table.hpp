@@ -116,15 +116,17 @@ struct InMemoryTable {
   std::vector<std::uint8_t> mask;
   RangeTableView view;
 
+  // cast: the cells to cast from (default: every non-occupied cell).
   InMemoryTable(const SyntheticGrid& g, int angle_count, double max_range_m,
-                double range_scale_m = 0.001, bool as_u8 = false) {
+                double range_scale_m = 0.001, bool as_u8 = false,
+                const std::vector<std::uint8_t>* cast = nullptr) {
     const std::size_t cells = g.geometry.cell_count();
     mask.assign(cells, 0);
     if (as_u8) u8_ranges.assign(cells * std::size_t(angle_count), 0);
     else ranges.assign(cells * std::size_t(angle_count), 0);
     const AngleBins bins(angle_count);
     for (std::size_t i = 0; i < cells; ++i) {
-      if (g.occupied[i]) continue;
+      if (cast ? !(*cast)[i] : g.occupied[i] != 0) continue;
       mask[i] = 1;
       const Vec2 c = g.geometry.cell_center(g.geometry.cell_at(i));
       for (int k = 0; k < angle_count; ++k) {

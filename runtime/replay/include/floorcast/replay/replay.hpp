@@ -1,0 +1,57 @@
+#pragma once
+// Replaying a log through the filter (`floorcast replay`), and learning the sensor model from
+// scans at known poses (`floorcast calibrate-sensor`). Library functions, so that tests run
+// exactly what the command runs.
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/logs/log.hpp"
+#include "floorcast/logs/track.hpp"
+#include "floorcast/mcl/beam_model.hpp"
+#include "floorcast/mcl/config.hpp"
+#include "floorcast/mcl/range_table.hpp"
+
+namespace floorcast::replay {
+
+// The filter's view of a mapped ray table (no copy: the table must outlive the view).
+mcl::RangeTableView view_of(const RayTable& table);
+
+enum class OdometrySource {
+  Log,        // the log's odometry (CARMEN: the scan's odom pose; floorcast: ODOM interpolated)
+  Reference,  // increments of the reference poses, perturbed by the motion model's noise
+};
+
+struct ReplayOptions {
+  mcl::MclConfig config;
+  bool global = false;                 // uniform over free cells, else initial (or the first
+  std::optional<Pose2> initial;        // scan's reference pose when initial is unset)
+  Eigen::Vector3d initial_sigma{0.1, 0.1, 0.05};  // m, m, rad
+  OdometrySource odometry = OdometrySource::Log;
+  mcl::MotionConfig odometry_noise;    // for OdometrySource::Reference (alphas, noise kind)
+  std::uint64_t odometry_seed = 7;
+  std::size_t first_scan = 0;          // replay scans [first_scan, first_scan + max_scans)
+  std::size_t max_scans = 0;           // 0: to the end
+};
+
+struct ReplayResult {
+  std::vector<logs::TrackRow> track;  // one row per scan
+  std::vector<double> lost;           // the filter's health per row
+  std::size_t updates = 0;            // scans that passed the gate
+  double mean_update_us = 0.0;        // wall time of the updates that ran
+};
+
+ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
+                        const ReplayOptions& options);
+
+// The reference poses of the log's scans as a track.
+std::vector<logs::TrackRow> reference_track(const logs::Log& log);
+
+// learn_intrinsic_parameters over every reading of every `stride`-th scan with a reference
+// pose; z* from the table at the LIDAR's cell and nearest bin (mounting offset applied).
+mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const mcl::RangeTableView& table,
+                                        const mcl::SensorConfig& initial, std::size_t stride = 1);
+
+}  // namespace floorcast::replay

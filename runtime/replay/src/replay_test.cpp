@@ -1,0 +1,132 @@
+#include "floorcast/replay/replay.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "floorcast/core/error.hpp"
+#include "floorcast/mcl/rng.hpp"
+#include "floorcast/testing/testing.hpp"
+#include "table_file.hpp"
+
+namespace floorcast::replay {
+namespace {
+
+using mcl::testing::InMemoryTable;
+using mcl::testing::SyntheticGrid;
+
+SyntheticGrid small_room() {
+  SyntheticGrid g(50, 70, 0.1, {2.0, -1.0});
+  g.border();
+  g.box(10, 20, 20, 28);
+  g.box(35, 50, 44, 55);
+  return g;
+}
+
+// A drive around the room as a floorcast log: odometry = truth with a constant offset frame,
+// scans with reference poses.
+logs::Log drive_log(const SyntheticGrid& g) {
+  logs::Log log;
+  log.format = "floorcast";
+  mcl::Rng rng(3);
+  const Pose2 odom_frame{10, -4, 1.0};
+  Pose2 p{2.0 + 1.0, -1.0 + 1.0, 0.0};
+  double t = 0;
+  for (int i = 0; i < 60; ++i) {
+    if (i % 15 == 0 && i > 0) {
+      for (int k = 0; k < 5; ++k) {  // turn left 90 degrees in place
+        p.theta = wrap_angle(p.theta + std::numbers::pi / 10);
+        t += 0.2;
+        log.odometry.push_back({t, odom_frame.compose(p), 0, 0});
+      }
+    }
+    p.x += 0.2 * std::cos(p.theta);
+    p.y += 0.2 * std::sin(p.theta);
+    t += 0.2;
+    log.odometry.push_back({t, odom_frame.compose(p), 0.2, 0});
+    logs::ScanRecord s;
+    s.t = t;
+    s.angle_min_rad = -std::numbers::pi;
+    s.angle_increment_rad = std::numbers::pi / 180;
+    s.ranges = mcl::testing::simulate_scan(g, p, {}, 360, s.angle_min_rad, s.angle_increment_rad, 12.0, 0.02, rng);
+    s.reference = p;
+    log.scans.push_back(s);
+  }
+  return log;
+}
+
+TEST(Replay, TracksASyntheticLogThroughTheMappedTable) {
+  const SyntheticGrid g = small_room();
+  const InMemoryTable t(g, 360, 12.0, 0.001);
+  floorcast::testing::TempDir dir;
+  testing::write_table_file(dir / "rays.h5", t);
+  const RayTable table = RayTable::open(dir / "rays.h5");
+  const auto view = view_of(table);
+  EXPECT_EQ(view.geometry, g.geometry);
+  EXPECT_EQ(view.raw(123, 45), t.view.raw(123, 45));
+
+  // The floorcast log goes through its file format too.
+  const logs::Log original = drive_log(g);
+  logs::write_floorcast_log_file(dir / "drive.log", original);
+  const logs::Log log = logs::read_log_file(dir / "drive.log");
+  ReplayOptions o;
+  o.config.gating.min_distance_m = 0.0;
+  const auto res = replay_log(log, view, o);
+  ASSERT_EQ(res.track.size(), log.scans.size());
+  EXPECT_EQ(res.updates, log.scans.size());
+  const auto ref = reference_track(log);
+  const auto e = logs::evaluate_track(res.track, ref);
+  EXPECT_TRUE(e.converged);
+  EXPECT_LT(e.position_rmse_m, 0.05);
+  EXPECT_LT(e.heading_rmse_rad, 2 * std::numbers::pi / 180);
+
+  // Odometry rebuilt from the reference increments with noise, and a global start.
+  o.odometry = OdometrySource::Reference;
+  o.global = true;
+  o.config.particles.count = 5000;
+  const auto res2 = replay_log(log, view, o);
+  const auto e2 = logs::evaluate_track(res2.track, ref);
+  EXPECT_TRUE(e2.converged);
+  EXPECT_LT(e2.rows_to_converge, 15u);
+  EXPECT_LT(e2.position_rmse_m, 0.08);
+}
+
+TEST(Replay, RefusesWhatItCannotReplay) {
+  const SyntheticGrid g = small_room();
+  const InMemoryTable t(g, 360, 12.0, 0.001);
+  EXPECT_THROW(replay_log(logs::Log{}, t.view, ReplayOptions{}), Error);
+  logs::Log log = drive_log(g);
+  for (auto& s : log.scans) s.reference.reset();
+  EXPECT_THROW(replay_log(log, t.view, ReplayOptions{}), Error);  // no initial pose
+  ReplayOptions o;
+  o.odometry = OdometrySource::Reference;
+  o.global = true;
+  EXPECT_THROW(replay_log(log, t.view, o), Error);  // no reference to rebuild odometry from
+}
+
+// calibrate-sensor on scans simulated with 3 cm noise and 10 % random readings.
+TEST(Replay, CalibratesTheSensorModel) {
+  const SyntheticGrid g = small_room();
+  const InMemoryTable t(g, 360, 12.0, 0.001);
+  logs::Log log = drive_log(g);
+  mcl::Rng rng(5);
+  for (auto& s : log.scans) {
+    s.ranges = mcl::testing::simulate_scan(g, *s.reference, {}, 360, s.angle_min_rad, s.angle_increment_rad, 12.0, 0.03, rng);
+    for (auto& r : s.ranges)
+      if (rng.uniform() < 0.1) r = float(rng.uniform(0.0, 12.0));
+  }
+  mcl::SensorConfig start;
+  const auto res = calibrate_sensor(log, t.view, start);
+  EXPECT_GT(res.readings, 10000u);
+  // The table's ranges start at cell centres (up to 7 cm from the true sensor at 10 cm), so the
+  // learnt sigma_hit is the sensor noise plus that quantisation.
+  EXPECT_GT(res.sensor.sigma_hit_m, 0.03);
+  EXPECT_LT(res.sensor.sigma_hit_m, 0.1);
+  EXPECT_NEAR(res.sensor.z_rand, 0.1, 0.04);
+  EXPECT_GT(res.sensor.z_hit, 0.8);
+  EXPECT_EQ(res.sensor.z_max, 0.0);
+}
+
+}  // namespace
+}  // namespace floorcast::replay
