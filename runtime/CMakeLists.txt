@@ -6,3 +6,9 @@ foreach(part logs replay app)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# `map-tools from-log` (map-tools/src/from_log_command.cpp, compiled into map-tools when present)
+# calls the renderer in floorcast::logs.
+if(TARGET map-tools AND EXISTS ${PROJECT_SOURCE_DIR}/map-tools/src/from_log_command.cpp)
+  target_link_libraries(map-tools PRIVATE floorcast::logs)
+endif()

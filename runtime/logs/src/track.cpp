@@ -50,8 +50,6 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name) {
         fail(name, ":", n, ": expected four numbers t,x,y,theta, got '", line, "'");
       p = q + 1;
     }
-    if (!rows.empty() && v[0] < rows.back().t)
-      fail(name, ":", n, ": time ", v[0], " goes backwards (previous row ", rows.back().t, ")");
     rows.push_back({v[0], {v[1], v[2], v[3]}});
   }
   return rows;
@@ -62,8 +60,12 @@ std::vector<TrackRow> read_track_file(const std::filesystem::path& path) {
   return read_track(in, path.string());
 }
 
-EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<TrackRow>& ref,
+EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<TrackRow>& ref_in,
                           const EvalOptions& o) {
+  // Real logs are not always in time order (the Intel log's scan timestamps step back five
+  // times): match against the reference sorted by time.
+  std::vector<TrackRow> ref = ref_in;
+  std::stable_sort(ref.begin(), ref.end(), [](const TrackRow& a, const TrackRow& b) { return a.t < b.t; });
   EvalResult r;
   r.rows = track.size();
   struct Err {

@@ -27,7 +27,6 @@ TEST(Track, RoundTripsAndRefusesBadRows) {
   bad("x,y\n");
   bad("t,x,y,theta\n1,2,3\n");
   bad("t,x,y,theta\n1,2,3,4,5\n");
-  bad("t,x,y,theta\n2,0,0,0\n1,0,0,0\n");
   bad("t,x,y,theta\n1,nan,0,0\n");
 }
 

@@ -19,10 +19,13 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // resampling without making the weights non-finite.
 constexpr double kOutsidePenaltyPerBeam = 10.0;
 
+// theta in [0, 2 pi); particles' headings are already in [-pi, pi), so no fmod in the hot loop.
 double heading01(double theta) {
+  if (theta >= 0 && theta < kTwoPi) return theta;
+  if (theta < 0 && theta >= -kTwoPi) return theta + kTwoPi >= kTwoPi ? 0.0 : theta + kTwoPi;
   double t = std::fmod(theta, kTwoPi);
   if (t < 0) t += kTwoPi;
-  return t;
+  return t >= kTwoPi ? 0.0 : t;
 }
 
 int find_root(std::vector<int>& parent, int i) {
@@ -90,6 +93,7 @@ void ParticleFilter::init_global() {
   initialised_ = true;
   have_odometry_ = false;
   w_slow_ = w_fast_ = 0.0;
+  uniform_weights_ = true;
   std::fill(injected_flag_.begin(), injected_flag_.end(), std::uint8_t{0});
   compute_estimate();
 }
@@ -119,6 +123,7 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
   initialised_ = true;
   have_odometry_ = false;
   w_slow_ = w_fast_ = 0.0;
+  uniform_weights_ = true;
   std::fill(injected_flag_.begin(), injected_flag_.end(), std::uint8_t{0});
   compute_estimate();
 }
@@ -138,6 +143,7 @@ void ParticleFilter::set_particles(std::span<const Pose2> poses, std::span<const
     s += w_[std::size_t(i)];
   }
   if (!(s > 0)) fail("mcl: weights sum to ", s);
+  uniform_weights_ = false;
   std::fill(injected_flag_.begin(), injected_flag_.end(), std::uint8_t{0});
   for (int i = 0; i < n_; ++i) w_[std::size_t(i)] /= s;
   initialised_ = true;
@@ -188,6 +194,7 @@ void ParticleFilter::weigh_beam_model(const T* ranges) {
   const double ox = g.origin_m().x, oy = g.origin_m().y;
   const int rows = g.rows(), cols = g.cols();
   const double mx = config_.sensor.mount_x_m, my = config_.sensor.mount_y_m;
+  const bool mounted = mx != 0.0 || my != 0.0;  // no sine and cosine per particle otherwise
   const int nb = beams_.count;
   const int shift = lut_.shift();
   const std::uint32_t last_row = std::uint32_t(lut_.rows() - 1);
@@ -197,8 +204,12 @@ void ParticleFilter::weigh_beam_model(const T* ranges) {
   const double* bins = beam_bins_.data();
   for (int i = 0; i < n_; ++i) {
     const auto pi = std::size_t(i);
-    const double c = std::cos(t_[pi]), s = std::sin(t_[pi]);
-    const double lx = x_[pi] + c * mx - s * my, ly = y_[pi] + s * mx + c * my;
+    double lx = x_[pi], ly = y_[pi];
+    if (mounted) {
+      const double c = std::cos(t_[pi]), s = std::sin(t_[pi]);
+      lx += c * mx - s * my;
+      ly += s * mx + c * my;
+    }
     // Divisions, not multiplications by 1/res: the same cell as GridGeometry::cell_of for a
     // sensor exactly on a cell edge.
     const double fc = std::floor((lx - ox) / res), fr = std::floor((ly - oy) / res);
@@ -318,11 +329,16 @@ void ParticleFilter::correct(const ScanView& scan) {
     }
   }
   const double exponent = config_.sensor.likelihood_exponent;
-  for (int i = 0; i < n_; ++i) {
-    const auto k = std::size_t(i);
-    logw_[k] = std::log(w_[k]) + exponent * loglik_[k];
+  if (uniform_weights_) {  // after resampling: log w is the same constant for all, drop it
+    for (int i = 0; i < n_; ++i) logw_[std::size_t(i)] = exponent * loglik_[std::size_t(i)];
+  } else {
+    for (int i = 0; i < n_; ++i) {
+      const auto k = std::size_t(i);
+      logw_[k] = std::log(w_[k]) + exponent * loglik_[k];
+    }
   }
   normalise_from_log();
+  uniform_weights_ = false;
 }
 
 void ParticleFilter::normalise_from_log() {
@@ -406,16 +422,17 @@ void ParticleFilter::compute_estimate() {
     const auto r = std::size_t(find_root(parent_, particle_bin_[k]));
     particle_bin_[k] = int(r);
     const double w = w_[k];
+    const double sn = std::sin(t_[k]), cs = std::cos(t_[k]);
     acc_w_[r] += w;
     acc_x_[r] += w * x_[k];
     acc_y_[r] += w * y_[k];
-    acc_s_[r] += w * std::sin(t_[k]);
-    acc_c_[r] += w * std::cos(t_[k]);
+    acc_s_[r] += w * sn;
+    acc_c_[r] += w * cs;
     tw += w;
     tx += w * x_[k];
     ty += w * y_[k];
-    ts += w * std::sin(t_[k]);
-    tc += w * std::cos(t_[k]);
+    ts += w * sn;
+    tc += w * cs;
   }
   int best = -1, clusters = 0;
   for (int b = 0; b < nbins; ++b)
@@ -542,6 +559,7 @@ void ParticleFilter::resample() {
   std::swap(t_, t2_);
   n_ = n_out;
   for (int m = 0; m < n_; ++m) w_[std::size_t(m)] = 1.0 / n_;
+  uniform_weights_ = true;
   // The averages are not reset after injecting (ROS AMCL resets both to 0, which silences
   // recovery for about 1 / alpha_slow updates): injection goes on while the scans fit worse
   // than they used to, as Table 8.3 has it.

@@ -64,7 +64,8 @@ ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
         // The reference increment applied to the synthetic odometry frame, then perturbed.
         const Pose2 ideal_step = previous_reference->between(*s.reference);
         const Pose2 ideal = synthetic.compose(ideal_step);
-        const auto u2 = mcl::OdometryDelta::between(synthetic, ideal, 0.0);
+        const auto u2 = mcl::OdometryDelta::between(synthetic, ideal,
+                                                    o.odometry_noise.min_translation_for_heading_m);
         synthetic = noise.sample(synthetic, u2, noise.noise_for(u2), noise_rng);
       }
       previous_reference = s.reference;

@@ -41,8 +41,15 @@ class MotionModel {
     const double tr = u.trans - draw(n.trans_sd, rng);
     const double r2 = u.rot2 - draw(n.rot2_sd, rng);
     const double heading = x.theta + r1;
-    return {x.x + tr * std::cos(heading), x.y + tr * std::sin(heading),
-            wrap_angle(heading + r2)};
+    return {x.x + tr * std::cos(heading), x.y + tr * std::sin(heading), wrap_near(heading + r2)};
+  }
+
+  // wrap_angle without fmod for the common case of an angle within one turn of [-pi, pi).
+  static double wrap_near(double a) {
+    constexpr double kPi = 3.14159265358979323846, kTwoPi = 2 * kPi;
+    if (a >= kPi) a -= kTwoPi;
+    else if (a < -kPi) a += kTwoPi;
+    return (a >= -kPi && a < kPi) ? a : wrap_angle(a);
   }
 
   // Zero-mean noise with standard deviation sd: Gaussian, or the triangular distribution of

@@ -125,7 +125,8 @@ class ParticleFilter {
   Pose2 updated_pose_;  // the estimate at the last update, which gated scans propagate
   long sensor_updates_ = 0;
   int injected_ = 0;
-  int outside_count_ = 0;  // particles whose sensor was outside free space at the last correct()
+  int outside_count_ = 0;
+  bool uniform_weights_ = false;  // all weights 1/n (just resampled): log w needs no log()  // particles whose sensor was outside free space at the last correct()
   Estimate estimate_;
 };
 

@@ -1,0 +1,64 @@
+// BM_MclUpdate/particles/beams: one full update (motion + beam model + estimate + resampling,
+// which is forced every update: neff_fraction = 1) on one thread.
+// Scenario: a 10 m x 8 m room at 5 cm (200 x 160 cells), 360 angle bins, uint16 at 1 mm
+// (23 MB table), 360-reading scans at 2 cm noise; the cloud starts as N(truth, 0.2 m, 0.1 rad)
+// and follows a drive round the room.
+#include <benchmark/benchmark.h>
+
+#include <numbers>
+
+#include "filter_fixture.hpp"
+
+namespace floorcast::mcl {
+namespace {
+
+struct BenchWorld {
+  testing::SyntheticGrid grid = testing::room_grid(0.05);
+  testing::InMemoryTable table{grid, 360, 12.0};
+  std::vector<Pose2> path = testing::room_drive({-1.0, -2.0}, 1);
+  std::vector<std::vector<float>> scans;
+  BenchWorld() {
+    Rng rng(1);
+    for (const auto& p : path)
+      scans.push_back(testing::simulate_scan(grid, p, {}, 360, 0.0, std::numbers::pi / 180, 12.0, 0.02, rng));
+  }
+};
+
+const BenchWorld& world() {
+  static const BenchWorld* w = new BenchWorld();
+  return *w;
+}
+
+void run(benchmark::State& state, const char* model) {
+  const auto& w = world();
+  MclConfig c;
+  c.particles.count = int(state.range(0));
+  c.sensor.beams = int(state.range(1));
+  apply_config_override(c, std::string("sensor.model=") + model);
+  c.gating.min_distance_m = 0;
+  c.gating.min_angle_rad = 0;
+  c.resampling.neff_fraction = 1.0;
+  c.recovery.inject = false;
+  ParticleFilter f(c, w.table.view);
+  f.init_gaussian(w.path[0], Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    f.update(w.path[i], ScanView{0.0, std::numbers::pi / 180, w.scans[i]});
+    benchmark::DoNotOptimize(f.estimate());
+    if (++i == w.path.size()) i = 0;
+  }
+  state.counters["particles"] = f.size();
+}
+
+void BM_MclUpdate(benchmark::State& state) { run(state, "beam"); }
+void BM_MclUpdateLikelihoodField(benchmark::State& state) { run(state, "likelihood_field"); }
+
+BENCHMARK(BM_MclUpdate)->Args({500, 36})->Args({10000, 360})->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_MclUpdateLikelihoodField)->Args({500, 36})->Args({10000, 360})
+    ->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
+}  // namespace floorcast::mcl
+
+BENCHMARK_MAIN();
