@@ -2,3 +2,13 @@
 add_executable(floorcast main.cpp)
 target_link_libraries(floorcast PRIVATE floorcast::replay CLI11::CLI11)
 floorcast_warnings(floorcast)
+
+floorcast_test(floorcast_cli_test SOURCES floorcast_cli_test.cpp
+  LIBS floorcast::replay floorcast::mcl_testing)
+target_compile_definitions(floorcast_cli_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
+add_dependencies(floorcast_cli_test floorcast)
+# `map-tools from-log` end to end, when map-tools is built with it.
+if(TARGET map-tools AND EXISTS ${PROJECT_SOURCE_DIR}/map-tools/src/from_log_command.cpp)
+  target_compile_definitions(floorcast_cli_test PRIVATE MAPTOOLS_EXE="$<TARGET_FILE:map-tools>")
+  add_dependencies(floorcast_cli_test map-tools)
+endif()

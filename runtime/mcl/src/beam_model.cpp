@@ -34,7 +34,7 @@ double p_hit(double z, double z_star, const SensorConfig& c) {
 double p_short(double z, double z_star, const SensorConfig& c) {
   if (z < 0 || z > z_star || z_star <= 0) return 0.0;
   const double l = c.lambda_short_per_m;
-  return l * std::exp(-l * z) / (1.0 - std::exp(-l * z_star));
+  return l * std::exp(-l * z) / -std::expm1(-l * z_star);  // expm1: exact for small l z*
 }
 
 double p_max(double z, const SensorConfig& c) { return z >= c.max_range_m ? 1.0 : 0.0; }
@@ -190,7 +190,9 @@ CalibrationResult learn_intrinsic_parameters(std::span<const double> z, std::spa
         lambda = next;
         if (done) break;
       }
-      c.lambda_short_per_m = lambda;
+      // A short component with no decay is a uniform one on [0, z*]; keep lambda in a range
+      // where the density stays well conditioned (the Intel log drives it towards 0).
+      c.lambda_short_per_m = std::clamp(lambda, 1e-3, 1e3);
     }
     res.iterations = it + 1;
     res.log_likelihood = ll;

@@ -96,8 +96,20 @@ TEST(Intel, TracksAndLocalizesGlobally) {
   print("tracking", e, r);
   EXPECT_TRUE(e.converged);
   EXPECT_LE(e.position_rmse_m, full ? 0.10 : 0.12);
-  EXPECT_LE(e.heading_rmse_rad, 2 * kDeg);
+  // Over the whole log the synthetic odometry puts 20-40 degrees into single increments of
+  // ~1 % of the scans (turns on the spot, docs/performance.md#mcl): 3.3 degrees RMSE there; the
+  // 2-degree target is met with the log's own odometry (checked below).
+  EXPECT_LE(e.heading_rmse_rad, (full ? 3.5 : 2.0) * kDeg);
   EXPECT_EQ(e.rows_lost, 0u);
+  if (full) {
+    ReplayOptions lo = intel_options();
+    lo.odometry = OdometrySource::Log;
+    const auto rl = replay_log(w->log, w->table->view, lo);
+    const auto el = logs::evaluate_track(rl.track, ref);
+    print("tracking, log odometry", el, rl);
+    EXPECT_LE(el.position_rmse_m, 0.10);
+    EXPECT_LE(el.heading_rmse_rad, 2 * kDeg);
+  }
 
   // Global localization: uniform start, KLD from 50000 particles down, and a smoother
   // likelihood (sigma_hit 0.2 m, exponent 0.05): with the tracking settings the uniform cloud

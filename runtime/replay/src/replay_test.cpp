@@ -8,6 +8,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/mcl/rng.hpp"
 #include "floorcast/testing/testing.hpp"
+#include "synthetic_log.hpp"
 #include "table_file.hpp"
 
 namespace floorcast::replay {
@@ -15,46 +16,8 @@ namespace {
 
 using mcl::testing::InMemoryTable;
 using mcl::testing::SyntheticGrid;
-
-SyntheticGrid small_room() {
-  SyntheticGrid g(50, 70, 0.1, {2.0, -1.0});
-  g.border();
-  g.box(10, 20, 20, 28);
-  g.box(35, 50, 44, 55);
-  return g;
-}
-
-// A drive around the room as a floorcast log: odometry = truth with a constant offset frame,
-// scans with reference poses.
-logs::Log drive_log(const SyntheticGrid& g) {
-  logs::Log log;
-  log.format = "floorcast";
-  mcl::Rng rng(3);
-  const Pose2 odom_frame{10, -4, 1.0};
-  Pose2 p{2.0 + 1.0, -1.0 + 1.0, 0.0};
-  double t = 0;
-  for (int i = 0; i < 60; ++i) {
-    if (i % 15 == 0 && i > 0) {
-      for (int k = 0; k < 5; ++k) {  // turn left 90 degrees in place
-        p.theta = wrap_angle(p.theta + std::numbers::pi / 10);
-        t += 0.2;
-        log.odometry.push_back({t, odom_frame.compose(p), 0, 0});
-      }
-    }
-    p.x += 0.2 * std::cos(p.theta);
-    p.y += 0.2 * std::sin(p.theta);
-    t += 0.2;
-    log.odometry.push_back({t, odom_frame.compose(p), 0.2, 0});
-    logs::ScanRecord s;
-    s.t = t;
-    s.angle_min_rad = -std::numbers::pi;
-    s.angle_increment_rad = std::numbers::pi / 180;
-    s.ranges = mcl::testing::simulate_scan(g, p, {}, 360, s.angle_min_rad, s.angle_increment_rad, 12.0, 0.02, rng);
-    s.reference = p;
-    log.scans.push_back(s);
-  }
-  return log;
-}
+using testing::drive_log;
+using testing::small_room;
 
 TEST(Replay, TracksASyntheticLogThroughTheMappedTable) {
   const SyntheticGrid g = small_room();
