@@ -1,0 +1,35 @@
+// campus-gen: draws the campus's "CAD exports" (prints, polyline CSVs), building.yaml and the
+// runtime's sound cues, deterministically. Nothing in the pipeline runs it: its outputs are
+// committed under data/ like real exports (docs/campus.md).
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <iostream>
+
+#include "exports.hpp"
+#include "floorcast/core/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace floorcast;
+  CLI::App app{"campus-gen: the deterministic campus generator (docs/campus.md)"};
+  std::string layout = "campus", out, sounds, overview;
+  std::uint64_t seed = 2026;
+  app.add_option("--layout", layout, "campus (15 modules) or tiny (2 rooms, the tests' fixture)")
+      ->check(CLI::IsMember({"campus", "tiny"}));
+  app.add_option("--out", out, "directory for building.yaml and modules/NN/")->required();
+  app.add_option("--seed", seed, "seed of the print's stray marks and corner gaps");
+  app.add_option("--sounds", sounds, "also write the runtime's sound cues (*.wav) here");
+  app.add_option("--overview", overview, "also write an overview PNG of every floor here");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const campus::CampusDesign c = layout == "campus" ? campus::make_campus() : campus::make_tiny();
+    campus::write_campus(c, out, seed);
+    if (!sounds.empty()) campus::write_sounds(sounds);
+    if (!overview.empty()) campus::write_overview(c, overview);
+    std::cout << "campus-gen: wrote " << c.modules.size() << " modules and " << c.portals.size()
+              << " portals to " << out << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "campus-gen: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
