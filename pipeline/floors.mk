@@ -1,0 +1,123 @@
+# `make floors`, `make bundle`, `make deploy` (included by the top-level Makefile).
+# docs/campus.md (the data and make floors) and docs/deployment.md (bundle and deploy).
+#
+# make floors                      build the tools, then every module of $(BUILDING) into
+#                                  $(FLOORS_DIR)/NN/: grid -> polygons -> rays, then a summary
+# make floors MODULES="3 4"        only those modules
+# make floors RAYS_ENCODING=uint8  the compact table (half the size; ranges up to 255 cells)
+# make -j2 floors                  modules in parallel
+# make bundle                      dist/floorcast-bundle-$(VERSION).tar (+ the unpacked directory)
+# make deploy ROBOT=user@host:/path   rsync over ssh (or ROBOT=/some/dir), verified on arrival
+#
+# A module rebuilds only when its sources, its parameters (its building.yaml entry with the
+# building-wide values and its portals: $(FLOORS_DIR)/NN/module.params, rewritten only when they
+# change) or the tool binaries changed. A failing module is named with its cause, the others are
+# still built (make -k), and the summary marks it; the exit status is then non-zero.
+
+BUILD          ?= build
+FLOORS_DIR     ?= $(BUILD)/floors
+BUILDING       ?= data/building.yaml
+MAP_TOOLS      ?= $(BUILD)/map-tools/map-tools
+RAYCAST_GEN    ?= $(BUILD)/raycast-gen/raycast-gen
+FLOORS_TOOL    ?= $(BUILD)/tools/floors/floors-tool
+RAYS_RES       ?= 5cm
+RAYS_ANGLES    ?= 360
+RAYS_MAX_RANGE ?= 12m
+RAYS_ENCODING  ?= uint16
+MODULES        ?=
+
+FLOORS_MK      := $(lastword $(MAKEFILE_LIST))
+FLOORS_STEP    := scripts/floors-step.sh
+FLOORS_MAKE     = $(MAKE) --no-print-directory -f $(FLOORS_MK) BUILD=$(BUILD)
+
+VERSION        ?= $(shell sed -n 's/^project(floorcast VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
+DIST           ?= dist
+RUNTIME_BIN    ?= $(BUILD)/runtime/floorcast
+RUNTIME_CONFIG ?= runtime/config
+SOUNDS         ?= data/sounds
+ROBOT          ?=
+
+.PHONY: floors floors-run floors-modules bundle bundle-run deploy deploy-run FORCE
+
+# The README's main command: tools first (and the Debian packages they need), then the modules.
+floors: build
+	+@$(FLOORS_MAKE) floors-run
+
+# Everything after the tools are built; the tests call this with their own BUILDING/FLOORS_DIR.
+floors-run:
+	@for t in $(MAP_TOOLS) $(RAYCAST_GEN) $(FLOORS_TOOL); do \
+	  [ -x "$$t" ] || { echo "floors: $$t is missing: build the tools first (make)" >&2; exit 1; }; \
+	done
+	@mkdir -p $(FLOORS_DIR) && touch $(FLOORS_DIR)/.run-start && rm -f $(FLOORS_DIR)/.selected
+	+@status=0; $(FLOORS_MAKE) -k floors-modules || status=$$?; \
+	  scripts/floors-summary.sh $(FLOORS_DIR) $$(cat $(FLOORS_DIR)/.selected 2>/dev/null); \
+	  if [ $$status -ne 0 ] && [ -f $(FLOORS_DIR)/.selected ]; then echo "floors: some modules failed (see above); the others are built" >&2; \
+	  elif [ $$status -ne 0 ]; then echo "floors: nothing built: $(BUILDING) could not be read (see above)" >&2; fi; \
+	  exit $$status
+
+# ---- the per-module rules (read only by the inner make) -------------------------------------
+ifneq ($(filter floors-modules,$(MAKECMDGOALS)),)
+
+# Module list and sources, from building.yaml (floors-tool parses it with floorcast::manifest).
+$(FLOORS_DIR)/.plan.mk: $(BUILDING) $(FLOORS_TOOL)
+	@mkdir -p $(@D)
+	@$(FLOORS_TOOL) plan --building $(BUILDING) --out $(FLOORS_DIR)
+include $(FLOORS_DIR)/.plan.mk
+
+FLOORS_SELECTED := $(if $(strip $(MODULES)),$(foreach m,$(MODULES),$(or $(FLOORS_NN_$(m)),$(error floors: module '$(m)' is not in $(BUILDING) (it has $(FLOORS_ALL))))),$(FLOORS_ALL))
+
+# Ray-table options: a stamp rewritten only when they change, so changing them rebuilds the tables.
+$(FLOORS_DIR)/rays.params: FORCE
+	@mkdir -p $(@D)
+	@printf 'res %s\nangles %s\nmax_range %s\nencoding %s\n' '$(RAYS_RES)' '$(RAYS_ANGLES)' \
+	  '$(RAYS_MAX_RANGE)' '$(RAYS_ENCODING)' > $@.new
+	@if cmp -s $@.new $@; then rm -f $@.new; else mv -f $@.new $@; fi
+
+# Stamps are written by `floors-tool plan` (only when they change); recreated if deleted.
+$(FLOORS_DIR)/%/module.params: $(FLOORS_DIR)/.plan.mk
+	@[ -f $@ ] || $(FLOORS_TOOL) plan --building $(BUILDING) --out $(FLOORS_DIR)
+
+define FLOORS_MODULE_RULES
+$(FLOORS_DIR)/$(1)/grid.h5: $(FLOORS_PLAN_$(1)) $(FLOORS_BOUNDARY_$(1)) $(FLOORS_DIR)/$(1)/module.params $(MAP_TOOLS)
+	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) grid -- \
+	  $(MAP_TOOLS) grid --building $(BUILDING) --module $(FLOORS_ID_$(1)) --out $(FLOORS_DIR)/$(1)
+
+$(FLOORS_DIR)/$(1)/navmesh.h5: $(FLOORS_WALLS_$(1)) $(FLOORS_BOUNDARY_$(1)) $(FLOORS_DIR)/$(1)/module.params $(FLOORS_DIR)/$(1)/grid.h5 $(MAP_TOOLS)
+	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) polygons -- \
+	  $(MAP_TOOLS) polygons --building $(BUILDING) --module $(FLOORS_ID_$(1)) --out $(FLOORS_DIR)/$(1)
+
+$(FLOORS_DIR)/$(1)/rays.h5: $(FLOORS_DIR)/$(1)/grid.h5 $(FLOORS_DIR)/rays.params $(RAYCAST_GEN)
+	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) rays -- \
+	  $(RAYCAST_GEN) --grid $(FLOORS_DIR)/$(1)/grid.h5 --res $(RAYS_RES) --angles $(RAYS_ANGLES) \
+	  --max-range $(RAYS_MAX_RANGE) --encoding $(RAYS_ENCODING) --out $(FLOORS_DIR)/$(1)/rays.h5
+
+$(FLOORS_DIR)/$(1)/stats.txt: $(FLOORS_DIR)/$(1)/grid.h5 $(if $(FLOORS_WALLS_$(1)),$(FLOORS_DIR)/$(1)/navmesh.h5) $(FLOORS_DIR)/$(1)/rays.h5 $(FLOORS_TOOL)
+	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) stats --output $$@ -- $(FLOORS_TOOL) stats --dir $(FLOORS_DIR)/$(1)
+
+floors-modules: $(FLOORS_DIR)/$(1)/stats.txt
+endef
+$(foreach nn,$(FLOORS_SELECTED),$(eval $(call FLOORS_MODULE_RULES,$(nn))))
+
+floors-modules: | $(FLOORS_DIR)/.selected-written
+# Written only once the plan is current (with -k a failed plan would otherwise leave a stale list).
+$(FLOORS_DIR)/.selected-written: $(FLOORS_DIR)/.plan.mk FORCE
+	@echo '$(FLOORS_SELECTED)' > $(FLOORS_DIR)/.selected
+
+endif
+
+FORCE:
+
+# ---- bundle and deploy (docs/deployment.md) --------------------------------------------------
+bundle: floors
+	+@$(FLOORS_MAKE) bundle-run
+
+bundle-run:
+	@scripts/bundle.sh --floors $(FLOORS_DIR) --building $(BUILDING) --runtime $(RUNTIME_BIN) \
+	  --config $(RUNTIME_CONFIG) --sounds $(SOUNDS) --version $(VERSION) --out $(DIST)
+
+deploy: bundle
+	+@$(FLOORS_MAKE) deploy-run
+
+deploy-run:
+	@[ -n "$(ROBOT)" ] || { echo "deploy: set ROBOT=user@host:/path (or a local directory)" >&2; exit 1; }
+	@scripts/deploy.sh $(DIST)/floorcast-bundle-$(VERSION) '$(ROBOT)'
