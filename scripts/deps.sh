@@ -13,11 +13,15 @@ packages=(
   rsync
 )
 
+# One dpkg-query for all packages (a call per package costs ~1.5 s, most of a no-op
+# `make floors`); a package dpkg does not know is not printed, so it counts as missing.
+installed=$(dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null |
+  awk '$NF == "installed" && $(NF-1) == "ok" { sub(/:.*/, "", $1); print $1 }' || true)
+declare -A have=()
+for p in $installed; do have[$p]=1; done
 missing=()
 for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
-    missing+=("$p")
-  fi
+  [ -n "${have[$p]:-}" ] || missing+=("$p")
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
