@@ -46,7 +46,7 @@ floors: build
 # Everything after the tools are built; the tests call this with their own BUILDING/FLOORS_DIR.
 floors-run:
 	@for t in $(MAP_TOOLS) $(RAYCAST_GEN) $(FLOORS_TOOL); do \
-	  [ -x "$$t" ] || { echo "floors: $$t is missing: build the tools first (make)" >&2; exit 1; }; \
+	  [ -x "$$t" ] || { echo "floors: $$t is missing: the build did not make it (is its component in this checkout? see make build)" >&2; exit 1; }; \
 	done
 	@mkdir -p $(FLOORS_DIR) && touch $(FLOORS_DIR)/.run-start && rm -f $(FLOORS_DIR)/.selected
 	+@status=0; $(FLOORS_MAKE) -k floors-modules || status=$$?; \
