@@ -39,7 +39,7 @@ plan=$floors/.plan.mk
 modules=$(sed -n 's/^FLOORS_ALL := //p' "$plan")
 [ -n "$modules" ] || die "$plan lists no modules"
 for nn in $modules; do
-  [ ! -f "$floors/$nn/FAILED" ] || die "module $nn failed in the last make floors: $(cat "$floors/$nn/FAILED")"
+  ! ls "$floors/$nn"/FAILED.* > /dev/null 2>&1 || die "module $nn failed in the last make floors: $(cat "$floors/$nn"/FAILED.*)"
   for f in grid.h5 rays.h5; do
     [ -f "$floors/$nn/$f" ] || die "module $nn has no $f: run make floors"
   done

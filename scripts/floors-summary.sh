@@ -17,8 +17,8 @@ for nn in "$@"; do
   for s in grid polygons rays; do
     [ -f "$d/$s.seconds" ] && secs=$(awk -v a="$secs" -v b="$(cat "$d/$s.seconds")" 'BEGIN { print a + b }')
   done
-  if [ -f "$d/FAILED" ]; then
-    printf '%-6s %-28s %-11s %7s %9s %10s %8s  FAILED %s\n' "$nn" "$name" - - - - - "$(head -c 300 "$d/FAILED")"
+  if ls "$d"/FAILED.* > /dev/null 2>&1; then
+    printf '%-6s %-28s %-11s %7s %9s %10s %8s  FAILED %s\n' "$nn" "$name" - - - - - "$(cat "$d"/FAILED.* | head -c 300)"
     failed=$((failed + 1))
     continue
   fi

@@ -90,7 +90,7 @@ cp "$repo/tests/pipeline/fixture/modules/01/plan.png" "$work/b/modules/01/plan.p
 run RAYS_ENCODING=uint8
 check "after the fix the run succeeds" [ "$status" -eq 0 ]
 check "... rebuilding module 1 only" [ "$(sort "$FLOORCAST_FAKE_LOG" | tr '\n' ' ')" = "grid 1 polygons 1 rays $floors/01/grid.h5 " ]
-check "... and the failure mark is gone" test ! -e "$floors/01/FAILED"
+check "... and the failure mark is gone" test ! -e "$floors/01/FAILED.grid"
 
 # A manifest error stops before any module, with the parser's message.
 sed -i 's/^format_version: 1/format_version: 1\nflor: 2/' "$work/b/building.yaml"

@@ -53,12 +53,6 @@ BulgeRing reversed(const BulgeRing& r) {
   return out;
 }
 
-BulgeRing as_ring(const Polyline& p) {
-  BulgeRing r;
-  for (Vec2 v : p) r.push_back({v, 0.0});
-  return r;
-}
-
 double bbox_distance(const BulgeRing& ring, Vec2 p) {
   double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
   for (const Vec2& v : flatten(ring, 0.05)) {
@@ -228,28 +222,35 @@ cv::Mat render_print(const ModuleDesign& m, const RectilinearPlan& plan, Rng& rn
     bool clear = true;
     for (const BulgeRing& r : m.curved) clear = clear && bbox_distance(r, g) > 0.5;
     if (!clear) continue;
+    // Pixel centre (speck) or pixel corner (2 x 2 speck), or a short slanted scratch: all under
+    // 3 px across, the size map-tools removes as specks by default.
     const Vec2 c = px(m, to_map(g));
-    if (rng.uniform() < 0.5) {
-      stroke(img, c, c, 1.0 + rng.below(2));  // a speck 2..4 px across
+    const Vec2 centre{std::floor(c.x) + 0.5, std::floor(c.y) + 0.5};
+    const int kind = rng.below(3);
+    if (kind == 0) {
+      stroke(img, centre, centre, 0.8);
+    } else if (kind == 1) {
+      stroke(img, centre + Vec2{0.5, 0.5}, centre + Vec2{0.5, 0.5}, 1.0);
     } else {
-      const double ang = rng.uniform(0, 2 * std::numbers::pi), len = 4.0 + rng.below(5);
-      stroke(img, c, c + len * Vec2{std::cos(ang), std::sin(ang)}, 0.5);  // a thin dash
+      const double ang = rng.uniform(0, 2 * std::numbers::pi);
+      stroke(img, centre, centre + Vec2{std::cos(ang), std::sin(ang)}, 0.5);
     }
     ++k;
   }
   return img;
 }
 
-std::string walls_csv(const ModuleDesign& m, const RectilinearPlan& plan) {
-  // The traced boundaries of the space the robot works in (appendix VI, step 3): the free
-  // region's outer boundary, the free-standing obstacles inside it, and the curved pieces.
+std::string walls_csv(const ModuleDesign& m) {
+  // The obstacles' corners (appendix VI, step 3, traced polylines): every wall piece, pillar and
+  // shelf as the closed rectangle it was drawn as (they touch and overlap at junctions, as CAD
+  // wall rectangles do), then the curved obstacles with their arcs. Free space is the outline
+  // (boundary.csv) minus their union.
   std::vector<BulgeRing> rings;
-  for (const Polyline& p : plan.free_rings()) rings.push_back(shifted(as_ring(p)));
+  for (const Rect& r : m.walls) {
+    rings.push_back(
+        shifted({{{r.x0, r.y0}, 0}, {{r.x1, r.y0}, 0}, {{r.x1, r.y1}, 0}, {{r.x0, r.y1}, 0}}));
+  }
   for (const BulgeRing& r : m.curved) rings.push_back(shifted(r));
-  // Largest first, as a person tracing the plan would start with the outline.
-  std::stable_sort(rings.begin(), rings.end(), [](const BulgeRing& a, const BulgeRing& b) {
-    return std::abs(signed_area(flatten(a, 0.05))) > std::abs(signed_area(flatten(b, 0.05)));
-  });
   // CAD keeps whatever direction a polyline was drawn in: some exports have every ring reversed.
   if (m.id % 4 == 2) {
     for (auto& r : rings) r = reversed(r);
@@ -377,7 +378,7 @@ void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::
       fail("campus-gen: PNG encoding failed for module ", m.id);
     write_file_atomically(dir / "plan.png",
                           std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-    write_file_atomically(dir / "walls.csv", walls_csv(m, plan));
+    write_file_atomically(dir / "walls.csv", walls_csv(m));
     write_file_atomically(dir / "boundary.csv", boundary_csv(m));
   }
   write_file_atomically(out / "building.yaml", building_yaml(c));

@@ -33,7 +33,7 @@ void validate(const ModuleDesign& m, const RectilinearPlan& plan);
 
 struct PrintStyle {
   double corner_gap_probability = 0.1;           // of a stroke stopping 2..4 px short of a corner
-  int stray_marks_min = 3, stray_marks_max = 6;  // specks and short dashes inside rooms
+  int stray_marks_min = 3, stray_marks_max = 6;  // specks and scratches (< 3 px) inside rooms
 };
 // The CAD print at 1 px = 1 cm, 8-bit gray, white paper, walls as anti-aliased 2 px strokes.
 cv::Mat render_print(const ModuleDesign& m, const RectilinearPlan& plan, Rng& rng,
@@ -41,7 +41,8 @@ cv::Mat render_print(const ModuleDesign& m, const RectilinearPlan& plan, Rng& rn
 // Size in pixels of the drawing itself (the print without its margins).
 cv::Size drawing_size(const ModuleDesign& m);
 
-std::string walls_csv(const ModuleDesign& m, const RectilinearPlan& plan);
+// The obstacles as closed rings (walls, pillars, shelves, curved pieces), in the module's form.
+std::string walls_csv(const ModuleDesign& m);
 std::string boundary_csv(const ModuleDesign& m);
 std::string building_yaml(const CampusDesign& c);
 

@@ -72,7 +72,7 @@ TEST(Print, IsDeterministic) {
 TEST(Csv, KeyedFormCarriesBulgesAndClosesRings) {
   const ModuleDesign m = make_tiny().modules[1];
   ASSERT_EQ(m.form, CsvForm::Keyed);
-  std::istringstream in(walls_csv(m, plan_of(m)));
+  std::istringstream in(walls_csv(m));
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "polyline,x,y,bulge");
@@ -86,16 +86,16 @@ TEST(Csv, KeyedFormCarriesBulgesAndClosesRings) {
     }
   }
   EXPECT_EQ(arcs, 4);
-  EXPECT_EQ(rows, 9 + 5);  // outline with the doorway notch (8 + closing) and the pillar (4 + 1)
+  // Every wall piece and the pillar: four corners and the repeated closing vertex each.
+  EXPECT_EQ(rows, int(m.walls.size() + m.curved.size()) * 5);
 }
 
 TEST(Csv, PlainFormSeparatesRingsByBlankLines) {
   const ModuleDesign m = make_tiny().modules[0];
-  const std::string csv = walls_csv(m, plan_of(m));
-  EXPECT_EQ(csv.rfind("X,Y\n", 0), 0u);
-  EXPECT_NE(csv.find("\n\n"), std::string::npos);
-  // First ring repeated at its end (this export closes rings explicitly): outline in map frame.
-  EXPECT_NE(csv.find("0.31,0.31\n"), std::string::npos);
+  const std::string csv = walls_csv(m);
+  // The first wall (the south exterior wall, 4 m x 0.3 m) in the map frame, its first corner
+  // repeated (this export closes rings explicitly), then a blank line before the next ring.
+  EXPECT_EQ(csv.rfind("X,Y\n0.01,0.01\n4.01,0.01\n4.01,0.31\n0.01,0.31\n0.01,0.01\n\n", 0), 0u);
 }
 
 TEST(Wav, HeaderMatchesTheSamples) {
