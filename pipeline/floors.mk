@@ -30,11 +30,13 @@ FLOORS_MK      := $(lastword $(MAKEFILE_LIST))
 FLOORS_STEP    := scripts/floors-step.sh
 FLOORS_MAKE     = $(MAKE) --no-print-directory -f $(FLOORS_MK) BUILD=$(BUILD)
 
-VERSION        ?= $(shell sed -n 's/^project(floorcast VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
+VERSION        ?= $(shell sed -n 's/^project.floorcast VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 DIST           ?= dist
-RUNTIME_BIN    ?= $(BUILD)/runtime/floorcast
+# runtime/app builds the `floorcast` command (the MCL engineer's component).
+RUNTIME_BIN    ?= $(firstword $(wildcard $(BUILD)/runtime/app/floorcast $(BUILD)/runtime/floorcast) $(BUILD)/runtime/app/floorcast)
 RUNTIME_CONFIG ?= runtime/config
 SOUNDS         ?= data/sounds
+BUNDLE_TAR     ?= 1   # 0: only the unpacked directory (what deploy copies), no tar beside it
 ROBOT          ?=
 
 .PHONY: floors floors-run floors-modules bundle bundle-run deploy deploy-run FORCE
@@ -113,7 +115,8 @@ bundle: floors
 
 bundle-run:
 	@scripts/bundle.sh --floors $(FLOORS_DIR) --building $(BUILDING) --runtime $(RUNTIME_BIN) \
-	  --config $(RUNTIME_CONFIG) --sounds $(SOUNDS) --version $(VERSION) --out $(DIST)
+	  --config $(RUNTIME_CONFIG) --sounds $(SOUNDS) --version $(VERSION) --out $(DIST) \
+	  $(if $(filter 0,$(strip $(BUNDLE_TAR))),--no-tar)
 
 deploy: bundle
 	+@$(FLOORS_MAKE) deploy-run

@@ -100,4 +100,12 @@ check "... saying how to set it" contains "$work/out" "set ROBOT=user@host:/path
 
 mk bundle-run RUNTIME_BIN="$work/none"
 check "a missing runtime binary is refused" contains "$work/out" "runtime binary $work/none not found"
+# Without VERSION the bundle is named after the project version in CMakeLists.txt.
+expected=$(sed -n 's/^project(floorcast VERSION \([0-9.]*\).*/\1/p' "$repo/CMakeLists.txt")
+status=0
+make -C "$repo" --no-print-directory -f pipeline/floors.mk bundle-run BUILD="$work/build" \
+  FLOORS_DIR="$work/floors" BUILDING="$work/b/building.yaml" RUNTIME_BIN="$floors_tool" \
+  RUNTIME_CONFIG="$work/config" SOUNDS="$repo/data/sounds" DIST="$work/dist" BUNDLE_TAR=0 > "$work/out" 2>&1 || status=$?
+check "the default version is the project's ($expected)" test -f "$work/dist/floorcast-bundle-$expected/MANIFEST.sha256"
+check "BUNDLE_TAR=0 makes no tar" test ! -e "$work/dist/floorcast-bundle-$expected.tar"
 finish
