@@ -22,9 +22,15 @@ std::string num(double v) {
 }
 std::string pt(Vec2 p) { return num(p.x) + " " + num(p.y); }
 
+// Sources as absolute paths: make compares them from wherever it runs, and the bundle places
+// them relative to building.yaml's directory.
+std::string abs_path(const std::filesystem::path& p) {
+  return std::filesystem::absolute(p).lexically_normal().string();
+}
+
 // Make variable values: paths with spaces or '$' would break the rules; refuse them clearly.
 std::string make_safe(const std::filesystem::path& p) {
-  const std::string s = p.string();
+  const std::string s = abs_path(p);
   for (char c : s) {
     if (c == ' ' || c == '$' || c == '#' || c == ':' || c == '\t' || c == '\n')
       fail("floors: path '", s, "' contains a character make cannot carry (space, $, #, :)");
@@ -47,9 +53,9 @@ std::string module_parameters(const Building& b, int id) {
   o << "# parameters of module " << id << " from " << b.file.string() << " (floorcast floors)\n";
   o << "id " << m.id << "\n";
   o << "name " << m.name << "\n";
-  o << "plan " << m.plan.string() << "\n";
-  o << "walls " << (m.walls ? m.walls->string() : "-") << "\n";
-  o << "boundary " << (m.boundary ? m.boundary->string() : "-") << "\n";
+  o << "plan " << abs_path(m.plan) << "\n";
+  o << "walls " << (m.walls ? abs_path(*m.walls) : "-") << "\n";
+  o << "boundary " << (m.boundary ? abs_path(*m.boundary) : "-") << "\n";
   o << "pixel_size_m " << num(m.pixel_size_m) << "\n";
   o << "resolution_m " << num(m.resolution_m) << "\n";
   o << "csv_units " << to_string(m.csv_units) << "\n";

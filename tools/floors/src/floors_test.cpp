@@ -83,6 +83,10 @@ TEST(WritePlan, RewritesOnlyChangedStampsAndListsModules) {
   EXPECT_NE(mk.find("FLOORS_NN_1 := 01\n"), std::string::npos);
   EXPECT_NE(mk.find("FLOORS_NN_01 := 01\n"), std::string::npos);
   EXPECT_NE(mk.find("modules/01/plan.png\n"), std::string::npos);
+  // Sources are absolute even from a relative manifest path (make and the bundle need that).
+  const auto at = mk.find("FLOORS_PLAN_00 := ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(mk[at + 18], '/');
 }
 
 TEST(WriteIfChanged, KeepsTheFileWhenEqual) {
