@@ -94,6 +94,35 @@ expect_refused "a bundle without a manifest is refused" "MANIFEST.sha256 is miss
 cp "$work/manifest" "$d/MANIFEST.sha256"
 check "the bundle verifies once restored" "$repo/scripts/verify-bundle.sh" "$d"
 
+# The remote path (ROBOT=user@host:/path) with a stand-in ssh that runs the command here: the
+# same rsync-over-ssh and remote verification commands as on a real robot.
+mkdir -p "$work/fakebin"
+cat > "$work/fakebin/ssh" <<'SSH'
+#!/usr/bin/env bash
+# ssh [-o opt]... [-l user] host command... -> runs command locally, logging the host.
+while [ $# -gt 0 ]; do
+  case $1 in
+    -o | -l | -p) shift 2 ;;
+    -*) shift ;;
+    *) break ;;
+  esac
+done
+host=$1
+shift
+echo "$host $*" >> "$FAKE_SSH_LOG"
+exec bash -c "$*"
+SSH
+chmod +x "$work/fakebin/ssh"
+export FAKE_SSH_LOG=$work/ssh.log
+PATH="$work/fakebin:$PATH" mk deploy-run ROBOT="robot@roomba.local:$work/remote"
+cat "$work/out"
+check "deploy over (stand-in) ssh succeeds" [ "$status" -eq 0 ]
+
+check "... copying through ssh (rsync passes the user with -l)" grep -q "^roomba.local rsync --server" "$FAKE_SSH_LOG"
+check "... verifying on the robot" grep -q "^robot@roomba.local bash .*verify-bundle.sh" "$FAKE_SSH_LOG"
+check "... and switching current there" [ "$(readlink "$work/remote/current")" = floorcast-bundle-9.9.9 ]
+check "the remote copy verifies" "$repo/scripts/verify-bundle.sh" "$work/remote/current"
+
 mk deploy-run ROBOT=""
 check "deploy without ROBOT is refused" [ "$status" -ne 0 ]
 check "... saying how to set it" contains "$work/out" "set ROBOT=user@host:/path"
