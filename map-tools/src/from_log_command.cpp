@@ -52,13 +52,17 @@ void add_from_log_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "from-log", "a log's scans at its reference poses -> DIR/grid.h5 + preview.png");
   auto a = std::make_shared<FromLogArgs>();
-  cmd->add_option("LOG", a->log, "CARMEN or floorcast log with reference poses (.gz accepted)")->required();
+  cmd->add_option("LOG", a->log, "CARMEN or floorcast log with reference poses (.gz accepted)")
+      ->required();
   cmd->add_option("--out", a->out, "output directory")->required();
   cmd->add_option("--res", a->res, "cell size (5cm, 0.05)")->capture_default_str();
-  cmd->add_option("--max-range", a->max_range, "readings at or beyond this are no-returns")->capture_default_str();
-  cmd->add_option("--margin", a->margin, "unknown border around the scanned area")->capture_default_str();
+  cmd->add_option("--max-range", a->max_range, "readings at or beyond this are no-returns")
+      ->capture_default_str();
+  cmd->add_option("--margin", a->margin, "unknown border around the scanned area")
+      ->capture_default_str();
   cmd->add_option("--occupied-ratio", a->occupied_ratio,
-                  "occupied when hits >= ratio * (hits + pass-throughs)")->capture_default_str();
+                  "occupied when hits >= ratio * (hits + pass-throughs)")
+      ->capture_default_str();
   cmd->add_option("--mount", a->mount, "LIDAR pose on the robot x,y,yaw (m, m, rad)");
   cmd->add_option("--module", a->module, "building module id to record");
   cmd->callback([a] {
@@ -83,7 +87,8 @@ void add_from_log_command(CLI::App& app) {
     std::cout << "from-log: " << r.scans_used << " scans, " << r.beams_used << " beams -> "
               << grid.geometry().rows() << " x " << grid.geometry().cols() << " cells at "
               << grid.geometry().resolution_m() << " m (" << grid.count(Cell::Free) << " free, "
-              << grid.count(Cell::Occupied) << " occupied) -> " << (dir / "grid.h5").string() << "\n";
+              << grid.count(Cell::Occupied) << " occupied) -> " << (dir / "grid.h5").string()
+              << "\n";
   });
 }
 

@@ -36,7 +36,8 @@ CliRun run(const std::string& args, const floorcast::testing::TempDir& dir,
 
 TEST(FloorcastCli, PrintConfigShowsEffectiveValuesThatParseBack) {
   floorcast::testing::TempDir dir;
-  const CliRun r = run("replay --print-config --set particles.count=800 --set sensor.mount_yaw_deg=90", dir);
+  const CliRun r =
+      run("replay --print-config --set particles.count=800 --set sensor.mount_yaw_deg=90", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const mcl::MclConfig c = mcl::parse_config_yaml(r.out, "printed");
   EXPECT_EQ(c.particles.count, 800);
@@ -46,7 +47,8 @@ TEST(FloorcastCli, PrintConfigShowsEffectiveValuesThatParseBack) {
 TEST(FloorcastCli, ErrorsAreOneLineAndExitOne) {
   floorcast::testing::TempDir dir;
   CliRun r = run("replay --rays " + (dir / "missing.h5").string() + " --log x --out " +
-                  (dir / "t.csv").string(), dir);
+                     (dir / "t.csv").string(),
+                 dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err.rfind("floorcast: ", 0), 0u) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
@@ -68,8 +70,8 @@ TEST(FloorcastCli, ReplayEvalAndCalibrateEndToEnd) {
   logs::write_floorcast_log_file(dir / "drive.log", replay::testing::drive_log(g));
   const std::string d = dir.path().string();
   CliRun r = run("replay --rays " + d + "/rays.h5 --log " + d + "/drive.log --out " + d +
-                  "/track.csv --set gating.min_distance_m=0",
-              dir);
+                     "/track.csv --set gating.min_distance_m=0",
+                 dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto track = logs::read_track_file(dir / "track.csv");
   EXPECT_EQ(track.size(), 60u);
@@ -79,7 +81,9 @@ TEST(FloorcastCli, ReplayEvalAndCalibrateEndToEnd) {
   const auto pos = r.out.find("position_rmse_m: ");
   ASSERT_NE(pos, std::string::npos);
   EXPECT_LT(std::stod(r.out.substr(pos + 17)), 0.05) << r.out;
-  r = run("calibrate-sensor --rays " + d + "/rays.h5 --log " + d + "/drive.log --out " + d + "/calib.yaml", dir);
+  r = run("calibrate-sensor --rays " + d + "/rays.h5 --log " + d + "/drive.log --out " + d +
+              "/calib.yaml",
+          dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const mcl::MclConfig c = mcl::load_config_file(d + "/calib.yaml");
   EXPECT_NO_THROW(c.validate());

@@ -1,7 +1,6 @@
 // floorcast: the runtime's command line. Thin: parses options, calls floorcast::replay /
 // floorcast::logs / floorcast::mcl, prints results. Errors: "floorcast: message", exit 1.
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -81,14 +80,20 @@ int main(int argc, char** argv) {
   rp->add_option("--log", log_path, "CARMEN or floorcast log (.gz accepted)");
   rp->add_option("--out", out, "track.csv to write (t,x,y,theta per scan)");
   auto* init_opt = rp->add_option("--initial", initial, "initial pose x,y,theta (m, m, rad)");
-  rp->add_flag("--global", global, "global localization (uniform over free cells)")->excludes(init_opt);
-  rp->add_option("--initial-sigma", sigma, "initial standard deviations x,y,theta (m, m, deg)")->capture_default_str();
-  rp->add_option("--odometry", odometry, "log | reference (reference increments + motion noise)")->capture_default_str()
+  rp->add_flag("--global", global, "global localization (uniform over free cells)")
+      ->excludes(init_opt);
+  rp->add_option("--initial-sigma", sigma, "initial standard deviations x,y,theta (m, m, deg)")
+      ->capture_default_str();
+  rp->add_option("--odometry", odometry, "log | reference (reference increments + motion noise)")
+      ->capture_default_str()
       ->check(CLI::IsMember({"log", "reference"}));
-  rp->add_option("--odometry-noise", odo_noise, "alpha1..4 for --odometry reference")->capture_default_str();
-  rp->add_option("--odometry-seed", odo_seed, "seed of the synthetic odometry noise")->capture_default_str();
+  rp->add_option("--odometry-noise", odo_noise, "alpha1..4 for --odometry reference")
+      ->capture_default_str();
+  rp->add_option("--odometry-seed", odo_seed, "seed of the synthetic odometry noise")
+      ->capture_default_str();
   rp->add_option("--first-scan", first_scan, "first scan to replay")->capture_default_str();
-  rp->add_option("--max-scans", max_scans, "replay at most this many scans (0: all)")->capture_default_str();
+  rp->add_option("--max-scans", max_scans, "replay at most this many scans (0: all)")
+      ->capture_default_str();
 
   // eval
   auto* ev = app.add_subcommand("eval", "compare track.csv with a reference");
@@ -96,12 +101,20 @@ int main(int argc, char** argv) {
   fc::logs::EvalOptions eo;
   double conv_deg = eo.converged_heading_rad / kDeg;
   ev->add_option("track", track_path, "track.csv")->required();
-  ev->add_option("--reference", reference, "reference: track.csv or a log with reference poses")->required();
+  ev->add_option("--reference", reference, "reference: track.csv or a log with reference poses")
+      ->required();
   ev->add_option("--max-dt", eo.max_dt_s, "match rows within this time (s)")->capture_default_str();
-  ev->add_option("--converged-position", eo.converged_position_m, "convergence: position error below (m)")->capture_default_str();
-  ev->add_option("--converged-heading", conv_deg, "convergence: heading error below (deg)")->capture_default_str();
-  ev->add_option("--converged-hold", eo.converged_hold, "convergence: for this many consecutive rows")->capture_default_str();
-  ev->add_option("--lost-position", eo.lost_position_m, "after convergence, lost when error above (m)")->capture_default_str();
+  ev->add_option("--converged-position", eo.converged_position_m,
+                 "convergence: position error below (m)")
+      ->capture_default_str();
+  ev->add_option("--converged-heading", conv_deg, "convergence: heading error below (deg)")
+      ->capture_default_str();
+  ev->add_option("--converged-hold", eo.converged_hold,
+                 "convergence: for this many consecutive rows")
+      ->capture_default_str();
+  ev->add_option("--lost-position", eo.lost_position_m,
+                 "after convergence, lost when error above (m)")
+      ->capture_default_str();
 
   // calibrate-sensor
   auto* cs = app.add_subcommand("calibrate-sensor",
@@ -169,19 +182,22 @@ int main(int argc, char** argv) {
         std::cout << fc::mcl::config_to_yaml(c);
         return 0;
       }
-      if (cs_rays.empty() || cs_log.empty()) fc::fail("calibrate-sensor: --rays and --log are required");
+      if (cs_rays.empty() || cs_log.empty())
+        fc::fail("calibrate-sensor: --rays and --log are required");
       const auto table = fc::RayTable::open(cs_rays);
       const auto log = fc::logs::read_log_file(cs_log);
-      const auto r = fc::replay::calibrate_sensor(log, fc::replay::view_of(table), c.sensor, stride);
+      const auto r =
+          fc::replay::calibrate_sensor(log, fc::replay::view_of(table), c.sensor, stride);
       c.sensor = r.sensor;
       // The learnt mixture must be a valid configuration as it stands.
       c.validate();
       std::printf("readings: %zu\niterations: %d\nlog_likelihood: %.3f\n", r.readings, r.iterations,
                   r.log_likelihood);
-      std::printf("sensor.z_hit: %.6f\nsensor.z_short: %.6f\nsensor.z_max: %.6f\nsensor.z_rand: %.6f\n"
-                  "sensor.sigma_hit_m: %.6f\nsensor.lambda_short_per_m: %.6f\n",
-                  c.sensor.z_hit, c.sensor.z_short, c.sensor.z_max, c.sensor.z_rand,
-                  c.sensor.sigma_hit_m, c.sensor.lambda_short_per_m);
+      std::printf(
+          "sensor.z_hit: %.6f\nsensor.z_short: %.6f\nsensor.z_max: %.6f\nsensor.z_rand: %.6f\n"
+          "sensor.sigma_hit_m: %.6f\nsensor.lambda_short_per_m: %.6f\n",
+          c.sensor.z_hit, c.sensor.z_short, c.sensor.z_max, c.sensor.z_rand, c.sensor.sigma_hit_m,
+          c.sensor.lambda_short_per_m);
       if (!cs_out.empty()) fc::write_file_atomically(cs_out, fc::mcl::config_to_yaml(c));
     }
   } catch (const std::exception& e) {

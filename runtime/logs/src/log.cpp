@@ -39,8 +39,7 @@ struct LineParser {
 
   [[noreturn]] void error(const std::string& what) const { fail(name, ":", line_no, ": ", what); }
   void need(std::size_t n) const {
-    if (f->size() < n)
-      error(str_cat((*f)[0], ": ", f->size(), " fields, expected at least ", n));
+    if (f->size() < n) error(str_cat((*f)[0], ": ", f->size(), " fields, expected at least ", n));
   }
   double num(std::size_t i, const char* field) const {
     if (i >= f->size()) error(str_cat((*f)[0], ": missing field ", field));
@@ -73,7 +72,8 @@ double carmen_time(const LineParser& p, std::size_t ipc, std::size_t logger) {
   return t;
 }
 
-std::vector<float> read_ranges(const LineParser& p, std::size_t first, std::size_t n, double no_return_m) {
+std::vector<float> read_ranges(const LineParser& p, std::size_t first, std::size_t n,
+                               double no_return_m) {
   std::vector<float> r(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = p.num(first + i, "range");
@@ -116,7 +116,8 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
       s.ranges = read_ranges(p, 2, n, no_return_m);
       const std::size_t b = 2 + n;
       s.reference = Pose2{p.num(b, "x"), p.num(b + 1, "y"), wrap_angle(p.num(b + 2, "theta"))};
-      s.odometry = Pose2{p.num(b + 3, "odom_x"), p.num(b + 4, "odom_y"), wrap_angle(p.num(b + 5, "odom_theta"))};
+      s.odometry = Pose2{p.num(b + 3, "odom_x"), p.num(b + 4, "odom_y"),
+                         wrap_angle(p.num(b + 5, "odom_theta"))};
       s.t = carmen_time(p, b + 6, b + 8);
       const double fov = std::numbers::pi;
       s.angle_min_rad = -fov / 2;
@@ -127,7 +128,8 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
     } else if (type == "ROBOTLASER1") {
       // ROBOTLASER1 laser_type start_angle fov angular_res max_range accuracy remission_mode
       //   n r1..rn n_remissions rem1..remk laser_x laser_y laser_theta robot_x robot_y
-      //   robot_theta tv rv forward_safety side_safety turn_axis ipc_timestamp host logger_timestamp
+      //   robot_theta tv rv forward_safety side_safety turn_axis ipc_timestamp host
+      //   logger_timestamp
       p.need(9);
       ScanRecord s;
       s.angle_min_rad = p.num(2, "start_angle");
@@ -135,12 +137,14 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
       const double max_range = p.num(5, "maximum_range");
       const std::size_t n = p.count(8, "num_readings");
       p.need(9 + n + 1);
-      s.ranges = read_ranges(p, 9, n, std::min(no_return_m, max_range > 0 ? max_range : no_return_m));
+      s.ranges =
+          read_ranges(p, 9, n, std::min(no_return_m, max_range > 0 ? max_range : no_return_m));
       const std::size_t nrem = p.count(9 + n, "num_remissions");
       const std::size_t b = 9 + n + 1 + nrem;
       p.need(b + 12);
       // The robot pose is the reference (and the odometry, as CARMEN logs only one pose here).
-      const Pose2 robot{p.num(b + 3, "robot_x"), p.num(b + 4, "robot_y"), wrap_angle(p.num(b + 5, "robot_theta"))};
+      const Pose2 robot{p.num(b + 3, "robot_x"), p.num(b + 4, "robot_y"),
+                        wrap_angle(p.num(b + 5, "robot_theta"))};
       s.reference = robot;
       s.odometry = robot;
       s.t = carmen_time(p, b + 11, b + 13);
@@ -173,8 +177,10 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
     const std::string_view type = f[0];
     if (type == "ODOM") {
       p.need(7);
-      log.odometry.push_back({p.num(1, "t"), {p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))},
-                              p.num(5, "v"), p.num(6, "w")});
+      log.odometry.push_back({p.num(1, "t"),
+                              {p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))},
+                              p.num(5, "v"),
+                              p.num(6, "w")});
     } else if (type == "SCAN") {
       p.need(5);
       ScanRecord s;
@@ -190,7 +196,8 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
       const double t = p.num(1, "t");
       if (log.scans.empty() || log.scans.back().t != t)
         p.error("REF must follow the SCAN with the same timestamp");
-      log.scans.back().reference = Pose2{p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))};
+      log.scans.back().reference =
+          Pose2{p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))};
     } else if (type == "HAZARD") {
       p.need(10);
       HazardRecord h;
@@ -234,16 +241,18 @@ void write_floorcast_log(std::ostream& out, const Log& log) {
   for (std::size_t i = 0; i < log.odometry.size(); ++i) items.push_back({log.odometry[i].t, 0, i});
   for (std::size_t i = 0; i < log.scans.size(); ++i) items.push_back({log.scans[i].t, 1, i});
   for (std::size_t i = 0; i < log.hazards.size(); ++i) items.push_back({log.hazards[i].t, 2, i});
-  for (std::size_t i = 0; i < log.estimates.size(); ++i) items.push_back({log.estimates[i].t, 3, i});
-  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.t < b.t; });
+  for (std::size_t i = 0; i < log.estimates.size(); ++i)
+    items.push_back({log.estimates[i].t, 3, i});
+  std::stable_sort(items.begin(), items.end(),
+                   [](const Item& a, const Item& b) { return a.t < b.t; });
   out << "floorcast-log 1\n";
   char buf[256];
   for (const Item& it : items) {
     switch (it.kind) {
       case 0: {
         const auto& o = log.odometry[it.i];
-        std::snprintf(buf, sizeof buf, "ODOM %.6f %.6f %.6f %.6f %.4f %.4f\n", o.t, o.pose.x, o.pose.y,
-                      o.pose.theta, o.v_mps, o.w_radps);
+        std::snprintf(buf, sizeof buf, "ODOM %.6f %.6f %.6f %.6f %.4f %.4f\n", o.t, o.pose.x,
+                      o.pose.y, o.pose.theta, o.v_mps, o.w_radps);
         out << buf;
         break;
       }
@@ -275,7 +284,8 @@ void write_floorcast_log(std::ostream& out, const Log& log) {
       default: {
         const auto& e = log.estimates[it.i];
         std::snprintf(buf, sizeof buf, "EST %.6f %.6f %.6f %.6f %.9g %.9g %.9g %.9g %.6f\n", e.t,
-                      e.pose.x, e.pose.y, e.pose.theta, e.var_x, e.cov_xy, e.var_y, e.var_theta, e.lost);
+                      e.pose.x, e.pose.y, e.pose.theta, e.var_x, e.cov_xy, e.var_y, e.var_theta,
+                      e.lost);
         out << buf;
       }
     }

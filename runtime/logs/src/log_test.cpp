@@ -13,11 +13,13 @@
 namespace floorcast::logs {
 namespace {
 
-std::string flaser(int n, double r, const char* ts, const char* logger_ts, double x = 1, double y = 2) {
+std::string flaser(int n, double r, const char* ts, const char* logger_ts, double x = 1,
+                   double y = 2) {
   std::ostringstream s;
   s << "FLASER " << n;
   for (int i = 0; i < n; ++i) s << " " << (i == 0 ? 81.83 : r);
-  s << " " << x << " " << y << " 0.5 " << x + 0.1 << " " << y << " 0.5 " << ts << " host " << logger_ts << "\n";
+  s << " " << x << " " << y << " 0.5 " << x + 0.1 << " " << y << " 0.5 " << ts << " host "
+    << logger_ts << "\n";
   return s.str();
 }
 
@@ -83,7 +85,8 @@ TEST(Carmen, ErrorsNameLineAndField) {
     return std::string("no error");
   };
   EXPECT_NE(error_of("ODOM 1 2\n").find("bad.log:1"), std::string::npos);
-  EXPECT_NE(error_of("# c\nODOM 1 2 x 0 0 0 1 h 1\n").find("bad.log:2: ODOM: field theta"), std::string::npos);
+  EXPECT_NE(error_of("# c\nODOM 1 2 x 0 0 0 1 h 1\n").find("bad.log:2: ODOM: field theta"),
+            std::string::npos);
   EXPECT_NE(error_of("FLASER 5 1 2\n").find("at least"), std::string::npos);
   EXPECT_NE(error_of("FLASER 1e12 1\n").find("num_readings"), std::string::npos);
   EXPECT_NE(error_of("FLASER 2 1 -2 0 0 0 0 0 0 1 h 1\n").find("negative"), std::string::npos);

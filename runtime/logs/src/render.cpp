@@ -48,12 +48,14 @@ RenderedGrid render_scans(const Log& log, const RenderOptions& o) {
     y0 = std::min(y0, e.y), y1 = std::max(y1, e.y);
   });
   const double res = o.resolution_m;
-  const Vec2 origin{std::floor((x0 - o.margin_m) / res) * res, std::floor((y0 - o.margin_m) / res) * res};
+  const Vec2 origin{std::floor((x0 - o.margin_m) / res) * res,
+                    std::floor((y0 - o.margin_m) / res) * res};
   const double cols_d = std::ceil((x1 + o.margin_m - origin.x) / res);
   const double rows_d = std::ceil((y1 + o.margin_m - origin.y) / res);
   if (cols_d * rows_d > double(kMaxRenderCells))
     fail("from-log: the scans span ", x1 - x0, " x ", y1 - y0, " m: ", cols_d, " x ", rows_d,
-         " cells at ", res, " m is more than ", kMaxRenderCells, " cells (use a coarser resolution)");
+         " cells at ", res, " m is more than ", kMaxRenderCells,
+         " cells (use a coarser resolution)");
   RenderedGrid out;
   out.geometry = GridGeometry(int(rows_d), int(cols_d), res, origin);
   const GridGeometry& g = out.geometry;
@@ -87,8 +89,10 @@ RenderedGrid render_scans(const Log& log, const RenderOptions& o) {
   out.cells.assign(g.cell_count(), 2);
   for (std::size_t i = 0; i < out.cells.size(); ++i) {
     const double h = hits[i], p = passes[i];
-    if (h > 0 && h >= o.occupied_ratio * (h + p)) out.cells[i] = 1;
-    else if (p > 0 || h > 0) out.cells[i] = 0;
+    if (h > 0 && h >= o.occupied_ratio * (h + p))
+      out.cells[i] = 1;
+    else if (p > 0 || h > 0)
+      out.cells[i] = 0;
   }
   out.scans_used = scans;
   out.beams_used = beams;

@@ -30,7 +30,8 @@ Log room_log(const Pose2& mount = {}) {
     s.angle_increment_rad = 2 * std::numbers::pi / 720;
     const Pose2 laser = robot.compose(mount);
     for (int i = 0; i < 720; ++i)
-      s.ranges.push_back(float(room_range(laser.position(), laser.theta + i * s.angle_increment_rad)));
+      s.ranges.push_back(
+          float(room_range(laser.position(), laser.theta + i * s.angle_increment_rad)));
     s.ranges[5] = 0.0f;  // a no-return marks nothing
     s.reference = robot;
     log.scans.push_back(s);
@@ -47,12 +48,12 @@ void check_room(const RenderedGrid& g) {
     const auto c = G.cell_containing({x, y});
     return c ? int(g.cells[G.linear(*c)]) : -1;
   };
-  EXPECT_EQ(at(2.0, 1.5), 0);    // inside: free
+  EXPECT_EQ(at(2.0, 1.5), 0);  // inside: free
   EXPECT_EQ(at(0.5, 2.5), 0);
-  EXPECT_EQ(at(2.0, 0.03), 1);   // the walls: occupied
+  EXPECT_EQ(at(2.0, 0.03), 1);  // the walls: occupied
   EXPECT_EQ(at(4.01, 1.0), 1);
   EXPECT_EQ(at(1.0, 3.01), 1);
-  EXPECT_EQ(at(-0.3, 1.5), 2);   // beyond the walls (inside the margin): unknown
+  EXPECT_EQ(at(-0.3, 1.5), 2);  // beyond the walls (inside the margin): unknown
   EXPECT_EQ(at(2.0, 3.3), 2);
   // Walls are thin: no free cell outside the room, no occupied cell well inside it.
   for (std::size_t i = 0; i < g.cells.size(); ++i) {

@@ -65,7 +65,8 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
   // Real logs are not always in time order (the Intel log's scan timestamps step back five
   // times): match against the reference sorted by time.
   std::vector<TrackRow> ref = ref_in;
-  std::stable_sort(ref.begin(), ref.end(), [](const TrackRow& a, const TrackRow& b) { return a.t < b.t; });
+  std::stable_sort(ref.begin(), ref.end(),
+                   [](const TrackRow& a, const TrackRow& b) { return a.t < b.t; });
   EvalResult r;
   r.rows = track.size();
   struct Err {

@@ -35,9 +35,12 @@ TEST(Track, EvaluatesConvergenceRmseAndLostTime) {
   for (int i = 0; i < 100; ++i) {
     ref.push_back({double(i), {double(i) * 0.1, 0, 0}});
     double ex = 0.0, eth = 0.0;
-    if (i < 10) ex = 3.0;                 // before convergence: far off
-    else if (i >= 50 && i < 53) ex = 2.0;  // briefly lost
-    else ex = (i % 2 ? 0.05 : -0.05), eth = 0.01;
+    if (i < 10)
+      ex = 3.0;  // before convergence: far off
+    else if (i >= 50 && i < 53)
+      ex = 2.0;  // briefly lost
+    else
+      ex = (i % 2 ? 0.05 : -0.05), eth = 0.01;
     track.push_back({double(i) + 0.01, {double(i) * 0.1 + ex, 0, eth}});
   }
   const EvalResult r = evaluate_track(track, ref);

@@ -45,7 +45,8 @@ TEST(Allocation, UpdateAllocatesNothing) {
     Rng rng(1);
     std::vector<std::vector<float>> scans;
     for (const auto& p : truth)
-      scans.push_back(testing::simulate_scan(w.grid, p, {}, 360, 0.0, std::numbers::pi / 180, 12.0, 0.02, rng));
+      scans.push_back(
+          testing::simulate_scan(w.grid, p, {}, 360, 0.0, std::numbers::pi / 180, 12.0, 0.02, rng));
     const long before = g_allocations.load();
     for (std::size_t i = 0; i < truth.size(); ++i)
       f.update(truth[i], ScanView{0.0, std::numbers::pi / 180, scans[i]});

@@ -44,8 +44,8 @@ double p_rand(double z, const SensorConfig& c) {
 }
 
 double beam_density(double z, double z_star, const SensorConfig& c) {
-  return c.z_hit * p_hit(z, z_star, c) + c.z_short * p_short(z, z_star, c) +
-         c.z_max * p_max(z, c) + c.z_rand * p_rand(z, c);
+  return c.z_hit * p_hit(z, z_star, c) + c.z_short * p_short(z, z_star, c) + c.z_max * p_max(z, c) +
+         c.z_rand * p_rand(z, c);
 }
 
 BeamLikelihoodTable::BeamLikelihoodTable(const SensorConfig& config, double table_max_range_m,
@@ -67,7 +67,8 @@ BeamLikelihoodTable::BeamLikelihoodTable(const SensorConfig& config, double tabl
   min_log_p_ = std::numeric_limits<float>::max();
   for (int c = 0; c < cols_; ++c) {
     // The last column is the max reading itself, z = max_range exactly.
-    const double z = c == cols_ - 1 ? config.max_range_m : std::min(z_of_col(c), config.max_range_m);
+    const double z =
+        c == cols_ - 1 ? config.max_range_m : std::min(z_of_col(c), config.max_range_m);
     for (int r = 0; r < rows_; ++r) {
       const double p = beam_density(z, z_star_of_row(r), config);
       // A floor, not a model change: with z_hit + z_rand > 0 every valid reading has p > 0;
@@ -128,10 +129,12 @@ void select_beams(const ScanView& scan, const SensorConfig& c, SelectedBeams& ou
   }
 }
 
-CalibrationResult learn_intrinsic_parameters(std::span<const double> z, std::span<const double> z_star,
+CalibrationResult learn_intrinsic_parameters(std::span<const double> z,
+                                             std::span<const double> z_star,
                                              const SensorConfig& initial, int max_iterations,
                                              double tolerance) {
-  if (z.size() != z_star.size()) fail("calibrate: ", z.size(), " readings but ", z_star.size(), " expected ranges");
+  if (z.size() != z_star.size())
+    fail("calibrate: ", z.size(), " readings but ", z_star.size(), " expected ranges");
   CalibrationResult res;
   SensorConfig c = initial;
   std::size_t n = 0;

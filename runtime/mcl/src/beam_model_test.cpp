@@ -21,11 +21,13 @@ double integrate(auto f, double a, double b, int n = 200000) {
 TEST(BeamModel, DensitiesAreNormalised) {
   SensorConfig c;
   for (double zs : {0.05, 1.0, 5.0, 11.9}) {
-    EXPECT_NEAR(integrate([&](double z) { return p_hit(z, zs, c); }, 0, c.max_range_m), 1.0, 1e-6) << zs;
+    EXPECT_NEAR(integrate([&](double z) { return p_hit(z, zs, c); }, 0, c.max_range_m), 1.0, 1e-6)
+        << zs;
     EXPECT_NEAR(integrate([&](double z) { return p_short(z, zs, c); }, 0, zs), 1.0, 1e-6) << zs;
     EXPECT_NEAR(integrate([&](double z) { return p_rand(z, c); }, 0, c.max_range_m), 1.0, 1e-6);
     // The mixture without p_max integrates to z_hit + z_short + z_rand.
-    EXPECT_NEAR(integrate([&](double z) { return beam_density(z, zs, c); }, 0, c.max_range_m), 1.0, 5e-5);
+    EXPECT_NEAR(integrate([&](double z) { return beam_density(z, zs, c); }, 0, c.max_range_m), 1.0,
+                5e-5);
   }
   EXPECT_EQ(p_short(2.0, 1.0, c), 0.0);  // beyond z*: not short
   EXPECT_EQ(p_hit(-0.1, 1.0, c), 0.0);
@@ -58,7 +60,8 @@ TEST(BeamModel, TableMatchesFormulas) {
       }
     // The last column is the max reading: p_max contributes z_max.
     const double want_max = std::log(beam_density(c.max_range_m, 3.0, c));
-    EXPECT_NEAR(t.log_p(t.row_of_raw(std::uint32_t(std::lround(3.0 / scale))), t.max_col()), want_max, 1e-3);
+    EXPECT_NEAR(t.log_p(t.row_of_raw(std::uint32_t(std::lround(3.0 / scale))), t.max_col()),
+                want_max, 1e-3);
     EXPECT_GT(want_max, std::log(c.z_max) - 1e-9);
     // Readings map to the nearest lattice z, never to the max column.
     EXPECT_EQ(t.col_of_reading(11.999), t.cols() - 2);
@@ -75,7 +78,8 @@ TEST(BeamModel, SelectsEvenlySpreadNearestValidBeams) {
   select_beams(s, c, b);
   ASSERT_EQ(b.count, 36);
   for (int j = 0; j < 36; ++j)  // targets at index 10 j + 4.5: index 4 or 5 (nearest), every 10
-    EXPECT_NEAR(b.bearing_rad[std::size_t(j)], (10 * j + 5) * std::numbers::pi / 180, 0.6 * std::numbers::pi / 180);
+    EXPECT_NEAR(b.bearing_rad[std::size_t(j)], (10 * j + 5) * std::numbers::pi / 180,
+                0.6 * std::numbers::pi / 180);
   // Zeros (no return) and too-short readings are skipped in favour of the nearest valid one.
   std::fill(r.begin(), r.begin() + 10, 0.0f);
   r[3] = 3.0f;
@@ -127,9 +131,11 @@ TEST(BeamModel, LearnIntrinsicParametersRecoversTheMixture) {
     const double u = rng.uniform();
     double v;
     if (u < truth.z_hit) {
-      do v = star + truth.sigma_hit_m * rng.normal(); while (v < 0 || v > truth.max_range_m);
+      do v = star + truth.sigma_hit_m * rng.normal();
+      while (v < 0 || v > truth.max_range_m);
     } else if (u < truth.z_hit + truth.z_short) {
-      do v = -std::log(1 - rng.uniform()) / truth.lambda_short_per_m; while (v > star);
+      do v = -std::log(1 - rng.uniform()) / truth.lambda_short_per_m;
+      while (v > star);
     } else if (u < truth.z_hit + truth.z_short + truth.z_max) {
       v = truth.max_range_m;
     } else {
@@ -153,7 +159,8 @@ TEST(BeamModel, LearnIntrinsicParametersRecoversTheMixture) {
   EXPECT_NEAR(res.sensor.z_rand, truth.z_rand, 0.01);
   EXPECT_NEAR(res.sensor.sigma_hit_m, truth.sigma_hit_m, 0.003);
   EXPECT_NEAR(res.sensor.lambda_short_per_m, truth.lambda_short_per_m, 0.1);
-  EXPECT_NEAR(res.sensor.z_hit + res.sensor.z_short + res.sensor.z_max + res.sensor.z_rand, 1.0, 1e-12);
+  EXPECT_NEAR(res.sensor.z_hit + res.sensor.z_short + res.sensor.z_max + res.sensor.z_rand, 1.0,
+              1e-12);
 }
 
 }  // namespace

@@ -126,7 +126,8 @@ T scalar_as(const YAML::Node& node, std::string_view source, const std::string& 
 
 void set_field(MclConfig& c, const Field& f, const YAML::Node& node, std::string_view source) {
   const std::string& key = f.doc.path;
-  if (!node.IsScalar()) fail(source, ":", node.Mark().line + 1, ": ", key, ": expected a scalar value");
+  if (!node.IsScalar())
+    fail(source, ":", node.Mark().line + 1, ": ", key, ": expected a scalar value");
   std::visit(
       [&](const auto& ref) {
         using R = std::decay_t<decltype(ref)>;
@@ -204,13 +205,15 @@ MclConfig parse_config_yaml(std::string_view yaml, std::string_view source, cons
         const std::string key = name + "." + kv.first.as<std::string>();
         const Field* f = find_field(key);
         if (!f)
-          fail(source, ":", kv.first.Mark().line + 1, ": unknown key '", key, "' (known: ", known_keys(), ")");
+          fail(source, ":", kv.first.Mark().line + 1, ": unknown key '", key,
+               "' (known: ", known_keys(), ")");
         set_field(c, *f, kv.second, source);
       }
     } else {
       const Field* f = find_field(name);
       if (!f)
-        fail(source, ":", top.first.Mark().line + 1, ": unknown key '", name, "' (known: ", known_keys(), ")");
+        fail(source, ":", top.first.Mark().line + 1, ": unknown key '", name,
+             "' (known: ", known_keys(), ")");
       set_field(c, *f, top.second, source);
     }
   }
@@ -250,10 +253,12 @@ std::string config_to_yaml(const MclConfig& config) {
 
 void MclConfig::validate() const {
   auto positive = [](double v, const char* key) {
-    if (!(v > 0) || !std::isfinite(v)) fail("config: ", key, " = ", v, ": expected a finite value > 0");
+    if (!(v > 0) || !std::isfinite(v))
+      fail("config: ", key, " = ", v, ": expected a finite value > 0");
   };
   auto non_negative = [](double v, const char* key) {
-    if (!(v >= 0) || !std::isfinite(v)) fail("config: ", key, " = ", v, ": expected a finite value >= 0");
+    if (!(v >= 0) || !std::isfinite(v))
+      fail("config: ", key, " = ", v, ": expected a finite value >= 0");
   };
   non_negative(motion.alpha1, "motion.alpha1");
   non_negative(motion.alpha2, "motion.alpha2");
@@ -285,15 +290,17 @@ void MclConfig::validate() const {
     fail("config: sensor.mount_*: expected finite values");
   positive(sensor.field_max_distance_m, "sensor.field_max_distance_m");
   if (!(sensor.likelihood_exponent > 0 && sensor.likelihood_exponent <= 1))
-    fail("config: sensor.likelihood_exponent = ", sensor.likelihood_exponent, ": expected in (0, 1]");
+    fail("config: sensor.likelihood_exponent = ", sensor.likelihood_exponent,
+         ": expected in (0, 1]");
   constexpr int kMaxParticles = 10'000'000;
   if (particles.count < 1 || particles.count > kMaxParticles)
     fail("config: particles.count = ", particles.count, ": expected 1..", kMaxParticles);
   if (particles.kld) {
     if (particles.min_count < 1 || particles.min_count > particles.max_count ||
         particles.max_count > kMaxParticles)
-      fail("config: particles.min_count = ", particles.min_count, ", max_count = ",
-           particles.max_count, ": expected 1 <= min_count <= max_count <= ", kMaxParticles);
+      fail("config: particles.min_count = ", particles.min_count,
+           ", max_count = ", particles.max_count,
+           ": expected 1 <= min_count <= max_count <= ", kMaxParticles);
     if (particles.count < particles.min_count || particles.count > particles.max_count)
       fail("config: particles.count = ", particles.count,
            ": expected within [particles.min_count, particles.max_count] when particles.kld");
@@ -310,8 +317,9 @@ void MclConfig::validate() const {
     fail("config: resampling.interval = ", resampling.interval, ": expected >= 1");
   if (!(recovery.alpha_slow > 0 && recovery.alpha_fast <= 1 &&
         recovery.alpha_slow <= recovery.alpha_fast))
-    fail("config: recovery.alpha_slow = ", recovery.alpha_slow, ", alpha_fast = ",
-         recovery.alpha_fast, ": expected 0 < alpha_slow <= alpha_fast <= 1 (recovery.inject: false"
+    fail("config: recovery.alpha_slow = ", recovery.alpha_slow,
+         ", alpha_fast = ", recovery.alpha_fast,
+         ": expected 0 < alpha_slow <= alpha_fast <= 1 (recovery.inject: false"
          " disables injection)");
   non_negative(gating.min_distance_m, "gating.min_distance_m");
   non_negative(gating.min_angle_rad, "gating.min_angle_deg");

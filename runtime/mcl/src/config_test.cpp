@@ -70,8 +70,18 @@ TEST(Config, ValidationNamesTheKey) {
   expect_invalid("recovery.alpha_slow=0.5", "recovery.alpha_slow");
   expect_invalid("recovery.alpha_slow=0", "recovery.alpha_slow");
   expect_invalid("motion.alpha1=-1", "motion.alpha1");
-  EXPECT_THROW({ MclConfig c; apply_config_override(c, "sensor.beams"); }, Error);
-  EXPECT_THROW({ MclConfig c; apply_config_override(c, "nope=1"); }, Error);
+  EXPECT_THROW(
+      {
+        MclConfig c;
+        apply_config_override(c, "sensor.beams");
+      },
+      Error);
+  EXPECT_THROW(
+      {
+        MclConfig c;
+        apply_config_override(c, "nope=1");
+      },
+      Error);
 }
 
 TEST(Config, YamlRoundTripsEveryField) {
@@ -91,13 +101,15 @@ TEST(Config, YamlRoundTripsEveryField) {
 
 // Every parameter has its row in docs/mcl.md (meaning, unit and default are documented).
 TEST(Config, EveryFieldIsDocumented) {
-  std::ifstream in(std::filesystem::exists("../../docs/mcl.md") ? "../../docs/mcl.md" : "docs/mcl.md");
+  std::ifstream in(std::filesystem::exists("../../docs/mcl.md") ? "../../docs/mcl.md"
+                                                                : "docs/mcl.md");
   ASSERT_TRUE(in) << "docs/mcl.md not found from " << std::filesystem::current_path();
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string doc = ss.str();
   for (const auto& f : config_fields())
-    EXPECT_NE(doc.find("`" + f.path + "`"), std::string::npos) << f.path << " is not in docs/mcl.md";
+    EXPECT_NE(doc.find("`" + f.path + "`"), std::string::npos)
+        << f.path << " is not in docs/mcl.md";
 }
 
 }  // namespace

@@ -18,7 +18,8 @@ void dt_1d(const float* f, int n, int stride, float* out, int out_stride, std::v
   z[0] = -std::numeric_limits<float>::infinity();
   z[1] = std::numeric_limits<float>::infinity();
   auto intersect = [&](int q, int p) {
-    return ((buf[std::size_t(q)] + float(q) * float(q)) - (buf[std::size_t(p)] + float(p) * float(p))) /
+    return ((buf[std::size_t(q)] + float(q) * float(q)) -
+            (buf[std::size_t(p)] + float(p) * float(p))) /
            (2.0f * float(q - p));
   };
   for (int q = 1; q < n; ++q) {
@@ -43,7 +44,8 @@ void dt_1d(const float* f, int n, int stride, float* out, int out_stride, std::v
 
 }  // namespace
 
-std::vector<float> distance_transform(int rows, int cols, const std::vector<std::uint8_t>& obstacle) {
+std::vector<float> distance_transform(int rows, int cols,
+                                      const std::vector<std::uint8_t>& obstacle) {
   // "Infinity" that stays finite in the arithmetic above: beyond any squared distance here.
   const float big = 4.0f * (float(rows) * float(rows) + float(cols) * float(cols)) + 1.0f;
   std::vector<float> f(obstacle.size()), g(obstacle.size());
@@ -53,7 +55,8 @@ std::vector<float> distance_transform(int rows, int cols, const std::vector<std:
   std::vector<float> z(std::size_t(n) + 2), buf(std::size_t(n) + 1);
   for (int c = 0; c < cols; ++c) dt_1d(f.data() + c, rows, cols, g.data() + c, cols, v, z, buf);
   for (int r = 0; r < rows; ++r)
-    dt_1d(g.data() + std::size_t(r) * cols, cols, 1, f.data() + std::size_t(r) * cols, 1, v, z, buf);
+    dt_1d(g.data() + std::size_t(r) * cols, cols, 1, f.data() + std::size_t(r) * cols, 1, v, z,
+          buf);
   for (auto& x : f) x = x >= big ? std::numeric_limits<float>::max() : std::sqrt(x);
   return f;
 }

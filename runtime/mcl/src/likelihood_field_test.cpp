@@ -44,7 +44,8 @@ TEST(LikelihoodField, ObstaclesAreWhereTheRaysEnd) {
     for (int c = 0; c < 30; ++c) {
       bool touches = false;
       for (auto [dr, dc] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}})
-        touches |= r + dr >= 0 && r + dr < 20 && c + dc >= 0 && c + dc < 30 && !g.occ(r + dr, c + dc);
+        touches |=
+            r + dr >= 0 && r + dr < 20 && c + dc >= 0 && c + dc < 30 && !g.occ(r + dr, c + dc);
       const bool o = obs[g.geometry.linear({r, c})] != 0;
       if (!g.occ(r, c)) {
         EXPECT_FALSE(o) << r << "," << c;

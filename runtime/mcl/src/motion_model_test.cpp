@@ -73,7 +73,9 @@ void check_straight(MotionNoise kind) {
   EXPECT_NEAR(s.cyt, cyt, 6 * std::sqrt(vy * vt / n));
 }
 
-TEST(MotionModel, StraightLineMomentsMatchAnalyticGaussian) { check_straight(MotionNoise::Gaussian); }
+TEST(MotionModel, StraightLineMomentsMatchAnalyticGaussian) {
+  check_straight(MotionNoise::Gaussian);
+}
 
 // Triangular noise: the moments that do not depend on the distribution's shape. Var(theta) =
 // 2 alpha2 T^2 and E[x^2 + y^2] = E[trans_hat^2] = T^2 + alpha3 T^2.

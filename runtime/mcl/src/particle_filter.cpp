@@ -108,7 +108,8 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
   } else {
     // Positive semi-definite (e.g. a zero heading variance): the eigen decomposition's square root.
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    if (es.eigenvalues().minCoeff() < -1e-12) fail("mcl: initial covariance is not positive semi-definite");
+    if (es.eigenvalues().minCoeff() < -1e-12)
+      fail("mcl: initial covariance is not positive semi-definite");
     l = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }
   n_ = config_.particles.count;
@@ -252,7 +253,8 @@ void ParticleFilter::weigh_likelihood_field() {
     const double c = std::cos(t_[pi]), s = std::sin(t_[pi]);
     const double lx = x_[pi] + c * mx - s * my, ly = y_[pi] + s * mx + c * my;
     {
-      const double fc = std::floor((lx - ox) / g.resolution_m()), fr = std::floor((ly - oy) / g.resolution_m());
+      const double fc = std::floor((lx - ox) / g.resolution_m()),
+                   fr = std::floor((ly - oy) / g.resolution_m());
       if (!(fr >= 0 && fr < rows && fc >= 0 && fc < cols) ||
           !table_.cast_mask[std::size_t(fr) * std::size_t(cols) + std::size_t(fc)]) {
         ++outside_count_;
@@ -442,7 +444,8 @@ void ParticleFilter::compute_estimate() {
     }
   const auto bb = std::size_t(best);
   // Circular mean heading: atan2 of the weighted mean of unit vectors.
-  const Pose2 cm{acc_x_[bb] / acc_w_[bb], acc_y_[bb] / acc_w_[bb], std::atan2(acc_s_[bb], acc_c_[bb])};
+  const Pose2 cm{acc_x_[bb] / acc_w_[bb], acc_y_[bb] / acc_w_[bb],
+                 std::atan2(acc_s_[bb], acc_c_[bb])};
   const Pose2 m{tx / tw, ty / tw, std::atan2(ts, tc)};
   Eigen::Matrix3d cc = Eigen::Matrix3d::Zero(), mc = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n_; ++i) {
@@ -493,7 +496,8 @@ int ParticleFilter::kld_size(double offset) {
                                    int(std::floor(heading01(t_[k]) * inv_t))));
     }
     const double bound = kld_particle_bound(kld_bins_.size(), pc.kld_epsilon, pc.kld_delta);
-    const int need = int(std::min<double>(pc.max_count, std::max<double>(pc.min_count, std::ceil(bound))));
+    const int need =
+        int(std::min<double>(pc.max_count, std::max<double>(pc.min_count, std::ceil(bound))));
     if (need <= n) return n;
     n = need;
   }
@@ -515,12 +519,15 @@ void ParticleFilter::resample() {
       int m = 0;
       double bound = pc.min_count;
       while (m < pc.max_count && (m < pc.min_count || m < bound)) {
-        multinomial_select({cdf_.data(), std::size_t(n_)}, 1, rng_, std::span<int>(&pick_[std::size_t(m)], 1));
+        multinomial_select({cdf_.data(), std::size_t(n_)}, 1, rng_,
+                           std::span<int>(&pick_[std::size_t(m)], 1));
         const auto k = std::size_t(pick_[std::size_t(m)]);
         const int before = kld_bins_.size();
-        kld_bins_.insert(BinSet::key(int(std::floor(x_[k] * inv_xy)), int(std::floor(y_[k] * inv_xy)),
+        kld_bins_.insert(BinSet::key(int(std::floor(x_[k] * inv_xy)),
+                                     int(std::floor(y_[k] * inv_xy)),
                                      int(std::floor(heading01(t_[k]) * inv_t))));
-        if (kld_bins_.size() != before) bound = kld_particle_bound(kld_bins_.size(), pc.kld_epsilon, pc.kld_delta);
+        if (kld_bins_.size() != before)
+          bound = kld_particle_bound(kld_bins_.size(), pc.kld_epsilon, pc.kld_delta);
         ++m;
       }
       n_out = m;

@@ -20,7 +20,8 @@ struct BenchWorld {
   BenchWorld() {
     Rng rng(1);
     for (const auto& p : path)
-      scans.push_back(testing::simulate_scan(grid, p, {}, 360, 0.0, std::numbers::pi / 180, 12.0, 0.02, rng));
+      scans.push_back(
+          testing::simulate_scan(grid, p, {}, 360, 0.0, std::numbers::pi / 180, 12.0, 0.02, rng));
   }
 };
 
@@ -53,10 +54,18 @@ void run(benchmark::State& state, const char* model) {
 void BM_MclUpdate(benchmark::State& state) { run(state, "beam"); }
 void BM_MclUpdateLikelihoodField(benchmark::State& state) { run(state, "likelihood_field"); }
 
-BENCHMARK(BM_MclUpdate)->Args({500, 36})->Args({10000, 360})->Unit(benchmark::kMicrosecond)
-    ->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_MclUpdateLikelihoodField)->Args({500, 36})->Args({10000, 360})
-    ->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_MclUpdate)
+    ->Args({500, 36})
+    ->Args({10000, 360})
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_MclUpdateLikelihoodField)
+    ->Args({500, 36})
+    ->Args({10000, 360})
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace floorcast::mcl

@@ -171,7 +171,8 @@ TEST(ParticleFilter, SymmetricMapKeepsTwoModes) {
   std::vector<Pose2> start;
   for (int i = 0; i < 4000; ++i) {
     const Pose2& m = i % 2 ? mirror : truth;
-    start.push_back({m.x + 0.1 * rng.normal(), m.y + 0.1 * rng.normal(), m.theta + 0.05 * rng.normal()});
+    start.push_back(
+        {m.x + 0.1 * rng.normal(), m.y + 0.1 * rng.normal(), m.theta + 0.05 * rng.normal()});
   }
   f.set_particles(start);
   // Turning in place (so the motion noise keeps the cloud diverse); the mirror turns alike.
@@ -188,14 +189,19 @@ TEST(ParticleFilter, SymmetricMapKeepsTwoModes) {
   int near_truth = 0, near_mirror = 0;
   for (int i = 0; i < f.size(); ++i) {
     const Pose2 p = f.particle(i);
-    if (std::hypot(p.x - truth.x, p.y - truth.y) < 0.3 && std::abs(angle_diff(p.theta, truth_now.theta)) < 0.2) ++near_truth;
-    if (std::hypot(p.x - mirror.x, p.y - mirror.y) < 0.3 && std::abs(angle_diff(p.theta, mirror_now.theta)) < 0.2) ++near_mirror;
+    if (std::hypot(p.x - truth.x, p.y - truth.y) < 0.3 &&
+        std::abs(angle_diff(p.theta, truth_now.theta)) < 0.2)
+      ++near_truth;
+    if (std::hypot(p.x - mirror.x, p.y - mirror.y) < 0.3 &&
+        std::abs(angle_diff(p.theta, mirror_now.theta)) < 0.2)
+      ++near_mirror;
   }
   EXPECT_GT(near_truth, f.size() / 10);
   EXPECT_GT(near_mirror, f.size() / 10);
   const bool picks_one = std::hypot(e.pose.x - truth.x, e.pose.y - truth.y) < 0.3 ||
                          std::hypot(e.pose.x - mirror.x, e.pose.y - mirror.y) < 0.3;
-  EXPECT_TRUE(picks_one) << e.pose.x << "," << e.pose.y << "," << e.pose.theta << " truth " << truth_now.theta;
+  EXPECT_TRUE(picks_one) << e.pose.x << "," << e.pose.y << "," << e.pose.theta << " truth "
+                         << truth_now.theta;
   // The mean of all particles sits between the modes, which is why the cluster is reported.
   EXPECT_LT(std::hypot(e.mean.x - 5.0, e.mean.y - 3.0), 1.5);
 }
@@ -211,7 +217,8 @@ TEST(ParticleFilter, RecoversFromAKidnapping) {
   const std::size_t lap = truth.size() / 2;
   const auto r = drive(f, truth, {}, 5, lap / 3, lap / 4);
   EXPECT_GT(std::hypot(truth[lap / 3].x - truth[lap / 3 + lap / 4].x,
-                       truth[lap / 3].y - truth[lap / 3 + lap / 4].y), 2.0);
+                       truth[lap / 3].y - truth[lap / 3 + lap / 4].y),
+            2.0);
   EXPECT_LT(r.pos_err, 0.15);
   EXPECT_LT(r.heading_err, 5 * kDeg);
 }
@@ -229,7 +236,8 @@ TEST(ParticleFilter, LostRisesWhenTheScansStopFitting) {
   Pose2 odom{0, 0, 0};
   double peak = 0;
   for (int i = 0; i < 40; ++i) {
-    const auto ranges = simulate_scan(room_world().grid, elsewhere, {}, 360, 0.0, kDeg, 12.0, 0.02, rng);
+    const auto ranges =
+        simulate_scan(room_world().grid, elsewhere, {}, 360, 0.0, kDeg, 12.0, 0.02, rng);
     f.correct(ScanView{0.0, kDeg, ranges});
     f.compute_estimate();
     peak = std::max(peak, f.estimate().lost);
@@ -307,7 +315,8 @@ TEST(ParticleFilter, FastLikelihoodMatchesTheFormulas) {
   ParticleFilter f(c, t.view);
   f.init_gaussian({3, 1, 0}, Eigen::Matrix3d::Identity() * 0.01);
   Rng rng(8);
-  std::vector<float> ranges = simulate_scan(w.grid, {3, 1, 0}, {0.1, 0, 0.2}, 360, 0.0, kDeg, 12.0, 0.05, rng);
+  std::vector<float> ranges =
+      simulate_scan(w.grid, {3, 1, 0}, {0.1, 0, 0.2}, 360, 0.0, kDeg, 12.0, 0.05, rng);
   for (auto& r : ranges) r = float(std::round(double(r) * 100) / 100);  // on the 1 cm lattice
   f.correct(ScanView{0.0, kDeg, ranges});
   ASSERT_EQ(f.beam_table().shift(), 0);
@@ -320,7 +329,8 @@ TEST(ParticleFilter, FastLikelihoodMatchesTheFormulas) {
     double slow = 0;
     for (int j = 0; j < beams.count; ++j) {
       const int k = t.view.angles.nearest(p.theta + beams.bearing_rad[std::size_t(j)]);
-      slow += std::log(beam_density(beams.range_m[std::size_t(j)], t.view.range_m(lin, k), c.sensor));
+      slow +=
+          std::log(beam_density(beams.range_m[std::size_t(j)], t.view.range_m(lin, k), c.sensor));
     }
     EXPECT_NEAR(f.measurement_log_likelihood(p), slow, 1e-3 * beams.count) << p.x << "," << p.y;
   }
@@ -338,6 +348,52 @@ TEST(ParticleFilter, RefusesBadInput) {
   for (auto& o : full.occupied) o = 1;
   const testing::InMemoryTable t(full, 8, 1.0);
   EXPECT_THROW(ParticleFilter(MclConfig{}, t.view), Error);
+}
+
+}  // namespace
+}  // namespace floorcast::mcl
+
+namespace floorcast::mcl {
+namespace {
+
+// resampling.interval = 3: resampling is considered only on every third sensor update (with
+// neff_fraction = 1 it then always happens: the weights become uniform exactly then).
+TEST(ParticleFilter, ResamplesOnlyEveryIntervalUpdates) {
+  MclConfig c = base_config();
+  c.resampling.interval = 3;
+  c.resampling.neff_fraction = 1.0;
+  ParticleFilter f(c, room_world().table.view);
+  const auto truth = room_drive();
+  init_near(f, truth[0]);
+  Rng rng(4);
+  for (int i = 0; i < 9; ++i) {
+    const auto ranges = simulate_scan(room_world().grid, truth[std::size_t(i)], {}, 360, 0.0, kDeg, 12.0, 0.02, rng);
+    f.update(truth[std::size_t(i)], ScanView{0.0, kDeg, ranges});
+    const bool uniform = f.estimate().n_eff > 0 &&
+                         std::abs(f.weight(0) - 1.0 / f.size()) < 1e-15 &&
+                         std::abs(f.weight(f.size() - 1) - 1.0 / f.size()) < 1e-15;
+    EXPECT_EQ(uniform, (i + 1) % 3 == 0) << "update " << i + 1;
+  }
+}
+
+TEST(ParticleFilter, InjectFalseKeepsTheHealthValueButInjectsNothing) {
+  MclConfig c = base_config();
+  c.recovery.inject = false;
+  ParticleFilter f(c, room_world().table.view);
+  const auto truth = room_drive();
+  init_near(f, truth[0]);
+  drive(f, truth);
+  Rng rng(1);
+  double peak = 0;
+  for (int i = 0; i < 40; ++i) {
+    const auto ranges = simulate_scan(room_world().grid, {5.0, 2.0, 2.0}, {}, 360, 0.0, kDeg, 12.0, 0.02, rng);
+    f.correct(ScanView{0.0, kDeg, ranges});
+    f.compute_estimate();
+    f.resample();
+    peak = std::max(peak, f.estimate().lost);
+    EXPECT_EQ(f.injected_last_resample(), 0);
+  }
+  EXPECT_GT(peak, 0.5);
 }
 
 }  // namespace

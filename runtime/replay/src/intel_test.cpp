@@ -38,8 +38,8 @@ std::unique_ptr<IntelWorld> load_intel(const std::filesystem::path& path, double
   ro.resolution_m = res;
   const logs::RenderedGrid r = logs::render_scans(w->log, ro);
   const auto t1 = std::chrono::steady_clock::now();
-  w->grid = std::make_unique<mcl::testing::SyntheticGrid>(r.geometry.rows(), r.geometry.cols(),
-                                                          res, r.geometry.origin_m());
+  w->grid = std::make_unique<mcl::testing::SyntheticGrid>(r.geometry.rows(), r.geometry.cols(), res,
+                                                          r.geometry.origin_m());
   std::vector<std::uint8_t> free(r.cells.size());
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
     w->grid->occupied[i] = r.cells[i] == 1;
@@ -73,11 +73,12 @@ ReplayOptions intel_options() {
 }
 
 void print(const char* what, const logs::EvalResult& e, const ReplayResult& r) {
-  std::printf("%s: scans %zu, converged %s after %zu scans, position RMSE %.1f cm, heading RMSE %.2f deg, "
-              "max %.1f cm / %.2f deg, lost %.1f s, %.1f us per update\n",
-              what, e.rows, e.converged ? "yes" : "no", e.rows_to_converge, e.position_rmse_m * 100,
-              e.heading_rmse_rad / kDeg, e.max_position_error_m * 100, e.max_heading_error_rad / kDeg,
-              e.time_lost_s, r.mean_update_us);
+  std::printf(
+      "%s: scans %zu, converged %s after %zu scans, position RMSE %.1f cm, heading RMSE %.2f deg, "
+      "max %.1f cm / %.2f deg, lost %.1f s, %.1f us per update\n",
+      what, e.rows, e.converged ? "yes" : "no", e.rows_to_converge, e.position_rmse_m * 100,
+      e.heading_rmse_rad / kDeg, e.max_position_error_m * 100, e.max_heading_error_rad / kDeg,
+      e.time_lost_s, r.mean_update_us);
 }
 
 TEST(Intel, TracksAndLocalizesGlobally) {

@@ -44,7 +44,8 @@ ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
   } else {
     std::optional<Pose2> start = o.initial;
     if (!start) start = first.reference;
-    if (!start) fail("replay: no --initial pose and the first scan has no reference pose (use --global)");
+    if (!start)
+      fail("replay: no --initial pose and the first scan has no reference pose (use --global)");
     const Eigen::Vector3d var = o.initial_sigma.cwiseProduct(o.initial_sigma);
     filter.init_gaussian(*start, var.asDiagonal());
   }
@@ -110,7 +111,8 @@ mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const mcl::RangeTa
       const bool no_return = !(r > 0) || r >= initial.max_range_m;
       if (no_return && !initial.use_max_readings) continue;
       if (!no_return && r < initial.min_range_m) continue;
-      const int bin = table.angles.nearest(laser.theta + s.angle_min_rad + double(k) * s.angle_increment_rad);
+      const int bin =
+          table.angles.nearest(laser.theta + s.angle_min_rad + double(k) * s.angle_increment_rad);
       z.push_back(no_return ? initial.max_range_m : r);
       zs.push_back(std::min(table.range_m(lin, bin), initial.max_range_m));
     }

@@ -75,7 +75,8 @@ TEST(Replay, CalibratesTheSensorModel) {
   logs::Log log = drive_log(g);
   mcl::Rng rng(5);
   for (auto& s : log.scans) {
-    s.ranges = mcl::testing::simulate_scan(g, *s.reference, {}, 360, s.angle_min_rad, s.angle_increment_rad, 12.0, 0.03, rng);
+    s.ranges = mcl::testing::simulate_scan(g, *s.reference, {}, 360, s.angle_min_rad,
+                                           s.angle_increment_rad, 12.0, 0.03, rng);
     for (auto& r : s.ranges)
       if (rng.uniform() < 0.1) r = float(rng.uniform(0.0, 12.0));
   }

@@ -45,7 +45,8 @@ inline logs::Log drive_log(const SyntheticGrid& g) {
     s.t = t;
     s.angle_min_rad = -std::numbers::pi;
     s.angle_increment_rad = std::numbers::pi / 180;
-    s.ranges = mcl::testing::simulate_scan(g, p, {}, 360, s.angle_min_rad, s.angle_increment_rad, 12.0, 0.02, rng);
+    s.ranges = mcl::testing::simulate_scan(g, p, {}, 360, s.angle_min_rad, s.angle_increment_rad,
+                                           12.0, 0.02, rng);
     s.reference = p;
     log.scans.push_back(s);
   }

@@ -7,7 +7,8 @@
 
 namespace floorcast::replay::testing {
 
-inline void write_table_file(const std::filesystem::path& path, const mcl::testing::InMemoryTable& t) {
+inline void write_table_file(const std::filesystem::path& path,
+                             const mcl::testing::InMemoryTable& t) {
   RayTableMeta m;
   m.geometry = t.view.geometry;
   m.angles = t.view.angles;
@@ -17,8 +18,9 @@ inline void write_table_file(const std::filesystem::path& path, const mcl::testi
   m.grid_sha256 = std::string(64, '0');
   m.generator = "replay_test";
   RayTableWriter w(path, m, t.mask);
-  w.write_rows(0, m.geometry.rows(), t.view.u16 ? static_cast<const void*>(t.ranges.data())
-                                                : static_cast<const void*>(t.u8_ranges.data()));
+  w.write_rows(0, m.geometry.rows(),
+               t.view.u16 ? static_cast<const void*>(t.ranges.data())
+                          : static_cast<const void*>(t.u8_ranges.data()));
   w.commit();
 }
 

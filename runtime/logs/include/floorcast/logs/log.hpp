@@ -26,9 +26,9 @@ struct ScanRecord {
   // Bearing of reading i: angle_min_rad + i * angle_increment_rad, LIDAR frame, counter-clockwise.
   double angle_min_rad = 0.0;
   double angle_increment_rad = 0.0;
-  std::vector<float> ranges;        // metres; 0 = no return
-  std::optional<Pose2> reference;   // pose in the map frame (CARMEN: corrected pose)
-  std::optional<Pose2> odometry;    // odometry pose at the scan (CARMEN: odom_x, odom_y, odom_theta)
+  std::vector<float> ranges;       // metres; 0 = no return
+  std::optional<Pose2> reference;  // pose in the map frame (CARMEN: corrected pose)
+  std::optional<Pose2> odometry;   // odometry pose at the scan (CARMEN: odom_x, odom_y, odom_theta)
 };
 
 struct HazardRecord {
@@ -41,7 +41,7 @@ struct HazardRecord {
 
 struct EstimateRecord {
   double t = 0.0;
-  Pose2 pose;  // map frame
+  Pose2 pose;                                              // map frame
   double var_x = 0, cov_xy = 0, var_y = 0, var_theta = 0;  // m^2, m^2, m^2, rad^2
   double lost = 0.0;                                       // the filter's health, 0..1
 };

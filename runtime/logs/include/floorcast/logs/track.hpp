@@ -21,11 +21,11 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name);
 std::vector<TrackRow> read_track_file(const std::filesystem::path& path);
 
 struct EvalOptions {
-  double max_dt_s = 0.05;              // a track row matches the reference row nearest in time
+  double max_dt_s = 0.05;             // a track row matches the reference row nearest in time
   double converged_position_m = 0.3;  // converged: error below both thresholds...
   double converged_heading_rad = 0.1745329251994330;  // 10 degrees
-  int converged_hold = 5;             // ...for this many consecutive rows
-  double lost_position_m = 1.0;       // after convergence, rows beyond this count as lost
+  int converged_hold = 5;                             // ...for this many consecutive rows
+  double lost_position_m = 1.0;  // after convergence, rows beyond this count as lost
 };
 
 struct EvalResult {
@@ -44,8 +44,8 @@ struct EvalResult {
   std::size_t rows_lost = 0;
 };
 
-EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<TrackRow>& reference,
-                          const EvalOptions& options = {});
+EvalResult evaluate_track(const std::vector<TrackRow>& track,
+                          const std::vector<TrackRow>& reference, const EvalOptions& options = {});
 void print_eval(std::ostream& out, const EvalResult& r);
 
 }  // namespace floorcast::logs

@@ -78,7 +78,8 @@ struct ScanView {
 // Bearings are in the robot frame (the mounting yaw added).
 struct SelectedBeams {
   explicit SelectedBeams(int capacity)
-      : bearing_rad(std::size_t(capacity)), range_m(std::size_t(capacity)),
+      : bearing_rad(std::size_t(capacity)),
+        range_m(std::size_t(capacity)),
         is_max(std::size_t(capacity)) {}
   int count = 0;
   std::vector<double> bearing_rad;
@@ -99,7 +100,8 @@ struct CalibrationResult {
   double log_likelihood = 0.0;  // sum over readings under the learnt model
   std::size_t readings = 0;
 };
-CalibrationResult learn_intrinsic_parameters(std::span<const double> z, std::span<const double> z_star,
+CalibrationResult learn_intrinsic_parameters(std::span<const double> z,
+                                             std::span<const double> z_star,
                                              const SensorConfig& initial, int max_iterations = 200,
                                              double tolerance = 1e-9);
 

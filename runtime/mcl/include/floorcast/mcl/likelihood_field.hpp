@@ -17,7 +17,8 @@ namespace floorcast::mcl {
 // Exact Euclidean distance transform (Felzenszwalb & Huttenlocher 2012) of a row-major mask:
 // for every cell, the distance in cells to the nearest cell with obstacle[i] != 0 (a large
 // value where there is none).
-std::vector<float> distance_transform(int rows, int cols, const std::vector<std::uint8_t>& obstacle);
+std::vector<float> distance_transform(int rows, int cols,
+                                      const std::vector<std::uint8_t>& obstacle);
 
 // Cells of the table where its rays end: the obstacles the table was cast against, as seen
 // from free space.

@@ -47,8 +47,10 @@ class MotionModel {
   // wrap_angle without fmod for the common case of an angle within one turn of [-pi, pi).
   static double wrap_near(double a) {
     constexpr double kPi = 3.14159265358979323846, kTwoPi = 2 * kPi;
-    if (a >= kPi) a -= kTwoPi;
-    else if (a < -kPi) a += kTwoPi;
+    if (a >= kPi)
+      a -= kTwoPi;
+    else if (a < -kPi)
+      a += kTwoPi;
     return (a >= -kPi && a < kPi) ? a : wrap_angle(a);
   }
 

@@ -69,7 +69,9 @@ class ParticleFilter {
   const Estimate& estimate() const { return estimate_; }
   int size() const { return n_; }
   int capacity() const { return capacity_; }
-  Pose2 particle(int i) const { return {x_[std::size_t(i)], y_[std::size_t(i)], t_[std::size_t(i)]}; }
+  Pose2 particle(int i) const {
+    return {x_[std::size_t(i)], y_[std::size_t(i)], t_[std::size_t(i)]};
+  }
   double weight(int i) const { return w_[std::size_t(i)]; }
   std::span<const double> weights() const { return {w_.data(), std::size_t(n_)}; }
   double w_slow() const { return w_slow_; }
@@ -106,8 +108,8 @@ class ParticleFilter {
   std::vector<std::uint8_t> injected_flag_;  // 1: injected at the last resampling
   std::vector<std::uint32_t> free_cells_;
   SelectedBeams beams_;
-  std::vector<int> beam_col_;          // likelihood table column per selected beam
-  std::vector<double> beam_bins_;      // bearing in table bins, in [0, angle_count)
+  std::vector<int> beam_col_;              // likelihood table column per selected beam
+  std::vector<double> beam_bins_;          // bearing in table bins, in [0, angle_count)
   std::vector<double> beam_ex_, beam_ey_;  // end point in the robot frame (likelihood field)
   BinSet kld_bins_;
   // Clustering.
@@ -126,7 +128,9 @@ class ParticleFilter {
   long sensor_updates_ = 0;
   int injected_ = 0;
   int outside_count_ = 0;
-  bool uniform_weights_ = false;  // all weights 1/n (just resampled): log w needs no log()  // particles whose sensor was outside free space at the last correct()
+  bool uniform_weights_ =
+      false;  // all weights 1/n (just resampled): log w needs no log()  // particles whose sensor
+              // was outside free space at the last correct()
   Estimate estimate_;
 };
 

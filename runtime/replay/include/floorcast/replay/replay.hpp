@@ -26,14 +26,14 @@ enum class OdometrySource {
 
 struct ReplayOptions {
   mcl::MclConfig config;
-  bool global = false;                 // uniform over free cells, else initial (or the first
-  std::optional<Pose2> initial;        // scan's reference pose when initial is unset)
+  bool global = false;           // uniform over free cells, else initial (or the first
+  std::optional<Pose2> initial;  // scan's reference pose when initial is unset)
   Eigen::Vector3d initial_sigma{0.1, 0.1, 0.05};  // m, m, rad
   OdometrySource odometry = OdometrySource::Log;
-  mcl::MotionConfig odometry_noise;    // for OdometrySource::Reference (alphas, noise kind)
+  mcl::MotionConfig odometry_noise;  // for OdometrySource::Reference (alphas, noise kind)
   std::uint64_t odometry_seed = 7;
-  std::size_t first_scan = 0;          // replay scans [first_scan, first_scan + max_scans)
-  std::size_t max_scans = 0;           // 0: to the end
+  std::size_t first_scan = 0;  // replay scans [first_scan, first_scan + max_scans)
+  std::size_t max_scans = 0;   // 0: to the end
 };
 
 struct ReplayResult {

@@ -74,7 +74,8 @@ inline double cast_exact(const SyntheticGrid& g, Vec2 p, double theta, double ma
 inline double cast_brute(const SyntheticGrid& g, Vec2 p, double theta, double max_range) {
   const double dx = std::cos(theta), dy = std::sin(theta);
   auto enter = [&](double x0, double y0, double x1, double y1) {
-    double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+    double t0 = -std::numeric_limits<double>::infinity(),
+           t1 = std::numeric_limits<double>::infinity();
     auto slab = [&](double pp, double d, double lo, double hi) {
       if (d == 0) {
         if (pp < lo || pp > hi) t1 = -1;
@@ -122,8 +123,10 @@ struct InMemoryTable {
                 const std::vector<std::uint8_t>* cast = nullptr) {
     const std::size_t cells = g.geometry.cell_count();
     mask.assign(cells, 0);
-    if (as_u8) u8_ranges.assign(cells * std::size_t(angle_count), 0);
-    else ranges.assign(cells * std::size_t(angle_count), 0);
+    if (as_u8)
+      u8_ranges.assign(cells * std::size_t(angle_count), 0);
+    else
+      ranges.assign(cells * std::size_t(angle_count), 0);
     const AngleBins bins(angle_count);
     for (std::size_t i = 0; i < cells; ++i) {
       if (cast ? !(*cast)[i] : g.occupied[i] != 0) continue;
@@ -132,8 +135,12 @@ struct InMemoryTable {
       for (int k = 0; k < angle_count; ++k) {
         const double r = cast_exact(g, c, bins.angle(k), max_range_m);
         const double q = std::round(r / range_scale_m);
-        if (as_u8) u8_ranges[i * std::size_t(angle_count) + std::size_t(k)] = std::uint8_t(std::min(q, 255.0));
-        else ranges[i * std::size_t(angle_count) + std::size_t(k)] = std::uint16_t(std::min(q, 65535.0));
+        if (as_u8)
+          u8_ranges[i * std::size_t(angle_count) + std::size_t(k)] =
+              std::uint8_t(std::min(q, 255.0));
+        else
+          ranges[i * std::size_t(angle_count) + std::size_t(k)] =
+              std::uint16_t(std::min(q, 65535.0));
       }
     }
     view.geometry = g.geometry;
