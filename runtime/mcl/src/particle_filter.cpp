@@ -28,6 +28,13 @@ double heading01(double theta) {
   return t >= kTwoPi ? 0.0 : t;
 }
 
+// floor() for the hot loops: the x86-64 baseline has no SSE4.1 round instruction, so
+// std::floor is a libm call there. Exact for |v| < 2^31 (all grid indices).
+inline double fast_floor(double v) {
+  const double t = double(static_cast<long long>(v));
+  return t > v ? t - 1.0 : t;
+}
+
 int find_root(std::vector<int>& parent, int i) {
   while (parent[std::size_t(i)] != i) {
     parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
@@ -213,7 +220,7 @@ void ParticleFilter::weigh_beam_model(const T* ranges) {
     }
     // Divisions, not multiplications by 1/res: the same cell as GridGeometry::cell_of for a
     // sensor exactly on a cell edge.
-    const double fc = std::floor((lx - ox) / res), fr = std::floor((ly - oy) / res);
+    const double fc = fast_floor((lx - ox) / res), fr = fast_floor((ly - oy) / res);
     double l = outside;
     ++outside_count_;  // undone below when the sensor is in free space
     if (fr >= 0 && fr < rows && fc >= 0 && fc < cols) {
@@ -253,8 +260,8 @@ void ParticleFilter::weigh_likelihood_field() {
     const double c = std::cos(t_[pi]), s = std::sin(t_[pi]);
     const double lx = x_[pi] + c * mx - s * my, ly = y_[pi] + s * mx + c * my;
     {
-      const double fc = std::floor((lx - ox) / g.resolution_m()),
-                   fr = std::floor((ly - oy) / g.resolution_m());
+      const double fc = fast_floor((lx - ox) / g.resolution_m()),
+                   fr = fast_floor((ly - oy) / g.resolution_m());
       if (!(fr >= 0 && fr < rows && fc >= 0 && fc < cols) ||
           !table_.cast_mask[std::size_t(fr) * std::size_t(cols) + std::size_t(fc)]) {
         ++outside_count_;
@@ -267,7 +274,7 @@ void ParticleFilter::weigh_likelihood_field() {
       const double bx = beam_ex_[std::size_t(j)], by = beam_ey_[std::size_t(j)];
       if (bx == 0.0 && by == 0.0) continue;  // a max reading: skipped (Table 6.3)
       const double ex = lx + c * bx - s * by, ey = ly + s * bx + c * by;
-      const double fc = std::floor((ex - ox) * inv_res), fr = std::floor((ey - oy) * inv_res);
+      const double fc = fast_floor((ex - ox) * inv_res), fr = fast_floor((ey - oy) * inv_res);
       if (fr >= 0 && fr < rows && fc >= 0 && fc < cols)
         sum += field_->log_p(std::size_t(fr) * std::size_t(cols) + std::size_t(fc));
       else
@@ -388,7 +395,7 @@ void ParticleFilter::compute_estimate() {
   cluster_bins_.clear();
   for (int i = 0; i < n_; ++i) {
     const auto k = std::size_t(i);
-    const int ix = int(std::floor(x_[k] * inv_xy)), iy = int(std::floor(y_[k] * inv_xy));
+    const int ix = int(fast_floor(x_[k] * inv_xy)), iy = int(fast_floor(y_[k] * inv_xy));
     const int it = std::min(nt - 1, int(heading01(t_[k]) * inv_t));
     const int before = cluster_bins_.size();
     const int b = cluster_bins_.insert(BinSet::key(ix, iy, it));
