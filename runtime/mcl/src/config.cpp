@@ -76,6 +76,8 @@ const std::vector<Field>& fields() {
     d("sensor.mount_y_m", "m", "LIDAR position in the robot frame, left", [](MclConfig& c) -> double& { return c.sensor.mount_y_m; });
     d("sensor.mount_yaw_deg", "deg", "LIDAR heading in the robot frame, counter-clockwise", [](MclConfig& c) -> double& { return c.sensor.mount_yaw_rad; }, kDeg);
     d("sensor.likelihood_exponent", "1", "tempering: weights use p(z | x)^exponent", [](MclConfig& c) -> double& { return c.sensor.likelihood_exponent; });
+    d("sensor.global_sigma_hit_m", "m", "sigma_hit of the beam model until a global localization has converged", [](MclConfig& c) -> double& { return c.sensor.global_sigma_hit_m; });
+    d("sensor.global_likelihood_exponent", "1", "likelihood exponent until a global localization has converged", [](MclConfig& c) -> double& { return c.sensor.global_likelihood_exponent; });
     d("sensor.field_max_distance_m", "m", "likelihood field: distances are clamped to this", [](MclConfig& c) -> double& { return c.sensor.field_max_distance_m; });
     i("particles.count", "count", "particles (fixed count; initial count with KLD)", [](MclConfig& c) -> int& { return c.particles.count; });
     b("particles.kld", "adapt the particle count by KLD-sampling", [](MclConfig& c) -> bool& { return c.particles.kld; });
@@ -95,6 +97,8 @@ const std::vector<Field>& fields() {
     d("gating.min_angle_deg", "deg", "rotation needed before a scan updates the filter", [](MclConfig& c) -> double& { return c.gating.min_angle_rad; }, kDeg);
     d("estimate.cluster_xy_m", "m", "cluster bin size in x and y", [](MclConfig& c) -> double& { return c.estimate.cluster_xy_m; });
     d("estimate.cluster_theta_deg", "deg", "cluster bin size in heading", [](MclConfig& c) -> double& { return c.estimate.cluster_theta_rad; }, kDeg);
+    d("estimate.converged_weight", "1", "global localization converged: share of the weight in the best cluster", [](MclConfig& c) -> double& { return c.estimate.converged_weight; });
+    d("estimate.converged_sd_m", "m", "global localization converged: best cluster's position standard deviations below", [](MclConfig& c) -> double& { return c.estimate.converged_sd_m; });
     t.push_back({{"seed", "integer", "seed of every random draw"}, U64Ref([](MclConfig& c) -> std::uint64_t& { return c.seed; })});
     // clang-format on
     return t;
@@ -323,6 +327,13 @@ void MclConfig::validate() const {
          " disables injection)");
   non_negative(gating.min_distance_m, "gating.min_distance_m");
   non_negative(gating.min_angle_rad, "gating.min_angle_deg");
+  positive(sensor.global_sigma_hit_m, "sensor.global_sigma_hit_m");
+  if (!(sensor.global_likelihood_exponent > 0 && sensor.global_likelihood_exponent <= 1))
+    fail("config: sensor.global_likelihood_exponent = ", sensor.global_likelihood_exponent,
+         ": expected in (0, 1]");
+  if (!(estimate.converged_weight > 0 && estimate.converged_weight <= 1))
+    fail("config: estimate.converged_weight = ", estimate.converged_weight, ": expected in (0, 1]");
+  positive(estimate.converged_sd_m, "estimate.converged_sd_m");
   positive(estimate.cluster_xy_m, "estimate.cluster_xy_m");
   positive(estimate.cluster_theta_rad, "estimate.cluster_theta_deg");
 }

@@ -35,6 +35,11 @@ inline double fast_floor(double v) {
   return t > v ? t - 1.0 : t;
 }
 
+SensorConfig global_sensor(SensorConfig c) {
+  c.sigma_hit_m = c.global_sigma_hit_m;
+  return c;
+}
+
 int find_root(std::vector<int>& parent, int i) {
   while (parent[std::size_t(i)] != i) {
     parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
@@ -50,6 +55,7 @@ ParticleFilter::ParticleFilter(const MclConfig& config, const RangeTableView& ta
       table_((table.validate(), table)),
       motion_(config.motion),
       lut_(config.sensor, table.max_range_m, table.range_scale_m),
+      lut_global_(global_sensor(config.sensor), table.max_range_m, table.range_scale_m),
       rng_(config.seed),
       capacity_(config.capacity()),
       beams_(config.sensor.beams),
@@ -90,6 +96,8 @@ Pose2 ParticleFilter::random_free_pose() {
 
 void ParticleFilter::init_global() {
   n_ = config_.particles.kld ? config_.particles.max_count : config_.particles.count;
+  global_mode_ = true;
+  active_lut_ = &lut_global_;
   for (int i = 0; i < n_; ++i) {
     const Pose2 p = random_free_pose();
     x_[std::size_t(i)] = p.x;
@@ -120,6 +128,8 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
     l = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }
   n_ = config_.particles.count;
+  global_mode_ = false;
+  active_lut_ = &lut_;
   for (int i = 0; i < n_; ++i) {
     const Eigen::Vector3d e(rng_.normal(), rng_.normal(), rng_.normal());
     const Eigen::Vector3d d = l * e;
@@ -142,6 +152,8 @@ void ParticleFilter::set_particles(std::span<const Pose2> poses, std::span<const
   if (!weights.empty() && weights.size() != poses.size())
     fail("mcl: ", weights.size(), " weights for ", poses.size(), " particles");
   n_ = int(poses.size());
+  global_mode_ = false;
+  active_lut_ = &lut_;
   double s = 0;
   for (int i = 0; i < n_; ++i) {
     x_[std::size_t(i)] = poses[std::size_t(i)].x;
@@ -178,6 +190,15 @@ bool ParticleFilter::update(const Pose2& odometry, const ScanView& scan) {
   compute_estimate();
   estimate_.updated = true;
   updated_pose_ = estimate_.pose;
+  if (global_mode_) {
+    const auto& e = estimate_;
+    const double sd = std::sqrt(std::max(e.covariance(0, 0), e.covariance(1, 1)));
+    if (e.best_cluster_weight >= config_.estimate.converged_weight &&
+        sd < config_.estimate.converged_sd_m) {
+      global_mode_ = false;  // converged: the tracking model from the next scan on
+      active_lut_ = &lut_;
+    }
+  }
   if (++sensor_updates_ % config_.resampling.interval == 0) resample_if_needed();
   return true;
 }
@@ -204,11 +225,12 @@ void ParticleFilter::weigh_beam_model(const T* ranges) {
   const double mx = config_.sensor.mount_x_m, my = config_.sensor.mount_y_m;
   const bool mounted = mx != 0.0 || my != 0.0;  // no sine and cosine per particle otherwise
   const int nb = beams_.count;
-  const int shift = lut_.shift();
-  const std::uint32_t last_row = std::uint32_t(lut_.rows() - 1);
-  const double outside = nb * (double(lut_.min_log_p()) - kOutsidePenaltyPerBeam);
+  const BeamLikelihoodTable& lut = *active_lut_;
+  const int shift = lut.shift();
+  const std::uint32_t last_row = std::uint32_t(lut.rows() - 1);
+  const double outside = nb * (double(lut.min_log_p()) - kOutsidePenaltyPerBeam);
   const float* columns[3600];  // sensor.beams <= 3600 (validated)
-  for (int j = 0; j < nb; ++j) columns[j] = lut_.column(beam_col_[std::size_t(j)]);
+  for (int j = 0; j < nb; ++j) columns[j] = lut.column(beam_col_[std::size_t(j)]);
   const double* bins = beam_bins_.data();
   for (int i = 0; i < n_; ++i) {
     const auto pi = std::size_t(i);
@@ -292,7 +314,7 @@ void ParticleFilter::correct(const ScanView& scan) {
   for (int j = 0; j < nb; ++j) {
     const auto k = std::size_t(j);
     const double z = beams_.range_m[k];
-    beam_col_[k] = beams_.is_max[k] ? lut_.max_col() : lut_.col_of_reading(z);
+    beam_col_[k] = beams_.is_max[k] ? active_lut_->max_col() : active_lut_->col_of_reading(z);
     beam_bins_[k] = heading01(beams_.bearing_rad[k]) * inv_step;
     if (beam_bins_[k] >= table_.angles.count()) beam_bins_[k] -= table_.angles.count();
     beam_ex_[k] = beams_.is_max[k] ? 0.0 : z * std::cos(beams_.bearing_rad[k]);
@@ -337,7 +359,8 @@ void ParticleFilter::correct(const ScanView& scan) {
       w_fast_ += config_.recovery.alpha_fast * (w_avg - w_fast_);
     }
   }
-  const double exponent = config_.sensor.likelihood_exponent;
+  const double exponent =
+      global_mode_ ? config_.sensor.global_likelihood_exponent : config_.sensor.likelihood_exponent;
   if (uniform_weights_) {  // after resampling: log w is the same constant for all, drop it
     for (int i = 0; i < n_; ++i) logw_[std::size_t(i)] = exponent * loglik_[std::size_t(i)];
   } else {

@@ -147,10 +147,12 @@ TEST(ParticleFilter, GlobalLocalizationConverges) {
   c.particles.count = 5000;
   ParticleFilter f(c, room_world().table.view);
   f.init_global();
+  EXPECT_TRUE(f.global_mode());
   const auto r = drive(f, truth);
   EXPECT_LT(r.pos_err, 0.15);
   EXPECT_LT(r.heading_err, 4 * kDeg);
   EXPECT_EQ(f.estimate().clusters, 1);
+  EXPECT_FALSE(f.global_mode());  // converged: back to the tracking model
 }
 
 // A featureless rectangle looks the same after a half turn about its centre: the filter must
@@ -367,10 +369,10 @@ TEST(ParticleFilter, ResamplesOnlyEveryIntervalUpdates) {
   init_near(f, truth[0]);
   Rng rng(4);
   for (int i = 0; i < 9; ++i) {
-    const auto ranges = simulate_scan(room_world().grid, truth[std::size_t(i)], {}, 360, 0.0, kDeg, 12.0, 0.02, rng);
+    const auto ranges = simulate_scan(room_world().grid, truth[std::size_t(i)], {}, 360, 0.0, kDeg,
+                                      12.0, 0.02, rng);
     f.update(truth[std::size_t(i)], ScanView{0.0, kDeg, ranges});
-    const bool uniform = f.estimate().n_eff > 0 &&
-                         std::abs(f.weight(0) - 1.0 / f.size()) < 1e-15 &&
+    const bool uniform = f.estimate().n_eff > 0 && std::abs(f.weight(0) - 1.0 / f.size()) < 1e-15 &&
                          std::abs(f.weight(f.size() - 1) - 1.0 / f.size()) < 1e-15;
     EXPECT_EQ(uniform, (i + 1) % 3 == 0) << "update " << i + 1;
   }
@@ -386,7 +388,8 @@ TEST(ParticleFilter, InjectFalseKeepsTheHealthValueButInjectsNothing) {
   Rng rng(1);
   double peak = 0;
   for (int i = 0; i < 40; ++i) {
-    const auto ranges = simulate_scan(room_world().grid, {5.0, 2.0, 2.0}, {}, 360, 0.0, kDeg, 12.0, 0.02, rng);
+    const auto ranges =
+        simulate_scan(room_world().grid, {5.0, 2.0, 2.0}, {}, 360, 0.0, kDeg, 12.0, 0.02, rng);
     f.correct(ScanView{0.0, kDeg, ranges});
     f.compute_estimate();
     f.resample();

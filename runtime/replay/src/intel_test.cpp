@@ -112,17 +112,14 @@ TEST(Intel, TracksAndLocalizesGlobally) {
     EXPECT_LE(el.heading_rmse_rad, 2 * kDeg);
   }
 
-  // Global localization: uniform start, KLD from 50000 particles down, and a smoother
-  // likelihood (sigma_hit 0.2 m, exponent 0.05): with the tracking settings the uniform cloud
-  // has no particle close enough to the truth for the sharp likelihood to single it out.
+  // Global localization: uniform start, KLD from 50000 particles down (the smoother global
+  // model until converged, then the tracking model: docs/mcl.md).
   ReplayOptions g = intel_options();
   g.global = true;
   g.config.particles.kld = true;
   g.config.particles.count = 500;
   g.config.particles.min_count = 500;
   g.config.particles.max_count = 50000;
-  g.config.sensor.sigma_hit_m = 0.2;
-  g.config.sensor.likelihood_exponent = 0.05;
   g.max_scans = full ? 0 : 40;
   const auto rg = replay_log(w->log, w->table->view, g);
   const auto eg = logs::evaluate_track(rg.track, ref);

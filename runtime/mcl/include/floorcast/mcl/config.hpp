@@ -54,6 +54,12 @@ struct SensorConfig {
   // posterior is so peaked that a uniform cloud collapses onto one lucky wrong particle at the
   // first update; Thrun et al. 2005, p. 155 recommend such dampening in practice.
   double likelihood_exponent = 0.2;
+  // After init_global() the filter weighs with a smoother model until the best cluster has
+  // converged (estimate.converged_*): no particle of a uniform cloud lies close enough to the
+  // truth for the tracking model. The sigma applies to the beam model (the likelihood field
+  // keeps sigma_hit_m and switches only the exponent).
+  double global_sigma_hit_m = 0.2;
+  double global_likelihood_exponent = 0.05;
   // Likelihood field (Thrun et al. 2005, p. 172): distances are clamped here.
   double field_max_distance_m = 2.0;
 };
@@ -94,6 +100,10 @@ struct EstimateConfig {
   // Clusters are connected groups of occupied bins of this size (x, y, heading).
   double cluster_xy_m = 0.5;
   double cluster_theta_rad = 0.5235987755982988;  // 30 degrees
+  // A global localization has converged (the filter switches to the tracking model) when the
+  // best cluster holds this share of the weight with position standard deviations below this.
+  double converged_weight = 0.9;
+  double converged_sd_m = 0.2;
 };
 
 struct MclConfig {

@@ -47,6 +47,8 @@ class ParticleFilter {
   // The view's storage must outlive the filter. Throws on an invalid configuration or a table
   // without free cells.
   ParticleFilter(const MclConfig& config, const RangeTableView& table);
+  ParticleFilter(const ParticleFilter&) = delete;  // holds a pointer into itself
+  ParticleFilter& operator=(const ParticleFilter&) = delete;
 
   // Global localization: uniform over the free (cast) cells, uniform heading. Draws
   // particles.max_count particles with KLD (the uniform belief needs them all), else count.
@@ -77,7 +79,10 @@ class ParticleFilter {
   double w_slow() const { return w_slow_; }
   double w_fast() const { return w_fast_; }
   const SelectedBeams& selected_beams() const { return beams_; }
-  const BeamLikelihoodTable& beam_table() const { return lut_; }
+  const BeamLikelihoodTable& beam_table() const { return *active_lut_; }
+  // True from init_global() until the best cluster has converged (estimate.converged_*): the
+  // filter weighs with sensor.global_sigma_hit_m and global_likelihood_exponent meanwhile.
+  bool global_mode() const { return global_mode_; }
   const MclConfig& config() const { return config_; }
   Rng& rng() { return rng_; }
   int injected_last_resample() const { return injected_; }
@@ -98,6 +103,9 @@ class ParticleFilter {
   RangeTableView table_;
   MotionModel motion_;
   BeamLikelihoodTable lut_;
+  BeamLikelihoodTable lut_global_;  // the same with sensor.global_sigma_hit_m
+  const BeamLikelihoodTable* active_lut_ = &lut_;
+  bool global_mode_ = false;
   std::optional<LikelihoodField> field_;
   Rng rng_;
   int capacity_;
