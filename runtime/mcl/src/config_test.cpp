@@ -99,6 +99,19 @@ TEST(Config, YamlRoundTripsEveryField) {
   EXPECT_NEAR(back.sensor.mount_yaw_rad, 12.5 * M_PI / 180, 1e-12);
 }
 
+// Every configuration file that ships loads and validates.
+TEST(Config, ShippedConfigurationsLoad) {
+  const std::filesystem::path dir =
+      std::filesystem::exists("../config") ? "../config" : "runtime/config";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    EXPECT_NO_THROW(load_config_file(e.path().string()).validate()) << e.path();
+  }
+  EXPECT_GE(n, 3);
+}
+
 // Every parameter has its row in docs/mcl.md (meaning, unit and default are documented).
 TEST(Config, EveryFieldIsDocumented) {
   std::ifstream in(std::filesystem::exists("../../docs/mcl.md") ? "../../docs/mcl.md"
