@@ -309,6 +309,7 @@ void ParticleFilter::weigh_likelihood_field() {
 void ParticleFilter::correct(const ScanView& scan) {
   select_beams(scan, config_.sensor, beams_);
   const int nb = beams_.count;
+  outside_count_ = 0;
   if (nb == 0) return;  // nothing to weigh: the weights stay as they are
   const double inv_step = 1.0 / table_.angles.step_rad();
   for (int j = 0; j < nb; ++j) {
@@ -320,7 +321,6 @@ void ParticleFilter::correct(const ScanView& scan) {
     beam_ex_[k] = beams_.is_max[k] ? 0.0 : z * std::cos(beams_.bearing_rad[k]);
     beam_ey_[k] = beams_.is_max[k] ? 0.0 : z * std::sin(beams_.bearing_rad[k]);
   }
-  outside_count_ = 0;
   if (field_) {
     weigh_likelihood_field();
   } else if (table_.u16) {
@@ -381,10 +381,11 @@ void ParticleFilter::normalise_from_log() {
   for (int i = 0; i < n_; ++i) w_[std::size_t(i)] /= s;
 }
 
-double ParticleFilter::measurement_log_likelihood(const Pose2& pose) const {
-  // The same arithmetic as the batch path, for one pose.
-  auto* self = const_cast<ParticleFilter*>(this);
-  const int saved_n = n_;
+double ParticleFilter::measurement_log_likelihood(const Pose2& pose) {
+  // The same arithmetic as the batch path, for one pose: particle 0's slots serve as scratch
+  // and are restored (so the filter's state is unchanged).
+  auto* self = this;
+  const int saved_n = n_, saved_outside = outside_count_;
   const double sx = x_[0], sy = y_[0], st = t_[0], sl = loglik_[0];
   self->n_ = 1;
   self->x_[0] = pose.x;
@@ -403,6 +404,7 @@ double ParticleFilter::measurement_log_likelihood(const Pose2& pose) const {
   self->y_[0] = sy;
   self->t_[0] = st;
   self->loglik_[0] = sl;
+  self->outside_count_ = saved_outside;
   return l;
 }
 

@@ -88,8 +88,9 @@ class ParticleFilter {
   int injected_last_resample() const { return injected_; }
 
   // log p(z | x) of one pose for the beams selected by the last correct() (the fast path,
-  // exposed so tests can compare it with the formulas).
-  double measurement_log_likelihood(const Pose2& pose) const;
+  // exposed so tests can compare it with the formulas). Not const: it borrows particle 0's
+  // buffers and restores them.
+  double measurement_log_likelihood(const Pose2& pose);
 
  private:
   template <class T>
