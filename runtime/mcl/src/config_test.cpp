@@ -70,8 +70,18 @@ TEST(Config, ValidationNamesTheKey) {
   expect_invalid("recovery.alpha_slow=0.5", "recovery.alpha_slow");
   expect_invalid("recovery.alpha_slow=0", "recovery.alpha_slow");
   expect_invalid("motion.alpha1=-1", "motion.alpha1");
-  EXPECT_THROW({ MclConfig c; apply_config_override(c, "sensor.beams"); }, Error);
-  EXPECT_THROW({ MclConfig c; apply_config_override(c, "nope=1"); }, Error);
+  EXPECT_THROW(
+      {
+        MclConfig c;
+        apply_config_override(c, "sensor.beams");
+      },
+      Error);
+  EXPECT_THROW(
+      {
+        MclConfig c;
+        apply_config_override(c, "nope=1");
+      },
+      Error);
 }
 
 TEST(Config, YamlRoundTripsEveryField) {
@@ -89,15 +99,30 @@ TEST(Config, YamlRoundTripsEveryField) {
   EXPECT_NEAR(back.sensor.mount_yaw_rad, 12.5 * M_PI / 180, 1e-12);
 }
 
+// Every configuration file that ships loads and validates.
+TEST(Config, ShippedConfigurationsLoad) {
+  const std::filesystem::path dir =
+      std::filesystem::exists("../config") ? "../config" : "runtime/config";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    EXPECT_NO_THROW(load_config_file(e.path().string()).validate()) << e.path();
+  }
+  EXPECT_GE(n, 3);
+}
+
 // Every parameter has its row in docs/mcl.md (meaning, unit and default are documented).
 TEST(Config, EveryFieldIsDocumented) {
-  std::ifstream in(std::filesystem::exists("../../docs/mcl.md") ? "../../docs/mcl.md" : "docs/mcl.md");
+  std::ifstream in(std::filesystem::exists("../../docs/mcl.md") ? "../../docs/mcl.md"
+                                                                : "docs/mcl.md");
   ASSERT_TRUE(in) << "docs/mcl.md not found from " << std::filesystem::current_path();
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string doc = ss.str();
   for (const auto& f : config_fields())
-    EXPECT_NE(doc.find("`" + f.path + "`"), std::string::npos) << f.path << " is not in docs/mcl.md";
+    EXPECT_NE(doc.find("`" + f.path + "`"), std::string::npos)
+        << f.path << " is not in docs/mcl.md";
 }
 
 }  // namespace

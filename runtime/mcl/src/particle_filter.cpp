@@ -28,6 +28,18 @@ double heading01(double theta) {
   return t >= kTwoPi ? 0.0 : t;
 }
 
+// floor() for the hot loops: the x86-64 baseline has no SSE4.1 round instruction, so
+// std::floor is a libm call there. Exact for |v| < 2^31 (all grid indices).
+inline double fast_floor(double v) {
+  const double t = double(static_cast<long long>(v));
+  return t > v ? t - 1.0 : t;
+}
+
+SensorConfig global_sensor(SensorConfig c) {
+  c.sigma_hit_m = c.global_sigma_hit_m;
+  return c;
+}
+
 int find_root(std::vector<int>& parent, int i) {
   while (parent[std::size_t(i)] != i) {
     parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
@@ -43,6 +55,7 @@ ParticleFilter::ParticleFilter(const MclConfig& config, const RangeTableView& ta
       table_((table.validate(), table)),
       motion_(config.motion),
       lut_(config.sensor, table.max_range_m, table.range_scale_m),
+      lut_global_(global_sensor(config.sensor), table.max_range_m, table.range_scale_m),
       rng_(config.seed),
       capacity_(config.capacity()),
       beams_(config.sensor.beams),
@@ -83,6 +96,8 @@ Pose2 ParticleFilter::random_free_pose() {
 
 void ParticleFilter::init_global() {
   n_ = config_.particles.kld ? config_.particles.max_count : config_.particles.count;
+  global_mode_ = true;
+  active_lut_ = &lut_global_;
   for (int i = 0; i < n_; ++i) {
     const Pose2 p = random_free_pose();
     x_[std::size_t(i)] = p.x;
@@ -108,10 +123,13 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
   } else {
     // Positive semi-definite (e.g. a zero heading variance): the eigen decomposition's square root.
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    if (es.eigenvalues().minCoeff() < -1e-12) fail("mcl: initial covariance is not positive semi-definite");
+    if (es.eigenvalues().minCoeff() < -1e-12)
+      fail("mcl: initial covariance is not positive semi-definite");
     l = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }
   n_ = config_.particles.count;
+  global_mode_ = false;
+  active_lut_ = &lut_;
   for (int i = 0; i < n_; ++i) {
     const Eigen::Vector3d e(rng_.normal(), rng_.normal(), rng_.normal());
     const Eigen::Vector3d d = l * e;
@@ -134,6 +152,8 @@ void ParticleFilter::set_particles(std::span<const Pose2> poses, std::span<const
   if (!weights.empty() && weights.size() != poses.size())
     fail("mcl: ", weights.size(), " weights for ", poses.size(), " particles");
   n_ = int(poses.size());
+  global_mode_ = false;
+  active_lut_ = &lut_;
   double s = 0;
   for (int i = 0; i < n_; ++i) {
     x_[std::size_t(i)] = poses[std::size_t(i)].x;
@@ -170,6 +190,15 @@ bool ParticleFilter::update(const Pose2& odometry, const ScanView& scan) {
   compute_estimate();
   estimate_.updated = true;
   updated_pose_ = estimate_.pose;
+  if (global_mode_) {
+    const auto& e = estimate_;
+    const double sd = std::sqrt(std::max(e.covariance(0, 0), e.covariance(1, 1)));
+    if (e.best_cluster_weight >= config_.estimate.converged_weight &&
+        sd < config_.estimate.converged_sd_m) {
+      global_mode_ = false;  // converged: the tracking model from the next scan on
+      active_lut_ = &lut_;
+    }
+  }
   if (++sensor_updates_ % config_.resampling.interval == 0) resample_if_needed();
   return true;
 }
@@ -196,11 +225,12 @@ void ParticleFilter::weigh_beam_model(const T* ranges) {
   const double mx = config_.sensor.mount_x_m, my = config_.sensor.mount_y_m;
   const bool mounted = mx != 0.0 || my != 0.0;  // no sine and cosine per particle otherwise
   const int nb = beams_.count;
-  const int shift = lut_.shift();
-  const std::uint32_t last_row = std::uint32_t(lut_.rows() - 1);
-  const double outside = nb * (double(lut_.min_log_p()) - kOutsidePenaltyPerBeam);
+  const BeamLikelihoodTable& lut = *active_lut_;
+  const int shift = lut.shift();
+  const std::uint32_t last_row = std::uint32_t(lut.rows() - 1);
+  const double outside = nb * (double(lut.min_log_p()) - kOutsidePenaltyPerBeam);
   const float* columns[3600];  // sensor.beams <= 3600 (validated)
-  for (int j = 0; j < nb; ++j) columns[j] = lut_.column(beam_col_[std::size_t(j)]);
+  for (int j = 0; j < nb; ++j) columns[j] = lut.column(beam_col_[std::size_t(j)]);
   const double* bins = beam_bins_.data();
   for (int i = 0; i < n_; ++i) {
     const auto pi = std::size_t(i);
@@ -212,7 +242,7 @@ void ParticleFilter::weigh_beam_model(const T* ranges) {
     }
     // Divisions, not multiplications by 1/res: the same cell as GridGeometry::cell_of for a
     // sensor exactly on a cell edge.
-    const double fc = std::floor((lx - ox) / res), fr = std::floor((ly - oy) / res);
+    const double fc = fast_floor((lx - ox) / res), fr = fast_floor((ly - oy) / res);
     double l = outside;
     ++outside_count_;  // undone below when the sensor is in free space
     if (fr >= 0 && fr < rows && fc >= 0 && fc < cols) {
@@ -252,7 +282,8 @@ void ParticleFilter::weigh_likelihood_field() {
     const double c = std::cos(t_[pi]), s = std::sin(t_[pi]);
     const double lx = x_[pi] + c * mx - s * my, ly = y_[pi] + s * mx + c * my;
     {
-      const double fc = std::floor((lx - ox) / g.resolution_m()), fr = std::floor((ly - oy) / g.resolution_m());
+      const double fc = fast_floor((lx - ox) / g.resolution_m()),
+                   fr = fast_floor((ly - oy) / g.resolution_m());
       if (!(fr >= 0 && fr < rows && fc >= 0 && fc < cols) ||
           !table_.cast_mask[std::size_t(fr) * std::size_t(cols) + std::size_t(fc)]) {
         ++outside_count_;
@@ -265,7 +296,7 @@ void ParticleFilter::weigh_likelihood_field() {
       const double bx = beam_ex_[std::size_t(j)], by = beam_ey_[std::size_t(j)];
       if (bx == 0.0 && by == 0.0) continue;  // a max reading: skipped (Table 6.3)
       const double ex = lx + c * bx - s * by, ey = ly + s * bx + c * by;
-      const double fc = std::floor((ex - ox) * inv_res), fr = std::floor((ey - oy) * inv_res);
+      const double fc = fast_floor((ex - ox) * inv_res), fr = fast_floor((ey - oy) * inv_res);
       if (fr >= 0 && fr < rows && fc >= 0 && fc < cols)
         sum += field_->log_p(std::size_t(fr) * std::size_t(cols) + std::size_t(fc));
       else
@@ -278,18 +309,18 @@ void ParticleFilter::weigh_likelihood_field() {
 void ParticleFilter::correct(const ScanView& scan) {
   select_beams(scan, config_.sensor, beams_);
   const int nb = beams_.count;
+  outside_count_ = 0;
   if (nb == 0) return;  // nothing to weigh: the weights stay as they are
   const double inv_step = 1.0 / table_.angles.step_rad();
   for (int j = 0; j < nb; ++j) {
     const auto k = std::size_t(j);
     const double z = beams_.range_m[k];
-    beam_col_[k] = beams_.is_max[k] ? lut_.max_col() : lut_.col_of_reading(z);
+    beam_col_[k] = beams_.is_max[k] ? active_lut_->max_col() : active_lut_->col_of_reading(z);
     beam_bins_[k] = heading01(beams_.bearing_rad[k]) * inv_step;
     if (beam_bins_[k] >= table_.angles.count()) beam_bins_[k] -= table_.angles.count();
     beam_ex_[k] = beams_.is_max[k] ? 0.0 : z * std::cos(beams_.bearing_rad[k]);
     beam_ey_[k] = beams_.is_max[k] ? 0.0 : z * std::sin(beams_.bearing_rad[k]);
   }
-  outside_count_ = 0;
   if (field_) {
     weigh_likelihood_field();
   } else if (table_.u16) {
@@ -328,7 +359,8 @@ void ParticleFilter::correct(const ScanView& scan) {
       w_fast_ += config_.recovery.alpha_fast * (w_avg - w_fast_);
     }
   }
-  const double exponent = config_.sensor.likelihood_exponent;
+  const double exponent =
+      global_mode_ ? config_.sensor.global_likelihood_exponent : config_.sensor.likelihood_exponent;
   if (uniform_weights_) {  // after resampling: log w is the same constant for all, drop it
     for (int i = 0; i < n_; ++i) logw_[std::size_t(i)] = exponent * loglik_[std::size_t(i)];
   } else {
@@ -349,10 +381,11 @@ void ParticleFilter::normalise_from_log() {
   for (int i = 0; i < n_; ++i) w_[std::size_t(i)] /= s;
 }
 
-double ParticleFilter::measurement_log_likelihood(const Pose2& pose) const {
-  // The same arithmetic as the batch path, for one pose.
-  auto* self = const_cast<ParticleFilter*>(this);
-  const int saved_n = n_;
+double ParticleFilter::measurement_log_likelihood(const Pose2& pose) {
+  // The same arithmetic as the batch path, for one pose: particle 0's slots serve as scratch
+  // and are restored (so the filter's state is unchanged).
+  auto* self = this;
+  const int saved_n = n_, saved_outside = outside_count_;
   const double sx = x_[0], sy = y_[0], st = t_[0], sl = loglik_[0];
   self->n_ = 1;
   self->x_[0] = pose.x;
@@ -371,6 +404,7 @@ double ParticleFilter::measurement_log_likelihood(const Pose2& pose) const {
   self->y_[0] = sy;
   self->t_[0] = st;
   self->loglik_[0] = sl;
+  self->outside_count_ = saved_outside;
   return l;
 }
 
@@ -386,7 +420,7 @@ void ParticleFilter::compute_estimate() {
   cluster_bins_.clear();
   for (int i = 0; i < n_; ++i) {
     const auto k = std::size_t(i);
-    const int ix = int(std::floor(x_[k] * inv_xy)), iy = int(std::floor(y_[k] * inv_xy));
+    const int ix = int(fast_floor(x_[k] * inv_xy)), iy = int(fast_floor(y_[k] * inv_xy));
     const int it = std::min(nt - 1, int(heading01(t_[k]) * inv_t));
     const int before = cluster_bins_.size();
     const int b = cluster_bins_.insert(BinSet::key(ix, iy, it));
@@ -442,7 +476,8 @@ void ParticleFilter::compute_estimate() {
     }
   const auto bb = std::size_t(best);
   // Circular mean heading: atan2 of the weighted mean of unit vectors.
-  const Pose2 cm{acc_x_[bb] / acc_w_[bb], acc_y_[bb] / acc_w_[bb], std::atan2(acc_s_[bb], acc_c_[bb])};
+  const Pose2 cm{acc_x_[bb] / acc_w_[bb], acc_y_[bb] / acc_w_[bb],
+                 std::atan2(acc_s_[bb], acc_c_[bb])};
   const Pose2 m{tx / tw, ty / tw, std::atan2(ts, tc)};
   Eigen::Matrix3d cc = Eigen::Matrix3d::Zero(), mc = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n_; ++i) {
@@ -493,7 +528,8 @@ int ParticleFilter::kld_size(double offset) {
                                    int(std::floor(heading01(t_[k]) * inv_t))));
     }
     const double bound = kld_particle_bound(kld_bins_.size(), pc.kld_epsilon, pc.kld_delta);
-    const int need = int(std::min<double>(pc.max_count, std::max<double>(pc.min_count, std::ceil(bound))));
+    const int need =
+        int(std::min<double>(pc.max_count, std::max<double>(pc.min_count, std::ceil(bound))));
     if (need <= n) return n;
     n = need;
   }
@@ -515,12 +551,15 @@ void ParticleFilter::resample() {
       int m = 0;
       double bound = pc.min_count;
       while (m < pc.max_count && (m < pc.min_count || m < bound)) {
-        multinomial_select({cdf_.data(), std::size_t(n_)}, 1, rng_, std::span<int>(&pick_[std::size_t(m)], 1));
+        multinomial_select({cdf_.data(), std::size_t(n_)}, 1, rng_,
+                           std::span<int>(&pick_[std::size_t(m)], 1));
         const auto k = std::size_t(pick_[std::size_t(m)]);
         const int before = kld_bins_.size();
-        kld_bins_.insert(BinSet::key(int(std::floor(x_[k] * inv_xy)), int(std::floor(y_[k] * inv_xy)),
+        kld_bins_.insert(BinSet::key(int(std::floor(x_[k] * inv_xy)),
+                                     int(std::floor(y_[k] * inv_xy)),
                                      int(std::floor(heading01(t_[k]) * inv_t))));
-        if (kld_bins_.size() != before) bound = kld_particle_bound(kld_bins_.size(), pc.kld_epsilon, pc.kld_delta);
+        if (kld_bins_.size() != before)
+          bound = kld_particle_bound(kld_bins_.size(), pc.kld_epsilon, pc.kld_delta);
         ++m;
       }
       n_out = m;

@@ -38,8 +38,8 @@ std::unique_ptr<IntelWorld> load_intel(const std::filesystem::path& path, double
   ro.resolution_m = res;
   const logs::RenderedGrid r = logs::render_scans(w->log, ro);
   const auto t1 = std::chrono::steady_clock::now();
-  w->grid = std::make_unique<mcl::testing::SyntheticGrid>(r.geometry.rows(), r.geometry.cols(),
-                                                          res, r.geometry.origin_m());
+  w->grid = std::make_unique<mcl::testing::SyntheticGrid>(r.geometry.rows(), r.geometry.cols(), res,
+                                                          r.geometry.origin_m());
   std::vector<std::uint8_t> free(r.cells.size());
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
     w->grid->occupied[i] = r.cells[i] == 1;
@@ -73,11 +73,12 @@ ReplayOptions intel_options() {
 }
 
 void print(const char* what, const logs::EvalResult& e, const ReplayResult& r) {
-  std::printf("%s: scans %zu, converged %s after %zu scans, position RMSE %.1f cm, heading RMSE %.2f deg, "
-              "max %.1f cm / %.2f deg, lost %.1f s, %.1f us per update\n",
-              what, e.rows, e.converged ? "yes" : "no", e.rows_to_converge, e.position_rmse_m * 100,
-              e.heading_rmse_rad / kDeg, e.max_position_error_m * 100, e.max_heading_error_rad / kDeg,
-              e.time_lost_s, r.mean_update_us);
+  std::printf(
+      "%s: scans %zu, converged %s after %zu scans, position RMSE %.1f cm, heading RMSE %.2f deg, "
+      "max %.1f cm / %.2f deg, lost %.1f s, %.1f us per update\n",
+      what, e.rows, e.converged ? "yes" : "no", e.rows_to_converge, e.position_rmse_m * 100,
+      e.heading_rmse_rad / kDeg, e.max_position_error_m * 100, e.max_heading_error_rad / kDeg,
+      e.time_lost_s, r.mean_update_us);
 }
 
 TEST(Intel, TracksAndLocalizesGlobally) {
@@ -111,17 +112,14 @@ TEST(Intel, TracksAndLocalizesGlobally) {
     EXPECT_LE(el.heading_rmse_rad, 2 * kDeg);
   }
 
-  // Global localization: uniform start, KLD from 50000 particles down, and a smoother
-  // likelihood (sigma_hit 0.2 m, exponent 0.05): with the tracking settings the uniform cloud
-  // has no particle close enough to the truth for the sharp likelihood to single it out.
+  // Global localization: uniform start, KLD from 50000 particles down (the smoother global
+  // model until converged, then the tracking model: docs/mcl.md).
   ReplayOptions g = intel_options();
   g.global = true;
   g.config.particles.kld = true;
   g.config.particles.count = 500;
   g.config.particles.min_count = 500;
   g.config.particles.max_count = 50000;
-  g.config.sensor.sigma_hit_m = 0.2;
-  g.config.sensor.likelihood_exponent = 0.05;
   g.max_scans = full ? 0 : 40;
   const auto rg = replay_log(w->log, w->table->view, g);
   const auto eg = logs::evaluate_track(rg.track, ref);

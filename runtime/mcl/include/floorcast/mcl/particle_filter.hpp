@@ -47,6 +47,8 @@ class ParticleFilter {
   // The view's storage must outlive the filter. Throws on an invalid configuration or a table
   // without free cells.
   ParticleFilter(const MclConfig& config, const RangeTableView& table);
+  ParticleFilter(const ParticleFilter&) = delete;  // holds a pointer into itself
+  ParticleFilter& operator=(const ParticleFilter&) = delete;
 
   // Global localization: uniform over the free (cast) cells, uniform heading. Draws
   // particles.max_count particles with KLD (the uniform belief needs them all), else count.
@@ -69,20 +71,26 @@ class ParticleFilter {
   const Estimate& estimate() const { return estimate_; }
   int size() const { return n_; }
   int capacity() const { return capacity_; }
-  Pose2 particle(int i) const { return {x_[std::size_t(i)], y_[std::size_t(i)], t_[std::size_t(i)]}; }
+  Pose2 particle(int i) const {
+    return {x_[std::size_t(i)], y_[std::size_t(i)], t_[std::size_t(i)]};
+  }
   double weight(int i) const { return w_[std::size_t(i)]; }
   std::span<const double> weights() const { return {w_.data(), std::size_t(n_)}; }
   double w_slow() const { return w_slow_; }
   double w_fast() const { return w_fast_; }
   const SelectedBeams& selected_beams() const { return beams_; }
-  const BeamLikelihoodTable& beam_table() const { return lut_; }
+  const BeamLikelihoodTable& beam_table() const { return *active_lut_; }
+  // True from init_global() until the best cluster has converged (estimate.converged_*): the
+  // filter weighs with sensor.global_sigma_hit_m and global_likelihood_exponent meanwhile.
+  bool global_mode() const { return global_mode_; }
   const MclConfig& config() const { return config_; }
   Rng& rng() { return rng_; }
   int injected_last_resample() const { return injected_; }
 
   // log p(z | x) of one pose for the beams selected by the last correct() (the fast path,
-  // exposed so tests can compare it with the formulas).
-  double measurement_log_likelihood(const Pose2& pose) const;
+  // exposed so tests can compare it with the formulas). Not const: it borrows particle 0's
+  // buffers and restores them.
+  double measurement_log_likelihood(const Pose2& pose);
 
  private:
   template <class T>
@@ -96,6 +104,9 @@ class ParticleFilter {
   RangeTableView table_;
   MotionModel motion_;
   BeamLikelihoodTable lut_;
+  BeamLikelihoodTable lut_global_;  // the same with sensor.global_sigma_hit_m
+  const BeamLikelihoodTable* active_lut_ = &lut_;
+  bool global_mode_ = false;
   std::optional<LikelihoodField> field_;
   Rng rng_;
   int capacity_;
@@ -106,8 +117,8 @@ class ParticleFilter {
   std::vector<std::uint8_t> injected_flag_;  // 1: injected at the last resampling
   std::vector<std::uint32_t> free_cells_;
   SelectedBeams beams_;
-  std::vector<int> beam_col_;          // likelihood table column per selected beam
-  std::vector<double> beam_bins_;      // bearing in table bins, in [0, angle_count)
+  std::vector<int> beam_col_;              // likelihood table column per selected beam
+  std::vector<double> beam_bins_;          // bearing in table bins, in [0, angle_count)
   std::vector<double> beam_ex_, beam_ey_;  // end point in the robot frame (likelihood field)
   BinSet kld_bins_;
   // Clustering.
@@ -126,7 +137,9 @@ class ParticleFilter {
   long sensor_updates_ = 0;
   int injected_ = 0;
   int outside_count_ = 0;
-  bool uniform_weights_ = false;  // all weights 1/n (just resampled): log w needs no log()  // particles whose sensor was outside free space at the last correct()
+  bool uniform_weights_ =
+      false;  // all weights 1/n (just resampled): log w needs no log()  // particles whose sensor
+              // was outside free space at the last correct()
   Estimate estimate_;
 };
 
