@@ -9,6 +9,12 @@ target_link_libraries(floorcast_maptools
   PUBLIC floorcast::core floorcast::artifacts floorcast::manifest
   PRIVATE floorcast::rosmap floorcast::opencv CGAL::CGAL)
 floorcast_warnings(floorcast_maptools)
+if(FLOORCAST_SANITIZE)
+  # CGAL's arrangement iterators downcast list nodes in a way UBSan's vptr check reports
+  # (Arrangement_2_iterators.h); the rest of UBSan and ASan stay on for these files.
+  set_source_files_properties(src/cgal_polygons.cpp src/cgal_triangulate.cpp
+                              PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")
+endif()
 
 set(MAPTOOLS_CLI_SOURCES src/main.cpp src/grid_command.cpp src/polygons_command.cpp
     src/info_command.cpp)
