@@ -10,14 +10,19 @@ packages=(
   libembree-dev libtbb-dev
   libhdf5-dev libeigen3-dev libcli11-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  zlib1g-dev
   rsync
 )
 
+# One dpkg-query for all packages (a call per package costs ~1.5 s, most of a no-op
+# `make floors`); a package dpkg does not know is not printed, so it counts as missing.
+installed=$(dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null |
+  awk '$NF == "installed" && $(NF-1) == "ok" { sub(/:.*/, "", $1); print $1 }' || true)
+declare -A have=()
+for p in $installed; do have[$p]=1; done
 missing=()
 for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
-    missing+=("$p")
-  fi
+  [ -n "${have[$p]:-}" ] || missing+=("$p")
 done
 
 if [ ${#missing[@]} -eq 0 ]; then

@@ -1,10 +1,12 @@
 #include "floorcast/raycast/cli.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <sstream>
 #include <vector>
 
+#include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
@@ -20,12 +22,12 @@ struct Outcome {
   std::string out, err;
 };
 
-Outcome run(std::vector<std::string> args) {
+Outcome run(std::vector<std::string> args, bool terminal = false) {
   args.insert(args.begin(), "raycast-gen");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   std::ostringstream out, err;
-  const int code = run_cli(int(argv.size()), argv.data(), out, err, false);
+  const int code = run_cli(int(argv.size()), argv.data(), out, err, terminal);
   return {code, out.str(), err.str()};
 }
 
@@ -62,6 +64,22 @@ TEST_F(Cli, CastsVerifiesAndPlots) {
   ASSERT_EQ(p.code, 0) << p.err;
   const std::string bytes = read_file(png);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
+// A 1 cm source into a 5 cm table, on one thread.
+TEST_F(Cli, CoarserTableFromAFineGrid) {
+  OccupancyGrid fine(GridGeometry(100, 80, 0.01), Cell::Free);
+  for (int r = 0; r < 100; ++r) fine.set({r, 61}, Cell::Occupied);  // a 1 cm wall at x = 0.61
+  write_grid_file(dir / "fine.h5", fine, {});
+  const Outcome c = run({"--grid", (dir / "fine.h5").string(), "--res", "50mm", "--angles", "4",
+                         "--threads", "1", "--out", rays()});
+  ASSERT_EQ(c.code, 0) << c.err;
+  const RayTable t = RayTable::open(rays());
+  EXPECT_EQ(t.meta().geometry.rows(), 20);
+  EXPECT_EQ(t.meta().geometry.cols(), 16);
+  EXPECT_NEAR(t.range_m(CellIndex{3, 2}, 0), 0.61 - 0.125, 0.0006);  // centre x = 0.125
+  EXPECT_EQ(run({"verify", rays(), "--grid", (dir / "fine.h5").string(), "--samples", "500"}).code,
+            0);
 }
 
 TEST_F(Cli, Uint8) {
@@ -110,6 +128,27 @@ TEST_F(Cli, StaleTableIsRefused) {
   EXPECT_EQ(p.code, 1);
 }
 
+// A grid whose recorded hash is not its content's (edited behind the tool's back) is refused.
+TEST_F(Cli, StaleGridHashIsRefused) {
+  const hid_t f = H5Fopen(grid().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(H5Adelete(f, "grid_sha256"), 0);
+  const std::string bogus(64, 'a');
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, bogus.size());
+  const hid_t sp = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(f, "grid_sha256", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, t, bogus.data());
+  H5Aclose(a);
+  H5Sclose(sp);
+  H5Tclose(t);
+  H5Fclose(f);
+  const Outcome c = run({"--grid", grid(), "--angles", "8", "--out", rays()});
+  EXPECT_EQ(c.code, 1);
+  EXPECT_NE(c.err.find("raycast-gen: "), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(rays()));
+}
+
 TEST_F(Cli, PlotRefusesBadCells) {
   ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
   const auto png = (dir / "x.png").string();
@@ -119,6 +158,37 @@ TEST_F(Cli, PlotRefusesBadCells) {
             std::string::npos);
   EXPECT_NE(run({"plot", rays(), "--cell", "a,b", "--out", png}).err.find("X,Y"),
             std::string::npos);
+}
+
+TEST_F(Cli, ProgressOnATerminal) {
+  const Outcome c = run({"--grid", grid(), "--angles", "36", "--out", rays()}, true);
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.err.find("100.0%"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("Mrays/s"), std::string::npos);
+  EXPECT_NE(c.err.find("ETA"), std::string::npos);
+}
+
+TEST_F(Cli, PolygonGeometryFromANavmesh) {
+  NavMesh mesh;
+  mesh.module = 3;
+  PolygonWithHoles room;
+  room.outer = {{0.3, 0.3}, {2.2, 0.3}, {2.2, 2.7}, {0.3, 2.7}};
+  mesh.free_space = {room};
+  mesh.eroded = {room};
+  write_navmesh_file(dir / "navmesh.h5", mesh, {"test", "", "test"});
+  const Outcome c = run({"--grid", grid(), "--geometry", "polygons", "--navmesh",
+                         (dir / "navmesh.h5").string(), "--angles", "36", "--out", rays()});
+  ASSERT_EQ(c.code, 0) << c.err;
+  const RayTable t = RayTable::open(rays());
+  EXPECT_EQ(t.meta().geometry_source, "polygons");
+  const std::size_t cell = t.meta().geometry.linear({10, 10});  // (0.525, 0.525)
+  EXPECT_NEAR(t.range_m(cell, 0), 2.2 - 0.525, 0.0006);
+  // verify and plot find navmesh.h5 beside the table.
+  const Outcome v = run({"verify", rays(), "--samples", "1000"});
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  EXPECT_EQ(run({"plot", rays(), "--cell", "10,10", "--out", (dir / "p.png").string()}).code, 0);
+  EXPECT_EQ(
+      run({"--grid", grid(), "--navmesh", (dir / "navmesh.h5").string(), "--out", rays()}).code, 1);
 }
 
 }  // namespace
