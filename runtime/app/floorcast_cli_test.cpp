@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -88,6 +89,42 @@ TEST(FloorcastCli, ReplayEvalAndCalibrateEndToEnd) {
   const mcl::MclConfig c = mcl::load_config_file(d + "/calib.yaml");
   EXPECT_NO_THROW(c.validate());
   EXPECT_GT(c.sensor.z_hit, 0.5);
+}
+
+// A deployed bundle: verify-bundle accepts it intact, and both verify-bundle and replay --bundle
+// refuse it once its table was tampered with.
+TEST(FloorcastCli, RefusesATamperedBundle) {
+  floorcast::testing::TempDir dir;
+  const auto b = dir / "bundle";
+  for (const char* sub : {"bin", "data", "floors/00"}) std::filesystem::create_directories(b / sub);
+  const auto g = replay::testing::small_room();
+  const mcl::testing::InMemoryTable t(g, 360, 12.0, 0.001);
+  replay::testing::write_table_file(b / "floors/00/rays.h5", t);
+  std::filesystem::copy_file(FLOORCAST_EXE, b / "bin/floorcast");
+  floorcast::testing::write_text(b / "data/building.yaml", "format_version: 1\n");
+  floorcast::testing::write_text(b / "BUNDLE.txt", "test bundle\n");
+  logs::write_floorcast_log_file(dir / "drive.log", replay::testing::drive_log(g));
+  const std::string bd = b.string(), d = dir.path().string();
+  ASSERT_EQ(std::system(("cd " + bd + " && find . -type f ! -name MANIFEST.sha256 | sed 's|^./||' | sort | xargs sha256sum > MANIFEST.sha256").c_str()), 0);
+  CliRun r = run("verify-bundle " + bd, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("OK (4 files"), std::string::npos) << r.out;
+  const std::string replay = "replay --bundle " + bd + " --rays floors/00/rays.h5 --log " + d +
+                             "/drive.log --out " + d + "/track.csv --max-scans 3";
+  r = run(replay, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  {
+    std::fstream f(b / "floors/00/rays.h5", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(-10, std::ios::end);
+    f.put('X');
+  }
+  r = run("verify-bundle " + bd, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("floors/00/rays.h5 does not match MANIFEST.sha256"), std::string::npos) << r.err;
+  EXPECT_EQ(run("verify-bundle --quick " + bd, dir).code, 0);  // names and kinds are intact
+  r = run(replay, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("does not match MANIFEST.sha256"), std::string::npos) << r.err;
 }
 
 #ifdef MAPTOOLS_EXE

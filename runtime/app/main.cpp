@@ -2,6 +2,7 @@
 // floorcast::logs / floorcast::mcl, prints results. Errors: "floorcast: message", exit 1.
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <numbers>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/bundle/bundle.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/version.hpp"
@@ -76,7 +78,10 @@ int main(int argc, char** argv) {
   bool global = false;
   std::uint64_t odo_seed = 7;
   std::size_t max_scans = 0, first_scan = 0;
-  rp->add_option("--rays", rays, "ray table (rays.h5)");
+  std::string rp_bundle;
+  rp->add_option("--rays", rays, "ray table (rays.h5); with --bundle, a path inside the bundle");
+  rp->add_option("--bundle", rp_bundle,
+                 "deployed bundle: verify it (docs/deployment.md) and the table's SHA-256 first");
   rp->add_option("--log", log_path, "CARMEN or floorcast log (.gz accepted)");
   rp->add_option("--out", out, "track.csv to write (t,x,y,theta per scan)");
   auto* init_opt = rp->add_option("--initial", initial, "initial pose x,y,theta (m, m, rad)");
@@ -129,6 +134,13 @@ int main(int argc, char** argv) {
   cs->add_option("--stride", stride, "use every n-th scan")->capture_default_str();
   cs->add_option("--out", cs_out, "write the learnt parameters as a YAML config here");
 
+  // verify-bundle
+  auto* vb = app.add_subcommand("verify-bundle", "check a bundle against its MANIFEST.sha256");
+  std::string vb_dir;
+  bool vb_quick = false;
+  vb->add_option("dir", vb_dir, "bundle directory")->required();
+  vb->add_flag("--quick", vb_quick, "structure only: names, file kinds, presence (no SHA-256)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -162,12 +174,25 @@ int main(int argc, char** argv) {
       o.odometry_seed = odo_seed;
       o.first_scan = first_scan;
       o.max_scans = max_scans;
-      const auto table = fc::RayTable::open(rays);
+      std::string table_path = rays;
+      if (!rp_bundle.empty()) {
+        // The runtime refuses a bundle whose files don't match its manifest: the structure
+        // always, and the SHA-256 of the table it is about to map.
+        fc::bundle::verify_bundle(rp_bundle, fc::bundle::Depth::Structure);
+        fc::bundle::verify_listed_file(rp_bundle, fc::bundle::read_manifest(rp_bundle), rays);
+        table_path = (std::filesystem::path(rp_bundle) / rays).string();
+      }
+      const auto table = fc::RayTable::open(table_path);
       const auto log = fc::logs::read_log_file(log_path);
       const auto res = fc::replay::replay_log(log, fc::replay::view_of(table), o);
       fc::logs::write_track_file(out, res.track);
       std::fprintf(stderr, "floorcast replay: %zu scans, %zu updates, %.1f us per update -> %s\n",
                    res.track.size(), res.updates, res.mean_update_us, out.c_str());
+    } else if (vb->parsed()) {
+      const auto r = fc::bundle::verify_bundle(
+          vb_dir, vb_quick ? fc::bundle::Depth::Structure : fc::bundle::Depth::Full);
+      std::printf("verify-bundle: %s: OK (%zu files, %.1f MiB%s)\n", vb_dir.c_str(), r.files,
+                  double(r.bytes) / (1024.0 * 1024.0), vb_quick ? ", structure only" : "");
     } else if (ev->parsed()) {
       eo.converged_heading_rad = conv_deg * kDeg;
       const auto track = fc::logs::read_track_file(track_path);
