@@ -1,7 +1,7 @@
 # raycast-gen: the ray table generator (docs/raycast.md). Embree, TBB and OpenCV are PRIVATE:
 # users of floorcast::raycast see value types, casters and cast_table, never their headers.
 add_library(floorcast_raycast STATIC
-  src/scene.cpp src/casters.cpp src/embree_scene.cpp src/cast_table.cpp src/verify.cpp
+  src/scene.cpp src/casters.cpp src/embree_scene.cpp src/sweep.cpp src/cast_table.cpp src/verify.cpp
   src/plot.cpp src/cli.cpp)
 add_library(floorcast::raycast ALIAS floorcast_raycast)
 target_include_directories(floorcast_raycast PUBLIC include)

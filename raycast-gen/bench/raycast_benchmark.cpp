@@ -56,6 +56,7 @@ enum Variant {
   kStream,          // rtcIntersect1M per row and angle
   kSingle,          // rtcIntersect1 per ray
   kDda,             // exact 2D grid traversal, no Embree
+  kSweep,           // exact per-angle sweep, no Embree
 };
 
 rc::CastOptions options_for(Variant v) {
@@ -110,6 +111,9 @@ rc::CastOptions options_for(Variant v) {
       break;
     case kDda:
       o.caster = rc::CasterKind::Dda;
+      break;
+    case kSweep:
+      o.caster = rc::CasterKind::Sweep;
       break;
   }
   return o;
@@ -286,6 +290,7 @@ BENCHMARK_CAPTURE(BM_Table, dda, kDda)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, sweep, kSweep)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_TableToFile)
     ->ArgNames({"side", "uint8"})
     ->ArgsProduct({{1000}, {0, 1}})

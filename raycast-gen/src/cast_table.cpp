@@ -15,6 +15,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/version.hpp"
 #include "floorcast/raycast/casters.hpp"
+#include "floorcast/raycast/sweep.hpp"
 
 namespace floorcast::raycast {
 
@@ -31,6 +32,8 @@ const char* to_string(CasterKind k) {
       return "embree";
     case CasterKind::Dda:
       return "dda";
+    case CasterKind::Sweep:
+      return "sweep";
     case CasterKind::Reference:
       return "reference";
   }
@@ -39,8 +42,9 @@ const char* to_string(CasterKind k) {
 CasterKind caster_kind_from_string(const std::string& s) {
   if (s == "embree") return CasterKind::Embree;
   if (s == "dda") return CasterKind::Dda;
+  if (s == "sweep") return CasterKind::Sweep;
   if (s == "reference") return CasterKind::Reference;
-  fail("unknown caster '", s, "': expected embree, dda or reference");
+  fail("unknown caster '", s, "': expected embree, dda, sweep or reference");
 }
 
 std::string CastSummary::line() const {
@@ -67,8 +71,10 @@ void validate(const CastOptions& o, const OccupancyGrid& grid) {
          " m: use --encoding uint16 or a smaller --max-range");
   if (o.geometry == GeometrySource::Polygons && o.polygons.empty())
     fail("--geometry polygons needs free-space polygons (--navmesh): none given");
-  if (o.geometry == GeometrySource::Polygons && o.caster == CasterKind::Dda)
-    fail("--caster dda works on grids only: use --caster embree with --geometry polygons");
+  if (o.geometry == GeometrySource::Polygons &&
+      (o.caster == CasterKind::Dda || o.caster == CasterKind::Sweep))
+    fail("--caster ", to_string(o.caster),
+         " works on grids only: use --caster embree with --geometry polygons");
   if (o.threads < 0) fail("--threads ", o.threads, " is negative");
   if (o.tile_rows != 1 && o.tile_rows != 2 && o.tile_rows != 4 && o.tile_rows != 8 &&
       o.tile_rows != 16)
@@ -105,6 +111,9 @@ struct TableCaster::Impl {
   std::unique_ptr<tbb::global_control> threads;
   std::atomic<std::uint64_t> rays{0}, settled{0};
   double scale;
+  // The sweep casts the whole table at once (it works angle by angle): kept here, rows are
+  // copied out of it.
+  std::vector<std::uint8_t> whole;
   // Per table cell: a distance every ray from its centre travels before it can touch a
   // blocking square (0 when unknown), minus a safety margin for Embree's float error.
   std::vector<float> clearance;
@@ -201,7 +210,8 @@ struct TableCaster::Impl {
   template <class T>
   T encode(double r) const {
     constexpr double kMax = double(std::numeric_limits<T>::max());
-    return T(std::min(std::round(r / scale), kMax));
+    // r >= 0: adding 0.5 and truncating rounds to nearest without a libm call per entry.
+    return T(std::min(r / scale + 0.5, kMax));
   }
 
   // Casts table rows [row0, row0 + h) into out (h rows, theta innermost). The band's castable
@@ -342,6 +352,24 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
   if (row0 < 0 || n < 0 || row0 + n > meta_.geometry.rows())
     fail("rows [", row0, ", ", row0 + n, ") outside the table's ", meta_.geometry.rows(), " rows");
   const std::size_t row_values = std::size_t(meta_.geometry.cols()) * meta_.angles.count();
+  if (impl_->opt.caster == CasterKind::Sweep) {
+    Impl& m = *impl_;
+    if (m.whole.empty()) {
+      m.whole.assign(meta_.table_bytes(), 0);
+      if (meta_.encoding == RangeEncoding::U16)
+        sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
+                    reinterpret_cast<std::uint16_t*>(m.whole.data()));
+      else
+        sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
+                    m.whole.data());
+      std::size_t cast = 0;
+      for (std::uint8_t c : mask_) cast += c;
+      m.rays += std::uint64_t(cast) * std::uint64_t(meta_.angles.count());
+    }
+    const std::size_t row_bytes = row_values * meta_.bytes_per_range();
+    std::memcpy(out, m.whole.data() + std::size_t(row0) * row_bytes, std::size_t(n) * row_bytes);
+    return;
+  }
   const int th = impl_->opt.tile_rows;
   const int bands = (n + th - 1) / th;
   // One task per band of tile_rows rows: packets are formed within a band from the band alone,

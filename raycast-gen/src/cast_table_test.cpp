@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <random>
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/version.hpp"
@@ -105,7 +106,7 @@ TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
   TempDir dir;
   const OccupancyGrid grid = testmaps::floor_plan(80, 70, 0.05, 3);
   const ReferenceGridCaster ref(grid, Border::Wall, 12.0);
-  for (CasterKind kind : {CasterKind::Embree, CasterKind::Dda}) {
+  for (CasterKind kind : {CasterKind::Embree, CasterKind::Dda, CasterKind::Sweep}) {
     CastOptions o;
     o.angle_count = 120;
     o.caster = kind;
@@ -150,6 +151,54 @@ TEST(CastTable, CoarserTableKeepsTheSourceGeometry) {
   const RayTable c = build_table(thin, o, dir / "c.h5");
   const std::size_t cell = c.meta().geometry.linear({5, 2});  // centre x = 0.125
   EXPECT_NEAR(c.range_m(cell, 0), 0.37 - 0.125, 0.0006);
+}
+
+// The three exact casters agree entry by entry (within one unit: double rounding at a
+// half-millimetre) on random maps with unknown cells, both borders, and a 3x coarser table;
+// on a checkerboard, where every ray at 45 degrees runs through corners, too.
+TEST(CastTable, SweepEmbreeAndDdaAgreeEverywhere) {
+  TempDir dir;
+  std::mt19937_64 rng(17);
+  std::vector<OccupancyGrid> maps;
+  for (int i = 0; i < 3; ++i) {
+    OccupancyGrid g(GridGeometry(45, 57, 0.05, {1.0, -2.0}), Cell::Free);
+    std::bernoulli_distribution occ(0.06 + 0.04 * i), unk(0.02);
+    for (int r = 0; r < 45; ++r)
+      for (int c = 0; c < 57; ++c)
+        if (occ(rng)) g.set({r, c}, unk(rng) ? Cell::Unknown : Cell::Occupied);
+    maps.push_back(g);
+  }
+  OccupancyGrid checker(GridGeometry(30, 30, 0.05), Cell::Free);
+  for (int r = 10; r < 20; ++r)
+    for (int c = 10; c < 20; ++c)
+      if ((r + c) % 2 == 0) checker.set({r, c}, Cell::Occupied);
+  maps.push_back(checker);
+  maps.push_back(testmaps::refine(maps[0], 3));
+  int map_index = 0;
+  for (const OccupancyGrid& g : maps) {
+    for (Border border : {Border::Wall, Border::MaxRange}) {
+      CastOptions o;
+      o.angle_count = 72;  // 5 degrees: 45, 135, ... included
+      o.max_range_m = 2.0;
+      o.border = border;
+      if (map_index == 4) o.resolution_m = 0.05;  // 3x the refined grid's cell
+      std::vector<RayTable> t;
+      for (CasterKind kind : {CasterKind::Dda, CasterKind::Sweep, CasterKind::Embree}) {
+        o.caster = kind;
+        t.push_back(build_table(g, o, dir / (std::string(to_string(kind)) + ".h5")));
+      }
+      const std::size_t n = t[0].meta().entry_count();
+      int off_sweep = 0, off_embree = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        off_sweep += std::abs(int(t[0].u16_cell(0)[i]) - int(t[1].u16_cell(0)[i])) > 1;
+        off_embree += std::abs(int(t[0].u16_cell(0)[i]) - int(t[2].u16_cell(0)[i])) > 1;
+      }
+      EXPECT_EQ(off_sweep, 0) << "map " << map_index << " border " << to_string(border);
+      EXPECT_LE(off_embree, int(n / 10000))
+          << "map " << map_index << " border " << to_string(border);
+    }
+    ++map_index;
+  }
 }
 
 TEST(CastTable, Uint8InCellUnits) {

@@ -89,7 +89,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("--geometry", geometry, "cast against: grid | polygons")->capture_default_str();
   app.add_option("--navmesh", navmesh,
                  "navmesh.h5 whose free-space polygons --geometry polygons uses");
-  app.add_option("--caster", caster, "embree | dda (exact 2D grid traversal)")
+  app.add_option("--caster", caster,
+                 "embree | dda (exact 2D grid traversal) | sweep (exact per-angle sweep)")
       ->capture_default_str();
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->capture_default_str();
 

@@ -30,9 +30,10 @@ const char* to_string(GeometrySource g);  // "grid" | "polygons"
 GeometrySource geometry_source_from_string(const std::string& s);
 
 // Which caster fills the table. Embree (the default) is the fast path; Dda (GridDdaCaster, exact
-// grid traversal) is the pure-2D alternative for grids; Reference is the slow oracle (tests).
-enum class CasterKind { Embree, Dda, Reference };
-const char* to_string(CasterKind k);  // "embree" | "dda" | "reference"
+// grid traversal) and Sweep (sweep_table, a per-angle sweep) are the pure-2D alternatives for
+// grids; Reference is the slow oracle (tests).
+enum class CasterKind { Embree, Dda, Sweep, Reference };
+const char* to_string(CasterKind k);  // "embree" | "dda" | "sweep" | "reference"
 CasterKind caster_kind_from_string(const std::string& s);
 
 // How Embree rays are grouped (the benchmark compares them; docs/performance.md#raycast-gen).
