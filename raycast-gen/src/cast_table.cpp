@@ -113,7 +113,7 @@ struct TableCaster::Impl {
   double scale;
   // The sweep casts the whole table at once (it works angle by angle): kept here, rows are
   // copied out of it.
-  std::vector<std::uint8_t> whole;
+  std::unique_ptr<std::uint8_t[]> whole;  // uninitialised: sweep_table writes every byte
   // Per table cell: a distance every ray from its centre travels before it can touch a
   // blocking square (0 when unknown), minus a safety margin for Embree's float error.
   std::vector<float> clearance;
@@ -354,20 +354,20 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
   const std::size_t row_values = std::size_t(meta_.geometry.cols()) * meta_.angles.count();
   if (impl_->opt.caster == CasterKind::Sweep) {
     Impl& m = *impl_;
-    if (m.whole.empty()) {
-      m.whole.assign(meta_.table_bytes(), 0);
+    if (!m.whole) {
+      m.whole.reset(new std::uint8_t[meta_.table_bytes()]);
       if (meta_.encoding == RangeEncoding::U16)
         sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
-                    reinterpret_cast<std::uint16_t*>(m.whole.data()));
+                    reinterpret_cast<std::uint16_t*>(m.whole.get()));
       else
         sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
-                    m.whole.data());
+                    m.whole.get());
       std::size_t cast = 0;
       for (std::uint8_t c : mask_) cast += c;
       m.rays += std::uint64_t(cast) * std::uint64_t(meta_.angles.count());
     }
     const std::size_t row_bytes = row_values * meta_.bytes_per_range();
-    std::memcpy(out, m.whole.data() + std::size_t(row0) * row_bytes, std::size_t(n) * row_bytes);
+    std::memcpy(out, m.whole.get() + std::size_t(row0) * row_bytes, std::size_t(n) * row_bytes);
     return;
   }
   const int th = impl_->opt.tile_rows;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace floorcast::raycast {
 
@@ -167,21 +168,37 @@ void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border bord
   const GridGeometry& tg = lat.geometry;
   const double t_max = max_range_m / res;
   const double kMax = double(std::numeric_limits<T>::max());
-  // Results of one angle go to a dense array indexed by the cast cells' ordinal, and a block of
-  // angles is then written cell by cell (kBlock consecutive values): the table is written in
-  // runs instead of one scattered value per cell and angle.
+  // The cast cells, listed per source column (for headings mostly along x, whose sweep lines
+  // are columns) and per source row (the others), in increasing row / column order: each sweep
+  // line's queries are one contiguous run. A cell's results go to dense[angle][ordinal], then a
+  // block of kBlock angles is written to the table cell by cell in runs of kBlock values (and
+  // zeros for the cells not cast), so every byte of the table is written once.
+  struct Query {
+    std::int32_t idx2, ord;
+  };
   std::vector<std::int32_t> ordinal(tg.cell_count(), -1);
-  std::vector<std::size_t> cast_cells;
+  std::int32_t cast = 0;
   for (std::size_t i = 0; i < tg.cell_count(); ++i)
-    if (mask[i]) ordinal[i] = std::int32_t(cast_cells.size()), cast_cells.push_back(i);
+    if (mask[i]) ordinal[i] = cast++;
+  std::vector<std::vector<Query>> by_col(std::size_t(g.cols())), by_row(std::size_t(g.rows()));
+  for (int r = 0; r < tg.rows(); ++r)
+    for (int c = 0; c < tg.cols(); ++c) {
+      const std::int32_t ord = ordinal[tg.linear({r, c})];
+      const int sr = r * m + m / 2, sc = c * m + m / 2;  // the source cell of the centre
+      if (ord < 0 || sr >= g.rows() || sc >= g.cols()) continue;
+      by_col[std::size_t(sc)].push_back({sr, ord});
+      by_row[std::size_t(sr)].push_back({sc, ord});
+    }
   constexpr int kBlock = 16;
   const int blocks = (A + kBlock - 1) / kBlock;
   tbb::parallel_for(0, blocks, [&](int blk) {
     const int k0 = blk * kBlock, nb = std::min(kBlock, A - k0);
-    std::vector<T> dense(cast_cells.size() * std::size_t(nb));
+    // Uninitialised: every cast cell's entry of every angle is written below.
+    std::unique_ptr<T[]> dense(new T[std::size_t(cast) * std::size_t(nb)]);
     std::vector<Piece> P, S, tmp, vp, hp;
     std::vector<double> cuts;
     for (int b = 0; b < nb; ++b) {
+      T* row_out = dense.get() + std::size_t(b) * std::size_t(cast);
       const Vec2 d = dirs[std::size_t(k0 + b)];
       const bool fx = d.x < 0, fy = d.y<0, sw = std::abs(d.y)> std::abs(d.x);
       const Octant& oc = oct[int(fx) | (int(fy) << 1) | (int(sw) << 2)];
@@ -189,23 +206,21 @@ void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border bord
       const double s = D.y / D.x;
       const bool flag = sw ? fy : fx;   // reflection of canonical x's axis
       const bool flag2 = sw ? fx : fy;  // and of canonical y's
-      const int n2 = sw ? g.cols() : g.rows();
+      const auto& lines = sw ? by_row : by_col;
       P.clear();
       for (int j = 0; j < oc.nc; ++j) {
         strip_pieces(oc.v[std::size_t(j)], oc.h[std::size_t(j)], s, vp, hp, cuts, S);
         overlay(S, P, tmp);
         std::swap(P, tmp);
         const int idx = flag ? j : oc.nc - 1 - j;  // source column (row when swapped)
-        if (idx % m != m / 2) continue;
+        const std::vector<Query>& qs = lines[std::size_t(idx)];
+        if (qs.empty()) continue;
         const double lj = oc.l0 - double(j);
         std::size_t pi = 0;
-        for (int q = 0; q < n2; ++q) {
-          const int idx2 = flag2 ? n2 - 1 - q : q;  // canonical y ascending
-          if (idx2 % m != m / 2) continue;
-          const CellIndex t = sw ? CellIndex{idx / m, idx2 / m} : CellIndex{idx2 / m, idx / m};
-          const std::int32_t ord = ordinal[tg.linear(t)];
-          if (ord < 0) continue;
-          const double y = flag2 ? -(idx2 + 0.5) : idx2 + 0.5;
+        const std::size_t nq = qs.size();
+        for (std::size_t qi = 0; qi < nq; ++qi) {
+          const Query& q = qs[flag2 ? nq - 1 - qi : qi];  // canonical y ascending
+          const double y = flag2 ? -(q.idx2 + 0.5) : q.idx2 + 0.5;
           const double u = y - s * lj;
           const double tol = 1e-12 * (1.0 + std::abs(u));
           while (pi < P.size() && P[pi].hi < u - tol) ++pi;
@@ -214,14 +229,20 @@ void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border bord
             best = std::min(best, P[c].v ? (P[c].c - lj) / D.x : (P[c].c - y) / D.y);
           const double r = std::min(best, t_max) * res;
           // r >= 0: adding 0.5 and truncating rounds to nearest (no libm call in the hot loop).
-          dense[std::size_t(ord) * std::size_t(nb) + std::size_t(b)] =
-              T(std::min(r / encode_scale + 0.5, kMax));
+          row_out[q.ord] = T(std::min(r / encode_scale + 0.5, kMax));
         }
       }
     }
-    for (std::size_t i = 0; i < cast_cells.size(); ++i)
-      std::copy_n(&dense[i * std::size_t(nb)], nb,
-                  out + cast_cells[i] * std::size_t(A) + std::size_t(k0));
+    for (std::size_t i = 0; i < tg.cell_count(); ++i) {
+      T* dst = out + i * std::size_t(A) + std::size_t(k0);
+      const std::int32_t ord = ordinal[i];
+      if (ord < 0) {
+        std::fill_n(dst, nb, T(0));
+        continue;
+      }
+      for (int b = 0; b < nb; ++b)
+        dst[b] = dense[std::size_t(b) * std::size_t(cast) + std::size_t(ord)];
+    }
   });
 }
 

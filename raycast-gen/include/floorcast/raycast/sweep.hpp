@@ -18,7 +18,8 @@
 namespace floorcast::raycast {
 
 // Casts the whole table: out[cell * dirs.size() + k] = encode(range) for cast cells (mask != 0),
-// untouched otherwise. encode_scale: metres per stored unit; T is uint16_t or uint8_t.
+// 0 otherwise; every entry is written (out need not be initialised). encode_scale: metres per
+// stored unit; T is uint16_t or uint8_t.
 template <class T>
 void sweep_table(const OccupancyGrid& grid, const TableLattice& lattice, Border border,
                  const std::vector<Vec2>& dirs, double max_range_m,
