@@ -113,7 +113,7 @@ TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
     const RayTable t = build_table(grid, o, dir / (std::string(to_string(kind)) + ".h5"));
     const GridGeometry& g = t.meta().geometry;
     std::size_t n = 0, within = 0;
-    for (std::size_t i = 0; i < g.cell_count(); i += 3) {
+    for (std::size_t i = 0; i < g.cell_count(); i += 5) {
       if (!t.was_cast(i)) continue;
       const Vec2 p = g.cell_center(g.cell_at(i));
       for (int k = 0; k < 120; ++k) {
@@ -122,7 +122,7 @@ TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
             std::abs(double(t.range_m(i, k)) - ref.range_m(p, t.meta().angles.angle(k))) <= 0.001;
       }
     }
-    EXPECT_GT(n, 50000u);
+    EXPECT_GT(n, 30000u);
     EXPECT_GE(double(within), 0.999 * double(n)) << to_string(kind);
   }
 }

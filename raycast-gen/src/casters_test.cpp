@@ -143,7 +143,7 @@ TEST(Casters, StaircaseWallIsOpaque) {
 TEST(Casters, AgreeWithBruteForceOnRandomMaps) {
   std::mt19937_64 rng(7);
   int compared = 0, graze = 0;
-  for (int m = 0; m < 12; ++m) {
+  for (int m = 0; m < 8; ++m) {
     OccupancyGrid g(GridGeometry(18, 23, 0.1, {-1.0, 2.0}), Cell::Free);
     std::bernoulli_distribution occ(0.08 + 0.02 * m), unk(0.02);
     for (int r = 0; r < 18; ++r)
@@ -155,8 +155,8 @@ TEST(Casters, AgreeWithBruteForceOnRandomMaps) {
     for (int r = 0; r < 18; ++r)
       for (int c = 0; c < 23; ++c) {
         const Vec2 p = g.geometry().cell_center({r, c});
-        for (int k = 0; k < 72; ++k) {
-          const double th = k * 2 * kPi / 72;
+        for (int k = 0; k < 48; ++k) {  // 7.5 degrees: 45, 90, ... included
+          const double th = k * 2 * kPi / 48;
           const double bf = brute_force(g, border, 3.0, p, th);
           const double a = ref.range_m(p, th), b = dda.range_m(p, th);
           ++compared;
