@@ -201,6 +201,24 @@ TEST(CastTable, SweepEmbreeAndDdaAgreeEverywhere) {
   }
 }
 
+// The finest bins (0.1 degree) meet walls at the most grazing incidences: Embree's float
+// answer must still be settled exactly (against the DDA, entry by entry).
+TEST(CastTable, FinestBinsStayExact) {
+  TempDir dir;
+  const OccupancyGrid g = testmaps::floor_plan(40, 36, 0.05, 21);
+  CastOptions o;
+  o.angle_count = 3600;
+  o.max_range_m = 3.0;
+  const RayTable e = build_table(g, o, dir / "e.h5");
+  o.caster = CasterKind::Dda;
+  const RayTable d = build_table(g, o, dir / "d.h5");
+  const std::size_t n = e.meta().entry_count();
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    off += std::abs(int(e.u16_cell(0)[i]) - int(d.u16_cell(0)[i])) > 1;
+  EXPECT_EQ(off, 0u) << off << " of " << n;
+}
+
 TEST(CastTable, Uint8InCellUnits) {
   TempDir dir;
   const OccupancyGrid grid(GridGeometry(60, 40, 0.05), Cell::Free);
