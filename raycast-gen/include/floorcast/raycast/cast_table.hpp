@@ -98,8 +98,8 @@ RayTableMeta table_meta(const OccupancyGrid& grid, const CastOptions& options);
 // The casting engine without the file: the lattice, the mask of cells to cast, the geometry and
 // the caster. cast_rows fills table rows [row0, row0 + n) in parallel (TBB), row-major, theta
 // innermost, values of the options' encoding. The result does not depend on the thread count:
-// the rays of a row are grouped into packets by the row alone, and every entry is settled by
-// the same exact arithmetic whichever packet it sits in.
+// the rays of a band of tile_rows rows are grouped into packets by the band alone, and every entry
+// is settled by the same exact arithmetic whichever packet it sits in.
 class TableCaster {
  public:
   TableCaster(const OccupancyGrid& grid, const CastOptions& options);
