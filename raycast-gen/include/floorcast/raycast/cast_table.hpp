@@ -30,9 +30,10 @@ const char* to_string(GeometrySource g);  // "grid" | "polygons"
 GeometrySource geometry_source_from_string(const std::string& s);
 
 // Which caster fills the table. Embree (the default) is the fast path; Dda (GridDdaCaster, exact
-// grid traversal) is the pure-2D alternative for grids; Reference is the slow oracle (tests).
-enum class CasterKind { Embree, Dda, Reference };
-const char* to_string(CasterKind k);  // "embree" | "dda" | "reference"
+// grid traversal) and Sweep (sweep_table, a per-angle sweep) are the pure-2D alternatives for
+// grids; Reference is the slow oracle (tests).
+enum class CasterKind { Embree, Dda, Sweep, Reference };
+const char* to_string(CasterKind k);  // "embree" | "dda" | "sweep" | "reference"
 CasterKind caster_kind_from_string(const std::string& s);
 
 // How Embree rays are grouped (the benchmark compares them; docs/performance.md#raycast-gen).
@@ -97,8 +98,8 @@ RayTableMeta table_meta(const OccupancyGrid& grid, const CastOptions& options);
 // The casting engine without the file: the lattice, the mask of cells to cast, the geometry and
 // the caster. cast_rows fills table rows [row0, row0 + n) in parallel (TBB), row-major, theta
 // innermost, values of the options' encoding. The result does not depend on the thread count:
-// the rays of a row are grouped into packets by the row alone, and every entry is settled by
-// the same exact arithmetic whichever packet it sits in.
+// the rays of a band of tile_rows rows are grouped into packets by the band alone, and every entry
+// is settled by the same exact arithmetic whichever packet it sits in.
 class TableCaster {
  public:
   TableCaster(const OccupancyGrid& grid, const CastOptions& options);
