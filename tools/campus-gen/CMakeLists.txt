@@ -10,3 +10,12 @@ target_link_libraries(campus-gen PRIVATE campus_gen CLI11::CLI11)
 floorcast_warnings(campus-gen)
 
 floorcast_test(campus_gen_test SOURCES src/shapes_test.cpp src/exports_test.cpp LIBS campus_gen)
+
+# The committed campus and fixture are what the generator writes today (regenerate and commit
+# them when the generator changes: docs/campus.md).
+add_test(NAME campus_gen.committed_data_is_current
+  COMMAND bash -c "set -e; t=$(mktemp -d); trap 'rm -rf $t' EXIT; \
+    '$<TARGET_FILE:campus-gen>' --out $t/data --sounds $t/data/sounds > /dev/null; \
+    '$<TARGET_FILE:campus-gen>' --layout tiny --out $t/fixture > /dev/null; \
+    diff -r '${PROJECT_SOURCE_DIR}/data' $t/data; \
+    diff -r '${PROJECT_SOURCE_DIR}/tests/pipeline/fixture' $t/fixture")
