@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/sha256.hpp"
 #include "raster.hpp"
 
 namespace floorcast {
@@ -26,6 +27,8 @@ void PlanGridOptions::validate() const {
     fail("speck size ", speck_size_m, " must be >= 0");
   if (!std::isfinite(gap_close_m) || gap_close_m < 0)
     fail("gap close ", gap_close_m, " must be >= 0");
+  if (!std::isfinite(close_openings_m) || close_openings_m < 0)
+    fail("close openings ", close_openings_m, " must be a length >= 0");
   if (!std::isfinite(origin_m.x) || !std::isfinite(origin_m.y)) fail("origin must be finite");
   for (const Vec2& s : seeds)
     if (!std::isfinite(s.x) || !std::isfinite(s.y)) fail("seed point is not finite");
@@ -41,7 +44,13 @@ std::string PlanGridOptions::describe() const {
   for (std::size_t i = 0; i < seeds.size(); ++i)
     s += str_cat(i ? "," : "", "(", seeds[i].x, ",", seeds[i].y, ")");
   s += "]";
-  if (boundary) s += str_cat(" boundary=", boundary->size(), "pts");
+  if (boundary) {
+    // The ring's coordinates, hashed: a changed boundary file changes the provenance.
+    std::string pts;
+    for (const Vec2& v : *boundary) pts += str_cat(v.x, ",", v.y, ";");
+    s += str_cat(" boundary=", boundary->size(), "pts:", sha256_hex(pts).substr(0, 16));
+  }
+  if (close_openings_m > 0) s += str_cat(" close_openings_m=", close_openings_m);
   return s;
 }
 
@@ -53,8 +62,7 @@ namespace {
 
 constexpr std::uint8_t kWall = 255;    // ink dilated by the gap radius
 constexpr std::uint8_t kFlood = 128;   // reached from a seed
-constexpr std::uint8_t kOutside = 64;  // reached from the drawing's edge (seedless search)
-constexpr std::uint8_t kVisited = 32;  // an enclosed region already measured
+constexpr std::uint8_t kClosed = 200;  // an outer opening closed by close_openings_m
 
 // Pixel <-> map frame for the (cropped) print of W x H pixels: continuous image coordinates
 // (u right, v down, pixel (col, row) covers [col, col+1) x [row, row+1)) and map metres
@@ -70,24 +78,147 @@ struct Frame {
 
 cv::Mat disc(int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); }
 
+// Removes ink components whose bounding box is smaller than speck_px on both sides. Labelling
+// a full print (65 M pixels) is the slowest step, so components are labelled on a copy pooled by
+// k = speck_px (any ink in a k x k block): 8-connected ink stays connected when pooled, so each
+// fine component lies inside one pooled one. A pooled component of at most 2 x 2 blocks is a
+// candidate; its fine ink is measured exactly and removed when smaller than speck_px. (Ink
+// within k pixels of other ink pools together with it and stays: a speck touching a wall is
+// harmless.)
 long remove_specks(cv::Mat& ink, int speck_px) {
   if (speck_px <= 1) return 0;
+  const int k = speck_px;
+  const int pw = (ink.cols + k - 1) / k, ph = (ink.rows + k - 1) / k;
+  cv::Mat pooled(ph, pw, CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < ink.rows; ++r) {
+    const std::uint8_t* px = ink.ptr<std::uint8_t>(r);
+    std::uint8_t* out = pooled.ptr<std::uint8_t>(r / k);
+    for (int c0 = 0, b = 0; c0 < ink.cols; c0 += k, ++b) {
+      std::uint8_t any = 0;
+      for (int c = c0, e = std::min(ink.cols, c0 + k); c < e; ++c) any |= px[c];
+      out[b] |= any;
+    }
+  }
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(ink, labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(pooled, labels, stats, centroids, 8, CV_32S);
   long removed = 0;
   for (int l = 1; l < n; ++l) {
     const int x = stats.at<int>(l, cv::CC_STAT_LEFT), y = stats.at<int>(l, cv::CC_STAT_TOP);
     const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
-    if (std::max(w, h) >= speck_px) continue;
+    if (w > 2 || h > 2) continue;
+    // Exact fine extent of the ink in this component's blocks.
+    int x0 = ink.cols, y0 = ink.rows, x1 = -1, y1 = -1;
+    for (int r = y * k; r < std::min(ink.rows, (y + h) * k); ++r) {
+      const std::uint8_t* px = ink.ptr<std::uint8_t>(r);
+      const int* lab = labels.ptr<int>(r / k);
+      for (int c = x * k; c < std::min(ink.cols, (x + w) * k); ++c)
+        if (px[c] && lab[c / k] == l)
+          x0 = std::min(x0, c), x1 = std::max(x1, c), y0 = std::min(y0, r), y1 = std::max(y1, r);
+    }
+    if (x1 < 0 || std::max(x1 - x0 + 1, y1 - y0 + 1) >= speck_px) continue;
     ++removed;
-    for (int r = y; r < y + h; ++r) {
-      const int* lab = labels.ptr<int>(r);
+    for (int r = y0; r <= y1; ++r) {
       std::uint8_t* px = ink.ptr<std::uint8_t>(r);
-      for (int c = x; c < x + w; ++c)
-        if (lab[c] == l) px[c] = 0;
+      const int* lab = labels.ptr<int>(r / k);
+      for (int c = x0; c <= x1; ++c)
+        if (lab[c / k] == l) px[c] = 0;
     }
   }
   return removed;
+}
+
+// Leak analysis and opening closure run on the wall mask pooled to about 2 cm blocks.
+int pool_factor(const Frame& fr) { return std::max(1, int(std::lround(0.02 / fr.p))); }
+
+// 255 where an f x f block holds no wall pixel.
+cv::Mat pooled_clear(const cv::Mat& walls, int f) {
+  const int cw = (walls.cols + f - 1) / f, ch = (walls.rows + f - 1) / f;
+  cv::Mat clear(ch, cw, CV_8UC1, cv::Scalar(255));
+  for (int r = 0; r < walls.rows; ++r) {
+    const std::uint8_t* w = walls.ptr<std::uint8_t>(r);
+    std::uint8_t* out = clear.ptr<std::uint8_t>(r / f);
+    for (int c = 0; c < walls.cols; ++c)
+      if (w[c]) out[c / f] = 0;
+  }
+  return clear;
+}
+
+// Closes the openings of the outer wall up to `width_m`: a ball of radius R (half the opening's
+// clear width) rolled in from the drawing's edge cannot pass them, so everything within R of
+// where it can roll (a morphological opening of the outside) is outside. That region's edge
+// runs along the walls' outer faces and spans each narrower opening with an arc of radius R
+// (bulging at most R - sqrt(R^2 - w^2/4) past the outer face). It is marked as wall in `fill`
+// and as ink (apply_closure); distance-based, it never reaches past a wall into the building.
+// Returns the closed outside at block resolution.
+cv::Mat outside_closure(const cv::Mat& fill, const Frame& fr, int gap_radius_px, double width_m) {
+  const int f = pool_factor(fr);
+  const cv::Mat walls = fill == 255;
+  const double radius = std::max(1.0, (width_m / 2 - gap_radius_px * fr.p) / (f * fr.p));
+  // Beyond the drawing's edge is open paper: pad by more than the ball, so it can roll past
+  // an opening that lies on the edge itself.
+  const int pad = int(std::ceil(radius)) + 2;
+  cv::Mat clear;
+  cv::copyMakeBorder(pooled_clear(walls, f), clear, pad, pad, pad, pad, cv::BORDER_CONSTANT,
+                     cv::Scalar(255));
+  cv::Mat dist;
+  cv::distanceTransform(clear, dist, cv::DIST_L2, cv::DIST_MASK_5);
+  cv::Mat roll = dist > radius;  // where the ball's centre fits
+  for (int c = 0; c < roll.cols; ++c)
+    for (int r : {0, roll.rows - 1})
+      if (roll.at<std::uint8_t>(r, c) == 255) cv::floodFill(roll, {c, r}, 128, nullptr, 0, 0, 4);
+  for (int r = 0; r < roll.rows; ++r)
+    for (int c : {0, roll.cols - 1})
+      if (roll.at<std::uint8_t>(r, c) == 255) cv::floodFill(roll, {c, r}, 128, nullptr, 0, 0, 4);
+  cv::Mat not_reached = roll != 128;
+  cv::Mat to_outside;
+  cv::distanceTransform(not_reached, to_outside, cv::DIST_L2, cv::DIST_MASK_5);
+  // + 2 blocks: where the ball touches a dilated door jamb the two are tangent, and the
+  // discrete cusp between them would leave a one-block channel.
+  const cv::Mat outside = to_outside <= radius + 2;
+  return outside(cv::Rect(pad, pad, clear.cols - 2 * pad, clear.rows - 2 * pad)).clone();
+}
+
+// Marks the closed outside's clear pixels (not the walls' dilation, so rooms along the outer
+// walls keep their size) as kClosed in `fill` and as ink, which the growth never crosses.
+void apply_closure(cv::Mat& fill, cv::Mat& ink, const cv::Mat& outside, const Frame& fr) {
+  const int f = pool_factor(fr);
+  for (int r = 0; r < fill.rows; ++r) {
+    const std::uint8_t* o = outside.ptr<std::uint8_t>(r / f);
+    std::uint8_t* fl = fill.ptr<std::uint8_t>(r);
+    std::uint8_t* in = ink.ptr<std::uint8_t>(r);
+    for (int c = 0; c < fill.cols; ++c)
+      if (o[c / f] && fl[c] != kWall) fl[c] = kClosed, in[c] = 255;
+  }
+}
+
+// Where the closed outside touches the seeds' new flood: one component per closed opening.
+std::vector<ClosedOpening> closures(const cv::Mat& fill, const Frame& fr) {
+  const int f = pool_factor(fr);
+  const cv::Size size((fill.cols + f - 1) / f, (fill.rows + f - 1) / f);
+  cv::Mat flood(size, CV_8UC1, cv::Scalar(0)), closed(size, CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < fill.rows; ++r) {
+    const std::uint8_t* fl = fill.ptr<std::uint8_t>(r);
+    std::uint8_t* fo = flood.ptr<std::uint8_t>(r / f);
+    std::uint8_t* co = closed.ptr<std::uint8_t>(r / f);
+    for (int c = 0; c < fill.cols; ++c) {
+      if (fl[c] == kFlood) fo[c / f] = 255;
+      if (fl[c] == kClosed) co[c / f] = 255;
+    }
+  }
+  cv::Mat near_flood, touch;
+  cv::dilate(flood, near_flood, cv::Mat());
+  cv::bitwise_and(near_flood, closed, touch);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(touch, labels, stats, centroids, 8, CV_32S);
+  std::vector<ClosedOpening> out;
+  for (int l = 1; l < n; ++l) {
+    const double w =
+        std::hypot(stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
+    out.push_back(
+        {fr.to_map((centroids.at<double>(l, 0) + 0.5) * f, (centroids.at<double>(l, 1) + 0.5) * f),
+         w * f * fr.p});
+  }
+  return out;
 }
 
 // Union-find for the widest-path search.
@@ -111,15 +242,9 @@ struct DisjointSets {
 // joins them is the bottleneck and twice its clearance the opening's width.
 Leak find_leak(const cv::Mat& walls, const Frame& fr, const std::vector<cv::Point>& seed_px,
                int gap_radius_px) {
-  const int f = std::max(1, int(std::lround(0.02 / fr.p)));
-  const int cw = (walls.cols + f - 1) / f, ch = (walls.rows + f - 1) / f;
-  cv::Mat coarse_clear(ch, cw, CV_8UC1, cv::Scalar(255));
-  for (int r = 0; r < walls.rows; ++r) {
-    const std::uint8_t* w = walls.ptr<std::uint8_t>(r);
-    std::uint8_t* out = coarse_clear.ptr<std::uint8_t>(r / f);
-    for (int c = 0; c < walls.cols; ++c)
-      if (w[c]) out[c / f] = 0;
-  }
+  const int f = pool_factor(fr);
+  const cv::Mat coarse_clear = pooled_clear(walls, f);
+  const int cw = coarse_clear.cols, ch = coarse_clear.rows;
   cv::Mat dist;
   cv::distanceTransform(coarse_clear, dist, cv::DIST_L2, cv::DIST_MASK_5);
   const std::size_t n = std::size_t(cw) * std::size_t(ch);
@@ -245,11 +370,10 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   opt.validate();
   const std::string name = image.string();
   const double p = opt.pixel_size_m;
-  const cv::Mat dark = read_darkness(image);
-  PlanGridResult res{OccupancyGrid(GridGeometry(1, 1, 1.0)), {}, {}, dark.cols, dark.rows};
-
-  cv::Mat ink;
-  cv::threshold(dark, ink, std::ceil(opt.ink_threshold * 255.0) - 1.0, 255, cv::THRESH_BINARY);
+  cv::Mat ink = read_darkness(image);
+  PlanGridResult res{OccupancyGrid(GridGeometry(1, 1, 1.0)), {}, {}, {}, ink.cols, ink.rows};
+  // In place: the darkness buffer becomes the ink mask (no second 65 MB image).
+  cv::threshold(ink, ink, std::ceil(opt.ink_threshold * 255.0) - 1.0, 255, cv::THRESH_BINARY);
   res.specks_removed = remove_specks(ink, int(std::ceil(opt.speck_size_m / p - 1e-9)));
 
   cv::Rect crop(0, 0, ink.cols, ink.rows);
@@ -258,7 +382,9 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
     if (crop.area() == 0)
       fail(name, ": no drawing found: no pixel is darker than the ink threshold ",
            opt.ink_threshold, " (after removing ", res.specks_removed, " specks)");
-    ink = ink(crop).clone();
+    // A view, not a copy: outside the crop there is only paper, so filters that look past the
+    // view's edge see the same as they would at an image border of paper.
+    ink = ink(crop);
   }
   res.crop_x = crop.x;
   res.crop_y = crop.y;
@@ -338,21 +464,29 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
     }
     res.seeds_m = opt.seeds;
   } else {
-    // The largest enclosed region: mark what the drawing's edge reaches, then measure every
-    // remaining clear region and keep the largest.
-    auto flood_edge = [&](int x, int y) {
-      if (fill.at<std::uint8_t>(y, x) == 0) cv::floodFill(fill, {x, y}, kOutside, nullptr, 0, 0, 4);
-    };
-    for (int c = 0; c < fr.w; ++c) flood_edge(c, 0), flood_edge(c, fr.h - 1);
-    for (int rr = 0; rr < fr.h; ++rr) flood_edge(0, rr), flood_edge(fr.w - 1, rr);
+    // The largest enclosed region: label the clear pixels once (4-connected, as the flood),
+    // keep the largest component whose bounding box stays off the drawing's edge (a component
+    // touches the edge exactly when its box does), and flood it from a pixel of its top row.
+    cv::Mat clear, labels, stats, centroids;
+    cv::compare(fill, 0, clear, cv::CMP_EQ);
+    const int n = cv::connectedComponentsWithStats(clear, labels, stats, centroids, 4, CV_32S);
+    clear.release();
     cv::Point best(-1, -1);
-    int best_area = 0;
-    for (int rr = 0; rr < fr.h; ++rr) {
-      const std::uint8_t* row = fill.ptr<std::uint8_t>(rr);
-      for (int c = 0; c < fr.w; ++c)
-        if (row[c] == 0) {
-          const int area = cv::floodFill(fill, {c, rr}, kVisited, nullptr, 0, 0, 4);
-          if (area > best_area) best_area = area, best = {c, rr};
+    int best_area = 0, best_label = -1;
+    for (int l = 1; l < n; ++l) {
+      const int x = stats.at<int>(l, cv::CC_STAT_LEFT), y = stats.at<int>(l, cv::CC_STAT_TOP);
+      const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
+      if (x == 0 || y == 0 || x + w == fr.w || y + h == fr.h) continue;
+      if (stats.at<int>(l, cv::CC_STAT_AREA) > best_area)
+        best_area = stats.at<int>(l, cv::CC_STAT_AREA), best_label = l;
+    }
+    if (best_label > 0) {
+      const int y = stats.at<int>(best_label, cv::CC_STAT_TOP);
+      const int* row = labels.ptr<int>(y);
+      for (int c = stats.at<int>(best_label, cv::CC_STAT_LEFT); c < fr.w; ++c)
+        if (row[c] == best_label) {
+          best = {c, y};
+          break;
         }
     }
     if (best.x < 0)
@@ -367,8 +501,32 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   const bool leaks = flood_box.x == 0 || flood_box.y == 0 ||
                      flood_box.x + flood_box.width == fr.w ||
                      flood_box.y + flood_box.height == fr.h;
-  if (leaks) {
-    cv::Mat walls = fill == kWall;
+  bool leaks_now = leaks;
+  if (leaks && opt.close_openings_m > 0) {
+    // Close the outer openings, then flood again from the seeds. If the rolling ball reaches
+    // a seed, an opening is wider than close_openings_m: nothing is closed, the leak stands.
+    const cv::Mat outside = outside_closure(fill, fr, r, opt.close_openings_m);
+    const int f = pool_factor(fr);
+    const bool reaches_seed = std::any_of(seed_px.begin(), seed_px.end(), [&](cv::Point s) {
+      return outside.at<std::uint8_t>(s.y / f, s.x / f) != 0;
+    });
+    if (!reaches_seed) {
+      fill.setTo(0, fill == kFlood);
+      apply_closure(fill, ink, outside, fr);
+      flood_box = {};
+      for (const cv::Point& s : seed_px) {
+        if (fill.at<std::uint8_t>(s) != 0) continue;
+        cv::Rect box;
+        cv::floodFill(fill, s, kFlood, &box, 0, 0, 4);
+        flood_box = flood_box.area() ? (flood_box | box) : box;
+      }
+      leaks_now = flood_box.x == 0 || flood_box.y == 0 || flood_box.x + flood_box.width == fr.w ||
+                  flood_box.y + flood_box.height == fr.h;
+      if (!leaks_now) res.closed_openings = closures(fill, fr);
+    }
+  }
+  if (leaks_now) {
+    cv::Mat walls = (fill == kWall) | (fill == kClosed);
     Leak leak = find_leak(walls, fr, seed_px, r);
     const cv::Point e = find_edge_pixel(fill, kFlood);
     leak.edge_m = fr.pixel_centre(e.x, e.y);
@@ -378,19 +536,22 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   // Grow the flood back by r pixel steps (8-neighbour, geodesic: never across ink), so rooms
   // keep their drawn size up to the ink, corners included, while a sealed gap stays sealed:
   // the growth reaches at most r steps into it, and the outside stays outside.
-  cv::Mat free = fill == kFlood;
-  cv::Mat not_ink;
-  cv::bitwise_not(ink, not_ink);
+  // (In place, one scratch buffer: fresh 65 MB images cost more in page faults than the passes.)
+  cv::Mat& free = fill;
+  cv::compare(fill, kFlood, free, cv::CMP_EQ);
+  cv::Mat grown(free.size(), CV_8UC1);
   for (int k = 0; k < r; ++k) {
-    cv::dilate(free, free, cv::Mat());
-    cv::bitwise_and(free, not_ink, free);
+    cv::dilate(free, grown, cv::Mat());
+    grown.setTo(0, ink);
+    std::swap(free, grown);
   }
   res.grid = resample_free(free, fr, opt.effective_resolution_m());
   return res;
 }
 
 std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec2>& seeds,
-                                const std::optional<Leak>& leak) {
+                                const std::optional<Leak>& leak,
+                                const std::vector<ClosedOpening>& closed) {
   const GridGeometry& g = grid.geometry();
   const int longest = std::max(g.rows(), g.cols());
   const int s = std::clamp(800 / std::max(1, longest), 1, 16);  // small grids are magnified
@@ -416,6 +577,10 @@ std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec
     cv::circle(img, to_px(leak->location_m), radius, {0, 0, 255}, std::max(2, mark / 2));
     cv::line(img, to_px(leak->location_m), to_px(leak->edge_m), {0, 0, 255}, std::max(1, mark / 3));
   }
+  for (const ClosedOpening& o : closed)
+    cv::circle(img, to_px(o.centre_m),
+               std::max(mark * 2, int(o.width_m / g.resolution_m() * s / 2)), {200, 0, 200},
+               std::max(2, mark / 2));
   std::vector<std::uint8_t> buf;
   if (!cv::imencode(".png", img, buf)) fail("preview: PNG encoding failed");
   return std::string(buf.begin(), buf.end());

@@ -236,6 +236,31 @@ std::string one_bit_bmp(const cv::Mat& bw) {
   return b;
 }
 
+// An 8-bit palette BMP: index 0 white paper, index 1 cyan ink (luminance 70 %, red 0).
+std::string palette_bmp(const cv::Mat& bw) {
+  const int w = bw.cols, h = bw.rows, stride = ((w + 3) / 4) * 4;
+  const int data = 14 + 40 + 256 * 4, size = data + stride * h;
+  std::string b(std::size_t(size), '\0');
+  auto put32 = [&](int at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) b[std::size_t(at + k)] = char((v >> (8 * k)) & 0xff);
+  };
+  b[0] = 'B', b[1] = 'M';
+  put32(2, std::uint32_t(size));
+  put32(10, std::uint32_t(data));
+  put32(14, 40);
+  put32(18, std::uint32_t(w));
+  put32(22, std::uint32_t(h));
+  b[26] = 1, b[28] = 8;
+  put32(34, std::uint32_t(stride * h));
+  put32(54, 0xffffff);  // white
+  put32(58, 0x00ffff);  // B G R order in the file: cyan = (255, 255, 0)
+  for (int k = 2; k < 256; ++k) put32(54 + 4 * k, 0xffffff);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+      b[std::size_t(data + r * stride + c)] = bw.at<std::uint8_t>(h - 1 - r, c) ? 0 : 1;
+  return b;
+}
+
 TEST(PlanGrid, DecodesOneBitBmpRgbaAnd16Bit) {
   TempDir dir;
   Print p(120, 80);
@@ -261,8 +286,10 @@ TEST(PlanGrid, DecodesOneBitBmpRgbaAnd16Bit) {
   ASSERT_TRUE(cv::imwrite((dir / "g16.png").string(), g16));
   EXPECT_EQ(build_plan_grid(dir / "g16.png", o).grid, reference);
 
-  cv::Mat bgr;
-  cv::cvtColor(p.img, bgr, cv::COLOR_GRAY2BGR);
+  // A palette print with coloured strokes: cyan is ink.
+  floorcast::testing::write_text(dir / "palette.bmp", palette_bmp(p.img));
+  EXPECT_EQ(build_plan_grid(dir / "palette.bmp", o).grid, reference);
+
   ASSERT_TRUE(cv::imwrite((dir / "plan.pgm").string(), p.img));
   EXPECT_EQ(build_plan_grid(dir / "plan.pgm", o).grid, reference);
 }
@@ -299,6 +326,105 @@ TEST(PlanGrid, BadInputIsRefusedNamingFileAndPoint) {
   expect_error(dir / "zero.pgm", o, "zero.pgm");
   o.resolution_m = 0.005;
   expect_error(path, o, "finer");
+}
+
+}  // namespace
+}  // namespace floorcast
+
+namespace floorcast {
+namespace {
+
+TEST(ResampleGrid, OccupiedBeatsUnknownBeatsFreeAndEdgesAreWalls) {
+  OccupancyGrid g(GridGeometry(4, 5, 0.05, {1.0, 2.0}), Cell::Free);
+  g.set({0, 0}, Cell::Occupied);
+  g.set({0, 1}, Cell::Unknown);  // same coarse cell as (0, 0): occupied wins
+  g.set({2, 2}, Cell::Unknown);
+  const OccupancyGrid c = resample_grid(g, 0.1);
+  ASSERT_EQ(c.geometry().rows(), 2);
+  ASSERT_EQ(c.geometry().cols(), 3);  // 5 cells of 5 cm -> 3 of 10 cm, the last half outside
+  EXPECT_EQ(c.geometry().origin_m(), (Vec2{1.0, 2.0}));
+  EXPECT_EQ(c.at({0, 0}), Cell::Occupied);
+  EXPECT_EQ(c.at({0, 1}), Cell::Free);
+  EXPECT_EQ(c.at({1, 1}), Cell::Unknown);
+  EXPECT_EQ(c.at({1, 0}), Cell::Free);
+  EXPECT_EQ(c.at({0, 2}), Cell::Occupied);  // reaches past the grid
+  EXPECT_THROW(resample_grid(g, 0.01), Error);
+}
+
+TEST(GridPreview, IsAPngOfTheGridMagnified) {
+  OccupancyGrid g(GridGeometry(10, 20, 0.05), Cell::Free);
+  g.set({0, 0}, Cell::Occupied);
+  g.set({9, 19}, Cell::Unknown);
+  const std::string png = render_grid_preview(g, {{0.5, 0.25}}, Leak{{0.2, 0.2}, 0.1, {0.0, 0.2}});
+  const cv::Mat img = cv::imdecode(
+      cv::Mat(1, int(png.size()), CV_8UC1, const_cast<char*>(png.data())), cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  const int s = img.cols / 20;
+  EXPECT_EQ(img.rows, 10 * s);
+  EXPECT_GT(s, 1);
+  EXPECT_EQ(img.at<cv::Vec3b>(img.rows - 1, 0), cv::Vec3b(60, 60, 60));     // occupied, bottom-left
+  EXPECT_EQ(img.at<cv::Vec3b>(0, img.cols - 1), cv::Vec3b(170, 150, 150));  // unknown, top-right
+}
+
+}  // namespace
+}  // namespace floorcast
+
+namespace floorcast {
+namespace {
+
+TEST(PlanGrid, OuterOpeningsClosedInteriorDoorwaysKept) {
+  TempDir dir;
+  cv::Mat img(320, 620, CV_8UC1, cv::Scalar(255));
+  auto line = [&](int x0, int y0, int x1, int y1) {
+    cv::line(img, {x0, y0}, {x1, y1}, cv::Scalar(0), 1);
+  };
+  // 6 x 3 m outline (image x 10..609, y 10..309) with a 0.8 m opening in the bottom wall at
+  // x = 100..180 and a 1 m interior doorway in the wall at x = 310 (y = 110..210).
+  line(10, 10, 609, 10);
+  line(609, 10, 609, 309);
+  line(609, 309, 180, 309);
+  line(100, 309, 10, 309);
+  line(10, 309, 10, 10);
+  line(310, 10, 310, 110);
+  line(310, 210, 310, 309);
+  const auto path = dir / "open.png";
+  ASSERT_TRUE(cv::imwrite(path.string(), img));
+  PlanGridOptions o;
+  o.pixel_size_m = 0.01;
+  o.resolution_m = 0.05;
+  o.seeds = {{1.0, 1.5}};
+  ASSERT_TRUE(build_plan_grid(path, o).leak);
+  o.close_openings_m = 0.5;  // narrower than the opening: still a leak
+  ASSERT_TRUE(build_plan_grid(path, o).leak);
+  o.close_openings_m = 1.2;
+  const PlanGridResult r = build_plan_grid(path, o);
+  ASSERT_FALSE(r.leak);
+  ASSERT_EQ(r.closed_openings.size(), 1u);
+  // The opening's centre: image x 140 -> map x 1.30, on the bottom wall (y = 0).
+  EXPECT_NEAR(r.closed_openings[0].centre_m.x, 1.30, 0.1);
+  EXPECT_NEAR(r.closed_openings[0].centre_m.y, 0.0, 0.15);
+  EXPECT_NEAR(r.closed_openings[0].width_m, 0.8, 0.3);
+  const GridGeometry& g = r.grid.geometry();
+  // The interior doorway stays open: the right room is free.
+  EXPECT_EQ(r.grid.at(*g.cell_containing({4.5, 1.5})), Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({3.0, 1.5})), Cell::Free);
+  // The closure bulges at most a few centimetres into the room (R = 0.6 m, w = 0.8 m:
+  // 0.6 - sqrt(0.36 - 0.16) = 0.15 m past the wall line at its middle).
+  EXPECT_EQ(r.grid.at(*g.cell_containing({1.3, 0.3})), Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({0.5, 0.1})), Cell::Free);
+  // Rooms along the outer walls keep their size: same cells as with a boundary ring.
+  PlanGridOptions b = o;
+  b.close_openings_m = 0;
+  b.boundary = Ring{{0.0, 0.0}, {6.0, 0.0}, {6.0, 3.0}, {0.0, 3.0}};
+  const PlanGridResult ring = build_plan_grid(path, b);
+  ASSERT_FALSE(ring.leak);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < ring.grid.cells().size(); ++i)
+    differ += ring.grid.cells()[i] != r.grid.cells()[i];
+  // Only the arc's cap differs: a circular segment over the 0.8 m opening, about
+  // (2/3) * 0.8 m * 0.15 m = 0.08 m^2 = 32 cells of 5 cm (plus a block of rounding).
+  EXPECT_LE(differ, 40u) << "cells differing from the boundary-ring result";
+  EXPECT_GT(differ, 0u);
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ void error_callback(void*, RTCError code, const char* message) {
 }  // namespace
 
 struct EmbreeScene::Impl {
-  std::vector<Segment> segments;  // map frame, double: what hits are settled against
+  std::vector<Segment> segments;      // map frame, double: what hits are settled against
+  std::vector<double> end_tolerance;  // 1 nm in units of each segment's parameter
   Vec2 centre;
   double eps = 0;
   RTCDevice device = nullptr;
@@ -65,7 +66,7 @@ struct EmbreeScene::Impl {
     const double t = cross(w, e) / denom, u = cross(w, dir) / denom;
     // Within 1 nm of the segment's ends counts as a hit on the closed segment; further out the
     // ray met only the extension: let an exact caster decide.
-    const double tol = 1e-9 / norm(e);
+    const double tol = end_tolerance[prim];
     if (!(u >= -tol && u <= 1.0 + tol) || t < 0.0) return kUnsettled;
     return std::min(t, max_range);
   }
@@ -76,6 +77,7 @@ EmbreeScene::EmbreeScene(std::vector<Segment> segments, const GridGeometry& exte
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.segments = std::move(segments);
+  for (const Segment& s : m.segments) m.end_tolerance.push_back(1e-9 / norm(s.b - s.a));
   m.coherent = tuning.coherent;
   m.centre = extent.origin_m() + 0.5 * Vec2{extent.width_m(), extent.height_m()};
   const double half = 0.5 * std::max(extent.width_m(), extent.height_m());
@@ -142,7 +144,7 @@ float far_of(double max_range_m) { return float(max_range_m * (1.0 + 1e-6) + 1e-
 }  // namespace
 
 void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, double max_range_m,
-                                        double* out) const {
+                                        double* out, const float* tnear) const {
   const Impl& m = *impl_;
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[16];
@@ -153,7 +155,7 @@ void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, do
     rh.ray.org_x[i] = float(o.x);
     rh.ray.org_y[i] = float(o.y);
     rh.ray.org_z[i] = kRayZ;
-    rh.ray.tnear[i] = 0.0f;
+    rh.ray.tnear[i] = (tnear && i < n) ? tnear[i] : 0.0f;
     rh.ray.dir_x[i] = dx;
     rh.ray.dir_y[i] = dy;
     rh.ray.dir_z[i] = 0.0f;
@@ -169,6 +171,42 @@ void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, do
   rtcIntersect16(valid, m.scene, &ctx, &rh);
   for (int i = 0; i < n; ++i)
     out[i] = m.settle(origins[i], dir, rh.hit.geomID[i], rh.hit.primID[i], max_range_m);
+}
+
+void EmbreeScene::cast_tile16(const Vec2* origins, int n, const Vec2* dirs, int count,
+                              double max_range_m, double* out) const {
+  const Impl& m = *impl_;
+  alignas(64) RTCRayHit16 rh;
+  alignas(64) int valid[16];
+  const float tfar = far_of(max_range_m);
+  for (int i = 0; i < 16; ++i) {
+    valid[i] = i < n ? -1 : 0;
+    const Vec2 o = i < n ? origins[i] - m.centre : Vec2{};
+    rh.ray.org_x[i] = float(o.x);
+    rh.ray.org_y[i] = float(o.y);
+    rh.ray.org_z[i] = kRayZ;
+    rh.ray.dir_z[i] = 0.0f;
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = ~0u;
+    rh.ray.id[i] = unsigned(i);
+    rh.ray.flags[i] = 0;
+  }
+  RTCIntersectContext ctx = m.context();
+  for (int k = 0; k < count; ++k) {
+    const float dx = float(dirs[k].x), dy = float(dirs[k].y);
+    for (int i = 0; i < 16; ++i) {
+      rh.ray.tnear[i] = 0.0f;
+      rh.ray.dir_x[i] = dx;
+      rh.ray.dir_y[i] = dy;
+      rh.ray.tfar[i] = tfar;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, m.scene, &ctx, &rh);
+    for (int i = 0; i < n; ++i)
+      out[k * 16 + i] =
+          m.settle(origins[i], dirs[k], rh.hit.geomID[i], rh.hit.primID[i], max_range_m);
+  }
 }
 
 void EmbreeScene::cast_same_origin16(Vec2 origin, const Vec2* dirs, int n, double max_range_m,
