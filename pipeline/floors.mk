@@ -11,8 +11,9 @@
 #
 # A module rebuilds only when its sources, its parameters (its building.yaml entry with the
 # building-wide values and its portals: $(FLOORS_DIR)/NN/module.params, rewritten only when they
-# change) or the tool binaries changed. A failing module is named with its cause, the others are
-# still built (make -k), and the summary marks it; the exit status is then non-zero.
+# change) or the tool binaries (their SHA-256: $(FLOORS_DIR)/*.stamp) changed. A failing module
+# is named with its cause, the others are still built (make -k), and the summary marks it; the
+# exit status is then non-zero.
 
 BUILD          ?= build
 FLOORS_DIR     ?= $(BUILD)/floors
@@ -75,20 +76,27 @@ $(FLOORS_DIR)/rays.params: FORCE
 	  '$(RAYS_MAX_RANGE)' '$(RAYS_ENCODING)' > $@.new
 	@if cmp -s $@.new $@; then rm -f $@.new; else mv -f $@.new $@; fi
 
+# The tools' identity: their SHA-256, rewritten only when it changes, so relinking a tool into the
+# same bytes rebuilds nothing while a changed tool rebuilds every module.
+$(FLOORS_DIR)/map-tools.stamp $(FLOORS_DIR)/raycast-gen.stamp: FORCE
+	@mkdir -p $(@D)
+	@sha256sum $(if $(findstring map-tools.stamp,$@),$(MAP_TOOLS),$(RAYCAST_GEN)) | cut -d' ' -f1 > $@.new
+	@if cmp -s $@.new $@; then rm -f $@.new; else mv -f $@.new $@; fi
+
 # Stamps are written by `floors-tool plan` (only when they change); recreated if deleted.
 $(FLOORS_DIR)/%/module.params: $(FLOORS_DIR)/.plan.mk
 	@[ -f $@ ] || $(FLOORS_TOOL) plan --building $(BUILDING) --out $(FLOORS_DIR)
 
 define FLOORS_MODULE_RULES
-$(FLOORS_DIR)/$(1)/grid.h5: $(FLOORS_PLAN_$(1)) $(FLOORS_BOUNDARY_$(1)) $(FLOORS_DIR)/$(1)/module.params $(MAP_TOOLS)
+$(FLOORS_DIR)/$(1)/grid.h5: $(FLOORS_PLAN_$(1)) $(FLOORS_BOUNDARY_$(1)) $(FLOORS_DIR)/$(1)/module.params $(FLOORS_DIR)/map-tools.stamp
 	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) grid -- \
 	  $(MAP_TOOLS) grid --building $(BUILDING) --module $(FLOORS_ID_$(1)) --out $(FLOORS_DIR)/$(1)
 
-$(FLOORS_DIR)/$(1)/navmesh.h5: $(FLOORS_WALLS_$(1)) $(FLOORS_BOUNDARY_$(1)) $(FLOORS_DIR)/$(1)/module.params $(FLOORS_DIR)/$(1)/grid.h5 $(MAP_TOOLS)
+$(FLOORS_DIR)/$(1)/navmesh.h5: $(FLOORS_WALLS_$(1)) $(FLOORS_BOUNDARY_$(1)) $(FLOORS_DIR)/$(1)/module.params $(FLOORS_DIR)/$(1)/grid.h5 $(FLOORS_DIR)/map-tools.stamp
 	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) polygons -- \
 	  $(MAP_TOOLS) polygons --building $(BUILDING) --module $(FLOORS_ID_$(1)) --out $(FLOORS_DIR)/$(1)
 
-$(FLOORS_DIR)/$(1)/rays.h5: $(FLOORS_DIR)/$(1)/grid.h5 $(FLOORS_DIR)/rays.params $(RAYCAST_GEN)
+$(FLOORS_DIR)/$(1)/rays.h5: $(FLOORS_DIR)/$(1)/grid.h5 $(FLOORS_DIR)/rays.params $(FLOORS_DIR)/raycast-gen.stamp
 	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) rays -- \
 	  $(RAYCAST_GEN) --grid $(FLOORS_DIR)/$(1)/grid.h5 --res $(RAYS_RES) --angles $(RAYS_ANGLES) \
 	  --max-range $(RAYS_MAX_RANGE) --encoding $(RAYS_ENCODING) --out $(FLOORS_DIR)/$(1)/rays.h5

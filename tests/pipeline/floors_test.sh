@@ -58,7 +58,10 @@ check "... and is stable" [ "$(calls)" -eq 0 ]
 
 touch "$work/fake-tool"
 run RAYS_ENCODING=uint8
-check "a rebuilt tool rebuilds every module" [ "$(calls)" -eq 6 ]
+check "a tool relinked into the same bytes rebuilds nothing" [ "$(calls)" -eq 0 ]
+printf '\0' >> "$work/fake-tool"
+run RAYS_ENCODING=uint8
+check "a changed tool rebuilds every module" [ "$(calls)" -eq 6 ]
 
 touch "$work/b/modules/00/plan.png" "$work/b/modules/01/plan.png"
 run RAYS_ENCODING=uint8 MODULES="1"
