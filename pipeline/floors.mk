@@ -35,7 +35,9 @@ VERSION        ?= $(shell sed -n 's/^project.floorcast VERSION \([0-9.]*\).*/\1/
 DIST           ?= dist
 # runtime/app builds the `floorcast` command (the MCL engineer's component).
 RUNTIME_BIN    ?= $(firstword $(wildcard $(BUILD)/runtime/app/floorcast $(BUILD)/runtime/floorcast) $(BUILD)/runtime/app/floorcast)
-RUNTIME_CONFIG ?= runtime/config
+# The runtime's configuration: runtime/config when the runtime ships one, else the runtime's own
+# effective defaults, printed by it into the bundle (config/mcl.yaml).
+RUNTIME_CONFIG ?= $(if $(wildcard runtime/config),runtime/config,runtime-defaults)
 SOUNDS         ?= data/sounds
 BUNDLE_TAR     ?= 1   # 0: only the unpacked directory (what deploy copies), no tar beside it
 ROBOT          ?=

@@ -2,6 +2,8 @@
 # bundle.sh — the robot bundle (docs/deployment.md), run by `make bundle`:
 #   bundle.sh --floors build/floors --building data/building.yaml --runtime build/runtime/floorcast \
 #             --config runtime/config --sounds data/sounds --version 0.1.0 --out dist [--no-tar]
+# --config takes a file, a directory, or "runtime-defaults": then config/mcl.yaml is the runtime's
+# own effective configuration (`floorcast replay --print-config`), which its --config reads back.
 # Writes OUT/floorcast-bundle-VERSION/ (hard links where possible) and
 # OUT/floorcast-bundle-VERSION.tar, with MANIFEST.sha256 (sha256sum format) over every file and
 # BUNDLE.txt (version, commit, modules, table encoding, the runtime's shared libraries).
@@ -29,7 +31,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 
 [ -f "$building" ] || die "$building not found"
 [ -x "$runtime" ] && [ -f "$runtime" ] || die "runtime binary $runtime not found: build it first (make)"
-[ -e "$config" ] || die "runtime configuration $config not found (set RUNTIME_CONFIG=file-or-dir)"
+[ "$config" = runtime-defaults ] || [ -e "$config" ] || die "runtime configuration $config not found (set RUNTIME_CONFIG=file-or-dir)"
 ls "$sounds"/*.wav > /dev/null 2>&1 || die "no sound files (*.wav) in $sounds"
 plan=$floors/.plan.mk
 [ -f "$plan" ] || die "$floors has no module plan: run make floors first"
@@ -76,7 +78,11 @@ for nn in $modules; do
     [ -f "$floors/$nn/$f" ] && put "$floors/$nn/$f" "$stage/floors/$nn/$f"
   done
 done
-if [ -d "$config" ]; then
+if [ "$config" = runtime-defaults ]; then
+  "$stage/bin/floorcast" replay --print-config > "$stage/config/mcl.yaml" 2> "$out/.$name.config.log" ||
+    die "the runtime could not print its configuration ($(cat "$out/.$name.config.log")); set RUNTIME_CONFIG"
+  rm -f "$out/.$name.config.log"
+elif [ -d "$config" ]; then
   (cd "$config" && find . -type f) | while read -r f; do put "$config/$f" "$stage/config/$f"; done
 else
   put "$config" "$stage/config/$(basename "$config")"
@@ -90,6 +96,7 @@ for f in "$sounds"/*.wav; do put "$f" "$stage/sounds/$(basename "$f")"; done
   echo "building: $(sed -n 's/^name: *//p' "$building" | head -n 1) ($(echo $modules | wc -w) modules: $modules)"
   [ -f "$floors/rays.params" ] && sed 's/^/rays /' "$floors/rays.params"
   echo "runtime: bin/floorcast"
+  [ "$config" = runtime-defaults ] && echo "config: config/mcl.yaml = the runtime's defaults (floorcast replay --print-config)"
   if ldd "$stage/bin/floorcast" > /dev/null 2>&1; then
     echo "runtime shared libraries (ldd on the build machine; the robot needs them installed):"
     ldd "$stage/bin/floorcast" | sed 's/ (0x[0-9a-f]*)$//; s/^[[:space:]]*/  /'
