@@ -91,7 +91,7 @@ for f in "$sounds"/*.wav; do put "$f" "$stage/sounds/$(basename "$f")"; done
 
 {
   echo "floorcast bundle $version"
-  echo "commit: $(git -C "$here/.." rev-parse HEAD 2> /dev/null || echo unknown)"
+  echo "commit: $(git -C "$here/.." describe --always --dirty --abbrev=40 2> /dev/null || echo unknown)"
   echo "created: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   echo "building: $(sed -n 's/^name: *//p' "$building" | head -n 1) ($(echo $modules | wc -w) modules: $modules)"
   [ -f "$floors/rays.params" ] && sed 's/^/rays /' "$floors/rays.params"
