@@ -50,6 +50,23 @@ done
 
 name=floorcast-bundle-$version
 mkdir -p "$out"
+
+# Up to date when the bundle (and its tar) is newer than everything it is made of: then deploy
+# does not hash and pack gigabytes again.
+inputs=("$runtime" "$here/bundle.sh" "$here/verify-bundle.sh" "$building" "$plan" "$sounds"/*.wav)
+for nn in $modules; do
+  inputs+=($(sed -n "s/^FLOORS_\(PLAN\|WALLS\|BOUNDARY\)_${nn} := //p" "$plan"))
+  for f in grid.h5 grid.yaml grid.pgm navmesh.h5 rays.h5; do
+    [ -f "$floors/$nn/$f" ] && inputs+=("$floors/$nn/$f")
+  done
+done
+[ "$config" = runtime-defaults ] || inputs+=($(find "$config" -type f))
+stamp=$out/$name/MANIFEST.sha256
+if [ -f "$stamp" ] && { [ "$tar" = 0 ] || [ "$out/$name.tar" -nt "$stamp" ]; } &&
+   [ -z "$(find "${inputs[@]}" -newer "$stamp" -print -quit)" ]; then
+  echo "bundle: $out/$name is up to date"
+  exit 0
+fi
 stage=$out/.$name.staging
 rm -rf "$stage"
 mkdir -p "$stage/bin" "$stage/data" "$stage/floors" "$stage/config" "$stage/sounds"

@@ -41,6 +41,12 @@ check "the manifest covers every file" [ "$(wc -l < "$b/MANIFEST.sha256")" -eq "
 check "the manifest is sha256sum's format" bash -c "cd '$b' && sha256sum --check --strict --quiet MANIFEST.sha256"
 check "the bundled sources still load as a building" "$floors_tool" plan --building "$b/data/building.yaml" --out "$work/reload"
 
+mk bundle-run
+check "a second bundle with nothing changed is up to date" contains "$work/out" "is up to date"
+touch "$work/floors/01/rays.h5"
+mk bundle-run
+check "a newer table makes a new bundle" grep -q "^bundle: .*floorcast-bundle-9.9.9.tar" "$work/out"
+
 robot=$work/robot
 mk deploy-run ROBOT="$robot"
 cat "$work/out"
