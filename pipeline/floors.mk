@@ -57,7 +57,7 @@ floors-run:
 	+@status=0; $(FLOORS_MAKE) -k floors-modules || status=$$?; \
 	  scripts/floors-summary.sh $(FLOORS_DIR) $$(cat $(FLOORS_DIR)/.selected 2>/dev/null); \
 	  if [ $$status -ne 0 ] && [ -f $(FLOORS_DIR)/.selected ]; then echo "floors: some modules failed (see above); the others are built" >&2; \
-	  elif [ $$status -ne 0 ]; then echo "floors: nothing built: $(BUILDING) could not be read (see above)" >&2; fi; \
+	  elif [ $$status -ne 0 ]; then echo "floors: nothing built (the module list from $(BUILDING) failed, see above)" >&2; fi; \
 	  exit $$status
 
 # ---- the per-module rules (read only by the inner make) -------------------------------------
