@@ -69,7 +69,8 @@ $(FLOORS_DIR)/.plan.mk: $(BUILDING) $(FLOORS_TOOL)
 	@$(FLOORS_TOOL) plan --building $(BUILDING) --out $(FLOORS_DIR)
 include $(FLOORS_DIR)/.plan.mk
 
-FLOORS_SELECTED := $(if $(strip $(MODULES)),$(foreach m,$(MODULES),$(or $(FLOORS_NN_$(m)),$(error floors: module '$(m)' is not in $(BUILDING) (it has $(FLOORS_ALL))))),$(FLOORS_ALL))
+# Until .plan.mk exists (a fresh build directory) make builds it and restarts: judge MODULES then.
+FLOORS_SELECTED := $(if $(strip $(MODULES)),$(foreach m,$(MODULES),$(or $(FLOORS_NN_$(m)),$(if $(wildcard $(FLOORS_DIR)/.plan.mk),$(error floors: module '$(m)' is not in $(BUILDING) (it has $(FLOORS_ALL)))))),$(FLOORS_ALL))
 
 # Ray-table options: a stamp rewritten only when they change, so changing them rebuilds the tables.
 $(FLOORS_DIR)/rays.params: FORCE
