@@ -61,6 +61,7 @@ const std::vector<Field>& fields() {
     d("motion.alpha4", "m^2/rad^2", "translation noise from rotation", [](MclConfig& c) -> double& { return c.motion.alpha4; });
     e("motion.noise", "noise distribution of the motion samples: gaussian | triangular", enum_spec<MotionNoise>({"gaussian", "triangular"}, [](MclConfig& c) -> MotionNoise& { return c.motion.noise; }));
     d("motion.min_translation_for_heading_m", "m", "below this translation delta_rot1 is 0", [](MclConfig& c) -> double& { return c.motion.min_translation_for_heading_m; });
+    b("motion.uncertain_short_direction", "perturb rotations as if |rot1| were 90 degrees when the translation is shorter than its own noise", [](MclConfig& c) -> bool& { return c.motion.uncertain_short_direction; });
     e("sensor.model", "measurement model: beam | likelihood_field", enum_spec<SensorModelKind>({"beam", "likelihood_field"}, [](MclConfig& c) -> SensorModelKind& { return c.sensor.model; }));
     i("sensor.beams", "count", "bearings used per scan, spread evenly", [](MclConfig& c) -> int& { return c.sensor.beams; });
     d("sensor.z_hit", "1", "weight of p_hit (z_hit + z_short + z_max + z_rand = 1)", [](MclConfig& c) -> double& { return c.sensor.z_hit; });

@@ -1,5 +1,6 @@
 #include "floorcast/mcl/motion_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -27,7 +28,16 @@ OdometryDelta OdometryDelta::between(const Pose2& a, const Pose2& b,
 MotionModel::Noise MotionModel::noise_for(const OdometryDelta& u) const {
   const auto& c = config_;
   const double t2 = u.trans * u.trans;
-  const double r12 = u.rot1 * u.rot1, r22 = u.rot2 * u.rot2;
+  double r12 = u.rot1 * u.rot1, r22 = u.rot2 * u.rot2;
+  if (c.uncertain_short_direction) {
+    // A translation shorter than its own standard deviation (with rot1 at its largest, 90
+    // degrees) has no reliable direction: the measured rot1 says nothing about the true one.
+    constexpr double kQuarter2 = (std::numbers::pi / 2) * (std::numbers::pi / 2);
+    if (t2 < c.alpha3 * t2 + c.alpha4 * 2 * kQuarter2) {
+      r12 = std::max(r12, kQuarter2);
+      r22 = std::max(r22, kQuarter2);
+    }
+  }
   // Table 5.6: sample(alpha1 rot1^2 + alpha2 trans^2) etc.; the argument is a variance.
   return {std::sqrt(c.alpha1 * r12 + c.alpha2 * t2),
           std::sqrt(c.alpha3 * t2 + c.alpha4 * (r12 + r22)),

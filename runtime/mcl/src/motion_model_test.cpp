@@ -155,5 +155,37 @@ TEST(MotionModel, BackwardsMeanIsBehind) {
   EXPECT_NEAR(s.mt, 0.0, 0.01);
 }
 
+// motion.uncertain_short_direction: a translation shorter than its own standard deviation (with
+// rot1 at 90 degrees) gets the rotation noise of |rot1|, |rot2| >= 90 degrees; longer ones keep
+// Table 5.6 exactly.
+TEST(MotionModel, UncertainShortDirectionWidensOnlyShortTranslations) {
+  MotionConfig c;
+  c.alpha1 = 0.05;
+  c.alpha2 = 0.005;
+  c.alpha3 = 0.03;
+  c.alpha4 = 0.003;
+  MotionConfig u = c;
+  u.uncertain_short_direction = true;
+  const MotionModel textbook(c), widened(u);
+  const double q2 = (std::numbers::pi / 2) * (std::numbers::pi / 2);
+  // Short: 3 cm, rot1 0.2, rot2 -0.1; sd of the translation with rot1 = 90 degrees is
+  // sqrt(0.03 * 0.0009 + 0.003 * 2 * q2) = 0.122 m > 0.03 m.
+  const OdometryDelta s{0.2, 0.03, -0.1};
+  const auto ts = textbook.noise_for(s), ws = widened.noise_for(s);
+  EXPECT_NEAR(ts.rot1_sd, std::sqrt(0.05 * 0.04 + 0.005 * 0.0009), 1e-12);
+  EXPECT_NEAR(ws.rot1_sd, std::sqrt(0.05 * q2 + 0.005 * 0.0009), 1e-12);
+  EXPECT_NEAR(ws.rot2_sd, std::sqrt(0.05 * q2 + 0.005 * 0.0009), 1e-12);
+  EXPECT_NEAR(ws.trans_sd, std::sqrt(0.03 * 0.0009 + 0.003 * 2 * q2), 1e-12);
+  // Long: 0.5 m is longer than its sd (0.15 m): unchanged.
+  const OdometryDelta l{0.2, 0.5, -0.1};
+  const auto tl = textbook.noise_for(l), wl = widened.noise_for(l);
+  EXPECT_EQ(tl.rot1_sd, wl.rot1_sd);
+  EXPECT_EQ(tl.trans_sd, wl.trans_sd);
+  EXPECT_EQ(tl.rot2_sd, wl.rot2_sd);
+  // Backwards (negative trans) is measured by its length.
+  const OdometryDelta b{0.2, -0.03, -0.1};
+  EXPECT_EQ(widened.noise_for(b).rot1_sd, ws.rot1_sd);
+}
+
 }  // namespace
 }  // namespace floorcast::mcl

@@ -173,16 +173,22 @@ void ParticleFilter::set_particles(std::span<const Pose2> poses, std::span<const
 bool ParticleFilter::update(const Pose2& odometry, const ScanView& scan) {
   if (!initialised_) fail("mcl: update before init_global / init_gaussian");
   if (have_odometry_) {
-    const double d = std::hypot(odometry.x - last_odometry_.x, odometry.y - last_odometry_.y);
-    const double a = std::abs(angle_diff(odometry.theta, last_odometry_.theta));
-    if (d < config_.gating.min_distance_m && a < config_.gating.min_angle_rad) {
+    const OdometryDelta u = OdometryDelta::between(last_odometry_, odometry,
+                                                   config_.motion.min_translation_for_heading_m);
+    // The rotation as the motion model sees it, |rot1| + |rot2|, not the net heading change: a
+    // few centimetres sideways decompose into rot1 ~ +-90 degrees and rot2 ~ -+90 degrees (the
+    // LIDAR pose of a turn on the spot when it sits ahead of the wheel axis), which the model
+    // perturbs with alpha1 rot^2 each. Gating such an increment on its net rotation of ~0 skipped
+    // exactly the scans whose odometry is least certain and reported the pose with the full
+    // odometry error (Intel log, synthetic odometry: 7 skipped scans carried 20-40 degrees).
+    const double a = std::abs(u.rot1) + std::abs(u.rot2);
+    if (std::abs(u.trans) < config_.gating.min_distance_m && a < config_.gating.min_angle_rad) {
       // Gated: report the last estimate moved by the odometry since the last update.
       estimate_.pose = updated_pose_.compose(last_odometry_.between(odometry));
       estimate_.updated = false;
       return false;
     }
-    predict(OdometryDelta::between(last_odometry_, odometry,
-                                   config_.motion.min_translation_for_heading_m));
+    predict(u);
   }
   last_odometry_ = odometry;
   have_odometry_ = true;

@@ -305,6 +305,22 @@ TEST(ParticleFilter, GatesSmallMotionAndPropagatesTheEstimate) {
   EXPECT_TRUE(f.update({0.06, 0, 0}, ScanView{0.0, kDeg, ranges}));
 }
 
+// The gate measures rotation as the motion model decomposes it (|rot1| + |rot2|): 3 cm sideways
+// with no net turn is rot1 = 90 degrees, rot2 = -90 degrees, an increment the model perturbs by
+// alpha1 (pi/2)^2 each, so it must not be skipped as "no motion".
+TEST(ParticleFilter, GateCountsTheDecomposedRotationOfASidewaysStep) {
+  MclConfig c;  // default gate: 5 cm, 5 degrees; rot1 defined from 1 cm on
+  ParticleFilter f(c, room_world().table.view);
+  const Pose2 truth{2.0, 1.0, 0.0};
+  f.init_gaussian(truth, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
+  Rng rng(2);
+  const auto ranges = simulate_scan(room_world().grid, truth, {}, 360, 0.0, kDeg, 12.0, 0.0, rng);
+  EXPECT_TRUE(f.update({0, 0, 0}, ScanView{0.0, kDeg, ranges}));
+  EXPECT_FALSE(f.update({0.005, 0.005, 0.0}, ScanView{0.0, kDeg, ranges}));  // < 1 cm: rot1 = 0
+  EXPECT_TRUE(f.update({0.0, 0.03, 0.0}, ScanView{0.0, kDeg, ranges}));
+  EXPECT_TRUE(f.estimate().updated);
+}
+
 // The fast path (table lookups, bins, mounting offset) against the slow formula: for each
 // selected beam, z* from the table at the sensor's cell and nearest bin, log beam_density summed.
 TEST(ParticleFilter, FastLikelihoodMatchesTheFormulas) {

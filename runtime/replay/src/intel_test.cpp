@@ -64,6 +64,12 @@ ReplayOptions intel_options() {
   o.config.motion.alpha2 = 0.005;
   o.config.motion.alpha3 = 0.03;
   o.config.motion.alpha4 = 0.003;
+  // As runtime/config/intel.yaml: the LIDAR poses of turns on the spot step a few cm sideways,
+  // and the log is already thinned (gating would only skip scans whose synthetic odometry
+  // fakes standing still): docs/performance.md#mcl.
+  o.config.motion.uncertain_short_direction = true;
+  o.config.gating.min_distance_m = 0.0;
+  o.config.gating.min_angle_rad = 0.0;
   o.initial_sigma = {0.1, 0.1, 3 * kDeg};
   // Tracking: no injection. On this log w_fast / w_slow sits at 0.3..0.5 while the pose is
   // right (the scans fit some places of the rendered map worse than others), and injecting at
@@ -97,10 +103,8 @@ TEST(Intel, TracksAndLocalizesGlobally) {
   print("tracking", e, r);
   EXPECT_TRUE(e.converged);
   EXPECT_LE(e.position_rmse_m, full ? 0.10 : 0.12);
-  // Over the whole log the synthetic odometry puts 20-40 degrees into single increments of
-  // ~1 % of the scans (turns on the spot, docs/performance.md#mcl): 3.3 degrees RMSE there; the
-  // 2-degree target is met with the log's own odometry (checked below).
-  EXPECT_LE(e.heading_rmse_rad, (full ? 3.5 : 2.0) * kDeg);
+  // The target (full log: 0.75 degrees, docs/performance.md#mcl).
+  EXPECT_LE(e.heading_rmse_rad, 2.0 * kDeg);
   EXPECT_EQ(e.rows_lost, 0u);
   if (full) {
     ReplayOptions lo = intel_options();

@@ -28,6 +28,13 @@ struct MotionConfig {
   // Below this translation delta_rot1 is taken as 0: the direction of a millimetre of
   // odometry is noise, and turning in place must not become a 180-degree spin.
   double min_translation_for_heading_m = 0.01;
+  // The textbook sampler scales the rotation noise with the rot1 of the *measured* increment.
+  // When the translation is shorter than its own noise (alpha3 trans^2 + alpha4 (2 (pi/2)^2)),
+  // its direction, and so the split into rot1 and rot2, is noise: the true increment may have had
+  // |rot1| up to 90 degrees (the largest after the backward flip) with the rotation noise that
+  // goes with it. With this switch both rotations are perturbed as if |rot1| and |rot2| were at
+  // least 90 degrees in that case (docs/mcl.md, "Motion"). Off: Table 5.6 as printed.
+  bool uncertain_short_direction = false;
 };
 
 struct SensorConfig {
