@@ -1,6 +1,6 @@
 # The ROS map_server pair (image + YAML), read exactly as map_server reads it and written as
 # map_saver writes it. OpenCV (decoding) and yaml-cpp are PRIVATE: consumers see OccupancyGrid.
-add_library(floorcast_rosmap STATIC src/image_header.cpp src/ros_map.cpp)
+add_library(floorcast_rosmap STATIC src/image_decode.cpp src/image_header.cpp src/ros_map.cpp)
 add_library(floorcast::rosmap ALIAS floorcast_rosmap)
 target_include_directories(floorcast_rosmap PUBLIC include)
 target_link_libraries(floorcast_rosmap PUBLIC floorcast::core floorcast::artifacts

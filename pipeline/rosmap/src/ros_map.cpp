@@ -11,6 +11,7 @@
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
+#include "floorcast/rosmap/image_decode.hpp"
 #include "floorcast/rosmap/image_header.hpp"
 
 namespace floorcast {
@@ -119,19 +120,7 @@ RosMap load_ros_map_image(const RosMapMetadata& meta) {
   const std::string name = meta.image.string();
   meta.validate(name);
   const std::string bytes = read_file(meta.image, std::size_t{1} << 30);
-  const ImageHeader header = probe_image_header(bytes, name);
-  cv::Mat img;
-  try {
-    img = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
-                       cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    fail(name, ": cannot decode the ", to_string(header.format), " image: ", e.what());
-  }
-  if (img.empty())
-    fail(name, ": cannot decode the ", to_string(header.format), " image (corrupt or truncated)");
-  if (img.cols != header.width || img.rows != header.height)
-    fail(name, ": decoded ", img.cols, " x ", img.rows, " pixels, header said ", header.width,
-         " x ", header.height);
+  cv::Mat img = decode_image_checked(bytes, name);
   if (img.depth() == CV_16U)
     img.convertTo(img, CV_8U, 1.0 / 256.0);  // keep the high byte, as SDL_image
   if (img.depth() != CV_8U) fail(name, ": unsupported sample type (expected 8 or 16 bit)");
