@@ -194,7 +194,8 @@ Building load_building(const fs::path& path) {
   }
   Building b;
   b.file = path;
-  const fs::path base = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  // Sources resolve against the manifest's own directory, as absolute paths (building.hpp).
+  const fs::path base = fs::absolute(path).parent_path();
   const Field top(root, "", &b.file);
   top.allow_only({"format_version", "name", "robot_radius_m", "clearance_m", "defaults", "modules", "portals"});
   if (top["format_version"].as_int(1, 1000) != 1)
