@@ -105,6 +105,12 @@ void ParticleFilter::init_global() {
     t_[std::size_t(i)] = p.theta;
     w_[std::size_t(i)] = 1.0 / n_;
   }
+  start_fresh_cloud();
+}
+
+// After a (re)initialisation with uniform weights: forget odometry, recovery averages and
+// injections, and publish the new cloud's estimate.
+void ParticleFilter::start_fresh_cloud() {
   initialised_ = true;
   have_odometry_ = false;
   w_slow_ = w_fast_ = 0.0;
@@ -138,12 +144,7 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
     t_[std::size_t(i)] = wrap_angle(mean.theta + d[2]);
     w_[std::size_t(i)] = 1.0 / n_;
   }
-  initialised_ = true;
-  have_odometry_ = false;
-  w_slow_ = w_fast_ = 0.0;
-  uniform_weights_ = true;
-  std::fill(injected_flag_.begin(), injected_flag_.end(), std::uint8_t{0});
-  compute_estimate();
+  start_fresh_cloud();
 }
 
 void ParticleFilter::set_particles(std::span<const Pose2> poses, std::span<const double> weights) {

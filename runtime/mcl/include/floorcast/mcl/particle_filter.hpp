@@ -93,6 +93,7 @@ class ParticleFilter {
   double measurement_log_likelihood(const Pose2& pose);
 
  private:
+  void start_fresh_cloud();
   template <class T>
   void weigh_beam_model(const T* ranges);
   void weigh_likelihood_field();
