@@ -141,6 +141,24 @@ namespace {
 // Rays stop a little beyond the max range so that a wall exactly at max range is still seen
 // (it reads max range either way).
 float far_of(double max_range_m) { return float(max_range_m * (1.0 + 1e-6) + 1e-6); }
+
+// One lane of a 16-ray packet: a horizontal ray in the scene's (centred) frame, no hit yet.
+inline void set_lane(RTCRayHit16& rh, int i, Vec2 o, float dx, float dy, float tnear, float tfar) {
+  rh.ray.org_x[i] = float(o.x);
+  rh.ray.org_y[i] = float(o.y);
+  rh.ray.org_z[i] = kRayZ;
+  rh.ray.tnear[i] = tnear;
+  rh.ray.dir_x[i] = dx;
+  rh.ray.dir_y[i] = dy;
+  rh.ray.dir_z[i] = 0.0f;
+  rh.ray.time[i] = 0.0f;
+  rh.ray.tfar[i] = tfar;
+  rh.ray.mask[i] = ~0u;
+  rh.ray.id[i] = unsigned(i);
+  rh.ray.flags[i] = 0;
+  rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+}
 }  // namespace
 
 void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, double max_range_m,
@@ -152,20 +170,7 @@ void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, do
   for (int i = 0; i < 16; ++i) {
     valid[i] = i < n ? -1 : 0;
     const Vec2 o = i < n ? origins[i] - m.centre : Vec2{};
-    rh.ray.org_x[i] = float(o.x);
-    rh.ray.org_y[i] = float(o.y);
-    rh.ray.org_z[i] = kRayZ;
-    rh.ray.tnear[i] = (tnear && i < n) ? tnear[i] : 0.0f;
-    rh.ray.dir_x[i] = dx;
-    rh.ray.dir_y[i] = dy;
-    rh.ray.dir_z[i] = 0.0f;
-    rh.ray.time[i] = 0.0f;
-    rh.ray.tfar[i] = tfar;
-    rh.ray.mask[i] = ~0u;
-    rh.ray.id[i] = unsigned(i);
-    rh.ray.flags[i] = 0;
-    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    set_lane(rh, i, o, dx, dy, (tnear && i < n) ? tnear[i] : 0.0f, tfar);
   }
   RTCIntersectContext ctx = m.context();
   rtcIntersect16(valid, m.scene, &ctx, &rh);
@@ -219,20 +224,7 @@ void EmbreeScene::cast_same_origin16(Vec2 origin, const Vec2* dirs, int n, doubl
   for (int i = 0; i < 16; ++i) {
     valid[i] = i < n ? -1 : 0;
     const Vec2 d = i < n ? dirs[i] : Vec2{1, 0};
-    rh.ray.org_x[i] = float(o.x);
-    rh.ray.org_y[i] = float(o.y);
-    rh.ray.org_z[i] = kRayZ;
-    rh.ray.tnear[i] = 0.0f;
-    rh.ray.dir_x[i] = float(d.x);
-    rh.ray.dir_y[i] = float(d.y);
-    rh.ray.dir_z[i] = 0.0f;
-    rh.ray.time[i] = 0.0f;
-    rh.ray.tfar[i] = tfar;
-    rh.ray.mask[i] = ~0u;
-    rh.ray.id[i] = unsigned(i);
-    rh.ray.flags[i] = 0;
-    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    set_lane(rh, i, o, float(d.x), float(d.y), 0.0f, tfar);
   }
   RTCIntersectContext ctx = m.context();
   rtcIntersect16(valid, m.scene, &ctx, &rh);
