@@ -30,13 +30,11 @@ set(FLOORCAST_DATASETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACH
 
 enable_testing()
 
-# Components are picked up when their folder has a CMakeLists.txt; re-configure when one appears.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/pipeline)
-
+# Every component is listed: a missing folder is a configure error, never silently dropped code.
+# Each consumer declares what it links in its own CMakeLists.txt.
 add_subdirectory(pipeline)
-foreach(component map-tools raycast-gen runtime sim tools tests)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
-    add_subdirectory(${component})
-  endif()
-endforeach()
+add_subdirectory(map-tools)
+add_subdirectory(raycast-gen)
+add_subdirectory(runtime)
+add_subdirectory(tools)
+add_subdirectory(tests)

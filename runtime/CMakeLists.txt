@@ -2,11 +2,10 @@
 # CLI11 and yaml-cpp: nothing of OpenCV, CGAL or Embree (DESIGN.md "The runtime is lean").
 add_subdirectory(io)
 add_subdirectory(mcl)
-foreach(part logs replay bundle app)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+add_subdirectory(logs)
+add_subdirectory(replay)
+add_subdirectory(bundle)
+add_subdirectory(app)
 
 # `map-tools from-log` (map-tools/src/from_log_command.cpp, compiled into map-tools when present)
 # calls the renderer in floorcast::logs.

@@ -19,10 +19,8 @@ add_test(NAME pipeline.bundle_deploy_verify
           $<TARGET_FILE:floors-tool> $<TARGET_FILE:floors-fake-tool>)
 set_tests_properties(pipeline.floors_make_logic pipeline.bundle_deploy_verify PROPERTIES TIMEOUT 300)
 
-# The real tools end to end on the two-room fixture (when this checkout builds them).
-if(TARGET map-tools AND TARGET raycast-gen)
-  add_test(NAME pipeline.floors_end_to_end
-    COMMAND bash ${_pipeline_tests}/floors_e2e_test.sh ${PROJECT_SOURCE_DIR}
-            $<TARGET_FILE:floors-tool> $<TARGET_FILE:map-tools> $<TARGET_FILE:raycast-gen>)
-  set_tests_properties(pipeline.floors_end_to_end PROPERTIES TIMEOUT 300)
-endif()
+# The real tools end to end on the two-room fixture.
+add_test(NAME pipeline.floors_end_to_end
+  COMMAND bash ${_pipeline_tests}/floors_e2e_test.sh ${PROJECT_SOURCE_DIR}
+          $<TARGET_FILE:floors-tool> $<TARGET_FILE:map-tools> $<TARGET_FILE:raycast-gen>)
+set_tests_properties(pipeline.floors_end_to_end PROPERTIES TIMEOUT 300)
