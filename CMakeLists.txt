@@ -13,6 +13,7 @@ endif()
 
 option(FLOORCAST_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FLOORCAST_BENCHMARKS "Build Google Benchmark targets" ON)
+option(FLOORCAST_FUZZ "Also build the libFuzzer targets (clang; make fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Dependencies)
@@ -38,3 +39,4 @@ add_subdirectory(raycast-gen)
 add_subdirectory(runtime)
 add_subdirectory(tools)
 add_subdirectory(tests)
+floorcast_write_fuzzer_list()

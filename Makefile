@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test bench asan format floors clean
+.PHONY: all deps configure build test bench asan fuzz format floors clean
 all: build
 
 deps:
@@ -30,6 +30,20 @@ asan: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DFLOORCAST_SANITIZE=ON -DFLOORCAST_BENCHMARKS=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) --timeout 1200
+
+# libFuzzer targets (clang, ASan + UBSan), each run for FUZZ_SECONDS on a scratch copy of its
+# committed corpus; new inputs stay in $(FUZZ_BUILD)/corpus. A crash stops with the input saved
+# as $(FUZZ_BUILD)/crash-*: add it to the corpus folder, where `make test` replays it for good.
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 30
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOORCAST_FUZZ=ON -DFLOORCAST_BENCHMARKS=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
+	@set -e; while IFS='=' read -r name corpus; do [ -n "$$name" ] || continue; \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$name; cp -r "$$corpus"/. $(FUZZ_BUILD)/corpus/$$name/; \
+	  echo "== $$name ($(FUZZ_SECONDS) s)"; \
+	  (cd $(FUZZ_BUILD) && fuzz/$$name -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus/$$name); \
+	done < $(FUZZ_BUILD)/fuzz/fuzzers.txt
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

@@ -26,3 +26,40 @@ function(floorcast_benchmark name)
   # `make bench` runs every executable in build/bench/.
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endfunction()
+
+# floorcast_fuzzer(NAME SOURCES fuzz.cpp ... LIBS lib ... CORPUS dir)
+# A libFuzzer target: the sources define LLVMFuzzerTestOneInput(data, size). Always built as
+# NAME_regression, a plain executable that feeds every file of CORPUS (the committed seeds and
+# every crash once found) through the target: a ctest entry of `make test`. With
+# -DFLOORCAST_FUZZ=ON (clang; `make fuzz`) it is also built as the real fuzzer NAME with
+# -fsanitize=fuzzer,address,undefined, in $(BUILD)/fuzz/, which `make fuzz` runs for a bounded time.
+set(FLOORCAST_FUZZ_DRIVER ${CMAKE_CURRENT_LIST_DIR}/fuzz/regression_main.cpp)
+function(floorcast_fuzzer name)
+  cmake_parse_arguments(ARG "" "CORPUS" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_CORPUS OR NOT IS_DIRECTORY ${ARG_CORPUS})
+    message(FATAL_ERROR "floorcast_fuzzer(${name}): CORPUS '${ARG_CORPUS}' is not a directory")
+  endif()
+  if(FLOORCAST_FUZZ)
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+    set_property(GLOBAL APPEND PROPERTY FLOORCAST_FUZZERS "${name}=${ARG_CORPUS}")
+    if(NOT TARGET fuzzers)
+      add_custom_target(fuzzers)
+    endif()
+    add_dependencies(fuzzers ${name})
+  endif()
+  add_executable(${name}_regression ${ARG_SOURCES} ${FLOORCAST_FUZZ_DRIVER})
+  floorcast_warnings(${name}_regression)
+  target_link_libraries(${name}_regression PRIVATE ${ARG_LIBS})
+  add_test(NAME fuzz_regression.${name} COMMAND ${name}_regression ${ARG_CORPUS})
+endfunction()
+
+# The list `make fuzz` reads: one line "name=corpus" per fuzzer.
+function(floorcast_write_fuzzer_list)
+  get_property(list GLOBAL PROPERTY FLOORCAST_FUZZERS)
+  string(REPLACE ";" "\n" text "${list}")
+  file(WRITE ${CMAKE_BINARY_DIR}/fuzz/fuzzers.txt "${text}\n")
+endfunction()
