@@ -3,5 +3,6 @@
 add_subdirectory(core)
 add_subdirectory(testing)
 add_subdirectory(artifacts)
+add_subdirectory(casters)
 add_subdirectory(manifest)
 add_subdirectory(rosmap)

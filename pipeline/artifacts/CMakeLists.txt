@@ -7,5 +7,6 @@ target_link_libraries(floorcast_artifacts PUBLIC floorcast::core PRIVATE floorca
 floorcast_warnings(floorcast_artifacts)
 
 floorcast_test(artifacts_test
-  SOURCES src/occupancy_grid_test.cpp src/ray_table_test.cpp src/navmesh_test.cpp
+  SOURCES src/occupancy_grid_test.cpp src/ray_table_test.cpp src/ray_table_view_test.cpp
+          src/navmesh_test.cpp
   LIBS floorcast::artifacts floorcast::hdf5)

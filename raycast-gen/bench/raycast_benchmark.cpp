@@ -13,7 +13,7 @@
 
 #include "../src/test_maps.hpp"
 #include "floorcast/raycast/cast_table.hpp"
-#include "floorcast/raycast/casters.hpp"
+#include "floorcast/casters/casters.hpp"
 
 namespace fc = floorcast;
 namespace rc = floorcast::raycast;

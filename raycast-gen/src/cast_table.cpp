@@ -8,14 +8,15 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <future>
 #include <limits>
 #include <numbers>
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/version.hpp"
-#include "floorcast/raycast/casters.hpp"
-#include "floorcast/raycast/sweep.hpp"
+#include "floorcast/casters/casters.hpp"
+#include "floorcast/casters/sweep.hpp"
 
 namespace floorcast::raycast {
 
@@ -348,6 +349,11 @@ std::size_t TableCaster::segment_count() const {
 std::uint64_t TableCaster::rays_cast() const { return impl_->rays; }
 std::uint64_t TableCaster::rays_settled_exactly() const { return impl_->settled; }
 
+namespace {
+// The sweep's blocks of angles on TBB's threads (the sweep itself is threading-free).
+void tbb_for(int n, const std::function<void(int)>& body) { tbb::parallel_for(0, n, body); }
+}  // namespace
+
 void TableCaster::cast_rows(int row0, int n, void* out) {
   if (row0 < 0 || n < 0 || row0 + n > meta_.geometry.rows())
     fail("rows [", row0, ", ", row0 + n, ") outside the table's ", meta_.geometry.rows(), " rows");
@@ -358,10 +364,10 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
       m.whole.reset(new std::uint8_t[meta_.table_bytes()]);
       if (meta_.encoding == RangeEncoding::U16)
         sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
-                    reinterpret_cast<std::uint16_t*>(m.whole.get()));
+                    reinterpret_cast<std::uint16_t*>(m.whole.get()), tbb_for);
       else
         sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
-                    m.whole.get());
+                    m.whole.get(), tbb_for);
       std::size_t cast = 0;
       for (std::uint8_t c : mask_) cast += c;
       m.rays += std::uint64_t(cast) * std::uint64_t(meta_.angles.count());

@@ -10,9 +10,9 @@
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/version.hpp"
-#include "floorcast/raycast/casters.hpp"
+#include "floorcast/casters/casters.hpp"
 #include "floorcast/testing/testing.hpp"
-#include "test_maps.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 
 namespace floorcast::raycast {
 namespace {
@@ -46,9 +46,10 @@ TEST(CastTable, AnalyticRoomAndMetadata) {
     for (int c = 0; c < 40; ++c) {
       const Vec2 p = m.geometry.cell_center({r, c});
       const double expect[4] = {2 - p.x, 3 - p.y, p.x, p.y};  // 0, 90, 180, 270 degrees
-      ASSERT_TRUE(t.was_cast(m.geometry.linear({r, c})));
+      ASSERT_TRUE(t.view().was_cast(m.geometry.linear({r, c})));
       for (int k = 0; k < 4; ++k)
-        ASSERT_NEAR(t.range_m(CellIndex{r, c}, k), expect[k], 0.0005 + 1e-6) << r << "," << c;
+        ASSERT_NEAR(t.view().range_m(CellIndex{r, c}, k), expect[k], 0.0005 + 1e-6)
+            << r << "," << c;
     }
 }
 
@@ -62,15 +63,15 @@ TEST(CastTable, ObstacleCellsReadZeroAndMaxRangeCaps) {
   o.max_range_m = 1.0;
   const RayTable t = build_table(grid, o, dir / "rays.h5");
   for (CellIndex c : {CellIndex{0, 0}, CellIndex{20, 20}, CellIndex{10, 10}, CellIndex{39, 5}}) {
-    EXPECT_FALSE(t.was_cast(t.meta().geometry.linear(c)));
-    for (int k = 0; k < 36; ++k) EXPECT_EQ(t.raw(t.meta().geometry.linear(c), k), 0);
+    EXPECT_FALSE(t.view().was_cast(t.meta().geometry.linear(c)));
+    for (int k = 0; k < 36; ++k) EXPECT_EQ(t.view().raw(t.meta().geometry.linear(c), k), 0);
   }
   // Cell (30, 30) has its centre at (3.05, 3.05): the east and north walls (x, y = 3.9) are
   // 0.85 m away, the south wall (y = 0.1) 2.95 m: capped at 1 m.
   const std::size_t cell = t.meta().geometry.linear({30, 30});
-  EXPECT_NEAR(t.range_m(cell, 0), 0.85, 0.0006);
-  EXPECT_NEAR(t.range_m(cell, 9), 0.85, 0.0006);
-  EXPECT_FLOAT_EQ(t.range_m(cell, 18 + 9), 1.0);  // 270 deg: 2.05 m away, capped
+  EXPECT_NEAR(t.view().range_m(cell, 0), 0.85, 0.0006);
+  EXPECT_NEAR(t.view().range_m(cell, 9), 0.85, 0.0006);
+  EXPECT_FLOAT_EQ(t.view().range_m(cell, 18 + 9), 1.0);  // 270 deg: 2.05 m away, capped
 }
 
 TEST(CastTable, IdenticalWhateverTheThreadCount) {
@@ -85,8 +86,8 @@ TEST(CastTable, IdenticalWhateverTheThreadCount) {
   o.threads = 7;  // oversubscribed: more tasks in flight than cores
   const RayTable c = build_table(grid, o, dir / "c.h5");
   const std::size_t n = a.meta().entry_count();
-  EXPECT_EQ(std::memcmp(a.u16_cell(0), b.u16_cell(0), n * 2), 0);
-  EXPECT_EQ(std::memcmp(a.u16_cell(0), c.u16_cell(0), n * 2), 0);
+  EXPECT_EQ(std::memcmp(a.view().u16_cell(0), b.view().u16_cell(0), n * 2), 0);
+  EXPECT_EQ(std::memcmp(a.view().u16_cell(0), c.view().u16_cell(0), n * 2), 0);
   // Neither do the packet tiles nor starting rays at their clearance change a value by more
   // than a unit (every entry is settled in double against the hit segment).
   for (int tile_rows : {1, 16}) {
@@ -95,7 +96,7 @@ TEST(CastTable, IdenticalWhateverTheThreadCount) {
     const RayTable d = build_table(grid, o, dir / "d.h5");
     int off = 0;
     for (std::size_t i = 0; i < n; ++i)
-      off += std::abs(int(a.u16_cell(0)[i]) - int(d.u16_cell(0)[i])) > 1;
+      off += std::abs(int(a.view().u16_cell(0)[i]) - int(d.view().u16_cell(0)[i])) > 1;
     EXPECT_EQ(off, 0) << tile_rows;
   }
 }
@@ -114,12 +115,12 @@ TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
     const GridGeometry& g = t.meta().geometry;
     std::size_t n = 0, within = 0;
     for (std::size_t i = 0; i < g.cell_count(); i += 5) {
-      if (!t.was_cast(i)) continue;
+      if (!t.view().was_cast(i)) continue;
       const Vec2 p = g.cell_center(g.cell_at(i));
       for (int k = 0; k < 120; ++k) {
         ++n;
-        within +=
-            std::abs(double(t.range_m(i, k)) - ref.range_m(p, t.meta().angles.angle(k))) <= 0.001;
+        within += std::abs(double(t.view().range_m(i, k)) -
+                           ref.range_m(p, t.meta().angles.angle(k))) <= 0.001;
       }
     }
     EXPECT_GT(n, 30000u);
@@ -143,14 +144,14 @@ TEST(CastTable, CoarserTableKeepsTheSourceGeometry) {
   EXPECT_EQ(a.cast_mask(), b.cast_mask());
   std::size_t off = 0;
   for (std::size_t i = 0; i < a.meta().entry_count(); ++i)
-    off += std::abs(int(a.u16_cell(0)[i]) - int(b.u16_cell(0)[i])) > 1;
+    off += std::abs(int(a.view().u16_cell(0)[i]) - int(b.view().u16_cell(0)[i])) > 1;
   EXPECT_EQ(off, 0u);
   // A wall 1 cm thick in the fine grid (invisible at 5 cm) stops the rays of the 5 cm table.
   OccupancyGrid thin(GridGeometry(50, 50, 0.01), Cell::Free);
   for (int r = 0; r < 50; ++r) thin.set({r, 37}, Cell::Occupied);
   const RayTable c = build_table(thin, o, dir / "c.h5");
   const std::size_t cell = c.meta().geometry.linear({5, 2});  // centre x = 0.125
-  EXPECT_NEAR(c.range_m(cell, 0), 0.37 - 0.125, 0.0006);
+  EXPECT_NEAR(c.view().range_m(cell, 0), 0.37 - 0.125, 0.0006);
 }
 
 // The three exact casters agree entry by entry (within one unit: double rounding at a
@@ -190,8 +191,10 @@ TEST(CastTable, SweepEmbreeAndDdaAgreeEverywhere) {
       const std::size_t n = t[0].meta().entry_count();
       int off_sweep = 0, off_embree = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        off_sweep += std::abs(int(t[0].u16_cell(0)[i]) - int(t[1].u16_cell(0)[i])) > 1;
-        off_embree += std::abs(int(t[0].u16_cell(0)[i]) - int(t[2].u16_cell(0)[i])) > 1;
+        off_sweep +=
+            std::abs(int(t[0].view().u16_cell(0)[i]) - int(t[1].view().u16_cell(0)[i])) > 1;
+        off_embree +=
+            std::abs(int(t[0].view().u16_cell(0)[i]) - int(t[2].view().u16_cell(0)[i])) > 1;
       }
       EXPECT_EQ(off_sweep, 0) << "map " << map_index << " border " << to_string(border);
       EXPECT_LE(off_embree, int(n / 10000))
@@ -215,7 +218,7 @@ TEST(CastTable, FinestBinsStayExact) {
   const std::size_t n = e.meta().entry_count();
   std::size_t off = 0;
   for (std::size_t i = 0; i < n; ++i)
-    off += std::abs(int(e.u16_cell(0)[i]) - int(d.u16_cell(0)[i])) > 1;
+    off += std::abs(int(e.view().u16_cell(0)[i]) - int(d.view().u16_cell(0)[i])) > 1;
   EXPECT_EQ(off, 0u) << off << " of " << n;
 }
 
@@ -229,8 +232,8 @@ TEST(CastTable, Uint8InCellUnits) {
   EXPECT_EQ(t.meta().encoding, RangeEncoding::U8);
   EXPECT_DOUBLE_EQ(t.meta().range_scale_m, 0.05);
   const std::size_t cell = t.meta().geometry.linear({10, 4});  // centre (0.225, 0.525)
-  EXPECT_EQ(t.raw(cell, 0), std::lround((2 - 0.225) / 0.05));
-  EXPECT_EQ(t.raw(cell, 3), std::lround(0.525 / 0.05));
+  EXPECT_EQ(t.view().raw(cell, 0), std::lround((2 - 0.225) / 0.05));
+  EXPECT_EQ(t.view().raw(cell, 3), std::lround(0.525 / 0.05));
   o.max_range_m = 13.0;
   EXPECT_NE(error_of([&] { cast_table(grid, o, dir / "x.h5"); }).find("uint8"), std::string::npos);
 }
@@ -245,7 +248,7 @@ TEST(CastTable, OpenBorderReadsMaxRange) {
   const RayTable t = build_table(grid, o, dir / "rays.h5");
   EXPECT_EQ(t.meta().border, "max-range");
   for (std::size_t i = 0; i < t.meta().geometry.cell_count(); ++i)
-    for (int k = 0; k < 8; ++k) ASSERT_EQ(t.raw(i, k), 3000);
+    for (int k = 0; k < 8; ++k) ASSERT_EQ(t.view().raw(i, k), 3000);
 }
 
 TEST(CastTable, PolygonGeometry) {
@@ -262,13 +265,13 @@ TEST(CastTable, PolygonGeometry) {
   EXPECT_EQ(t.meta().geometry_source, "polygons");
   const GridGeometry& g = t.meta().geometry;
   const std::size_t c = g.linear({10, 40});  // (2.025, 0.525)
-  ASSERT_TRUE(t.was_cast(c));
-  EXPECT_NEAR(t.range_m(c, 0), 2.5 - 2.025, 0.0006);
-  EXPECT_NEAR(t.range_m(c, 1), 1.5 - 0.525, 0.0006);
+  ASSERT_TRUE(t.view().was_cast(c));
+  EXPECT_NEAR(t.view().range_m(c, 0), 2.5 - 2.025, 0.0006);
+  EXPECT_NEAR(t.view().range_m(c, 1), 1.5 - 0.525, 0.0006);
   const std::size_t d = g.linear({19, 16});  // (0.825, 0.975): west of the hole
-  EXPECT_NEAR(t.range_m(d, 0), 1.0 - 0.825, 0.0006);
-  EXPECT_FALSE(t.was_cast(g.linear({20, 24})));  // (1.225, 1.025): in the hole
-  EXPECT_FALSE(t.was_cast(g.linear({2, 2})));    // outside the room
+  EXPECT_NEAR(t.view().range_m(d, 0), 1.0 - 0.825, 0.0006);
+  EXPECT_FALSE(t.view().was_cast(g.linear({20, 24})));  // (1.225, 1.025): in the hole
+  EXPECT_FALSE(t.view().was_cast(g.linear({2, 2})));    // outside the room
   o.polygons.clear();
   EXPECT_NE(error_of([&] { cast_table(grid, o, dir / "x.h5"); }).find("polygons"),
             std::string::npos);

@@ -10,7 +10,7 @@
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
-#include "test_maps.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 
 namespace floorcast::raycast {
 namespace {
@@ -77,7 +77,7 @@ TEST_F(Cli, CoarserTableFromAFineGrid) {
   const RayTable t = RayTable::open(rays());
   EXPECT_EQ(t.meta().geometry.rows(), 20);
   EXPECT_EQ(t.meta().geometry.cols(), 16);
-  EXPECT_NEAR(t.range_m(CellIndex{3, 2}, 0), 0.61 - 0.125, 0.0006);  // centre x = 0.125
+  EXPECT_NEAR(t.view().range_m(CellIndex{3, 2}, 0), 0.61 - 0.125, 0.0006);  // centre x = 0.125
   EXPECT_EQ(run({"verify", rays(), "--grid", (dir / "fine.h5").string(), "--samples", "500"}).code,
             0);
 }
@@ -182,7 +182,7 @@ TEST_F(Cli, PolygonGeometryFromANavmesh) {
   const RayTable t = RayTable::open(rays());
   EXPECT_EQ(t.meta().geometry_source, "polygons");
   const std::size_t cell = t.meta().geometry.linear({10, 10});  // (0.525, 0.525)
-  EXPECT_NEAR(t.range_m(cell, 0), 2.2 - 0.525, 0.0006);
+  EXPECT_NEAR(t.view().range_m(cell, 0), 2.2 - 0.525, 0.0006);
   // verify and plot find navmesh.h5 beside the table.
   const Outcome v = run({"verify", rays(), "--samples", "1000"});
   EXPECT_EQ(v.code, 0) << v.out << v.err;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "floorcast/raycast/casters.hpp"
-#include "test_maps.hpp"
+#include "floorcast/casters/casters.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 
 namespace floorcast::raycast {
 namespace {

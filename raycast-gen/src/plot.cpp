@@ -24,7 +24,7 @@ void plot_cell(const RayTable& table, const OccupancyGrid& grid,
          " x ", meta.geometry.rows(), " cells (--cell X,Y: column, row)");
   if (po.max_side_px < 16 || po.max_side_px > 20000)
     fail("picture size ", po.max_side_px, " px is out of range: expected 16..20000");
-  if (!table.was_cast(meta.geometry.linear(po.cell)))
+  if (!table.view().was_cast(meta.geometry.linear(po.cell)))
     fail("cell (", po.cell.col, ",", po.cell.row,
          ") was not cast (its centre is not in free space): nothing to draw");
   const GridGeometry& src = grid.geometry();
@@ -66,7 +66,7 @@ void plot_cell(const RayTable& table, const OccupancyGrid& grid,
   const std::size_t cell = meta.geometry.linear(po.cell);
   const int arm = std::max(2, po.max_side_px / 200);
   for (int k = 0; k < meta.angles.count(); ++k) {
-    const double th = meta.angles.angle(k), r = table.range_m(cell, k);
+    const double th = meta.angles.angle(k), r = table.view().range_m(cell, k);
     const cv::Point2d hit = to_px(c + r * Vec2{std::cos(th), std::sin(th)});
     cv::line(img, fx(to_px(c)), fx(hit), {60, 60, 230}, 1, cv::LINE_AA, shift);
     cv::drawMarker(img, cv::Point(int(std::lround(hit.x)), int(std::lround(hit.y))), {0, 170, 0},

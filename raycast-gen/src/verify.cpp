@@ -54,11 +54,11 @@ VerifyReport verify_table(const RayTable& table, const OccupancyGrid& grid,
   std::vector<std::size_t> cast_cells;
   const std::size_t A = std::size_t(meta.angles.count());
   for (std::size_t i = 0; i < meta.geometry.cell_count(); ++i) {
-    if ((rule.cast_mask()[i] != 0) != table.was_cast(i)) ++rep.mask_mismatches;
-    if (table.was_cast(i)) {
+    if ((rule.cast_mask()[i] != 0) != table.view().was_cast(i)) ++rep.mask_mismatches;
+    if (table.view().was_cast(i)) {
       cast_cells.push_back(i);
     } else {
-      for (std::size_t k = 0; k < A; ++k) rep.uncast_nonzero += table.raw(i, int(k)) != 0;
+      for (std::size_t k = 0; k < A; ++k) rep.uncast_nonzero += table.view().raw(i, int(k)) != 0;
     }
   }
   if (cast_cells.empty() || vo.samples == 0) return rep;
@@ -80,7 +80,7 @@ VerifyReport verify_table(const RayTable& table, const OccupancyGrid& grid,
     const Vec2 p = meta.geometry.cell_center(meta.geometry.cell_at(s.cell));
     const double th = meta.angles.angle(s.k);
     const double exact = ref->range_m(p, th);
-    s.error = std::abs(double(table.range_m(s.cell, s.k)) - exact);
+    s.error = std::abs(double(table.view().range_m(s.cell, s.k)) - exact);
     if (s.error > rep.allowed_m) {
       const Vec2 side{-std::sin(th) * vo.graze_m, std::cos(th) * vo.graze_m};
       const double a = ref->range_m(p + side, th), b = ref->range_m(p - side, th);

@@ -5,7 +5,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/raycast/cast_table.hpp"
 #include "floorcast/testing/testing.hpp"
-#include "test_maps.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 
 namespace floorcast::raycast {
 namespace {

@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
       }
       const auto table = fc::RayTable::open(table_path);
       const auto log = fc::logs::read_log_file(log_path);
-      const auto res = fc::replay::replay_log(log, fc::replay::view_of(table), o);
+      const auto res = fc::replay::replay_log(log, table.view(), o);
       fc::logs::write_track_file(out, res.track);
       std::fprintf(stderr, "floorcast replay: %zu scans, %zu updates, %.1f us per update -> %s\n",
                    res.track.size(), res.updates, res.mean_update_us, out.c_str());
@@ -211,8 +211,7 @@ int main(int argc, char** argv) {
         fc::fail("calibrate-sensor: --rays and --log are required");
       const auto table = fc::RayTable::open(cs_rays);
       const auto log = fc::logs::read_log_file(cs_log);
-      const auto r =
-          fc::replay::calibrate_sensor(log, fc::replay::view_of(table), c.sensor, stride);
+      const auto r = fc::replay::calibrate_sensor(log, table.view(), c.sensor, stride);
       c.sensor = r.sensor;
       // The learnt mixture must be a valid configuration as it stands.
       c.validate();

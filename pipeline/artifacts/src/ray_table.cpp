@@ -134,17 +134,15 @@ RayTable& RayTable::operator=(RayTable&& o) noexcept {
     unmap();
     path_ = std::move(o.path_);
     meta_ = std::move(o.meta_);
+    // The view's pointers stay valid: the mapping moves as is, and a moved vector keeps its
+    // buffer.
     cast_mask_ = std::move(o.cast_mask_);
     map_ = o.map_;
     map_len_ = o.map_len_;
-    u16_ = o.u16_;
-    u8_ = o.u8_;
-    angle_count_ = o.angle_count_;
-    scale_ = o.scale_;
+    view_ = o.view_;
     o.map_ = nullptr;
     o.map_len_ = 0;
-    o.u16_ = nullptr;
-    o.u8_ = nullptr;
+    o.view_.reset();
   }
   return *this;
 }
@@ -260,11 +258,11 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
   }
   const auto* base = static_cast<const std::uint8_t*>(t.map_) + skew;
   if (m.encoding == RangeEncoding::U16)
-    t.u16_ = reinterpret_cast<const std::uint16_t*>(base);
+    t.view_.emplace(m.geometry, m.angles, m.range_scale_m, m.max_range_m,
+                    reinterpret_cast<const std::uint16_t*>(base), t.cast_mask_.data());
   else
-    t.u8_ = base;
-  t.angle_count_ = std::size_t(m.angles.count());
-  t.scale_ = float(m.range_scale_m);
+    t.view_.emplace(m.geometry, m.angles, m.range_scale_m, m.max_range_m, base,
+                    t.cast_mask_.data());
   return t;
 }
 

@@ -58,14 +58,14 @@ TEST(RayTable, MmapReaderSeesWhatTheWriterWrote) {
   const RayTable t = RayTable::open(p);
   EXPECT_EQ(t.meta().geometry, m.geometry);
   EXPECT_EQ(t.meta().angles.count(), 36);
-  EXPECT_FALSE(t.was_cast(3));
-  EXPECT_TRUE(t.was_cast(4));
+  EXPECT_FALSE(t.view().was_cast(3));
+  EXPECT_TRUE(t.view().was_cast(4));
   for (std::size_t cell = 0; cell < m.geometry.cell_count(); ++cell)
     for (int k = 0; k < 36; ++k) {
-      ASSERT_EQ(t.raw(cell, k), pattern(cell, k, 10000));
-      ASSERT_FLOAT_EQ(t.range_m(cell, k), float(pattern(cell, k, 10000)) * 0.001f);
+      ASSERT_EQ(t.view().raw(cell, k), pattern(cell, k, 10000));
+      ASSERT_FLOAT_EQ(t.view().range_m(cell, k), float(pattern(cell, k, 10000)) * 0.001f);
     }
-  EXPECT_EQ(t.u16_cell(1)[0], pattern(1, 0, 10000));
+  EXPECT_EQ(t.view().u16_cell(1)[0], pattern(1, 0, 10000));
   EXPECT_EQ(testing::count_files(dir.path()), 1);
   EXPECT_NE(describe_artifact(p).find("uint16"), std::string::npos);
 }
@@ -78,8 +78,8 @@ TEST(RayTable, CompactEncodingRoundTrips) {
   const RayTable t = RayTable::open(p);
   EXPECT_EQ(t.meta().encoding, RangeEncoding::U8);
   for (std::size_t cell = 0; cell < m.geometry.cell_count(); ++cell)
-    for (int k = 0; k < 36; ++k) ASSERT_EQ(t.raw(cell, k), pattern(cell, k, 200));
-  EXPECT_FLOAT_EQ(t.range_m(std::size_t(0), 1), float(pattern(0, 1, 200)) * 0.05f);
+    for (int k = 0; k < 36; ++k) ASSERT_EQ(t.view().raw(cell, k), pattern(cell, k, 200));
+  EXPECT_FLOAT_EQ(t.view().range_m(std::size_t(0), 1), float(pattern(0, 1, 200)) * 0.05f);
 }
 
 TEST(RayTable, DatasetIsPageAligned) {
@@ -92,7 +92,7 @@ TEST(RayTable, DatasetIsPageAligned) {
   m.angles = AngleBins(360);  // 5 x 7 x 360 x 2 bytes
   write_table<std::uint16_t>(p, m, 1000, 5);
   const RayTable t = RayTable::open(p);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(t.u16_cell(0)) % kRaysAlignment, 0u);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(t.view().u16_cell(0)) % kRaysAlignment, 0u);
 }
 
 TEST(RayTable, RefusesStaleOrForeignTables) {

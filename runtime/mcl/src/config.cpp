@@ -270,8 +270,8 @@ void MclConfig::validate() const {
   non_negative(motion.alpha3, "motion.alpha3");
   non_negative(motion.alpha4, "motion.alpha4");
   non_negative(motion.min_translation_for_heading_m, "motion.min_translation_for_heading_m");
-  if (sensor.beams < 1 || sensor.beams > 3600)
-    fail("config: sensor.beams = ", sensor.beams, ": expected 1..3600");
+  if (sensor.beams < 1 || sensor.beams > SensorConfig::kMaxBeams)
+    fail("config: sensor.beams = ", sensor.beams, ": expected 1..", SensorConfig::kMaxBeams);
   non_negative(sensor.z_hit, "sensor.z_hit");
   non_negative(sensor.z_short, "sensor.z_short");
   non_negative(sensor.z_max, "sensor.z_max");

@@ -61,8 +61,8 @@ std::vector<float> distance_transform(int rows, int cols,
   return f;
 }
 
-std::vector<std::uint8_t> obstacles_from_table(const RangeTableView& t) {
-  const GridGeometry& g = t.geometry;
+std::vector<std::uint8_t> obstacles_from_table(const RayTableView& t) {
+  const GridGeometry& g = t.geometry();
   std::vector<std::uint8_t> obstacle(g.cell_count(), 0);
   const double res = g.resolution_m();
   const double step = res / 4.0;
@@ -70,30 +70,30 @@ std::vector<std::uint8_t> obstacles_from_table(const RangeTableView& t) {
     for (int col = 0; col < g.cols(); ++col) {
       const CellIndex ci{row, col};
       const std::size_t cell = g.linear(ci);
-      if (!t.free(cell)) continue;
+      if (!t.was_cast(cell)) continue;
       // Only cells next to a non-free cell see an obstacle one cell away; every obstacle cell
       // that borders free space is found from its free neighbours.
       bool border = false;
       for (int dr = -1; dr <= 1 && !border; ++dr)
         for (int dc = -1; dc <= 1 && !border; ++dc) {
           const CellIndex nb{row + dr, col + dc};
-          border = g.contains(nb) && !t.free(g.linear(nb));
+          border = g.contains(nb) && !t.was_cast(g.linear(nb));
         }
       if (!border) continue;
       const Vec2 c = g.cell_center(ci);
-      for (int k = 0; k < t.angles.count(); ++k) {
+      for (int k = 0; k < t.angles().count(); ++k) {
         const double r = t.range_m(cell, k);
-        if (r >= t.max_range_m - t.range_scale_m || r > 2.0 * res) continue;
-        const double th = t.angles.angle(k);
+        if (r >= t.max_range_m() - t.range_scale_m() || r > 2.0 * res) continue;
+        const double th = t.angles().angle(k);
         const Vec2 dir{std::cos(th), std::sin(th)};
         // The stored range is quantised: walk from just before it to just after it and mark
         // the first cell that is not free.
-        for (double s = std::max(0.0, r - t.range_scale_m); s <= r + 2.0 * t.range_scale_m + step;
-             s += step) {
+        for (double s = std::max(0.0, r - t.range_scale_m());
+             s <= r + 2.0 * t.range_scale_m() + step; s += step) {
           const CellIndex hit = g.cell_of(c + s * dir);
           if (!g.contains(hit)) break;
           const std::size_t h = g.linear(hit);
-          if (!t.free(h)) {
+          if (!t.was_cast(h)) {
             obstacle[h] = 1;
             break;
           }
@@ -103,8 +103,8 @@ std::vector<std::uint8_t> obstacles_from_table(const RangeTableView& t) {
   return obstacle;
 }
 
-LikelihoodField::LikelihoodField(const SensorConfig& c, const RangeTableView& table)
-    : geometry_(table.geometry) {
+LikelihoodField::LikelihoodField(const SensorConfig& c, const RayTableView& table)
+    : geometry_(table.geometry()) {
   const auto obstacle = obstacles_from_table(table);
   auto dist = distance_transform(geometry_.rows(), geometry_.cols(), obstacle);
   const double norm = 1.0 / (c.sigma_hit_m * std::sqrt(2.0 * std::numbers::pi));

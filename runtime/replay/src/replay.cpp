@@ -9,20 +9,6 @@
 
 namespace floorcast::replay {
 
-mcl::RangeTableView view_of(const RayTable& t) {
-  mcl::RangeTableView v;
-  const RayTableMeta& m = t.meta();
-  v.geometry = m.geometry;
-  v.angles = m.angles;
-  v.range_scale_m = m.range_scale_m;
-  v.max_range_m = m.max_range_m;
-  v.u16 = t.u16_cell(0);
-  v.u8 = t.u8_cell(0);
-  v.cast_mask = t.cast_mask().data();
-  v.validate();
-  return v;
-}
-
 std::vector<logs::TrackRow> reference_track(const logs::Log& log) {
   std::vector<logs::TrackRow> out;
   for (const auto& s : log.scans)
@@ -30,8 +16,7 @@ std::vector<logs::TrackRow> reference_track(const logs::Log& log) {
   return out;
 }
 
-ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
-                        const ReplayOptions& o) {
+ReplayResult replay_log(const logs::Log& log, const RayTableView& table, const ReplayOptions& o) {
   if (log.scans.empty()) fail("replay: the log has no scans");
   if (o.first_scan >= log.scans.size())
     fail("replay: first scan ", o.first_scan, " is beyond the log's ", log.scans.size(), " scans");
@@ -91,7 +76,7 @@ ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
   return res;
 }
 
-mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const mcl::RangeTableView& table,
+mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const RayTableView& table,
                                         const mcl::SensorConfig& initial, std::size_t stride) {
   if (stride < 1) fail("calibrate-sensor: stride must be >= 1");
   std::vector<double> z, zs;
@@ -101,10 +86,9 @@ mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const mcl::RangeTa
     const auto& s = log.scans[i];
     if (!s.reference) continue;
     const Pose2 laser = s.reference->compose(mount);
-    const auto cell = table.geometry.cell_containing(laser.position());
-    if (!cell) continue;
-    const std::size_t lin = table.geometry.linear(*cell);
-    if (!table.free(lin)) continue;
+    const std::ptrdiff_t cell = table.cell_of(laser.position());
+    if (cell < 0 || !table.was_cast(std::size_t(cell))) continue;
+    const auto lin = std::size_t(cell);
     ++used;
     for (std::size_t k = 0; k < s.ranges.size(); ++k) {
       const double r = double(s.ranges[k]);
@@ -112,7 +96,7 @@ mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const mcl::RangeTa
       if (no_return && !initial.use_max_readings) continue;
       if (!no_return && r < initial.min_range_m) continue;
       const int bin =
-          table.angles.nearest(laser.theta + s.angle_min_rad + double(k) * s.angle_increment_rad);
+          table.nearest_bin(laser.theta + s.angle_min_rad + double(k) * s.angle_increment_rad);
       z.push_back(no_return ? initial.max_range_m : r);
       zs.push_back(std::min(table.range_m(lin, bin), initial.max_range_m));
     }

@@ -25,8 +25,8 @@ TEST(Replay, TracksASyntheticLogThroughTheMappedTable) {
   floorcast::testing::TempDir dir;
   testing::write_table_file(dir / "rays.h5", t);
   const RayTable table = RayTable::open(dir / "rays.h5");
-  const auto view = view_of(table);
-  EXPECT_EQ(view.geometry, g.geometry);
+  const RayTableView& view = table.view();
+  EXPECT_EQ(view.geometry(), g.geometry);
   EXPECT_EQ(view.raw(123, 45), t.view.raw(123, 45));
 
   // The floorcast log goes through its file format too.

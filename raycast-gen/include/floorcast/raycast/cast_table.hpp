@@ -21,7 +21,7 @@
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/range_source.hpp"
 #include "floorcast/raycast/embree_scene.hpp"
-#include "floorcast/raycast/scene.hpp"
+#include "floorcast/casters/scene.hpp"
 
 namespace floorcast::raycast {
 

@@ -16,9 +16,13 @@
 #include <vector>
 
 #include "floorcast/core/geometry.hpp"
-#include "floorcast/raycast/scene.hpp"
+#include "floorcast/casters/scene.hpp"
 
 namespace floorcast::raycast {
+
+// The exact casters and their obstacle geometry are floorcast::casters (pipeline/casters);
+// raycast-gen builds on them by their names.
+using namespace floorcast::casters;
 
 enum class BuildQuality { Low, Medium, High };
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "floorcast/artifacts/ray_table_view.hpp"
 #include "floorcast/core/angle_bins.hpp"
 #include "floorcast/core/geometry.hpp"
 
@@ -81,7 +82,8 @@ struct RayTableExpectation {
 };
 
 // A read-only memory map of a table. Opening reads the metadata with HDF5, finds the dataset's
-// byte offset (H5Dget_offset), closes HDF5 and maps the bytes; lookups are plain loads.
+// byte offset (H5Dget_offset), closes HDF5 and maps the bytes; view() reads them with plain
+// loads.
 class RayTable {
  public:
   static RayTable open(const std::filesystem::path& path, const RayTableExpectation& expect = {});
@@ -92,18 +94,9 @@ class RayTable {
   const RayTableMeta& meta() const { return meta_; }
   const std::filesystem::path& path() const { return path_; }
 
-  // Raw stored value (no bounds checks: hot path). cell = geometry().linear(index).
-  std::uint16_t raw(std::size_t cell, int k) const {
-    const std::size_t i = cell * angle_count_ + std::size_t(k);
-    return u16_ ? u16_[i] : std::uint16_t(u8_[i]);
-  }
-  float range_m(std::size_t cell, int k) const { return float(raw(cell, k)) * scale_; }
-  float range_m(CellIndex c, int k) const { return range_m(meta_.geometry.linear(c), k); }
-  bool was_cast(std::size_t cell) const { return cast_mask_[cell] != 0; }
+  // The lookups (RayTableView): valid while this table lives (moves keep it valid).
+  const RayTableView& view() const { return *view_; }
   const std::vector<std::uint8_t>& cast_mask() const { return cast_mask_; }
-  // One cell's contiguous run (nullptr for the other encoding).
-  const std::uint16_t* u16_cell(std::size_t cell) const { return u16_ ? u16_ + cell * angle_count_ : nullptr; }
-  const std::uint8_t* u8_cell(std::size_t cell) const { return u8_ ? u8_ + cell * angle_count_ : nullptr; }
 
  private:
   RayTable() = default;
@@ -113,10 +106,7 @@ class RayTable {
   std::vector<std::uint8_t> cast_mask_;
   void* map_ = nullptr;
   std::size_t map_len_ = 0;
-  const std::uint16_t* u16_ = nullptr;
-  const std::uint8_t* u8_ = nullptr;
-  std::size_t angle_count_ = 0;
-  float scale_ = 0.0f;
+  std::optional<RayTableView> view_;  // over map_ and cast_mask_
 };
 
 }  // namespace floorcast

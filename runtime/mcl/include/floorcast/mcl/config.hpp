@@ -38,6 +38,10 @@ struct MotionConfig {
 };
 
 struct SensorConfig {
+  // The most beams per scan (0.1 degree over a full turn): MclConfig::validate() refuses more,
+  // and the beam model sizes its per-update array of likelihood columns with it.
+  static constexpr int kMaxBeams = 3600;
+
   SensorModelKind model = SensorModelKind::Beam;
   int beams = 36;  // K bearings spread evenly over the scan (appendix V: 36 of 360)
   // Beam model mixture (Thrun et al. 2005, p. 153); the four weights sum to 1.

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "floorcast/artifacts/ray_table_view.hpp"
 #include "floorcast/mcl/config.hpp"
-#include "floorcast/mcl/range_table.hpp"
 
 namespace floorcast::mcl {
 
@@ -22,11 +22,11 @@ std::vector<float> distance_transform(int rows, int cols,
 
 // Cells of the table where its rays end: the obstacles the table was cast against, as seen
 // from free space.
-std::vector<std::uint8_t> obstacles_from_table(const RangeTableView& table);
+std::vector<std::uint8_t> obstacles_from_table(const RayTableView& table);
 
 class LikelihoodField {
  public:
-  LikelihoodField(const SensorConfig& config, const RangeTableView& table);
+  LikelihoodField(const SensorConfig& config, const RayTableView& table);
   const GridGeometry& geometry() const { return geometry_; }
   float log_p(std::size_t cell) const { return log_p_[cell]; }
   float log_p_outside() const { return log_p_outside_; }

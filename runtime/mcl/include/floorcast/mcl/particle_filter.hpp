@@ -8,22 +8,28 @@
 // heading, covariance, best cluster); resample when N_eff is low, choosing the new size by the
 // KLD bound and injecting uniform particles with probability max(0, 1 - w_fast / w_slow).
 //
+// The filter orchestrates; the parts live behind their own seams: the sensor model
+// (SensorModel: BeamSensorModel, LikelihoodFieldModel), the recovery averages
+// (RecoveryAverages), the estimate (ClusterEstimator) and the KLD sizing (KldSizer).
 // Everything is allocated in the constructor for the largest particle count the configuration
 // allows (particles.max_count with KLD); update() allocates nothing.
 #include <Eigen/Core>
 #include <cstdint>
-#include <optional>
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "floorcast/artifacts/ray_table_view.hpp"
 #include "floorcast/core/pose.hpp"
 #include "floorcast/mcl/beam_model.hpp"
+#include "floorcast/mcl/cluster_estimate.hpp"
 #include "floorcast/mcl/config.hpp"
-#include "floorcast/mcl/likelihood_field.hpp"
+#include "floorcast/mcl/kld_sizer.hpp"
 #include "floorcast/mcl/motion_model.hpp"
-#include "floorcast/mcl/range_table.hpp"
-#include "floorcast/mcl/resampling.hpp"
+#include "floorcast/mcl/particle_set.hpp"
+#include "floorcast/mcl/recovery.hpp"
 #include "floorcast/mcl/rng.hpp"
+#include "floorcast/mcl/sensor_model.hpp"
 
 namespace floorcast::mcl {
 
@@ -46,8 +52,8 @@ class ParticleFilter {
  public:
   // The view's storage must outlive the filter. Throws on an invalid configuration or a table
   // without free cells.
-  ParticleFilter(const MclConfig& config, const RangeTableView& table);
-  ParticleFilter(const ParticleFilter&) = delete;  // holds a pointer into itself
+  ParticleFilter(const MclConfig& config, const RayTableView& table);
+  ParticleFilter(const ParticleFilter&) = delete;
   ParticleFilter& operator=(const ParticleFilter&) = delete;
 
   // Global localization: uniform over the free (cast) cells, uniform heading. Draws
@@ -69,17 +75,17 @@ class ParticleFilter {
   void resample();            // unconditionally (KLD size, recovery injection)
 
   const Estimate& estimate() const { return estimate_; }
-  int size() const { return n_; }
-  int capacity() const { return capacity_; }
-  Pose2 particle(int i) const {
-    return {x_[std::size_t(i)], y_[std::size_t(i)], t_[std::size_t(i)]};
-  }
-  double weight(int i) const { return w_[std::size_t(i)]; }
-  std::span<const double> weights() const { return {w_.data(), std::size_t(n_)}; }
-  double w_slow() const { return w_slow_; }
-  double w_fast() const { return w_fast_; }
+  int size() const { return particles_.size(); }
+  int capacity() const { return particles_.capacity(); }
+  const ParticleSet& particles() const { return particles_; }
+  Pose2 particle(int i) const { return particles_.pose(i); }
+  double weight(int i) const { return particles_.weight(i); }
+  std::span<const double> weights() const { return particles_.weights(); }
+  double w_slow() const { return recovery_.w_slow(); }
+  double w_fast() const { return recovery_.w_fast(); }
   const SelectedBeams& selected_beams() const { return beams_; }
-  const BeamLikelihoodTable& beam_table() const { return *active_lut_; }
+  // The model that weighs the particles (prepared for the beams of the last correct()).
+  const SensorModel& sensor_model() const { return *sensor_; }
   // True from init_global() until the best cluster has converged (estimate.converged_*): the
   // filter weighs with sensor.global_sigma_hit_m and global_likelihood_exponent meanwhile.
   bool global_mode() const { return global_mode_; }
@@ -87,60 +93,44 @@ class ParticleFilter {
   Rng& rng() { return rng_; }
   int injected_last_resample() const { return injected_; }
 
-  // log p(z | x) of one pose for the beams selected by the last correct() (the fast path,
-  // exposed so tests can compare it with the formulas). Not const: it borrows particle 0's
-  // buffers and restores them.
-  double measurement_log_likelihood(const Pose2& pose);
+  // log p(z | x) of one pose for the beams selected by the last correct(): the sensor model's
+  // own loop on a one-pose span.
+  double measurement_log_likelihood(const Pose2& pose) const {
+    return sensor_->log_likelihood(pose);
+  }
 
  private:
   void start_fresh_cloud();
-  template <class T>
-  void weigh_beam_model(const T* ranges);
-  void weigh_likelihood_field();
   Pose2 random_free_pose();
   void normalise_from_log();
-  int kld_size(double offset);
 
   MclConfig config_;
-  RangeTableView table_;
+  RayTableView table_;
   MotionModel motion_;
-  BeamLikelihoodTable lut_;
-  BeamLikelihoodTable lut_global_;  // the same with sensor.global_sigma_hit_m
-  const BeamLikelihoodTable* active_lut_ = &lut_;
+  std::unique_ptr<SensorModel> sensor_;
+  RecoveryAverages recovery_;
+  ClusterEstimator clusters_;
+  KldSizer kld_;
   bool global_mode_ = false;
-  std::optional<LikelihoodField> field_;
   Rng rng_;
-  int capacity_;
-  int n_ = 0;
-  std::vector<double> x_, y_, t_, w_, logw_, loglik_;
-  std::vector<double> x2_, y2_, t2_, cdf_;
-  std::vector<int> pick_;
+  ParticleSet particles_;
+  ParticleSet resampled_;                    // the resampler's output, swapped in
+  std::vector<double> log_weight_;           // per particle: log w + exponent * log p(z | x)
+  std::vector<double> loglik_;               // per particle: log p(z | x) of the last scan
+  std::vector<double> cdf_;                  // cumulative weights for the resampler
+  std::vector<int> pick_;                    // the resampler's chosen particles
   std::vector<std::uint8_t> injected_flag_;  // 1: injected at the last resampling
   std::vector<std::uint32_t> free_cells_;
   SelectedBeams beams_;
-  std::vector<int> beam_col_;              // likelihood table column per selected beam
-  std::vector<double> beam_bins_;          // bearing in table bins, in [0, angle_count)
-  std::vector<double> beam_ex_, beam_ey_;  // end point in the robot frame (likelihood field)
-  BinSet kld_bins_;
-  // Clustering.
-  BinSet cluster_bins_;
-  std::vector<int> particle_bin_, parent_;
-  std::vector<int> bin_ix_, bin_iy_, bin_it_;
-  std::vector<double> acc_w_, acc_x_, acc_y_, acc_s_, acc_c_;
-  std::vector<double> acc_xx_, acc_xy_, acc_yy_, acc_xt_, acc_yt_, acc_tt_;
 
-  double w_slow_ = 0.0, w_fast_ = 0.0;
-  double last_w_avg_ = 0.0;
   bool initialised_ = false;
   bool have_odometry_ = false;
   Pose2 last_odometry_;
   Pose2 updated_pose_;  // the estimate at the last update, which gated scans propagate
   long sensor_updates_ = 0;
   int injected_ = 0;
-  int outside_count_ = 0;
-  bool uniform_weights_ =
-      false;  // all weights 1/n (just resampled): log w needs no log()  // particles whose sensor
-              // was outside free space at the last correct()
+  int outside_count_ = 0;  // particles whose sensor was outside free space at the last correct()
+  bool uniform_weights_ = false;  // all weights 1/n (just resampled): log w needs no log()
   Estimate estimate_;
 };
 

@@ -12,12 +12,8 @@
 #include "floorcast/logs/track.hpp"
 #include "floorcast/mcl/beam_model.hpp"
 #include "floorcast/mcl/config.hpp"
-#include "floorcast/mcl/range_table.hpp"
 
 namespace floorcast::replay {
-
-// The filter's view of a mapped ray table (no copy: the table must outlive the view).
-mcl::RangeTableView view_of(const RayTable& table);
 
 enum class OdometrySource {
   Log,        // the log's odometry (CARMEN: the scan's odom pose; floorcast: ODOM interpolated)
@@ -43,15 +39,16 @@ struct ReplayResult {
   double mean_update_us = 0.0;        // wall time of the updates that ran
 };
 
-ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
+ReplayResult replay_log(const logs::Log& log, const RayTableView& table,
                         const ReplayOptions& options);
 
 // The reference poses of the log's scans as a track.
 std::vector<logs::TrackRow> reference_track(const logs::Log& log);
 
 // learn_intrinsic_parameters over every reading of every `stride`-th scan with a reference
-// pose; z* from the table at the LIDAR's cell and nearest bin (mounting offset applied).
-mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const mcl::RangeTableView& table,
+// pose; z* from the table at the LIDAR's cell and nearest bin (mounting offset applied), by
+// the view's cell_of / nearest_bin, the arithmetic the filter's beam model uses.
+mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const RayTableView& table,
                                         const mcl::SensorConfig& initial, std::size_t stride = 1);
 
 }  // namespace floorcast::replay

@@ -1,4 +1,4 @@
-#include "floorcast/raycast/casters.hpp"
+#include "floorcast/casters/casters.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -171,4 +171,4 @@ double GridDdaCaster::cast(Vec2 origin, Vec2 dir) const {
   }
 }
 
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters

@@ -1,10 +1,10 @@
-#include "floorcast/raycast/scene.hpp"
+#include "floorcast/casters/scene.hpp"
 
 #include <cmath>
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
 
 const char* to_string(Border b) { return b == Border::Wall ? "wall" : "max-range"; }
 
@@ -168,4 +168,4 @@ TableLattice table_lattice(const GridGeometry& source, double resolution_m) {
   return {GridGeometry(rows, cols, src * f, source.origin_m()), f};
 }
 
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters

@@ -11,9 +11,9 @@
 
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/core/range_source.hpp"
-#include "floorcast/raycast/scene.hpp"
+#include "floorcast/casters/scene.hpp"
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
 
 // Smallest t >= 0 at which the ray p + t d (d need not be unit; t is in units of |d|) touches
 // the closed axis-aligned box [lo, hi], or +inf.
@@ -84,4 +84,4 @@ class GridDdaCaster final : public RangeSource {
   double max_range_m_;
 };
 
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters

@@ -1,10 +1,10 @@
-#include "test_maps.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
-namespace floorcast::raycast::testmaps {
+namespace floorcast::casters::testmaps {
 
 OccupancyGrid room(int rows, int cols, double res, int wall, Vec2 origin) {
   OccupancyGrid g(GridGeometry(rows, cols, res, origin), Cell::Occupied);
@@ -93,4 +93,4 @@ OccupancyGrid refine(const OccupancyGrid& g, int f) {
   return out;
 }
 
-}  // namespace floorcast::raycast::testmaps
+}  // namespace floorcast::casters::testmaps

@@ -4,7 +4,7 @@
 
 #include "floorcast/artifacts/occupancy_grid.hpp"
 
-namespace floorcast::raycast::testmaps {
+namespace floorcast::casters::testmaps {
 
 // An empty room: `wall` cells of Occupied around a free interior, rows x cols cells of res.
 OccupancyGrid room(int rows, int cols, double res, int wall = 1, Vec2 origin = {});
@@ -19,4 +19,4 @@ OccupancyGrid floor_plan(int rows, int cols, double res, std::uint64_t seed);
 // finer resolution, to test that coarser tables keep the walls where the source has them.
 OccupancyGrid refine(const OccupancyGrid& g, int f);
 
-}  // namespace floorcast::raycast::testmaps
+}  // namespace floorcast::casters::testmaps

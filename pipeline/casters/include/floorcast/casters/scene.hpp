@@ -9,7 +9,7 @@
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
 
 // A closed segment [a, b] in the map frame (metres).
 struct Segment {
@@ -66,4 +66,4 @@ struct TableLattice {
 };
 TableLattice table_lattice(const GridGeometry& source, double resolution_m);
 
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters

@@ -1,4 +1,4 @@
-#include "floorcast/raycast/scene.hpp"
+#include "floorcast/casters/scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <tuple>
 
 #include "floorcast/core/error.hpp"
-#include "test_maps.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
 namespace {
 
 // Unit edges (in cell units, as integer endpoints) covered by a set of axis-aligned segments.
@@ -111,4 +111,4 @@ TEST(Scene, BorderNames) {
 }
 
 }  // namespace
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters

@@ -10,19 +10,26 @@
 // list names; u-intervals of runs that share a corner share that endpoint bit for bit, so no ray
 // slips between them.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "floorcast/artifacts/occupancy_grid.hpp"
-#include "floorcast/raycast/scene.hpp"
+#include "floorcast/casters/scene.hpp"
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
+
+// Runs body(i) for every i in [0, n), in any order and on any threads: the sweep's blocks of
+// angles are independent. raycast-gen passes a TBB loop; empty means a plain loop (so this
+// library needs no threading library).
+using ParallelFor = std::function<void(int n, const std::function<void(int)>& body)>;
 
 // Casts the whole table: out[cell * dirs.size() + k] = encode(range) for cast cells (mask != 0),
 // 0 otherwise; every entry is written (out need not be initialised). encode_scale: metres per
-// stored unit; T is uint16_t or uint8_t.
+// stored unit; T is uint16_t or uint8_t. The result does not depend on `parallel`.
 template <class T>
 void sweep_table(const OccupancyGrid& grid, const TableLattice& lattice, Border border,
                  const std::vector<Vec2>& dirs, double max_range_m,
-                 const std::vector<std::uint8_t>& mask, double encode_scale, T* out);
+                 const std::vector<std::uint8_t>& mask, double encode_scale, T* out,
+                 const ParallelFor& parallel = {});
 
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters

@@ -1,13 +1,12 @@
-#include "floorcast/raycast/sweep.hpp"
-
-#include <tbb/parallel_for.h>
+#include "floorcast/casters/sweep.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
 
 namespace {
 
@@ -152,7 +151,8 @@ void overlay(const std::vector<Piece>& s, const std::vector<Piece>& p, std::vect
 template <class T>
 void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border border,
                  const std::vector<Vec2>& dirs, double max_range_m,
-                 const std::vector<std::uint8_t>& mask, double encode_scale, T* out) {
+                 const std::vector<std::uint8_t>& mask, double encode_scale, T* out,
+                 const ParallelFor& parallel) {
   const GridGeometry& g = grid.geometry();
   const double res = g.resolution_m();
   const Vec2 o = g.origin_m();
@@ -191,7 +191,7 @@ void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border bord
     }
   constexpr int kBlock = 16;
   const int blocks = (A + kBlock - 1) / kBlock;
-  tbb::parallel_for(0, blocks, [&](int blk) {
+  const std::function<void(int)> block = [&](int blk) {
     const int k0 = blk * kBlock, nb = std::min(kBlock, A - k0);
     // Uninitialised: every cast cell's entry of every angle is written below.
     std::unique_ptr<T[]> dense(new T[std::size_t(cast) * std::size_t(nb)]);
@@ -243,14 +243,20 @@ void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border bord
       for (int b = 0; b < nb; ++b)
         dst[b] = dense[std::size_t(b) * std::size_t(cast) + std::size_t(ord)];
     }
-  });
+  };
+  if (parallel)
+    parallel(blocks, block);
+  else
+    for (int blk = 0; blk < blocks; ++blk) block(blk);
 }
 
 template void sweep_table<std::uint16_t>(const OccupancyGrid&, const TableLattice&, Border,
                                          const std::vector<Vec2>&, double,
-                                         const std::vector<std::uint8_t>&, double, std::uint16_t*);
+                                         const std::vector<std::uint8_t>&, double, std::uint16_t*,
+                                         const ParallelFor&);
 template void sweep_table<std::uint8_t>(const OccupancyGrid&, const TableLattice&, Border,
                                         const std::vector<Vec2>&, double,
-                                        const std::vector<std::uint8_t>&, double, std::uint8_t*);
+                                        const std::vector<std::uint8_t>&, double, std::uint8_t*,
+                                        const ParallelFor&);
 
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters

@@ -1,4 +1,4 @@
-#include "floorcast/raycast/casters.hpp"
+#include "floorcast/casters/casters.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <random>
 
 #include "floorcast/core/error.hpp"
-#include "test_maps.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -198,4 +198,4 @@ TEST(Casters, RejectBadMaxRange) {
 }
 
 }  // namespace
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters

@@ -1,0 +1,150 @@
+#pragma once
+// The one read-only view of a ray table: what the runtime (the filter, sensor calibration) and
+// the tests read, whatever owns the bytes. RayTable (the mmapped rays.h5) produces one; tests
+// build one over vectors they filled. Non-owning: the storage must outlive the view.
+//
+// Layout it describes: one contiguous run of angle_count stored values per cell (theta
+// innermost), row-major cells, plus one cast-mask byte per cell. A second storage scheme (e.g. a
+// compact tiled table) provides the same members the hot loops use, which CellRunTable names:
+// the sensor models touch a table once per particle (cell_of, was_cast, cell_run) and read the
+// run directly per beam, so a virtual call per particle would be affordable, one per beam not.
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "floorcast/core/angle_bins.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/core/fast_math.hpp"
+#include "floorcast/core/geometry.hpp"
+#include "floorcast/core/range_source.hpp"
+
+namespace floorcast {
+
+class RayTableView final : public RangeSource {
+ public:
+  // Throws unless range_scale_m and max_range_m are > 0 and finite and both pointers are set.
+  // ranges: cell_count * angle_count values; cast_mask: cell_count bytes (1 = cast, free).
+  RayTableView(GridGeometry geometry, AngleBins angles, double range_scale_m, double max_range_m,
+               const std::uint16_t* ranges, const std::uint8_t* cast_mask)
+      : RayTableView(geometry, angles, range_scale_m, max_range_m, cast_mask) {
+    if (ranges == nullptr) fail("ray table view: no ranges");
+    u16_ = ranges;
+  }
+  RayTableView(GridGeometry geometry, AngleBins angles, double range_scale_m, double max_range_m,
+               const std::uint8_t* ranges, const std::uint8_t* cast_mask)
+      : RayTableView(geometry, angles, range_scale_m, max_range_m, cast_mask) {
+    if (ranges == nullptr) fail("ray table view: no ranges");
+    u8_ = ranges;
+  }
+
+  const GridGeometry& geometry() const { return geometry_; }
+  const AngleBins& angles() const { return angles_; }
+  double range_scale_m() const { return range_scale_m_; }  // metres per stored unit
+  double max_range_m() const { return max_range_m_; }      // stored ranges are capped here
+  bool is_u16() const { return u16_ != nullptr; }
+
+  // --- Per cell -------------------------------------------------------------------------
+  bool was_cast(std::size_t cell) const { return cast_mask_[cell] != 0; }
+  const std::uint8_t* cast_mask() const { return cast_mask_; }
+  // One cell's contiguous run of angle_count values (nullptr for the other encoding).
+  const std::uint16_t* u16_cell(std::size_t cell) const {
+    return u16_ ? u16_ + cell * std::size_t(angles_.count()) : nullptr;
+  }
+  const std::uint8_t* u8_cell(std::size_t cell) const {
+    return u8_ ? u8_ + cell * std::size_t(angles_.count()) : nullptr;
+  }
+  // The run as T (uint16_t or uint8_t, the stored encoding: is_u16()). The hot loops dispatch
+  // on the encoding once per batch and read the run typed.
+  template <class T>
+  const T* cell_run(std::size_t cell) const {
+    if constexpr (std::is_same_v<T, std::uint16_t>)
+      return u16_cell(cell);
+    else
+      return u8_cell(cell);
+  }
+  // Raw stored value and range in metres (no bounds checks: hot path).
+  std::uint32_t raw(std::size_t cell, int k) const {
+    const std::size_t i = cell * std::size_t(angles_.count()) + std::size_t(k);
+    return u16_ ? u16_[i] : u8_[i];
+  }
+  double range_m(std::size_t cell, int k) const { return raw(cell, k) * range_scale_m_; }
+  double range_m(CellIndex c, int k) const { return range_m(geometry_.linear(c), k); }
+
+  // --- Points and headings to cells and bins (the filter's and calibration's arithmetic) ----
+  // The linear index of the cell holding (x, y) in the map frame, or -1 off the grid. Divisions,
+  // not multiplications by 1/res: the same cell as GridGeometry::cell_of on a cell edge.
+  std::ptrdiff_t cell_of(double x, double y) const {
+    const Vec2 o = geometry_.origin_m();
+    const double res = geometry_.resolution_m();
+    const double fc = fast_floor((x - o.x) / res), fr = fast_floor((y - o.y) / res);
+    if (!(fr >= 0 && fr < geometry_.rows() && fc >= 0 && fc < geometry_.cols())) return -1;
+    return std::ptrdiff_t(std::size_t(fr) * std::size_t(geometry_.cols()) + std::size_t(fc));
+  }
+  std::ptrdiff_t cell_of(Vec2 p) const { return cell_of(p.x, p.y); }
+  // A bearing relative to bin 0's heading, in bins: theta mod 2 pi / step, in [0, count).
+  double bins_of_bearing(double theta_rad) const {
+    double b = heading_0_2pi(theta_rad) * (1.0 / angles_.step_rad());
+    if (b >= angles_.count()) b -= angles_.count();
+    return b;
+  }
+  // A map-frame heading in bins, + 0.5 so that truncating (base + offset) rounds to the nearest
+  // bin; in [0, count). Bin of a beam = int(base + bins_of_bearing(bearing)) mod count.
+  double bin_base(double heading_rad) const {
+    double base =
+        heading_0_2pi(heading_rad - angles_.angle0_rad()) * (1.0 / angles_.step_rad()) + 0.5;
+    if (base >= angles_.count()) base -= angles_.count();
+    return base;
+  }
+  // The bin nearest to a map-frame heading, in [0, count).
+  int nearest_bin(double heading_rad) const { return int(bin_base(heading_rad)); }
+
+  // RangeSource: the stored range of the cell holding `origin` (ranges are cast from cell
+  // centres, so this is exact to the table's resolution) in the nearest bin; 0 off the grid or
+  // in a cell that was not cast (an obstacle).
+  double range_m(Vec2 origin, double theta_rad) const override {
+    const std::ptrdiff_t cell = cell_of(origin);
+    if (cell < 0 || !was_cast(std::size_t(cell))) return 0.0;
+    const double r = range_m(std::size_t(cell), nearest_bin(theta_rad));
+    return r < max_range_m_ ? r : max_range_m_;
+  }
+
+ private:
+  RayTableView(GridGeometry geometry, AngleBins angles, double range_scale_m, double max_range_m,
+               const std::uint8_t* cast_mask)
+      : geometry_(geometry),
+        angles_(angles),
+        range_scale_m_(range_scale_m),
+        max_range_m_(max_range_m),
+        cast_mask_(cast_mask) {
+    if (!(range_scale_m > 0) || !std::isfinite(range_scale_m) || !(max_range_m > 0) ||
+        !std::isfinite(max_range_m))
+      fail("ray table view: range scale ", range_scale_m, " m or max range ", max_range_m,
+           " m is not positive and finite");
+    if (cast_mask == nullptr) fail("ray table view: no cast mask");
+  }
+
+  GridGeometry geometry_;
+  AngleBins angles_;
+  double range_scale_m_;
+  double max_range_m_;
+  const std::uint16_t* u16_ = nullptr;  // exactly one of u16_ / u8_ is set
+  const std::uint8_t* u8_ = nullptr;
+  const std::uint8_t* cast_mask_;
+};
+
+// What a table must offer the sensor models' hot loops (a later compact tiled table is a second
+// model of this): per particle a cell and its run, per beam a plain load from the run.
+template <class T>
+concept CellRunTable = requires(const T& t, std::size_t cell, double x) {
+  { t.geometry() } -> std::convertible_to<const GridGeometry&>;
+  { t.angles() } -> std::convertible_to<const AngleBins&>;
+  { t.cell_of(x, x) } -> std::same_as<std::ptrdiff_t>;
+  { t.was_cast(cell) } -> std::same_as<bool>;
+  { t.bin_base(x) } -> std::same_as<double>;
+  { t.bins_of_bearing(x) } -> std::same_as<double>;
+};
+static_assert(CellRunTable<RayTableView>);
+
+}  // namespace floorcast

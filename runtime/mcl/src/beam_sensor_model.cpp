@@ -1,0 +1,86 @@
+#include "floorcast/mcl/beam_sensor_model.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+namespace floorcast::mcl {
+namespace {
+
+SensorConfig global_sensor(SensorConfig c) {
+  c.sigma_hit_m = c.global_sigma_hit_m;
+  return c;
+}
+
+}  // namespace
+
+BeamSensorModel::BeamSensorModel(const SensorConfig& config, const RayTableView& table)
+    : table_(table),
+      mount_x_m_(config.mount_x_m),
+      mount_y_m_(config.mount_y_m),
+      lut_(config, table.max_range_m(), table.range_scale_m()),
+      lut_global_(global_sensor(config), table.max_range_m(), table.range_scale_m()),
+      column_(std::size_t(config.beams)),
+      bins_(std::size_t(config.beams)) {}
+
+void BeamSensorModel::prepare(const SelectedBeams& beams, bool global) {
+  if (std::size_t(beams.count) > column_.size())
+    fail("mcl: ", beams.count, " beams; the model was configured for ", column_.size());
+  active_ = global ? &lut_global_ : &lut_;
+  beams_ = beams.count;
+  for (int j = 0; j < beams_; ++j) {
+    const auto k = std::size_t(j);
+    column_[k] = beams.is_max[k] ? active_->max_col() : active_->col_of_reading(beams.range_m[k]);
+    bins_[k] = table_.bins_of_bearing(beams.bearing_rad[k]);
+  }
+}
+
+int BeamSensorModel::weigh(const PoseArrays& poses, std::span<double> loglik) const {
+  return table_.is_u16() ? weigh_runs<std::uint16_t>(poses, loglik)
+                         : weigh_runs<std::uint8_t>(poses, loglik);
+}
+
+template <class T>
+int BeamSensorModel::weigh_runs(const PoseArrays& poses, std::span<double> loglik) const {
+  const int count = table_.angles().count();
+  const double mx = mount_x_m_, my = mount_y_m_;
+  const bool mounted = mx != 0.0 || my != 0.0;  // no sine and cosine per particle otherwise
+  const int nb = beams_;
+  const BeamLikelihoodTable& lut = *active_;
+  const int shift = lut.shift();
+  const std::uint32_t last_row = std::uint32_t(lut.rows() - 1);
+  const double outside = nb * (double(lut.min_log_p()) - kOutsidePenaltyPerBeam);
+  const float* columns[SensorConfig::kMaxBeams];  // nb <= kMaxBeams (MclConfig::validate)
+  for (int j = 0; j < nb; ++j) columns[j] = lut.column(column_[std::size_t(j)]);
+  const double* bins = bins_.data();
+  int n_outside = 0;
+  const std::size_t n = poses.size();
+  for (std::size_t pi = 0; pi < n; ++pi) {
+    double lx = poses.x[pi], ly = poses.y[pi];
+    if (mounted) {
+      const double c = std::cos(poses.theta[pi]), s = std::sin(poses.theta[pi]);
+      lx += c * mx - s * my;
+      ly += s * mx + c * my;
+    }
+    const std::ptrdiff_t cell = table_.cell_of(lx, ly);
+    double l = outside;
+    if (cell >= 0 && table_.was_cast(std::size_t(cell))) {
+      const T* run = table_.cell_run<T>(std::size_t(cell));
+      const double base = table_.bin_base(poses.theta[pi]);
+      float sum = 0.0f;
+      for (int j = 0; j < nb; ++j) {
+        int k = int(base + bins[j]);  // base + bins < 2 count
+        if (k >= count) k -= count;
+        std::uint32_t r = std::uint32_t(run[k]) >> shift;
+        r = r < last_row ? r : last_row;
+        sum += columns[j][r];
+      }
+      l = double(sum);
+    } else {
+      ++n_outside;
+    }
+    loglik[pi] = l;
+  }
+  return n_outside;
+}
+
+}  // namespace floorcast::mcl

@@ -1,0 +1,38 @@
+#include "floorcast/mcl/recovery.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace floorcast::mcl {
+
+double RecoveryAverages::mean_likelihood(std::span<const double> loglik,
+                                         std::span<const std::uint8_t> injected, int beams) {
+  const std::size_t n = loglik.size();
+  double w_avg = 0;
+  std::size_t counted = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (injected[i]) continue;
+    w_avg += std::exp(loglik[i] / beams);
+    ++counted;
+  }
+  if (counted == 0) {
+    for (std::size_t i = 0; i < n; ++i) w_avg += std::exp(loglik[i] / beams);
+    counted = n;
+  }
+  return w_avg / double(counted);
+}
+
+void RecoveryAverages::observe(double w_avg) {
+  if (w_slow_ == 0.0) {
+    w_slow_ = w_fast_ = w_avg;
+  } else {
+    w_slow_ += config_.alpha_slow * (w_avg - w_slow_);
+    w_fast_ += config_.alpha_fast * (w_avg - w_fast_);
+  }
+}
+
+double RecoveryAverages::lost() const {
+  return w_slow_ > 0 ? std::max(0.0, 1.0 - w_fast_ / w_slow_) : 0.0;
+}
+
+}  // namespace floorcast::mcl
