@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <random>
 
-#include "../src/test_maps.hpp"
-#include "floorcast/raycast/cast_table.hpp"
 #include "floorcast/casters/casters.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
+#include "floorcast/raycast/cast_table.hpp"
 
 namespace fc = floorcast;
 namespace rc = floorcast::raycast;

@@ -13,10 +13,10 @@
 #include <limits>
 #include <numbers>
 
-#include "floorcast/core/error.hpp"
-#include "floorcast/core/version.hpp"
 #include "floorcast/casters/casters.hpp"
 #include "floorcast/casters/sweep.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/core/version.hpp"
 
 namespace floorcast::raycast {
 

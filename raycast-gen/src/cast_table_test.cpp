@@ -8,11 +8,11 @@
 #include <numbers>
 #include <random>
 
+#include "floorcast/casters/casters.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/version.hpp"
-#include "floorcast/casters/casters.hpp"
 #include "floorcast/testing/testing.hpp"
-#include "floorcast/casters_testing/test_maps.hpp"
 
 namespace floorcast::raycast {
 namespace {

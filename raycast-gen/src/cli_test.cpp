@@ -8,9 +8,9 @@
 
 #include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/casters_testing/test_maps.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
-#include "floorcast/casters_testing/test_maps.hpp"
 
 namespace floorcast::raycast {
 namespace {
@@ -34,7 +34,7 @@ Outcome run(std::vector<std::string> args, bool terminal = false) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    write_grid_file(dir / "grid.h5", testmaps::floor_plan(60, 50, 0.05, 4),
+    write_grid_file(dir / "grid.h5", casters::testmaps::floor_plan(60, 50, 0.05, 4),
                     {"test", "", "test", 3});
   }
   TempDir dir;
@@ -120,7 +120,7 @@ TEST_F(Cli, BadInputExitsOneWithAMessage) {
 TEST_F(Cli, StaleTableIsRefused) {
   ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
   // The grid changes after the table was cast.
-  write_grid_file(dir / "grid.h5", testmaps::floor_plan(60, 50, 0.05, 5), {});
+  write_grid_file(dir / "grid.h5", casters::testmaps::floor_plan(60, 50, 0.05, 5), {});
   const Outcome v = run({"verify", rays()});
   EXPECT_EQ(v.code, 1);
   EXPECT_NE(v.err.find("another grid"), std::string::npos) << v.err;

@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "floorcast/casters_testing/test_maps.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/raycast/cast_table.hpp"
 #include "floorcast/testing/testing.hpp"
-#include "floorcast/casters_testing/test_maps.hpp"
 
 namespace floorcast::raycast {
 namespace {

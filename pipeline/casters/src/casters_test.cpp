@@ -6,8 +6,8 @@
 #include <numbers>
 #include <random>
 
-#include "floorcast/core/error.hpp"
 #include "floorcast/casters_testing/test_maps.hpp"
+#include "floorcast/core/error.hpp"
 
 namespace floorcast::casters {
 namespace {

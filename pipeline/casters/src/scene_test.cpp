@@ -7,8 +7,8 @@
 #include <set>
 #include <tuple>
 
-#include "floorcast/core/error.hpp"
 #include "floorcast/casters_testing/test_maps.hpp"
+#include "floorcast/core/error.hpp"
 
 namespace floorcast::casters {
 namespace {

@@ -19,9 +19,9 @@
 #include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/casters/scene.hpp"
 #include "floorcast/core/range_source.hpp"
 #include "floorcast/raycast/embree_scene.hpp"
-#include "floorcast/casters/scene.hpp"
 
 namespace floorcast::raycast {
 

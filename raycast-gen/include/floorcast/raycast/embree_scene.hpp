@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "floorcast/core/geometry.hpp"
 #include "floorcast/casters/scene.hpp"
+#include "floorcast/core/geometry.hpp"
 
 namespace floorcast::raycast {
 

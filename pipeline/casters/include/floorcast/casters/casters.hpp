@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "floorcast/artifacts/occupancy_grid.hpp"
-#include "floorcast/core/range_source.hpp"
 #include "floorcast/casters/scene.hpp"
+#include "floorcast/core/range_source.hpp"
 
 namespace floorcast::casters {
 
