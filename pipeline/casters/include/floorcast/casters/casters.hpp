@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/casters/scene.hpp"
 #include "floorcast/core/range_source.hpp"
-#include "floorcast/raycast/scene.hpp"
 
-namespace floorcast::raycast {
+namespace floorcast::casters {
 
 // Smallest t >= 0 at which the ray p + t d (d need not be unit; t is in units of |d|) touches
 // the closed axis-aligned box [lo, hi], or +inf.
@@ -84,4 +84,4 @@ class GridDdaCaster final : public RangeSource {
   double max_range_m_;
 };
 
-}  // namespace floorcast::raycast
+}  // namespace floorcast::casters
