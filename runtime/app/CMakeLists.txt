@@ -1,14 +1,20 @@
-# The `floorcast` command: replay, eval, calibrate-sensor. A thin main over floorcast::replay.
+# The `floorcast` command: floorcast::app (run_cli and one file per subcommand) and a thin main.
+# A subcommand is <name>_command.cpp with add_<name>_command(CLI::App&) (commands.hpp).
+add_library(floorcast_app STATIC
+  cli.cpp config_options.cpp
+  replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp)
+add_library(floorcast::app ALIAS floorcast_app)
+target_include_directories(floorcast_app PUBLIC include)
+target_link_libraries(floorcast_app
+  PUBLIC CLI11::CLI11
+  PRIVATE floorcast::replay floorcast::bundle floorcast::logs floorcast::mcl floorcast::core)
+floorcast_warnings(floorcast_app)
+
 add_executable(floorcast main.cpp)
-target_link_libraries(floorcast PRIVATE floorcast::replay floorcast::bundle CLI11::CLI11)
+target_link_libraries(floorcast PRIVATE floorcast::app)
 floorcast_warnings(floorcast)
 
 floorcast_test(floorcast_cli_test SOURCES floorcast_cli_test.cpp
-  LIBS floorcast::replay floorcast::mcl_testing)
+  LIBS floorcast::replay_testing floorcast::logs floorcast::mcl floorcast::artifacts)
 target_compile_definitions(floorcast_cli_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
 add_dependencies(floorcast_cli_test floorcast)
-# `map-tools from-log` end to end, when map-tools is built with it.
-if(TARGET map-tools AND EXISTS ${PROJECT_SOURCE_DIR}/map-tools/src/from_log_command.cpp)
-  target_compile_definitions(floorcast_cli_test PRIVATE MAPTOOLS_EXE="$<TARGET_FILE:map-tools>")
-  add_dependencies(floorcast_cli_test map-tools)
-endif()

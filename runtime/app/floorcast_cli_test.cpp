@@ -7,11 +7,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "../replay/src/synthetic_log.hpp"
-#include "../replay/src/table_file.hpp"
-#include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/logs/log.hpp"
 #include "floorcast/logs/track.hpp"
 #include "floorcast/mcl/config.hpp"
+#include "floorcast/replay_testing/synthetic_log.hpp"
+#include "floorcast/replay_testing/table_file.hpp"
 #include "floorcast/testing/testing.hpp"
 
 namespace floorcast {
@@ -126,31 +126,6 @@ TEST(FloorcastCli, RefusesATamperedBundle) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("does not match MANIFEST.sha256"), std::string::npos) << r.err;
 }
-
-#ifdef MAPTOOLS_EXE
-// The log's scans at its reference poses -> grid.h5: the room's walls occupied, its inside free.
-TEST(MapToolsFromLog, RendersALogIntoGridH5) {
-  floorcast::testing::TempDir dir;
-  const auto g = replay::testing::small_room();
-  logs::write_floorcast_log_file(dir / "drive.log", replay::testing::drive_log(g));
-  const std::string d = dir.path().string();
-  CliRun r = run("from-log " + d + "/drive.log --out " + d + "/map --res 10cm", dir, MAPTOOLS_EXE);
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("60 scans"), std::string::npos) << r.out;
-  const GridFile f = read_grid_file(dir / "map" / "grid.h5");
-  EXPECT_TRUE(std::filesystem::exists(dir / "map" / "preview.png"));
-  const auto& G = f.grid.geometry();
-  EXPECT_NEAR(G.resolution_m(), 0.1, 1e-12);
-  auto at = [&](Vec2 p) { return f.grid.at(G.cell_of(p)); };
-  // small_room: origin (2, -1), 70 x 50 cells at 10 cm with a border wall; the robot starts
-  // at (3, 0) heading +x.
-  EXPECT_EQ(at({3.5, 0.0}), Cell::Free);
-  EXPECT_EQ(at({8.95, 0.0}), Cell::Occupied);  // the east wall
-  EXPECT_EQ(f.provenance.generator.rfind("map-tools from-log", 0), 0u);
-  r = run("from-log " + d + "/missing.log --out " + d + "/m2", dir, MAPTOOLS_EXE);
-  EXPECT_EQ(r.code, 1);
-}
-#endif
 
 }  // namespace
 }  // namespace floorcast

@@ -1,9 +1,23 @@
-# floorcast::replay: log replay through the filter and sensor calibration, over a mapped table.
-add_library(floorcast_replay STATIC src/replay.cpp)
+# floorcast::replay: a log through the robot loop (log-backed ScanSource / BaseSource / Clock
+# over floorcast::robot) and sensor calibration, over a mapped table.
+add_library(floorcast_replay STATIC src/replay.cpp src/log_sources.cpp)
 add_library(floorcast::replay ALIAS floorcast_replay)
 target_include_directories(floorcast_replay PUBLIC include)
-target_link_libraries(floorcast_replay PUBLIC floorcast::mcl floorcast::logs floorcast::artifacts)
+target_link_libraries(floorcast_replay
+  PUBLIC floorcast::robot floorcast::io floorcast::mcl floorcast::logs floorcast::artifacts)
 floorcast_warnings(floorcast_replay)
 
-floorcast_test(replay_test SOURCES src/replay_test.cpp src/intel_test.cpp
-  LIBS floorcast::replay floorcast::mcl_testing)
+# Test-only helpers other components' tests use too (the floorcast CLI test, the from-log
+# end-to-end test): a small room and a drive through it as a log, a table written to rays.h5.
+add_library(floorcast_replay_testing INTERFACE)
+add_library(floorcast::replay_testing ALIAS floorcast_replay_testing)
+target_include_directories(floorcast_replay_testing INTERFACE testing/include)
+target_link_libraries(floorcast_replay_testing
+  INTERFACE floorcast::logs floorcast::artifacts floorcast::mcl_testing)
+
+floorcast_test(replay_test SOURCES src/replay_test.cpp src/log_sources_test.cpp src/intel_test.cpp
+  LIBS floorcast::replay floorcast::replay_testing floorcast::mcl_testing)
+
+# Its own binary: it replaces the global operator new to count allocations.
+floorcast_test(replay_allocation_test SOURCES src/loop_allocation_test.cpp
+  LIBS floorcast::replay floorcast::replay_testing floorcast::io_testing)

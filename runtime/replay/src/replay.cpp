@@ -1,11 +1,13 @@
 #include "floorcast/replay/replay.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "floorcast/core/error.hpp"
-#include "floorcast/mcl/motion_model.hpp"
-#include "floorcast/mcl/particle_filter.hpp"
+#include "floorcast/replay/log_sources.hpp"
+#include "floorcast/robot/loop.hpp"
+#include "floorcast/robot/mcl_localizer.hpp"
 
 namespace floorcast::replay {
 
@@ -26,9 +28,30 @@ mcl::RangeTableView view_of(const RayTable& t) {
 std::vector<logs::TrackRow> reference_track(const logs::Log& log) {
   std::vector<logs::TrackRow> out;
   for (const auto& s : log.scans)
-    if (s.reference) out.push_back({s.t, *s.reference});
+    if (s.reference) out.push_back({s.stamp, *s.reference});
   return out;
 }
+
+namespace {
+
+// The replay's estimate sink: the track (one row per scan) and the filter's health, kept in
+// memory for the caller (and its evaluation), with room for every row reserved up front.
+class TrackRecorder final : public robot::EstimateSink {
+ public:
+  TrackRecorder(std::size_t rows, ReplayResult& out) : out_(out) {
+    out_.track.reserve(rows);
+    out_.lost.reserve(rows);
+  }
+  void publish(const robot::Estimate& e) override {
+    out_.track.push_back({e.stamp, e.pose});
+    out_.lost.push_back(e.lost);
+  }
+
+ private:
+  ReplayResult& out_;
+};
+
+}  // namespace
 
 ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
                         const ReplayOptions& o) {
@@ -37,57 +60,43 @@ ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
     fail("replay: first scan ", o.first_scan, " is beyond the log's ", log.scans.size(), " scans");
   const std::size_t end =
       o.max_scans ? std::min(log.scans.size(), o.first_scan + o.max_scans) : log.scans.size();
-  mcl::ParticleFilter filter(o.config, table);
+  robot::MclLocalizer localizer(o.config, table);
   const auto& first = log.scans[o.first_scan];
   if (o.global) {
-    filter.init_global();
+    localizer.filter().init_global();
   } else {
     std::optional<Pose2> start = o.initial;
     if (!start) start = first.reference;
     if (!start)
       fail("replay: no --initial pose and the first scan has no reference pose (use --global)");
     const Eigen::Vector3d var = o.initial_sigma.cwiseProduct(o.initial_sigma);
-    filter.init_gaussian(*start, var.asDiagonal());
+    localizer.filter().init_gaussian(*start, var.asDiagonal());
   }
-  // Odometry synthesised from the reference: pose increments through the motion model's noise.
-  const mcl::MotionModel noise(o.odometry_noise);
-  mcl::Rng noise_rng(o.odometry_seed);
-  Pose2 synthetic{0, 0, 0};
-  std::optional<Pose2> previous_reference;
+
+  // The robot loop over the log: the same cycle the robot runs, without a base to drive.
+  LogScanSource scans(log, o.first_scan, end);
+  const LogClock clock(scans);
+  LogOdometry log_odometry(log, scans);
+  ReferenceOdometry reference_odometry(scans, o.odometry_noise, o.odometry_seed);
+  io::BaseSource& base = o.odometry == OdometrySource::Reference
+                             ? static_cast<io::BaseSource&>(reference_odometry)
+                             : log_odometry;
   ReplayResult res;
-  double total_us = 0;
-  for (std::size_t i = o.first_scan; i < end; ++i) {
-    const logs::ScanRecord& s = log.scans[i];
-    Pose2 odom;
-    if (o.odometry == OdometrySource::Reference) {
-      if (!s.reference) fail("replay: scan ", i, " has no reference pose to rebuild odometry from");
-      if (previous_reference) {
-        // The reference increment applied to the synthetic odometry frame, then perturbed.
-        const Pose2 ideal_step = previous_reference->between(*s.reference);
-        const Pose2 ideal = synthetic.compose(ideal_step);
-        const auto u2 = mcl::OdometryDelta::between(synthetic, ideal,
-                                                    o.odometry_noise.min_translation_for_heading_m);
-        synthetic = noise.sample(synthetic, u2, noise.noise_for(u2), noise_rng);
-      }
-      previous_reference = s.reference;
-      odom = synthetic;
-    } else if (s.odometry) {
-      odom = *s.odometry;
-    } else {
-      odom = logs::odometry_at(log.odometry, s.t);
-    }
-    const mcl::ScanView scan{s.angle_min_rad, s.angle_increment_rad, s.ranges};
-    const auto t0 = std::chrono::steady_clock::now();
-    const bool updated = filter.update(odom, scan);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (updated) {
-      ++res.updates;
-      total_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
-    }
-    res.track.push_back({s.t, filter.estimate().pose});
-    res.lost.push_back(filter.estimate().lost);
+  TrackRecorder track(end - o.first_scan, res);
+  std::size_t max_beams = 0;
+  for (std::size_t i = o.first_scan; i < end; ++i)
+    max_beams = std::max(max_beams, log.scans[i].ranges.size());
+  robot::LoopConfig lc;
+  lc.max_beams = max_beams;
+  robot::Loop loop({clock, scans, base, localizer, track, nullptr}, lc);
+  while (loop.step() != robot::Cycle::NoScan) {
+    // A log-backed source has no scan only once the log has ended.
   }
-  res.mean_update_us = res.updates ? total_us / double(res.updates) : 0.0;
+  res.updates = loop.stats().updates;
+  res.mean_update_us =
+      res.updates ? std::chrono::duration<double, std::micro>(loop.stats().update_time).count() /
+                        double(res.updates)
+                  : 0.0;
   return res;
 }
 

@@ -7,9 +7,9 @@
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/mcl/rng.hpp"
+#include "floorcast/replay_testing/synthetic_log.hpp"
+#include "floorcast/replay_testing/table_file.hpp"
 #include "floorcast/testing/testing.hpp"
-#include "synthetic_log.hpp"
-#include "table_file.hpp"
 
 namespace floorcast::replay {
 namespace {

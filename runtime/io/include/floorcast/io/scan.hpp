@@ -4,6 +4,7 @@
 // simulator all hand out the same Scan.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "floorcast/core/time.hpp"
@@ -14,12 +15,23 @@ namespace floorcast::io {
 // (counter-clockwise from the LIDAR's +x, in [-pi, pi) or [0, 2 pi)), range range_m[i] (metres;
 // 0 = no return) and the device's quality (0..255; 0 where the device gives none). The RPLIDAR
 // measures at irregular bearings, so they are explicit rather than angle_min + i * increment.
+//
+// A source whose beams are uniformly spaced by construction (a scanning laser in a log, a
+// simulator) also states the exact spacing in `uniform`: bearing_rad[i] is then
+// float(angle_min_rad + i * angle_increment_rad), and a consumer that works on uniform angles
+// (mcl::ScanView) takes these doubles instead of re-deriving them from rounded floats.
+struct UniformBearings {
+  double angle_min_rad = 0.0;
+  double angle_increment_rad = 0.0;
+};
+
 struct Scan {
   TimePoint stamp;            // when the revolution ended, on the robot's clock
   std::uint32_t sequence = 0;  // the source's revolution counter
   std::vector<float> bearing_rad;
   std::vector<float> range_m;
   std::vector<std::uint8_t> quality;
+  std::optional<UniformBearings> uniform;  // unset: the bearings are all there is
 
   // Room for `beams` without allocating again (the loop reuses one Scan).
   explicit Scan(std::size_t beams = 0) { reserve(beams); }
@@ -30,6 +42,7 @@ struct Scan {
   }
   std::size_t size() const { return range_m.size(); }
   void clear() {
+    uniform.reset();
     bearing_rad.clear();
     range_m.clear();
     quality.clear();

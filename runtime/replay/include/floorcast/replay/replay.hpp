@@ -1,7 +1,7 @@
 #pragma once
-// Replaying a log through the filter (`floorcast replay`), and learning the sensor model from
-// scans at known poses (`floorcast calibrate-sensor`). Library functions, so that tests run
-// exactly what the command runs.
+// Replaying a log through the robot loop (`floorcast replay`), and learning the sensor model
+// from scans at known poses (`floorcast calibrate-sensor`). Library functions, so that tests
+// run exactly what the command runs.
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -43,6 +43,9 @@ struct ReplayResult {
   double mean_update_us = 0.0;        // wall time of the updates that ran
 };
 
+// The robot loop (robot::Loop) over the log's scans [first_scan, first_scan + max_scans) as
+// log-backed sources (log_sources.hpp), localizing with robot::MclLocalizer, the track
+// collected by the estimate sink; no base is driven.
 ReplayResult replay_log(const logs::Log& log, const mcl::RangeTableView& table,
                         const ReplayOptions& options);
 

@@ -85,6 +85,7 @@ class FakeScanSource final : public ScanSource {
     for (std::size_t i = 0; i < s.size(); ++i) out.push(s.bearing_rad[i], s.range_m[i], s.quality[i]);
     out.stamp = s.stamp;
     out.sequence = s.sequence;
+    out.uniform = s.uniform;
     queue_.pop_front();
     return true;
   }

@@ -86,13 +86,13 @@ RenderedGrid render_scans(const Log& log, const RenderOptions& o) {
     }
     if (g.contains(end)) ++hits[g.linear(end)];
   });
-  out.cells.assign(g.cell_count(), 2);
+  out.cells.assign(g.cell_count(), std::uint8_t(Cell::Unknown));
   for (std::size_t i = 0; i < out.cells.size(); ++i) {
     const double h = hits[i], p = passes[i];
     if (h > 0 && h >= o.occupied_ratio * (h + p))
-      out.cells[i] = 1;
+      out.cells[i] = std::uint8_t(Cell::Occupied);
     else if (p > 0 || h > 0)
-      out.cells[i] = 0;
+      out.cells[i] = std::uint8_t(Cell::Free);
   }
   out.scans_used = scans;
   out.beams_used = beams;

@@ -46,25 +46,25 @@ void check_room(const RenderedGrid& g) {
   const auto& G = g.geometry;
   auto at = [&](double x, double y) {
     const auto c = G.cell_containing({x, y});
-    return c ? int(g.cells[G.linear(*c)]) : -1;
+    return c ? Cell(g.cells[G.linear(*c)]) : Cell(255);
   };
-  EXPECT_EQ(at(2.0, 1.5), 0);  // inside: free
-  EXPECT_EQ(at(0.5, 2.5), 0);
-  EXPECT_EQ(at(2.0, 0.03), 1);  // the walls: occupied
-  EXPECT_EQ(at(4.01, 1.0), 1);
-  EXPECT_EQ(at(1.0, 3.01), 1);
-  EXPECT_EQ(at(-0.3, 1.5), 2);  // beyond the walls (inside the margin): unknown
-  EXPECT_EQ(at(2.0, 3.3), 2);
+  EXPECT_EQ(at(2.0, 1.5), Cell::Free);  // inside: free
+  EXPECT_EQ(at(0.5, 2.5), Cell::Free);
+  EXPECT_EQ(at(2.0, 0.03), Cell::Occupied);  // the walls: occupied
+  EXPECT_EQ(at(4.01, 1.0), Cell::Occupied);
+  EXPECT_EQ(at(1.0, 3.01), Cell::Occupied);
+  EXPECT_EQ(at(-0.3, 1.5), Cell::Unknown);  // beyond the walls (inside the margin): unknown
+  EXPECT_EQ(at(2.0, 3.3), Cell::Unknown);
   // Walls are thin: no free cell outside the room, no occupied cell well inside it.
   for (std::size_t i = 0; i < g.cells.size(); ++i) {
     const Vec2 c = G.cell_center(G.cell_at(i));
     const bool inside = c.x > 0.12 && c.x < 3.92 && c.y > 0.12 && c.y < 2.92;
     const bool outside = c.x < -0.08 || c.x > 4.12 || c.y < -0.08 || c.y > 3.12;
     if (inside) {
-      EXPECT_NE(g.cells[i], 1) << c.x << "," << c.y;
+      EXPECT_NE(Cell(g.cells[i]), Cell::Occupied) << c.x << "," << c.y;
     }
     if (outside) {
-      EXPECT_EQ(g.cells[i], 2) << c.x << "," << c.y;
+      EXPECT_EQ(Cell(g.cells[i]), Cell::Unknown) << c.x << "," << c.y;
     }
   }
 }

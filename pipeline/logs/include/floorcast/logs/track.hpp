@@ -7,22 +7,25 @@
 #include <vector>
 
 #include "floorcast/core/pose.hpp"
+#include "floorcast/core/time.hpp"
 
 namespace floorcast::logs {
 
 struct TrackRow {
-  double t = 0.0;
+  TimePoint stamp;  // the scan's
   Pose2 pose;
 };
 
 void write_track(std::ostream& out, const std::vector<TrackRow>& rows);
+void write_track_row(std::ostream& out, const TrackRow& row);  // one line, as write_track
 void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows);
 std::vector<TrackRow> read_track(std::istream& in, std::string_view name);
 std::vector<TrackRow> read_track_file(const std::filesystem::path& path);
 
 struct EvalOptions {
-  double max_dt_s = 0.05;             // a track row matches the reference row nearest in time
-  double converged_position_m = 0.3;  // converged: error below both thresholds...
+  Duration max_dt = std::chrono::milliseconds(50);    // a track row matches the reference row
+                                                      // nearest in time, when within this
+  double converged_position_m = 0.3;                  // converged: error below both thresholds...
   double converged_heading_rad = 0.1745329251994330;  // 10 degrees
   int converged_hold = 5;                             // ...for this many consecutive rows
   double lost_position_m = 1.0;  // after convergence, rows beyond this count as lost
@@ -33,14 +36,14 @@ struct EvalResult {
   std::size_t matched = 0;  // with a reference row within max_dt
   bool converged = false;
   std::size_t rows_to_converge = 0;  // matched rows before the converged stretch starts
-  double time_to_converge_s = 0.0;   // from the first matched row
+  Duration time_to_converge{};       // from the first matched row
   // Over the matched rows from convergence on:
   std::size_t evaluated = 0;
   double position_rmse_m = 0.0;
   double heading_rmse_rad = 0.0;
   double max_position_error_m = 0.0;
   double max_heading_error_rad = 0.0;
-  double time_lost_s = 0.0;  // duration of rows with position error > lost_position_m
+  Duration time_lost{};  // duration of rows with position error > lost_position_m
   std::size_t rows_lost = 0;
 };
 

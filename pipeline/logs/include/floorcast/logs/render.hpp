@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/core/geometry.hpp"
 #include "floorcast/logs/log.hpp"
 
@@ -24,7 +25,9 @@ struct RenderOptions {
 
 struct RenderedGrid {
   GridGeometry geometry{1, 1, 1.0};
-  std::vector<std::uint8_t> cells;  // row-major, row 0 at the bottom: 0 free, 1 occupied, 2 unknown
+  // Row-major, row 0 at the bottom, as grid.h5's /occupancy: floorcast::Cell codes
+  // (occupancy_grid.hpp), so OccupancyGrid(geometry, cells) takes them as they are.
+  std::vector<std::uint8_t> cells;
   std::size_t scans_used = 0;
   std::size_t beams_used = 0;
 };

@@ -14,13 +14,16 @@
 
 namespace floorcast::logs {
 
+void write_track_row(std::ostream& out, const TrackRow& r) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f\n", to_seconds(r.stamp), r.pose.x, r.pose.y,
+                r.pose.theta);
+  out << buf;
+}
+
 void write_track(std::ostream& out, const std::vector<TrackRow>& rows) {
   out << "t,x,y,theta\n";
-  char buf[160];
-  for (const auto& r : rows) {
-    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f\n", r.t, r.pose.x, r.pose.y, r.pose.theta);
-    out << buf;
-  }
+  for (const auto& r : rows) write_track_row(out, r);
 }
 
 void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows) {
@@ -50,7 +53,7 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name) {
         fail(name, ":", n, ": expected four numbers t,x,y,theta, got '", line, "'");
       p = q + 1;
     }
-    rows.push_back({v[0], {v[1], v[2], v[3]}});
+    rows.push_back({time_at(v[0]), {v[1], v[2], v[3]}});
   }
   return rows;
 }
@@ -66,21 +69,23 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
   // times): match against the reference sorted by time.
   std::vector<TrackRow> ref = ref_in;
   std::stable_sort(ref.begin(), ref.end(),
-                   [](const TrackRow& a, const TrackRow& b) { return a.t < b.t; });
+                   [](const TrackRow& a, const TrackRow& b) { return a.stamp < b.stamp; });
   EvalResult r;
   r.rows = track.size();
   struct Err {
-    double t, pos, head;
+    TimePoint t;
+    double pos, head;
   };
   std::vector<Err> errs;
   for (const auto& row : track) {
-    auto it = std::lower_bound(ref.begin(), ref.end(), row.t,
-                               [](const TrackRow& a, double t) { return a.t < t; });
+    auto it = std::lower_bound(ref.begin(), ref.end(), row.stamp,
+                               [](const TrackRow& a, TimePoint t) { return a.stamp < t; });
     const TrackRow* best = nullptr;
     if (it != ref.end()) best = &*it;
-    if (it != ref.begin() && (!best || row.t - (it - 1)->t < best->t - row.t)) best = &*(it - 1);
-    if (!best || std::abs(best->t - row.t) > o.max_dt_s) continue;
-    errs.push_back({row.t, std::hypot(row.pose.x - best->pose.x, row.pose.y - best->pose.y),
+    if (it != ref.begin() && (!best || row.stamp - (it - 1)->stamp < best->stamp - row.stamp))
+      best = &*(it - 1);
+    if (!best || std::chrono::abs(best->stamp - row.stamp) > o.max_dt) continue;
+    errs.push_back({row.stamp, std::hypot(row.pose.x - best->pose.x, row.pose.y - best->pose.y),
                     std::abs(angle_diff(row.pose.theta, best->pose.theta))});
   }
   r.matched = errs.size();
@@ -97,7 +102,7 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
   if (start == errs.size()) return r;
   r.converged = true;
   r.rows_to_converge = start;
-  r.time_to_converge_s = errs[start].t - errs.front().t;
+  r.time_to_converge = errs[start].t - errs.front().t;
   double sp = 0, sh = 0;
   for (std::size_t i = start; i < errs.size(); ++i) {
     sp += errs[i].pos * errs[i].pos;
@@ -106,7 +111,7 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
     r.max_heading_error_rad = std::max(r.max_heading_error_rad, errs[i].head);
     if (errs[i].pos > o.lost_position_m) {
       ++r.rows_lost;
-      if (i + 1 < errs.size()) r.time_lost_s += errs[i + 1].t - errs[i].t;
+      if (i + 1 < errs.size()) r.time_lost += errs[i + 1].t - errs[i].t;
     }
   }
   r.evaluated = errs.size() - start;
@@ -124,8 +129,9 @@ void print_eval(std::ostream& out, const EvalResult& r) {
                 "heading_rmse_deg: %.3f\nmax_position_error_m: %.4f\nmax_heading_error_deg: %.3f\n"
                 "time_lost_s: %.3f\nrows_lost: %zu\n",
                 r.rows, r.matched, r.converged ? "yes" : "no", r.rows_to_converge,
-                r.time_to_converge_s, r.evaluated, r.position_rmse_m, r.heading_rmse_rad * kDeg,
-                r.max_position_error_m, r.max_heading_error_rad * kDeg, r.time_lost_s, r.rows_lost);
+                to_seconds(r.time_to_converge), r.evaluated, r.position_rmse_m,
+                r.heading_rmse_rad * kDeg, r.max_position_error_m, r.max_heading_error_rad * kDeg,
+                to_seconds(r.time_lost), r.rows_lost);
   out << buf;
 }
 

@@ -28,21 +28,21 @@ inline logs::Log drive_log(const SyntheticGrid& g) {
   mcl::Rng rng(3);
   const Pose2 odom_frame{10, -4, 1.0};
   Pose2 p{2.0 + 1.0, -1.0 + 1.0, 0.0};
-  double t = 0;
+  TimePoint t{};
   for (int i = 0; i < 60; ++i) {
     if (i % 15 == 0 && i > 0) {
       for (int k = 0; k < 5; ++k) {  // turn left 90 degrees in place
         p.theta = wrap_angle(p.theta + std::numbers::pi / 10);
-        t += 0.2;
+        t += std::chrono::milliseconds(200);
         log.odometry.push_back({t, odom_frame.compose(p), 0, 0});
       }
     }
     p.x += 0.2 * std::cos(p.theta);
     p.y += 0.2 * std::sin(p.theta);
-    t += 0.2;
+    t += std::chrono::milliseconds(200);
     log.odometry.push_back({t, odom_frame.compose(p), 0.2, 0});
     logs::ScanRecord s;
-    s.t = t;
+    s.stamp = t;
     s.angle_min_rad = -std::numbers::pi;
     s.angle_increment_rad = std::numbers::pi / 180;
     s.ranges = mcl::testing::simulate_scan(g, p, {}, 360, s.angle_min_rad, s.angle_increment_rad,

@@ -65,11 +65,11 @@ struct LineParser {
 
 bool coarse(std::string_view s) { return s.find_first_of("eE") != std::string_view::npos; }
 
-double carmen_time(const LineParser& p, std::size_t ipc, std::size_t logger) {
+TimePoint carmen_time(const LineParser& p, std::size_t ipc, std::size_t logger) {
   const double t = p.num(ipc, "ipc_timestamp");
   if (logger < p.f->size() && coarse((*p.f)[ipc]) && !coarse((*p.f)[logger]))
-    return p.num(logger, "logger_timestamp");
-  return t;
+    return time_at(p.num(logger, "logger_timestamp"));
+  return time_at(t);
 }
 
 std::vector<float> read_ranges(const LineParser& p, std::size_t first, std::size_t n,
@@ -105,7 +105,7 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
       o.pose = {p.num(1, "x"), p.num(2, "y"), wrap_angle(p.num(3, "theta"))};
       o.v_mps = p.num(4, "tv");
       o.w_radps = p.num(5, "rv");
-      o.t = carmen_time(p, 7, 9);
+      o.stamp = carmen_time(p, 7, 9);
       log.odometry.push_back(o);
     } else if (type == "FLASER" || type == "RLASER") {
       // FLASER n r1..rn x y theta odom_x odom_y odom_theta ipc_timestamp host logger_timestamp
@@ -118,7 +118,7 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
       s.reference = Pose2{p.num(b, "x"), p.num(b + 1, "y"), wrap_angle(p.num(b + 2, "theta"))};
       s.odometry = Pose2{p.num(b + 3, "odom_x"), p.num(b + 4, "odom_y"),
                          wrap_angle(p.num(b + 5, "odom_theta"))};
-      s.t = carmen_time(p, b + 6, b + 8);
+      s.stamp = carmen_time(p, b + 6, b + 8);
       const double fov = std::numbers::pi;
       s.angle_min_rad = -fov / 2;
       s.angle_increment_rad = n % 2 == 0 ? fov / double(std::max<std::size_t>(n, 1))
@@ -147,7 +147,7 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
                         wrap_angle(p.num(b + 5, "robot_theta"))};
       s.reference = robot;
       s.odometry = robot;
-      s.t = carmen_time(p, b + 11, b + 13);
+      s.stamp = carmen_time(p, b + 11, b + 13);
       log.scans.push_back(std::move(s));
     } else {
       ++log.skipped_lines;  // PARAM, NEFF, SYNC, TRUEPOS and anything else
@@ -177,14 +177,14 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
     const std::string_view type = f[0];
     if (type == "ODOM") {
       p.need(7);
-      log.odometry.push_back({p.num(1, "t"),
+      log.odometry.push_back({time_at(p.num(1, "t")),
                               {p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))},
                               p.num(5, "v"),
                               p.num(6, "w")});
     } else if (type == "SCAN") {
       p.need(5);
       ScanRecord s;
-      s.t = p.num(1, "t");
+      s.stamp = time_at(p.num(1, "t"));
       s.angle_min_rad = p.num(2, "angle_min");
       s.angle_increment_rad = p.num(3, "angle_increment");
       const std::size_t n = p.count(4, "n");
@@ -193,15 +193,15 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
       log.scans.push_back(std::move(s));
     } else if (type == "REF") {
       p.need(5);
-      const double t = p.num(1, "t");
-      if (log.scans.empty() || log.scans.back().t != t)
+      const TimePoint t = time_at(p.num(1, "t"));
+      if (log.scans.empty() || log.scans.back().stamp != t)
         p.error("REF must follow the SCAN with the same timestamp");
       log.scans.back().reference =
           Pose2{p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))};
     } else if (type == "HAZARD") {
       p.need(10);
       HazardRecord h;
-      h.t = p.num(1, "t");
+      h.stamp = time_at(p.num(1, "t"));
       h.bump_left = p.flag(2, "bump_left");
       h.bump_right = p.flag(3, "bump_right");
       h.wheel_drop_left = p.flag(4, "wheel_drop_left");
@@ -214,7 +214,7 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
     } else if (type == "EST") {
       p.need(10);
       EstimateRecord e;
-      e.t = p.num(1, "t");
+      e.stamp = time_at(p.num(1, "t"));
       e.pose = {p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))};
       e.var_x = p.num(5, "var_x");
       e.cov_xy = p.num(6, "cov_xy");
@@ -230,64 +230,110 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
   return log;
 }
 
+LogWriter::LogWriter(std::ostream& out) : out_(out) { out_ << "floorcast-log 1\n"; }
+
+void LogWriter::write(const OdometryRecord& o) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "ODOM %.6f %.6f %.6f %.6f %.4f %.4f\n", to_seconds(o.stamp),
+                o.pose.x, o.pose.y, o.pose.theta, o.v_mps, o.w_radps);
+  out_ << buf;
+}
+
+void LogWriter::write(const ScanRecord& s) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "SCAN %.6f %.9f %.9f %zu", to_seconds(s.stamp), s.angle_min_rad,
+                s.angle_increment_rad, s.ranges.size());
+  out_ << buf;
+  for (float r : s.ranges) {
+    std::snprintf(buf, sizeof buf, " %.4f", double(r));
+    out_ << buf;
+  }
+  out_ << "\n";
+  if (s.reference) {
+    std::snprintf(buf, sizeof buf, "REF %.6f %.6f %.6f %.6f\n", to_seconds(s.stamp), s.reference->x,
+                  s.reference->y, s.reference->theta);
+    out_ << buf;
+  }
+}
+
+void LogWriter::write(const HazardRecord& h) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "HAZARD %.6f %d %d %d %d %d %d %d %d\n", to_seconds(h.stamp),
+                h.bump_left, h.bump_right, h.wheel_drop_left, h.wheel_drop_right, h.cliff_left,
+                h.cliff_front_left, h.cliff_front_right, h.cliff_right);
+  out_ << buf;
+}
+
+void LogWriter::write(const EstimateRecord& e) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "EST %.6f %.6f %.6f %.6f %.9g %.9g %.9g %.9g %.6f\n",
+                to_seconds(e.stamp), e.pose.x, e.pose.y, e.pose.theta, e.var_x, e.cov_xy, e.var_y,
+                e.var_theta, e.lost);
+  out_ << buf;
+}
+
+void LogWriter::check(std::string_view name) const {
+  if (!out_) fail(name, ": writing the log failed");
+}
+
+struct LogFileWriter::Impl {
+  AtomicFile file;
+  std::ofstream out;
+  LogWriter writer;
+  explicit Impl(const std::filesystem::path& path)
+      : file(path), out(open(file.temp_path())), writer(out) {}
+  static std::ofstream open(const std::filesystem::path& p) {
+    std::ofstream f(p, std::ios::binary | std::ios::trunc);
+    if (!f) fail(p.string(), ": cannot open for writing");
+    return f;
+  }
+};
+
+LogFileWriter::LogFileWriter(const std::filesystem::path& path)
+    : impl_(std::make_unique<Impl>(path)), writer_(&impl_->writer) {}
+
+LogFileWriter::~LogFileWriter() = default;
+
+void LogFileWriter::commit() {
+  impl_->out.flush();
+  impl_->writer.check(impl_->file.target().string());
+  impl_->out.close();
+  if (!impl_->out) fail(impl_->file.target().string(), ": closing the log failed");
+  impl_->file.commit();
+}
+
 void write_floorcast_log(std::ostream& out, const Log& log) {
   // Records are written in time order, as the runtime records them.
   struct Item {
-    double t;
+    TimePoint t;
     int kind;
     std::size_t i;
   };
   std::vector<Item> items;
-  for (std::size_t i = 0; i < log.odometry.size(); ++i) items.push_back({log.odometry[i].t, 0, i});
-  for (std::size_t i = 0; i < log.scans.size(); ++i) items.push_back({log.scans[i].t, 1, i});
-  for (std::size_t i = 0; i < log.hazards.size(); ++i) items.push_back({log.hazards[i].t, 2, i});
+  items.reserve(log.odometry.size() + log.scans.size() + log.hazards.size() + log.estimates.size());
+  for (std::size_t i = 0; i < log.odometry.size(); ++i)
+    items.push_back({log.odometry[i].stamp, 0, i});
+  for (std::size_t i = 0; i < log.scans.size(); ++i) items.push_back({log.scans[i].stamp, 1, i});
+  for (std::size_t i = 0; i < log.hazards.size(); ++i)
+    items.push_back({log.hazards[i].stamp, 2, i});
   for (std::size_t i = 0; i < log.estimates.size(); ++i)
-    items.push_back({log.estimates[i].t, 3, i});
+    items.push_back({log.estimates[i].stamp, 3, i});
   std::stable_sort(items.begin(), items.end(),
                    [](const Item& a, const Item& b) { return a.t < b.t; });
-  out << "floorcast-log 1\n";
-  char buf[256];
+  LogWriter w(out);
   for (const Item& it : items) {
     switch (it.kind) {
-      case 0: {
-        const auto& o = log.odometry[it.i];
-        std::snprintf(buf, sizeof buf, "ODOM %.6f %.6f %.6f %.6f %.4f %.4f\n", o.t, o.pose.x,
-                      o.pose.y, o.pose.theta, o.v_mps, o.w_radps);
-        out << buf;
+      case 0:
+        w.write(log.odometry[it.i]);
         break;
-      }
-      case 1: {
-        const auto& s = log.scans[it.i];
-        std::snprintf(buf, sizeof buf, "SCAN %.6f %.9f %.9f %zu", s.t, s.angle_min_rad,
-                      s.angle_increment_rad, s.ranges.size());
-        out << buf;
-        for (float r : s.ranges) {
-          std::snprintf(buf, sizeof buf, " %.4f", double(r));
-          out << buf;
-        }
-        out << "\n";
-        if (s.reference) {
-          std::snprintf(buf, sizeof buf, "REF %.6f %.6f %.6f %.6f\n", s.t, s.reference->x,
-                        s.reference->y, s.reference->theta);
-          out << buf;
-        }
+      case 1:
+        w.write(log.scans[it.i]);
         break;
-      }
-      case 2: {
-        const auto& h = log.hazards[it.i];
-        std::snprintf(buf, sizeof buf, "HAZARD %.6f %d %d %d %d %d %d %d %d\n", h.t, h.bump_left,
-                      h.bump_right, h.wheel_drop_left, h.wheel_drop_right, h.cliff_left,
-                      h.cliff_front_left, h.cliff_front_right, h.cliff_right);
-        out << buf;
+      case 2:
+        w.write(log.hazards[it.i]);
         break;
-      }
-      default: {
-        const auto& e = log.estimates[it.i];
-        std::snprintf(buf, sizeof buf, "EST %.6f %.6f %.6f %.6f %.9g %.9g %.9g %.9g %.6f\n", e.t,
-                      e.pose.x, e.pose.y, e.pose.theta, e.var_x, e.cov_xy, e.var_y, e.var_theta,
-                      e.lost);
-        out << buf;
-      }
+      default:
+        w.write(log.estimates[it.i]);
     }
   }
 }
@@ -335,15 +381,16 @@ Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m) 
   return read_carmen(in, path.string(), carmen_no_return_m);
 }
 
-Pose2 odometry_at(const std::vector<OdometryRecord>& odo, double t) {
+Pose2 odometry_at(const std::vector<OdometryRecord>& odo, TimePoint t) {
   if (odo.empty()) fail("odometry_at: the log has no odometry");
-  if (t <= odo.front().t) return odo.front().pose;
-  if (t >= odo.back().t) return odo.back().pose;
-  const auto it = std::upper_bound(odo.begin(), odo.end(), t,
-                                   [](double v, const OdometryRecord& o) { return v < o.t; });
+  if (t <= odo.front().stamp) return odo.front().pose;
+  if (t >= odo.back().stamp) return odo.back().pose;
+  const auto it = std::upper_bound(
+      odo.begin(), odo.end(), t, [](TimePoint v, const OdometryRecord& o) { return v < o.stamp; });
   const OdometryRecord& b = *it;
   const OdometryRecord& a = *(it - 1);
-  const double s = b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0;
+  const double s =
+      b.stamp > a.stamp ? to_seconds(t - a.stamp) / to_seconds(b.stamp - a.stamp) : 0.0;
   return {a.pose.x + s * (b.pose.x - a.pose.x), a.pose.y + s * (b.pose.y - a.pose.y),
           wrap_angle(a.pose.theta + s * angle_diff(b.pose.theta, a.pose.theta))};
 }

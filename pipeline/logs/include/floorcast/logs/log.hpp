@@ -5,24 +5,28 @@
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "floorcast/core/pose.hpp"
+#include "floorcast/core/time.hpp"
 
 namespace floorcast::logs {
 
+// Every record's stamp is the log's own time stamp (seconds since the log's epoch, to the
+// nanosecond) on the robot's time line (floorcast/core/time.hpp).
 struct OdometryRecord {
-  double t = 0.0;  // seconds
-  Pose2 pose;      // odometry frame, metres and radians
+  TimePoint stamp;
+  Pose2 pose;  // odometry frame, metres and radians
   double v_mps = 0.0;
   double w_radps = 0.0;
 };
 
 struct ScanRecord {
-  double t = 0.0;
+  TimePoint stamp;
   // Bearing of reading i: angle_min_rad + i * angle_increment_rad, LIDAR frame, counter-clockwise.
   double angle_min_rad = 0.0;
   double angle_increment_rad = 0.0;
@@ -32,7 +36,7 @@ struct ScanRecord {
 };
 
 struct HazardRecord {
-  double t = 0.0;
+  TimePoint stamp;
   bool bump_left = false, bump_right = false;
   bool wheel_drop_left = false, wheel_drop_right = false;
   bool cliff_left = false, cliff_front_left = false, cliff_front_right = false, cliff_right = false;
@@ -40,7 +44,7 @@ struct HazardRecord {
 };
 
 struct EstimateRecord {
-  double t = 0.0;
+  TimePoint stamp;
   Pose2 pose;                                              // map frame
   double var_x = 0, cov_xy = 0, var_y = 0, var_theta = 0;  // m^2, m^2, m^2, rad^2
   double lost = 0.0;                                       // the filter's health, 0..1
@@ -66,6 +70,45 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m = 81
 
 // floorcast's own format (docs/log-format.md).
 Log read_floorcast_log(std::istream& in, std::string_view name);
+
+// Writes floorcast's format record by record, as a run produces them, so that recording needs
+// no log in memory: the header on construction, then one line per call. Callers write records
+// in time order (the format's rule; the reader does not sort). Nothing is buffered beyond the
+// stream's own buffer.
+class LogWriter {
+ public:
+  explicit LogWriter(std::ostream& out);
+  void write(const OdometryRecord& o);
+  void write(const ScanRecord& s);  // SCAN, and REF when the scan has a reference pose
+  void write(const HazardRecord& h);
+  void write(const EstimateRecord& e);
+  // Throws when the stream has failed (disk full, closed pipe), naming `name`.
+  void check(std::string_view name) const;
+
+ private:
+  std::ostream& out_;
+};
+
+// A LogWriter into a file that appears only when the run is committed: the records go to a
+// temporary file beside `path` (DESIGN.md "Writes are atomic"); commit() flushes, fsyncs and
+// renames it over `path`. Without commit() (an exception, a crash) `path` is left as it was.
+class LogFileWriter {
+ public:
+  explicit LogFileWriter(const std::filesystem::path& path);
+  ~LogFileWriter();
+  LogFileWriter(const LogFileWriter&) = delete;
+  LogFileWriter& operator=(const LogFileWriter&) = delete;
+  LogWriter& records() { return *writer_; }
+  void commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  LogWriter* writer_ = nullptr;
+};
+
+// A whole log in memory, its records merged into time order (stable: at equal stamps odometry,
+// then scans, hazards, estimates).
 void write_floorcast_log(std::ostream& out, const Log& log);
 void write_floorcast_log_file(const std::filesystem::path& path, const Log& log);  // atomically
 
@@ -75,6 +118,6 @@ Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m =
 
 // The odometry pose at time t, linearly interpolated (heading along the shorter arc) between
 // the records around t; clamped to the first/last record. Throws when there is none.
-Pose2 odometry_at(const std::vector<OdometryRecord>& odometry, double t);
+Pose2 odometry_at(const std::vector<OdometryRecord>& odometry, TimePoint t);
 
 }  // namespace floorcast::logs

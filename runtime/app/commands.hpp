@@ -1,0 +1,15 @@
+#pragma once
+// The subcommands of `floorcast`, one file each (<name>_command.cpp). A command registers its
+// options and a callback that does the work through the libraries and prints the result;
+// errors are thrown (floorcast::Error) and reported by run_cli. A new subcommand is a new
+// file, its line here and its line in cli.cpp.
+#include <CLI/CLI.hpp>
+
+namespace floorcast::app {
+
+void add_replay_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
+void add_calibrate_sensor_command(CLI::App& app);
+void add_verify_bundle_command(CLI::App& app);
+
+}  // namespace floorcast::app

@@ -1,0 +1,63 @@
+// `floorcast eval`: a track against a reference (another track.csv, or a log's reference poses).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "commands.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/logs/log.hpp"
+#include "floorcast/logs/track.hpp"
+#include "floorcast/replay/replay.hpp"
+
+namespace floorcast::app {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct EvalArgs {
+  std::string track, reference;
+  logs::EvalOptions options;
+  double max_dt_s = to_seconds(logs::EvalOptions{}.max_dt);
+  double converged_heading_deg = logs::EvalOptions{}.converged_heading_rad / kDeg;
+};
+
+void run_eval(EvalArgs a) {
+  a.options.max_dt = seconds(a.max_dt_s);
+  a.options.converged_heading_rad = a.converged_heading_deg * kDeg;
+  const auto track = logs::read_track_file(a.track);
+  const std::string& r = a.reference;
+  const bool csv = r.size() >= 4 && r.substr(r.size() - 4) == ".csv";
+  const auto ref = csv ? logs::read_track_file(r) : replay::reference_track(logs::read_log_file(r));
+  if (ref.empty()) fail("eval: ", r, " has no reference poses");
+  logs::print_eval(std::cout, logs::evaluate_track(track, ref, a.options));
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("eval", "compare track.csv with a reference");
+  auto a = std::make_shared<EvalArgs>();
+  logs::EvalOptions& eo = a->options;
+  cmd->add_option("track", a->track, "track.csv")->required();
+  cmd->add_option("--reference", a->reference, "reference: track.csv or a log with reference poses")
+      ->required();
+  cmd->add_option("--max-dt", a->max_dt_s, "match rows within this time (s)")
+      ->capture_default_str();
+  cmd->add_option("--converged-position", eo.converged_position_m,
+                  "convergence: position error below (m)")
+      ->capture_default_str();
+  cmd->add_option("--converged-heading", a->converged_heading_deg,
+                  "convergence: heading error below (deg)")
+      ->capture_default_str();
+  cmd->add_option("--converged-hold", eo.converged_hold,
+                  "convergence: for this many consecutive rows")
+      ->capture_default_str();
+  cmd->add_option("--lost-position", eo.lost_position_m,
+                  "after convergence, lost when error above (m)")
+      ->capture_default_str();
+  cmd->callback([a] { run_eval(*a); });
+}
+
+}  // namespace floorcast::app

@@ -1,0 +1,105 @@
+// `floorcast replay`: a log through the robot loop (runtime/robot over runtime/replay's
+// log-backed sources), the track written to track.csv.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "commands.hpp"
+#include "config_options.hpp"
+#include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/bundle/bundle.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/core/parse.hpp"
+#include "floorcast/logs/log.hpp"
+#include "floorcast/logs/track.hpp"
+#include "floorcast/replay/replay.hpp"
+
+namespace floorcast::app {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct ReplayArgs {
+  ConfigOptions config;
+  std::string rays, log, out, initial, bundle;
+  std::string sigma = "0.1,0.1,3", odometry = "log", odometry_noise = "0.02,0.002,0.01,0.001";
+  bool global = false;
+  std::uint64_t odometry_seed = 7;
+  std::size_t first_scan = 0, max_scans = 0;
+};
+
+void run_replay(const ReplayArgs& a) {
+  replay::ReplayOptions o;
+  o.config = a.config.build();
+  if (a.config.print) {
+    std::cout << mcl::config_to_yaml(o.config);
+    return;
+  }
+  if (a.rays.empty() || a.log.empty() || a.out.empty())
+    fail("replay: --rays, --log and --out are required");
+  o.global = a.global;
+  if (!a.initial.empty()) o.initial = parse_pose(a.initial, "--initial");
+  const auto s = parse_number_list(a.sigma, "--initial-sigma", 3, 3);
+  o.initial_sigma = {s[0], s[1], s[2] * kDeg};
+  o.odometry =
+      a.odometry == "reference" ? replay::OdometrySource::Reference : replay::OdometrySource::Log;
+  const auto n = parse_number_list(a.odometry_noise, "--odometry-noise", 4, 4);
+  o.odometry_noise.alpha1 = n[0];
+  o.odometry_noise.alpha2 = n[1];
+  o.odometry_noise.alpha3 = n[2];
+  o.odometry_noise.alpha4 = n[3];
+  o.odometry_seed = a.odometry_seed;
+  o.first_scan = a.first_scan;
+  o.max_scans = a.max_scans;
+  std::filesystem::path table_path = a.rays;
+  if (!a.bundle.empty()) {
+    // The runtime refuses a bundle whose files don't match its manifest: the structure
+    // always, and the SHA-256 of the table it is about to map.
+    bundle::verify_bundle(a.bundle, bundle::Depth::Structure);
+    bundle::verify_listed_file(a.bundle, bundle::read_manifest(a.bundle), a.rays);
+    table_path = std::filesystem::path(a.bundle) / a.rays;
+  }
+  const auto table = RayTable::open(table_path);
+  const auto log = logs::read_log_file(a.log);
+  const auto res = replay::replay_log(log, replay::view_of(table), o);
+  logs::write_track_file(a.out, res.track);
+  std::fprintf(stderr, "floorcast replay: %zu scans, %zu updates, %.1f us per update -> %s\n",
+               res.track.size(), res.updates, res.mean_update_us, a.out.c_str());
+}
+
+}  // namespace
+
+void add_replay_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("replay", "run a log through the filter and write track.csv");
+  auto a = std::make_shared<ReplayArgs>();
+  add_config_options(*cmd, a->config);
+  cmd->add_option("--rays", a->rays,
+                  "ray table (rays.h5); with --bundle, a path inside the bundle");
+  cmd->add_option("--bundle", a->bundle,
+                  "deployed bundle: verify it (docs/deployment.md) and the table's SHA-256 first");
+  cmd->add_option("--log", a->log, "CARMEN or floorcast log (.gz accepted)");
+  cmd->add_option("--out", a->out, "track.csv to write (t,x,y,theta per scan)");
+  auto* initial = cmd->add_option("--initial", a->initial, "initial pose x,y,theta (m, m, rad)");
+  cmd->add_flag("--global", a->global, "global localization (uniform over free cells)")
+      ->excludes(initial);
+  cmd->add_option("--initial-sigma", a->sigma, "initial standard deviations x,y,theta (m, m, deg)")
+      ->capture_default_str();
+  cmd->add_option("--odometry", a->odometry,
+                  "log | reference (reference increments + motion noise)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"log", "reference"}));
+  cmd->add_option("--odometry-noise", a->odometry_noise, "alpha1..4 for --odometry reference")
+      ->capture_default_str();
+  cmd->add_option("--odometry-seed", a->odometry_seed, "seed of the synthetic odometry noise")
+      ->capture_default_str();
+  cmd->add_option("--first-scan", a->first_scan, "first scan to replay")->capture_default_str();
+  cmd->add_option("--max-scans", a->max_scans, "replay at most this many scans (0: all)")
+      ->capture_default_str();
+  cmd->callback([a] { run_replay(*a); });
+}
+
+}  // namespace floorcast::app

@@ -1,0 +1,11 @@
+# floorcast::robot: the robot's main loop over the seams (io's Clock, ScanSource, BaseSource,
+# DriveSink; Localizer, EstimateSink), and MclLocalizer, the Localizer over the particle filter.
+# The loop itself sees only the seams; `floorcast replay` feeds it log-backed sources.
+add_library(floorcast_robot STATIC src/loop.cpp src/mcl_localizer.cpp)
+add_library(floorcast::robot ALIAS floorcast_robot)
+target_include_directories(floorcast_robot PUBLIC include)
+target_link_libraries(floorcast_robot PUBLIC floorcast::io floorcast::mcl Eigen3::Eigen)
+floorcast_warnings(floorcast_robot)
+
+floorcast_test(robot_test SOURCES src/loop_test.cpp src/mcl_localizer_test.cpp
+  LIBS floorcast::robot floorcast::io_testing floorcast::mcl_testing)
