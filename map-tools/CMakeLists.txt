@@ -1,13 +1,22 @@
-# map-tools: a library (tests link it) and a thin CLI11 main. OpenCV and CGAL are PRIVATE;
-# CGAL lives in exactly two translation units (src/cgal_*.cpp) because it compiles slowly.
+# map-tools: a library (tests link it; the command line is floorcast::maptools::run_cli, one file
+# per subcommand) and a main that only forwards. OpenCV, CGAL, CLI11 and the log reader are
+# PRIVATE; CGAL lives in exactly two translation units (src/cgal_*.cpp) because it compiles slowly.
+# build_plan_grid runs one step per file (src/plan_grid/, listed in plan_grid.hpp).
+set(MAPTOOLS_PLAN_GRID_STEPS
+  src/plan_grid/decode.cpp src/plan_grid/threshold.cpp src/plan_grid/specks.cpp
+  src/plan_grid/crop.cpp src/plan_grid/boundary.cpp src/plan_grid/gaps.cpp
+  src/plan_grid/flood.cpp src/plan_grid/openings.cpp src/plan_grid/leak.cpp
+  src/plan_grid/grow.cpp src/plan_grid/resample.cpp src/plan_grid/preview.cpp)
 add_library(floorcast_maptools STATIC
-  src/raster.cpp src/plan_grid.cpp src/polyline_csv.cpp src/rings.cpp src/navmesh_build.cpp
-  src/jobs.cpp src/cgal_polygons.cpp src/cgal_triangulate.cpp)
+  src/plan_grid.cpp ${MAPTOOLS_PLAN_GRID_STEPS} src/polyline_csv.cpp src/rings.cpp
+  src/navmesh_build.cpp src/jobs.cpp src/cgal_polygons.cpp src/cgal_triangulate.cpp
+  src/cli.cpp src/grid_command.cpp src/polygons_command.cpp src/fit_command.cpp
+  src/info_command.cpp src/from_log_command.cpp)
 add_library(floorcast::maptools ALIAS floorcast_maptools)
 target_include_directories(floorcast_maptools PUBLIC include)
 target_link_libraries(floorcast_maptools
   PUBLIC floorcast::core floorcast::artifacts floorcast::manifest
-  PRIVATE floorcast::rosmap floorcast::opencv CGAL::CGAL)
+  PRIVATE floorcast::rosmap floorcast::logs floorcast::opencv CGAL::CGAL CLI11::CLI11)
 floorcast_warnings(floorcast_maptools)
 if(FLOORCAST_SANITIZE)
   # CGAL's arrangement iterators downcast list nodes in a way UBSan's vptr check reports
@@ -16,20 +25,19 @@ if(FLOORCAST_SANITIZE)
                               PROPERTIES COMPILE_OPTIONS "-fno-sanitize=vptr")
 endif()
 
-set(MAPTOOLS_CLI_SOURCES src/main.cpp src/grid_command.cpp src/polygons_command.cpp
-    src/info_command.cpp)
-add_executable(map-tools ${MAPTOOLS_CLI_SOURCES})
-# `map-tools from-log` (the MCL engineer's subcommand) joins when its file exists.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/from_log_command.cpp)
-  target_sources(map-tools PRIVATE src/from_log_command.cpp)
-  target_compile_definitions(map-tools PRIVATE FLOORCAST_HAVE_FROM_LOG)
-endif()
-target_link_libraries(map-tools PRIVATE floorcast::maptools floorcast::artifacts CLI11::CLI11)
+add_executable(map-tools src/main.cpp)
+target_link_libraries(map-tools PRIVATE floorcast::maptools)
 floorcast_warnings(map-tools)
 
 floorcast_test(maptools_test
-  SOURCES src/plan_grid_test.cpp src/polyline_csv_test.cpp src/rings_test.cpp
-          src/navmesh_build_test.cpp src/jobs_test.cpp src/floorplans_test.cpp
+  SOURCES src/plan_grid_test.cpp
+          src/plan_grid/decode_test.cpp src/plan_grid/pooling_test.cpp
+          src/plan_grid/specks_test.cpp src/plan_grid/crop_test.cpp src/plan_grid/boundary_test.cpp
+          src/plan_grid/gaps_test.cpp src/plan_grid/flood_test.cpp src/plan_grid/openings_test.cpp
+          src/plan_grid/leak_test.cpp src/plan_grid/grow_test.cpp src/plan_grid/resample_test.cpp
+          src/plan_grid/preview_test.cpp
+          src/polyline_csv_test.cpp src/rings_test.cpp src/navmesh_build_test.cpp
+          src/jobs_test.cpp src/cli_test.cpp src/floorplans_test.cpp
   LIBS floorcast::maptools floorcast::rosmap floorcast::opencv yaml-cpp)
 target_include_directories(maptools_test PRIVATE src)
 target_compile_definitions(maptools_test PRIVATE

@@ -12,7 +12,7 @@
 #include "floorcast/maptools/navmesh_build.hpp"
 #include "floorcast/maptools/plan_grid.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 // A synthetic floor: outer wall, a grid of rooms with doorways, anti-aliased 1 px strokes.
@@ -91,6 +91,6 @@ void BM_PolygonsNavMesh(benchmark::State& state) {
 BENCHMARK(BM_PolygonsNavMesh)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::maptools
 
 BENCHMARK_MAIN();

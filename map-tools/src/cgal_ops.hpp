@@ -8,7 +8,7 @@
 
 #include "floorcast/artifacts/navmesh.hpp"
 
-namespace floorcast::cgal {
+namespace floorcast::maptools::cgal {
 
 struct FreeSpace {
   std::vector<PolygonWithHoles> drawn;  // outer minus the union of the obstacles
@@ -40,4 +40,4 @@ struct Triangulation {
 // (CGAL manual, 2D Triangulations, "Triangulating a Polygonal Domain").
 Triangulation triangulate(const std::vector<PolygonWithHoles>& polygons);
 
-}  // namespace floorcast::cgal
+}  // namespace floorcast::maptools::cgal

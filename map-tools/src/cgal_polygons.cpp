@@ -12,7 +12,7 @@
 #include "cgal_ops.hpp"
 #include "floorcast/core/error.hpp"
 
-namespace floorcast::cgal {
+namespace floorcast::maptools::cgal {
 namespace {
 
 using K = CGAL::Exact_predicates_exact_constructions_kernel;
@@ -130,4 +130,4 @@ FreeSpace build_free_space(const std::optional<Ring>& outer, const std::vector<R
   return out;
 }
 
-}  // namespace floorcast::cgal
+}  // namespace floorcast::maptools::cgal

@@ -8,7 +8,7 @@
 
 #include "cgal_ops.hpp"
 
-namespace floorcast::cgal {
+namespace floorcast::maptools::cgal {
 namespace {
 
 struct FaceInfo {
@@ -105,4 +105,4 @@ Triangulation triangulate(const std::vector<PolygonWithHoles>& polygons) {
   return out;
 }
 
-}  // namespace floorcast::cgal
+}  // namespace floorcast::maptools::cgal

@@ -1,20 +1,29 @@
 #pragma once
-// Small parsers shared by the subcommands: "x,y" points and building/module selection.
-#include <optional>
+// Internal: the one option form of map-tools that is not a plain number list (those parse with
+// floorcast/core/parse.hpp): "x,y" lengths, each part with an optional unit ("1.5m,300cm").
 #include <string>
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/geometry.hpp"
 #include "floorcast/core/units.hpp"
+#include "floorcast/manifest/building.hpp"
 
-namespace floorcast::cli {
+namespace floorcast::maptools::cli {
 
 // "x,y" in metres (each part may carry a unit: "1.5m,300cm").
-inline Vec2 parse_point(const std::string& text, const std::string& what) {
+inline Vec2 parse_length_point(const std::string& text, const std::string& what) {
   const auto comma = text.find(',');
   if (comma == std::string::npos) fail(what, ": '", text, "' is not a point: expected x,y");
   return {parse_length_m(text.substr(0, comma), what),
           parse_length_m(text.substr(comma + 1), what)};
 }
 
-}  // namespace floorcast::cli
+// CSV units for --units: mm, cm or m (floorcast::unit_scale_m names the option on error).
+inline LengthUnit length_unit(const std::string& text, const std::string& what) {
+  const double scale = unit_scale_m(text, what);
+  return scale == 0.001  ? LengthUnit::Millimetre
+         : scale == 0.01 ? LengthUnit::Centimetre
+                         : LengthUnit::Metre;
+}
+
+}  // namespace floorcast::maptools::cli

@@ -1,16 +1,16 @@
 #pragma once
-// One file per map-tools subcommand, each adding itself to the app. The bodies parse options and
-// call the library (floorcast/maptools/jobs.hpp); no logic lives here.
+// Internal: one file per map-tools subcommand, each adding itself to the app (src/cli.cpp). The
+// bodies parse options and call the library (floorcast/maptools/jobs.hpp); no logic lives here.
+// Summaries go to `out`.
 #include <CLI/CLI.hpp>
+#include <ostream>
 
-namespace floorcast {
+namespace floorcast::maptools {
 
-void add_grid_command(CLI::App& app);
-void add_polygons_command(CLI::App& app);
-void add_fit_command(CLI::App& app);
-void add_info_command(CLI::App& app);
-#ifdef FLOORCAST_HAVE_FROM_LOG
-void add_from_log_command(CLI::App& app);  // map-tools/src/from_log_command.cpp (MCL)
-#endif
+void add_grid_command(CLI::App& app, std::ostream& out);      // grid_command.cpp
+void add_polygons_command(CLI::App& app, std::ostream& out);  // polygons_command.cpp
+void add_fit_command(CLI::App& app, std::ostream& out);       // fit_command.cpp
+void add_info_command(CLI::App& app, std::ostream& out);      // info_command.cpp
+void add_from_log_command(CLI::App& app, std::ostream& out);  // from_log_command.cpp
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

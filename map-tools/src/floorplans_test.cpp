@@ -12,7 +12,7 @@
 #include "floorcast/rosmap/image_header.hpp"
 #include "floorcast/testing/testing.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 TEST(Floorplans, GridAndPolygonsMatchTheGroundTruth) {
@@ -67,4 +67,4 @@ TEST(Floorplans, GridAndPolygonsMatchTheGroundTruth) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -1,4 +1,4 @@
-#include <iostream>
+// `map-tools grid`: a CAD print (or a ROS map) -> grid.h5 and its companions.
 #include <memory>
 
 #include "cli_util.hpp"
@@ -6,7 +6,7 @@
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/maptools/jobs.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 struct GridArgs {
@@ -21,7 +21,7 @@ struct GridArgs {
 
 }  // namespace
 
-void add_grid_command(CLI::App& app) {
+void add_grid_command(CLI::App& app, std::ostream& out) {
   auto* cmd = app.add_subcommand(
       "grid",
       "CAD print (PNG/BMP/PGM) or ROS map -> DIR/grid.h5, grid.pgm, grid.yaml, preview.png");
@@ -46,7 +46,7 @@ void add_grid_command(CLI::App& app) {
   cmd->add_flag("--no-crop", a->no_crop, "keep the whole image (origin at its lower-left corner)");
   cmd->add_option("--from-ros", a->from_ros, "import a ROS map_server YAML instead of a print");
   cmd->add_flag("--ignore-yaw", a->ignore_yaw, "with --from-ros: take the image axes as map axes");
-  cmd->callback([a, cmd] {
+  cmd->callback([a, cmd, &out] {
     GridJob job;
     job.out_dir = a->out;
     if (!a->building.empty()) {
@@ -73,23 +73,19 @@ void add_grid_command(CLI::App& app) {
     if (cmd->count("--threshold")) o.ink_threshold = a->threshold;
     if (!a->speck.empty()) o.speck_size_m = parse_length_m(a->speck, "--speck");
     if (!a->gap_close.empty()) o.gap_close_m = parse_length_m(a->gap_close, "--gap-close");
-    if (!a->origin.empty()) o.origin_m = cli::parse_point(a->origin, "--origin");
+    if (!a->origin.empty()) o.origin_m = cli::parse_length_point(a->origin, "--origin");
     if (!a->seeds.empty()) {
       o.seeds.clear();
-      for (const auto& s : a->seeds) o.seeds.push_back(cli::parse_point(s, "--seed"));
+      for (const auto& s : a->seeds) o.seeds.push_back(cli::parse_length_point(s, "--seed"));
     }
     if (!a->boundary.empty()) {
-      const double scale = unit_scale_m(a->units, "--units");
-      const LengthUnit u = scale == 0.001  ? LengthUnit::Millimetre
-                           : scale == 0.01 ? LengthUnit::Centimetre
-                                           : LengthUnit::Metre;
-      o.boundary = read_ring_csv(a->boundary, u);
+      o.boundary = read_ring_csv(a->boundary, cli::length_unit(a->units, "--units"));
     }
     if (!a->close_openings.empty())
       o.close_openings_m = parse_length_m(a->close_openings, "--close-openings");
     if (a->no_crop) o.crop = false;
-    std::cout << run_grid_job(job) << std::endl;
+    out << run_grid_job(job) << std::endl;
   });
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -1,17 +1,17 @@
-#include <iostream>
+// `map-tools info`: validate and describe any artifact.
 #include <memory>
 
 #include "commands.hpp"
 #include "floorcast/artifacts/info.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 
-void add_info_command(CLI::App& app) {
+void add_info_command(CLI::App& app, std::ostream& out) {
   auto* cmd = app.add_subcommand(
       "info", "Validate an artifact (grid.h5, rays.h5, navmesh.h5) and print its metadata");
   auto file = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "artifact file")->required();
-  cmd->callback([file] { std::cout << describe_artifact(*file) << std::flush; });
+  cmd->callback([file, &out] { out << describe_artifact(*file) << std::flush; });
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

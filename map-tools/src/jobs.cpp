@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <sstream>
 
 #include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/artifacts/occupancy_grid.hpp"
@@ -9,10 +10,12 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/sha256.hpp"
 #include "floorcast/core/version.hpp"
+#include "floorcast/logs/log.hpp"
+#include "floorcast/logs/render.hpp"
 #include "floorcast/maptools/polyline_csv.hpp"
 #include "floorcast/rosmap/ros_map.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -65,6 +68,16 @@ NavMeshOptions navmesh_options(const Building& b, const ModuleSpec& m) {
   return o;
 }
 
+void write_grid_outputs(const std::filesystem::path& dir, const OccupancyGrid& grid,
+                        const GridProvenance& provenance, const std::vector<Vec2>& seeds,
+                        const std::vector<ClosedOpening>& closed) {
+  make_out_dir(dir);
+  write_grid_file(dir / "grid.h5", grid, provenance);
+  write_ros_map(grid, dir / "grid.pgm", dir / "grid.yaml");
+  write_file_atomically(dir / "preview.png",
+                        render_grid_preview(grid, seeds, std::nullopt, closed));
+}
+
 std::string run_grid_job(const GridJob& job) {
   const auto t0 = Clock::now();
   make_out_dir(job.out_dir);
@@ -108,10 +121,7 @@ std::string run_grid_job(const GridJob& job) {
                     " px (crop ", r.crop_width, "x", r.crop_height, " at ", r.crop_x, ",", r.crop_y,
                     ", ", r.specks_removed, " specks removed)");
   }
-  write_grid_file(job.out_dir / "grid.h5", grid, prov);
-  write_ros_map(grid, job.out_dir / "grid.pgm", job.out_dir / "grid.yaml");
-  write_file_atomically(job.out_dir / "preview.png",
-                        render_grid_preview(grid, seeds, std::nullopt, closed));
+  write_grid_outputs(job.out_dir, grid, prov, seeds, closed);
   const GridGeometry& g = grid.geometry();
   const double free = 100.0 * double(grid.count(Cell::Free)) / double(g.cell_count());
   std::string closures;
@@ -158,6 +168,30 @@ std::string run_polygons_job(const PolygonsJob& job) {
                  " s -> ", job.out_dir.string());
 }
 
+std::string run_from_log_job(const FromLogJob& job) {
+  logs::RenderOptions o;
+  o.resolution_m = job.resolution_m;
+  o.max_range_m = job.max_range_m;
+  o.margin_m = job.margin_m;
+  o.occupied_ratio = job.occupied_ratio;
+  o.mount = job.mount;
+  const logs::Log log = logs::read_log_file(job.log, o.max_range_m);
+  const logs::RenderedGrid r = logs::render_scans(log, o);
+  const OccupancyGrid grid(r.geometry, r.cells);
+  GridProvenance prov;
+  prov.source = job.log.string();
+  prov.source_sha256 = sha256_file(job.log);
+  prov.generator = std::string("map-tools from-log ") + kVersion;
+  prov.module = job.module;
+  write_grid_outputs(job.out_dir, grid, prov);
+  std::ostringstream line;  // default stream precision: the line reads as it always has
+  line << "from-log: " << r.scans_used << " scans, " << r.beams_used << " beams -> "
+       << grid.geometry().rows() << " x " << grid.geometry().cols() << " cells at "
+       << grid.geometry().resolution_m() << " m (" << grid.count(Cell::Free) << " free, "
+       << grid.count(Cell::Occupied) << " occupied) -> " << (job.out_dir / "grid.h5").string();
+  return line.str();
+}
+
 std::string run_fit_job(const std::filesystem::path& walls, LengthUnit units, bool units_explicit,
                         const FitOptions& fit, const std::filesystem::path& out) {
   fit.validate();
@@ -175,4 +209,4 @@ std::string run_fit_job(const std::filesystem::path& walls, LengthUnit units, bo
                  " polylines, ", before, " -> ", after, " nodes -> ", out.string());
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -16,7 +16,7 @@
 #include "floorcast/rosmap/ros_map.hpp"
 #include "floorcast/testing/testing.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 using floorcast::testing::TempDir;
@@ -172,4 +172,4 @@ TEST(MapToolsCli, BadInputExitsNonZeroAndWritesNothing) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -8,7 +8,7 @@
 #include "cgal_ops.hpp"
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 // Crossing-number test (Jordan curve); points on the boundary may go either way.
@@ -250,4 +250,4 @@ std::string render_navmesh_preview(const NavMesh& mesh, const OccupancyGrid* gri
   return std::string(buf.begin(), buf.end());
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -6,7 +6,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 Polyline ring(const std::string& id, std::vector<Vec2> pts) { return {id, std::move(pts), {}, {}}; }
@@ -121,4 +121,4 @@ TEST(NavMeshBuild, AgreementWithAGridDetectsAnOffset) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -8,9 +8,9 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
-#include "raster.hpp"
+#include "plan_grid/steps.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 using floorcast::testing::TempDir;
@@ -270,7 +270,7 @@ TEST(PlanGrid, DecodesOneBitBmpRgbaAnd16Bit) {
   const OccupancyGrid reference = build_plan_grid(p.save(dir), o).grid;
 
   floorcast::testing::write_text(dir / "plan.bmp", one_bit_bmp(p.img));
-  const cv::Mat dark = read_darkness(dir / "plan.bmp");
+  const cv::Mat dark = plan_grid::read_darkness(dir / "plan.bmp").mat;
   EXPECT_EQ(dark.at<std::uint8_t>(5, 50), 255);
   EXPECT_EQ(dark.at<std::uint8_t>(40, 50), 0);
   EXPECT_EQ(build_plan_grid(dir / "plan.bmp", o).grid, reference);
@@ -328,50 +328,6 @@ TEST(PlanGrid, BadInputIsRefusedNamingFileAndPoint) {
   expect_error(path, o, "finer");
 }
 
-}  // namespace
-}  // namespace floorcast
-
-namespace floorcast {
-namespace {
-
-TEST(ResampleGrid, OccupiedBeatsUnknownBeatsFreeAndEdgesAreWalls) {
-  OccupancyGrid g(GridGeometry(4, 5, 0.05, {1.0, 2.0}), Cell::Free);
-  g.set({0, 0}, Cell::Occupied);
-  g.set({0, 1}, Cell::Unknown);  // same coarse cell as (0, 0): occupied wins
-  g.set({2, 2}, Cell::Unknown);
-  const OccupancyGrid c = resample_grid(g, 0.1);
-  ASSERT_EQ(c.geometry().rows(), 2);
-  ASSERT_EQ(c.geometry().cols(), 3);  // 5 cells of 5 cm -> 3 of 10 cm, the last half outside
-  EXPECT_EQ(c.geometry().origin_m(), (Vec2{1.0, 2.0}));
-  EXPECT_EQ(c.at({0, 0}), Cell::Occupied);
-  EXPECT_EQ(c.at({0, 1}), Cell::Free);
-  EXPECT_EQ(c.at({1, 1}), Cell::Unknown);
-  EXPECT_EQ(c.at({1, 0}), Cell::Free);
-  EXPECT_EQ(c.at({0, 2}), Cell::Occupied);  // reaches past the grid
-  EXPECT_THROW(resample_grid(g, 0.01), Error);
-}
-
-TEST(GridPreview, IsAPngOfTheGridMagnified) {
-  OccupancyGrid g(GridGeometry(10, 20, 0.05), Cell::Free);
-  g.set({0, 0}, Cell::Occupied);
-  g.set({9, 19}, Cell::Unknown);
-  const std::string png = render_grid_preview(g, {{0.5, 0.25}}, Leak{{0.2, 0.2}, 0.1, {0.0, 0.2}});
-  const cv::Mat img = cv::imdecode(
-      cv::Mat(1, int(png.size()), CV_8UC1, const_cast<char*>(png.data())), cv::IMREAD_COLOR);
-  ASSERT_FALSE(img.empty());
-  const int s = img.cols / 20;
-  EXPECT_EQ(img.rows, 10 * s);
-  EXPECT_GT(s, 1);
-  EXPECT_EQ(img.at<cv::Vec3b>(img.rows - 1, 0), cv::Vec3b(60, 60, 60));     // occupied, bottom-left
-  EXPECT_EQ(img.at<cv::Vec3b>(0, img.cols - 1), cv::Vec3b(170, 150, 150));  // unknown, top-right
-}
-
-}  // namespace
-}  // namespace floorcast
-
-namespace floorcast {
-namespace {
-
 TEST(PlanGrid, OuterOpeningsClosedInteriorDoorwaysKept) {
   TempDir dir;
   cv::Mat img(320, 620, CV_8UC1, cv::Scalar(255));
@@ -428,4 +384,4 @@ TEST(PlanGrid, OuterOpeningsClosedInteriorDoorwaysKept) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -9,7 +9,7 @@
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/core/units.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 std::string_view trim(std::string_view s) {
@@ -204,4 +204,4 @@ std::string format_polyline_csv(const std::vector<Polyline>& polylines) {
   return out;
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

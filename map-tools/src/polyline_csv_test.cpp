@@ -4,7 +4,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 void expect_error(const std::string& text, const std::string& needle, const std::string& unit = "m",
@@ -57,4 +57,4 @@ TEST(PolylineCsv, BadFieldsNameFileLineAndField) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -6,7 +6,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 
 void FitOptions::validate() const {
   if (!std::isfinite(spacing_m) || spacing_m <= 0) fail("--spacing ", spacing_m, " must be > 0");
@@ -216,4 +216,4 @@ NamedRing fit_ring(const Polyline& pl, const FitOptions& opt, const std::string&
   return {pl.id, line, std::move(fitted)};
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

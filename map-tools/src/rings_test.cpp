@@ -7,7 +7,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 namespace {
 
 double distance_to_ring(Vec2 p, const Ring& r) {
@@ -85,4 +85,4 @@ TEST(Rings, RefusesWhatCannotBeRepaired) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -7,7 +7,11 @@
 
 namespace floorcast {
 
-cv::Mat decode_image_checked(const std::string& bytes, const std::string& name) {
+struct DecodedImage::Pixels {
+  cv::Mat mat;
+};
+
+DecodedImage decode_image_checked(const std::string& bytes, const std::string& name) {
   const ImageHeader header = probe_image_header(bytes, name);
   cv::Mat img;
   try {
@@ -21,7 +25,17 @@ cv::Mat decode_image_checked(const std::string& bytes, const std::string& name) 
   if (img.cols != header.width || img.rows != header.height)
     fail(name, ": decoded ", img.cols, " x ", img.rows, " pixels, the header said ", header.width,
          " x ", header.height);
-  return img;
+  if (img.depth() != CV_8U && img.depth() != CV_16U)
+    fail(name, ": unsupported sample type: expected 8 or 16 bit");
+  DecodedImage out;
+  out.width_ = img.cols;
+  out.height_ = img.rows;
+  out.channels_ = img.channels();
+  out.bytes_per_sample_ = int(img.elemSize1());
+  out.row_bytes_ = img.step[0];
+  out.data_ = img.data;
+  out.pixels_ = std::make_shared<DecodedImage::Pixels>(DecodedImage::Pixels{std::move(img)});
+  return out;
 }
 
 }  // namespace floorcast

@@ -120,10 +120,13 @@ RosMap load_ros_map_image(const RosMapMetadata& meta) {
   const std::string name = meta.image.string();
   meta.validate(name);
   const std::string bytes = read_file(meta.image, std::size_t{1} << 30);
-  cv::Mat img = decode_image_checked(bytes, name);
+  DecodedImage decoded = decode_image_checked(bytes, name);
+  // A view of the decoder's buffer (decode_image_checked returns 8 or 16 bit samples only).
+  cv::Mat img(decoded.height(), decoded.width(),
+              CV_MAKETYPE(decoded.bytes_per_sample() == 2 ? CV_16U : CV_8U, decoded.channels()),
+              decoded.row(0), decoded.row_bytes());
   if (img.depth() == CV_16U)
     img.convertTo(img, CV_8U, 1.0 / 256.0);  // keep the high byte, as SDL_image
-  if (img.depth() != CV_8U) fail(name, ": unsupported sample type (expected 8 or 16 bit)");
 
   const int channels = img.channels();
   // Colour channels averaged; the alpha channel (2 and 4 channel images) is not a colour.

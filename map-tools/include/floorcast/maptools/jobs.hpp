@@ -5,11 +5,13 @@
 #include <optional>
 #include <string>
 
+#include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/core/pose.hpp"
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/maptools/navmesh_build.hpp"
 #include "floorcast/maptools/plan_grid.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 
 // A ring from a CSV (the first polyline of the file), in metres.
 Ring read_ring_csv(const std::filesystem::path& path, LengthUnit unit);
@@ -30,10 +32,32 @@ struct GridJob {
   std::filesystem::path out_dir;
 };
 
-// Writes DIR/grid.h5, DIR/grid.pgm + DIR/grid.yaml (ROS trinary) and DIR/preview.png, and
-// returns the summary line. On a leak it writes only DIR/preview.png (showing the leak) and
-// throws, naming the opening's location and width.
+// The outputs of every grid-making command (grid, from-log), each written atomically: DIR/grid.h5,
+// DIR/grid.pgm + DIR/grid.yaml (ROS trinary) and DIR/preview.png (seeds green, closed openings
+// magenta). DIR is created when missing.
+void write_grid_outputs(const std::filesystem::path& dir, const OccupancyGrid& grid,
+                        const GridProvenance& provenance, const std::vector<Vec2>& seeds = {},
+                        const std::vector<ClosedOpening>& closed = {});
+
+// Writes write_grid_outputs' files and returns the summary line. On a leak it writes only
+// DIR/preview.png (showing the leak) and throws, naming the opening's location and width.
 std::string run_grid_job(const GridJob& job);
+
+// `map-tools from-log`: a laser log's scans rendered at its reference poses
+// (floorcast::logs::render_scans, docs/log-format.md) into a grid.
+struct FromLogJob {
+  std::filesystem::path log;  // CARMEN or floorcast log with reference poses (.gz accepted)
+  double resolution_m = 0.05;
+  double max_range_m = 81.83;    // readings at or beyond this are no-returns
+  double margin_m = 0.5;         // unknown border around the scanned area
+  double occupied_ratio = 0.25;  // occupied when hits >= ratio * (hits + pass-throughs)
+  Pose2 mount;                   // LIDAR pose on the robot (m, m, rad)
+  int module = -1;
+  std::filesystem::path out_dir;
+};
+
+// Writes write_grid_outputs' files (no seeds) and returns the summary line.
+std::string run_from_log_job(const FromLogJob& job);
 
 struct PolygonsJob {
   std::filesystem::path walls;
@@ -52,4 +76,4 @@ std::string run_polygons_job(const PolygonsJob& job);
 std::string run_fit_job(const std::filesystem::path& walls, LengthUnit units, bool units_explicit,
                         const FitOptions& fit, const std::filesystem::path& out);
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -10,7 +10,7 @@
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/maptools/rings.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 
 struct NavMeshOptions {
   FitOptions fit;
@@ -50,4 +50,4 @@ Agreement compare_free_space(const OccupancyGrid& grid, const std::vector<Polygo
 // space filled light green, the triangles in dark green, the portals red. PNG bytes.
 std::string render_navmesh_preview(const NavMesh& mesh, const OccupancyGrid* grid);
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

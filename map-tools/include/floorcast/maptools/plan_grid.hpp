@@ -23,7 +23,7 @@
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 
 struct PlanGridOptions {
   double pixel_size_m = 0.01;    // metres per pixel of the print
@@ -84,4 +84,4 @@ std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec
                                 const std::optional<Leak>& leak,
                                 const std::vector<ClosedOpening>& closed = {});
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -15,7 +15,7 @@
 
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 
 struct Polyline {
   std::string id;
@@ -40,4 +40,4 @@ PolylineCsv read_polyline_csv(const std::filesystem::path& path, std::string_vie
 // Writes polylines in keyed form (polyline,x,y) with metres: what `map-tools fit` outputs.
 std::string format_polyline_csv(const std::vector<Polyline>& polylines);
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools

@@ -11,7 +11,7 @@
 #include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/maptools/polyline_csv.hpp"
 
-namespace floorcast {
+namespace floorcast::maptools {
 
 struct FitOptions {
   double spacing_m = 0.1;     // largest node spacing on a fitted arc
@@ -50,4 +50,4 @@ std::optional<SelfIntersection> find_self_intersection(const Ring& r);
 // polyline's id and line.
 NamedRing fit_ring(const Polyline& pl, const FitOptions& opt, const std::string& source);
 
-}  // namespace floorcast
+}  // namespace floorcast::maptools
