@@ -8,7 +8,7 @@ target_link_libraries(floorcast_rosmap PUBLIC floorcast::core floorcast::artifac
 floorcast_warnings(floorcast_rosmap)
 
 floorcast_test(rosmap_test
-  SOURCES src/image_header_test.cpp src/ros_map_test.cpp
+  SOURCES src/image_header_test.cpp src/image_decode_test.cpp src/ros_map_test.cpp
   LIBS floorcast::rosmap floorcast::opencv)
 target_compile_definitions(rosmap_test PRIVATE
   FLOORCAST_ROSMAP_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
