@@ -84,12 +84,13 @@ TEST(MclLocalizer, LocalizesFromIrregularScans) {
   loc.filter().init_gaussian({3.2, 1.0, 0.45}, Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal());
   mcl::Rng rng(11);
   Estimate e;
+  const casters::GridDdaCaster dda = mcl::testing::exact_caster(g, 12.0);
   for (int k = 0; k < 10; ++k) {
     io::Scan s;
     s.stamp = time_at(0.2 * k);
     for (int i = 0; i < 360; ++i) {
       const double b = -std::numbers::pi + (i + rng.uniform(-0.4, 0.4)) * std::numbers::pi / 180;
-      const double r = mcl::testing::cast_exact(g, truth.position(), truth.theta + b, 12.0);
+      const double r = dda.range_m(truth.position(), truth.theta + b);
       s.push(float(b), r < 12.0 ? float(r + 0.01 * rng.normal()) : 0.0f);
     }
     e = loc.update({0, 0, 0}, s);
