@@ -2,6 +2,7 @@
 # odometry from the encoder counts, and the driver (stream, safety, watchdog, reconnect).
 # Links core and io only (DESIGN.md "Seams").
 add_library(floorcast_roomba STATIC
+  src/driver.cpp
   src/oi.cpp
   src/odometry.cpp
 )

@@ -1,0 +1,164 @@
+#pragma once
+// The Roomba driver: opens the port through a factory, brings the OI to Safe (or Full) mode,
+// confirms the mode from packet 35, streams the runtime's packets (Stream 148; Query List 149
+// when the stream does not come), and turns them into io::BaseState; drive() becomes Drive
+// Direct wheel speeds within the model's and the configured limits.
+//
+// It runs its I/O on its own thread. The robot loop (issue 12) calls poll() and drive(), which
+// only take a mutex for a copy, so the loop never blocks on the serial line; and the safety
+// reactions below need a reader that keeps up with the 15 ms sensor frames whatever the loop
+// is doing (a slow scan match, a stuck caller, an exception unwinding through it).
+//
+// Safety belongs here, not to the callers:
+// - a bump, wheel drop or cliff in a frame sends Drive Direct 0 0 before the frame's values are
+//   published, whatever was asked; motion resumes when the hazard is gone and the caller still
+//   asks for it;
+// - the motors are stopped on every way out: the destructor (so an exception unwinding through
+//   the owner), SIGINT/SIGTERM once install_signal_stop() was called, the watchdog (no drive()
+//   for `watchdog`), a silent stream (`stream_timeout`) and a closed port;
+// - a drop to Passive mode by the Roomba itself (cliff, wheel drop, charger) is reported and
+//   Safe is re-entered only when request_safe() asks for it.
+// A dead or vanished port (StreamClosedError, or no frame for `stream_timeout`) is closed and
+// reopened through the factory with doubling back-off, re-initialised, and every step reported.
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "floorcast/io/base.hpp"
+#include "floorcast/io/byte_stream.hpp"
+#include "floorcast/io/clock.hpp"
+#include "floorcast/roomba/odometry.hpp"
+#include "floorcast/roomba/oi.hpp"
+
+namespace floorcast::roomba {
+
+struct DriverConfig {
+  Mode mode = Mode::safe;            // safe or full (Full disables the Roomba's own cliff stop)
+  WheelGeometry wheels;              // docs/hardware.md, per model
+  double max_wheel_speed_mps = 0.5;  // <= 0.5 (OI limit)
+  double max_turn_rate_radps = 4.0;  // curvature limit of drive(): |omega|
+  double max_accel_mps2 = 1.0;       // per wheel, speeding up and slowing down
+  Duration watchdog = seconds(0.5);  // no drive() for this long: stop
+  Duration stream_timeout = seconds(0.2);  // no sensor frame for this long: port dead
+  Duration init_timeout = seconds(1.0);    // Start .. mode confirmed in packet 35
+  Duration reconnect_min = seconds(0.1);   // back-off, doubling up to reconnect_max
+  Duration reconnect_max = seconds(2.0);
+  double low_battery_v = 13.0;  // below this, a silent OI is reported as a low battery
+  void validate() const;
+};
+
+struct DriverEvent {
+  enum class Kind {
+    opening,         // trying the port
+    open_failed,     // the factory threw (detail: why)
+    initialising,    // Start, mode, Stream sent
+    mode_confirmed,  // packet 35 shows the wanted mode: driving allowed
+    query_fallback,  // no stream frames; polling with Query List 149
+    no_answer,       // the port is open but the OI does not answer
+    low_battery,     // ... and the battery was low when it last answered (or is now)
+    passive_drop,    // the Roomba left Safe/Full by itself
+    hazard_stop,     // bump / wheel drop / cliff: wheels stopped
+    hazard_cleared,
+    watchdog_stop,  // no drive() for `watchdog`
+    stream_silent,  // no frame for `stream_timeout`
+    port_closed,    // StreamClosedError (detail: why)
+    signal_stop,    // SIGINT/SIGTERM seen
+    shut_down,      // destructor: motors stopped, OI left in Passive
+  };
+  TimePoint t;
+  Kind kind;
+  std::string detail;
+};
+const char* to_string(DriverEvent::Kind k);
+
+// Opens the port afresh (same path, or a udev symlink that follows the device); throws
+// floorcast::Error when it cannot.
+using StreamFactory = std::function<std::unique_ptr<io::ByteStream>()>;
+
+class Driver final : public io::BaseSource, public io::DriveSink {
+ public:
+  Driver(DriverConfig config, StreamFactory open, const io::Clock& clock,
+         std::function<void(const DriverEvent&)> on_event = {});
+  ~Driver() override;  // stops the motors, leaves the OI in Passive, joins the thread
+  Driver(const Driver&) = delete;
+  Driver& operator=(const Driver&) = delete;
+
+  io::BaseState poll() override;
+  void drive(const io::DriveCommand& command) override;
+
+  // After a passive_drop: send Safe (or Full) again and wait for packet 35 to confirm it.
+  void request_safe();
+  // Song 140 + Play 141 on song slot 0.
+  void beep(std::span<const Note> notes);
+  // True once the mode is confirmed and no passive drop is pending: drive() moves the wheels.
+  bool ready() const;
+  // Waits (real time, on a condition variable) until ready() or the timeout.
+  bool wait_ready(std::chrono::milliseconds timeout);
+  std::vector<DriverEvent> events() const;
+  StreamParser::Stats stream_stats() const;
+
+ private:
+  enum class Phase { disconnected, awaiting_mode, ready, passive, halted };
+  void run();
+  void connect(TimePoint now);
+  void service(TimePoint now);
+  void on_sensors(const Sensors& s, TimePoint now);
+  void update_wheels(TimePoint now, bool force_zero);
+  void send(const std::vector<std::uint8_t>& bytes);
+  void drop_port(TimePoint now, DriverEvent::Kind kind, const std::string& detail);
+  void report(TimePoint t, DriverEvent::Kind kind, std::string detail = {});
+  void begin_init(TimePoint now);
+
+  const DriverConfig config_;
+  const StreamFactory open_;
+  const io::Clock& clock_;
+  const std::function<void(const DriverEvent&)> on_event_;
+
+  // Shared with callers, under mutex_.
+  mutable std::mutex mutex_;
+  std::condition_variable ready_cv_;
+  io::BaseState state_;
+  io::DriveCommand target_;
+  TimePoint last_command_{};
+  bool safe_requested_ = false;
+  std::vector<Note> song_;
+  std::vector<DriverEvent> events_;
+  Phase phase_ = Phase::disconnected;
+  StreamParser::Stats stats_;
+
+  // The I/O thread's own.
+  std::unique_ptr<io::ByteStream> stream_;
+  StreamParser parser_;
+  WheelOdometry odometry_;
+  double out_right_ = 0, out_left_ = 0;  // wheel speeds sent last, m/s
+  TimePoint last_wheel_update_{};
+  TimePoint last_frame_{};
+  TimePoint init_deadline_{};
+  TimePoint next_attempt_{};
+  Duration backoff_;
+  bool polling_ = false;  // Query List fallback
+  std::vector<std::uint8_t> query_buf_;
+  TimePoint query_sent_{};
+  bool hazard_ = false, watchdog_fired_ = false, low_battery_reported_ = false;
+  double last_voltage_v_ = 0, last_fraction_ = 0;
+  std::atomic<bool> quit_{false};
+  std::thread thread_;
+};
+
+// SIGINT/SIGTERM: install_signal_stop() installs a handler that only sets a lock-free atomic
+// flag (async-signal-safe). Every Driver's I/O thread checks it each few milliseconds and
+// stops the motors for good (signal_stop event); a main polls signal_stop_requested() to end
+// its loop and destroy the driver.
+// "bump left, cliff right": the hazards that are set, for events and the status command.
+std::string hazard_text(const io::Hazards& h);
+
+void install_signal_stop();
+bool signal_stop_requested();
+
+}  // namespace floorcast::roomba
