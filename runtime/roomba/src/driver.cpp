@@ -389,14 +389,14 @@ void Driver::on_sensors(const Sensors& s, TimePoint t) {
   }
   const bool wanted = s.mode == config_.mode;
   if (phase == Phase::awaiting_mode && wanted) {
+    backoff_ = config_.reconnect_min;
+    report(t, DriverEvent::Kind::mode_confirmed, to_string(s.mode));  // reported before ready()
     {
       std::lock_guard lock(mutex_);
       phase_ = Phase::ready;
       last_command_ = t;  // the watchdog counts from now, not from before the connection
     }
     ready_cv_.notify_all();
-    backoff_ = config_.reconnect_min;
-    report(t, DriverEvent::Kind::mode_confirmed, to_string(s.mode));
   } else if (phase == Phase::ready && !wanted) {
     {
       std::lock_guard lock(mutex_);
