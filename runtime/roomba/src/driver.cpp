@@ -118,6 +118,11 @@ io::BaseState Driver::poll() {
   return state_;
 }
 
+Sensors Driver::sensors() const {
+  std::lock_guard lock(mutex_);
+  return sensors_;
+}
+
 void Driver::drive(const io::DriveCommand& command) {
   std::lock_guard lock(mutex_);
   target_ = command;
@@ -385,6 +390,7 @@ void Driver::on_sensors(const Sensors& s, TimePoint t) {
   {
     std::lock_guard lock(mutex_);
     state_ = st;
+    sensors_ = s;
     phase = phase_;
   }
   const bool wanted = s.mode == config_.mode;

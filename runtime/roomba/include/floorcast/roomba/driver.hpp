@@ -90,6 +90,8 @@ class Driver final : public io::BaseSource, public io::DriveSink {
   Driver& operator=(const Driver&) = delete;
 
   io::BaseState poll() override;
+  // The raw values of the newest frame (encoder counts, millivolts), for the status command.
+  Sensors sensors() const;
   void drive(const io::DriveCommand& command) override;
 
   // After a passive_drop: send Safe (or Full) again and wait for packet 35 to confirm it.
@@ -124,6 +126,7 @@ class Driver final : public io::BaseSource, public io::DriveSink {
   mutable std::mutex mutex_;
   std::condition_variable ready_cv_;
   io::BaseState state_;
+  Sensors sensors_;
   io::DriveCommand target_;
   TimePoint last_command_{};
   bool safe_requested_ = false;
