@@ -12,3 +12,7 @@ target_link_libraries(floorcast_roomba PUBLIC floorcast::core floorcast::io)
 floorcast_warnings(floorcast_roomba)
 
 floorcast_test(roomba_oi_test SOURCES src/oi_test.cpp LIBS floorcast::roomba)
+
+floorcast_fuzzer(oi_stream_fuzz SOURCES fuzz/oi_stream_fuzz.cpp LIBS floorcast::roomba
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+floorcast_benchmark(roomba_bench SOURCES src/oi_stream_bench.cpp LIBS floorcast::roomba)
