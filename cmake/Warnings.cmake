@@ -6,5 +6,5 @@ function(floorcast_warnings target)
     -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
     -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough -Wmisleading-indentation
     # g++ only; clang (make fuzz) refuses unknown warning options.
-    $<$<CXX_COMPILER_ID:GNU>:-Wduplicated-cond -Wlogical-op -Wno-error=maybe-uninitialized>)
+    "$<$<CXX_COMPILER_ID:GNU>:-Wduplicated-cond;-Wlogical-op;-Wno-error=maybe-uninitialized>")
 endfunction()
