@@ -23,8 +23,6 @@ int to_mmps(double mps) { return int(std::lround(std::clamp(mps, -0.5, 0.5) * 10
 
 }  // namespace
 
-std::string hazard_text(const io::Hazards& h);
-
 void install_signal_stop() {
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;

@@ -38,6 +38,7 @@ void PtyServer::run() {
   std::vector<std::uint8_t> out;
   while (!quit_) {
     const TimePoint now = clock_.now();
+    bool dead;
     {
       std::lock_guard lock(mutex_);
       if (dead_ && now >= revive_at_) {
@@ -45,8 +46,9 @@ void PtyServer::run() {
         if (!link_.empty()) pty_->link(link_);
         dead_ = false;
       }
+      dead = dead_;
     }
-    if (dead_) {
+    if (dead) {
       io::sleep_until(clock_, now + kSlice);
       continue;
     }
