@@ -56,6 +56,13 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
+template <class P>
+bool eventually(P pred) {
+  const auto end = std::chrono::steady_clock::now() + 500ms;
+  while (!pred() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(1ms);
+  return pred();
+}
+
 struct RoombaCommand : ::testing::Test {
   io::SteadyClock clock;
   std::filesystem::path dir = std::filesystem::temp_directory_path() /
@@ -91,8 +98,10 @@ TEST_F(RoombaCommand, StatusPrintsModeBatteryHazardsAndEncoders) {
   EXPECT_NE(out.find("cliffs: left no, front left no, front right no, right no"),
             std::string::npos);
   EXPECT_NE(out.find("encoders: left 0, right 0"), std::string::npos) << out;
-  // It left the OI in Passive.
-  EXPECT_EQ(sim->with_device([](OiDevice& d) { return d.mode(); }), roomba::Mode::passive);
+  // It left the OI in Passive (the simulator reads the last bytes within a few ms of the exit).
+  EXPECT_TRUE(eventually([&] {
+    return sim->with_device([](OiDevice& d) { return d.mode(); }) == roomba::Mode::passive;
+  }));
 }
 
 TEST_F(RoombaCommand, DriveStraightForAWhileThenStops) {

@@ -237,7 +237,8 @@ void Driver::begin_init(TimePoint now) {
   // opcode bytes as that command's data (the appendices' "no connection on the next run").
   send(encode_start());
   send(encode_start());
-  send(config_.mode == Mode::full ? encode_full() : encode_safe());
+  // After a passive drop the driver stays passive across a reconnect: Safe only when asked.
+  if (!stay_passive_) send(config_.mode == Mode::full ? encode_full() : encode_safe());
   send(encode_drive_direct(0, 0));
   send(encode_stream(kRuntimePackets));
   parser_.expect_payload_length(
@@ -246,7 +247,7 @@ void Driver::begin_init(TimePoint now) {
   last_frame_ = now;
   {
     std::lock_guard lock(mutex_);
-    phase_ = Phase::awaiting_mode;
+    phase_ = stay_passive_ ? Phase::passive : Phase::awaiting_mode;
   }
   report(now, DriverEvent::Kind::initialising,
          str_cat("Start, ", to_string(config_.mode), ", Stream of ", kRuntimePackets.size(),
@@ -316,6 +317,7 @@ void Driver::service(TimePoint now) {
     send(encode_play(0));
   }
   if (want_safe && phase == Phase::passive) {
+    stay_passive_ = false;
     send(config_.mode == Mode::full ? encode_full() : encode_safe());
     init_deadline_ = t + config_.init_timeout;
     std::lock_guard lock(mutex_);
@@ -407,6 +409,7 @@ void Driver::on_sensors(const Sensors& s, TimePoint t) {
       phase_ = Phase::passive;
     }
     out_left_ = out_right_ = 0;
+    stay_passive_ = true;
     report(t, DriverEvent::Kind::passive_drop,
            str_cat("the Roomba went to ", to_string(s.mode),
                    " mode by itself; request_safe() re-enters ", to_string(config_.mode)));

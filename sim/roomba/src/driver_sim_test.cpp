@@ -185,6 +185,27 @@ TEST_F(Fixture, InjectedPassiveDropIsReported) {
   EXPECT_TRUE(d->wait_ready(1000ms));
 }
 
+TEST_F(Fixture, APassiveDropSurvivesAReconnect) {
+  auto d = start();
+  sim->with_device([](OiDevice& dev) { dev.drop_to_passive(); });
+  EXPECT_TRUE(eventually([&] { return has_event(*d, K::passive_drop); }));
+  sim->kill_port(100ms);
+  EXPECT_TRUE(
+      eventually([&] { return has_event(*d, K::port_closed) || has_event(*d, K::stream_silent); }));
+  EXPECT_TRUE(eventually(
+      [&] {
+        int n = 0;
+        for (const auto& e : d->events()) n += e.kind == K::initialising;
+        return n == 2 && d->poll().valid;
+      },
+      3000ms));
+  std::this_thread::sleep_for(100ms);
+  EXPECT_FALSE(d->ready());
+  EXPECT_EQ(sim->with_device([](OiDevice& dev) { return dev.mode(); }), roomba::Mode::passive);
+  d->request_safe();
+  EXPECT_TRUE(d->wait_ready(1000ms));
+}
+
 TEST_F(Fixture, WatchdogStopsWithin100msOfItsTime) {
   auto d = start();  // watchdog 500 ms
   d->drive({0.2, 0.0});

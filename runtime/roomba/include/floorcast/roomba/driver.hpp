@@ -17,7 +17,8 @@
 //   the owner), SIGINT/SIGTERM once install_signal_stop() was called, the watchdog (no drive()
 //   for `watchdog`), a silent stream (`stream_timeout`) and a closed port;
 // - a drop to Passive mode by the Roomba itself (cliff, wheel drop, charger) is reported and
-//   Safe is re-entered only when request_safe() asks for it.
+//   Safe is re-entered only when request_safe() asks for it (a reconnect in between keeps the
+//   OI in Passive).
 // A dead or vanished port (StreamClosedError, or no frame for `stream_timeout`) is closed and
 // reopened through the factory with doubling back-off, re-initialised, and every step reported.
 #include <atomic>
@@ -149,6 +150,7 @@ class Driver final : public io::BaseSource, public io::DriveSink {
   std::vector<std::uint8_t> query_buf_;
   TimePoint query_sent_{};
   bool hazard_ = false, watchdog_fired_ = false, low_battery_reported_ = false;
+  bool stay_passive_ = false;  // a passive drop not yet answered by request_safe()
   double last_voltage_v_ = 0, last_fraction_ = 0;
   std::atomic<bool> quit_{false};
   std::thread thread_;
