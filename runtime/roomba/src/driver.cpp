@@ -202,6 +202,8 @@ void Driver::run() {
       service(now);
     } catch (const io::StreamClosedError& e) {
       drop_port(clock_.now(), DriverEvent::Kind::port_closed, e.what());
+    } catch (const std::exception& e) {  // nothing may end this thread but quit_
+      drop_port(clock_.now(), DriverEvent::Kind::port_closed, str_cat("driver error: ", e.what()));
     }
   }
 }
@@ -233,10 +235,10 @@ void Driver::begin_init(TimePoint now) {
   query_buf_.clear();
   odometry_.rebase();
   out_left_ = out_right_ = 0;
-  // Start twice: a Roomba that was left mid-command by a previous run swallows the first
-  // opcode bytes as that command's data (the appendices' "no connection on the next run").
-  send(encode_start());
-  send(encode_start());
+  // Start five times: a command a previous run left incomplete (a Drive Direct cut after its
+  // opcode waits for 4 data bytes) takes the first ones as its data; one plausible cause of the
+  // appendices' "no connection on the next run".
+  for (int i = 0; i < 5; ++i) send(encode_start());
   // After a passive drop the driver stays passive across a reconnect: Safe only when asked.
   if (!stay_passive_) send(config_.mode == Mode::full ? encode_full() : encode_safe());
   send(encode_drive_direct(0, 0));
@@ -286,9 +288,13 @@ void Driver::service(TimePoint now) {
     query_buf_.insert(query_buf_.end(), buf.begin(), buf.begin() + std::ptrdiff_t(n));
     const std::size_t want = query_response_size(kRuntimePackets);
     if (query_buf_.size() >= want) {
-      const Sensors s = decode_query_response(kRuntimePackets, std::span(query_buf_).first(want));
+      std::optional<Sensors> s;
+      try {
+        s = decode_query_response(kRuntimePackets, std::span(query_buf_).first(want));
+      } catch (const Error&) {  // misaligned (an OI mode > 3): ask again
+      }
       query_buf_.clear();
-      on_sensors(s, t);
+      if (s) on_sensors(*s, t);
       send(encode_query_list(kRuntimePackets));
       query_sent_ = t;
     } else if (t - query_sent_ > kQueryTimeout) {

@@ -135,11 +135,11 @@ TEST_F(Fixture, TurnRateIsClampedAndCurvatureKept) {
 
 TEST_F(Fixture, BumpStopsTheWheelsWithinOneFrame) {
   auto d = start();
-  for (int i = 0; i < 20; ++i) {
+  // Up to speed first (the ramp takes 0.2 s; longer on a loaded machine).
+  ASSERT_TRUE(eventually([&] {
     d->drive({0.2, 0.0});
-    std::this_thread::sleep_for(10ms);
-  }
-  ASSERT_GT(sim_right(), 0.1);
+    return sim_right() > 0.1;
+  }));
   const auto t = clock.now();
   sim->with_device([](OiDevice& dev) { dev.set_bumps(true, false); });
   for (int i = 0; i < 10; ++i) {  // the caller keeps asking
@@ -224,11 +224,10 @@ TEST_F(Fixture, ExceptionInTheCallerStopsTheMotorsWithin100ms) {
   TimePoint thrown{};
   try {
     auto d = start();
-    for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(eventually([&] {
       d->drive({0.2, 0.0});
-      std::this_thread::sleep_for(10ms);
-    }
-    ASSERT_GT(sim_right(), 0.0);
+      return sim_right() > 0.1;
+    }));
     thrown = clock.now();
     throw std::runtime_error("the caller failed");
   } catch (const std::runtime_error&) {
