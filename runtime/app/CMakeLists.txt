@@ -2,12 +2,14 @@
 # A subcommand is <name>_command.cpp with add_<name>_command(CLI::App&) (commands.hpp).
 add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
-  replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp)
+  replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
+  roomba_command.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
   PUBLIC CLI11::CLI11
-  PRIVATE floorcast::replay floorcast::bundle floorcast::logs floorcast::mcl floorcast::core)
+  PRIVATE floorcast::replay floorcast::bundle floorcast::logs floorcast::mcl floorcast::core
+          floorcast::roomba)
 floorcast_warnings(floorcast_app)
 
 add_executable(floorcast main.cpp)
@@ -18,3 +20,8 @@ floorcast_test(floorcast_cli_test SOURCES floorcast_cli_test.cpp
   LIBS floorcast::replay_testing floorcast::logs floorcast::mcl floorcast::artifacts)
 target_compile_definitions(floorcast_cli_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
 add_dependencies(floorcast_cli_test floorcast)
+
+# `floorcast roomba` against the simulated Roomba on a pty, the process run as a user runs it.
+floorcast_test(roomba_command_test SOURCES roomba_command_test.cpp LIBS floorcast::sim_roomba)
+target_compile_definitions(roomba_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
+add_dependencies(roomba_command_test floorcast)

@@ -18,6 +18,7 @@ int run_cli(int argc, const char* const* argv) {
   add_eval_command(app);
   add_calibrate_sensor_command(app);
   add_verify_bundle_command(app);
+  add_roomba_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,5 +11,6 @@ void add_replay_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_calibrate_sensor_command(CLI::App& app);
 void add_verify_bundle_command(CLI::App& app);
+void add_roomba_command(CLI::App& app);  // floorcast roomba --port P status|drive|beep
 
 }  // namespace floorcast::app
