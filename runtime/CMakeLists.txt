@@ -1,6 +1,7 @@
 # The robot runtime. It links floorcast::core, floorcast::artifacts (HDF5 private to it), Eigen,
 # CLI11 and yaml-cpp: nothing of OpenCV, CGAL or Embree (DESIGN.md "The runtime is lean").
 add_subdirectory(io)
+add_subdirectory(lidar)
 add_subdirectory(mcl)
 add_subdirectory(logs)
 add_subdirectory(replay)

@@ -1,0 +1,84 @@
+// lidar-bridge: reads the RPLIDAR on a serial port and sends each revolution as UDP scan
+// datagrams (docs/formats.md) to the runtime. Thin: options -> floorcast::lidar::run_bridge.
+// Stops the scan and the motor on SIGINT/SIGTERM. Errors: "lidar-bridge: message", exit 1.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <string>
+
+#include "floorcast/core/version.hpp"
+#include "floorcast/lidar/bridge.hpp"
+#include "floorcast/lidar/driver.hpp"
+#include "floorcast/lidar/tty_port.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace fc = floorcast;
+  CLI::App app{"lidar-bridge: RPLIDAR A1 on a serial port -> UDP scan datagrams"};
+  app.set_version_flag("--version", std::string("lidar-bridge ") + fc::kVersion);
+  std::string port, to = "127.0.0.1:5600", bind = "127.0.0.1:0";
+  std::uint64_t count = 0;
+  bool quiet = false;
+  app.add_option("--port", port, "the RPLIDAR's serial port (/dev/rplidar, docs/hardware.md)")
+      ->required();
+  app.add_option("--to", to, "where the runtime listens (address:port)")->capture_default_str();
+  app.add_option("--bind", bind, "the bridge's own address (the receiver's allowed sender)")
+      ->capture_default_str();
+  app.add_option("--count", count, "stop after this many revolutions (0: until SIGINT/SIGTERM)");
+  app.add_flag("--quiet", quiet, "no per-second status line");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    fc::io::SteadyClock clock;
+    fc::lidar::TtyPort tty(port, clock);
+    fc::lidar::DriverOptions dopt;
+    dopt.set_dtr = [&tty](bool on) { tty.set_dtr(on); };
+    dopt.report = [](const std::string& s) {
+      std::fprintf(stderr, "lidar-bridge: %s\n", s.c_str());
+    };
+    fc::lidar::RplidarDriver lidar(tty, clock, dopt);
+    const auto info = lidar.get_info();
+    std::fprintf(stderr,
+                 "lidar-bridge: RPLIDAR model %u firmware %u.%02u hardware %u serial %s%s\n",
+                 unsigned(info.model), unsigned(info.firmware_major), unsigned(info.firmware_minor),
+                 unsigned(info.hardware), info.serial_hex().c_str(),
+                 tty.has_modem_lines() ? "" : " (no modem lines: the motor is not switched)");
+    fc::io::UdpSocket socket(fc::io::UdpEndpoint::parse(bind));
+    fc::lidar::BridgeOptions bopt;
+    bopt.to = fc::io::UdpEndpoint::parse(to);
+    bopt.max_scans = count;
+    fc::TimePoint last_report = clock.now();
+    std::uint64_t since = 0;
+    const auto stats =
+        fc::lidar::run_bridge(lidar, socket, clock, bopt, g_stop, [&](const fc::io::Scan& s) {
+          ++since;
+          if (quiet || clock.now() - last_report < fc::seconds(1.0)) return;
+          std::fprintf(stderr, "lidar-bridge: %llu revolutions/s, %zu beams, sequence %u\n",
+                       static_cast<unsigned long long>(since), s.size(), s.sequence);
+          since = 0;
+          last_report = clock.now();
+        });
+    lidar.stop();
+    std::fprintf(stderr,
+                 "lidar-bridge: sent %llu revolutions in %llu datagrams (%llu not sent) to %s\n",
+                 static_cast<unsigned long long>(stats.scans),
+                 static_cast<unsigned long long>(stats.datagrams),
+                 static_cast<unsigned long long>(stats.unsent), bopt.to.to_string().c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lidar-bridge: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
