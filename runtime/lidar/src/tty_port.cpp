@@ -69,7 +69,9 @@ TtyPort::TtyPort(const std::filesystem::path& path, const io::Clock& clock, unsi
   ::cfmakeraw(&t);
   t.c_cflag |= CLOCAL | CREAD;
   t.c_cflag &= ~tcflag_t(CSTOPB | PARENB | CRTSCTS);
-  t.c_cc[VMIN] = 0;
+  // VMIN 1 with O_NONBLOCK: an empty line reads as EAGAIN, so a read of 0 bytes can only mean
+  // a hang-up (with VMIN 0 Linux returns 0 for both).
+  t.c_cc[VMIN] = 1;
   t.c_cc[VTIME] = 0;
   ::cfsetispeed(&t, speed);
   ::cfsetospeed(&t, speed);
@@ -91,6 +93,9 @@ std::size_t TtyPort::read(std::span<std::uint8_t> into, TimePoint deadline) {
   for (;;) {
     const auto n = ::read(fd_, into.data(), into.size());
     if (n > 0) return std::size_t(n);
+    // Non-blocking and raw: no data is EAGAIN; 0 is end of file, a hung-up terminal (the
+    // pty's master closed, the adapter unplugged).
+    if (n == 0) throw io::StreamClosedError(path_.string() + ": hang-up");
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno != EAGAIN) {
       if (errno == EIO || errno == ENODEV || errno == ENXIO)
@@ -103,8 +108,7 @@ std::size_t TtyPort::read(std::span<std::uint8_t> into, TimePoint deadline) {
     timespec ts{time_t(wait.count() / 1'000'000'000), long(wait.count() % 1'000'000'000)};
     const int r = ::ppoll(&p, 1, &ts, nullptr);
     if (r < 0 && errno != EINTR) fail(path_.string(), ": poll: ", std::strerror(errno));
-    if (r > 0 && (p.revents & (POLLHUP | POLLERR)) && !(p.revents & POLLIN))
-      throw io::StreamClosedError(path_.string() + ": hang-up");
+    if (r > 0 && (p.revents & POLLNVAL)) throw io::StreamClosedError(path_.string() + ": closed");
     if (r == 0) return 0;
   }
 }

@@ -111,32 +111,52 @@ std::optional<Node> decode_node(std::span<const std::uint8_t, kNodeSize> bytes);
 
 // Streaming node decoder: feed it bytes as they come; it calls on_node(const Node&) for each
 // valid node and drops one byte at a time on a broken one until the stream is aligned again.
-// Holds at most four bytes between calls; allocates nothing.
+// After a drop, a candidate node is believed only when the five bytes after it decode as a node
+// too: one misaligned window passes the S/!S, C and angle checks about one time in five, two in
+// a row about one in thirty, so resynchronisation seldom yields a bogus node (whose start flag
+// could cut a revolution). Holds at most nine bytes between calls; allocates nothing.
 class NodeParser {
  public:
   template <class OnNode>
   void feed(std::span<const std::uint8_t> bytes, OnNode&& on_node) {
     for (const std::uint8_t b : bytes) {
       pending_[count_++] = b;
-      if (count_ < kNodeSize) continue;
-      if (const auto node = decode_node(pending_)) {
-        ++nodes_;
-        count_ = 0;
-        on_node(*node);
-      } else {
-        ++dropped_bytes_;
-        for (std::size_t i = 1; i < kNodeSize; ++i) pending_[i - 1] = pending_[i];
-        count_ = kNodeSize - 1;
+      while (true) {
+        const std::size_t need = resyncing_ ? 2 * kNodeSize : kNodeSize;
+        if (count_ < need) break;
+        const auto node =
+            decode_node(std::span<const std::uint8_t, kNodeSize>(pending_.data(), kNodeSize));
+        const bool confirmed =
+            node && (!resyncing_ || decode_node(std::span<const std::uint8_t, kNodeSize>(
+                                        pending_.data() + kNodeSize, kNodeSize)));
+        if (confirmed) {
+          ++nodes_;
+          resyncing_ = false;
+          shift(kNodeSize);
+          on_node(*node);
+        } else {
+          ++dropped_bytes_;
+          resyncing_ = true;
+          shift(1);
+        }
       }
     }
   }
-  void reset() { count_ = 0; }
+  void reset() {
+    count_ = 0;
+    resyncing_ = false;
+  }
   std::uint64_t nodes() const { return nodes_; }
   std::uint64_t dropped_bytes() const { return dropped_bytes_; }
 
  private:
-  std::array<std::uint8_t, kNodeSize> pending_{};
+  void shift(std::size_t n) {
+    for (std::size_t i = n; i < count_; ++i) pending_[i - n] = pending_[i];
+    count_ -= n;
+  }
+  std::array<std::uint8_t, 2 * kNodeSize> pending_{};
   std::size_t count_ = 0;
+  bool resyncing_ = false;
   std::uint64_t nodes_ = 0, dropped_bytes_ = 0;
 };
 

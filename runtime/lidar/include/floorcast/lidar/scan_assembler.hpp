@@ -3,8 +3,9 @@
 // next (protocol document, SCAN: "S = 1 indicates a new scan"). The nodes before the first
 // start flag belong to a revolution whose beginning was missed, so they are dropped; so is a
 // revolution longer than `max_beams` (a stream without start flags is broken, not one long
-// scan). Bearings are converted to the counter-clockwise LIDAR frame (docs/frames.md, "the
-// RPLIDAR's angles"), distances to metres, 0 staying "no return".
+// scan), and a start flag where the angle does not wrap is not believed. Bearings are converted to
+// the counter-clockwise LIDAR frame (docs/frames.md, "the RPLIDAR's angles"), distances to metres,
+// 0 staying "no return".
 #include <cstddef>
 #include <cstdint>
 
@@ -30,13 +31,18 @@ class ScanAssembler {
 
   std::uint64_t revolutions() const { return revolutions_; }
   std::uint64_t dropped_revolutions() const { return dropped_; }
+  // Start flags ignored because the angle did not wrap (bogus nodes of a misaligned read).
+  std::uint64_t spurious_starts() const { return spurious_starts_; }
+  // Revolutions closed at a wrap whose start node was lost.
+  std::uint64_t implicit_starts() const { return implicit_starts_; }
   std::size_t max_beams() const { return max_beams_; }
 
  private:
   std::size_t max_beams_;
   io::Scan building_, completed_;
   bool synced_ = false, overflow_ = false;
-  std::uint64_t revolutions_ = 0, dropped_ = 0;
+  std::uint16_t last_angle_q6_ = 0;
+  std::uint64_t revolutions_ = 0, dropped_ = 0, spurious_starts_ = 0, implicit_starts_ = 0;
 };
 
 }  // namespace floorcast::lidar

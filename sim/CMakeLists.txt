@@ -1,0 +1,3 @@
+# Simulators that speak the devices' bytes on pseudo-terminals (DESIGN.md "sim/"), for tests
+# now and for the world simulator next.
+add_subdirectory(rplidar)

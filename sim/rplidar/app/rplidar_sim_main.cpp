@@ -1,0 +1,89 @@
+// rplidar-sim: an RPLIDAR A1 on a pseudo-terminal, seeing a rectangular room. Prints the
+// device path (and makes --link a symlink to it) and serves until SIGINT/SIGTERM. Thin: options
+// -> floorcast::sim_rplidar. Errors: "rplidar-sim: message", exit 1.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <thread>
+
+#include "floorcast/core/parse.hpp"
+#include "floorcast/core/version.hpp"
+#include "floorcast/sim_rplidar/pty.hpp"
+#include "floorcast/sim_rplidar/simulator.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace fc = floorcast;
+  namespace sim = floorcast::sim_rplidar;
+  CLI::App app{"rplidar-sim: an RPLIDAR A1 on a pseudo-terminal"};
+  app.set_version_flag("--version", std::string("rplidar-sim ") + fc::kVersion);
+  std::string room = "6,4", pose = "2,1,90", link;
+  double health_error_after = 0;
+  sim::SimOptions o;
+  app.add_option("--room", room, "room width,height in metres (corner at the origin)")
+      ->capture_default_str();
+  app.add_option("--pose", pose, "the LIDAR's pose in the room: x,y (m),heading (deg)")
+      ->capture_default_str();
+  app.add_option("--hz", o.scan_hz, "revolutions per second")->capture_default_str();
+  app.add_option("--nodes", o.nodes_per_revolution, "nodes per revolution")->capture_default_str();
+  app.add_option("--noise", o.noise_sigma_m, "range noise sigma (m)")->capture_default_str();
+  app.add_option("--no-returns", o.no_return_probability, "probability of a no-return")
+      ->capture_default_str();
+  app.add_option("--broken", o.broken_node_probability, "probability of a broken node")
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed")->capture_default_str();
+  app.add_option("--health-error-after", health_error_after,
+                 "seconds after start to enter protection stop (0: never)");
+  app.add_option("--link", link, "make this path a symlink to the device (e.g. /tmp/rplidar)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const auto size = fc::parse_number_list(room, "--room", 2, 2);
+    const auto p = fc::parse_number_list(pose, "--pose", 3, 3);
+    const sim::RectangleRoom world(0, 0, size[0], size[1], o.max_range_m);
+    fc::io::SteadyClock clock;
+    sim::PtyDevice pty(clock);
+    sim::RplidarSimulator lidar(pty, clock, world, o);
+    lidar.set_pose({p[0], p[1], p[2] * std::numbers::pi / 180.0});
+    if (!link.empty()) {
+      std::filesystem::remove(link);
+      std::filesystem::create_symlink(pty.path(), link);
+    }
+    std::printf("%s\n", pty.path().c_str());
+    std::fflush(stdout);
+    bool injected = false;
+    while (!g_stop) {
+      lidar.step(clock.now() + std::chrono::milliseconds(5));
+      if (health_error_after > 0 && !injected && to_seconds(clock.now()) >= health_error_after) {
+        lidar.inject_health_error(0x8005);
+        injected = true;
+        std::fprintf(stderr, "rplidar-sim: health error 0x8005 injected\n");
+      }
+    }
+    if (!link.empty()) std::filesystem::remove(link);
+    const auto st = lidar.stats();
+    std::fprintf(stderr, "rplidar-sim: %llu requests, %llu revolutions, %llu resets\n",
+                 static_cast<unsigned long long>(st.requests),
+                 static_cast<unsigned long long>(st.revolutions),
+                 static_cast<unsigned long long>(st.resets));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rplidar-sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,165 @@
+// The lidar driver on a pseudo-terminal against the simulator: the bytes that are tested are
+// the bytes a real A1 sends (timing included).
+#include "floorcast/sim_rplidar/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "floorcast/core/error.hpp"
+#include "floorcast/lidar/driver.hpp"
+#include "floorcast/lidar/tty_port.hpp"
+#include "floorcast/sim_rplidar/pty.hpp"
+
+namespace floorcast::sim_rplidar {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A 6 m x 4 m room with the LIDAR at (2, 1) facing +y.
+struct Bench {
+  io::SteadyClock clock;
+  RectangleRoom room{0, 0, 6, 4};
+  PtyDevice pty{clock};
+  RplidarSimulator sim;
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  explicit Bench(SimOptions o = {}) : sim(pty, clock, room, o) {
+    sim.set_pose({2.0, 1.0, std::numbers::pi / 2});
+    thread = std::thread([this] { sim.run(stop); });
+  }
+  ~Bench() {
+    stop = true;
+    thread.join();
+  }
+  lidar::DriverOptions driver_options() {
+    lidar::DriverOptions d;
+    d.reset_settle = 50ms;
+    return d;
+  }
+};
+
+// The range the room gives at LIDAR-frame bearing b from the bench's pose.
+double expected_range(double bearing) {
+  RectangleRoom room{0, 0, 6, 4};
+  return room.range_m({2.0, 1.0}, std::numbers::pi / 2 + bearing);
+}
+
+TEST(RplidarSimulator, InfoAndHealthOnAPty) {
+  Bench b;
+  lidar::TtyPort port(b.pty.path(), b.clock);
+  EXPECT_FALSE(port.has_modem_lines());
+  lidar::RplidarDriver d(port, b.clock, b.driver_options());
+  const auto info = d.get_info();
+  EXPECT_EQ(info, SimOptions::default_info());
+  EXPECT_EQ(d.get_health(), (lidar::Health{lidar::HealthStatus::Good, 0}));
+}
+
+TEST(RplidarSimulator, RevolutionsAtFiveAndAHalfHertzSeeTheRoom) {
+  Bench b;
+  lidar::TtyPort port(b.pty.path(), b.clock);
+  lidar::RplidarDriver d(port, b.clock, b.driver_options());
+  io::Scan s;
+  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));  // the first revolution after SCAN
+  const TimePoint t0 = s.stamp;
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(d.next(b.clock.now() + 1s, s));
+    EXPECT_EQ(s.size(), 360u);
+    for (std::size_t k = 0; k < s.size(); k += 7)
+      EXPECT_NEAR(s.range_m[k], expected_range(s.bearing_rad[k]), 0.001) << "beam " << k;
+  }
+  const double hz = 5.0 / to_seconds(s.stamp - t0);
+  EXPECT_NEAR(hz, 5.5, 0.4);
+  EXPECT_EQ(d.parser().dropped_bytes(), 0u);
+}
+
+TEST(RplidarSimulator, BrokenNodesAndNoReturnsAreSurvived) {
+  SimOptions o;
+  o.broken_node_probability = 0.02;
+  o.no_return_probability = 0.1;
+  o.noise_sigma_m = 0.01;
+  Bench b(o);
+  lidar::TtyPort port(b.pty.path(), b.clock);
+  lidar::RplidarDriver d(port, b.clock, b.driver_options());
+  io::Scan s;
+  std::size_t beams = 0, none = 0;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
+    beams += s.size();
+    EXPECT_LE(s.size(), 360u);  // never two revolutions run into one
+    none += std::size_t(std::count(s.range_m.begin(), s.range_m.end(), 0.0f));
+  }
+  EXPECT_GT(d.parser().dropped_bytes(), 0u);
+  EXPECT_GT(b.sim.stats().broken_nodes, 0u);
+  EXPECT_NEAR(double(none) / double(beams), 0.1, 0.05);
+  EXPECT_GT(beams, 4u * 330);  // a broken node costs itself and rarely a neighbour
+}
+
+TEST(RplidarSimulator, AHealthErrorIsResetAndScanningGoesOn) {
+  Bench b;
+  b.sim.inject_health_error(0x8005);
+  lidar::TtyPort port(b.pty.path(), b.clock);
+  std::vector<std::string> said;
+  auto o = b.driver_options();
+  o.report = [&](const std::string& s) { said.push_back(s); };
+  lidar::RplidarDriver d(port, b.clock, o);
+  io::Scan s;
+  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
+  EXPECT_EQ(b.sim.stats().resets, 1u);
+  ASSERT_FALSE(said.empty());
+  EXPECT_NE(said[0].find("code 0x8005"), std::string::npos);
+}
+
+TEST(RplidarSimulator, StopEndsTheScan) {
+  Bench b;
+  lidar::TtyPort port(b.pty.path(), b.clock);
+  lidar::RplidarDriver d(port, b.clock, b.driver_options());
+  io::Scan s;
+  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
+  EXPECT_TRUE(b.sim.scanning());
+  d.stop();
+  std::this_thread::sleep_for(20ms);
+  EXPECT_FALSE(b.sim.scanning());
+  EXPECT_EQ(d.get_health().status, lidar::HealthStatus::Good);  // the line is clean again
+}
+
+TEST(RplidarSimulator, AVanishedDeviceIsAStreamClosedError) {
+  Bench b;
+  lidar::TtyPort port(b.pty.path(), b.clock);
+  lidar::RplidarDriver d(port, b.clock, b.driver_options());
+  io::Scan s;
+  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
+  b.stop = true;
+  b.thread.join();
+  b.pty.close();
+  EXPECT_THROW(
+      {
+        while (d.next(b.clock.now() + 1s, s)) {
+        }
+      },
+      io::StreamClosedError);
+  b.thread = std::thread([] {});
+}
+
+TEST(RectangleRoom, RangesToTheWalls) {
+  RectangleRoom room{0, 0, 6, 4};
+  EXPECT_DOUBLE_EQ(room.range_m({2, 1}, 0.0), 4.0);
+  EXPECT_DOUBLE_EQ(room.range_m({2, 1}, std::numbers::pi / 2), 3.0);
+  EXPECT_NEAR(room.range_m({2, 1}, std::numbers::pi), 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(room.range_m({7, 1}, 0.0), 0.0);
+  EXPECT_THROW(RectangleRoom(0, 0, 0, 1), Error);
+}
+
+TEST(SimOptions, RefusesWhatTheLineCannotCarry) {
+  SimOptions o;
+  o.nodes_per_revolution = 1000;
+  EXPECT_THROW(o.validate(), Error);
+  o = {};
+  o.noise_sigma_m = -1;
+  EXPECT_THROW(o.validate(), Error);
+}
+
+}  // namespace
+}  // namespace floorcast::sim_rplidar
