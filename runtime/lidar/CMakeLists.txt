@@ -33,3 +33,6 @@ floorcast_fuzzer(udp_scan_fuzz SOURCES fuzz/udp_packet_fuzz.cpp LIBS floorcast::
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/udp)
 
 floorcast_benchmark(lidar_benchmark SOURCES src/lidar_benchmark.cpp LIBS floorcast::lidar)
+
+floorcast_test(lidar_allocation_test SOURCES src/allocation_test.cpp
+  LIBS floorcast::lidar floorcast::io_testing)
