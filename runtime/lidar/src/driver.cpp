@@ -156,17 +156,28 @@ void RplidarDriver::stop() {
 }
 
 bool RplidarDriver::next(TimePoint deadline, io::Scan& out) {
-  if (!scanning_) start_scan();
+  if (!scanning_) {
+    start_scan();
+    last_revolution_ = clock_.now();
+  }
   bool closed = false;
   const auto on_node = [&](const Node& n) { closed |= assembler_.add(n); };
   std::array<std::uint8_t, 256> chunk{};
   while (!closed) {
     const std::size_t n = port_.read(chunk, deadline);
-    if (n == 0) return false;
+    if (n == 0) {
+      if (clock_.now() - last_revolution_ >= options_.scan_silence) {
+        say(str_cat("RPLIDAR: no revolution for ", to_seconds(clock_.now() - last_revolution_),
+                    " s; restarting the scan"));
+        stop();
+      }
+      return false;
+    }
     parser_.feed(std::span(chunk).first(n), on_node);
   }
   assembler_.take(out);
-  out.stamp = clock_.now();
+  last_revolution_ = clock_.now();
+  out.stamp = last_revolution_;
   out.sequence = ++sequence_;
   return true;
 }

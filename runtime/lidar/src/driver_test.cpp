@@ -141,6 +141,31 @@ TEST(RplidarDriver, HealthErrorIsResetAndReported) {
   EXPECT_NE(said[0].find("error, code 0x8005; resetting"), std::string::npos) << said[0];
 }
 
+TEST(RplidarDriver, ASilentScanIsRestartedThroughTheHealthCheck) {
+  ScriptedLidar dev;
+  dev.scan_bytes = revolutions(2, 10);
+  FakeClock clock;
+  std::vector<std::string> said;
+  DriverOptions o;
+  o.report = [&](const std::string& s) { said.push_back(s); };
+  RplidarDriver d(dev, clock, o);
+  io::Scan scan;
+  ASSERT_TRUE(d.next(clock.now(), scan));
+  clock.advance(std::chrono::milliseconds(500));
+  EXPECT_FALSE(d.next(clock.now(), scan));  // silent, but not for long
+  EXPECT_TRUE(d.scanning());
+  clock.advance(std::chrono::milliseconds(600));
+  dev.health = {{HealthStatus::Error, 0x8005}, {HealthStatus::Good, 0}};  // it tripped meanwhile
+  EXPECT_FALSE(d.next(clock.now(), scan));
+  EXPECT_FALSE(d.scanning());
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_NE(said[0].find("no revolution for 1.1 s; restarting the scan"), std::string::npos)
+      << said[0];
+  ASSERT_TRUE(d.next(clock.now(), scan));  // GET_HEALTH (error) -> RESET -> GET_HEALTH -> SCAN
+  EXPECT_EQ(dev.resets, 1);
+  EXPECT_EQ(scan.size(), 10u);
+}
+
 TEST(RplidarDriver, PersistentHealthErrorIsThrown) {
   ScriptedLidar dev;
   dev.health = {{HealthStatus::Error, 0x8005}};

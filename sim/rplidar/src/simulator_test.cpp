@@ -112,6 +112,27 @@ TEST(RplidarSimulator, AHealthErrorIsResetAndScanningGoesOn) {
   EXPECT_NE(said[0].find("code 0x8005"), std::string::npos);
 }
 
+TEST(RplidarSimulator, AProtectionStopWhileScanningIsResetAndScanningGoesOn) {
+  Bench b;
+  lidar::TtyPort port(b.pty.path(), b.clock);
+  std::vector<std::string> said;
+  auto o = b.driver_options();
+  o.scan_silence = 400ms;
+  o.report = [&](const std::string& s) { said.push_back(s); };
+  lidar::RplidarDriver d(port, b.clock, o);
+  io::Scan s;
+  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
+  b.sim.inject_health_error(0x8005);  // the device stops sending nodes
+  bool again = false;
+  const TimePoint give_up = b.clock.now() + 5s;
+  while (!again && b.clock.now() < give_up) again = d.next(b.clock.now() + 200ms, s);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(b.sim.stats().resets, 1u);
+  ASSERT_GE(said.size(), 2u);
+  EXPECT_NE(said[0].find("restarting the scan"), std::string::npos) << said[0];
+  EXPECT_NE(said[1].find("code 0x8005; resetting"), std::string::npos) << said[1];
+}
+
 TEST(RplidarSimulator, StopEndsTheScan) {
   Bench b;
   lidar::TtyPort port(b.pty.path(), b.clock);

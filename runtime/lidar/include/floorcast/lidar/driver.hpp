@@ -25,6 +25,10 @@ struct DriverOptions {
   // After RESET the A1 reboots and prints a banner; the protocol document asks for a wait
   // before the next request (the SDK waits 2 ms, real units need longer to boot).
   Duration reset_settle = std::chrono::milliseconds(600);
+  // No revolution for this long while scanning: the device fell silent (a protection stop
+  // while spinning, a lost SCAN). The driver says so, stops, and the next call starts the scan
+  // again through the health check (and its reset). An A1 revolution takes ~0.18 s.
+  Duration scan_silence = std::chrono::milliseconds(1000);
   // After STOP "wait at least 1 ms before sending another request" (protocol document).
   Duration stop_settle = std::chrono::milliseconds(20);
   // The motor line: called with true to stop the A1's motor (DTR set) and false to run it
@@ -56,6 +60,7 @@ class RplidarDriver final : public io::ScanSource {
 
   // Starts scanning when not yet scanning. Each revolution once, stamped with the clock when
   // its closing start flag arrived; no allocation per scan once `out` has been filled once.
+  // After scan_silence without a revolution it stops and returns false; the next call restarts.
   bool next(TimePoint deadline, io::Scan& out) override;
 
   const NodeParser& parser() const { return parser_; }
@@ -75,6 +80,7 @@ class RplidarDriver final : public io::ScanSource {
   ScanAssembler assembler_;
   bool scanning_ = false;
   std::uint32_t sequence_ = 0;
+  TimePoint last_revolution_;
 };
 
 }  // namespace floorcast::lidar
