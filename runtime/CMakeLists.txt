@@ -2,6 +2,7 @@
 # CLI11 and yaml-cpp: nothing of OpenCV, CGAL or Embree (DESIGN.md "The runtime is lean").
 add_subdirectory(io)
 add_subdirectory(roomba)
+add_subdirectory(lidar)
 add_subdirectory(mcl)
 add_subdirectory(robot)
 add_subdirectory(replay)

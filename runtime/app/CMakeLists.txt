@@ -3,13 +3,13 @@
 add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
-  roomba_command.cpp)
+  roomba_command.cpp lidar_command.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
   PUBLIC CLI11::CLI11
   PRIVATE floorcast::replay floorcast::bundle floorcast::logs floorcast::mcl floorcast::core
-          floorcast::roomba)
+          floorcast::roomba floorcast::lidar floorcast::picture)
 floorcast_warnings(floorcast_app)
 
 add_executable(floorcast main.cpp)
@@ -25,3 +25,10 @@ add_dependencies(floorcast_cli_test floorcast)
 floorcast_test(roomba_command_test SOURCES roomba_command_test.cpp LIBS floorcast::sim_roomba)
 target_compile_definitions(roomba_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
 add_dependencies(roomba_command_test floorcast)
+
+# `floorcast lidar` and lidar-bridge end to end against the RPLIDAR simulator on a pty.
+floorcast_test(lidar_command_test SOURCES lidar_command_test.cpp
+  LIBS floorcast::sim_rplidar floorcast::lidar floorcast::testing)
+target_compile_definitions(lidar_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>"
+  LIDAR_BRIDGE_EXE="$<TARGET_FILE:lidar-bridge>")
+add_dependencies(lidar_command_test floorcast lidar-bridge)

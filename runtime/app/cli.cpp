@@ -19,6 +19,7 @@ int run_cli(int argc, const char* const* argv) {
   add_calibrate_sensor_command(app);
   add_verify_bundle_command(app);
   add_roomba_command(app);
+  add_lidar_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

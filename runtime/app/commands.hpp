@@ -12,5 +12,6 @@ void add_eval_command(CLI::App& app);
 void add_calibrate_sensor_command(CLI::App& app);
 void add_verify_bundle_command(CLI::App& app);
 void add_roomba_command(CLI::App& app);  // floorcast roomba --port P status|drive|beep
+void add_lidar_command(CLI::App& app);   // floorcast lidar --port P | --udp A info|health|scan
 
 }  // namespace floorcast::app

@@ -4,6 +4,7 @@
 add_library(floorcast_io STATIC
   src/clock.cpp
   src/serial_port.cpp
+  src/udp_socket.cpp
 )
 add_library(floorcast::io ALIAS floorcast_io)
 target_include_directories(floorcast_io PUBLIC include)
@@ -18,3 +19,4 @@ target_link_libraries(floorcast_io_testing INTERFACE floorcast::io)
 
 floorcast_test(io_test SOURCES src/fakes_test.cpp LIBS floorcast::io floorcast::io_testing)
 floorcast_test(io_serial_test SOURCES src/serial_port_test.cpp LIBS floorcast::io floorcast::io_testing)
+floorcast_test(udp_socket_test SOURCES src/udp_socket_test.cpp LIBS floorcast::io)
