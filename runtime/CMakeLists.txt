@@ -2,6 +2,7 @@
 # CLI11 and yaml-cpp: nothing of OpenCV, CGAL or Embree (DESIGN.md "The runtime is lean").
 add_subdirectory(io)
 add_subdirectory(mcl)
+add_subdirectory(nav)
 add_subdirectory(logs)
 add_subdirectory(replay)
 add_subdirectory(bundle)
