@@ -19,6 +19,7 @@
 #include "floorcast/logs/track.hpp"
 #include "floorcast/mcl/config.hpp"
 #include "floorcast/replay/replay.hpp"
+#include "plan_command.hpp"
 
 namespace fc = floorcast;
 
@@ -140,6 +141,8 @@ int main(int argc, char** argv) {
   bool vb_quick = false;
   vb->add_option("dir", vb_dir, "bundle directory")->required();
   vb->add_flag("--quick", vb_quick, "structure only: names, file kinds, presence (no SHA-256)");
+
+  add_plan_command(app);
 
   try {
     app.parse(argc, argv);

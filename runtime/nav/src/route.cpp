@@ -256,3 +256,18 @@ Route RouteGraph::plan(ModulePoint from, ModulePoint to) const {
 }
 
 }  // namespace floorcast::nav
+
+namespace floorcast::nav {
+
+std::string route_csv(const Route& route) {
+  std::string out = "module,x,y\n";
+  char line[96];
+  for (const auto& leg : route.legs)
+    for (const Vec2 p : leg.points) {
+      std::snprintf(line, sizeof line, "%d,%.4f,%.4f\n", leg.module, p.x, p.y);
+      out += line;
+    }
+  return out;
+}
+
+}  // namespace floorcast::nav

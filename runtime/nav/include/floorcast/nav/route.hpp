@@ -113,3 +113,12 @@ class RouteGraph {
 };
 
 }  // namespace floorcast::nav
+
+namespace floorcast::nav {
+
+// route.csv (docs/navigation.md#routecsv): header `module,x,y`, one row per waypoint in
+// order, metres in that module's frame; a portal's midpoint is the last row of one module and
+// the first of the next.
+std::string route_csv(const Route& route);
+
+}  // namespace floorcast::nav
