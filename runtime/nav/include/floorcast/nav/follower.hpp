@@ -1,0 +1,141 @@
+#pragma once
+// Following a route: regulated pure pursuit (Macenski et al. 2023, "Regulated Pure Pursuit for
+// Robot Path Tracking", the nav2 controller) with the reactive avoidance of VFH+ (Ulrich &
+// Borenstein 1998) on the latest scan, bump recovery, blockage detection and progress events.
+// Pure computation: step(pose, scan, hazards, time) -> command + events, no I/O, so the main
+// loop, the simulator and the tests call the same code. docs/navigation.md#following.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "floorcast/core/pose.hpp"
+#include "floorcast/core/time.hpp"
+#include "floorcast/io/base.hpp"
+#include "floorcast/io/scan.hpp"
+#include "floorcast/nav/route.hpp"
+
+namespace floorcast::nav {
+
+struct FollowerConfig {
+  // Limits of the base (Roomba 500/600: 0.5 m/s; kept below for a LIDAR at 5.5 Hz).
+  double max_v_mps = 0.35;
+  double max_omega_radps = 1.5;
+  double max_accel_mps2 = 0.5;    // |dv/dt|; an obstacle stop is exempt (brakes at once)
+  double max_alpha_radps2 = 3.0;  // |domega/dt|
+  // Pure pursuit: look-ahead = clamp(|v| * lookahead_time_s, min, max).
+  double lookahead_time_s = 1.5;
+  double min_lookahead_m = 0.3;
+  double max_lookahead_m = 0.9;
+  double rotate_in_place_rad = 0.9;  // |heading error| above this: turn on the spot
+  double regulated_radius_m = 0.9;   // slow down on curves tighter than this radius
+  double obstacle_slowdown_m = 0.6;  // slow down when the nearest return ahead is closer
+  double approach_distance_m = 0.5;  // slow down within this distance of the goal
+  double min_speed_mps = 0.05;       // regulation never drops the speed below this
+  double goal_tolerance_m = 0.10;
+  // Safety.
+  double robot_radius_m = 0.17;
+  double stop_margin_m = 0.05;  // stop when a return is within radius + margin ahead
+  // VFH+ (Ulrich & Borenstein 1998): polar histogram of the returns within the window.
+  int vfh_sectors = 72;  // 5 degree sectors
+  double vfh_window_m = 1.2;
+  double vfh_safety_m = 0.08;        // enlargement radius = robot radius + this
+  double vfh_threshold_high = 0.35;  // hysteresis thresholds on the (normalised) density
+  double vfh_threshold_low = 0.20;
+  double vfh_mu_target = 5.0, vfh_mu_heading = 2.0, vfh_mu_previous = 2.0;  // cost weights
+  // Bump recovery and blockage.
+  double backoff_speed_mps = 0.1;
+  double backoff_time_s = 1.0;
+  double bump_turn_time_s = 1.0;
+  double blocked_time_s = 3.0;  // stopped by obstacles this long: report Blocked
+  Pose2 lidar_mount;            // the LIDAR frame in the robot frame
+  void validate() const;
+};
+
+enum class EventKind { Progress, Portal, Lift, GoalReached, ObstacleStop, Bump, Blocked };
+const char* to_string(EventKind k);
+
+struct Event {
+  EventKind kind = EventKind::Progress;
+  int percent = 0;        // Progress: 25, 50, 75, 100
+  std::string portal_id;  // Portal, Lift
+  LiftState lift = LiftState::WaitAtDoor;
+  int module = -1;  // the module the robot is in (after a portal: the new one)
+  Vec2 where;       // Blocked: the nearest return, map frame
+};
+
+struct FollowerOutput {
+  io::DriveCommand command;
+  std::vector<Event> events;
+};
+
+// One leg's controller: pure pursuit toward the carrot, steered through the VFH+ valleys.
+class PathFollower {
+ public:
+  PathFollower(const FollowerConfig& config, std::vector<Vec2> path);
+  // The command for this instant; appends ObstacleStop / Bump / Blocked events.
+  io::DriveCommand step(const Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
+                        TimePoint now, std::vector<Event>& events);
+  bool reached() const { return reached_; }
+  double travelled_m() const { return s_; }  // arc length of the pose's projection
+  double length_m() const { return cum_.back(); }
+  const std::vector<Vec2>& path() const { return path_; }
+
+ private:
+  Vec2 at_arc(double s) const;
+  void project(Vec2 p);
+  // VFH+ direction (robot frame, radians) nearest the target, nullopt when every sector is
+  // blocked; also the distance to the nearest return ahead.
+  bool vfh_direction(const io::Scan& scan, double target, double& out, double& nearest_ahead,
+                     Vec2& nearest_point);
+
+  FollowerConfig c_;
+  std::vector<Vec2> path_;
+  std::vector<double> cum_;
+  std::size_t seg_ = 0;
+  double s_ = 0.0;
+  bool reached_ = false;
+  io::DriveCommand last_;
+  TimePoint last_time_{};
+  bool have_time_ = false;
+  std::vector<std::uint8_t> blocked_sectors_;  // VFH+ binary histogram (hysteresis)
+  std::vector<double> density_;
+  double previous_direction_ = 0.0;
+  // Bump recovery: back off until backoff_end_, then turn until turn_end_.
+  bool bumped_before_ = false;
+  TimePoint backoff_end_{}, turn_end_{};
+  double turn_sign_ = 1.0;
+  bool recovering_ = false;
+  // Blockage.
+  bool stopped_ = false, blocked_reported_ = false;
+  TimePoint stopped_since_{};
+  bool stop_reported_ = false;
+};
+
+// A whole route: one PathFollower per leg, progress over the route's length, portal and lift
+// events. At a lift door it stops and reports WaitAtDoor; the main loop calls lift_arrived()
+// once the robot is in the car at the new floor, which reports Leave and starts the next leg.
+class RouteFollower {
+ public:
+  RouteFollower(const FollowerConfig& config, Route route);
+  FollowerOutput step(const Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
+                      TimePoint now);
+  void lift_arrived();
+  bool done() const { return done_; }
+  bool waiting_for_lift() const { return waiting_lift_; }
+  std::size_t leg() const { return leg_; }
+  int module() const { return route_.legs[leg_].module; }
+  double progress() const;  // travelled share of the route length, 0..1
+  const Route& route() const { return route_; }
+
+ private:
+  void emit_progress(std::vector<Event>& events);
+  FollowerConfig c_;
+  Route route_;
+  std::size_t leg_ = 0;
+  PathFollower follower_;
+  double done_before_m_ = 0.0;  // lengths of the finished legs
+  int next_percent_ = 25;
+  bool waiting_lift_ = false, done_ = false;
+};
+
+}  // namespace floorcast::nav

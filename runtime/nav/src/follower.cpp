@@ -1,0 +1,353 @@
+#include "floorcast/nav/follower.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "floorcast/core/error.hpp"
+
+namespace floorcast::nav {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+}
+
+const char* to_string(EventKind k) {
+  switch (k) {
+    case EventKind::Progress:
+      return "progress";
+    case EventKind::Portal:
+      return "portal";
+    case EventKind::Lift:
+      return "lift";
+    case EventKind::GoalReached:
+      return "goal_reached";
+    case EventKind::ObstacleStop:
+      return "obstacle_stop";
+    case EventKind::Bump:
+      return "bump";
+    case EventKind::Blocked:
+      return "blocked";
+  }
+  return "?";
+}
+
+void FollowerConfig::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v > 0)) fail("follower option ", name, " = ", v, ": expected > 0");
+  };
+  positive(max_v_mps, "max_v_mps");
+  positive(max_omega_radps, "max_omega_radps");
+  positive(max_accel_mps2, "max_accel_mps2");
+  positive(max_alpha_radps2, "max_alpha_radps2");
+  positive(lookahead_time_s, "lookahead_time_s");
+  positive(min_lookahead_m, "min_lookahead_m");
+  if (!(max_lookahead_m >= min_lookahead_m))
+    fail("follower option max_lookahead_m = ", max_lookahead_m, ": expected >= min_lookahead_m");
+  positive(rotate_in_place_rad, "rotate_in_place_rad");
+  positive(regulated_radius_m, "regulated_radius_m");
+  positive(obstacle_slowdown_m, "obstacle_slowdown_m");
+  positive(approach_distance_m, "approach_distance_m");
+  positive(min_speed_mps, "min_speed_mps");
+  positive(goal_tolerance_m, "goal_tolerance_m");
+  positive(robot_radius_m, "robot_radius_m");
+  positive(vfh_window_m, "vfh_window_m");
+  positive(backoff_speed_mps, "backoff_speed_mps");
+  positive(blocked_time_s, "blocked_time_s");
+  if (vfh_sectors < 8 || vfh_sectors > 720)
+    fail("follower option vfh_sectors = ", vfh_sectors, ": expected 8 .. 720");
+  if (!(vfh_threshold_low >= 0 && vfh_threshold_low <= vfh_threshold_high))
+    fail("follower option vfh_threshold_low = ", vfh_threshold_low,
+         ": expected 0 <= low <= vfh_threshold_high");
+}
+
+PathFollower::PathFollower(const FollowerConfig& config, std::vector<Vec2> path)
+    : c_(config), path_(std::move(path)) {
+  c_.validate();
+  if (path_.empty()) fail("follower: an empty path");
+  if (path_.size() == 1) path_.push_back(path_.front());
+  cum_.assign(path_.size(), 0.0);
+  for (std::size_t i = 1; i < path_.size(); ++i)
+    cum_[i] = cum_[i - 1] + norm(path_[i] - path_[i - 1]);
+  blocked_sectors_.assign(std::size_t(c_.vfh_sectors), 0);
+  density_.assign(std::size_t(c_.vfh_sectors), 0.0);
+}
+
+Vec2 PathFollower::at_arc(double s) const {
+  if (s >= cum_.back()) return path_.back();
+  const auto it = std::upper_bound(cum_.begin(), cum_.end(), s);
+  const std::size_t i = std::size_t(it - cum_.begin());  // cum_[i-1] <= s < cum_[i]
+  const double len = cum_[i] - cum_[i - 1];
+  const double t = len > 0 ? (s - cum_[i - 1]) / len : 0.0;
+  return path_[i - 1] + t * (path_[i] - path_[i - 1]);
+}
+
+void PathFollower::project(Vec2 p) {
+  // The nearest point among the segments from the current one on, within a short window: the
+  // projection only moves forward, so a path that doubles back is not short-cut.
+  double best = 1e300, best_s = s_;
+  std::size_t best_seg = seg_;
+  for (std::size_t i = seg_; i + 1 < path_.size() && cum_[i] <= s_ + 2.0 * c_.max_lookahead_m;
+       ++i) {
+    const Vec2 q = closest_on_segment(p, path_[i], path_[i + 1]);
+    const double d = norm(q - p);
+    if (d < best - 1e-12) {
+      best = d;
+      best_seg = i;
+      best_s = cum_[i] + norm(q - path_[i]);
+    }
+  }
+  if (best_s >= s_) {
+    s_ = best_s;
+    seg_ = best_seg;
+  }
+}
+
+bool PathFollower::vfh_direction(const io::Scan& scan, double target, double& out,
+                                 double& nearest_ahead, Vec2& nearest_point) {
+  // VFH+ (Ulrich & Borenstein 1998, sections 2.1-2.4) on a robot-centred window: every return
+  // within the window adds m = (1 - r / window)^2 to the sectors it blocks after enlargement
+  // by the robot radius + safety (gamma = asin(R / r)); a binary histogram with hysteresis
+  // then marks sectors blocked; the candidate directions are the free sectors, and the chosen
+  // one minimises mu1 |c - target| + mu2 |c - heading| + mu3 |c - previous|.
+  const int n = c_.vfh_sectors;
+  const double width = 2.0 * kPi / n;
+  std::fill(density_.begin(), density_.end(), 0.0);
+  const double enlarge = c_.robot_radius_m + c_.vfh_safety_m;
+  nearest_ahead = 1e300;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const double r = scan.range_m[i];
+    if (!(r > 0.0) || !std::isfinite(r)) continue;
+    const Vec2 p = c_.lidar_mount.transform(
+        {r * std::cos(double(scan.bearing_rad[i])), r * std::sin(double(scan.bearing_rad[i]))});
+    const double d = norm(p), beta = std::atan2(p.y, p.x);
+    if (p.x > 0 && std::abs(p.y) < enlarge && d < nearest_ahead) {
+      nearest_ahead = d;
+      nearest_point = p;
+    }
+    if (d >= c_.vfh_window_m) continue;
+    const double m = (1.0 - d / c_.vfh_window_m) * (1.0 - d / c_.vfh_window_m);
+    const double gamma = d <= enlarge ? kPi / 2 : std::asin(enlarge / d);
+    const int k0 = int(std::floor((beta - gamma) / width)),
+              k1 = int(std::floor((beta + gamma) / width));
+    for (int k = k0; k <= k1; ++k) density_[std::size_t(((k % n) + n) % n)] += m;
+  }
+  bool any_free = false;
+  for (int k = 0; k < n; ++k) {
+    const double h = density_[std::size_t(k)];
+    auto& b = blocked_sectors_[std::size_t(k)];
+    if (h > c_.vfh_threshold_high)
+      b = 1;
+    else if (h < c_.vfh_threshold_low)
+      b = 0;
+    any_free = any_free || !b;
+  }
+  if (!any_free) return false;
+  auto sector_of = [&](double a) { return ((int(std::floor(wrap_angle(a) / width)) % n) + n) % n; };
+  auto centre = [&](int k) { return wrap_angle((k + 0.5) * width); };
+  if (!blocked_sectors_[std::size_t(sector_of(target))]) {
+    out = target;
+  } else {
+    double best = 1e300;
+    for (int k = 0; k < n; ++k) {
+      if (blocked_sectors_[std::size_t(k)]) continue;
+      const double a = centre(k);
+      const double cost = c_.vfh_mu_target * std::abs(angle_diff(a, target)) +
+                          c_.vfh_mu_heading * std::abs(a) +
+                          c_.vfh_mu_previous * std::abs(angle_diff(a, previous_direction_));
+      if (cost < best) {
+        best = cost;
+        out = a;
+      }
+    }
+  }
+  previous_direction_ = out;
+  return true;
+}
+
+io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
+                                    const io::Hazards& hazards, TimePoint now,
+                                    std::vector<Event>& events) {
+  const double dt = have_time_ ? std::clamp(to_seconds(now - last_time_), 0.0, 0.5) : 0.1;
+  last_time_ = now;
+  have_time_ = true;
+  auto limited = [&](io::DriveCommand want, bool brake) {
+    io::DriveCommand out = want;
+    out.v_mps = std::clamp(out.v_mps, -c_.max_v_mps, c_.max_v_mps);
+    out.omega_radps = std::clamp(out.omega_radps, -c_.max_omega_radps, c_.max_omega_radps);
+    if (!brake) {
+      out.v_mps = std::clamp(out.v_mps, last_.v_mps - c_.max_accel_mps2 * dt,
+                             last_.v_mps + c_.max_accel_mps2 * dt);
+    }
+    out.omega_radps = std::clamp(out.omega_radps, last_.omega_radps - c_.max_alpha_radps2 * dt,
+                                 last_.omega_radps + c_.max_alpha_radps2 * dt);
+    last_ = out;
+    return out;
+  };
+  if (reached_) return limited(io::DriveCommand::stop(), true);
+
+  // Bump: back off, then turn away from the bumped side.
+  const bool bumped = hazards.bumped();
+  if (bumped && !bumped_before_) {
+    recovering_ = true;
+    backoff_end_ = now + seconds(c_.backoff_time_s);
+    turn_end_ = backoff_end_ + seconds(c_.bump_turn_time_s);
+    turn_sign_ = hazards.bump_left && !hazards.bump_right ? -1.0 : 1.0;
+    if (hazards.bump_left && hazards.bump_right) turn_sign_ = -1.0;
+    Event e;
+    e.kind = EventKind::Bump;
+    e.where = pose.position();
+    events.push_back(e);
+  }
+  bumped_before_ = bumped;
+  if (recovering_) {
+    if (now < backoff_end_) return limited({-c_.backoff_speed_mps, 0.0}, true);
+    if (now < turn_end_) return limited({0.0, turn_sign_ * 0.5 * c_.max_omega_radps}, false);
+    recovering_ = false;
+  }
+
+  project(pose.position());
+  const double remaining = norm(path_.back() - pose.position());
+  if (remaining <= c_.goal_tolerance_m ||
+      (s_ >= cum_.back() - 1e-9 && remaining <= 2.0 * c_.goal_tolerance_m)) {
+    reached_ = true;
+    return limited(io::DriveCommand::stop(), true);
+  }
+
+  // Pure pursuit: the carrot at the look-ahead arc length beyond the projection.
+  const double L = std::clamp(std::abs(last_.v_mps) * c_.lookahead_time_s, c_.min_lookahead_m,
+                              c_.max_lookahead_m);
+  const Vec2 carrot_map = at_arc(s_ + L);
+  const Vec2 carrot = pose.inverse().transform(carrot_map);
+  const double target = std::atan2(carrot.y, carrot.x);
+
+  double direction = target, nearest = 1e300;
+  Vec2 nearest_point;
+  const bool free = vfh_direction(scan, target, direction, nearest, nearest_point);
+  const bool must_stop = !free || nearest <= c_.robot_radius_m + c_.stop_margin_m;
+  if (must_stop) {
+    if (!stopped_) {
+      stopped_ = true;
+      stopped_since_ = now;
+      blocked_reported_ = false;
+      stop_reported_ = false;
+    }
+    if (!stop_reported_) {
+      Event e;
+      e.kind = EventKind::ObstacleStop;
+      e.where = pose.transform(nearest_point);
+      events.push_back(e);
+      stop_reported_ = true;
+    }
+    if (!blocked_reported_ && to_seconds(now - stopped_since_) >= c_.blocked_time_s) {
+      Event e;
+      e.kind = EventKind::Blocked;
+      e.where = pose.transform(nearest < 1e299 ? nearest_point : Vec2{c_.robot_radius_m, 0.0});
+      events.push_back(e);
+      blocked_reported_ = true;
+    }
+    // Turn toward the free direction on the spot (a round base can), else stand still.
+    const double turn =
+        free ? std::clamp(2.0 * direction, -c_.max_omega_radps, c_.max_omega_radps) : 0.0;
+    return limited({0.0, turn}, true);
+  }
+  stopped_ = false;
+
+  const double alpha = direction;
+  if (std::abs(alpha) > c_.rotate_in_place_rad)
+    return limited({0.0, std::copysign(c_.max_omega_radps * 0.8, alpha)}, false);
+  // Curvature of the arc through the (possibly VFH-steered) carrot: kappa = 2 sin(alpha) / L.
+  const double kappa = 2.0 * std::sin(alpha) / L;
+  double v = c_.max_v_mps;
+  // Regulation (Macenski et al. 2023, section III): slower on tight curves, near obstacles,
+  // and when approaching the goal.
+  if (std::abs(kappa) > 1e-9 && 1.0 / std::abs(kappa) < c_.regulated_radius_m)
+    v *= (1.0 / std::abs(kappa)) / c_.regulated_radius_m;
+  if (nearest < c_.obstacle_slowdown_m) v *= nearest / c_.obstacle_slowdown_m;
+  const double to_go = cum_.back() - s_;
+  if (to_go < c_.approach_distance_m) v *= to_go / c_.approach_distance_m;
+  v = std::max(v, c_.min_speed_mps);
+  double omega = v * kappa;
+  if (std::abs(omega) > c_.max_omega_radps) {  // keep the arc: slow down rather than cut it
+    v *= c_.max_omega_radps / std::abs(omega);
+    omega = std::copysign(c_.max_omega_radps, omega);
+  }
+  return limited({v, omega}, false);
+}
+
+RouteFollower::RouteFollower(const FollowerConfig& config, Route route)
+    : c_(config), route_(std::move(route)), follower_(config, route_.legs.at(0).points) {
+  if (route_.legs.size() != route_.handovers.size() + 1)
+    fail("route follower: ", route_.legs.size(), " legs but ", route_.handovers.size(),
+         " hand-overs");
+}
+
+double RouteFollower::progress() const {
+  if (route_.length_m <= 0) return done_ ? 1.0 : 0.0;
+  return std::clamp((done_before_m_ + follower_.travelled_m()) / route_.length_m, 0.0, 1.0);
+}
+
+void RouteFollower::emit_progress(std::vector<Event>& events) {
+  while (next_percent_ <= 100 &&
+         (progress() * 100.0 >= next_percent_ - 1e-9 || (done_ && next_percent_ <= 100))) {
+    Event e;
+    e.kind = EventKind::Progress;
+    e.percent = next_percent_;
+    e.module = module();
+    events.push_back(e);
+    next_percent_ += 25;
+  }
+}
+
+FollowerOutput RouteFollower::step(const Pose2& pose, const io::Scan& scan,
+                                   const io::Hazards& hazards, TimePoint now) {
+  FollowerOutput out;
+  if (done_ || waiting_lift_) {
+    out.command = io::DriveCommand::stop();
+    return out;
+  }
+  out.command = follower_.step(pose, scan, hazards, now, out.events);
+  for (auto& e : out.events) e.module = module();
+  if (follower_.reached()) {
+    out.command = io::DriveCommand::stop();
+    if (leg_ + 1 == route_.legs.size()) {
+      done_ = true;
+      emit_progress(out.events);
+      Event e;
+      e.kind = EventKind::GoalReached;
+      e.module = module();
+      out.events.push_back(e);
+      return out;
+    }
+    const HandOver& h = route_.handovers[leg_];
+    Event e;
+    e.portal_id = h.portal_id;
+    if (h.kind == PortalKind::Lift) {
+      e.kind = EventKind::Lift;
+      e.lift = LiftState::WaitAtDoor;
+      e.module = module();
+      waiting_lift_ = true;
+      out.events.push_back(e);
+      emit_progress(out.events);
+      return out;
+    }
+    done_before_m_ += route_.legs[leg_].length_m;
+    ++leg_;
+    follower_ = PathFollower(c_, route_.legs[leg_].points);
+    e.kind = EventKind::Portal;
+    e.module = module();
+    out.events.push_back(e);
+  }
+  emit_progress(out.events);
+  return out;
+}
+
+void RouteFollower::lift_arrived() {
+  if (!waiting_lift_) fail("route follower: lift_arrived() while not waiting for a lift");
+  waiting_lift_ = false;
+  done_before_m_ += route_.legs[leg_].length_m;
+  ++leg_;
+  follower_ = PathFollower(c_, route_.legs[leg_].points);
+}
+
+}  // namespace floorcast::nav
