@@ -18,3 +18,7 @@ floorcast_test(nav_test SOURCES src/mesh_planner_test.cpp src/route_test.cpp src
 # The campus artifacts (`make floors`); tests and benchmarks skip when they are absent.
 target_compile_definitions(nav_test PRIVATE FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
   FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
+
+floorcast_test(nav_campus_sim_test SOURCES src/campus_sim_test.cpp
+  LIBS floorcast::nav floorcast::nav_testing floorcast::picture)
+target_compile_definitions(nav_campus_sim_test PRIVATE FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors")

@@ -103,8 +103,8 @@ void PathFollower::project(Vec2 p) {
   }
 }
 
-bool PathFollower::vfh_direction(const io::Scan& scan, double target, double& out,
-                                 double& nearest_ahead, Vec2& nearest_point) {
+bool PathFollower::vfh_direction(const io::Scan& scan, double target, double carrot_distance,
+                                 double& out, double& nearest_ahead, Vec2& nearest_point) {
   // VFH+ (Ulrich & Borenstein 1998, sections 2.1-2.4) on a robot-centred window: every return
   // within the window adds m = (1 - r / window)^2 to the sectors it blocks after enlargement
   // by the robot radius + safety (gamma = asin(R / r)); a binary histogram with hysteresis
@@ -115,15 +115,36 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double& ou
   std::fill(density_.begin(), density_.end(), 0.0);
   const double enlarge = c_.robot_radius_m + c_.vfh_safety_m;
   nearest_ahead = 1e300;
+  // The straight run to the carrot (not beyond: a goal near a wall has the wall behind it),
+  // swept by the base: when no return lies in it the path
+  // is followed as planned (it keeps the mesh's clearance), and VFH+ only steers when
+  // something unmapped stands in the way. Without this the histogram closes narrow doorways
+  // whose jambs the path clears by a few centimetres.
+  const Vec2 goal_dir{std::cos(target), std::sin(target)};
+  bool corridor_clear = true;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const double r = scan.range_m[i];
+    if (!(r > 0.0) || !std::isfinite(r)) continue;
+    const Vec2 p = c_.lidar_mount.transform(
+        {r * std::cos(double(scan.bearing_rad[i])), r * std::sin(double(scan.bearing_rad[i]))});
+    const double along = dot(p, goal_dir);
+    if (along > 0 && along < carrot_distance &&
+        std::abs(cross(goal_dir, p)) < c_.robot_radius_m + c_.stop_margin_m)
+      corridor_clear = false;
+  }
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double r = scan.range_m[i];
     if (!(r > 0.0) || !std::isfinite(r)) continue;
     const Vec2 p = c_.lidar_mount.transform(
         {r * std::cos(double(scan.bearing_rad[i])), r * std::sin(double(scan.bearing_rad[i]))});
     const double d = norm(p), beta = std::atan2(p.y, p.x);
-    if (p.x > 0 && std::abs(p.y) < enlarge && d < nearest_ahead) {
-      nearest_ahead = d;
-      nearest_point = p;
+    // The gap between the base's front edge and a return in its forward swept path.
+    if (p.x > 0 && std::abs(p.y) < c_.robot_radius_m) {
+      const double gap = p.x - std::sqrt(c_.robot_radius_m * c_.robot_radius_m - p.y * p.y);
+      if (gap < nearest_ahead) {
+        nearest_ahead = gap;
+        nearest_point = p;
+      }
     }
     if (d >= c_.vfh_window_m) continue;
     const double m = (1.0 - d / c_.vfh_window_m) * (1.0 - d / c_.vfh_window_m);
@@ -145,7 +166,7 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double& ou
   if (!any_free) return false;
   auto sector_of = [&](double a) { return ((int(std::floor(wrap_angle(a) / width)) % n) + n) % n; };
   auto centre = [&](int k) { return wrap_angle((k + 0.5) * width); };
-  if (!blocked_sectors_[std::size_t(sector_of(target))]) {
+  if (corridor_clear || !blocked_sectors_[std::size_t(sector_of(target))]) {
     out = target;
   } else {
     double best = 1e300;
@@ -223,8 +244,8 @@ io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
 
   double direction = target, nearest = 1e300;
   Vec2 nearest_point;
-  const bool free = vfh_direction(scan, target, direction, nearest, nearest_point);
-  const bool must_stop = !free || nearest <= c_.robot_radius_m + c_.stop_margin_m;
+  const bool free = vfh_direction(scan, target, norm(carrot), direction, nearest, nearest_point);
+  const bool must_stop = !free || nearest <= c_.stop_margin_m;
   if (must_stop) {
     if (!stopped_) {
       stopped_ = true;
@@ -235,14 +256,16 @@ io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
     if (!stop_reported_) {
       Event e;
       e.kind = EventKind::ObstacleStop;
-      e.where = pose.transform(nearest_point);
+      e.where =
+          pose.transform(nearest < 1e299 ? nearest_point : Vec2{2.0 * c_.robot_radius_m, 0.0});
       events.push_back(e);
       stop_reported_ = true;
     }
     if (!blocked_reported_ && to_seconds(now - stopped_since_) >= c_.blocked_time_s) {
       Event e;
       e.kind = EventKind::Blocked;
-      e.where = pose.transform(nearest < 1e299 ? nearest_point : Vec2{c_.robot_radius_m, 0.0});
+      e.where =
+          pose.transform(nearest < 1e299 ? nearest_point : Vec2{2.0 * c_.robot_radius_m, 0.0});
       events.push_back(e);
       blocked_reported_ = true;
     }
@@ -254,17 +277,23 @@ io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
   stopped_ = false;
 
   const double alpha = direction;
-  if (std::abs(alpha) > c_.rotate_in_place_rad)
+  const double to_go = cum_.back() - s_;
+  // Near the goal the carrot is the goal itself, closer than the look-ahead: turn toward it
+  // on the spot at a smaller error, or the arcs would orbit it.
+  const double rotate_above =
+      to_go < c_.approach_distance_m ? 0.5 * c_.rotate_in_place_rad : c_.rotate_in_place_rad;
+  if (std::abs(alpha) > rotate_above)
     return limited({0.0, std::copysign(c_.max_omega_radps * 0.8, alpha)}, false);
-  // Curvature of the arc through the (possibly VFH-steered) carrot: kappa = 2 sin(alpha) / L.
-  const double kappa = 2.0 * std::sin(alpha) / L;
+  // Curvature of the arc through the (possibly VFH-steered) carrot at its actual distance:
+  // kappa = 2 sin(alpha) / d (Coulter 1992).
+  const double d = std::max(norm(carrot), 0.05);
+  const double kappa = 2.0 * std::sin(alpha) / d;
   double v = c_.max_v_mps;
   // Regulation (Macenski et al. 2023, section III): slower on tight curves, near obstacles,
   // and when approaching the goal.
   if (std::abs(kappa) > 1e-9 && 1.0 / std::abs(kappa) < c_.regulated_radius_m)
     v *= (1.0 / std::abs(kappa)) / c_.regulated_radius_m;
   if (nearest < c_.obstacle_slowdown_m) v *= nearest / c_.obstacle_slowdown_m;
-  const double to_go = cum_.back() - s_;
   if (to_go < c_.approach_distance_m) v *= to_go / c_.approach_distance_m;
   v = std::max(v, c_.min_speed_mps);
   double omega = v * kappa;

@@ -86,12 +86,12 @@ TEST(PathFollower, BacksOffAndTurnsAwayFromTheBumpedSide) {
 }
 
 TEST(PathFollower, SteersThroughTheFreeValleyAroundAnObstacle) {
-  // A post 0.6 m ahead on the path's line: VFH+ steers to one side of it.
+  // A post 0.27 m ahead, inside the look-ahead on the path's line: VFH+ steers to one side of it.
   PathFollower f({}, {{0, 0}, {5, 0}});
   io::Scan s(360);
   for (int i = 0; i < 360; ++i) {
     const double b = -std::numbers::pi + i * std::numbers::pi / 180;
-    s.push(float(b), std::abs(b) < 0.1 ? 0.6f : 0.0f);
+    s.push(float(b), std::abs(b) < 0.1 ? 0.27f : 0.0f);
   }
   std::vector<Event> ev;
   io::DriveCommand cmd;

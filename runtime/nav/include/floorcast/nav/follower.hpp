@@ -38,7 +38,9 @@ struct FollowerConfig {
   // VFH+ (Ulrich & Borenstein 1998): polar histogram of the returns within the window.
   int vfh_sectors = 72;  // 5 degree sectors
   double vfh_window_m = 1.2;
-  double vfh_safety_m = 0.08;        // enlargement radius = robot radius + this
+  // Enlargement radius = robot radius + this; below the mesh's clearance (0.03 m on the
+  // campus), or a path along the eroded boundary is blocked by the walls it keeps clear of.
+  double vfh_safety_m = 0.02;
   double vfh_threshold_high = 0.35;  // hysteresis thresholds on the (normalised) density
   double vfh_threshold_low = 0.20;
   double vfh_mu_target = 5.0, vfh_mu_heading = 2.0, vfh_mu_previous = 2.0;  // cost weights
@@ -85,8 +87,8 @@ class PathFollower {
   void project(Vec2 p);
   // VFH+ direction (robot frame, radians) nearest the target, nullopt when every sector is
   // blocked; also the distance to the nearest return ahead.
-  bool vfh_direction(const io::Scan& scan, double target, double& out, double& nearest_ahead,
-                     Vec2& nearest_point);
+  bool vfh_direction(const io::Scan& scan, double target, double carrot_distance, double& out,
+                     double& nearest_ahead, Vec2& nearest_point);
 
   FollowerConfig c_;
   std::vector<Vec2> path_;
