@@ -22,3 +22,9 @@ target_compile_definitions(nav_test PRIVATE FLOORCAST_FLOORS_DIR="${CMAKE_BINARY
 floorcast_test(nav_campus_sim_test SOURCES src/campus_sim_test.cpp
   LIBS floorcast::nav floorcast::nav_testing floorcast::picture)
 target_compile_definitions(nav_campus_sim_test PRIVATE FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors")
+
+floorcast_benchmark(nav_bench SOURCES src/nav_bench.cpp LIBS floorcast::nav floorcast::nav_testing)
+if(TARGET nav_bench)
+  target_compile_definitions(nav_bench PRIVATE FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
+    FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
+endif()
