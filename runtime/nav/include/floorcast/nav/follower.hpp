@@ -115,7 +115,8 @@ class PathFollower {
 
 // A whole route: one PathFollower per leg, progress over the route's length, portal and lift
 // events. At a lift door it stops and reports WaitAtDoor; the main loop calls lift_arrived()
-// once the robot is in the car at the new floor, which reports Leave and starts the next leg.
+// once the robot is in the car at the new floor, which starts the next leg (Enter, Ride and
+// Leave are the main loop's to announce; the follower emits no event for them).
 class RouteFollower {
  public:
   RouteFollower(const FollowerConfig& config, Route route);
