@@ -3,13 +3,13 @@
 add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
-  roomba_command.cpp lidar_command.cpp)
+  roomba_command.cpp lidar_command.cpp plan_command.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
   PUBLIC CLI11::CLI11
   PRIVATE floorcast::replay floorcast::bundle floorcast::logs floorcast::mcl floorcast::core
-          floorcast::roomba floorcast::lidar floorcast::picture)
+          floorcast::roomba floorcast::lidar floorcast::nav floorcast::picture)
 floorcast_warnings(floorcast_app)
 
 add_executable(floorcast main.cpp)
@@ -32,3 +32,10 @@ floorcast_test(lidar_command_test SOURCES lidar_command_test.cpp
 target_compile_definitions(lidar_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>"
   LIDAR_BRIDGE_EXE="$<TARGET_FILE:lidar-bridge>")
 add_dependencies(lidar_command_test floorcast lidar-bridge)
+
+# `floorcast plan` end to end on the campus (skips without build/floors).
+floorcast_test(plan_command_test SOURCES plan_command_test.cpp LIBS floorcast::nav_testing)
+target_compile_definitions(plan_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>"
+  FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
+  FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
+add_dependencies(plan_command_test floorcast)
