@@ -24,12 +24,8 @@ int routes_per_module() {
 }
 
 MapRanges table_ranges(const RayTable& table) {
-  return [&table](Vec2 o, double angle) {
-    const auto& meta = table.meta();
-    const auto cell = meta.geometry.cell_containing(o);
-    if (!cell) return 0.0;
-    return double(table.range_m(*cell, meta.angles.nearest(angle)));
-  };
+  // The table as a RangeSource: the range of the cell holding o in the nearest angle bin.
+  return [view = table.view()](Vec2 o, double angle) { return view.range_m(o, angle); };
 }
 
 void write_outputs(const std::filesystem::path& dir, int module, const NavMesh& mesh,
