@@ -31,7 +31,7 @@ std::filesystem::path make_print(int w, int h) {
       cv::line(img, {x, y}, {std::min(w - m, x + 480), y}, cv::Scalar(0), 1, cv::LINE_AA);
   std::vector<std::uint8_t> buf;
   cv::imencode(".png", img, buf);
-  write_file_atomically(path, std::string(buf.begin(), buf.end()));
+  core::write_file_atomically(path, std::string(buf.begin(), buf.end()));
   return path;
 }
 
@@ -45,7 +45,7 @@ void BM_PlanToGrid(benchmark::State& state) {
   std::size_t free = 0;
   for (auto _ : state) {
     const PlanGridResult r = build_plan_grid(path, o);
-    free = r.grid.count(Cell::Free);
+    free = r.grid.count(artifacts::Cell::Free);
     benchmark::DoNotOptimize(free);
   }
   state.counters["free_cells"] = double(free);

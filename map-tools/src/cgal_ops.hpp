@@ -11,8 +11,8 @@
 namespace floorcast::maptools::cgal {
 
 struct FreeSpace {
-  std::vector<PolygonWithHoles> drawn;  // outer minus the union of the obstacles
-  std::vector<PolygonWithHoles>
+  std::vector<artifacts::PolygonWithHoles> drawn;  // outer minus the union of the obstacles
+  std::vector<artifacts::PolygonWithHoles>
       eroded;  // points at least `radius` from every obstacle and the outline
 };
 
@@ -22,15 +22,16 @@ struct FreeSpace {
 // with rounded corners: the complement is dilated (Minkowski sum, CGAL reduced convolution)
 // with a regular polygon circumscribing the disc, so every point kept is truly >= radius
 // away; the polygon's sides stay within `tolerance_m` of the circle. Rings must be simple.
-FreeSpace build_free_space(const std::optional<Ring>& outline, const std::vector<Ring>& obstacles,
-                           double radius_m, double tolerance_m);
+FreeSpace build_free_space(const std::optional<artifacts::Ring>& outline,
+                           const std::vector<artifacts::Ring>& obstacles, double radius_m,
+                           double tolerance_m);
 
 // The number of sides of a regular polygon circumscribing a circle of `radius_m` whose
 // vertices lie at most `tolerance_m` outside it (at least 8).
 int disc_sides(double radius_m, double tolerance_m);
 
 struct Triangulation {
-  std::vector<Vec2> vertices;
+  std::vector<core::Vec2> vertices;
   std::vector<std::array<std::int32_t, 3>> triangles;  // counter-clockwise
   std::vector<std::array<std::int32_t, 3>> adjacency;  // across edge (v[i], v[i+1]), -1 if none
 };
@@ -38,6 +39,6 @@ struct Triangulation {
 // Constrained Delaunay triangulation of the polygons (CGAL CDT, Epick with exact predicates),
 // keeping the faces of the marked domain: odd nesting depth counted from the infinite face
 // (CGAL manual, 2D Triangulations, "Triangulating a Polygonal Domain").
-Triangulation triangulate(const std::vector<PolygonWithHoles>& polygons);
+Triangulation triangulate(const std::vector<artifacts::PolygonWithHoles>& polygons);
 
 }  // namespace floorcast::maptools::cgal

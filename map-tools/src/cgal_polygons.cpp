@@ -21,28 +21,28 @@ using Polygon = CGAL::Polygon_2<K>;
 using Pwh = CGAL::Polygon_with_holes_2<K>;
 using PolySet = CGAL::Polygon_set_2<K>;
 
-Polygon to_cgal(const Ring& r, bool ccw) {
+Polygon to_cgal(const artifacts::Ring& r, bool ccw) {
   Polygon p;
-  for (const Vec2& v : r) p.push_back(Point(v.x, v.y));
+  for (const core::Vec2& v : r) p.push_back(Point(v.x, v.y));
   if ((p.orientation() == CGAL::COUNTERCLOCKWISE) != ccw) p.reverse_orientation();
   return p;
 }
 
-Ring to_ring(const Polygon& p) {
-  Ring r;
+artifacts::Ring to_ring(const Polygon& p) {
+  artifacts::Ring r;
   r.reserve(p.size());
   for (auto it = p.vertices_begin(); it != p.vertices_end(); ++it)
     r.push_back({CGAL::to_double(it->x()), CGAL::to_double(it->y())});
   return r;
 }
 
-std::vector<PolygonWithHoles> to_polygons(const PolySet& s) {
+std::vector<artifacts::PolygonWithHoles> to_polygons(const PolySet& s) {
   std::vector<Pwh> parts;
   s.polygons_with_holes(std::back_inserter(parts));
-  std::vector<PolygonWithHoles> out;
+  std::vector<artifacts::PolygonWithHoles> out;
   for (const Pwh& p : parts) {
     if (p.is_unbounded()) continue;
-    PolygonWithHoles q;
+    artifacts::PolygonWithHoles q;
     q.outer = to_ring(p.outer_boundary());
     for (auto h = p.holes_begin(); h != p.holes_end(); ++h) q.holes.push_back(to_ring(*h));
     out.push_back(std::move(q));
@@ -61,11 +61,12 @@ int disc_sides(double radius_m, double tolerance_m) {
   return std::max(8, 4 * int(std::ceil(n / 4 - 1e-9)));
 }
 
-FreeSpace build_free_space(const std::optional<Ring>& outer, const std::vector<Ring>& obstacles,
-                           double radius_m, double tolerance_m) {
+FreeSpace build_free_space(const std::optional<artifacts::Ring>& outer,
+                           const std::vector<artifacts::Ring>& obstacles, double radius_m,
+                           double tolerance_m) {
   std::vector<Polygon> holes;
   holes.reserve(obstacles.size());
-  for (const Ring& r : obstacles) holes.push_back(to_cgal(r, true));
+  for (const artifacts::Ring& r : obstacles) holes.push_back(to_cgal(r, true));
   PolySet blocked;
   if (!holes.empty()) blocked.join(holes.begin(), holes.end());
 
@@ -96,8 +97,8 @@ FreeSpace build_free_space(const std::optional<Ring>& outer, const std::vector<R
   // Everything that is not free, inside a frame wide enough that its dilation cannot reach
   // back into the free space: the frame minus the drawn free space.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (const PolygonWithHoles& p : out.drawn)
-    for (const Vec2& v : p.outer) {
+  for (const artifacts::PolygonWithHoles& p : out.drawn)
+    for (const core::Vec2& v : p.outer) {
       x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x),
       y1 = std::max(y1, v.y);
     }

@@ -59,20 +59,20 @@ void mark_domains(CDT& cdt) {
   }
 }
 
-void insert_ring(CDT& cdt, const Ring& r) {
+void insert_ring(CDT& cdt, const artifacts::Ring& r) {
   std::vector<K::Point_2> pts;
   pts.reserve(r.size());
-  for (const Vec2& v : r) pts.emplace_back(v.x, v.y);
+  for (const core::Vec2& v : r) pts.emplace_back(v.x, v.y);
   cdt.insert_constraint(pts.begin(), pts.end(), true);
 }
 
 }  // namespace
 
-Triangulation triangulate(const std::vector<PolygonWithHoles>& polygons) {
+Triangulation triangulate(const std::vector<artifacts::PolygonWithHoles>& polygons) {
   CDT cdt;
-  for (const PolygonWithHoles& p : polygons) {
+  for (const artifacts::PolygonWithHoles& p : polygons) {
     insert_ring(cdt, p.outer);
-    for (const Ring& h : p.holes) insert_ring(cdt, h);
+    for (const artifacts::Ring& h : p.holes) insert_ring(cdt, h);
   }
   mark_domains(cdt);
   Triangulation out;

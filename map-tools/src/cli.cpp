@@ -10,7 +10,7 @@ namespace floorcast::maptools {
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"map-tools: prepare floorcast maps (docs/map-preparation.md)", "map-tools"};
-  app.set_version_flag("--version", kVersion);
+  app.set_version_flag("--version", core::kVersion);
   app.require_subcommand(1);
   add_grid_command(app, out);
   add_polygons_command(app, out);

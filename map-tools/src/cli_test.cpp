@@ -61,19 +61,19 @@ TEST(MapToolsRunCli, FromLogWritesWhatGridWrites) {
   TempDir dir;
   write_text(dir / "room.log", room_log());
   const CliResult r = run({"from-log", (dir / "room.log").string(), "--out", (dir / "out").string(),
-                     "--res", "10cm", "--mount", "0.1, 0, 0", "--module", "7"});
+                           "--res", "10cm", "--mount", "0.1, 0, 0", "--module", "7"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("from-log: 3 scans, 540 beams -> ", 0), 0u) << r.out;
   for (const char* f : {"grid.h5", "grid.pgm", "grid.yaml", "preview.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
-  const GridFile g = read_grid_file(dir / "out" / "grid.h5");
+  const artifacts::GridFile g = artifacts::read_grid_file(dir / "out" / "grid.h5");
   EXPECT_EQ(g.provenance.module, 7);
   EXPECT_DOUBLE_EQ(g.grid.geometry().resolution_m(), 0.1);
-  EXPECT_GT(g.grid.count(Cell::Free), 0u);
-  EXPECT_GT(g.grid.count(Cell::Occupied), 0u);
+  EXPECT_GT(g.grid.count(artifacts::Cell::Free), 0u);
+  EXPECT_GT(g.grid.count(artifacts::Cell::Occupied), 0u);
 
-  const CliResult mount = run({"from-log", (dir / "room.log").string(), "--out", (dir / "bad").string(),
-                         "--mount", "0.1,0"});
+  const CliResult mount = run({"from-log", (dir / "room.log").string(), "--out",
+                               (dir / "bad").string(), "--mount", "0.1,0"});
   EXPECT_EQ(mount.code, 1);
   EXPECT_NE(mount.err.find("--mount"), std::string::npos) << mount.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad" / "grid.h5"));
@@ -84,10 +84,10 @@ TEST(MapToolsRunCli, FitHasItsOwnCommand) {
   write_text(dir / "walls.csv",
              "polyline,x,y\nroom,0,0\nroom,4000,0\nroom,4000,3000\nroom,0,3000\n");
   const CliResult r = run({"fit", (dir / "walls.csv").string(), "--units", "mm", "--out",
-                     (dir / "fitted.csv").string()});
+                           (dir / "fitted.csv").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("map-tools fit: walls.csv 1 polylines", 0), 0u) << r.out;
-  EXPECT_NE(read_file(dir / "fitted.csv", 1 << 20).find("4"), std::string::npos);
+  EXPECT_NE(core::read_file(dir / "fitted.csv", 1 << 20).find("4"), std::string::npos);
 }
 
 }  // namespace

@@ -25,10 +25,10 @@ void add_fit_command(CLI::App& app, std::ostream& out) {
   cli::add_fit_options(cmd, a->fit);
   cmd->callback([a, &out] {
     const bool explicit_units = !a->fit.units.empty();
-    out << run_fit_job(
-               a->walls,
-               explicit_units ? cli::length_unit(a->fit.units, "--units") : LengthUnit::Metre,
-               explicit_units, cli::fit_options(a->fit), a->out)
+    out << run_fit_job(a->walls,
+                       explicit_units ? cli::length_unit(a->fit.units, "--units")
+                                      : manifest::LengthUnit::Metre,
+                       explicit_units, cli::fit_options(a->fit), a->out)
         << std::endl;
   });
 }

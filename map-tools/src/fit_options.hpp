@@ -20,8 +20,8 @@ inline void add_fit_options(CLI::App* cmd, FitArgs& a) {
 
 inline FitOptions fit_options(const FitArgs& a) {
   FitOptions f;
-  if (!a.spacing.empty()) f.spacing_m = parse_length_m(a.spacing, "--spacing");
-  if (!a.tolerance.empty()) f.tolerance_m = parse_length_m(a.tolerance, "--tolerance");
+  if (!a.spacing.empty()) f.spacing_m = core::parse_length_m(a.spacing, "--spacing");
+  if (!a.tolerance.empty()) f.tolerance_m = core::parse_length_m(a.tolerance, "--tolerance");
   f.validate();
   return f;
 }

@@ -25,15 +25,16 @@ TEST(Floorplans, GridAndPolygonsMatchTheGroundTruth) {
     const auto image = dir_root.value() / "floorplans" / floor.second["image"].as<std::string>();
     // fp.json: column = x * scale, row = -y * scale. Our frame, uncropped: x right, y up from
     // the image's bottom edge, so y_map = y + height / scale.
-    const ImageHeader h = probe_image_header(read_file(image), image.string());
+    const rosmap::ImageHeader h =
+        rosmap::probe_image_header(core::read_file(image), image.string());
     const double dy = h.height / scale;
     auto ring_of = [&](const YAML::Node& n) {
-      Ring r;
+      artifacts::Ring r;
       for (std::size_t i = 0; i < n["x"].size(); ++i)
         r.push_back({n["x"][i].as<double>(), n["y"][i].as<double>() + dy});
       return r;
     };
-    std::optional<Ring> slab;
+    std::optional<artifacts::Ring> slab;
     for (const auto& s : fp["slab"])
       if (s.second["floorID"].as<std::string>() == id) slab = ring_of(s.second);
     ASSERT_TRUE(slab) << "floor " << id;

@@ -41,11 +41,11 @@ void add_from_log_command(CLI::App& app, std::ostream& out) {
     FromLogJob job;
     job.log = a->log;
     job.out_dir = a->out;
-    job.resolution_m = parse_length_m(a->res, "--res");
-    job.max_range_m = parse_length_m(a->max_range, "--max-range");
-    job.margin_m = parse_length_m(a->margin, "--margin");
+    job.resolution_m = core::parse_length_m(a->res, "--res");
+    job.max_range_m = core::parse_length_m(a->max_range, "--max-range");
+    job.margin_m = core::parse_length_m(a->margin, "--margin");
     job.occupied_ratio = a->occupied_ratio;
-    if (!a->mount.empty()) job.mount = parse_pose(a->mount, "--mount");
+    if (!a->mount.empty()) job.mount = core::parse_pose(a->mount, "--mount");
     job.module = a->module;
     out << run_from_log_job(job) << "\n";
   });

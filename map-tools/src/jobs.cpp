@@ -27,7 +27,7 @@ double seconds_since(Clock::time_point t0) {
 void make_out_dir(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) fail(dir.string(), ": cannot create the output directory: ", ec.message());
+  if (ec) core::fail(dir.string(), ": cannot create the output directory: ", ec.message());
 }
 
 std::string fmt(int decimals, double v) {
@@ -38,27 +38,27 @@ std::string fmt(int decimals, double v) {
 
 }  // namespace
 
-Ring read_ring_csv(const std::filesystem::path& path, LengthUnit unit) {
+artifacts::Ring read_ring_csv(const std::filesystem::path& path, manifest::LengthUnit unit) {
   const PolylineCsv csv = read_polyline_csv(path, to_string(unit));
   if (csv.polylines.size() != 1)
-    fail(path.string(), ": a boundary file holds one ring, found ", csv.polylines.size(),
-         " polylines");
+    core::fail(path.string(), ": a boundary file holds one ring, found ", csv.polylines.size(),
+               " polylines");
   FitOptions fit;
   return fit_ring(csv.polylines.front(), fit, path.string()).ring;
 }
 
-PlanGridOptions plan_grid_options(const ModuleSpec& m) {
+PlanGridOptions plan_grid_options(const manifest::ModuleSpec& m) {
   PlanGridOptions o;
   o.pixel_size_m = m.pixel_size_m;
   o.resolution_m = m.resolution_m;
   o.gap_close_m = m.gap_close_m;
-  o.origin_m = m.origin_m.value_or(Vec2{});
+  o.origin_m = m.origin_m.value_or(core::Vec2{});
   o.seeds = m.seeds;
   if (m.boundary) o.boundary = read_ring_csv(*m.boundary, m.csv_units);
   return o;
 }
 
-NavMeshOptions navmesh_options(const Building& b, const ModuleSpec& m) {
+NavMeshOptions navmesh_options(const manifest::Building& b, const manifest::ModuleSpec& m) {
   NavMeshOptions o;
   o.erosion_m = b.robot_radius_m + b.clearance_m;
   if (m.boundary) o.boundary = read_ring_csv(*m.boundary, m.csv_units);
@@ -68,70 +68,73 @@ NavMeshOptions navmesh_options(const Building& b, const ModuleSpec& m) {
   return o;
 }
 
-void write_grid_outputs(const std::filesystem::path& dir, const OccupancyGrid& grid,
-                        const GridProvenance& provenance, const std::vector<Vec2>& seeds,
+void write_grid_outputs(const std::filesystem::path& dir, const artifacts::OccupancyGrid& grid,
+                        const artifacts::GridProvenance& provenance,
+                        const std::vector<core::Vec2>& seeds,
                         const std::vector<ClosedOpening>& closed) {
   make_out_dir(dir);
-  write_grid_file(dir / "grid.h5", grid, provenance);
-  write_ros_map(grid, dir / "grid.pgm", dir / "grid.yaml");
-  write_file_atomically(dir / "preview.png",
-                        render_grid_preview(grid, seeds, std::nullopt, closed));
+  artifacts::write_grid_file(dir / "grid.h5", grid, provenance);
+  rosmap::write_ros_map(grid, dir / "grid.pgm", dir / "grid.yaml");
+  core::write_file_atomically(dir / "preview.png",
+                              render_grid_preview(grid, seeds, std::nullopt, closed));
 }
 
 std::string run_grid_job(const GridJob& job) {
   const auto t0 = Clock::now();
   make_out_dir(job.out_dir);
-  OccupancyGrid grid(GridGeometry(1, 1, 1.0));
-  GridProvenance prov;
+  artifacts::OccupancyGrid grid(core::GridGeometry(1, 1, 1.0));
+  artifacts::GridProvenance prov;
   prov.module = job.module;
-  std::vector<Vec2> seeds;
+  std::vector<core::Vec2> seeds;
   std::vector<ClosedOpening> closed;
   std::string input;
   if (job.from_ros) {
-    RosMap ros = load_ros_map(*job.from_ros);
-    grid = to_occupancy_grid(ros, job.ignore_yaw);
+    rosmap::RosMap ros = rosmap::load_ros_map(*job.from_ros);
+    grid = rosmap::to_occupancy_grid(ros, job.ignore_yaw);
     if (job.ros_resolution_m > 0 && job.ros_resolution_m != grid.geometry().resolution_m())
       grid = resample_grid(grid, job.ros_resolution_m);
     prov.source = job.from_ros->string();
-    prov.source_sha256 = sha256_file(ros.meta.image);
-    prov.generator =
-        str_cat("map-tools ", kVersion, " grid --from-ros", job.ignore_yaw ? " --ignore-yaw" : "",
-                " resolution_m=", grid.geometry().resolution_m());
-    input = str_cat(job.from_ros->filename().string(), " ", ros.width, "x", ros.height, " px");
+    prov.source_sha256 = core::sha256_file(ros.meta.image);
+    prov.generator = core::str_cat("map-tools ", core::kVersion, " grid --from-ros",
+                                   job.ignore_yaw ? " --ignore-yaw" : "",
+                                   " resolution_m=", grid.geometry().resolution_m());
+    input =
+        core::str_cat(job.from_ros->filename().string(), " ", ros.width, "x", ros.height, " px");
   } else {
     const PlanGridResult r = build_plan_grid(job.plan, job.options);
     if (r.leak) {
-      write_file_atomically(job.out_dir / "preview.png",
-                            render_grid_preview(r.grid, r.seeds_m, r.leak));
-      fail(job.plan.string(), ": free space leaks to the outside through an opening about ",
-           fmt(2, r.leak->width_m), " m wide at (", fmt(2, r.leak->location_m.x), ", ",
-           fmt(2, r.leak->location_m.y), ") m, reaching the drawing's edge at (",
-           fmt(2, r.leak->edge_m.x), ", ", fmt(2, r.leak->edge_m.y),
-           ") m; close the opening in the plan, give a boundary ring (--boundary or the module's "
-           "boundary in building.yaml), pass --close-openings WIDTH, or raise --gap-close; see ",
-           (job.out_dir / "preview.png").string());
+      core::write_file_atomically(job.out_dir / "preview.png",
+                                  render_grid_preview(r.grid, r.seeds_m, r.leak));
+      core::fail(
+          job.plan.string(), ": free space leaks to the outside through an opening about ",
+          fmt(2, r.leak->width_m), " m wide at (", fmt(2, r.leak->location_m.x), ", ",
+          fmt(2, r.leak->location_m.y), ") m, reaching the drawing's edge at (",
+          fmt(2, r.leak->edge_m.x), ", ", fmt(2, r.leak->edge_m.y),
+          ") m; close the opening in the plan, give a boundary ring (--boundary or the module's "
+          "boundary in building.yaml), pass --close-openings WIDTH, or raise --gap-close; see ",
+          (job.out_dir / "preview.png").string());
     }
     grid = r.grid;
     seeds = r.seeds_m;
     closed = r.closed_openings;
     prov.source = job.plan.string();
-    prov.source_sha256 = sha256_file(job.plan);
-    prov.generator = str_cat("map-tools ", kVersion, " grid ", job.options.describe());
-    input = str_cat(job.plan.filename().string(), " ", r.image_width, "x", r.image_height,
-                    " px (crop ", r.crop_width, "x", r.crop_height, " at ", r.crop_x, ",", r.crop_y,
-                    ", ", r.specks_removed, " specks removed)");
+    prov.source_sha256 = core::sha256_file(job.plan);
+    prov.generator = core::str_cat("map-tools ", core::kVersion, " grid ", job.options.describe());
+    input = core::str_cat(job.plan.filename().string(), " ", r.image_width, "x", r.image_height,
+                          " px (crop ", r.crop_width, "x", r.crop_height, " at ", r.crop_x, ",",
+                          r.crop_y, ", ", r.specks_removed, " specks removed)");
   }
   write_grid_outputs(job.out_dir, grid, prov, seeds, closed);
-  const GridGeometry& g = grid.geometry();
-  const double free = 100.0 * double(grid.count(Cell::Free)) / double(g.cell_count());
+  const core::GridGeometry& g = grid.geometry();
+  const double free = 100.0 * double(grid.count(artifacts::Cell::Free)) / double(g.cell_count());
   std::string closures;
   for (const ClosedOpening& o : closed)
-    closures +=
-        str_cat(closures.empty() ? ", closed outer openings at" : ",", " (", fmt(2, o.centre_m.x),
-                ", ", fmt(2, o.centre_m.y), ") ~", fmt(2, o.width_m), " m");
-  return str_cat("map-tools grid: ", input, " -> ", g.cols(), "x", g.rows(), " cells @ ",
-                 g.resolution_m(), " m, free ", fmt(1, free), " %", closures, ", ",
-                 fmt(2, seconds_since(t0)), " s -> ", job.out_dir.string());
+    closures += core::str_cat(closures.empty() ? ", closed outer openings at" : ",", " (",
+                              fmt(2, o.centre_m.x), ", ", fmt(2, o.centre_m.y), ") ~",
+                              fmt(2, o.width_m), " m");
+  return core::str_cat("map-tools grid: ", input, " -> ", g.cols(), "x", g.rows(), " cells @ ",
+                       g.resolution_m(), " m, free ", fmt(1, free), " %", closures, ", ",
+                       fmt(2, seconds_since(t0)), " s -> ", job.out_dir.string());
 }
 
 std::string run_polygons_job(const PolygonsJob& job) {
@@ -139,33 +142,34 @@ std::string run_polygons_job(const PolygonsJob& job) {
   make_out_dir(job.out_dir);
   const PolylineCsv csv = read_polyline_csv(job.walls, to_string(job.units), job.units_explicit);
   const NavMeshBuild b = build_navmesh(csv.polylines, job.options, job.walls.string());
-  NavMeshProvenance prov;
+  artifacts::NavMeshProvenance prov;
   prov.source = job.walls.string();
-  prov.source_sha256 = sha256_file(job.walls);
-  prov.generator = str_cat("map-tools ", kVersion, " polygons units=", csv.unit,
-                           " spacing_m=", job.options.fit.spacing_m,
-                           " tolerance_m=", job.options.fit.tolerance_m,
-                           " erosion_m=", job.options.erosion_m, " outline=", b.outline);
-  std::optional<OccupancyGrid> grid;
+  prov.source_sha256 = core::sha256_file(job.walls);
+  prov.generator = core::str_cat("map-tools ", core::kVersion, " polygons units=", csv.unit,
+                                 " spacing_m=", job.options.fit.spacing_m,
+                                 " tolerance_m=", job.options.fit.tolerance_m,
+                                 " erosion_m=", job.options.erosion_m, " outline=", b.outline);
+  std::optional<artifacts::OccupancyGrid> grid;
   const std::filesystem::path grid_path = job.grid.value_or(job.out_dir / "grid.h5");
-  if (job.grid || std::filesystem::exists(grid_path)) grid = read_grid_file(grid_path).grid;
-  write_navmesh_file(job.out_dir / "navmesh.h5", b.mesh, prov);
-  write_file_atomically(job.out_dir / "navmesh.png",
-                        render_navmesh_preview(b.mesh, grid ? &*grid : nullptr));
+  if (job.grid || std::filesystem::exists(grid_path))
+    grid = artifacts::read_grid_file(grid_path).grid;
+  artifacts::write_navmesh_file(job.out_dir / "navmesh.h5", b.mesh, prov);
+  core::write_file_atomically(job.out_dir / "navmesh.png",
+                              render_navmesh_preview(b.mesh, grid ? &*grid : nullptr));
   std::string agreement;
   if (grid) {
     const Agreement a = compare_free_space(*grid, b.mesh.free_space);
-    agreement = str_cat(", agrees with ", grid_path.filename().string(), ": IoU ", fmt(3, a.iou),
-                        ", largest offset ", fmt(2, a.largest_offset_m), " m");
+    agreement = core::str_cat(", agrees with ", grid_path.filename().string(), ": IoU ",
+                              fmt(3, a.iou), ", largest offset ", fmt(2, a.largest_offset_m), " m");
   }
   std::size_t holes = 0;
   for (const auto& p : b.mesh.free_space) holes += p.holes.size();
-  return str_cat("map-tools polygons: ", job.walls.filename().string(), " ", b.ring_count,
-                 " rings (outline: ", b.outline, ") -> ", b.mesh.free_space.size(),
-                 " free polygons with ", holes, " holes, ", b.mesh.eroded.size(), " eroded by ",
-                 job.options.erosion_m, " m, ", b.mesh.triangles.size(), " triangles, ",
-                 b.mesh.portals.size(), " portals", agreement, ", ", fmt(2, seconds_since(t0)),
-                 " s -> ", job.out_dir.string());
+  return core::str_cat("map-tools polygons: ", job.walls.filename().string(), " ", b.ring_count,
+                       " rings (outline: ", b.outline, ") -> ", b.mesh.free_space.size(),
+                       " free polygons with ", holes, " holes, ", b.mesh.eroded.size(),
+                       " eroded by ", job.options.erosion_m, " m, ", b.mesh.triangles.size(),
+                       " triangles, ", b.mesh.portals.size(), " portals", agreement, ", ",
+                       fmt(2, seconds_since(t0)), " s -> ", job.out_dir.string());
 }
 
 std::string run_from_log_job(const FromLogJob& job) {
@@ -177,23 +181,25 @@ std::string run_from_log_job(const FromLogJob& job) {
   o.mount = job.mount;
   const logs::Log log = logs::read_log_file(job.log, o.max_range_m);
   const logs::RenderedGrid r = logs::render_scans(log, o);
-  const OccupancyGrid grid(r.geometry, r.cells);
-  GridProvenance prov;
+  const artifacts::OccupancyGrid grid(r.geometry, r.cells);
+  artifacts::GridProvenance prov;
   prov.source = job.log.string();
-  prov.source_sha256 = sha256_file(job.log);
-  prov.generator = std::string("map-tools from-log ") + kVersion;
+  prov.source_sha256 = core::sha256_file(job.log);
+  prov.generator = std::string("map-tools from-log ") + core::kVersion;
   prov.module = job.module;
   write_grid_outputs(job.out_dir, grid, prov);
   std::ostringstream line;  // default stream precision: the line reads as it always has
   line << "from-log: " << r.scans_used << " scans, " << r.beams_used << " beams -> "
        << grid.geometry().rows() << " x " << grid.geometry().cols() << " cells at "
-       << grid.geometry().resolution_m() << " m (" << grid.count(Cell::Free) << " free, "
-       << grid.count(Cell::Occupied) << " occupied) -> " << (job.out_dir / "grid.h5").string();
+       << grid.geometry().resolution_m() << " m (" << grid.count(artifacts::Cell::Free) << " free, "
+       << grid.count(artifacts::Cell::Occupied) << " occupied) -> "
+       << (job.out_dir / "grid.h5").string();
   return line.str();
 }
 
-std::string run_fit_job(const std::filesystem::path& walls, LengthUnit units, bool units_explicit,
-                        const FitOptions& fit, const std::filesystem::path& out) {
+std::string run_fit_job(const std::filesystem::path& walls, manifest::LengthUnit units,
+                        bool units_explicit, const FitOptions& fit,
+                        const std::filesystem::path& out) {
   fit.validate();
   const PolylineCsv csv = read_polyline_csv(walls, to_string(units), units_explicit);
   std::vector<Polyline> fitted;
@@ -204,9 +210,9 @@ std::string run_fit_job(const std::filesystem::path& walls, LengthUnit units, bo
     after += r.ring.size();
     fitted.push_back({r.id, r.ring, {}, {}});
   }
-  write_file_atomically(out, format_polyline_csv(fitted));
-  return str_cat("map-tools fit: ", walls.filename().string(), " ", csv.polylines.size(),
-                 " polylines, ", before, " -> ", after, " nodes -> ", out.string());
+  core::write_file_atomically(out, format_polyline_csv(fitted));
+  return core::str_cat("map-tools fit: ", walls.filename().string(), " ", csv.polylines.size(),
+                       " polylines, ", before, " -> ", after, " nodes -> ", out.string());
 }
 
 }  // namespace floorcast::maptools

@@ -70,20 +70,20 @@ TEST(MapToolsCli, BuildingFormWritesEveryArtifact) {
   EXPECT_EQ(std::count(g.out.begin(), g.out.end(), '\n'), 1) << g.out;
   for (const char* f : {"grid.h5", "grid.pgm", "grid.yaml", "preview.png"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
-  const GridFile grid = read_grid_file(out / "grid.h5");
+  const artifacts::GridFile grid = artifacts::read_grid_file(out / "grid.h5");
   EXPECT_EQ(grid.provenance.module, 3);
-  EXPECT_EQ(grid.provenance.source_sha256, sha256_file(dir / "modules/03/plan.png"));
+  EXPECT_EQ(grid.provenance.source_sha256, core::sha256_file(dir / "modules/03/plan.png"));
   EXPECT_NE(grid.provenance.generator.find("gap_close_m=0.05"), std::string::npos);
-  EXPECT_EQ(grid.grid.at({0, 0}), Cell::Occupied);
-  EXPECT_EQ(grid.grid.at({20, 20}), Cell::Free);
+  EXPECT_EQ(grid.grid.at({0, 0}), artifacts::Cell::Occupied);
+  EXPECT_EQ(grid.grid.at({20, 20}), artifacts::Cell::Free);
   // The ROS pair loads (map_server's rule) to the same cells.
-  EXPECT_EQ(to_occupancy_grid(load_ros_map(out / "grid.yaml")), grid.grid);
+  EXPECT_EQ(rosmap::to_occupancy_grid(rosmap::load_ros_map(out / "grid.yaml")), grid.grid);
 
   const CliRun p = run("polygons --building " + (dir / "building.yaml").string() +
                        " --module 3 --out " + out.string());
   ASSERT_EQ(p.status, 0) << p.out;
   EXPECT_NE(p.out.find("IoU"), std::string::npos) << p.out;
-  const NavMeshFile mesh = read_navmesh_file(out / "navmesh.h5");
+  const artifacts::NavMeshFile mesh = artifacts::read_navmesh_file(out / "navmesh.h5");
   EXPECT_EQ(mesh.mesh.module, 3);
   EXPECT_DOUBLE_EQ(mesh.mesh.robot_radius_m, 0.2);
   ASSERT_EQ(mesh.mesh.portals.size(), 1u);
@@ -108,14 +108,15 @@ TEST(MapToolsCli, ExplicitFormAndRosImport) {
   const CliRun r =
       run("grid --from-ros " + (out / "grid.yaml").string() + " --out " + (dir / "ros").string());
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_EQ(read_grid_file(dir / "ros/grid.h5").grid, read_grid_file(out / "grid.h5").grid);
+  EXPECT_EQ(artifacts::read_grid_file(dir / "ros/grid.h5").grid,
+            artifacts::read_grid_file(out / "grid.h5").grid);
   const CliRun p = run("polygons " + (dir / "modules/03/walls.csv").string() +
                        " --units mm --out " + out.string());
   ASSERT_EQ(p.status, 0) << p.out;
   const CliRun f = run("fit " + (dir / "modules/03/walls.csv").string() + " --units mm --out " +
                        (dir / "fit.csv").string());
   ASSERT_EQ(f.status, 0) << f.out;
-  EXPECT_NE(floorcast::read_file(dir / "fit.csv").find("room,4,3"), std::string::npos);
+  EXPECT_NE(floorcast::core::read_file(dir / "fit.csv").find("room,4,3"), std::string::npos);
 }
 
 TEST(MapToolsCli, BadInputExitsNonZeroAndWritesNothing) {
@@ -132,7 +133,7 @@ TEST(MapToolsCli, BadInputExitsNonZeroAndWritesNothing) {
     EXPECT_FALSE(std::filesystem::exists(out / "navmesh.h5"));
   };
   const std::string plan = (dir / "modules/03/plan.png").string();
-  write_text(dir / "trunc.png", floorcast::read_file(plan).substr(0, 60));
+  write_text(dir / "trunc.png", floorcast::core::read_file(plan).substr(0, 60));
   refuse("grid " + (dir / "trunc.png").string(), "trunc.png");
   {
     // A BMP header declaring 100000 x 100000 pixels and no pixel data.

@@ -12,26 +12,26 @@ namespace floorcast::maptools {
 namespace {
 
 // Crossing-number test (Jordan curve); points on the boundary may go either way.
-bool in_ring(const Ring& r, Vec2 q) {
+bool in_ring(const artifacts::Ring& r, core::Vec2 q) {
   bool in = false;
   for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
-    const Vec2 a = r[i], b = r[j];
+    const core::Vec2 a = r[i], b = r[j];
     if ((a.y > q.y) != (b.y > q.y) && q.x < (b.x - a.x) * (q.y - a.y) / (b.y - a.y) + a.x) in = !in;
   }
   return in;
 }
 
-Vec2 centroid(const Ring& r) {
-  Vec2 c;
-  for (const Vec2& v : r) c = c + v;
+core::Vec2 centroid(const artifacts::Ring& r) {
+  core::Vec2 c;
+  for (const core::Vec2& v : r) c = c + v;
   return (1.0 / double(r.size())) * c;
 }
 
 }  // namespace
 
-bool contains(const PolygonWithHoles& p, Vec2 q) {
+bool contains(const artifacts::PolygonWithHoles& p, core::Vec2 q) {
   if (!in_ring(p.outer, q)) return false;
-  for (const Ring& h : p.holes)
+  for (const artifacts::Ring& h : p.holes)
     if (in_ring(h, q)) return false;
   return true;
 }
@@ -40,15 +40,15 @@ NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMesh
                            const std::string& source) {
   opt.fit.validate();
   if (!std::isfinite(opt.erosion_m) || opt.erosion_m < 0)
-    fail("erosion radius ", opt.erosion_m, " must be >= 0");
+    core::fail("erosion radius ", opt.erosion_m, " must be >= 0");
   std::vector<NamedRing> rings;
   rings.reserve(polylines.size());
   for (const Polyline& pl : polylines) rings.push_back(fit_ring(pl, opt.fit, source));
 
   NavMeshBuild out;
   out.ring_count = rings.size();
-  std::optional<Ring> outline;
-  std::vector<Ring> obstacles;
+  std::optional<artifacts::Ring> outline;
+  std::vector<artifacts::Ring> obstacles;
   if (opt.boundary) {
     Polyline b{"boundary", *opt.boundary, {}, {}};
     outline = fit_ring(b, opt.fit, "boundary").ring;
@@ -75,18 +75,19 @@ NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMesh
       cgal::build_free_space(outline, obstacles, opt.erosion_m, opt.fit.tolerance_m);
   if (!opt.seeds.empty()) {
     // Keep the regions that hold a seed, and the eroded parts inside them.
-    std::vector<PolygonWithHoles> kept;
-    for (const PolygonWithHoles& p : fs.drawn)
-      if (std::any_of(opt.seeds.begin(), opt.seeds.end(), [&](Vec2 s) { return contains(p, s); }))
+    std::vector<artifacts::PolygonWithHoles> kept;
+    for (const artifacts::PolygonWithHoles& p : fs.drawn)
+      if (std::any_of(opt.seeds.begin(), opt.seeds.end(),
+                      [&](core::Vec2 s) { return contains(p, s); }))
         kept.push_back(p);
-    for (const Vec2& s : opt.seeds)
+    for (const core::Vec2& s : opt.seeds)
       if (std::none_of(fs.drawn.begin(), fs.drawn.end(),
                        [&](const auto& p) { return contains(p, s); }))
-        fail(source, ": seed (", s.x, ", ", s.y,
-             ") m lies in no free region of the polygons (inside an "
-             "obstacle or outside the outline)");
-    std::vector<PolygonWithHoles> eroded;
-    for (const PolygonWithHoles& e : fs.eroded)
+        core::fail(source, ": seed (", s.x, ", ", s.y,
+                   ") m lies in no free region of the polygons (inside an "
+                   "obstacle or outside the outline)");
+    std::vector<artifacts::PolygonWithHoles> eroded;
+    for (const artifacts::PolygonWithHoles& e : fs.eroded)
       if (std::any_of(kept.begin(), kept.end(), [&](const auto& p) {
             return contains(p, centroid(e.outer)) || contains(p, e.outer.front());
           }))
@@ -95,10 +96,10 @@ NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMesh
     fs.eroded = std::move(eroded);
   }
   if (fs.drawn.empty())
-    fail(source, ": the polygons leave no free space (outline: ", out.outline, ")");
+    core::fail(source, ": the polygons leave no free space (outline: ", out.outline, ")");
 
   cgal::Triangulation t = cgal::triangulate(fs.eroded);
-  NavMesh& m = out.mesh;
+  artifacts::NavMesh& m = out.mesh;
   m.module = opt.module;
   m.robot_radius_m = opt.erosion_m;
   m.free_space = std::move(fs.drawn);
@@ -115,14 +116,15 @@ namespace {
 
 // Polygons onto the grid's cells, exactly: a cell is in when its centre is inside (even-odd
 // over every ring), by a scanline through each row of centres. Raster row 0 is the top row.
-cv::Mat rasterize(const GridGeometry& g, const std::vector<PolygonWithHoles>& polys) {
-  std::vector<std::pair<Vec2, Vec2>> edges;
-  auto add = [&](const Ring& r) {
+cv::Mat rasterize(const core::GridGeometry& g,
+                  const std::vector<artifacts::PolygonWithHoles>& polys) {
+  std::vector<std::pair<core::Vec2, core::Vec2>> edges;
+  auto add = [&](const artifacts::Ring& r) {
     for (std::size_t i = 0; i < r.size(); ++i) edges.emplace_back(r[i], r[(i + 1) % r.size()]);
   };
-  for (const PolygonWithHoles& p : polys) {
+  for (const artifacts::PolygonWithHoles& p : polys) {
     add(p.outer);
-    for (const Ring& h : p.holes) add(h);
+    for (const artifacts::Ring& h : p.holes) add(h);
   }
   cv::Mat m(g.rows(), g.cols(), CV_8UC1, cv::Scalar(0));
   std::vector<double> xs;
@@ -165,12 +167,13 @@ double directed_hausdorff(const cv::Mat& from, const cv::Mat& to) {
 
 }  // namespace
 
-Agreement compare_free_space(const OccupancyGrid& grid, const std::vector<PolygonWithHoles>& free) {
-  const GridGeometry& g = grid.geometry();
+Agreement compare_free_space(const artifacts::OccupancyGrid& grid,
+                             const std::vector<artifacts::PolygonWithHoles>& free) {
+  const core::GridGeometry& g = grid.geometry();
   cv::Mat a(g.rows(), g.cols(), CV_8UC1);
   for (int r = 0; r < g.rows(); ++r)
     for (int c = 0; c < g.cols(); ++c)
-      a.at<std::uint8_t>(g.rows() - 1 - r, c) = grid.at({r, c}) == Cell::Free ? 255 : 0;
+      a.at<std::uint8_t>(g.rows() - 1 - r, c) = grid.at({r, c}) == artifacts::Cell::Free ? 255 : 0;
   const cv::Mat b = rasterize(g, free);
   cv::Mat both, either;
   cv::bitwise_and(a, b, both);
@@ -187,17 +190,18 @@ Agreement compare_free_space(const OccupancyGrid& grid, const std::vector<Polygo
   return out;
 }
 
-std::string render_navmesh_preview(const NavMesh& mesh, const OccupancyGrid* grid) {
+std::string render_navmesh_preview(const artifacts::NavMesh& mesh,
+                                   const artifacts::OccupancyGrid* grid) {
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  auto extend = [&](Vec2 v) {
+  auto extend = [&](core::Vec2 v) {
     x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
   };
   for (const auto& p : mesh.free_space)
-    for (const Vec2& v : p.outer) extend(v);
+    for (const core::Vec2& v : p.outer) extend(v);
   if (grid) {
     extend(grid->geometry().origin_m());
     extend(grid->geometry().origin_m() +
-           Vec2{grid->geometry().width_m(), grid->geometry().height_m()});
+           core::Vec2{grid->geometry().width_m(), grid->geometry().height_m()});
   }
   if (x0 > x1) x0 = y0 = 0, x1 = y1 = 1;
   const double margin = 0.25;
@@ -205,28 +209,30 @@ std::string render_navmesh_preview(const NavMesh& mesh, const OccupancyGrid* gri
   const double scale = 1600.0 / std::max(x1 - x0, y1 - y0);  // pixels per metre
   const int w = std::max(1, int((x1 - x0) * scale)), h = std::max(1, int((y1 - y0) * scale));
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  auto px = [&](Vec2 v) { return cv::Point(int((v.x - x0) * scale), int((y1 - v.y) * scale)); };
+  auto px = [&](core::Vec2 v) {
+    return cv::Point(int((v.x - x0) * scale), int((y1 - v.y) * scale));
+  };
   if (grid) {
-    const GridGeometry& g = grid->geometry();
+    const core::GridGeometry& g = grid->geometry();
     for (int r = 0; r < g.rows(); ++r)
       for (int c = 0; c < g.cols(); ++c) {
-        if (grid->at({r, c}) == Cell::Free) continue;
-        const Vec2 lo = g.cell_lower_left({r, c});
-        cv::rectangle(img, px(lo), px(lo + Vec2{g.resolution_m(), g.resolution_m()}),
-                      grid->at({r, c}) == Cell::Occupied ? cv::Scalar(120, 120, 120)
-                                                         : cv::Scalar(190, 170, 170),
+        if (grid->at({r, c}) == artifacts::Cell::Free) continue;
+        const core::Vec2 lo = g.cell_lower_left({r, c});
+        cv::rectangle(img, px(lo), px(lo + core::Vec2{g.resolution_m(), g.resolution_m()}),
+                      grid->at({r, c}) == artifacts::Cell::Occupied ? cv::Scalar(120, 120, 120)
+                                                                    : cv::Scalar(190, 170, 170),
                       cv::FILLED);
       }
   }
-  auto contour = [&](const Ring& r) {
+  auto contour = [&](const artifacts::Ring& r) {
     std::vector<cv::Point> c;
-    for (const Vec2& v : r) c.push_back(px(v));
+    for (const core::Vec2& v : r) c.push_back(px(v));
     return c;
   };
   std::vector<std::vector<cv::Point>> eroded;
   for (const auto& p : mesh.eroded) {
     eroded.push_back(contour(p.outer));
-    for (const Ring& hole : p.holes) eroded.push_back(contour(hole));
+    for (const artifacts::Ring& hole : p.holes) eroded.push_back(contour(hole));
   }
   if (!eroded.empty()) {
     cv::Mat layer = img.clone();
@@ -241,12 +247,13 @@ std::string render_navmesh_preview(const NavMesh& mesh, const OccupancyGrid* gri
   }
   for (const auto& p : mesh.free_space) {
     cv::polylines(img, contour(p.outer), true, cv::Scalar(200, 60, 0), 2, cv::LINE_AA);
-    for (const Ring& hole : p.holes)
+    for (const artifacts::Ring& hole : p.holes)
       cv::polylines(img, contour(hole), true, cv::Scalar(200, 60, 0), 2, cv::LINE_AA);
   }
-  for (const Portal& p : mesh.portals) cv::line(img, px(p.a), px(p.b), cv::Scalar(0, 0, 230), 4);
+  for (const artifacts::Portal& p : mesh.portals)
+    cv::line(img, px(p.a), px(p.b), cv::Scalar(0, 0, 230), 4);
   std::vector<std::uint8_t> buf;
-  if (!cv::imencode(".png", img, buf)) fail("navmesh preview: PNG encoding failed");
+  if (!cv::imencode(".png", img, buf)) core::fail("navmesh preview: PNG encoding failed");
   return std::string(buf.begin(), buf.end());
 }
 

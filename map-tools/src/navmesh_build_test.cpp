@@ -9,24 +9,26 @@
 namespace floorcast::maptools {
 namespace {
 
-Polyline ring(const std::string& id, std::vector<Vec2> pts) { return {id, std::move(pts), {}, {}}; }
+Polyline ring(const std::string& id, std::vector<core::Vec2> pts) {
+  return {id, std::move(pts), {}, {}};
+}
 
-double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
+double segment_distance(core::Vec2 p, core::Vec2 a, core::Vec2 b) {
+  const core::Vec2 ab = b - a;
   const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
   return norm(p - (a + t * ab));
 }
 
 // Brute force: distance from p to the nearest obstacle edge (outline and holes as drawn).
-double clearance(Vec2 p, const std::vector<Ring>& edges) {
+double clearance(core::Vec2 p, const std::vector<artifacts::Ring>& edges) {
   double best = 1e300;
-  for (const Ring& r : edges)
+  for (const artifacts::Ring& r : edges)
     for (std::size_t i = 0; i < r.size(); ++i)
       best = std::min(best, segment_distance(p, r[i], r[(i + 1) % r.size()]));
   return best;
 }
 
-bool in_any(const std::vector<PolygonWithHoles>& ps, Vec2 p) {
+bool in_any(const std::vector<artifacts::PolygonWithHoles>& ps, core::Vec2 p) {
   return std::any_of(ps.begin(), ps.end(), [&](const auto& q) { return contains(q, p); });
 }
 
@@ -45,12 +47,12 @@ TEST(NavMeshBuild, ErosionClearanceMatchesBruteForce) {
   ASSERT_EQ(b.mesh.free_space.size(), 1u);
   EXPECT_EQ(b.mesh.free_space[0].holes.size(), 1u);  // the stub touches the outline: no hole
   EXPECT_NO_THROW(b.mesh.validate());
-  std::vector<Ring> edges;
+  std::vector<artifacts::Ring> edges;
   for (const Polyline& p : pls) edges.push_back(p.points);
   int inside = 0;
   for (double x = 0.01; x < 6; x += 0.037)
     for (double y = 0.01; y < 4; y += 0.037) {
-      const Vec2 p{x, y};
+      const core::Vec2 p{x, y};
       const bool drawn_free = in_any(b.mesh.free_space, p);
       const double c = clearance(p, edges);
       if (in_any(b.mesh.eroded, p)) {
@@ -67,13 +69,14 @@ TEST(NavMeshBuild, ErosionClearanceMatchesBruteForce) {
   // The triangles tile the eroded region: equal areas.
   double tri_area = 0, poly_area = 0;
   for (const auto& t : b.mesh.triangles) {
-    const Vec2 a = b.mesh.vertices[std::size_t(t[0])], bb = b.mesh.vertices[std::size_t(t[1])],
-               c = b.mesh.vertices[std::size_t(t[2])];
+    const core::Vec2 a = b.mesh.vertices[std::size_t(t[0])],
+                     bb = b.mesh.vertices[std::size_t(t[1])],
+                     c = b.mesh.vertices[std::size_t(t[2])];
     tri_area += cross(bb - a, c - a) / 2;
   }
   for (const auto& p : b.mesh.eroded) {
     poly_area += signed_area(p.outer);
-    for (const Ring& h : p.holes) poly_area += signed_area(h);  // holes are clockwise
+    for (const artifacts::Ring& h : p.holes) poly_area += signed_area(h);  // holes are clockwise
   }
   EXPECT_NEAR(tri_area, poly_area, 1e-6 * poly_area);
 }
@@ -96,7 +99,7 @@ TEST(NavMeshBuild, RoomsEnclosedByWallPolygonsAndSeeds) {
   EXPECT_NEAR(signed_area(b.mesh.free_space[0].outer), 4.0 * 3.0, 1e-9);
   EXPECT_NEAR(signed_area(b.mesh.eroded[0].outer), 3.6 * 2.6, 1e-9);  // axis walls: exact
   o.seeds = {{20, 20}};
-  EXPECT_THROW(build_navmesh(pls, o, "walls.csv"), Error);
+  EXPECT_THROW(build_navmesh(pls, o, "walls.csv"), core::Error);
 }
 
 TEST(NavMeshBuild, AgreementWithAGridDetectsAnOffset) {
@@ -105,17 +108,18 @@ TEST(NavMeshBuild, AgreementWithAGridDetectsAnOffset) {
   o.erosion_m = 0.2;
   const NavMeshBuild b = build_navmesh(pls, o, "r.csv");
   // A grid whose free space is the same room, shifted right by 0.3 m.
-  OccupancyGrid grid(GridGeometry(70, 110, 0.05, {-0.25, -0.25}), Cell::Occupied);
+  artifacts::OccupancyGrid grid(core::GridGeometry(70, 110, 0.05, {-0.25, -0.25}),
+                                artifacts::Cell::Occupied);
   for (int r = 0; r < 70; ++r)
     for (int c = 0; c < 110; ++c) {
-      const Vec2 p = grid.geometry().cell_center({r, c});
-      if (p.x > 0.3 && p.x < 5.3 && p.y > 0 && p.y < 3) grid.set({r, c}, Cell::Free);
+      const core::Vec2 p = grid.geometry().cell_center({r, c});
+      if (p.x > 0.3 && p.x < 5.3 && p.y > 0 && p.y < 3) grid.set({r, c}, artifacts::Cell::Free);
     }
   const Agreement a = compare_free_space(grid, b.mesh.free_space);
   EXPECT_NEAR(a.largest_offset_m, 0.3, 0.051);
   EXPECT_NEAR(a.iou, 4.7 / 5.3, 0.02);
-  const Agreement same =
-      compare_free_space(grid, {PolygonWithHoles{{{0.3, 0}, {5.3, 0}, {5.3, 3}, {0.3, 3}}, {}}});
+  const Agreement same = compare_free_space(
+      grid, {artifacts::PolygonWithHoles{{{0.3, 0}, {5.3, 0}, {5.3, 3}, {0.3, 3}}, {}}});
   EXPECT_NEAR(same.iou, 1.0, 1e-9);
   EXPECT_NEAR(same.largest_offset_m, 0.0, 1e-9);
 }

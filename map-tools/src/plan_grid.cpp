@@ -11,48 +11,49 @@ namespace floorcast::maptools {
 
 void PlanGridOptions::validate() const {
   auto positive = [](double v, const char* what) {
-    if (!std::isfinite(v) || v <= 0) fail(what, ": ", v, " must be a finite length > 0");
+    if (!std::isfinite(v) || v <= 0) core::fail(what, ": ", v, " must be a finite length > 0");
   };
   positive(pixel_size_m, "pixel size");
   if (resolution_m != 0) positive(resolution_m, "resolution");
   if (resolution_m != 0 && resolution_m + 1e-12 < pixel_size_m)
-    fail("resolution ", resolution_m, " m is finer than the print's pixel size ", pixel_size_m,
-         " m: a grid cell must cover at least one pixel");
+    core::fail("resolution ", resolution_m, " m is finer than the print's pixel size ",
+               pixel_size_m, " m: a grid cell must cover at least one pixel");
   if (!(ink_threshold > 0 && ink_threshold <= 1))
-    fail("ink threshold ", ink_threshold, " must lie in (0, 1]");
+    core::fail("ink threshold ", ink_threshold, " must lie in (0, 1]");
   if (!std::isfinite(speck_size_m) || speck_size_m < 0)
-    fail("speck size ", speck_size_m, " must be >= 0");
+    core::fail("speck size ", speck_size_m, " must be >= 0");
   if (!std::isfinite(gap_close_m) || gap_close_m < 0)
-    fail("gap close ", gap_close_m, " must be >= 0");
+    core::fail("gap close ", gap_close_m, " must be >= 0");
   if (!std::isfinite(close_openings_m) || close_openings_m < 0)
-    fail("close openings ", close_openings_m, " must be a length >= 0");
-  if (!std::isfinite(origin_m.x) || !std::isfinite(origin_m.y)) fail("origin must be finite");
-  for (const Vec2& s : seeds)
-    if (!std::isfinite(s.x) || !std::isfinite(s.y)) fail("seed point is not finite");
+    core::fail("close openings ", close_openings_m, " must be a length >= 0");
+  if (!std::isfinite(origin_m.x) || !std::isfinite(origin_m.y)) core::fail("origin must be finite");
+  for (const core::Vec2& s : seeds)
+    if (!std::isfinite(s.x) || !std::isfinite(s.y)) core::fail("seed point is not finite");
   if (boundary && boundary->size() < 3)
-    fail("boundary ring has ", boundary->size(), " points: a ring needs at least 3");
+    core::fail("boundary ring has ", boundary->size(), " points: a ring needs at least 3");
 }
 
 std::string PlanGridOptions::describe() const {
-  std::string s = str_cat("pixel_size_m=", pixel_size_m, " resolution_m=", effective_resolution_m(),
-                          " ink_threshold=", ink_threshold, " speck_size_m=", speck_size_m,
-                          " gap_close_m=", gap_close_m, " crop=", crop ? 1 : 0, " origin_m=(",
-                          origin_m.x, ",", origin_m.y, ") seeds=[");
+  std::string s =
+      core::str_cat("pixel_size_m=", pixel_size_m, " resolution_m=", effective_resolution_m(),
+                    " ink_threshold=", ink_threshold, " speck_size_m=", speck_size_m,
+                    " gap_close_m=", gap_close_m, " crop=", crop ? 1 : 0, " origin_m=(", origin_m.x,
+                    ",", origin_m.y, ") seeds=[");
   for (std::size_t i = 0; i < seeds.size(); ++i)
-    s += str_cat(i ? "," : "", "(", seeds[i].x, ",", seeds[i].y, ")");
+    s += core::str_cat(i ? "," : "", "(", seeds[i].x, ",", seeds[i].y, ")");
   s += "]";
   if (boundary) {
     // The ring's coordinates, hashed: a changed boundary file changes the provenance.
     std::string pts;
-    for (const Vec2& v : *boundary) pts += str_cat(v.x, ",", v.y, ";");
-    s += str_cat(" boundary=", boundary->size(), "pts:", sha256_hex(pts).substr(0, 16));
+    for (const core::Vec2& v : *boundary) pts += core::str_cat(v.x, ",", v.y, ";");
+    s += core::str_cat(" boundary=", boundary->size(), "pts:", core::sha256_hex(pts).substr(0, 16));
   }
-  if (close_openings_m > 0) s += str_cat(" close_openings_m=", close_openings_m);
+  if (close_openings_m > 0) s += core::str_cat(" close_openings_m=", close_openings_m);
   return s;
 }
 
 double PlanGridResult::free_fraction() const {
-  return double(grid.count(Cell::Free)) / double(grid.geometry().cell_count());
+  return double(grid.count(artifacts::Cell::Free)) / double(grid.geometry().cell_count());
 }
 
 PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGridOptions& opt) {
@@ -61,7 +62,8 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   const std::string name = image.string();
   Darkness darkness = read_darkness(image);  // 1
   cv::Mat ink = darkness.mat;
-  PlanGridResult res{OccupancyGrid(GridGeometry(1, 1, 1.0)), {}, {}, {}, ink.cols, ink.rows};
+  PlanGridResult res{
+      artifacts::OccupancyGrid(core::GridGeometry(1, 1, 1.0)), {}, {}, {}, ink.cols, ink.rows};
   threshold_ink(ink, opt.ink_threshold);  // 2
   res.specks_removed =
       remove_specks(ink, int(std::ceil(opt.speck_size_m / opt.pixel_size_m - 1e-9)));  // 3

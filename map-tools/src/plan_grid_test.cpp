@@ -40,7 +40,7 @@ PlanGridOptions cm_options() {
 }
 
 // Image pixel (x, y) of a print cropped at (cx, cy) -> grid cell at 1 px per cell.
-CellIndex cell_of_pixel(const OccupancyGrid& g, int x, int y, int cx, int cy) {
+core::CellIndex cell_of_pixel(const artifacts::OccupancyGrid& g, int x, int y, int cx, int cy) {
   return {g.geometry().rows() - 1 - (y - cy), x - cx};
 }
 
@@ -57,20 +57,20 @@ TEST(PlanGrid, CropAndOriginExactToThePixel) {
   EXPECT_EQ(r.crop_y, 30);
   EXPECT_EQ(r.grid.geometry().cols(), 200);
   EXPECT_EQ(r.grid.geometry().rows(), 150);
-  EXPECT_EQ(r.grid.geometry().origin_m(), (Vec2{2.0, 3.0}));
+  EXPECT_EQ(r.grid.geometry().origin_m(), (core::Vec2{2.0, 3.0}));
   // The bottom-left ink pixel is cell (0, 0), whose lower-left corner is the origin.
-  EXPECT_EQ(r.grid.at({0, 0}), Cell::Occupied);
-  EXPECT_EQ(r.grid.at({1, 1}), Cell::Free);
-  EXPECT_EQ(r.grid.at({149, 199}), Cell::Occupied);
-  EXPECT_EQ(r.grid.at({148, 198}), Cell::Free);
+  EXPECT_EQ(r.grid.at({0, 0}), artifacts::Cell::Occupied);
+  EXPECT_EQ(r.grid.at({1, 1}), artifacts::Cell::Free);
+  EXPECT_EQ(r.grid.at({149, 199}), artifacts::Cell::Occupied);
+  EXPECT_EQ(r.grid.at({148, 198}), artifacts::Cell::Free);
   // Without cropping the origin is the image's lower-left corner.
   o.crop = false;
   o.origin_m = {};
   o.seeds = {{1.0, 2.0}};
   const PlanGridResult u = build_plan_grid(p.save(dir), o);
   EXPECT_EQ(u.grid.geometry().cols(), 400);
-  EXPECT_EQ(u.grid.at({300 - 1 - 179, 50}), Cell::Occupied);
-  EXPECT_EQ(u.grid.at({300 - 1 - 178, 51}), Cell::Free);
+  EXPECT_EQ(u.grid.at({300 - 1 - 179, 50}), artifacts::Cell::Occupied);
+  EXPECT_EQ(u.grid.at({300 - 1 - 178, 51}), artifacts::Cell::Free);
 }
 
 TEST(PlanGrid, DoubleOutlinesFilledAndOutsideOccupied) {
@@ -82,13 +82,15 @@ TEST(PlanGrid, DoubleOutlinesFilledAndOutsideOccupied) {
   o.seeds = {{1.5, 1.0}};
   const PlanGridResult r = build_plan_grid(p.save(dir), o);
   ASSERT_FALSE(r.leak);
-  const OccupancyGrid& g = r.grid;
-  EXPECT_EQ(g.at(cell_of_pixel(g, 18, 100, 10, 10)), Cell::Occupied);  // between the outlines
-  EXPECT_EQ(g.at(cell_of_pixel(g, 150, 17, 10, 10)), Cell::Occupied);
-  EXPECT_EQ(g.at(cell_of_pixel(g, 26, 100, 10, 10)), Cell::Free);  // just inside the inner face
-  EXPECT_EQ(g.at(cell_of_pixel(g, 150, 100, 10, 10)), Cell::Free);
+  const artifacts::OccupancyGrid& g = r.grid;
+  EXPECT_EQ(g.at(cell_of_pixel(g, 18, 100, 10, 10)),
+            artifacts::Cell::Occupied);  // between the outlines
+  EXPECT_EQ(g.at(cell_of_pixel(g, 150, 17, 10, 10)), artifacts::Cell::Occupied);
+  EXPECT_EQ(g.at(cell_of_pixel(g, 26, 100, 10, 10)),
+            artifacts::Cell::Free);  // just inside the inner face
+  EXPECT_EQ(g.at(cell_of_pixel(g, 150, 100, 10, 10)), artifacts::Cell::Free);
   // Free = the inner face's interior exactly: 248 x 148 px.
-  EXPECT_EQ(g.count(Cell::Free), 248u * 148u);
+  EXPECT_EQ(g.count(artifacts::Cell::Free), 248u * 148u);
 }
 
 TEST(PlanGrid, SmallCornerGapClosedDoorwayKeptOpen) {
@@ -107,14 +109,14 @@ TEST(PlanGrid, SmallCornerGapClosedDoorwayKeptOpen) {
   o.seeds = {{1.0, 1.0}};  // left room only
   const PlanGridResult r = build_plan_grid(p.save(dir), o);
   ASSERT_FALSE(r.leak) << "the 3 px corner gap leaked";
-  const GridGeometry& g = r.grid.geometry();
+  const core::GridGeometry& g = r.grid.geometry();
   // The right room is reached through the doorway.
-  EXPECT_EQ(r.grid.at(*g.cell_containing({4.5, 1.5})), Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({4.5, 1.5})), artifacts::Cell::Free);
   // The doorway itself is free.
-  EXPECT_EQ(r.grid.at(*g.cell_containing({2.9, 1.4})), Cell::Free);
-  EXPECT_EQ(r.grid.at(*g.cell_containing({2.9, 1.4})), Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({2.9, 1.4})), artifacts::Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({2.9, 1.4})), artifacts::Cell::Free);
   // The corner cell with the gap stays an obstacle, like the wall.
-  EXPECT_EQ(r.grid.at({g.rows() - 1, 0}), Cell::Occupied);
+  EXPECT_EQ(r.grid.at({g.rows() - 1, 0}), artifacts::Cell::Occupied);
 }
 
 TEST(PlanGrid, LeakIsReportedWithLocationAndWidth) {
@@ -139,11 +141,13 @@ TEST(PlanGrid, LeakIsReportedWithLocationAndWidth) {
   EXPECT_NEAR(r.leak->edge_m.y, 0.0, 0.02);
   EXPECT_NEAR(r.leak->edge_m.x, 2.2, 0.3);
   // A boundary ring closing the outline stops it.
-  o.boundary = Ring{{0.0, 0.0}, {4.8, 0.0}, {4.8, 2.8}, {0.0, 2.8}};
+  o.boundary = artifacts::Ring{{0.0, 0.0}, {4.8, 0.0}, {4.8, 2.8}, {0.0, 2.8}};
   const PlanGridResult closed = build_plan_grid(p.save(dir), o);
   EXPECT_FALSE(closed.leak);
-  EXPECT_EQ(closed.grid.at(*closed.grid.geometry().cell_containing({2.2, 0.02})), Cell::Occupied);
-  EXPECT_EQ(closed.grid.at(*closed.grid.geometry().cell_containing({2.2, 0.2})), Cell::Free);
+  EXPECT_EQ(closed.grid.at(*closed.grid.geometry().cell_containing({2.2, 0.02})),
+            artifacts::Cell::Occupied);
+  EXPECT_EQ(closed.grid.at(*closed.grid.geometry().cell_containing({2.2, 0.2})),
+            artifacts::Cell::Free);
 }
 
 TEST(PlanGrid, AntiAliasedStrokesSpecksAndPillars) {
@@ -160,8 +164,8 @@ TEST(PlanGrid, AntiAliasedStrokesSpecksAndPillars) {
   const PlanGridResult r = build_plan_grid(p.save(dir), o);
   ASSERT_FALSE(r.leak);
   EXPECT_GE(r.specks_removed, 1);
-  EXPECT_EQ(r.grid.at(cell_of_pixel(r.grid, 100, 100, 10, 10)), Cell::Free);
-  EXPECT_EQ(r.grid.at(cell_of_pixel(r.grid, 210, 110, 10, 10)), Cell::Occupied);
+  EXPECT_EQ(r.grid.at(cell_of_pixel(r.grid, 100, 100, 10, 10)), artifacts::Cell::Free);
+  EXPECT_EQ(r.grid.at(cell_of_pixel(r.grid, 210, 110, 10, 10)), artifacts::Cell::Occupied);
 }
 
 TEST(PlanGrid, ResampleMatchesAnyPixelReference) {
@@ -173,11 +177,11 @@ TEST(PlanGrid, ResampleMatchesAnyPixelReference) {
   const auto path = p.save(dir);
   PlanGridOptions o = cm_options();
   o.seeds = {{0.5, 0.5}};
-  const OccupancyGrid fine = build_plan_grid(path, o).grid;
+  const artifacts::OccupancyGrid fine = build_plan_grid(path, o).grid;
   for (double res : {0.05, 0.03, 0.025, 0.07}) {
     o.resolution_m = res;
-    const OccupancyGrid coarse = build_plan_grid(path, o).grid;
-    const GridGeometry& g = coarse.geometry();
+    const artifacts::OccupancyGrid coarse = build_plan_grid(path, o).grid;
+    const core::GridGeometry& g = coarse.geometry();
     EXPECT_EQ(g.cols(), int(std::ceil(337 * 0.01 / res - 1e-9)));
     // Reference: a coarse cell is free iff every fine cell overlapping it (with area) exists
     // and is free.
@@ -189,10 +193,10 @@ TEST(PlanGrid, ResampleMatchesAnyPixelReference) {
             const double x0 = fc * 0.01, y0 = fr * 0.01;
             const bool overlaps = x0 < (c + 1) * res - 1e-9 && x0 + 0.01 > c * res + 1e-9 &&
                                   y0 < (r + 1) * res - 1e-9 && y0 + 0.01 > r * res + 1e-9;
-            if (overlaps && fine.at({fr, fc}) != Cell::Free) all_free = false;
+            if (overlaps && fine.at({fr, fc}) != artifacts::Cell::Free) all_free = false;
           }
         if ((c + 1) * res > 3.37 + 1e-9 || (r + 1) * res > 2.11 + 1e-9) all_free = false;
-        ASSERT_EQ(coarse.at({r, c}) == Cell::Free, all_free)
+        ASSERT_EQ(coarse.at({r, c}) == artifacts::Cell::Free, all_free)
             << "res " << res << " cell " << r << "," << c;
       }
   }
@@ -205,8 +209,8 @@ TEST(PlanGrid, LargestEnclosedRegionWithoutSeeds) {
   p.line(100, 0, 100, 199);  // a small room (left) and a large one (right)
   const PlanGridResult r = build_plan_grid(p.save(dir), cm_options());
   ASSERT_FALSE(r.leak);
-  EXPECT_EQ(r.grid.at({100, 50}), Cell::Occupied);
-  EXPECT_EQ(r.grid.at({100, 200}), Cell::Free);
+  EXPECT_EQ(r.grid.at({100, 50}), artifacts::Cell::Occupied);
+  EXPECT_EQ(r.grid.at({100, 200}), artifacts::Cell::Free);
   ASSERT_EQ(r.seeds_m.size(), 1u);
   EXPECT_GT(r.seeds_m[0].x, 1.0);
 }
@@ -267,7 +271,7 @@ TEST(PlanGrid, DecodesOneBitBmpRgbaAnd16Bit) {
   p.rect(5, 5, 114, 74);
   PlanGridOptions o = cm_options();
   o.seeds = {{0.5, 0.3}};
-  const OccupancyGrid reference = build_plan_grid(p.save(dir), o).grid;
+  const artifacts::OccupancyGrid reference = build_plan_grid(p.save(dir), o).grid;
 
   floorcast::testing::write_text(dir / "plan.bmp", one_bit_bmp(p.img));
   const cv::Mat dark = plan_grid::read_darkness(dir / "plan.bmp").mat;
@@ -305,7 +309,7 @@ TEST(PlanGrid, BadInputIsRefusedNamingFileAndPoint) {
     try {
       build_plan_grid(file, opt);
       ADD_FAILURE() << "no error, expected " << needle;
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
@@ -317,7 +321,7 @@ TEST(PlanGrid, BadInputIsRefusedNamingFileAndPoint) {
   o.seeds = {};
   Print blank(50, 50);
   expect_error(blank.save(dir, "blank.png"), o, "no drawing");
-  const std::string bytes = floorcast::read_file(path);
+  const std::string bytes = floorcast::core::read_file(path);
   floorcast::testing::write_text(dir / "trunc.png", bytes.substr(0, bytes.size() / 2));
   expect_error(dir / "trunc.png", o, "trunc.png");
   floorcast::testing::write_text(dir / "huge.pgm", "P5\n100000 100000\n255\n");
@@ -360,18 +364,18 @@ TEST(PlanGrid, OuterOpeningsClosedInteriorDoorwaysKept) {
   EXPECT_NEAR(r.closed_openings[0].centre_m.x, 1.30, 0.1);
   EXPECT_NEAR(r.closed_openings[0].centre_m.y, 0.0, 0.15);
   EXPECT_NEAR(r.closed_openings[0].width_m, 0.8, 0.3);
-  const GridGeometry& g = r.grid.geometry();
+  const core::GridGeometry& g = r.grid.geometry();
   // The interior doorway stays open: the right room is free.
-  EXPECT_EQ(r.grid.at(*g.cell_containing({4.5, 1.5})), Cell::Free);
-  EXPECT_EQ(r.grid.at(*g.cell_containing({3.0, 1.5})), Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({4.5, 1.5})), artifacts::Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({3.0, 1.5})), artifacts::Cell::Free);
   // The closure bulges at most a few centimetres into the room (R = 0.6 m, w = 0.8 m:
   // 0.6 - sqrt(0.36 - 0.16) = 0.15 m past the wall line at its middle).
-  EXPECT_EQ(r.grid.at(*g.cell_containing({1.3, 0.3})), Cell::Free);
-  EXPECT_EQ(r.grid.at(*g.cell_containing({0.5, 0.1})), Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({1.3, 0.3})), artifacts::Cell::Free);
+  EXPECT_EQ(r.grid.at(*g.cell_containing({0.5, 0.1})), artifacts::Cell::Free);
   // Rooms along the outer walls keep their size: same cells as with a boundary ring.
   PlanGridOptions b = o;
   b.close_openings_m = 0;
-  b.boundary = Ring{{0.0, 0.0}, {6.0, 0.0}, {6.0, 3.0}, {0.0, 3.0}};
+  b.boundary = artifacts::Ring{{0.0, 0.0}, {6.0, 0.0}, {6.0, 3.0}, {0.0, 3.0}};
   const PlanGridResult ring = build_plan_grid(path, b);
   ASSERT_FALSE(ring.leak);
   std::size_t differ = 0;

@@ -38,10 +38,10 @@ void add_polygons_command(CLI::App& app, std::ostream& out) {
     PolygonsJob job;
     job.out_dir = a->out;
     if (!a->building.empty()) {
-      if (a->module < 0) fail("--building needs --module N");
-      const Building b = load_building(a->building);
-      const ModuleSpec& m = b.module(a->module);
-      if (!m.walls) fail(a->building, ": module ", m.id, " has no walls CSV");
+      if (a->module < 0) core::fail("--building needs --module N");
+      const manifest::Building b = manifest::load_building(a->building);
+      const manifest::ModuleSpec& m = b.module(a->module);
+      if (!m.walls) core::fail(a->building, ": module ", m.id, " has no walls CSV");
       job.walls = *m.walls;
       job.units = m.csv_units;
       job.options = navmesh_options(b, m);
@@ -49,13 +49,13 @@ void add_polygons_command(CLI::App& app, std::ostream& out) {
       job.options.module = a->module;
     }
     if (!a->walls.empty()) job.walls = a->walls;
-    if (job.walls.empty()) fail("polygons: give WALLS.csv or --building with --module");
+    if (job.walls.empty()) core::fail("polygons: give WALLS.csv or --building with --module");
     if (!a->fit.units.empty()) {
       job.units = cli::length_unit(a->fit.units, "--units");
       job.units_explicit = true;
     }
     job.options.fit = cli::fit_options(a->fit);
-    if (!a->radius.empty()) job.options.erosion_m = parse_length_m(a->radius, "--erode");
+    if (!a->radius.empty()) job.options.erosion_m = core::parse_length_m(a->radius, "--erode");
     if (!a->boundary.empty()) job.options.boundary = read_ring_csv(a->boundary, job.units);
     if (!a->seeds.empty()) {
       job.options.seeds.clear();

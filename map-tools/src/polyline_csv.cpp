@@ -48,7 +48,7 @@ class Reader {
  public:
   Reader(const std::string& name, std::string_view default_unit, bool explicit_unit)
       : name_(name), unit_(default_unit), explicit_(explicit_unit) {
-    unit_scale_m(unit_, name_);  // validates the unit itself
+    core::unit_scale_m(unit_, name_);  // validates the unit itself
   }
 
   // A number with an optional unit suffix, in metres.
@@ -56,33 +56,33 @@ class Reader {
     double v = 0;
     const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
     if (end == field.data() || ec != std::errc())
-      fail(name_, ":", line, ": field '", what, "' is not a number: '", field, "'");
+      core::fail(name_, ":", line, ": field '", what, "' is not a number: '", field, "'");
     if (!std::isfinite(v))
-      fail(name_, ":", line, ": field '", what, "' is not finite: '", field, "'");
+      core::fail(name_, ":", line, ": field '", what, "' is not finite: '", field, "'");
     std::string_view suffix = trim(field.substr(std::size_t(end - field.data())));
     if (!suffix.empty()) {
       if (suffix != "mm" && suffix != "cm" && suffix != "m")
-        fail(name_, ":", line, ": field '", what, "' has unknown unit '", suffix,
-             "' (expected mm, cm or m)");
+        core::fail(name_, ":", line, ": field '", what, "' has unknown unit '", suffix,
+                   "' (expected mm, cm or m)");
       if (suffix_seen_.empty()) {
         if (explicit_ && suffix != unit_)
-          fail(name_, ":", line, ": mixed units: '", field, "' is in ", suffix,
-               " but the units are ", unit_);
+          core::fail(name_, ":", line, ": mixed units: '", field, "' is in ", suffix,
+                     " but the units are ", unit_);
         suffix_seen_ = std::string(suffix);
         suffix_line_ = line;
         unit_ = suffix_seen_;
       } else if (suffix != suffix_seen_) {
-        fail(name_, ":", line, ": mixed units: '", field, "' is in ", suffix, " but line ",
-             suffix_line_, " used ", suffix_seen_);
+        core::fail(name_, ":", line, ": mixed units: '", field, "' is in ", suffix, " but line ",
+                   suffix_line_, " used ", suffix_seen_);
       }
     } else if (!suffix_seen_.empty()) {
-      fail(name_, ":", line, ": mixed units: '", field, "' has no unit but line ", suffix_line_,
-           " used ", suffix_seen_);
+      core::fail(name_, ":", line, ": mixed units: '", field, "' has no unit but line ",
+                 suffix_line_, " used ", suffix_seen_);
     }
     return v;
   }
   // Applied once the whole file is read (a suffix on a later line sets the unit for all).
-  double scale() const { return unit_scale_m(unit_, name_); }
+  double scale() const { return core::unit_scale_m(unit_, name_); }
   const std::string& unit() const { return unit_; }
 
  private:
@@ -113,7 +113,7 @@ PolylineCsv parse_polyline_csv(std::string_view text, const std::string& name,
   // The header, if any, is the first non-blank line whose first field is not a number.
   std::size_t first = 0;
   while (first < lines.size() && trim(lines[first].second).empty()) ++first;
-  if (first == lines.size()) fail(name, ": no polyline rows");
+  if (first == lines.size()) core::fail(name, ": no polyline rows");
   int ix = 0, iy = 1, iid = -1, ibulge = -1;
   std::size_t body = first;
   const auto head = split(lines[first].second);
@@ -130,11 +130,11 @@ PolylineCsv parse_polyline_csv(std::string_view text, const std::string& name,
       else if (h == "bulge")
         ibulge = int(k);
       else if (h != "z" && h.rfind("z ", 0) != 0 && h.rfind("z[", 0) != 0)
-        fail(name, ":", lines[first].first, ": unknown column '", head[k],
-             "' (expected x, y, z, or polyline, x, y, z, bulge)");
+        core::fail(name, ":", lines[first].first, ": unknown column '", head[k],
+                   "' (expected x, y, z, or polyline, x, y, z, bulge)");
     }
     if (ibulge >= 0 && iid < 0)
-      fail(name, ":", lines[first].first, ": a bulge column needs a polyline id column");
+      core::fail(name, ":", lines[first].first, ": a bulge column needs a polyline id column");
     out.keyed = iid >= 0;
   }
   const int needed = std::max({ix, iy, iid, ibulge}) + 1;
@@ -149,13 +149,13 @@ PolylineCsv parse_polyline_csv(std::string_view text, const std::string& name,
     }
     const auto f = split(raw);
     if (int(f.size()) < needed)
-      fail(name, ":", line_no, ": ", f.size(), " fields, expected at least ", needed);
+      core::fail(name, ":", line_no, ": ", f.size(), " fields, expected at least ", needed);
     if (!out.keyed && f.size() > 3)
-      fail(name, ":", line_no, ": ", f.size(), " fields, expected x,y or x,y,z");
+      core::fail(name, ":", line_no, ": ", f.size(), " fields, expected x,y or x,y,z");
     Polyline* pl;
     if (out.keyed) {
       const std::string id(f[std::size_t(iid)]);
-      if (id.empty()) fail(name, ":", line_no, ": empty polyline id");
+      if (id.empty()) core::fail(name, ":", line_no, ": empty polyline id");
       auto it = index.find(id);
       if (it == index.end()) {
         it = index.emplace(id, out.polylines.size()).first;
@@ -177,7 +177,7 @@ PolylineCsv parse_polyline_csv(std::string_view text, const std::string& name,
       const auto b = f[std::size_t(ibulge)];
       const auto [end, ec] = std::from_chars(b.data(), b.data() + b.size(), bulge);
       if (end != b.data() + b.size() || ec != std::errc() || !std::isfinite(bulge))
-        fail(name, ":", line_no, ": field 'bulge' is not a finite number: '", b, "'");
+        core::fail(name, ":", line_no, ": field 'bulge' is not a finite number: '", b, "'");
     }
     pl->points.push_back({x, y});
     pl->bulges.push_back(bulge);
@@ -185,22 +185,22 @@ PolylineCsv parse_polyline_csv(std::string_view text, const std::string& name,
   }
   const double s = rd.scale();
   for (Polyline& pl : out.polylines)
-    for (Vec2& v : pl.points) v = s * v;
+    for (core::Vec2& v : pl.points) v = s * v;
   out.unit = rd.unit();
-  if (out.polylines.empty()) fail(name, ": no polyline rows");
+  if (out.polylines.empty()) core::fail(name, ": no polyline rows");
   return out;
 }
 
 PolylineCsv read_polyline_csv(const std::filesystem::path& path, std::string_view default_unit,
                               bool unit_is_explicit) {
-  return parse_polyline_csv(read_file(path, std::size_t{256} << 20), path.string(), default_unit,
-                            unit_is_explicit);
+  return parse_polyline_csv(core::read_file(path, std::size_t{256} << 20), path.string(),
+                            default_unit, unit_is_explicit);
 }
 
 std::string format_polyline_csv(const std::vector<Polyline>& polylines) {
   std::string out = "polyline,x,y\n";
   for (const Polyline& pl : polylines)
-    for (const Vec2& v : pl.points) out += str_cat(pl.id, ",", v.x, ",", v.y, "\n");
+    for (const core::Vec2& v : pl.points) out += core::str_cat(pl.id, ",", v.x, ",", v.y, "\n");
   return out;
 }
 

@@ -12,7 +12,7 @@ void expect_error(const std::string& text, const std::string& needle, const std:
   try {
     parse_polyline_csv(text, "walls.csv", unit, explicit_unit);
     ADD_FAILURE() << "no error for " << text;
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }
@@ -24,8 +24,8 @@ TEST(PolylineCsv, PlainFormWithHeaderBlankLinesAndZ) {
   ASSERT_EQ(csv.polylines.size(), 2u);
   EXPECT_EQ(csv.polylines[0].id, "1");
   EXPECT_EQ(csv.polylines[1].id, "2");
-  EXPECT_EQ(csv.polylines[0].points[1], (Vec2{1.0, 0.0}));
-  EXPECT_EQ(csv.polylines[1].points[2], (Vec2{2.5, 0.3}));
+  EXPECT_EQ(csv.polylines[0].points[1], (core::Vec2{1.0, 0.0}));
+  EXPECT_EQ(csv.polylines[1].points[2], (core::Vec2{2.5, 0.3}));
   EXPECT_EQ(csv.polylines[1].lines[0], 7);
 }
 

@@ -10,11 +10,11 @@
 namespace floorcast::maptools {
 namespace {
 
-double distance_to_ring(Vec2 p, const Ring& r) {
+double distance_to_ring(core::Vec2 p, const artifacts::Ring& r) {
   double best = 1e300;
   for (std::size_t i = 0; i < r.size(); ++i) {
-    const Vec2 a = r[i], b = r[(i + 1) % r.size()];
-    const Vec2 ab = b - a;
+    const core::Vec2 a = r[i], b = r[(i + 1) % r.size()];
+    const core::Vec2 ab = b - a;
     const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
     best = std::min(best, norm(p - (a + t * ab)));
   }
@@ -26,20 +26,20 @@ TEST(Rings, BulgeArcFittedWithinToleranceAndSpacing) {
   const double spacing = 0.1, tol = 0.002;
   const auto pts = arc_points({1, 0}, {-1, 0}, 1.0, spacing, tol);
   ASSERT_GT(pts.size(), 20u);
-  std::vector<Vec2> all{{1, 0}};
+  std::vector<core::Vec2> all{{1, 0}};
   all.insert(all.end(), pts.begin(), pts.end());
   all.push_back({-1, 0});
   for (std::size_t i = 0; i < all.size(); ++i) {
     EXPECT_NEAR(norm(all[i]), 1.0, 1e-12);  // nodes on the circle
     EXPECT_GE(all[i].y, -1e-12);            // counter-clockwise: the upper half
     if (i + 1 < all.size()) {
-      const Vec2 mid = 0.5 * (all[i] + all[i + 1]);
+      const core::Vec2 mid = 0.5 * (all[i] + all[i + 1]);
       EXPECT_LE(norm(all[i + 1] - all[i]), spacing + 1e-12);
       EXPECT_LE(1.0 - norm(mid), tol + 1e-12);  // sagitta: chord's deviation from the arc
     }
   }
   // Negative bulge: clockwise, the lower half.
-  for (const Vec2& p : arc_points({1, 0}, {-1, 0}, -1.0, spacing, tol)) EXPECT_LE(p.y, 1e-12);
+  for (const core::Vec2& p : arc_points({1, 0}, {-1, 0}, -1.0, spacing, tol)) EXPECT_LE(p.y, 1e-12);
 }
 
 TEST(Rings, DenseCurveSimplifiedWithinTolerance) {
@@ -55,7 +55,8 @@ TEST(Rings, DenseCurveSimplifiedWithinTolerance) {
   const NamedRing r = fit_ring(pl, fit, "c.csv");
   EXPECT_LT(r.ring.size(), 200u);
   EXPECT_GT(r.ring.size(), 20u);
-  for (const Vec2& p : pl.points) EXPECT_LE(distance_to_ring(p, r.ring), fit.tolerance_m + 1e-9);
+  for (const core::Vec2& p : pl.points)
+    EXPECT_LE(distance_to_ring(p, r.ring), fit.tolerance_m + 1e-9);
   EXPECT_GT(signed_area(r.ring), 0);
 }
 
@@ -72,7 +73,7 @@ TEST(Rings, RefusesWhatCannotBeRepaired) {
     try {
       fit_ring(pl, FitOptions{}, "walls.csv");
       ADD_FAILURE() << "no error";
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };

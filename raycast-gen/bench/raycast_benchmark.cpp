@@ -29,8 +29,8 @@ double cpu_seconds() {
          1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
-const fc::OccupancyGrid& floor_map(int side) {
-  static std::map<int, fc::OccupancyGrid> maps;
+const fc::artifacts::OccupancyGrid& floor_map(int side) {
+  static std::map<int, fc::artifacts::OccupancyGrid> maps;
   auto it = maps.find(side);
   if (it == maps.end())
     it = maps.emplace(side, rc::testmaps::floor_plan(side, side, 0.05, 1)).first;
@@ -122,7 +122,7 @@ rc::CastOptions options_for(Variant v) {
 // Casts every row of the table into a slab buffer: the casting work without the file.
 void BM_Table(benchmark::State& state, Variant variant) {
   const int side = int(state.range(0));
-  const fc::OccupancyGrid& grid = floor_map(side);
+  const fc::artifacts::OccupancyGrid& grid = floor_map(side);
   rc::CastOptions o = options_for(variant);
   double seconds = 0, build = 0, cpu = 0;
   std::uint64_t rays = 0, settled = 0;
@@ -157,9 +157,10 @@ void BM_Table(benchmark::State& state, Variant variant) {
 // The whole command: cast + HDF5 write + fsync + rename; peak RSS of the process after it.
 void BM_TableToFile(benchmark::State& state) {
   const int side = int(state.range(0));
-  const fc::OccupancyGrid& grid = floor_map(side);
+  const fc::artifacts::OccupancyGrid& grid = floor_map(side);
   rc::CastOptions o;
-  o.encoding = state.range(1) ? fc::RangeEncoding::U8 : fc::RangeEncoding::U16;
+  o.encoding =
+      state.range(1) ? fc::artifacts::RangeEncoding::U8 : fc::artifacts::RangeEncoding::U16;
   const auto out = std::filesystem::temp_directory_path() / "floorcast-bench-rays.h5";
   rc::CastSummary s;
   double cpu = 0;
@@ -182,15 +183,15 @@ void BM_TableToFile(benchmark::State& state) {
 // and the time it would take for the whole table at that rate on both cores.
 void BM_ReferenceCaster(benchmark::State& state) {
   const int side = int(state.range(0));
-  const fc::OccupancyGrid& grid = floor_map(side);
+  const fc::artifacts::OccupancyGrid& grid = floor_map(side);
   const rc::ReferenceGridCaster ref(grid, rc::Border::Wall, 12.0);
-  std::vector<std::pair<fc::Vec2, double>> rays;
+  std::vector<std::pair<fc::core::Vec2, double>> rays;
   std::mt19937_64 rng(3);
   const auto& g = grid.geometry();
-  std::size_t free = grid.count(fc::Cell::Free);
+  std::size_t free = grid.count(fc::artifacts::Cell::Free);
   while (rays.size() < 2000) {
-    const fc::CellIndex c{int(rng() % unsigned(g.rows())), int(rng() % unsigned(g.cols()))};
-    if (grid.at(c) != fc::Cell::Free) continue;
+    const fc::core::CellIndex c{int(rng() % unsigned(g.rows())), int(rng() % unsigned(g.cols()))};
+    if (grid.at(c) != fc::artifacts::Cell::Free) continue;
     rays.push_back({g.cell_center(c), double(rng() % 360) * M_PI / 180});
   }
   double sum = 0;
@@ -290,7 +291,11 @@ BENCHMARK_CAPTURE(BM_Table, dda, kDda)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Table, sweep, kSweep)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Table, sweep, kSweep)
+    ->Arg(1000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 BENCHMARK(BM_TableToFile)
     ->ArgNames({"side", "uint8"})
     ->ArgsProduct({{1000}, {0, 1}})

@@ -24,7 +24,7 @@ const char* to_string(GeometrySource g) { return g == GeometrySource::Grid ? "gr
 GeometrySource geometry_source_from_string(const std::string& s) {
   if (s == "grid") return GeometrySource::Grid;
   if (s == "polygons") return GeometrySource::Polygons;
-  fail("unknown geometry '", s, "': expected grid or polygons");
+  core::fail("unknown geometry '", s, "': expected grid or polygons");
 }
 
 const char* to_string(CasterKind k) {
@@ -45,7 +45,7 @@ CasterKind caster_kind_from_string(const std::string& s) {
   if (s == "dda") return CasterKind::Dda;
   if (s == "sweep") return CasterKind::Sweep;
   if (s == "reference") return CasterKind::Reference;
-  fail("unknown caster '", s, "': expected embree, dda, sweep or reference");
+  core::fail("unknown caster '", s, "': expected embree, dda, sweep or reference");
 }
 
 std::string CastSummary::line() const {
@@ -57,54 +57,56 @@ std::string CastSummary::line() const {
   return buf;
 }
 
-void validate(const CastOptions& o, const OccupancyGrid& grid) {
-  if (o.angle_count < 1 || o.angle_count > AngleBins::kMaxCount)
-    fail("--angles ", o.angle_count, " is out of range: expected 1..", AngleBins::kMaxCount);
+void validate(const CastOptions& o, const artifacts::OccupancyGrid& grid) {
+  if (o.angle_count < 1 || o.angle_count > core::AngleBins::kMaxCount)
+    core::fail("--angles ", o.angle_count, " is out of range: expected 1..",
+               core::AngleBins::kMaxCount);
   if (!std::isfinite(o.max_range_m) || o.max_range_m <= 0.0)
-    fail("--max-range ", o.max_range_m, " m is invalid: expected a finite length > 0");
+    core::fail("--max-range ", o.max_range_m, " m is invalid: expected a finite length > 0");
   const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
   const TableLattice lat = table_lattice(grid.geometry(), res);
-  if (o.encoding == RangeEncoding::U16 && o.max_range_m / 0.001 > 65535.0)
-    fail("--max-range ", o.max_range_m, " m exceeds uint16's reach of 65.535 m at 1 mm");
-  if (o.encoding == RangeEncoding::U8 && o.max_range_m / lat.geometry.resolution_m() > 255.0 + 1e-9)
-    fail("--max-range ", o.max_range_m, " m exceeds uint8's reach of 255 cells of ",
-         lat.geometry.resolution_m(), " m = ", 255 * lat.geometry.resolution_m(),
-         " m: use --encoding uint16 or a smaller --max-range");
+  if (o.encoding == artifacts::RangeEncoding::U16 && o.max_range_m / 0.001 > 65535.0)
+    core::fail("--max-range ", o.max_range_m, " m exceeds uint16's reach of 65.535 m at 1 mm");
+  if (o.encoding == artifacts::RangeEncoding::U8 &&
+      o.max_range_m / lat.geometry.resolution_m() > 255.0 + 1e-9)
+    core::fail("--max-range ", o.max_range_m, " m exceeds uint8's reach of 255 cells of ",
+               lat.geometry.resolution_m(), " m = ", 255 * lat.geometry.resolution_m(),
+               " m: use --encoding uint16 or a smaller --max-range");
   if (o.geometry == GeometrySource::Polygons && o.polygons.empty())
-    fail("--geometry polygons needs free-space polygons (--navmesh): none given");
+    core::fail("--geometry polygons needs free-space polygons (--navmesh): none given");
   if (o.geometry == GeometrySource::Polygons &&
       (o.caster == CasterKind::Dda || o.caster == CasterKind::Sweep))
-    fail("--caster ", to_string(o.caster),
-         " works on grids only: use --caster embree with --geometry polygons");
-  if (o.threads < 0) fail("--threads ", o.threads, " is negative");
+    core::fail("--caster ", to_string(o.caster),
+               " works on grids only: use --caster embree with --geometry polygons");
+  if (o.threads < 0) core::fail("--threads ", o.threads, " is negative");
   if (o.tile_rows != 1 && o.tile_rows != 2 && o.tile_rows != 4 && o.tile_rows != 8 &&
       o.tile_rows != 16)
-    fail("packet tile height ", o.tile_rows, " is not 1, 2, 4, 8 or 16");
+    core::fail("packet tile height ", o.tile_rows, " is not 1, 2, 4, 8 or 16");
 }
 
-RayTableMeta table_meta(const OccupancyGrid& grid, const CastOptions& o) {
+artifacts::RayTableMeta table_meta(const artifacts::OccupancyGrid& grid, const CastOptions& o) {
   validate(o, grid);
   const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
-  RayTableMeta m;
+  artifacts::RayTableMeta m;
   m.geometry = table_lattice(grid.geometry(), res).geometry;
-  m.angles = AngleBins(o.angle_count);
+  m.angles = core::AngleBins(o.angle_count);
   m.max_range_m = o.max_range_m;
   m.encoding = o.encoding;
-  m.range_scale_m = o.encoding == RangeEncoding::U16 ? 0.001 : m.geometry.resolution_m();
+  m.range_scale_m = o.encoding == artifacts::RangeEncoding::U16 ? 0.001 : m.geometry.resolution_m();
   m.grid_sha256 = grid.content_sha256();
   m.geometry_source = to_string(o.geometry);
   m.border = to_string(o.border);
-  m.generator = std::string("raycast-gen ") + kVersion;
+  m.generator = std::string("raycast-gen ") + core::kVersion;
   m.module = o.module;
   return m;
 }
 
 // ---------------------------------------------------------------------------------------------
 struct TableCaster::Impl {
-  const OccupancyGrid& grid;
+  const artifacts::OccupancyGrid& grid;
   CastOptions opt;
   TableLattice lattice;
-  std::vector<Vec2> dirs;
+  std::vector<core::Vec2> dirs;
   std::unique_ptr<EmbreeScene> scene;
   std::unique_ptr<GridDdaCaster> dda;
   std::unique_ptr<SegmentCaster> segments;
@@ -119,7 +121,7 @@ struct TableCaster::Impl {
   // blocking square (0 when unknown), minus a safety margin for Embree's float error.
   std::vector<float> clearance;
 
-  Impl(const OccupancyGrid& g, const CastOptions& o, const RayTableMeta& meta)
+  Impl(const artifacts::OccupancyGrid& g, const CastOptions& o, const artifacts::RayTableMeta& meta)
       : grid(g),
         opt(o),
         lattice(table_lattice(g.geometry(), meta.geometry.resolution_m())),
@@ -152,9 +154,9 @@ struct TableCaster::Impl {
   // Chessboard distance transform (two passes, Rosenfeld & Pfaltz 1966) of the blocking cells:
   // D = 1 for a cell next to a blocking one. The nearest blocking square is then at least
   // (D - 1/2) cells from the centre in the L-infinity norm, hence in the Euclidean one.
-  static std::vector<float> clearances(const OccupancyGrid& g, Border border,
+  static std::vector<float> clearances(const artifacts::OccupancyGrid& g, Border border,
                                        const TableLattice& lat, double eps) {
-    const GridGeometry& geo = g.geometry();
+    const core::GridGeometry& geo = g.geometry();
     const int R = geo.rows(), C = geo.cols();
     const int big = std::numeric_limits<int>::max() / 4;
     std::vector<int> d(geo.cell_count());
@@ -187,11 +189,11 @@ struct TableCaster::Impl {
           if (c > 0) v = std::min(v, at(r + 1, c - 1) + 1);
         }
       }
-    const GridGeometry& tg = lat.geometry;
+    const core::GridGeometry& tg = lat.geometry;
     std::vector<float> out(tg.cell_count(), 0.0f);
     for (int r = 0; r < tg.rows(); ++r)
       for (int c = 0; c < tg.cols(); ++c) {
-        const CellIndex s = lat.source_cell({r, c});
+        const core::CellIndex s = lat.source_cell({r, c});
         if (!geo.contains(s)) continue;
         const int v = at(s.row, s.col);
         if (v <= 0 || v >= big) continue;
@@ -203,7 +205,7 @@ struct TableCaster::Impl {
   }
 
   // The exact answer for one ray, from whichever exact caster fits the geometry.
-  double exact(Vec2 origin, Vec2 dir) const {
+  double exact(core::Vec2 origin, core::Vec2 dir) const {
     if (reference) return reference->range_m(origin, std::atan2(dir.y, dir.x));
     return dda ? dda->cast(origin, dir) : segments->cast(origin, dir);
   }
@@ -220,11 +222,11 @@ struct TableCaster::Impl {
   // entries are neighbours: one coherent packet.
   template <class T>
   void cast_band(int row0, int h, const std::vector<std::uint8_t>& mask, T* out) {
-    const GridGeometry& tg = lattice.geometry;
+    const core::GridGeometry& tg = lattice.geometry;
     const int cols = tg.cols(), A = opt.angle_count;
     const int th = opt.tile_rows, tw = 16 / opt.tile_rows;
     std::fill(out, out + std::size_t(h) * std::size_t(cols) * std::size_t(A), T(0));
-    std::vector<CellIndex> cells;
+    std::vector<core::CellIndex> cells;
     for (int c0 = 0; c0 < cols; c0 += tw)
       for (int r = row0; r < row0 + std::min(h, th); ++r)
         for (int c = c0; c < std::min(cols, c0 + tw); ++c)
@@ -234,25 +236,25 @@ struct TableCaster::Impl {
         for (int r = r0; r < std::min(row0 + h, r0 + th); ++r)
           for (int c = c0; c < std::min(cols, c0 + tw); ++c)
             if (mask[tg.linear({r, c})] || opt.cast_blocked_cells) cells.push_back({r, c});
-    auto store = [&](CellIndex c, int k, double r) {
+    auto store = [&](core::CellIndex c, int k, double r) {
       if (mask[tg.linear(c)])
         out[(std::size_t(c.row - row0) * std::size_t(cols) + std::size_t(c.col)) * A + k] =
             encode<T>(r);
     };
     std::uint64_t n_settled = 0;
-    auto settle = [&](Vec2 o, Vec2 d, double r) {
+    auto settle = [&](core::Vec2 o, core::Vec2 d, double r) {
       if (r != kUnsettled) return r;
       ++n_settled;
       return exact(o, d);
     };
     const int n = int(cells.size());
     if (!scene) {
-      for (CellIndex c : cells) {
-        const Vec2 o = tg.cell_center(c);
+      for (core::CellIndex c : cells) {
+        const core::Vec2 o = tg.cell_center(c);
         for (int k = 0; k < A; ++k) store(c, k, exact(o, dirs[k]));
       }
     } else if (opt.layout == RayLayout::CellsSameAngle && clearance.empty()) {
-      Vec2 origins[16];
+      core::Vec2 origins[16];
       std::vector<double> r(std::size_t(A) * 16);
       for (int i0 = 0; i0 < n; i0 += 16) {
         const int m = std::min(16, n - i0);
@@ -263,7 +265,7 @@ struct TableCaster::Impl {
             store(cells[i0 + i], k, settle(origins[i], dirs[k], r[std::size_t(k) * 16 + i]));
       }
     } else if (opt.layout == RayLayout::CellsSameAngle) {  // with clearances
-      Vec2 origins[16];
+      core::Vec2 origins[16];
       double r[16];
       float tnear[16] = {};
       for (int i0 = 0; i0 < n; i0 += 16) {
@@ -280,8 +282,8 @@ struct TableCaster::Impl {
       }
     } else if (opt.layout == RayLayout::AnglesSameCell) {
       double r[16];
-      for (CellIndex c : cells) {
-        const Vec2 o = tg.cell_center(c);
+      for (core::CellIndex c : cells) {
+        const core::Vec2 o = tg.cell_center(c);
         for (int k0 = 0; k0 < A; k0 += 16) {
           const int m = std::min(16, A - k0);
           scene->cast_same_origin16(o, &dirs[k0], m, opt.max_range_m, r);
@@ -290,7 +292,7 @@ struct TableCaster::Impl {
       }
     } else if (opt.layout == RayLayout::Stream) {
       constexpr int S = EmbreeScene::kStreamMax;
-      Vec2 origins[S], ds[S];
+      core::Vec2 origins[S], ds[S];
       double r[S];
       for (int i0 = 0; i0 < n; i0 += S) {
         const int m = std::min(S, n - i0);
@@ -302,8 +304,8 @@ struct TableCaster::Impl {
         }
       }
     } else {
-      for (CellIndex c : cells) {
-        const Vec2 o = tg.cell_center(c);
+      for (core::CellIndex c : cells) {
+        const core::Vec2 o = tg.cell_center(c);
         for (int k = 0; k < A; ++k)
           store(c, k, settle(o, dirs[k], scene->cast1(o, dirs[k], opt.max_range_m)));
       }
@@ -313,30 +315,30 @@ struct TableCaster::Impl {
   }
 };
 
-TableCaster::TableCaster(const OccupancyGrid& grid, const CastOptions& options)
+TableCaster::TableCaster(const artifacts::OccupancyGrid& grid, const CastOptions& options)
     : meta_(table_meta(grid, options)) {
-  const GridGeometry& src = grid.geometry();
+  const core::GridGeometry& src = grid.geometry();
   const TableLattice lat = table_lattice(src, meta_.geometry.resolution_m());
   mask_.assign(meta_.geometry.cell_count(), 0);
   std::size_t cast = 0;
   for (int r = 0; r < meta_.geometry.rows(); ++r)
     for (int c = 0; c < meta_.geometry.cols(); ++c) {
-      const CellIndex t{r, c};
+      const core::CellIndex t{r, c};
       bool free = false;
       if (options.geometry == GeometrySource::Grid) {
-        const CellIndex s = lat.source_cell(t);
-        free = src.contains(s) && grid.at(s) == Cell::Free;
+        const core::CellIndex s = lat.source_cell(t);
+        free = src.contains(s) && grid.at(s) == artifacts::Cell::Free;
       } else {
-        const Vec2 p = meta_.geometry.cell_center(t);
+        const core::Vec2 p = meta_.geometry.cell_center(t);
         free = src.cell_containing(p).has_value() && inside_any(options.polygons, p);
       }
       mask_[meta_.geometry.linear(t)] = free ? 1 : 0;
       cast += free;
     }
   if (cast == 0)
-    fail(options.geometry == GeometrySource::Grid
-             ? "the grid has no free cell at the table's cell centres: nothing to cast"
-             : "no table cell centre lies inside the free-space polygons: nothing to cast");
+    core::fail(options.geometry == GeometrySource::Grid
+                   ? "the grid has no free cell at the table's cell centres: nothing to cast"
+                   : "no table cell centre lies inside the free-space polygons: nothing to cast");
   impl_ = std::make_unique<Impl>(grid, options, meta_);
 }
 
@@ -356,13 +358,14 @@ void tbb_for(int n, const std::function<void(int)>& body) { tbb::parallel_for(0,
 
 void TableCaster::cast_rows(int row0, int n, void* out) {
   if (row0 < 0 || n < 0 || row0 + n > meta_.geometry.rows())
-    fail("rows [", row0, ", ", row0 + n, ") outside the table's ", meta_.geometry.rows(), " rows");
+    core::fail("rows [", row0, ", ", row0 + n, ") outside the table's ", meta_.geometry.rows(),
+               " rows");
   const std::size_t row_values = std::size_t(meta_.geometry.cols()) * meta_.angles.count();
   if (impl_->opt.caster == CasterKind::Sweep) {
     Impl& m = *impl_;
     if (!m.whole) {
       m.whole.reset(new std::uint8_t[meta_.table_bytes()]);
-      if (meta_.encoding == RangeEncoding::U16)
+      if (meta_.encoding == artifacts::RangeEncoding::U16)
         sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
                     reinterpret_cast<std::uint16_t*>(m.whole.get()), tbb_for);
       else
@@ -384,7 +387,7 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
       tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& range) {
         for (int b = range.begin(); b < range.end(); ++b) {
           const int r = b * th, h = std::min(th, n - r);
-          if (meta_.encoding == RangeEncoding::U16)
+          if (meta_.encoding == artifacts::RangeEncoding::U16)
             impl_->cast_band(row0 + r, h, mask_,
                              static_cast<std::uint16_t*>(out) + std::size_t(r) * row_values);
           else
@@ -395,13 +398,13 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
 }
 
 // ---------------------------------------------------------------------------------------------
-CastSummary cast_table(const OccupancyGrid& grid, const CastOptions& options,
+CastSummary cast_table(const artifacts::OccupancyGrid& grid, const CastOptions& options,
                        const std::filesystem::path& out) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   TableCaster caster(grid, options);
-  const RayTableMeta& meta = caster.meta();
-  RayTableWriter writer(out, meta, caster.cast_mask());
+  const artifacts::RayTableMeta& meta = caster.meta();
+  artifacts::RayTableWriter writer(out, meta, caster.cast_mask());
   const int rows = meta.geometry.rows();
   const std::size_t row_bytes =
       std::size_t(meta.geometry.cols()) * meta.angles.count() * meta.bytes_per_range();
@@ -441,19 +444,20 @@ CastSummary cast_table(const OccupancyGrid& grid, const CastOptions& options,
   return s;
 }
 
-RayTable build_table(const OccupancyGrid& grid, const CastOptions& options,
-                     const std::filesystem::path& out) {
+artifacts::RayTable build_table(const artifacts::OccupancyGrid& grid, const CastOptions& options,
+                                const std::filesystem::path& out) {
   cast_table(grid, options, out);
-  return RayTable::open(out, {grid.content_sha256(), std::nullopt, options.angle_count});
+  return artifacts::RayTable::open(out, {grid.content_sha256(), std::nullopt, options.angle_count});
 }
 
-std::unique_ptr<RangeSource> reference_caster(const OccupancyGrid& grid, const CastOptions& o) {
+std::unique_ptr<core::RangeSource> reference_caster(const artifacts::OccupancyGrid& grid,
+                                                    const CastOptions& o) {
   if (o.geometry == GeometrySource::Grid)
     return std::make_unique<ReferenceGridCaster>(grid, o.border, o.max_range_m);
   auto polygons = o.polygons;
   return std::make_unique<SegmentCaster>(
       polygon_segments(o.polygons, o.border == Border::Wall ? &grid.geometry() : nullptr),
-      o.max_range_m, [polygons](Vec2 p) { return inside_any(polygons, p); });
+      o.max_range_m, [polygons](core::Vec2 p) { return inside_any(polygons, p); });
 }
 
 }  // namespace floorcast::raycast

@@ -22,7 +22,7 @@ using floorcast::testing::TempDir;
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     return e.what();
   }
   return "no error";
@@ -30,44 +30,46 @@ std::string error_of(const std::function<void()>& f) {
 
 TEST(CastTable, AnalyticRoomAndMetadata) {
   TempDir dir;
-  const OccupancyGrid grid(GridGeometry(60, 40, 0.05), Cell::Free);  // 2 m x 3 m, border wall
+  const artifacts::OccupancyGrid grid(core::GridGeometry(60, 40, 0.05),
+                                      artifacts::Cell::Free);  // 2 m x 3 m, border wall
   CastOptions o;
   o.angle_count = 4;
-  const RayTable t = build_table(grid, o, dir / "rays.h5");
-  const RayTableMeta& m = t.meta();
+  const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
+  const artifacts::RayTableMeta& m = t.meta();
   EXPECT_EQ(m.grid_sha256, grid.content_sha256());
-  EXPECT_EQ(m.generator, std::string("raycast-gen ") + kVersion);
+  EXPECT_EQ(m.generator, std::string("raycast-gen ") + core::kVersion);
   EXPECT_EQ(m.geometry_source, "grid");
   EXPECT_EQ(m.border, "wall");
-  EXPECT_EQ(m.encoding, RangeEncoding::U16);
+  EXPECT_EQ(m.encoding, artifacts::RangeEncoding::U16);
   EXPECT_DOUBLE_EQ(m.range_scale_m, 0.001);
   EXPECT_EQ(m.geometry, grid.geometry());
   for (int r = 0; r < 60; ++r)
     for (int c = 0; c < 40; ++c) {
-      const Vec2 p = m.geometry.cell_center({r, c});
+      const core::Vec2 p = m.geometry.cell_center({r, c});
       const double expect[4] = {2 - p.x, 3 - p.y, p.x, p.y};  // 0, 90, 180, 270 degrees
       ASSERT_TRUE(t.view().was_cast(m.geometry.linear({r, c})));
       for (int k = 0; k < 4; ++k)
-        ASSERT_NEAR(t.view().range_m(CellIndex{r, c}, k), expect[k], 0.0005 + 1e-6)
+        ASSERT_NEAR(t.view().range_m(core::CellIndex{r, c}, k), expect[k], 0.0005 + 1e-6)
             << r << "," << c;
     }
 }
 
 TEST(CastTable, ObstacleCellsReadZeroAndMaxRangeCaps) {
   TempDir dir;
-  OccupancyGrid grid = testmaps::room(40, 40, 0.1);  // walls one cell thick
-  grid.set({20, 20}, Cell::Occupied);
-  grid.set({10, 10}, Cell::Unknown);
+  artifacts::OccupancyGrid grid = testmaps::room(40, 40, 0.1);  // walls one cell thick
+  grid.set({20, 20}, artifacts::Cell::Occupied);
+  grid.set({10, 10}, artifacts::Cell::Unknown);
   CastOptions o;
   o.angle_count = 36;
   o.max_range_m = 1.0;
-  const RayTable t = build_table(grid, o, dir / "rays.h5");
-  for (CellIndex c : {CellIndex{0, 0}, CellIndex{20, 20}, CellIndex{10, 10}, CellIndex{39, 5}}) {
+  const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
+  for (core::CellIndex c : {core::CellIndex{0, 0}, core::CellIndex{20, 20}, core::CellIndex{10, 10},
+                            core::CellIndex{39, 5}}) {
     EXPECT_FALSE(t.view().was_cast(t.meta().geometry.linear(c)));
     for (int k = 0; k < 36; ++k) EXPECT_EQ(t.view().raw(t.meta().geometry.linear(c), k), 0);
   }
-  // Cell (30, 30) has its centre at (3.05, 3.05): the east and north walls (x, y = 3.9) are
-  // 0.85 m away, the south wall (y = 0.1) 2.95 m: capped at 1 m.
+  // artifacts::Cell (30, 30) has its centre at (3.05, 3.05): the east and north walls (x, y = 3.9)
+  // are 0.85 m away, the south wall (y = 0.1) 2.95 m: capped at 1 m.
   const std::size_t cell = t.meta().geometry.linear({30, 30});
   EXPECT_NEAR(t.view().range_m(cell, 0), 0.85, 0.0006);
   EXPECT_NEAR(t.view().range_m(cell, 9), 0.85, 0.0006);
@@ -76,15 +78,15 @@ TEST(CastTable, ObstacleCellsReadZeroAndMaxRangeCaps) {
 
 TEST(CastTable, IdenticalWhateverTheThreadCount) {
   TempDir dir;
-  const OccupancyGrid grid = testmaps::floor_plan(120, 90, 0.05, 11);
+  const artifacts::OccupancyGrid grid = testmaps::floor_plan(120, 90, 0.05, 11);
   CastOptions o;
   o.angle_count = 90;
   o.threads = 1;
-  const RayTable a = build_table(grid, o, dir / "a.h5");
+  const artifacts::RayTable a = build_table(grid, o, dir / "a.h5");
   o.threads = 2;
-  const RayTable b = build_table(grid, o, dir / "b.h5");
+  const artifacts::RayTable b = build_table(grid, o, dir / "b.h5");
   o.threads = 7;  // oversubscribed: more tasks in flight than cores
-  const RayTable c = build_table(grid, o, dir / "c.h5");
+  const artifacts::RayTable c = build_table(grid, o, dir / "c.h5");
   const std::size_t n = a.meta().entry_count();
   EXPECT_EQ(std::memcmp(a.view().u16_cell(0), b.view().u16_cell(0), n * 2), 0);
   EXPECT_EQ(std::memcmp(a.view().u16_cell(0), c.view().u16_cell(0), n * 2), 0);
@@ -93,7 +95,7 @@ TEST(CastTable, IdenticalWhateverTheThreadCount) {
   for (int tile_rows : {1, 16}) {
     o.tile_rows = tile_rows;
     o.clearance_tnear = tile_rows == 16;
-    const RayTable d = build_table(grid, o, dir / "d.h5");
+    const artifacts::RayTable d = build_table(grid, o, dir / "d.h5");
     int off = 0;
     for (std::size_t i = 0; i < n; ++i)
       off += std::abs(int(a.view().u16_cell(0)[i]) - int(d.view().u16_cell(0)[i])) > 1;
@@ -105,18 +107,19 @@ TEST(CastTable, IdenticalWhateverTheThreadCount) {
 // oracle being the obviously-correct reference caster).
 TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
   TempDir dir;
-  const OccupancyGrid grid = testmaps::floor_plan(80, 70, 0.05, 3);
+  const artifacts::OccupancyGrid grid = testmaps::floor_plan(80, 70, 0.05, 3);
   const ReferenceGridCaster ref(grid, Border::Wall, 12.0);
   for (CasterKind kind : {CasterKind::Embree, CasterKind::Dda, CasterKind::Sweep}) {
     CastOptions o;
     o.angle_count = 120;
     o.caster = kind;
-    const RayTable t = build_table(grid, o, dir / (std::string(to_string(kind)) + ".h5"));
-    const GridGeometry& g = t.meta().geometry;
+    const artifacts::RayTable t =
+        build_table(grid, o, dir / (std::string(to_string(kind)) + ".h5"));
+    const core::GridGeometry& g = t.meta().geometry;
     std::size_t n = 0, within = 0;
     for (std::size_t i = 0; i < g.cell_count(); i += 5) {
       if (!t.view().was_cast(i)) continue;
-      const Vec2 p = g.cell_center(g.cell_at(i));
+      const core::Vec2 p = g.cell_center(g.cell_at(i));
       for (int k = 0; k < 120; ++k) {
         ++n;
         within += std::abs(double(t.view().range_m(i, k)) -
@@ -132,13 +135,13 @@ TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
 // table as the 5 cm grid of the same plan, whose boundaries are the same lines.
 TEST(CastTable, CoarserTableKeepsTheSourceGeometry) {
   TempDir dir;
-  const OccupancyGrid coarse = testmaps::floor_plan(40, 36, 0.05, 9);
-  const OccupancyGrid fine = testmaps::refine(coarse, 5);
+  const artifacts::OccupancyGrid coarse = testmaps::floor_plan(40, 36, 0.05, 9);
+  const artifacts::OccupancyGrid fine = testmaps::refine(coarse, 5);
   CastOptions o;
   o.angle_count = 72;
-  const RayTable a = build_table(coarse, o, dir / "a.h5");
+  const artifacts::RayTable a = build_table(coarse, o, dir / "a.h5");
   o.resolution_m = 0.05;
-  const RayTable b = build_table(fine, o, dir / "b.h5");
+  const artifacts::RayTable b = build_table(fine, o, dir / "b.h5");
   EXPECT_EQ(b.meta().geometry.rows(), 40);
   EXPECT_DOUBLE_EQ(b.meta().geometry.resolution_m(), 0.05);
   EXPECT_EQ(a.cast_mask(), b.cast_mask());
@@ -147,9 +150,9 @@ TEST(CastTable, CoarserTableKeepsTheSourceGeometry) {
     off += std::abs(int(a.view().u16_cell(0)[i]) - int(b.view().u16_cell(0)[i])) > 1;
   EXPECT_EQ(off, 0u);
   // A wall 1 cm thick in the fine grid (invisible at 5 cm) stops the rays of the 5 cm table.
-  OccupancyGrid thin(GridGeometry(50, 50, 0.01), Cell::Free);
-  for (int r = 0; r < 50; ++r) thin.set({r, 37}, Cell::Occupied);
-  const RayTable c = build_table(thin, o, dir / "c.h5");
+  artifacts::OccupancyGrid thin(core::GridGeometry(50, 50, 0.01), artifacts::Cell::Free);
+  for (int r = 0; r < 50; ++r) thin.set({r, 37}, artifacts::Cell::Occupied);
+  const artifacts::RayTable c = build_table(thin, o, dir / "c.h5");
   const std::size_t cell = c.meta().geometry.linear({5, 2});  // centre x = 0.125
   EXPECT_NEAR(c.view().range_m(cell, 0), 0.37 - 0.125, 0.0006);
 }
@@ -160,30 +163,32 @@ TEST(CastTable, CoarserTableKeepsTheSourceGeometry) {
 TEST(CastTable, SweepEmbreeAndDdaAgreeEverywhere) {
   TempDir dir;
   std::mt19937_64 rng(17);
-  std::vector<OccupancyGrid> maps;
+  std::vector<artifacts::OccupancyGrid> maps;
   for (int i = 0; i < 3; ++i) {
-    OccupancyGrid g(GridGeometry(45, 57, 0.05, {1.0, -2.0}), Cell::Free);
+    artifacts::OccupancyGrid g(core::GridGeometry(45, 57, 0.05, {1.0, -2.0}),
+                               artifacts::Cell::Free);
     std::bernoulli_distribution occ(0.06 + 0.04 * i), unk(0.02);
     for (int r = 0; r < 45; ++r)
       for (int c = 0; c < 57; ++c)
-        if (occ(rng)) g.set({r, c}, unk(rng) ? Cell::Unknown : Cell::Occupied);
+        if (occ(rng))
+          g.set({r, c}, unk(rng) ? artifacts::Cell::Unknown : artifacts::Cell::Occupied);
     maps.push_back(g);
   }
-  OccupancyGrid checker(GridGeometry(30, 30, 0.05), Cell::Free);
+  artifacts::OccupancyGrid checker(core::GridGeometry(30, 30, 0.05), artifacts::Cell::Free);
   for (int r = 10; r < 20; ++r)
     for (int c = 10; c < 20; ++c)
-      if ((r + c) % 2 == 0) checker.set({r, c}, Cell::Occupied);
+      if ((r + c) % 2 == 0) checker.set({r, c}, artifacts::Cell::Occupied);
   maps.push_back(checker);
   maps.push_back(testmaps::refine(maps[0], 3));
   int map_index = 0;
-  for (const OccupancyGrid& g : maps) {
+  for (const artifacts::OccupancyGrid& g : maps) {
     for (Border border : {Border::Wall, Border::MaxRange}) {
       CastOptions o;
       o.angle_count = 72;  // 5 degrees: 45, 135, ... included
       o.max_range_m = 2.0;
       o.border = border;
       if (map_index == 4) o.resolution_m = 0.05;  // 3x the refined grid's cell
-      std::vector<RayTable> t;
+      std::vector<artifacts::RayTable> t;
       for (CasterKind kind : {CasterKind::Dda, CasterKind::Sweep, CasterKind::Embree}) {
         o.caster = kind;
         t.push_back(build_table(g, o, dir / (std::string(to_string(kind)) + ".h5")));
@@ -208,13 +213,13 @@ TEST(CastTable, SweepEmbreeAndDdaAgreeEverywhere) {
 // answer must still be settled exactly (against the DDA, entry by entry).
 TEST(CastTable, FinestBinsStayExact) {
   TempDir dir;
-  const OccupancyGrid g = testmaps::floor_plan(40, 36, 0.05, 21);
+  const artifacts::OccupancyGrid g = testmaps::floor_plan(40, 36, 0.05, 21);
   CastOptions o;
   o.angle_count = 3600;
   o.max_range_m = 3.0;
-  const RayTable e = build_table(g, o, dir / "e.h5");
+  const artifacts::RayTable e = build_table(g, o, dir / "e.h5");
   o.caster = CasterKind::Dda;
-  const RayTable d = build_table(g, o, dir / "d.h5");
+  const artifacts::RayTable d = build_table(g, o, dir / "d.h5");
   const std::size_t n = e.meta().entry_count();
   std::size_t off = 0;
   for (std::size_t i = 0; i < n; ++i)
@@ -224,12 +229,12 @@ TEST(CastTable, FinestBinsStayExact) {
 
 TEST(CastTable, Uint8InCellUnits) {
   TempDir dir;
-  const OccupancyGrid grid(GridGeometry(60, 40, 0.05), Cell::Free);
+  const artifacts::OccupancyGrid grid(core::GridGeometry(60, 40, 0.05), artifacts::Cell::Free);
   CastOptions o;
   o.angle_count = 4;
-  o.encoding = RangeEncoding::U8;
-  const RayTable t = build_table(grid, o, dir / "rays.h5");
-  EXPECT_EQ(t.meta().encoding, RangeEncoding::U8);
+  o.encoding = artifacts::RangeEncoding::U8;
+  const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
+  EXPECT_EQ(t.meta().encoding, artifacts::RangeEncoding::U8);
   EXPECT_DOUBLE_EQ(t.meta().range_scale_m, 0.05);
   const std::size_t cell = t.meta().geometry.linear({10, 4});  // centre (0.225, 0.525)
   EXPECT_EQ(t.view().raw(cell, 0), std::lround((2 - 0.225) / 0.05));
@@ -240,12 +245,12 @@ TEST(CastTable, Uint8InCellUnits) {
 
 TEST(CastTable, OpenBorderReadsMaxRange) {
   TempDir dir;
-  const OccupancyGrid grid(GridGeometry(20, 20, 0.05), Cell::Free);
+  const artifacts::OccupancyGrid grid(core::GridGeometry(20, 20, 0.05), artifacts::Cell::Free);
   CastOptions o;
   o.angle_count = 8;
   o.border = Border::MaxRange;
   o.max_range_m = 3.0;
-  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
   EXPECT_EQ(t.meta().border, "max-range");
   for (std::size_t i = 0; i < t.meta().geometry.cell_count(); ++i)
     for (int k = 0; k < 8; ++k) ASSERT_EQ(t.view().raw(i, k), 3000);
@@ -253,17 +258,18 @@ TEST(CastTable, OpenBorderReadsMaxRange) {
 
 TEST(CastTable, PolygonGeometry) {
   TempDir dir;
-  const OccupancyGrid grid(GridGeometry(40, 60, 0.05), Cell::Free);  // 3 m x 2 m
-  PolygonWithHoles room;
+  const artifacts::OccupancyGrid grid(core::GridGeometry(40, 60, 0.05),
+                                      artifacts::Cell::Free);  // 3 m x 2 m
+  artifacts::PolygonWithHoles room;
   room.outer = {{0.5, 0.5}, {2.5, 0.5}, {2.5, 1.5}, {0.5, 1.5}};
   room.holes = {{{1.0, 0.8}, {1.0, 1.2}, {1.4, 1.2}, {1.4, 0.8}}};
   CastOptions o;
   o.angle_count = 4;
   o.geometry = GeometrySource::Polygons;
   o.polygons = {room};
-  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
   EXPECT_EQ(t.meta().geometry_source, "polygons");
-  const GridGeometry& g = t.meta().geometry;
+  const core::GridGeometry& g = t.meta().geometry;
   const std::size_t c = g.linear({10, 40});  // (2.025, 0.525)
   ASSERT_TRUE(t.view().was_cast(c));
   EXPECT_NEAR(t.view().range_m(c, 0), 2.5 - 2.025, 0.0006);
@@ -279,7 +285,7 @@ TEST(CastTable, PolygonGeometry) {
 
 TEST(CastTable, BadInputIsRefusedAndLeavesNoFile) {
   TempDir dir;
-  const OccupancyGrid grid = testmaps::room(20, 20, 0.05);
+  const artifacts::OccupancyGrid grid = testmaps::room(20, 20, 0.05);
   auto err = [&](const CastOptions& o) {
     return error_of([&] { cast_table(grid, o, dir / "rays.h5"); });
   };
@@ -300,7 +306,7 @@ TEST(CastTable, BadInputIsRefusedAndLeavesNoFile) {
   EXPECT_NE(err(o).find("even multiple"), std::string::npos);
   o.resolution_m = 0.01;
   EXPECT_NE(err(o).find("finer"), std::string::npos);
-  const OccupancyGrid solid(GridGeometry(10, 10, 0.05), Cell::Occupied);
+  const artifacts::OccupancyGrid solid(core::GridGeometry(10, 10, 0.05), artifacts::Cell::Occupied);
   EXPECT_NE(error_of([&] { cast_table(solid, {}, dir / "rays.h5"); }).find("no free cell"),
             std::string::npos);
   EXPECT_EQ(floorcast::testing::count_files(dir.path()), 0);
@@ -317,7 +323,7 @@ TEST(CastTable, ReadOnlyDirectoryLeavesNothing) {
   std::filesystem::permissions(
       ro, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
   if (::access(ro.c_str(), W_OK) == 0) GTEST_SKIP() << "running as root: permissions not enforced";
-  const OccupancyGrid grid = testmaps::room(20, 20, 0.05);
+  const artifacts::OccupancyGrid grid = testmaps::room(20, 20, 0.05);
   EXPECT_NE(error_of([&] { cast_table(grid, {}, ro / "rays.h5"); }), "no error");
   EXPECT_EQ(floorcast::testing::count_files(ro), 0);
 }

@@ -22,28 +22,29 @@ namespace fs = std::filesystem;
 
 namespace {
 
-RangeEncoding encoding_from_cli(const std::string& s) {
-  if (s == "uint16" || s == "u16") return RangeEncoding::U16;
-  if (s == "uint8" || s == "u8") return RangeEncoding::U8;
-  fail("--encoding '", s, "' is unknown: expected uint16 or uint8");
+artifacts::RangeEncoding encoding_from_cli(const std::string& s) {
+  if (s == "uint16" || s == "u16") return artifacts::RangeEncoding::U16;
+  if (s == "uint8" || s == "u8") return artifacts::RangeEncoding::U8;
+  core::fail("--encoding '", s, "' is unknown: expected uint16 or uint8");
 }
 
-std::vector<PolygonWithHoles> load_polygons(const fs::path& navmesh) {
-  const NavMeshFile nm = read_navmesh_file(navmesh);
-  if (nm.mesh.free_space.empty()) fail(navmesh.string(), ": has no free-space polygons");
+std::vector<artifacts::PolygonWithHoles> load_polygons(const fs::path& navmesh) {
+  const artifacts::NavMeshFile nm = artifacts::read_navmesh_file(navmesh);
+  if (nm.mesh.free_space.empty()) core::fail(navmesh.string(), ": has no free-space polygons");
   return nm.mesh.free_space;
 }
 
 // The source grid of a table: --grid, or grid.h5 beside the table (the layout of build/floors).
-OccupancyGrid grid_for(const fs::path& rays, const std::string& grid_opt) {
+artifacts::OccupancyGrid grid_for(const fs::path& rays, const std::string& grid_opt) {
   const fs::path g = grid_opt.empty() ? rays.parent_path() / "grid.h5" : fs::path(grid_opt);
   if (!fs::exists(g))
-    fail(g.string(), ": the table's source grid is missing (give it with --grid)");
-  return read_grid_file(g).grid;
+    core::fail(g.string(), ": the table's source grid is missing (give it with --grid)");
+  return artifacts::read_grid_file(g).grid;
 }
 
-std::vector<PolygonWithHoles> polygons_for(const RayTable& t, const fs::path& rays,
-                                           const std::string& navmesh_opt) {
+std::vector<artifacts::PolygonWithHoles> polygons_for(const artifacts::RayTable& t,
+                                                      const fs::path& rays,
+                                                      const std::string& navmesh_opt) {
   if (t.meta().geometry_source != "polygons") return {};
   const fs::path n =
       navmesh_opt.empty() ? rays.parent_path() / "navmesh.h5" : fs::path(navmesh_opt);
@@ -72,7 +73,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App app{
       "raycast-gen: the ray table (range from every free cell's centre at every angle "
       "bin) of an occupancy grid, cast with Embree against the exact geometry"};
-  app.set_version_flag("--version", std::string("raycast-gen ") + kVersion);
+  app.set_version_flag("--version", std::string("raycast-gen ") + core::kVersion);
   std::string grid_path, res_text, max_range_text = "12m", out_path, border = "wall",
                                    encoding = "uint16", geometry = "grid", navmesh,
                                    caster = "embree";
@@ -132,8 +133,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
   try {
     if (verify->parsed()) {
-      const RayTable table = RayTable::open(v_rays);
-      const OccupancyGrid grid = grid_for(v_rays, v_grid);
+      const artifacts::RayTable table = artifacts::RayTable::open(v_rays);
+      const artifacts::OccupancyGrid grid = grid_for(v_rays, v_grid);
       const auto polys = polygons_for(table, v_rays, v_navmesh);
       VerifyOptions vo;
       vo.samples = samples;
@@ -147,40 +148,40 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       return 0;
     }
     if (plot->parsed()) {
-      const RayTable table = RayTable::open(p_rays);
-      const OccupancyGrid grid = grid_for(p_rays, p_grid);
+      const artifacts::RayTable table = artifacts::RayTable::open(p_rays);
+      const artifacts::OccupancyGrid grid = grid_for(p_rays, p_grid);
       const auto polys = polygons_for(table, p_rays, p_navmesh);
       PlotOptions po;
       int x = 0, y = 0;
       char tail = 0;
       if (std::sscanf(p_cell.c_str(), "%d,%d%c", &x, &y, &tail) != 2)
-        fail("--cell '", p_cell, "' is not X,Y (two integers: column, row)");
+        core::fail("--cell '", p_cell, "' is not X,Y (two integers: column, row)");
       po.cell = {y, x};
       po.max_side_px = p_size;
       plot_cell(table, grid, polys, po, p_out);
       out << "wrote " << p_out << "\n";
       return 0;
     }
-    if (grid_path.empty()) fail("--grid is required (the occupancy grid to cast)");
-    if (out_path.empty()) fail("--out is required (the ray table to write)");
-    const GridFile gf = read_grid_file(grid_path);
+    if (grid_path.empty()) core::fail("--grid is required (the occupancy grid to cast)");
+    if (out_path.empty()) core::fail("--out is required (the ray table to write)");
+    const artifacts::GridFile gf = artifacts::read_grid_file(grid_path);
     CastOptions o;
-    if (!res_text.empty()) o.resolution_m = parse_length_m(res_text, "--res");
+    if (!res_text.empty()) o.resolution_m = core::parse_length_m(res_text, "--res");
     o.angle_count = angles;
-    o.max_range_m = parse_length_m(max_range_text, "--max-range");
+    o.max_range_m = core::parse_length_m(max_range_text, "--max-range");
     o.border = border_from_string(border);
     o.encoding = encoding_from_cli(encoding);
     o.geometry = geometry_source_from_string(geometry);
     o.caster = caster_kind_from_string(caster);
     if (o.caster == CasterKind::Reference)
-      fail("--caster reference is for tests: use embree or dda");
+      core::fail("--caster reference is for tests: use embree or dda");
     o.threads = threads;
     o.module = gf.provenance.module;
     if (o.geometry == GeometrySource::Polygons) {
-      if (navmesh.empty()) fail("--geometry polygons needs --navmesh navmesh.h5");
+      if (navmesh.empty()) core::fail("--geometry polygons needs --navmesh navmesh.h5");
       o.polygons = load_polygons(navmesh);
     } else if (!navmesh.empty()) {
-      fail("--navmesh is only used with --geometry polygons");
+      core::fail("--navmesh is only used with --geometry polygons");
     }
     o.progress = Progress{err, err_is_terminal};
     const CastSummary s = cast_table(gf.grid, o, out_path);

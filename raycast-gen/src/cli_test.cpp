@@ -34,8 +34,8 @@ Outcome run(std::vector<std::string> args, bool terminal = false) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    write_grid_file(dir / "grid.h5", casters::testmaps::floor_plan(60, 50, 0.05, 4),
-                    {"test", "", "test", 3});
+    artifacts::write_grid_file(dir / "grid.h5", casters::testmaps::floor_plan(60, 50, 0.05, 4),
+                               {"test", "", "test", 3});
   }
   TempDir dir;
   std::string grid() const { return (dir / "grid.h5").string(); }
@@ -50,7 +50,7 @@ TEST_F(Cli, CastsVerifiesAndPlots) {
   EXPECT_NE(c.out.find("Mrays/s"), std::string::npos);
   EXPECT_NE(c.out.find("MiB"), std::string::npos);
   EXPECT_EQ(c.err, "");  // no progress when stderr is not a terminal
-  const RayTable t = RayTable::open(rays());
+  const artifacts::RayTable t = artifacts::RayTable::open(rays());
   EXPECT_EQ(t.meta().module, 3);
   EXPECT_EQ(t.meta().angles.count(), 90);
   EXPECT_DOUBLE_EQ(t.meta().max_range_m, 6.0);
@@ -62,22 +62,24 @@ TEST_F(Cli, CastsVerifiesAndPlots) {
   const auto png = (dir / "rays.png").string();
   const Outcome p = run({"plot", rays(), "--cell", "20,25", "--out", png, "--size", "300"});
   ASSERT_EQ(p.code, 0) << p.err;
-  const std::string bytes = read_file(png);
+  const std::string bytes = core::read_file(png);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
 }
 
 // A 1 cm source into a 5 cm table, on one thread.
 TEST_F(Cli, CoarserTableFromAFineGrid) {
-  OccupancyGrid fine(GridGeometry(100, 80, 0.01), Cell::Free);
-  for (int r = 0; r < 100; ++r) fine.set({r, 61}, Cell::Occupied);  // a 1 cm wall at x = 0.61
-  write_grid_file(dir / "fine.h5", fine, {});
+  artifacts::OccupancyGrid fine(core::GridGeometry(100, 80, 0.01), artifacts::Cell::Free);
+  for (int r = 0; r < 100; ++r)
+    fine.set({r, 61}, artifacts::Cell::Occupied);  // a 1 cm wall at x = 0.61
+  artifacts::write_grid_file(dir / "fine.h5", fine, {});
   const Outcome c = run({"--grid", (dir / "fine.h5").string(), "--res", "50mm", "--angles", "4",
                          "--threads", "1", "--out", rays()});
   ASSERT_EQ(c.code, 0) << c.err;
-  const RayTable t = RayTable::open(rays());
+  const artifacts::RayTable t = artifacts::RayTable::open(rays());
   EXPECT_EQ(t.meta().geometry.rows(), 20);
   EXPECT_EQ(t.meta().geometry.cols(), 16);
-  EXPECT_NEAR(t.view().range_m(CellIndex{3, 2}, 0), 0.61 - 0.125, 0.0006);  // centre x = 0.125
+  EXPECT_NEAR(t.view().range_m(core::CellIndex{3, 2}, 0), 0.61 - 0.125,
+              0.0006);  // centre x = 0.125
   EXPECT_EQ(run({"verify", rays(), "--grid", (dir / "fine.h5").string(), "--samples", "500"}).code,
             0);
 }
@@ -86,7 +88,7 @@ TEST_F(Cli, Uint8) {
   const Outcome c =
       run({"--grid", grid(), "--encoding", "uint8", "--angles", "36", "--out", rays()});
   ASSERT_EQ(c.code, 0) << c.err;
-  EXPECT_EQ(RayTable::open(rays()).meta().encoding, RangeEncoding::U8);
+  EXPECT_EQ(artifacts::RayTable::open(rays()).meta().encoding, artifacts::RangeEncoding::U8);
   EXPECT_EQ(run({"verify", rays(), "--samples", "500"}).code, 0);
 }
 
@@ -113,14 +115,16 @@ TEST_F(Cli, BadInputExitsOneWithAMessage) {
   fails({"--grid", grid(), "--geometry", "polygons", "--out", rays()}, "--navmesh");
   fails({"--frobnicate"}, "frobnicate");
   EXPECT_EQ(floorcast::testing::count_files(dir.path()), 1);  // grid.h5 only: nothing partial
-  write_grid_file(dir / "solid.h5", OccupancyGrid(GridGeometry(10, 10, 0.05), Cell::Occupied), {});
+  artifacts::write_grid_file(
+      dir / "solid.h5",
+      artifacts::OccupancyGrid(core::GridGeometry(10, 10, 0.05), artifacts::Cell::Occupied), {});
   fails({"--grid", (dir / "solid.h5").string(), "--out", rays()}, "no free cell");
 }
 
 TEST_F(Cli, StaleTableIsRefused) {
   ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
   // The grid changes after the table was cast.
-  write_grid_file(dir / "grid.h5", casters::testmaps::floor_plan(60, 50, 0.05, 5), {});
+  artifacts::write_grid_file(dir / "grid.h5", casters::testmaps::floor_plan(60, 50, 0.05, 5), {});
   const Outcome v = run({"verify", rays()});
   EXPECT_EQ(v.code, 1);
   EXPECT_NE(v.err.find("another grid"), std::string::npos) << v.err;
@@ -169,17 +173,17 @@ TEST_F(Cli, ProgressOnATerminal) {
 }
 
 TEST_F(Cli, PolygonGeometryFromANavmesh) {
-  NavMesh mesh;
+  artifacts::NavMesh mesh;
   mesh.module = 3;
-  PolygonWithHoles room;
+  artifacts::PolygonWithHoles room;
   room.outer = {{0.3, 0.3}, {2.2, 0.3}, {2.2, 2.7}, {0.3, 2.7}};
   mesh.free_space = {room};
   mesh.eroded = {room};
-  write_navmesh_file(dir / "navmesh.h5", mesh, {"test", "", "test"});
+  artifacts::write_navmesh_file(dir / "navmesh.h5", mesh, {"test", "", "test"});
   const Outcome c = run({"--grid", grid(), "--geometry", "polygons", "--navmesh",
                          (dir / "navmesh.h5").string(), "--angles", "36", "--out", rays()});
   ASSERT_EQ(c.code, 0) << c.err;
-  const RayTable t = RayTable::open(rays());
+  const artifacts::RayTable t = artifacts::RayTable::open(rays());
   EXPECT_EQ(t.meta().geometry_source, "polygons");
   const std::size_t cell = t.meta().geometry.linear({10, 10});  // (0.525, 0.525)
   EXPECT_NEAR(t.view().range_m(cell, 0), 2.2 - 0.525, 0.0006);

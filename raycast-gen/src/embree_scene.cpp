@@ -32,7 +32,7 @@ void error_callback(void*, RTCError code, const char* message) {
 struct EmbreeScene::Impl {
   std::vector<Segment> segments;      // map frame, double: what hits are settled against
   std::vector<double> end_tolerance;  // 1 nm in units of each segment's parameter
-  Vec2 centre;
+  core::Vec2 centre;
   double eps = 0;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
@@ -45,7 +45,7 @@ struct EmbreeScene::Impl {
 
   void check(const char* what) const {
     const RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE) fail("Embree: ", what, " failed (error ", int(e), ")");
+    if (e != RTC_ERROR_NONE) core::fail("Embree: ", what, " failed (error ", int(e), ")");
   }
 
   RTCIntersectContext context() const {
@@ -57,10 +57,11 @@ struct EmbreeScene::Impl {
   }
 
   // Exact range for a hit on segment `prim` (or no hit), in double, capped at max_range.
-  double settle(Vec2 origin, Vec2 dir, unsigned geom, unsigned prim, double max_range) const {
+  double settle(core::Vec2 origin, core::Vec2 dir, unsigned geom, unsigned prim,
+                double max_range) const {
     if (geom == RTC_INVALID_GEOMETRY_ID) return max_range;
     const Segment& s = segments[prim];
-    const Vec2 e = s.b - s.a, w = s.a - origin;
+    const core::Vec2 e = s.b - s.a, w = s.a - origin;
     const double denom = cross(dir, e);
     if (denom == 0.0) return kUnsettled;
     const double t = cross(w, e) / denom, u = cross(w, dir) / denom;
@@ -72,14 +73,14 @@ struct EmbreeScene::Impl {
   }
 };
 
-EmbreeScene::EmbreeScene(std::vector<Segment> segments, const GridGeometry& extent,
+EmbreeScene::EmbreeScene(std::vector<Segment> segments, const core::GridGeometry& extent,
                          const EmbreeTuning& tuning)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.segments = std::move(segments);
   for (const Segment& s : m.segments) m.end_tolerance.push_back(1e-9 / norm(s.b - s.a));
   m.coherent = tuning.coherent;
-  m.centre = extent.origin_m() + 0.5 * Vec2{extent.width_m(), extent.height_m()};
+  m.centre = extent.origin_m() + 0.5 * core::Vec2{extent.width_m(), extent.height_m()};
   const double half = 0.5 * std::max(extent.width_m(), extent.height_m());
   // Embree's float intersection is good to a few ulps of the coordinates' magnitude; the
   // extension must dominate that so no joint opens. 64 ulps of the half-extent: 0.19 mm for a
@@ -87,7 +88,7 @@ EmbreeScene::EmbreeScene(std::vector<Segment> segments, const GridGeometry& exte
   m.eps = 64.0 * double(FLT_EPSILON) * std::max(half, 1.0);
 
   m.device = rtcNewDevice(tuning.device_config.empty() ? nullptr : tuning.device_config.c_str());
-  if (!m.device) fail("Embree: cannot create a device (config '", tuning.device_config, "')");
+  if (!m.device) core::fail("Embree: cannot create a device (config '", tuning.device_config, "')");
   rtcSetDeviceErrorFunction(m.device, error_callback, nullptr);
   m.scene = rtcNewScene(m.device);
   int flags = RTC_SCENE_FLAG_NONE;
@@ -110,13 +111,13 @@ EmbreeScene::EmbreeScene(std::vector<Segment> segments, const GridGeometry& exte
     if (!v || !idx) m.check("allocating the geometry buffers");
     for (std::size_t i = 0; i < n; ++i) {
       const Segment& s = m.segments[i];
-      const Vec2 a = s.a - m.centre, b = s.b - m.centre;
+      const core::Vec2 a = s.a - m.centre, b = s.b - m.centre;
       const double len = norm(b - a);
-      if (!(len > 0.0)) fail("segment ", i, " has zero length");
-      const Vec2 u = (1.0 / len) * (b - a);
-      const Vec2 mid = 0.5 * (a + b);
+      if (!(len > 0.0)) core::fail("segment ", i, " has zero length");
+      const core::Vec2 u = (1.0 / len) * (b - a);
+      const core::Vec2 mid = 0.5 * (a + b);
       const double w = (0.5 * len + m.eps) / kWidthAtRay;  // half-width of the base
-      const Vec2 p0 = mid - w * u, p1 = mid + w * u;
+      const core::Vec2 p0 = mid - w * u, p1 = mid + w * u;
       float* t = v + 9 * i;
       t[0] = float(p0.x), t[1] = float(p0.y), t[2] = -1.0f;
       t[3] = float(p1.x), t[4] = float(p1.y), t[5] = -1.0f;
@@ -143,7 +144,8 @@ namespace {
 float far_of(double max_range_m) { return float(max_range_m * (1.0 + 1e-6) + 1e-6); }
 
 // One lane of a 16-ray packet: a horizontal ray in the scene's (centred) frame, no hit yet.
-inline void set_lane(RTCRayHit16& rh, int i, Vec2 o, float dx, float dy, float tnear, float tfar) {
+inline void set_lane(RTCRayHit16& rh, int i, core::Vec2 o, float dx, float dy, float tnear,
+                     float tfar) {
   rh.ray.org_x[i] = float(o.x);
   rh.ray.org_y[i] = float(o.y);
   rh.ray.org_z[i] = kRayZ;
@@ -161,15 +163,15 @@ inline void set_lane(RTCRayHit16& rh, int i, Vec2 o, float dx, float dy, float t
 }
 }  // namespace
 
-void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, double max_range_m,
-                                        double* out, const float* tnear) const {
+void EmbreeScene::cast_same_direction16(const core::Vec2* origins, int n, core::Vec2 dir,
+                                        double max_range_m, double* out, const float* tnear) const {
   const Impl& m = *impl_;
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[16];
   const float dx = float(dir.x), dy = float(dir.y), tfar = far_of(max_range_m);
   for (int i = 0; i < 16; ++i) {
     valid[i] = i < n ? -1 : 0;
-    const Vec2 o = i < n ? origins[i] - m.centre : Vec2{};
+    const core::Vec2 o = i < n ? origins[i] - m.centre : core::Vec2{};
     set_lane(rh, i, o, dx, dy, (tnear && i < n) ? tnear[i] : 0.0f, tfar);
   }
   RTCIntersectContext ctx = m.context();
@@ -178,7 +180,7 @@ void EmbreeScene::cast_same_direction16(const Vec2* origins, int n, Vec2 dir, do
     out[i] = m.settle(origins[i], dir, rh.hit.geomID[i], rh.hit.primID[i], max_range_m);
 }
 
-void EmbreeScene::cast_tile16(const Vec2* origins, int n, const Vec2* dirs, int count,
+void EmbreeScene::cast_tile16(const core::Vec2* origins, int n, const core::Vec2* dirs, int count,
                               double max_range_m, double* out) const {
   const Impl& m = *impl_;
   alignas(64) RTCRayHit16 rh;
@@ -186,7 +188,7 @@ void EmbreeScene::cast_tile16(const Vec2* origins, int n, const Vec2* dirs, int 
   const float tfar = far_of(max_range_m);
   for (int i = 0; i < 16; ++i) {
     valid[i] = i < n ? -1 : 0;
-    const Vec2 o = i < n ? origins[i] - m.centre : Vec2{};
+    const core::Vec2 o = i < n ? origins[i] - m.centre : core::Vec2{};
     rh.ray.org_x[i] = float(o.x);
     rh.ray.org_y[i] = float(o.y);
     rh.ray.org_z[i] = kRayZ;
@@ -214,16 +216,16 @@ void EmbreeScene::cast_tile16(const Vec2* origins, int n, const Vec2* dirs, int 
   }
 }
 
-void EmbreeScene::cast_same_origin16(Vec2 origin, const Vec2* dirs, int n, double max_range_m,
-                                     double* out) const {
+void EmbreeScene::cast_same_origin16(core::Vec2 origin, const core::Vec2* dirs, int n,
+                                     double max_range_m, double* out) const {
   const Impl& m = *impl_;
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[16];
-  const Vec2 o = origin - m.centre;
+  const core::Vec2 o = origin - m.centre;
   const float tfar = far_of(max_range_m);
   for (int i = 0; i < 16; ++i) {
     valid[i] = i < n ? -1 : 0;
-    const Vec2 d = i < n ? dirs[i] : Vec2{1, 0};
+    const core::Vec2 d = i < n ? dirs[i] : core::Vec2{1, 0};
     set_lane(rh, i, o, float(d.x), float(d.y), 0.0f, tfar);
   }
   RTCIntersectContext ctx = m.context();
@@ -232,14 +234,14 @@ void EmbreeScene::cast_same_origin16(Vec2 origin, const Vec2* dirs, int n, doubl
     out[i] = m.settle(origin, dirs[i], rh.hit.geomID[i], rh.hit.primID[i], max_range_m);
 }
 
-void EmbreeScene::cast_stream(const Vec2* origins, const Vec2* dirs, int n, double max_range_m,
-                              double* out) const {
+void EmbreeScene::cast_stream(const core::Vec2* origins, const core::Vec2* dirs, int n,
+                              double max_range_m, double* out) const {
   const Impl& m = *impl_;
-  if (n > kStreamMax) fail("Embree stream of ", n, " rays exceeds ", kStreamMax);
+  if (n > kStreamMax) core::fail("Embree stream of ", n, " rays exceeds ", kStreamMax);
   alignas(64) RTCRayHit rh[kStreamMax];
   const float tfar = far_of(max_range_m);
   for (int i = 0; i < n; ++i) {
-    const Vec2 o = origins[i] - m.centre;
+    const core::Vec2 o = origins[i] - m.centre;
     RTCRay& r = rh[i].ray;
     r.org_x = float(o.x), r.org_y = float(o.y), r.org_z = kRayZ;
     r.tnear = 0.0f;
@@ -258,10 +260,10 @@ void EmbreeScene::cast_stream(const Vec2* origins, const Vec2* dirs, int n, doub
     out[i] = m.settle(origins[i], dirs[i], rh[i].hit.geomID, rh[i].hit.primID, max_range_m);
 }
 
-double EmbreeScene::cast1(Vec2 origin, Vec2 dir, double max_range_m) const {
+double EmbreeScene::cast1(core::Vec2 origin, core::Vec2 dir, double max_range_m) const {
   const Impl& m = *impl_;
   alignas(16) RTCRayHit rh;
-  const Vec2 o = origin - m.centre;
+  const core::Vec2 o = origin - m.centre;
   rh.ray.org_x = float(o.x), rh.ray.org_y = float(o.y), rh.ray.org_z = kRayZ;
   rh.ray.tnear = 0.0f;
   rh.ray.dir_x = float(dir.x), rh.ray.dir_y = float(dir.y), rh.ray.dir_z = 0.0f;

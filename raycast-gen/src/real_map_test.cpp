@@ -15,7 +15,7 @@ namespace {
 // A minimal binary PGM (P5, maxval 255) reader with ROS map_server's trinary rule
 // (occupancy = (255 - v) / 255; > 0.65 occupied, < 0.196 free, else unknown); image row 0 is the
 // top, grid row 0 the bottom.
-OccupancyGrid read_pgm(const std::filesystem::path& path, double res) {
+artifacts::OccupancyGrid read_pgm(const std::filesystem::path& path, double res) {
   std::ifstream in(path, std::ios::binary);
   std::string magic;
   in >> magic;
@@ -36,24 +36,25 @@ OccupancyGrid read_pgm(const std::filesystem::path& path, double res) {
   EXPECT_EQ(maxval, 255);
   std::vector<unsigned char> px(std::size_t(w) * std::size_t(h));
   in.read(reinterpret_cast<char*>(px.data()), std::streamsize(px.size()));
-  OccupancyGrid g(GridGeometry(h, w, res));
+  artifacts::OccupancyGrid g(core::GridGeometry(h, w, res));
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c) {
       const double occ =
           (255.0 - px[std::size_t(h - 1 - r) * std::size_t(w) + std::size_t(c)]) / 255.0;
-      g.set({r, c}, occ > 0.65 ? Cell::Occupied : (occ < 0.196 ? Cell::Free : Cell::Unknown));
+      g.set({r, c}, occ > 0.65 ? artifacts::Cell::Occupied
+                               : (occ < 0.196 ? artifacts::Cell::Free : artifacts::Cell::Unknown));
     }
   return g;
 }
 
 void check_map(const std::filesystem::path& pgm, double res, double max_range_m) {
   floorcast::testing::TempDir dir;
-  const OccupancyGrid grid = read_pgm(pgm, res);
-  ASSERT_GT(grid.count(Cell::Free), 1000u);
+  const artifacts::OccupancyGrid grid = read_pgm(pgm, res);
+  ASSERT_GT(grid.count(artifacts::Cell::Free), 1000u);
   CastOptions o;
   o.angle_count = 12;  // 30 degrees: every cell, few bins, keeps the test fast
   o.max_range_m = max_range_m;
-  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
   VerifyOptions vo;
   vo.samples = 1500;
   const VerifyReport r = verify_table(t, grid, {}, vo);

@@ -26,11 +26,12 @@ std::string VerifyReport::text() const {
   return buf;
 }
 
-VerifyReport verify_table(const RayTable& table, const OccupancyGrid& grid,
-                          const std::vector<PolygonWithHoles>& polygons, const VerifyOptions& vo) {
-  const RayTableMeta& meta = table.meta();
+VerifyReport verify_table(const artifacts::RayTable& table, const artifacts::OccupancyGrid& grid,
+                          const std::vector<artifacts::PolygonWithHoles>& polygons,
+                          const VerifyOptions& vo) {
+  const artifacts::RayTableMeta& meta = table.meta();
   if (grid.content_sha256() != meta.grid_sha256)
-    throw StaleArtifactError(str_cat(
+    throw core::StaleArtifactError(core::str_cat(
         table.path().string(), ": was cast from another grid (grid_sha256 ", meta.grid_sha256,
         ", this grid is ", grid.content_sha256(), "): rebuild it with raycast-gen --grid ..."));
   CastOptions o;
@@ -42,10 +43,10 @@ VerifyReport verify_table(const RayTable& table, const OccupancyGrid& grid,
   o.geometry = geometry_source_from_string(meta.geometry_source);
   o.polygons = polygons;
   o.caster = CasterKind::Reference;
-  const RayTableMeta expect = table_meta(grid, o);
+  const artifacts::RayTableMeta expect = table_meta(grid, o);
   if (!(expect.geometry == meta.geometry))
-    throw StaleArtifactError(
-        str_cat(table.path().string(), ": its lattice does not match the grid's: rebuild it"));
+    throw core::StaleArtifactError(core::str_cat(
+        table.path().string(), ": its lattice does not match the grid's: rebuild it"));
   // The cast rule, recomputed for every cell.
   const TableCaster rule(grid, o);
   VerifyReport rep;
@@ -77,12 +78,12 @@ VerifyReport verify_table(const RayTable& table, const OccupancyGrid& grid,
   const auto ref = reference_caster(grid, o);
   tbb::parallel_for(std::size_t(0), samples.size(), [&](std::size_t i) {
     Sample& s = samples[i];
-    const Vec2 p = meta.geometry.cell_center(meta.geometry.cell_at(s.cell));
+    const core::Vec2 p = meta.geometry.cell_center(meta.geometry.cell_at(s.cell));
     const double th = meta.angles.angle(s.k);
     const double exact = ref->range_m(p, th);
     s.error = std::abs(double(table.view().range_m(s.cell, s.k)) - exact);
     if (s.error > rep.allowed_m) {
-      const Vec2 side{-std::sin(th) * vo.graze_m, std::cos(th) * vo.graze_m};
+      const core::Vec2 side{-std::sin(th) * vo.graze_m, std::cos(th) * vo.graze_m};
       const double a = ref->range_m(p + side, th), b = ref->range_m(p - side, th);
       s.grazing = std::max(std::abs(a - exact), std::abs(b - exact)) > rep.allowed_m;
     }

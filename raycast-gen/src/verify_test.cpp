@@ -14,10 +14,10 @@ using floorcast::testing::TempDir;
 
 TEST(Verify, PassesOnAGoodTable) {
   TempDir dir;
-  const OccupancyGrid grid = testmaps::floor_plan(60, 50, 0.05, 2);
+  const artifacts::OccupancyGrid grid = testmaps::floor_plan(60, 50, 0.05, 2);
   CastOptions o;
   o.angle_count = 90;
-  const RayTable t = build_table(grid, o, dir / "rays.h5");
+  const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
   VerifyOptions vo;
   vo.samples = 3000;
   const VerifyReport r = verify_table(t, grid, {}, vo);
@@ -28,23 +28,23 @@ TEST(Verify, PassesOnAGoodTable) {
   EXPECT_NE(r.text().find("PASS"), std::string::npos);
 }
 
-// A table whose values are wrong (here: written by hand, every range 1 m) must fail.
+// A table whose values are wrong (here: written by hand, every range 1 m) must core::fail.
 TEST(Verify, CatchesWrongRangesAndMasks) {
   TempDir dir;
-  const OccupancyGrid grid = testmaps::room(30, 30, 0.05);
+  const artifacts::OccupancyGrid grid = testmaps::room(30, 30, 0.05);
   CastOptions o;
   o.angle_count = 8;
-  const RayTableMeta meta = table_meta(grid, o);
+  const artifacts::RayTableMeta meta = table_meta(grid, o);
   const TableCaster rule(grid, o);
   {
     std::vector<std::uint8_t> mask = rule.cast_mask();
     mask[0] = 1;  // a wall cell marked as cast
-    RayTableWriter w(dir / "bad.h5", meta, mask);
+    artifacts::RayTableWriter w(dir / "bad.h5", meta, mask);
     std::vector<std::uint16_t> v(meta.entry_count(), 1000);
     w.write_rows(0, meta.geometry.rows(), v.data());
     w.commit();
   }
-  const RayTable t = RayTable::open(dir / "bad.h5");
+  const artifacts::RayTable t = artifacts::RayTable::open(dir / "bad.h5");
   VerifyOptions vo;
   vo.samples = 500;
   const VerifyReport r = verify_table(t, grid, {}, vo);
@@ -57,12 +57,12 @@ TEST(Verify, CatchesWrongRangesAndMasks) {
 
 TEST(Verify, RefusesATableOfAnotherGrid) {
   TempDir dir;
-  OccupancyGrid grid = testmaps::room(30, 30, 0.05);
+  artifacts::OccupancyGrid grid = testmaps::room(30, 30, 0.05);
   CastOptions o;
   o.angle_count = 8;
-  const RayTable t = build_table(grid, o, dir / "rays.h5");
-  grid.set({10, 10}, Cell::Occupied);
-  EXPECT_THROW(verify_table(t, grid, {}, {}), StaleArtifactError);
+  const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
+  grid.set({10, 10}, artifacts::Cell::Occupied);
+  EXPECT_THROW(verify_table(t, grid, {}, {}), core::StaleArtifactError);
 }
 
 }  // namespace

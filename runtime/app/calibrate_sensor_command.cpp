@@ -29,8 +29,9 @@ void run_calibrate(const CalibrateArgs& a) {
     std::cout << mcl::config_to_yaml(c);
     return;
   }
-  if (a.rays.empty() || a.log.empty()) fail("calibrate-sensor: --rays and --log are required");
-  const auto table = RayTable::open(a.rays);
+  if (a.rays.empty() || a.log.empty())
+    core::fail("calibrate-sensor: --rays and --log are required");
+  const auto table = artifacts::RayTable::open(a.rays);
   const auto log = logs::read_log_file(a.log);
   const auto r = replay::calibrate_sensor(log, table.view(), c.sensor, a.stride);
   c.sensor = r.sensor;
@@ -43,7 +44,7 @@ void run_calibrate(const CalibrateArgs& a) {
       "sensor.sigma_hit_m: %.6f\nsensor.lambda_short_per_m: %.6f\n",
       c.sensor.z_hit, c.sensor.z_short, c.sensor.z_max, c.sensor.z_rand, c.sensor.sigma_hit_m,
       c.sensor.lambda_short_per_m);
-  if (!a.out.empty()) write_file_atomically(a.out, mcl::config_to_yaml(c));
+  if (!a.out.empty()) core::write_file_atomically(a.out, mcl::config_to_yaml(c));
 }
 
 }  // namespace

@@ -12,7 +12,7 @@ namespace floorcast::app {
 
 int run_cli(int argc, const char* const* argv) {
   CLI::App app{"floorcast runtime: Monte Carlo Localization over a ray table"};
-  app.set_version_flag("--version", std::string("floorcast ") + kVersion);
+  app.set_version_flag("--version", std::string("floorcast ") + core::kVersion);
   app.require_subcommand(1);
   add_replay_command(app);
   add_eval_command(app);

@@ -1,7 +1,7 @@
 #pragma once
 // The subcommands of `floorcast`, one file each (<name>_command.cpp). A command registers its
 // options and a callback that does the work through the libraries and prints the result;
-// errors are thrown (floorcast::Error) and reported by run_cli. A new subcommand is a new
+// errors are thrown (floorcast::core::Error) and reported by run_cli. A new subcommand is a new
 // file, its line here and its line in cli.cpp.
 #include <CLI/CLI.hpp>
 

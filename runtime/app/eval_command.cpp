@@ -19,18 +19,18 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 struct EvalArgs {
   std::string track, reference;
   logs::EvalOptions options;
-  double max_dt_s = to_seconds(logs::EvalOptions{}.max_dt);
+  double max_dt_s = core::to_seconds(logs::EvalOptions{}.max_dt);
   double converged_heading_deg = logs::EvalOptions{}.converged_heading_rad / kDeg;
 };
 
 void run_eval(EvalArgs a) {
-  a.options.max_dt = seconds(a.max_dt_s);
+  a.options.max_dt = core::seconds(a.max_dt_s);
   a.options.converged_heading_rad = a.converged_heading_deg * kDeg;
   const auto track = logs::read_track_file(a.track);
   const std::string& r = a.reference;
   const bool csv = r.size() >= 4 && r.substr(r.size() - 4) == ".csv";
   const auto ref = csv ? logs::read_track_file(r) : replay::reference_track(logs::read_log_file(r));
-  if (ref.empty()) fail("eval: ", r, " has no reference poses");
+  if (ref.empty()) core::fail("eval: ", r, " has no reference poses");
   logs::print_eval(std::cout, logs::evaluate_track(track, ref, a.options));
 }
 

@@ -3,8 +3,6 @@
 // floorcast lidar --udp 127.0.0.1:5600 scan --count N [--out scan.csv] [--png scan.png]
 // Thin: options -> floorcast::lidar (driver, UDP receiver, CSV), and the polar plot drawn with
 // floorcast::picture. Errors: "floorcast: message", exit 1.
-#include "commands.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "commands.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/io/clock.hpp"
 #include "floorcast/lidar/driver.hpp"
@@ -60,16 +59,16 @@ void plot_scans(const std::vector<fc::io::Scan>& scans, const std::string& path)
 void print_scan(std::size_t k, const fc::io::Scan& s) {
   const auto none = std::count(s.range_m.begin(), s.range_m.end(), 0.0f);
   std::printf("scan %zu: sequence %u, %zu beams, %ld no-return, t %.3f s\n", k, s.sequence,
-              s.size(), long(none), fc::to_seconds(s.stamp));
+              s.size(), long(none), fc::core::to_seconds(s.stamp));
 }
 
 void collect(fc::io::ScanSource& source, const fc::io::Clock& clock, const LidarOptions& o) {
   std::vector<fc::io::Scan> scans;
   fc::io::Scan s(4096);
   while (scans.size() < o.count) {
-    if (!source.next(clock.now() + fc::seconds(o.timeout_s), s))
-      fc::fail("lidar scan: no revolution within ", o.timeout_s, " s (", scans.size(), " of ",
-               o.count, " received)");
+    if (!source.next(clock.now() + fc::core::seconds(o.timeout_s), s))
+      fc::core::fail("lidar scan: no revolution within ", o.timeout_s, " s (", scans.size(), " of ",
+                     o.count, " received)");
     print_scan(scans.size(), s);
     scans.push_back(s);
   }
@@ -78,15 +77,17 @@ void collect(fc::io::ScanSource& source, const fc::io::Clock& clock, const Lidar
 }
 
 void run(const std::string& what, const LidarOptions& o) {
-  if (o.port.empty() == o.udp.empty()) fc::fail("lidar: give exactly one of --port and --udp");
-  if (o.count == 0) fc::fail("lidar scan: --count must be at least 1");
+  if (o.port.empty() == o.udp.empty())
+    fc::core::fail("lidar: give exactly one of --port and --udp");
+  if (o.count == 0) fc::core::fail("lidar scan: --count must be at least 1");
   fc::io::SteadyClock clock;
   if (!o.udp.empty()) {
-    if (what != "scan") fc::fail("lidar ", what, ": needs the device (--port); over UDP only scan");
+    if (what != "scan")
+      fc::core::fail("lidar ", what, ": needs the device (--port); over UDP only scan");
     fc::lidar::ReceiverOptions ro;
     ro.bind = fc::io::UdpEndpoint::parse(o.udp);
     ro.allowed_sender = fc::io::UdpEndpoint::parse(o.allow);
-    ro.max_age = fc::seconds(o.max_age_s);
+    ro.max_age = fc::core::seconds(o.max_age_s);
     fc::lidar::UdpScanReceiver rx(clock, ro);
     collect(rx, clock, o);
     return;
@@ -106,8 +107,8 @@ void run(const std::string& what, const LidarOptions& o) {
     std::printf("status: %s\nerror_code: 0x%04x\n", fc::lidar::to_string(h.status),
                 unsigned(h.error_code));
     if (h.status == fc::lidar::HealthStatus::Error)
-      fc::fail("lidar health: error 0x", std::hex, h.error_code,
-               " (protection stop; `scan` resets it once)");
+      fc::core::fail("lidar health: error 0x", std::hex, h.error_code,
+                     " (protection stop; `scan` resets it once)");
   } else {
     collect(lidar, clock, o);
     lidar.stop();

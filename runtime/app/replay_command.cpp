@@ -40,14 +40,14 @@ void run_replay(const ReplayArgs& a) {
     return;
   }
   if (a.rays.empty() || a.log.empty() || a.out.empty())
-    fail("replay: --rays, --log and --out are required");
+    core::fail("replay: --rays, --log and --out are required");
   o.global = a.global;
-  if (!a.initial.empty()) o.initial = parse_pose(a.initial, "--initial");
-  const auto s = parse_number_list(a.sigma, "--initial-sigma", 3, 3);
+  if (!a.initial.empty()) o.initial = core::parse_pose(a.initial, "--initial");
+  const auto s = core::parse_number_list(a.sigma, "--initial-sigma", 3, 3);
   o.initial_sigma = {s[0], s[1], s[2] * kDeg};
   o.odometry =
       a.odometry == "reference" ? replay::OdometrySource::Reference : replay::OdometrySource::Log;
-  const auto n = parse_number_list(a.odometry_noise, "--odometry-noise", 4, 4);
+  const auto n = core::parse_number_list(a.odometry_noise, "--odometry-noise", 4, 4);
   o.odometry_noise.alpha1 = n[0];
   o.odometry_noise.alpha2 = n[1];
   o.odometry_noise.alpha3 = n[2];
@@ -63,7 +63,7 @@ void run_replay(const ReplayArgs& a) {
     bundle::verify_listed_file(a.bundle, bundle::read_manifest(a.bundle), a.rays);
     table_path = std::filesystem::path(a.bundle) / a.rays;
   }
-  const auto table = RayTable::open(table_path);
+  const auto table = artifacts::RayTable::open(table_path);
   const auto log = logs::read_log_file(a.log);
   const auto res = replay::replay_log(log, table.view(), o);
   logs::write_track_file(a.out, res.track);

@@ -1,5 +1,3 @@
-#include "commands.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -7,6 +5,7 @@
 #include <string>
 #include <thread>
 
+#include "commands.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/roomba/driver.hpp"
@@ -33,14 +32,15 @@ double parse_seconds(const std::string& text, const char* what) {
   try {
     v = std::stod(text, &used);
   } catch (const std::exception&) {
-    fc::fail(what, ": '", text, "' is not a duration (e.g. 1s, 500ms)");
+    fc::core::fail(what, ": '", text, "' is not a duration (e.g. 1s, 500ms)");
   }
   const std::string unit = text.substr(used);
   if (unit == "ms")
     v /= 1000.0;
   else if (unit != "s" && !unit.empty())
-    fc::fail(what, ": unit '", unit, "' is not s or ms");
-  if (!std::isfinite(v) || v < 0 || v > 3600) fc::fail(what, ": ", text, " outside 0..3600 s");
+    fc::core::fail(what, ": unit '", unit, "' is not s or ms");
+  if (!std::isfinite(v) || v < 0 || v > 3600)
+    fc::core::fail(what, ": ", text, " outside 0..3600 s");
   return v;
 }
 
@@ -52,7 +52,8 @@ double parse_double(const std::string& text, const char* what) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || !std::isfinite(v)) fc::fail(what, ": '", text, "' is not a number");
+  if (used != text.size() || !std::isfinite(v))
+    fc::core::fail(what, ": '", text, "' is not a number");
   return v;
 }
 
@@ -80,8 +81,9 @@ class Session {
       std::string last;
       for (const auto& e : driver_->events())
         if (!e.detail.empty()) last = std::string(roomba::to_string(e.kind)) + ": " + e.detail;
-      fc::fail("roomba: no Open Interface in ", to_string(c.mode), " mode on ", o.port, " within ",
-               o.timeout, last.empty() ? "" : " (", last, last.empty() ? "" : ")");
+      fc::core::fail("roomba: no Open Interface in ", to_string(c.mode), " mode on ", o.port,
+                     " within ", o.timeout, last.empty() ? "" : " (", last,
+                     last.empty() ? "" : ")");
     }
   }
   roomba::Driver& driver() { return *driver_; }
@@ -115,7 +117,7 @@ void status(const RoombaOptions& o) {
 
 void drive(const RoombaOptions& o) {
   const double v = parse_double(o.velocity, "--velocity");
-  if (std::abs(v) > 0.5) fc::fail("--velocity ", v, " m/s outside -0.5..0.5");
+  if (std::abs(v) > 0.5) fc::core::fail("--velocity ", v, " m/s outside -0.5..0.5");
   const double b = roomba::WheelGeometry{}.wheel_base_m;
   fc::io::DriveCommand cmd{v, 0.0};
   if (o.radius == "ccw")
@@ -125,14 +127,14 @@ void drive(const RoombaOptions& o) {
   else if (o.radius != "straight") {
     const double r = parse_double(o.radius, "--radius");
     if (r == 0 || std::abs(r) > 2.0)
-      fc::fail("--radius ", r, " m outside -2..2 (not 0; or straight, cw, ccw)");
+      fc::core::fail("--radius ", r, " m outside -2..2 (not 0; or straight, cw, ccw)");
     cmd.omega_radps = v / r;  // positive radius turns left (counter-clockwise), as in the OI
   }
   const double duration = parse_seconds(o.duration, "--for");
   roomba::install_signal_stop();
   Session s(o);
   const auto start = s.clock().now();
-  const auto end = start + fc::seconds(duration);
+  const auto end = start + fc::core::seconds(duration);
   while (s.clock().now() < end && !roomba::signal_stop_requested()) {
     s.driver().drive(cmd);  // well inside the watchdog
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -141,7 +143,7 @@ void drive(const RoombaOptions& o) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const auto p = s.driver().poll().odometry;
   std::printf("odometry: x %.3f m, y %.3f m, theta %.1f deg\n", p.x, p.y, p.theta * 180 / M_PI);
-  if (roomba::signal_stop_requested()) fc::fail("roomba drive: stopped by a signal");
+  if (roomba::signal_stop_requested()) fc::core::fail("roomba drive: stopped by a signal");
 }
 
 void beep(const RoombaOptions& o) {

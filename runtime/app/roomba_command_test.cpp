@@ -154,7 +154,7 @@ TEST_F(RoombaCommand, SigtermStopsTheMotorsWithin100ms) {
          std::chrono::steady_clock::now() < moving_by)
     std::this_thread::sleep_for(2ms);
   ASSERT_GE(sim->with_device([](OiDevice& d) { return d.right_mps(); }), 0.1) << slurp(p.err_path);
-  const TimePoint t = clock.now();
+  const core::TimePoint t = clock.now();
   ASSERT_EQ(::kill(p.pid, SIGTERM), 0);
   const int code = wait_exit(p);
   EXPECT_EQ(code, 1);

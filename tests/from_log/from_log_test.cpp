@@ -44,15 +44,15 @@ TEST(MapToolsFromLog, RendersALogIntoGridH5) {
   CliRun r = run("from-log " + d + "/drive.log --out " + d + "/map --res 10cm", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("60 scans"), std::string::npos) << r.out;
-  const GridFile f = read_grid_file(dir / "map" / "grid.h5");
+  const artifacts::GridFile f = artifacts::read_grid_file(dir / "map" / "grid.h5");
   EXPECT_TRUE(std::filesystem::exists(dir / "map" / "preview.png"));
   const auto& G = f.grid.geometry();
   EXPECT_NEAR(G.resolution_m(), 0.1, 1e-12);
-  auto at = [&](Vec2 p) { return f.grid.at(G.cell_of(p)); };
+  auto at = [&](core::Vec2 p) { return f.grid.at(G.cell_of(p)); };
   // small_room: origin (2, -1), 70 x 50 cells at 10 cm with a border wall; the robot starts
   // at (3, 0) heading +x.
-  EXPECT_EQ(at({3.5, 0.0}), Cell::Free);
-  EXPECT_EQ(at({8.95, 0.0}), Cell::Occupied);  // the east wall
+  EXPECT_EQ(at({3.5, 0.0}), artifacts::Cell::Free);
+  EXPECT_EQ(at({8.95, 0.0}), artifacts::Cell::Occupied);  // the east wall
   EXPECT_EQ(f.provenance.generator.rfind("map-tools from-log", 0), 0u);
   r = run("from-log " + d + "/missing.log --out " + d + "/m2", dir);
   EXPECT_EQ(r.code, 1);

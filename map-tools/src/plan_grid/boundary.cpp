@@ -7,12 +7,12 @@
 
 namespace floorcast::maptools::plan_grid {
 
-void draw_boundary(cv::Mat& ink, const Ring& ring, const Frame& fr) {
+void draw_boundary(cv::Mat& ink, const artifacts::Ring& ring, const Frame& fr) {
   // Everything outside the ring is obstacle, and the ring itself is a wall. fillPoly with
   // 8 fractional bits keeps sub-pixel vertex positions.
   constexpr int kShift = 8;
   std::vector<cv::Point> pts;
-  for (const Vec2& v : ring) {
+  for (const core::Vec2& v : ring) {
     // OpenCV puts pixel centres at integer coordinates, ours at +0.5. A ring running along
     // the drawing's extent (the usual outline) is clamped onto the edge pixels.
     const cv::Point2d q = fr.to_image(v);

@@ -9,7 +9,7 @@ TEST(PlanGridSteps, BoundaryMakesTheOutsideAndTheRingInk) {
   // 40 x 30 px at 1 cm, origin (1, 2) m; ring from 10 to 30 px across, 5 to 25 px up.
   cv::Mat ink(30, 40, CV_8UC1, cv::Scalar(0));
   const Frame fr{0.01, 40, 30, {1.0, 2.0}};
-  const Ring ring{{1.10, 2.05}, {1.30, 2.05}, {1.30, 2.25}, {1.10, 2.25}};
+  const artifacts::Ring ring{{1.10, 2.05}, {1.30, 2.05}, {1.30, 2.25}, {1.10, 2.25}};
   draw_boundary(ink, ring, fr);
   EXPECT_EQ(ink.at<std::uint8_t>(15, 20), 0);    // inside
   EXPECT_EQ(ink.at<std::uint8_t>(15, 2), 255);   // left of the ring

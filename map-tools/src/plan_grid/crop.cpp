@@ -11,8 +11,8 @@ cv::Rect drawing_window(const cv::Mat& ink, bool crop, const std::string& name,
   if (!crop) return {0, 0, ink.cols, ink.rows};
   const cv::Rect box = cv::boundingRect(ink);
   if (box.area() == 0)
-    fail(name, ": no drawing found: no pixel is darker than the ink threshold ", ink_threshold,
-         " (after removing ", specks_removed, " specks)");
+    core::fail(name, ": no drawing found: no pixel is darker than the ink threshold ",
+               ink_threshold, " (after removing ", specks_removed, " specks)");
   return box;
 }
 

@@ -15,7 +15,7 @@ TEST(PlanGridSteps, WindowIsTheInksExtentOrTheWholeImage) {
   try {
     drawing_window(cv::Mat(5, 5, CV_8UC1, cv::Scalar(0)), true, "blank.png", 0.35, 2);
     FAIL() << "no throw";
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("blank.png: no drawing found"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("2 specks"), std::string::npos);
   }

@@ -9,8 +9,8 @@
 namespace floorcast::maptools::plan_grid {
 
 Darkness decode_darkness(const std::string& bytes, const std::string& name) {
-  DecodedImage decoded = decode_image_checked(bytes, name);
-  // A view of the decoder's buffer (decode_image_checked returns 8 or 16 bit samples only).
+  rosmap::DecodedImage decoded = rosmap::decode_image_checked(bytes, name);
+  // A view of the decoder's buffer (rosmap::decode_image_checked returns 8 or 16 bit samples only).
   cv::Mat img(decoded.height(), decoded.width(),
               CV_MAKETYPE(decoded.bytes_per_sample() == 2 ? CV_16U : CV_8U, decoded.channels()),
               decoded.row(0), decoded.row_bytes());
@@ -22,7 +22,7 @@ Darkness decode_darkness(const std::string& bytes, const std::string& name) {
   // channel is 0), and for gray it is plain 255 - gray.
   // One fused pass (a 9600 x 6784 RGBA print is 260 MB: every extra pass costs).
   const int ch = img.channels();
-  if (ch != 1 && ch != 3 && ch != 4) fail(name, ": unsupported channel count ", ch);
+  if (ch != 1 && ch != 3 && ch != 4) core::fail(name, ": unsupported channel count ", ch);
   // Gray images are converted in place (the decoded buffer is ours): no second image.
   Darkness out;
   out.mat = ch == 1 ? img : cv::Mat(img.rows, img.cols, CV_8UC1);
@@ -50,7 +50,7 @@ Darkness decode_darkness(const std::string& bytes, const std::string& name) {
 
 Darkness read_darkness(const std::filesystem::path& path) {
   // 4 GiB covers a 16384^2 RGBA image stored uncompressed; a larger file is refused unread.
-  return decode_darkness(read_file(path, std::size_t{1} << 32), path.string());
+  return decode_darkness(core::read_file(path, std::size_t{1} << 32), path.string());
 }
 
 }  // namespace floorcast::maptools::plan_grid

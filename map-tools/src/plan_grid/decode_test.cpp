@@ -30,7 +30,7 @@ TEST(PlanGridSteps, DarknessOfGrayInPlaceAndOfColourFromTheSmallestChannel) {
   EXPECT_EQ(c.mat.at<std::uint8_t>(1, 1), 0);
   EXPECT_EQ(c.source.row(0), nullptr);  // the colour image is freed
 
-  EXPECT_THROW(decode_darkness("not an image", "x.png"), Error);
+  EXPECT_THROW(decode_darkness("not an image", "x.png"), core::Error);
 }
 
 TEST(PlanGridSteps, ThresholdKeepsDarknessFromTheFractionOn) {

@@ -39,9 +39,9 @@ cv::Point largest_enclosed_region(const cv::Mat& fill, const Frame& fr, const st
     for (int c = stats.at<int>(best_label, cv::CC_STAT_LEFT); c < fr.w; ++c)
       if (row[c] == best_label) return {c, y};
   }
-  fail(name,
-       ": no enclosed region: every clear pixel is connected to the drawing's edge; give "
-       "seed points and close the outline (--boundary)");
+  core::fail(name,
+             ": no enclosed region: every clear pixel is connected to the drawing's edge; give "
+             "seed points and close the outline (--boundary)");
 }
 
 }  // namespace floorcast::maptools::plan_grid

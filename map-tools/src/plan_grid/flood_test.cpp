@@ -30,7 +30,8 @@ TEST(PlanGridSteps, LargestEnclosedRegionSkipsRegionsTouchingTheEdge) {
   cv::rectangle(fill, {14, 2}, {30, 20}, cv::Scalar(kWall));  // large room
   const Frame fr{0.01, 40, 30, {0.0, 0.0}};
   EXPECT_EQ(largest_enclosed_region(fill, fr, "p.png"), cv::Point(15, 3));  // its top row
-  EXPECT_THROW(largest_enclosed_region(cv::Mat(5, 5, CV_8UC1, cv::Scalar(0)), fr, "p.png"), Error);
+  EXPECT_THROW(largest_enclosed_region(cv::Mat(5, 5, CV_8UC1, cv::Scalar(0)), fr, "p.png"),
+               core::Error);
 }
 
 }  // namespace

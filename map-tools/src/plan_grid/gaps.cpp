@@ -20,22 +20,22 @@ cv::Mat close_gaps(const cv::Mat& ink, int radius_px) {
   return fill;
 }
 
-std::vector<cv::Point> place_seeds(const std::vector<Vec2>& seeds, const cv::Mat& ink,
+std::vector<cv::Point> place_seeds(const std::vector<core::Vec2>& seeds, const cv::Mat& ink,
                                    const cv::Mat& fill, const Frame& fr, int radius_px,
                                    const cv::Point& crop_offset, double gap_close_m,
                                    const std::string& name) {
   std::vector<cv::Point> seed_px;
-  for (const Vec2& s : seeds) {
+  for (const core::Vec2& s : seeds) {
     const cv::Point2d q = fr.to_image(s);
     const int col = int(std::floor(q.x)), row = int(std::floor(q.y));
     if (col < 0 || row < 0 || col >= fr.w || row >= fr.h) {
-      const Vec2 lo = fr.to_map(0, fr.h), hi = fr.to_map(fr.w, 0);
-      fail(name, ": seed (", s.x, ", ", s.y, ") m lies outside the drawing, which spans [", lo.x,
-           ", ", hi.x, "] x [", lo.y, ", ", hi.y, "] m");
+      const core::Vec2 lo = fr.to_map(0, fr.h), hi = fr.to_map(fr.w, 0);
+      core::fail(name, ": seed (", s.x, ", ", s.y, ") m lies outside the drawing, which spans [",
+                 lo.x, ", ", hi.x, "] x [", lo.y, ", ", hi.y, "] m");
     }
     if (ink.at<std::uint8_t>(row, col))
-      fail(name, ": seed (", s.x, ", ", s.y, ") m is inside a wall (pixel column ",
-           col + crop_offset.x, ", row ", row + crop_offset.y, " of the print)");
+      core::fail(name, ": seed (", s.x, ", ", s.y, ") m is inside a wall (pixel column ",
+                 col + crop_offset.x, ", row ", row + crop_offset.y, " of the print)");
     cv::Point best(-1, -1);
     double best_d = 1e300;
     const int reach = 2 * radius_px + 2;
@@ -48,8 +48,8 @@ std::vector<cv::Point> place_seeds(const std::vector<Vec2>& seeds, const cv::Mat
         if (dd < best_d) best_d = dd, best = {x, y};
       }
     if (best.x < 0)
-      fail(name, ": seed (", s.x, ", ", s.y, ") m is closer than ", gap_close_m,
-           " m to walls on every side");
+      core::fail(name, ": seed (", s.x, ", ", s.y, ") m is closer than ", gap_close_m,
+                 " m to walls on every side");
     seed_px.push_back(best);
   }
   return seed_px;

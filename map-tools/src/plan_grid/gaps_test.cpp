@@ -34,12 +34,12 @@ TEST(PlanGridSteps, SeedsMoveOffTheDilationAndBadSeedsNameThePixel) {
   try {
     place_seeds({{0.155, 0.195}}, ink, fill, fr, 2, {100, 200}, 0.04, "p.png");  // pixel (15, 10)
     FAIL() << "no throw";
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("inside a wall (pixel column 115, row 210"),
               std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(place_seeds({{0.5, 0.1}}, ink, fill, fr, 2, {0, 0}, 0.04, "p.png"), Error);
+  EXPECT_THROW(place_seeds({{0.5, 0.1}}, ink, fill, fr, 2, {0, 0}, 0.04, "p.png"), core::Error);
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ Leak find_leak(const cv::Mat& fill, const Frame& fr, const std::vector<cv::Point
     if (coarse_clear.data[i]) order.push_back(int(i));
   const float* d = dist.ptr<float>(0);
   std::sort(order.begin(), order.end(), [d](int a, int b) { return d[a] > d[b]; });
-  UnionFind sets(int(n) + 1);
+  core::UnionFind sets(int(n) + 1);
   sets.reset(int(n) + 1);
   const int edge = int(n);
   std::vector<char> active(n, 0);

@@ -8,29 +8,30 @@
 
 namespace floorcast::maptools {
 
-std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec2>& seeds,
+std::string render_grid_preview(const artifacts::OccupancyGrid& grid,
+                                const std::vector<core::Vec2>& seeds,
                                 const std::optional<Leak>& leak,
                                 const std::vector<ClosedOpening>& closed) {
-  const GridGeometry& g = grid.geometry();
+  const core::GridGeometry& g = grid.geometry();
   const int longest = std::max(g.rows(), g.cols());
   const int s = std::clamp(800 / std::max(1, longest), 1, 16);  // small grids are magnified
   cv::Mat img(g.rows(), g.cols(), CV_8UC3);
   for (int r = 0; r < g.rows(); ++r) {
     cv::Vec3b* out = img.ptr<cv::Vec3b>(g.rows() - 1 - r);
     for (int c = 0; c < g.cols(); ++c) {
-      const Cell v = grid.at({r, c});
-      out[c] = v == Cell::Free       ? cv::Vec3b(255, 255, 255)
-               : v == Cell::Occupied ? cv::Vec3b(60, 60, 60)
-                                     : cv::Vec3b(170, 150, 150);
+      const artifacts::Cell v = grid.at({r, c});
+      out[c] = v == artifacts::Cell::Free       ? cv::Vec3b(255, 255, 255)
+               : v == artifacts::Cell::Occupied ? cv::Vec3b(60, 60, 60)
+                                                : cv::Vec3b(170, 150, 150);
     }
   }
   if (s > 1) cv::resize(img, img, {}, s, s, cv::INTER_NEAREST);
-  auto to_px = [&](Vec2 m) {
+  auto to_px = [&](core::Vec2 m) {
     return cv::Point(int((m.x - g.origin_m().x) / g.resolution_m() * s),
                      int((g.height_m() - (m.y - g.origin_m().y)) / g.resolution_m() * s));
   };
   const int mark = std::max(3, longest * s / 150);
-  for (const Vec2& seed : seeds) cv::circle(img, to_px(seed), mark, {0, 170, 0}, cv::FILLED);
+  for (const core::Vec2& seed : seeds) cv::circle(img, to_px(seed), mark, {0, 170, 0}, cv::FILLED);
   if (leak) {
     const int radius = std::max(mark * 2, int(leak->width_m / g.resolution_m() * s / 2));
     cv::circle(img, to_px(leak->location_m), radius, {0, 0, 255}, std::max(2, mark / 2));
@@ -41,7 +42,7 @@ std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec
                std::max(mark * 2, int(o.width_m / g.resolution_m() * s / 2)), {200, 0, 200},
                std::max(2, mark / 2));
   std::vector<std::uint8_t> buf;
-  if (!cv::imencode(".png", img, buf)) fail("preview: PNG encoding failed");
+  if (!cv::imencode(".png", img, buf)) core::fail("preview: PNG encoding failed");
   return std::string(buf.begin(), buf.end());
 }
 

@@ -10,9 +10,9 @@ namespace floorcast::maptools {
 namespace {
 
 TEST(GridPreview, IsAPngOfTheGridMagnified) {
-  OccupancyGrid g(GridGeometry(10, 20, 0.05), Cell::Free);
-  g.set({0, 0}, Cell::Occupied);
-  g.set({9, 19}, Cell::Unknown);
+  artifacts::OccupancyGrid g(core::GridGeometry(10, 20, 0.05), artifacts::Cell::Free);
+  g.set({0, 0}, artifacts::Cell::Occupied);
+  g.set({9, 19}, artifacts::Cell::Unknown);
   const std::string png = render_grid_preview(g, {{0.5, 0.25}}, Leak{{0.2, 0.2}, 0.1, {0.0, 0.2}});
   const cv::Mat img = cv::imdecode(
       cv::Mat(1, int(png.size()), CV_8UC1, const_cast<char*>(png.data())), cv::IMREAD_COLOR);

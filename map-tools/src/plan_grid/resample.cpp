@@ -18,12 +18,12 @@ std::vector<std::pair<int, int>> cell_ranges(int cells, double units_per_cell) {
   return out;
 }
 
-OccupancyGrid resample_free(const cv::Mat& free, const Frame& fr, double resolution_m) {
+artifacts::OccupancyGrid resample_free(const cv::Mat& free, const Frame& fr, double resolution_m) {
   const double ppc = resolution_m / fr.p;
   const int cols = int(std::ceil(fr.w / ppc - 1e-9)), rows = int(std::ceil(fr.h / ppc - 1e-9));
-  const GridGeometry g(rows, cols, resolution_m, fr.origin);
+  const core::GridGeometry g(rows, cols, resolution_m, fr.origin);
   const auto cr = cell_ranges(cols, ppc), rr = cell_ranges(rows, ppc);
-  std::vector<std::uint8_t> cells(g.cell_count(), std::uint8_t(Cell::Occupied));
+  std::vector<std::uint8_t> cells(g.cell_count(), std::uint8_t(artifacts::Cell::Occupied));
   std::vector<std::uint8_t> row_and(std::size_t(fr.w));
   for (int R = 0; R < rows; ++R) {
     const auto [k0, k1] = rr[std::size_t(R)];
@@ -39,22 +39,23 @@ OccupancyGrid resample_free(const cv::Mat& free, const Frame& fr, double resolut
       if (c1 > fr.w) continue;
       bool all = true;
       for (int c = c0; c < c1 && all; ++c) all = row_and[std::size_t(c)] != 0;
-      if (all) out[C] = std::uint8_t(Cell::Free);
+      if (all) out[C] = std::uint8_t(artifacts::Cell::Free);
     }
   }
-  return OccupancyGrid(g, std::move(cells));
+  return artifacts::OccupancyGrid(g, std::move(cells));
 }
 
 }  // namespace plan_grid
 
-OccupancyGrid resample_grid(const OccupancyGrid& grid, double resolution_m) {
-  const GridGeometry& fg = grid.geometry();
+artifacts::OccupancyGrid resample_grid(const artifacts::OccupancyGrid& grid, double resolution_m) {
+  const core::GridGeometry& fg = grid.geometry();
   if (!std::isfinite(resolution_m) || resolution_m + 1e-12 < fg.resolution_m())
-    fail("resolution ", resolution_m, " m is finer than the grid's ", fg.resolution_m(), " m");
+    core::fail("resolution ", resolution_m, " m is finer than the grid's ", fg.resolution_m(),
+               " m");
   const double ppc = resolution_m / fg.resolution_m();
   const int cols = int(std::ceil(fg.cols() / ppc - 1e-9)),
             rows = int(std::ceil(fg.rows() / ppc - 1e-9));
-  const GridGeometry g(rows, cols, resolution_m, fg.origin_m());
+  const core::GridGeometry g(rows, cols, resolution_m, fg.origin_m());
   const auto cr = plan_grid::cell_ranges(cols, ppc), rr = plan_grid::cell_ranges(rows, ppc);
   std::vector<std::uint8_t> cells(g.cell_count());
   for (int R = 0; R < rows; ++R)
@@ -65,15 +66,15 @@ OccupancyGrid resample_grid(const OccupancyGrid& grid, double resolution_m) {
       if (r1 > fg.rows() || c1 > fg.cols()) occupied = true;
       for (int r = r0; r < std::min(r1, fg.rows()) && !occupied; ++r)
         for (int c = c0; c < std::min(c1, fg.cols()); ++c) {
-          const Cell v = grid.at({r, c});
-          occupied |= v == Cell::Occupied;
-          unknown |= v == Cell::Unknown;
+          const artifacts::Cell v = grid.at({r, c});
+          occupied |= v == artifacts::Cell::Occupied;
+          unknown |= v == artifacts::Cell::Unknown;
         }
-      cells[g.linear({R, C})] = std::uint8_t(occupied  ? Cell::Occupied
-                                             : unknown ? Cell::Unknown
-                                                       : Cell::Free);
+      cells[g.linear({R, C})] = std::uint8_t(occupied  ? artifacts::Cell::Occupied
+                                             : unknown ? artifacts::Cell::Unknown
+                                                       : artifacts::Cell::Free);
     }
-  return OccupancyGrid(g, std::move(cells));
+  return artifacts::OccupancyGrid(g, std::move(cells));
 }
 
 }  // namespace floorcast::maptools

@@ -10,20 +10,20 @@ namespace floorcast::maptools {
 namespace {
 
 TEST(ResampleGrid, OccupiedBeatsUnknownBeatsFreeAndEdgesAreWalls) {
-  OccupancyGrid g(GridGeometry(4, 5, 0.05, {1.0, 2.0}), Cell::Free);
-  g.set({0, 0}, Cell::Occupied);
-  g.set({0, 1}, Cell::Unknown);  // same coarse cell as (0, 0): occupied wins
-  g.set({2, 2}, Cell::Unknown);
-  const OccupancyGrid c = resample_grid(g, 0.1);
+  artifacts::OccupancyGrid g(core::GridGeometry(4, 5, 0.05, {1.0, 2.0}), artifacts::Cell::Free);
+  g.set({0, 0}, artifacts::Cell::Occupied);
+  g.set({0, 1}, artifacts::Cell::Unknown);  // same coarse cell as (0, 0): occupied wins
+  g.set({2, 2}, artifacts::Cell::Unknown);
+  const artifacts::OccupancyGrid c = resample_grid(g, 0.1);
   ASSERT_EQ(c.geometry().rows(), 2);
   ASSERT_EQ(c.geometry().cols(), 3);  // 5 cells of 5 cm -> 3 of 10 cm, the last half outside
-  EXPECT_EQ(c.geometry().origin_m(), (Vec2{1.0, 2.0}));
-  EXPECT_EQ(c.at({0, 0}), Cell::Occupied);
-  EXPECT_EQ(c.at({0, 1}), Cell::Free);
-  EXPECT_EQ(c.at({1, 1}), Cell::Unknown);
-  EXPECT_EQ(c.at({1, 0}), Cell::Free);
-  EXPECT_EQ(c.at({0, 2}), Cell::Occupied);  // reaches past the grid
-  EXPECT_THROW(resample_grid(g, 0.01), Error);
+  EXPECT_EQ(c.geometry().origin_m(), (core::Vec2{1.0, 2.0}));
+  EXPECT_EQ(c.at({0, 0}), artifacts::Cell::Occupied);
+  EXPECT_EQ(c.at({0, 1}), artifacts::Cell::Free);
+  EXPECT_EQ(c.at({1, 1}), artifacts::Cell::Unknown);
+  EXPECT_EQ(c.at({1, 0}), artifacts::Cell::Free);
+  EXPECT_EQ(c.at({0, 2}), artifacts::Cell::Occupied);  // reaches past the grid
+  EXPECT_THROW(resample_grid(g, 0.01), core::Error);
 }
 
 TEST(PlanGridSteps, CellRangesCoverEveryUnitAndMarkCellsPastTheEnd) {
@@ -40,17 +40,17 @@ TEST(PlanGridSteps, ResampleFreeNeedsEveryPixelFreeAndFlipsRows) {
   cv::Mat free(4, 6, CV_8UC1, cv::Scalar(255));
   free.at<std::uint8_t>(0, 0) = 0;  // top-left pixel
   const plan_grid::Frame fr{0.01, 6, 4, {1.0, 2.0}};
-  const OccupancyGrid g = plan_grid::resample_free(free, fr, 0.02);
+  const artifacts::OccupancyGrid g = plan_grid::resample_free(free, fr, 0.02);
   ASSERT_EQ(g.geometry().rows(), 2);
   ASSERT_EQ(g.geometry().cols(), 3);
-  EXPECT_EQ(g.geometry().origin_m(), (Vec2{1.0, 2.0}));
-  EXPECT_EQ(g.at({1, 0}), Cell::Occupied);
-  EXPECT_EQ(g.at({0, 0}), Cell::Free);
-  EXPECT_EQ(g.at({1, 2}), Cell::Free);
+  EXPECT_EQ(g.geometry().origin_m(), (core::Vec2{1.0, 2.0}));
+  EXPECT_EQ(g.at({1, 0}), artifacts::Cell::Occupied);
+  EXPECT_EQ(g.at({0, 0}), artifacts::Cell::Free);
+  EXPECT_EQ(g.at({1, 2}), artifacts::Cell::Free);
   // 3 cm cells: the last column reaches past the image and is occupied.
-  const OccupancyGrid h = plan_grid::resample_free(free, fr, 0.04);
+  const artifacts::OccupancyGrid h = plan_grid::resample_free(free, fr, 0.04);
   EXPECT_EQ(h.geometry().cols(), 2);
-  EXPECT_EQ(h.at({0, 1}), Cell::Occupied);
+  EXPECT_EQ(h.at({0, 1}), artifacts::Cell::Occupied);
 }
 
 }  // namespace

@@ -25,10 +25,12 @@ inline constexpr std::uint8_t kClosed = 200;  // an outer opening closed by clos
 struct Frame {
   double p;
   int w, h;
-  Vec2 origin;
-  Vec2 to_map(double u, double v) const { return {origin.x + u * p, origin.y + (h - v) * p}; }
-  cv::Point2d to_image(Vec2 m) const { return {(m.x - origin.x) / p, h - (m.y - origin.y) / p}; }
-  Vec2 pixel_centre(int col, int row) const { return to_map(col + 0.5, row + 0.5); }
+  core::Vec2 origin;
+  core::Vec2 to_map(double u, double v) const { return {origin.x + u * p, origin.y + (h - v) * p}; }
+  cv::Point2d to_image(core::Vec2 m) const {
+    return {(m.x - origin.x) / p, h - (m.y - origin.y) / p};
+  }
+  core::Vec2 pixel_centre(int col, int row) const { return to_map(col + 0.5, row + 0.5); }
   // A box touching the drawing's edge (a flood whose box does has reached the edge).
   bool touches_edge(const cv::Rect& box) const {
     return box.x == 0 || box.y == 0 || box.x + box.width == w || box.y + box.height == h;
@@ -40,11 +42,11 @@ struct Frame {
 // otherwise `source` is empty (the decoded colour image is freed once converted).
 struct Darkness {
   cv::Mat mat;
-  DecodedImage source;
+  rosmap::DecodedImage source;
 };
 // Gray, palette, RGB and RGBA are accepted, 8 or 16 bit; a transparent pixel is white paper
-// (composited over white). The header is checked (probe_image_header) before any pixel buffer is
-// allocated. Errors name `name`.
+// (composited over white). The header is checked (rosmap::probe_image_header) before any pixel
+// buffer is allocated. Errors name `name`.
 Darkness decode_darkness(const std::string& bytes, const std::string& name);
 Darkness read_darkness(const std::filesystem::path& path);
 
@@ -61,7 +63,7 @@ cv::Rect drawing_window(const cv::Mat& ink, bool crop, const std::string& name,
                         double ink_threshold, long specks_removed);
 
 // 5. boundary.cpp. Everything outside `ring` (map frame) becomes ink, and the ring itself.
-void draw_boundary(cv::Mat& ink, const Ring& ring, const Frame& fr);
+void draw_boundary(cv::Mat& ink, const artifacts::Ring& ring, const Frame& fr);
 
 // 6. gaps.cpp. The gap-closing radius in pixels, and the fill mask: ink dilated by a disc of that
 // radius (kWall), clear elsewhere; the flood runs on it, so breaks up to 2r pixels are sealed.
@@ -69,7 +71,7 @@ int gap_radius_px(double gap_close_m, double pixel_size_m);
 cv::Mat close_gaps(const cv::Mat& ink, int radius_px);
 // The seeds in pixels: each must lie on the drawing and off the ink; one inside the dilation
 // moves to the nearest clear pixel. Throws naming `name`, the seed and the print's pixel.
-std::vector<cv::Point> place_seeds(const std::vector<Vec2>& seeds, const cv::Mat& ink,
+std::vector<cv::Point> place_seeds(const std::vector<core::Vec2>& seeds, const cv::Mat& ink,
                                    const cv::Mat& fill, const Frame& fr, int radius_px,
                                    const cv::Point& crop_offset, double gap_close_m,
                                    const std::string& name);
@@ -97,7 +99,7 @@ Leak find_leak(const cv::Mat& fill, const Frame& fr, const std::vector<cv::Point
 cv::Mat grow_flood(cv::Mat& fill, const cv::Mat& ink, int radius_px);
 
 // 9. resample.cpp. A cell is free only if every pixel it overlaps is free (and inside the image).
-OccupancyGrid resample_free(const cv::Mat& free, const Frame& fr, double resolution_m);
+artifacts::OccupancyGrid resample_free(const cv::Mat& free, const Frame& fr, double resolution_m);
 // For each cell along one axis, the half-open range of finer units it overlaps; end > n marks a
 // cell reaching past the source (its outside part counts as obstacle).
 std::vector<std::pair<int, int>> cell_ranges(int cells, double units_per_cell);

@@ -22,7 +22,7 @@ File File::create(const std::filesystem::path& path, const std::string& display_
   File f;
   f.name_ = display_name;
   f.file_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
-  if (f.file_.get() < 0) fail(display_name, ": cannot create HDF5 file ", path.string());
+  if (f.file_.get() < 0) core::fail(display_name, ": cannot create HDF5 file ", path.string());
   return f;
 }
 
@@ -31,16 +31,17 @@ File File::open_read(const std::filesystem::path& path) {
   File f;
   f.name_ = path.string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) fail(f.name_, ": no such file");
-  if (H5Fis_hdf5(path.c_str()) <= 0) fail(f.name_, ": not an HDF5 file (truncated or foreign)");
+  if (!std::filesystem::is_regular_file(path, ec)) core::fail(f.name_, ": no such file");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    core::fail(f.name_, ": not an HDF5 file (truncated or foreign)");
   f.file_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (f.file_.get() < 0) fail(f.name_, ": cannot open as HDF5 (truncated or corrupt)");
+  if (f.file_.get() < 0) core::fail(f.name_, ": cannot open as HDF5 (truncated or corrupt)");
   return f;
 }
 
 void File::close() {
   if (file_.get() >= 0 && H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0)
-    fail(name_, ": flushing failed");
+    core::fail(name_, ": flushing failed");
   file_.reset();
 }
 
@@ -54,13 +55,13 @@ void write_attr(hid_t loc, const std::string& file, const std::string& attr, hid
   if (H5Aexists(loc, attr.c_str()) > 0) H5Adelete(loc, attr.c_str());
   Handle a(H5Acreate2(loc, attr.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (a.get() < 0 || H5Awrite(a.get(), type, data) < 0)
-    fail(file, ": cannot write attribute '", attr, "'");
+    core::fail(file, ": cannot write attribute '", attr, "'");
 }
 
 Handle open_attr(hid_t loc, const std::string& file, const std::string& attr) {
-  if (H5Aexists(loc, attr.c_str()) <= 0) fail(file, ": missing attribute '", attr, "'");
+  if (H5Aexists(loc, attr.c_str()) <= 0) core::fail(file, ": missing attribute '", attr, "'");
   Handle a(H5Aopen(loc, attr.c_str(), H5P_DEFAULT), H5Aclose);
-  if (a.get() < 0) fail(file, ": cannot open attribute '", attr, "'");
+  if (a.get() < 0) core::fail(file, ": cannot open attribute '", attr, "'");
   return a;
 }
 
@@ -99,21 +100,24 @@ std::string File::get_string(const std::string& attr) const {
   Handle a = open_attr(file_.get(), name_, attr);
   Handle type(H5Aget_type(a.get()), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_STRING)
-    fail(name_, ": attribute '", attr, "' is not a string");
-  if (attr_points(a.get()) != 1) fail(name_, ": attribute '", attr, "' is not a scalar");
+    core::fail(name_, ": attribute '", attr, "' is not a string");
+  if (attr_points(a.get()) != 1) core::fail(name_, ": attribute '", attr, "' is not a scalar");
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
     char* s = nullptr;
-    if (H5Aread(a.get(), mem.get(), &s) < 0 || !s) fail(name_, ": cannot read attribute '", attr, "'");
+    if (H5Aread(a.get(), mem.get(), &s) < 0 || !s)
+      core::fail(name_, ": cannot read attribute '", attr, "'");
     std::string out(s);
     H5free_memory(s);
     return out;
   }
   const std::size_t size = H5Tget_size(type.get());
-  if (size == 0 || size > (1u << 20)) fail(name_, ": attribute '", attr, "' has an absurd size ", size);
+  if (size == 0 || size > (1u << 20))
+    core::fail(name_, ": attribute '", attr, "' has an absurd size ", size);
   std::string out(size, '\0');
-  if (H5Aread(a.get(), type.get(), out.data()) < 0) fail(name_, ": cannot read attribute '", attr, "'");
+  if (H5Aread(a.get(), type.get(), out.data()) < 0)
+    core::fail(name_, ": cannot read attribute '", attr, "'");
   out.resize(out.find('\0') == std::string::npos ? out.size() : out.find('\0'));
   return out;
 }
@@ -122,35 +126,40 @@ std::int64_t File::get_int(const std::string& attr) const {
   Handle a = open_attr(file_.get(), name_, attr);
   Handle type(H5Aget_type(a.get()), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_INTEGER)
-    fail(name_, ": attribute '", attr, "' is not an integer");
-  if (attr_points(a.get()) != 1) fail(name_, ": attribute '", attr, "' is not a scalar");
+    core::fail(name_, ": attribute '", attr, "' is not an integer");
+  if (attr_points(a.get()) != 1) core::fail(name_, ": attribute '", attr, "' is not a scalar");
   std::int64_t v = 0;
-  if (H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0) fail(name_, ": cannot read attribute '", attr, "'");
+  if (H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0)
+    core::fail(name_, ": cannot read attribute '", attr, "'");
   return v;
 }
 
 double File::get_double(const std::string& attr) const {
   Handle a = open_attr(file_.get(), name_, attr);
   Handle type(H5Aget_type(a.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_FLOAT) fail(name_, ": attribute '", attr, "' is not a float");
-  if (attr_points(a.get()) != 1) fail(name_, ": attribute '", attr, "' is not a scalar");
+  if (H5Tget_class(type.get()) != H5T_FLOAT)
+    core::fail(name_, ": attribute '", attr, "' is not a float");
+  if (attr_points(a.get()) != 1) core::fail(name_, ": attribute '", attr, "' is not a scalar");
   double v = 0;
-  if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail(name_, ": cannot read attribute '", attr, "'");
-  if (!std::isfinite(v)) fail(name_, ": attribute '", attr, "' is not finite (", v, ")");
+  if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0)
+    core::fail(name_, ": cannot read attribute '", attr, "'");
+  if (!std::isfinite(v)) core::fail(name_, ": attribute '", attr, "' is not finite (", v, ")");
   return v;
 }
 
 std::vector<double> File::get_doubles(const std::string& attr, std::size_t expected_count) const {
   Handle a = open_attr(file_.get(), name_, attr);
   Handle type(H5Aget_type(a.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_FLOAT) fail(name_, ": attribute '", attr, "' is not a float array");
+  if (H5Tget_class(type.get()) != H5T_FLOAT)
+    core::fail(name_, ": attribute '", attr, "' is not a float array");
   const hssize_t n = attr_points(a.get());
   if (n != hssize_t(expected_count))
-    fail(name_, ": attribute '", attr, "' has ", n, " values, expected ", expected_count);
+    core::fail(name_, ": attribute '", attr, "' has ", n, " values, expected ", expected_count);
   std::vector<double> v(expected_count);
-  if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()) < 0) fail(name_, ": cannot read attribute '", attr, "'");
+  if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()) < 0)
+    core::fail(name_, ": cannot read attribute '", attr, "'");
   for (double x : v)
-    if (!std::isfinite(x)) fail(name_, ": attribute '", attr, "' has a non-finite value");
+    if (!std::isfinite(x)) core::fail(name_, ": attribute '", attr, "' has a non-finite value");
   return v;
 }
 
@@ -162,11 +171,11 @@ void File::write_dataset(const std::string& path, hid_t mem_type, const std::vec
   Handle ds(H5Dcreate2(file_.get(), path.c_str(), mem_type, space.get(), lcpl.get(), H5P_DEFAULT,
                        H5P_DEFAULT),
             H5Dclose);
-  if (ds.get() < 0) fail(name_, ": cannot create dataset ", path);
+  if (ds.get() < 0) core::fail(name_, ": cannot create dataset ", path);
   std::size_t n = 1;
   for (hsize_t s : shape) n *= s;
   if (n > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    fail(name_, ": cannot write dataset ", path);
+    core::fail(name_, ": cannot write dataset ", path);
 }
 
 bool File::exists(const std::string& path) const {
@@ -176,7 +185,7 @@ bool File::exists(const std::string& path) const {
 
 void File::create_group(const std::string& path) {
   Handle g(H5Gcreate2(file_.get(), path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-  if (g.get() < 0) fail(name_, ": cannot create group ", path);
+  if (g.get() < 0) core::fail(name_, ": cannot create group ", path);
 }
 
 std::vector<hsize_t> File::dataset_shape(const std::string& path, H5T_class_t cls,
@@ -185,18 +194,19 @@ std::vector<hsize_t> File::dataset_shape(const std::string& path, H5T_class_t cl
   std::size_t pos = 0;
   while ((pos = path.find('/', pos + 1)) != std::string::npos) {
     if (H5Lexists(file_.get(), path.substr(0, pos).c_str(), H5P_DEFAULT) <= 0)
-      fail(name_, ": missing dataset ", path);
+      core::fail(name_, ": missing dataset ", path);
   }
-  if (H5Lexists(file_.get(), path.c_str(), H5P_DEFAULT) <= 0) fail(name_, ": missing dataset ", path);
+  if (H5Lexists(file_.get(), path.c_str(), H5P_DEFAULT) <= 0)
+    core::fail(name_, ": missing dataset ", path);
   Handle ds(H5Dopen2(file_.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
-  if (ds.get() < 0) fail(name_, ": ", path, " is not a dataset");
+  if (ds.get() < 0) core::fail(name_, ": ", path, " is not a dataset");
   Handle type(H5Dget_type(ds.get()), H5Tclose);
   if (H5Tget_class(type.get()) != cls || H5Tget_size(type.get()) != element_size)
-    fail(name_, ": dataset ", path, " has the wrong type: expected ",
-         cls == H5T_FLOAT ? "float" : "integer", " of ", element_size, " bytes");
+    core::fail(name_, ": dataset ", path, " has the wrong type: expected ",
+               cls == H5T_FLOAT ? "float" : "integer", " of ", element_size, " bytes");
   Handle space(H5Dget_space(ds.get()), H5Sclose);
   const int r = H5Sget_simple_extent_ndims(space.get());
-  if (r != rank) fail(name_, ": dataset ", path, " has rank ", r, ", expected ", rank);
+  if (r != rank) core::fail(name_, ": dataset ", path, " has rank ", r, ", expected ", rank);
   std::vector<hsize_t> shape(static_cast<std::size_t>(rank));
   H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr);
   // A hostile header can declare any extent; floorcast never compresses, so a dataset can't hold
@@ -206,16 +216,16 @@ std::vector<hsize_t> File::dataset_shape(const std::string& path, H5T_class_t cl
   hsize_t file_size = 0;
   H5Fget_filesize(file_.get(), &file_size);
   if (bytes > static_cast<long double>(file_size))
-    fail(name_, ": dataset ", path, " declares ", static_cast<double>(bytes),
-         " bytes, more than the whole file (", file_size, " bytes): corrupt or truncated");
+    core::fail(name_, ": dataset ", path, " declares ", static_cast<double>(bytes),
+               " bytes, more than the whole file (", file_size, " bytes): corrupt or truncated");
   return shape;
 }
 
 void File::read_dataset(const std::string& path, hid_t mem_type, void* out) const {
   Handle ds(H5Dopen2(file_.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
-  if (ds.get() < 0) fail(name_, ": missing dataset ", path);
+  if (ds.get() < 0) core::fail(name_, ": missing dataset ", path);
   if (H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-    fail(name_, ": cannot read dataset ", path, " (truncated or corrupt file)");
+    core::fail(name_, ": cannot read dataset ", path, " (truncated or corrupt file)");
 }
 
 }  // namespace floorcast::h5

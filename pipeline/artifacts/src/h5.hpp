@@ -1,6 +1,7 @@
 #pragma once
 // A thin RAII layer over the HDF5 C API, private to floorcast::artifacts. Every failure throws
-// floorcast::Error naming the file and the object; HDF5's own error stack printing is turned off.
+// floorcast::core::Error naming the file and the object; HDF5's own error stack printing is turned
+// off.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -79,7 +80,7 @@ class File {
 };
 
 // Silences HDF5's automatic error printing for the life of the process (errors are reported
-// through floorcast::Error instead).
+// through floorcast::core::Error instead).
 void quiet();
 
 }  // namespace floorcast::h5

@@ -7,13 +7,14 @@
 #include "floorcast/artifacts/ray_table.hpp"
 #include "h5.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 namespace {
 
-void geometry_lines(std::ostream& o, const GridGeometry& g) {
+void geometry_lines(std::ostream& o, const core::GridGeometry& g) {
   o << "  grid:           " << g.rows() << " rows x " << g.cols() << " cols at " << g.resolution_m()
     << " m (" << g.width_m() << " m x " << g.height_m() << " m)\n"
-    << "  origin_m:       (" << g.origin_m().x << ", " << g.origin_m().y << ")  lower-left corner\n";
+    << "  origin_m:       (" << g.origin_m().x << ", " << g.origin_m().y
+    << ")  lower-left corner\n";
 }
 
 std::size_t ring_points(const std::vector<PolygonWithHoles>& polys, std::size_t* holes) {
@@ -33,7 +34,8 @@ std::string describe_artifact(const std::filesystem::path& path) {
   std::string format;
   {
     auto f = h5::File::open_read(path);
-    if (!f.has_attr("format")) fail(path.string(), ": not a floorcast artifact (no 'format' attribute)");
+    if (!f.has_attr("format"))
+      core::fail(path.string(), ": not a floorcast artifact (no 'format' attribute)");
     format = f.get_string("format");
   }
   std::ostringstream o;
@@ -45,8 +47,9 @@ std::string describe_artifact(const std::filesystem::path& path) {
     o << " v" << kGridFormatVersion << "\n";
     geometry_lines(o, g);
     const double n = double(g.cell_count());
-    o << "  cells:          free " << gf.grid.count(Cell::Free) << " (" << 100.0 * gf.grid.count(Cell::Free) / n
-      << " %), occupied " << gf.grid.count(Cell::Occupied) << ", unknown " << gf.grid.count(Cell::Unknown) << "\n"
+    o << "  cells:          free " << gf.grid.count(Cell::Free) << " ("
+      << 100.0 * gf.grid.count(Cell::Free) / n << " %), occupied " << gf.grid.count(Cell::Occupied)
+      << ", unknown " << gf.grid.count(Cell::Unknown) << "\n"
       << "  module:         " << gf.provenance.module << "\n"
       << "  source:         " << gf.provenance.source << "\n"
       << "  source_sha256:  " << gf.provenance.source_sha256 << "\n"
@@ -61,8 +64,9 @@ std::string describe_artifact(const std::filesystem::path& path) {
     geometry_lines(o, m.geometry);
     o << "  angles:         " << m.angles.count() << " bins, bin 0 at " << m.angles.angle0_rad()
       << " rad, step " << m.angles.step_rad() << " rad\n"
-      << "  ranges:         " << to_string(m.encoding) << " x " << m.range_scale_m << " m per unit, max range "
-      << m.max_range_m << " m, " << double(m.table_bytes()) / (1024.0 * 1024.0) << " MiB (mapped)\n"
+      << "  ranges:         " << to_string(m.encoding) << " x " << m.range_scale_m
+      << " m per unit, max range " << m.max_range_m << " m, "
+      << double(m.table_bytes()) / (1024.0 * 1024.0) << " MiB (mapped)\n"
       << "  cast cells:     " << cast << " of " << m.geometry.cell_count() << "\n"
       << "  geometry:       " << m.geometry_source << ", border " << m.border << "\n"
       << "  module:         " << m.module << "\n"
@@ -72,24 +76,27 @@ std::string describe_artifact(const std::filesystem::path& path) {
     const NavMeshFile nf = read_navmesh_file(path);
     const auto& m = nf.mesh;
     std::size_t holes = 0, eholes = 0;
-    const std::size_t pts = ring_points(m.free_space, &holes), epts = ring_points(m.eroded, &eholes);
+    const std::size_t pts = ring_points(m.free_space, &holes),
+                      epts = ring_points(m.eroded, &eholes);
     o << " v" << kNavMeshFormatVersion << "\n"
-      << "  free space:     " << m.free_space.size() << " polygons, " << holes << " holes, " << pts << " points\n"
+      << "  free space:     " << m.free_space.size() << " polygons, " << holes << " holes, " << pts
+      << " points\n"
       << "  eroded:         " << m.eroded.size() << " polygons, " << eholes << " holes, " << epts
       << " points (robot radius " << m.robot_radius_m << " m)\n"
-      << "  triangles:      " << m.triangles.size() << " over " << m.vertices.size() << " vertices (validated)\n"
+      << "  triangles:      " << m.triangles.size() << " over " << m.vertices.size()
+      << " vertices (validated)\n"
       << "  portals:        " << m.portals.size() << "\n";
     for (const auto& p : m.portals)
-      o << "    " << p.id << ": " << to_string(p.kind) << " to module " << p.target_module << ", (" << p.a.x
-        << ", " << p.a.y << ") - (" << p.b.x << ", " << p.b.y << ")\n";
+      o << "    " << p.id << ": " << to_string(p.kind) << " to module " << p.target_module << ", ("
+        << p.a.x << ", " << p.a.y << ") - (" << p.b.x << ", " << p.b.y << ")\n";
     o << "  module:         " << m.module << "\n"
       << "  source:         " << nf.provenance.source << "\n"
       << "  source_sha256:  " << nf.provenance.source_sha256 << "\n"
       << "  generator:      " << nf.provenance.generator << "\n";
   } else {
-    fail(path.string(), ": unknown floorcast format '", format, "'");
+    core::fail(path.string(), ": unknown floorcast format '", format, "'");
   }
   return o.str();
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -6,7 +6,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/testing/testing.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 namespace {
 
 // A 2 x 1 rectangle split into two counter-clockwise triangles sharing the diagonal (1, 3).
@@ -31,7 +31,8 @@ TEST(NavMeshFile, RoundTrip) {
   const NavMeshFile back = read_navmesh_file(dir / "navmesh.h5");
   EXPECT_EQ(back.mesh, m);
   EXPECT_EQ(back.provenance.source, "walls.csv");
-  EXPECT_NE(describe_artifact(dir / "navmesh.h5").find("d04-05: door to module 5"), std::string::npos);
+  EXPECT_NE(describe_artifact(dir / "navmesh.h5").find("d04-05: door to module 5"),
+            std::string::npos);
 }
 
 TEST(NavMeshFile, EmptyMeshRoundTrips) {
@@ -44,17 +45,17 @@ TEST(NavMeshFile, EmptyMeshRoundTrips) {
 TEST(NavMesh, ValidateCatchesBrokenTopology) {
   NavMesh m = sample_mesh();
   m.adjacency[1][2] = -1;  // not symmetric
-  EXPECT_THROW(m.validate(), Error);
+  EXPECT_THROW(m.validate(), core::Error);
   m = sample_mesh();
   m.triangles[0] = {0, 3, 1};  // clockwise
-  EXPECT_THROW(m.validate(), Error);
+  EXPECT_THROW(m.validate(), core::Error);
   m = sample_mesh();
   m.triangles[0][0] = 17;
-  EXPECT_THROW(m.validate(), Error);
+  EXPECT_THROW(m.validate(), core::Error);
   testing::TempDir dir;
-  EXPECT_THROW(write_navmesh_file(dir / "bad.h5", m, {}), Error);
+  EXPECT_THROW(write_navmesh_file(dir / "bad.h5", m, {}), core::Error);
   EXPECT_EQ(testing::count_files(dir.path()), 0);
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -7,21 +7,21 @@
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/sha256.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 
-OccupancyGrid::OccupancyGrid(GridGeometry geometry, Cell fill)
+OccupancyGrid::OccupancyGrid(core::GridGeometry geometry, Cell fill)
     : geometry_(geometry), cells_(geometry.cell_count(), std::uint8_t(fill)) {}
 
-OccupancyGrid::OccupancyGrid(GridGeometry geometry, std::vector<std::uint8_t> cells)
+OccupancyGrid::OccupancyGrid(core::GridGeometry geometry, std::vector<std::uint8_t> cells)
     : geometry_(geometry), cells_(std::move(cells)) {
   if (cells_.size() != geometry_.cell_count())
-    fail("occupancy grid: ", cells_.size(), " cells given for a ", geometry_.rows(), " x ",
-         geometry_.cols(), " grid");
+    core::fail("occupancy grid: ", cells_.size(), " cells given for a ", geometry_.rows(), " x ",
+               geometry_.cols(), " grid");
   for (std::size_t i = 0; i < cells_.size(); ++i)
     if (cells_[i] > std::uint8_t(Cell::Unknown)) {
-      const CellIndex c = geometry_.cell_at(i);
-      fail("occupancy grid: cell (row ", c.row, ", col ", c.col, ") has value ", int(cells_[i]),
-           ", expected 0 (free), 1 (occupied) or 2 (unknown)");
+      const core::CellIndex c = geometry_.cell_at(i);
+      core::fail("occupancy grid: cell (row ", c.row, ", col ", c.col, ") has value ",
+                 int(cells_[i]), ", expected 0 (free), 1 (occupied) or 2 (unknown)");
     }
 }
 
@@ -30,9 +30,9 @@ std::size_t OccupancyGrid::count(Cell v) const {
 }
 
 std::string OccupancyGrid::content_sha256() const {
-  Sha256 h;
+  core::Sha256 h;
   // Geometry as exact text (17 significant digits round-trip a double), then the cells.
-  h.update(str_cat("floorcast.grid/1 ", geometry_.rows(), " ", geometry_.cols(), " "));
+  h.update(core::str_cat("floorcast.grid/1 ", geometry_.rows(), " ", geometry_.cols(), " "));
   char buf[96];
   std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", geometry_.resolution_m(),
                 geometry_.origin_m().x, geometry_.origin_m().y);
@@ -43,7 +43,7 @@ std::string OccupancyGrid::content_sha256() const {
 
 void write_grid_file(const std::filesystem::path& path, const OccupancyGrid& grid,
                      const GridProvenance& provenance) {
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
+  core::write_atomically(path, [&](const std::filesystem::path& tmp) {
     auto f = h5::File::create(tmp, path.string());
     detail::write_header(f, kGridFormat, kGridFormatVersion, provenance.generator);
     detail::write_geometry(f, grid.geometry());
@@ -62,11 +62,11 @@ void write_grid_file(const std::filesystem::path& path, const OccupancyGrid& gri
 GridFile read_grid_file(const std::filesystem::path& path) {
   auto f = h5::File::open_read(path);
   detail::check_header(f, kGridFormat, kGridFormatVersion, "map-tools grid");
-  const GridGeometry g = detail::read_geometry(f);
+  const core::GridGeometry g = detail::read_geometry(f);
   const auto shape = f.dataset_shape("/occupancy", H5T_INTEGER, 1, 2);
   if (shape[0] != hsize_t(g.rows()) || shape[1] != hsize_t(g.cols()))
-    fail(f.name(), ": /occupancy is ", shape[0], " x ", shape[1], ", but the attributes say ",
-         g.rows(), " x ", g.cols());
+    core::fail(f.name(), ": /occupancy is ", shape[0], " x ", shape[1], ", but the attributes say ",
+               g.rows(), " x ", g.cols());
   std::vector<std::uint8_t> cells(g.cell_count());
   f.read_dataset("/occupancy", H5T_NATIVE_UINT8, cells.data());
   GridProvenance prov;
@@ -78,13 +78,14 @@ GridFile read_grid_file(const std::filesystem::path& path) {
   OccupancyGrid grid = [&] {
     try {
       return OccupancyGrid(g, std::move(cells));
-    } catch (const Error& e) {
-      fail(f.name(), ": ", e.what());
+    } catch (const core::Error& e) {
+      core::fail(f.name(), ": ", e.what());
     }
   }();
   if (grid.content_sha256() != recorded)
-    fail(f.name(), ": contents do not match the recorded grid_sha256 (corrupt file): rebuild it");
+    core::fail(f.name(),
+               ": contents do not match the recorded grid_sha256 (corrupt file): rebuild it");
   return GridFile{std::move(grid), std::move(prov), recorded};
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -9,11 +9,11 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/testing/testing.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 namespace {
 
 OccupancyGrid sample_grid() {
-  OccupancyGrid g(GridGeometry(3, 4, 0.05, {1.0, -2.0}), Cell::Free);
+  OccupancyGrid g(core::GridGeometry(3, 4, 0.05, {1.0, -2.0}), Cell::Free);
   g.set({0, 0}, Cell::Occupied);
   g.set({2, 3}, Cell::Unknown);
   return g;
@@ -38,13 +38,15 @@ TEST(GridFile, HashCoversGeometryAndCells) {
   OccupancyGrid b = a;
   b.set({1, 1}, Cell::Occupied);
   EXPECT_NE(a.content_sha256(), b.content_sha256());
-  const OccupancyGrid c(GridGeometry(3, 4, 0.05, {1.0, -2.05}), a.cells());
+  const OccupancyGrid c(core::GridGeometry(3, 4, 0.05, {1.0, -2.05}), a.cells());
   EXPECT_NE(a.content_sha256(), c.content_sha256());
 }
 
 TEST(GridFile, RejectsBadCellValues) {
-  EXPECT_THROW(OccupancyGrid(GridGeometry(1, 2, 1.0), std::vector<std::uint8_t>{0, 7}), Error);
-  EXPECT_THROW(OccupancyGrid(GridGeometry(1, 2, 1.0), std::vector<std::uint8_t>{0}), Error);
+  EXPECT_THROW(OccupancyGrid(core::GridGeometry(1, 2, 1.0), std::vector<std::uint8_t>{0, 7}),
+               core::Error);
+  EXPECT_THROW(OccupancyGrid(core::GridGeometry(1, 2, 1.0), std::vector<std::uint8_t>{0}),
+               core::Error);
 }
 
 TEST(GridFile, TruncatedFileIsAClearError) {
@@ -55,12 +57,12 @@ TEST(GridFile, TruncatedFileIsAClearError) {
   try {
     read_grid_file(dir / "grid.h5");
     FAIL();
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("grid.h5"), std::string::npos) << e.what();
   }
   testing::write_text(dir / "garbage.h5", "not hdf5 at all");
-  EXPECT_THROW(read_grid_file(dir / "garbage.h5"), Error);
-  EXPECT_THROW(read_grid_file(dir / "missing.h5"), Error);
+  EXPECT_THROW(read_grid_file(dir / "garbage.h5"), core::Error);
+  EXPECT_THROW(read_grid_file(dir / "missing.h5"), core::Error);
 }
 
 // Writes a file by hand with the raw HDF5 API, to forge what the writer never produces.
@@ -122,7 +124,7 @@ void forge_grid(const std::filesystem::path& p, std::int64_t rows, std::int64_t 
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     return e.what();
   }
   return "";
@@ -138,13 +140,15 @@ TEST(GridFile, RefusesForgedFilesWithClearMessages) {
   forge_grid(p, 2, 2, std::nan(""), H5T_NATIVE_UINT8, {2, 2});
   EXPECT_NE(error_of([&] { read_grid_file(p); }).find("resolution_m"), std::string::npos);
   forge_grid(p, 2, 2, 0.05, H5T_NATIVE_UINT8, {2, 2}, false);
-  EXPECT_NE(error_of([&] { read_grid_file(p); }).find("missing attribute 'resolution_m'"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_grid_file(p); }).find("missing attribute 'resolution_m'"),
+            std::string::npos);
   // Absurd dimensions: refused from the attributes, before anything is allocated.
   forge_grid(p, 100'000'000, 100'000'000, 0.05, H5T_NATIVE_UINT8, {2, 2});
   EXPECT_NE(error_of([&] { read_grid_file(p); }).find("out of range"), std::string::npos);
   // A dataset that declares more bytes than the file holds (no storage allocated).
   forge_grid(p, 60000, 60000, 0.05, H5T_NATIVE_UINT8, {60000, 60000});
-  EXPECT_NE(error_of([&] { read_grid_file(p); }).find("more than the whole file"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_grid_file(p); }).find("more than the whole file"),
+            std::string::npos);
   // Valid structure, tampered contents: the recorded hash does not match.
   forge_grid(p, 2, 2, 0.05, H5T_NATIVE_UINT8, {2, 2});
   EXPECT_NE(error_of([&] { read_grid_file(p); }).find("grid_sha256"), std::string::npos);
@@ -158,15 +162,16 @@ TEST(GridFile, OtherFormatsAndVersionsAreNamed) {
     g.str("format", "floorcast.rays");
     g.i64("format_version", 1);
   }
-  EXPECT_NE(error_of([&] { read_grid_file(p); }).find("expected 'floorcast.grid'"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_grid_file(p); }).find("expected 'floorcast.grid'"),
+            std::string::npos);
   {
     Forge g(p);
     g.str("format", "floorcast.grid");
     g.i64("format_version", 99);
   }
-  EXPECT_THROW(read_grid_file(p), StaleArtifactError);
+  EXPECT_THROW(read_grid_file(p), core::StaleArtifactError);
   EXPECT_NE(error_of([&] { read_grid_file(p); }).find("rebuild"), std::string::npos);
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

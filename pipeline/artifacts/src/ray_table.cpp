@@ -12,36 +12,37 @@
 #include "common.hpp"
 #include "floorcast/core/atomic_file.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 
 const char* to_string(RangeEncoding e) { return e == RangeEncoding::U16 ? "uint16" : "uint8"; }
 
 RangeEncoding range_encoding_from_string(const std::string& s) {
   if (s == "uint16") return RangeEncoding::U16;
   if (s == "uint8") return RangeEncoding::U8;
-  fail("range encoding '", s, "' is unknown: expected uint16 or uint8");
+  core::fail("range encoding '", s, "' is unknown: expected uint16 or uint8");
 }
 
 void RayTableMeta::validate() const {
   if (!std::isfinite(max_range_m) || max_range_m <= 0)
-    fail("max range ", max_range_m, " m is invalid: expected a finite length > 0");
+    core::fail("max range ", max_range_m, " m is invalid: expected a finite length > 0");
   if (!std::isfinite(range_scale_m) || range_scale_m <= 0)
-    fail("range scale ", range_scale_m, " m is invalid: expected a finite length > 0");
+    core::fail("range scale ", range_scale_m, " m is invalid: expected a finite length > 0");
   const double max_units = encoding == RangeEncoding::U16 ? 65535.0 : 255.0;
   if (max_range_m > range_scale_m * max_units * (1 + 1e-12))
-    fail("max range ", max_range_m, " m does not fit ", to_string(encoding), " at ",
-         range_scale_m, " m per unit (at most ", range_scale_m * max_units, " m)");
+    core::fail("max range ", max_range_m, " m does not fit ", to_string(encoding), " at ",
+               range_scale_m, " m per unit (at most ", range_scale_m * max_units, " m)");
   if (geometry_source != "grid" && geometry_source != "polygons")
-    fail("geometry source '", geometry_source, "' is unknown: expected grid or polygons");
+    core::fail("geometry source '", geometry_source, "' is unknown: expected grid or polygons");
   if (border != "wall" && border != "max-range")
-    fail("border '", border, "' is unknown: expected wall or max-range");
-  if (grid_sha256.size() != 64) fail("grid_sha256 '", grid_sha256, "' is not a SHA-256 hex digest");
+    core::fail("border '", border, "' is unknown: expected wall or max-range");
+  if (grid_sha256.size() != 64)
+    core::fail("grid_sha256 '", grid_sha256, "' is not a SHA-256 hex digest");
 }
 
 // ---------------------------------------------------------------- writer
 
 struct RayTableWriter::Impl {
-  AtomicFile file;
+  core::AtomicFile file;
   h5::File h5;
   h5::Handle dataset;
   int next_row = 0;
@@ -49,7 +50,9 @@ struct RayTableWriter::Impl {
 };
 
 namespace {
-hid_t mem_type(RangeEncoding e) { return e == RangeEncoding::U16 ? H5T_NATIVE_UINT16 : H5T_NATIVE_UINT8; }
+hid_t mem_type(RangeEncoding e) {
+  return e == RangeEncoding::U16 ? H5T_NATIVE_UINT16 : H5T_NATIVE_UINT8;
+}
 }  // namespace
 
 RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
@@ -57,8 +60,8 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
     : meta_(std::move(meta)) {
   meta_.validate();
   if (cast_mask.size() != meta_.geometry.cell_count())
-    fail(target.string(), ": cast mask has ", cast_mask.size(), " cells, grid has ",
-         meta_.geometry.cell_count());
+    core::fail(target.string(), ": cast mask has ", cast_mask.size(), " cells, grid has ",
+               meta_.geometry.cell_count());
   impl_ = std::make_unique<Impl>(target);
   auto& f = impl_->h5;
   // Page alignment lets the reader map /ranges directly (H5Pset_alignment).
@@ -91,16 +94,17 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
   impl_->dataset = h5::Handle(H5Dcreate2(f.id(), "/ranges", mem_type(meta_.encoding), space.get(),
                                          H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                               H5Dclose);
-  if (impl_->dataset.get() < 0) fail(target.string(), ": cannot create /ranges (disk full?)");
+  if (impl_->dataset.get() < 0) core::fail(target.string(), ": cannot create /ranges (disk full?)");
 }
 
 RayTableWriter::~RayTableWriter() = default;
 
 void RayTableWriter::write_rows(int row0, int row_count, const void* values) {
-  if (!impl_) fail("ray table writer: already committed");
+  if (!impl_) core::fail("ray table writer: already committed");
   if (row0 != impl_->next_row || row_count < 0 || row0 + row_count > meta_.geometry.rows())
-    fail(impl_->h5.name(), ": rows ", row0, "..", row0 + row_count, " written out of order (next is ",
-         impl_->next_row, " of ", meta_.geometry.rows(), ")");
+    core::fail(impl_->h5.name(), ": rows ", row0, "..", row0 + row_count,
+               " written out of order (next is ", impl_->next_row, " of ", meta_.geometry.rows(),
+               ")");
   if (row_count == 0) return;
   const hsize_t start[3] = {hsize_t(row0), 0, 0};
   const hsize_t count[3] = {hsize_t(row_count), hsize_t(meta_.geometry.cols()),
@@ -110,15 +114,16 @@ void RayTableWriter::write_rows(int row0, int row_count, const void* values) {
   h5::Handle mspace(H5Screate_simple(3, count, nullptr), H5Sclose);
   if (H5Dwrite(impl_->dataset.get(), mem_type(meta_.encoding), mspace.get(), fspace.get(),
                H5P_DEFAULT, values) < 0)
-    fail(impl_->h5.name(), ": writing rows ", row0, "..", row0 + row_count, " failed (disk full?)");
+    core::fail(impl_->h5.name(), ": writing rows ", row0, "..", row0 + row_count,
+               " failed (disk full?)");
   impl_->next_row += row_count;
 }
 
 void RayTableWriter::commit() {
-  if (!impl_) fail("ray table writer: already committed");
+  if (!impl_) core::fail("ray table writer: already committed");
   if (impl_->next_row != meta_.geometry.rows())
-    fail(impl_->h5.name(), ": only ", impl_->next_row, " of ", meta_.geometry.rows(),
-         " rows were written");
+    core::fail(impl_->h5.name(), ": only ", impl_->next_row, " of ", meta_.geometry.rows(),
+               " rows were written");
   impl_->dataset.reset();
   impl_->h5.close();
   impl_->file.commit();
@@ -168,16 +173,16 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
     RayTableMeta m;
     m.geometry = detail::read_geometry(f);
     const auto angle_count = f.get_int("angle_count");
-    if (angle_count < 1 || angle_count > AngleBins::kMaxCount)
-      fail(f.name(), ": attribute angle_count = ", angle_count, " is out of range 1..",
-           AngleBins::kMaxCount);
-    m.angles = AngleBins(int(angle_count), f.get_double("angle0_rad"));
+    if (angle_count < 1 || angle_count > core::AngleBins::kMaxCount)
+      core::fail(f.name(), ": attribute angle_count = ", angle_count, " is out of range 1..",
+                 core::AngleBins::kMaxCount);
+    m.angles = core::AngleBins(int(angle_count), f.get_double("angle0_rad"));
     m.max_range_m = f.get_double("max_range_m");
     m.encoding = [&] {
       try {
         return range_encoding_from_string(f.get_string("range_dtype"));
-      } catch (const Error& e) {
-        fail(f.name(), ": ", e.what());
+      } catch (const core::Error& e) {
+        core::fail(f.name(), ": ", e.what());
       }
     }();
     m.range_scale_m = f.get_double("range_scale_m");
@@ -188,31 +193,35 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
     m.module = int(f.get_int("module"));
     try {
       m.validate();
-    } catch (const Error& e) {
-      fail(f.name(), ": ", e.what());
+    } catch (const core::Error& e) {
+      core::fail(f.name(), ": ", e.what());
     }
 
     const auto mask_shape = f.dataset_shape("/cast_mask", H5T_INTEGER, 1, 2);
     if (mask_shape[0] != hsize_t(m.geometry.rows()) || mask_shape[1] != hsize_t(m.geometry.cols()))
-      fail(f.name(), ": /cast_mask is ", mask_shape[0], " x ", mask_shape[1], ", expected ",
-           m.geometry.rows(), " x ", m.geometry.cols());
+      core::fail(f.name(), ": /cast_mask is ", mask_shape[0], " x ", mask_shape[1], ", expected ",
+                 m.geometry.rows(), " x ", m.geometry.cols());
     const auto shape = f.dataset_shape("/ranges", H5T_INTEGER, m.bytes_per_range(), 3);
     if (shape[0] != hsize_t(m.geometry.rows()) || shape[1] != hsize_t(m.geometry.cols()) ||
         shape[2] != hsize_t(m.angles.count()))
-      fail(f.name(), ": /ranges is ", shape[0], " x ", shape[1], " x ", shape[2], ", expected ",
-           m.geometry.rows(), " x ", m.geometry.cols(), " x ", m.angles.count());
+      core::fail(f.name(), ": /ranges is ", shape[0], " x ", shape[1], " x ", shape[2],
+                 ", expected ", m.geometry.rows(), " x ", m.geometry.cols(), " x ",
+                 m.angles.count());
 
     h5::Handle ds(H5Dopen2(f.id(), "/ranges", H5P_DEFAULT), H5Dclose);
     h5::Handle type(H5Dget_type(ds.get()), H5Tclose);
     const hid_t native = m.encoding == RangeEncoding::U16 ? H5T_NATIVE_UINT16 : H5T_NATIVE_UINT8;
     if (H5Tequal(type.get(), native) <= 0)
-      fail(f.name(), ": /ranges is not stored as native ", to_string(m.encoding),
-           " (byte order or sign differ): it cannot be mapped");
+      core::fail(f.name(), ": /ranges is not stored as native ", to_string(m.encoding),
+                 " (byte order or sign differ): it cannot be mapped");
     h5::Handle dcpl(H5Dget_create_plist(ds.get()), H5Pclose);
     if (H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS || H5Pget_nfilters(dcpl.get()) != 0)
-      fail(f.name(), ": /ranges is chunked or filtered: it cannot be mapped (rebuild with raycast-gen)");
+      core::fail(
+          f.name(),
+          ": /ranges is chunked or filtered: it cannot be mapped (rebuild with raycast-gen)");
     offset = H5Dget_offset(ds.get());
-    if (offset == HADDR_UNDEF) fail(f.name(), ": /ranges has no storage allocated (incomplete file)");
+    if (offset == HADDR_UNDEF)
+      core::fail(f.name(), ": /ranges has no storage allocated (incomplete file)");
 
     t.cast_mask_.resize(m.geometry.cell_count());
     f.read_dataset("/cast_mask", H5T_NATIVE_UINT8, t.cast_mask_.data());
@@ -221,30 +230,32 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
   const RayTableMeta& m = t.meta_;
 
   if (expect.grid_sha256 && *expect.grid_sha256 != m.grid_sha256)
-    throw StaleArtifactError(str_cat(path.string(), ": was cast from grid ", short_hash(m.grid_sha256),
-                                     "…, but the grid is now ", short_hash(*expect.grid_sha256),
-                                     "…: rebuild it with raycast-gen"));
+    throw core::StaleArtifactError(
+        core::str_cat(path.string(), ": was cast from grid ", short_hash(m.grid_sha256),
+                      "…, but the grid is now ", short_hash(*expect.grid_sha256),
+                      "…: rebuild it with raycast-gen"));
   if (expect.geometry && !(*expect.geometry == m.geometry))
-    throw StaleArtifactError(str_cat(path.string(), ": its grid geometry (", m.geometry.rows(), " x ",
-                                     m.geometry.cols(), " at ", m.geometry.resolution_m(),
-                                     " m) differs from the expected one: rebuild it with raycast-gen"));
+    throw core::StaleArtifactError(
+        core::str_cat(path.string(), ": its grid geometry (", m.geometry.rows(), " x ",
+                      m.geometry.cols(), " at ", m.geometry.resolution_m(),
+                      " m) differs from the expected one: rebuild it with raycast-gen"));
   if (expect.angle_count && *expect.angle_count != m.angles.count())
-    throw StaleArtifactError(str_cat(path.string(), ": has ", m.angles.count(), " angles, expected ",
-                                     *expect.angle_count, ": rebuild it with raycast-gen --angles ",
-                                     *expect.angle_count));
+    throw core::StaleArtifactError(core::str_cat(
+        path.string(), ": has ", m.angles.count(), " angles, expected ", *expect.angle_count,
+        ": rebuild it with raycast-gen --angles ", *expect.angle_count));
 
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail(path.string(), ": cannot open: ", std::strerror(errno));
+  if (fd < 0) core::fail(path.string(), ": cannot open: ", std::strerror(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     ::close(fd);
-    fail(path.string(), ": cannot stat");
+    core::fail(path.string(), ": cannot stat");
   }
   const std::size_t bytes = m.table_bytes();
   if (std::uint64_t(offset) + bytes > std::uint64_t(st.st_size)) {
     ::close(fd);
-    fail(path.string(), ": truncated: /ranges needs ", bytes, " bytes at offset ", offset,
-         " but the file has ", st.st_size);
+    core::fail(path.string(), ": truncated: /ranges needs ", bytes, " bytes at offset ", offset,
+               " but the file has ", st.st_size);
   }
   const std::size_t page = std::size_t(::sysconf(_SC_PAGESIZE));
   const std::size_t map_off = std::size_t(offset) / page * page;
@@ -254,7 +265,7 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
   ::close(fd);
   if (t.map_ == MAP_FAILED) {
     t.map_ = nullptr;
-    fail(path.string(), ": mmap failed: ", std::strerror(errno));
+    core::fail(path.string(), ": mmap failed: ", std::strerror(errno));
   }
   const auto* base = static_cast<const std::uint8_t*>(t.map_) + skew;
   if (m.encoding == RangeEncoding::U16)
@@ -266,4 +277,4 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
   return t;
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -8,13 +8,13 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/testing/testing.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 namespace {
 
 RayTableMeta sample_meta(RangeEncoding enc = RangeEncoding::U16) {
   RayTableMeta m;
-  m.geometry = GridGeometry(5, 7, 0.05, {0.5, 0.25});
-  m.angles = AngleBins(36);
+  m.geometry = core::GridGeometry(5, 7, 0.05, {0.5, 0.25});
+  m.angles = core::AngleBins(36);
   m.max_range_m = 10.0;
   m.encoding = enc;
   m.range_scale_m = enc == RangeEncoding::U16 ? 0.001 : 0.05;
@@ -42,8 +42,8 @@ void write_table(const std::filesystem::path& p, const RayTableMeta& m, std::uin
       for (int c = 0; c < C; ++c)
         for (int k = 0; k < A; ++k) {
           const std::size_t cell = std::size_t(r0 + r) * std::size_t(C) + std::size_t(c);
-          slab[(std::size_t(r) * std::size_t(C) + std::size_t(c)) * std::size_t(A) + std::size_t(k)] =
-              T(pattern(cell, k, mod));
+          slab[(std::size_t(r) * std::size_t(C) + std::size_t(c)) * std::size_t(A) +
+               std::size_t(k)] = T(pattern(cell, k, mod));
         }
     w.write_rows(r0, n, slab.data());
   }
@@ -89,7 +89,7 @@ TEST(RayTable, DatasetIsPageAligned) {
   testing::TempDir dir;
   const auto p = dir / "rays.h5";
   RayTableMeta m = sample_meta();
-  m.angles = AngleBins(360);  // 5 x 7 x 360 x 2 bytes
+  m.angles = core::AngleBins(360);  // 5 x 7 x 360 x 2 bytes
   write_table<std::uint16_t>(p, m, 1000, 5);
   const RayTable t = RayTable::open(p);
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(t.view().u16_cell(0)) % kRaysAlignment, 0u);
@@ -99,12 +99,13 @@ TEST(RayTable, RefusesStaleOrForeignTables) {
   testing::TempDir dir;
   const auto p = dir / "rays.h5";
   write_table<std::uint16_t>(p, sample_meta(), 1000, 5);
-  EXPECT_THROW(RayTable::open(p, {std::string(64, 'd'), {}, {}}), StaleArtifactError);
-  EXPECT_THROW(RayTable::open(p, {{}, GridGeometry(5, 7, 0.1, {0.5, 0.25}), {}}), StaleArtifactError);
-  EXPECT_THROW(RayTable::open(p, {{}, {}, 360}), StaleArtifactError);
+  EXPECT_THROW(RayTable::open(p, {std::string(64, 'd'), {}, {}}), core::StaleArtifactError);
+  EXPECT_THROW(RayTable::open(p, {{}, core::GridGeometry(5, 7, 0.1, {0.5, 0.25}), {}}),
+               core::StaleArtifactError);
+  EXPECT_THROW(RayTable::open(p, {{}, {}, 360}), core::StaleArtifactError);
   try {
     RayTable::open(p, {std::string(64, 'd'), {}, {}});
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("rebuild it with raycast-gen"), std::string::npos);
   }
   EXPECT_NO_THROW(RayTable::open(p, {std::string(64, 'c'), sample_meta().geometry, 36}));
@@ -115,7 +116,7 @@ TEST(RayTable, TruncatedTableIsRefused) {
   const auto p = dir / "rays.h5";
   write_table<std::uint16_t>(p, sample_meta(), 1000, 5);
   std::filesystem::resize_file(p, std::filesystem::file_size(p) - 100);
-  EXPECT_THROW(RayTable::open(p), Error);
+  EXPECT_THROW(RayTable::open(p), core::Error);
 }
 
 TEST(RayTable, WriterValidatesAndCleansUp) {
@@ -123,22 +124,23 @@ TEST(RayTable, WriterValidatesAndCleansUp) {
   const auto p = dir / "rays.h5";
   RayTableMeta m = sample_meta();
   m.max_range_m = std::nan("");
-  EXPECT_THROW(RayTableWriter(p, m, std::vector<std::uint8_t>(35, 1)), Error);
+  EXPECT_THROW(RayTableWriter(p, m, std::vector<std::uint8_t>(35, 1)), core::Error);
   m = sample_meta();
   m.max_range_m = 70.0;  // more than 65.535 m at 1 mm
-  EXPECT_THROW(RayTableWriter(p, m, std::vector<std::uint8_t>(35, 1)), Error);
+  EXPECT_THROW(RayTableWriter(p, m, std::vector<std::uint8_t>(35, 1)), core::Error);
   m = sample_meta();
-  EXPECT_THROW(RayTableWriter(p, m, std::vector<std::uint8_t>(34, 1)), Error);
+  EXPECT_THROW(RayTableWriter(p, m, std::vector<std::uint8_t>(34, 1)), core::Error);
   {
     RayTableWriter w(p, m, std::vector<std::uint8_t>(35, 1));
     std::vector<std::uint16_t> row(7 * 36);
-    EXPECT_THROW(w.write_rows(1, 1, row.data()), Error);  // out of order
+    EXPECT_THROW(w.write_rows(1, 1, row.data()), core::Error);  // out of order
     w.write_rows(0, 1, row.data());
-    EXPECT_THROW(w.commit(), Error);  // incomplete
-  }  // abandoned: the temporary goes away, nothing is left
+    EXPECT_THROW(w.commit(), core::Error);  // incomplete
+  }                                         // abandoned: the temporary goes away, nothing is left
   EXPECT_EQ(testing::count_files(dir.path()), 0);
-  EXPECT_THROW(RayTableWriter(dir / "no/dir/rays.h5", m, std::vector<std::uint8_t>(35, 1)), Error);
+  EXPECT_THROW(RayTableWriter(dir / "no/dir/rays.h5", m, std::vector<std::uint8_t>(35, 1)),
+               core::Error);
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -8,14 +8,14 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
 // A 3 x 4 grid at 0.5 m from (-1, 2), 8 bins; value = 100 * cell + k; cell 5 not cast.
 struct Small {
-  GridGeometry g{3, 4, 0.5, {-1.0, 2.0}};
+  core::GridGeometry g{3, 4, 0.5, {-1.0, 2.0}};
   std::vector<std::uint16_t> ranges;
   std::vector<std::uint8_t> mask;
   Small() : mask(12, 1) {
@@ -23,7 +23,9 @@ struct Small {
       for (int k = 0; k < 8; ++k) ranges.push_back(std::uint16_t(100 * c + std::size_t(k)));
     mask[5] = 0;
   }
-  RayTableView view() const { return {g, AngleBins(8), 0.001, 1.0, ranges.data(), mask.data()}; }
+  RayTableView view() const {
+    return {g, core::AngleBins(8), 0.001, 1.0, ranges.data(), mask.data()};
+  }
 };
 
 TEST(RayTableView, CellRunsAreContiguous) {
@@ -34,7 +36,7 @@ TEST(RayTableView, CellRunsAreContiguous) {
   EXPECT_EQ(v.cell_run<std::uint16_t>(3), s.ranges.data() + 3 * 8);
   EXPECT_EQ(v.raw(7, 6), 706u);
   EXPECT_DOUBLE_EQ(v.range_m(7, 6), 0.706);
-  EXPECT_DOUBLE_EQ(v.range_m(CellIndex{1, 3}, 2), 0.702);
+  EXPECT_DOUBLE_EQ(v.range_m(core::CellIndex{1, 3}, 2), 0.702);
   EXPECT_FALSE(v.was_cast(5));
   EXPECT_TRUE(v.was_cast(6));
 }
@@ -42,22 +44,23 @@ TEST(RayTableView, CellRunsAreContiguous) {
 TEST(RayTableView, CellOfAgreesWithTheGeometryOnEdgesAndRefusesOutside) {
   const Small s;
   const RayTableView v = s.view();
-  for (const Vec2 p :
-       {Vec2{-1.0, 2.0}, Vec2{-0.5, 2.5}, Vec2{0.49, 3.0}, Vec2{0.999, 3.499}, Vec2{0.0, 2.0}}) {
+  for (const core::Vec2 p : {core::Vec2{-1.0, 2.0}, core::Vec2{-0.5, 2.5}, core::Vec2{0.49, 3.0},
+                             core::Vec2{0.999, 3.499}, core::Vec2{0.0, 2.0}}) {
     const auto c = s.g.cell_containing(p);
     ASSERT_TRUE(c) << p.x << "," << p.y;
     EXPECT_EQ(v.cell_of(p), std::ptrdiff_t(s.g.linear(*c))) << p.x << "," << p.y;
   }
-  for (const Vec2 p : {Vec2{-1.001, 2.1}, Vec2{1.0, 2.1}, Vec2{0, 3.5}, Vec2{0, 1.99}})
+  for (const core::Vec2 p :
+       {core::Vec2{-1.001, 2.1}, core::Vec2{1.0, 2.1}, core::Vec2{0, 3.5}, core::Vec2{0, 1.99}})
     EXPECT_EQ(v.cell_of(p), -1) << p.x << "," << p.y;
 }
 
 TEST(RayTableView, BinsRoundToTheNearestAndWrap) {
   const Small s;
   const RayTableView v = s.view();  // step 45 degrees
-  const AngleBins bins(8);
+  const core::AngleBins bins(8);
   for (double th = -7.0; th < 7.0; th += 0.01) {
-    // Away from exact ties, the same bin as AngleBins::nearest.
+    // Away from exact ties, the same bin as core::AngleBins::nearest.
     const double t = th / (kPi / 4);
     if (std::abs(t - std::floor(t) - 0.5) < 1e-9) continue;
     ASSERT_EQ(v.nearest_bin(th), bins.nearest(th)) << th;
@@ -74,7 +77,7 @@ TEST(RayTableView, BinsRoundToTheNearestAndWrap) {
 TEST(RayTableView, AnswersTheRangeSourceQuestion) {
   const Small s;
   const RayTableView v = s.view();
-  const RangeSource& src = v;
+  const core::RangeSource& src = v;
   // Cell 6 is (row 1, col 2), centre (0.25, 2.75); bin 2 is 90 degrees.
   EXPECT_DOUBLE_EQ(src.range_m({0.3, 2.6}, kPi / 2), 0.602);
   // Capped at the max range (1 m): cell 11's values are 1.1 m and more.
@@ -86,15 +89,19 @@ TEST(RayTableView, AnswersTheRangeSourceQuestion) {
 
 TEST(RayTableView, RefusesBadInput) {
   const Small s;
-  const GridGeometry g = s.g;
-  EXPECT_THROW(RayTableView(g, AngleBins(8), 0.0, 1.0, s.ranges.data(), s.mask.data()), Error);
-  EXPECT_THROW(RayTableView(g, AngleBins(8), 0.001, -1.0, s.ranges.data(), s.mask.data()), Error);
-  EXPECT_THROW(RayTableView(g, AngleBins(8), 0.001, std::nan(""), s.ranges.data(), s.mask.data()),
-               Error);
-  EXPECT_THROW(RayTableView(g, AngleBins(8), 0.001, 1.0, s.ranges.data(), nullptr), Error);
+  const core::GridGeometry g = s.g;
+  EXPECT_THROW(RayTableView(g, core::AngleBins(8), 0.0, 1.0, s.ranges.data(), s.mask.data()),
+               core::Error);
+  EXPECT_THROW(RayTableView(g, core::AngleBins(8), 0.001, -1.0, s.ranges.data(), s.mask.data()),
+               core::Error);
+  EXPECT_THROW(
+      RayTableView(g, core::AngleBins(8), 0.001, std::nan(""), s.ranges.data(), s.mask.data()),
+      core::Error);
+  EXPECT_THROW(RayTableView(g, core::AngleBins(8), 0.001, 1.0, s.ranges.data(), nullptr),
+               core::Error);
   const std::uint16_t* none = nullptr;
-  EXPECT_THROW(RayTableView(g, AngleBins(8), 0.001, 1.0, none, s.mask.data()), Error);
+  EXPECT_THROW(RayTableView(g, core::AngleBins(8), 0.001, 1.0, none, s.mask.data()), core::Error);
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -14,11 +14,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void check_max_range(double max_range_m) {
   if (!std::isfinite(max_range_m) || max_range_m <= 0.0)
-    fail("max range ", max_range_m, " m is invalid: expected a finite length > 0");
+    core::fail("max range ", max_range_m, " m is invalid: expected a finite length > 0");
 }
 }  // namespace
 
-double ray_box(Vec2 p, Vec2 d, Vec2 lo, Vec2 hi) {
+double ray_box(core::Vec2 p, core::Vec2 d, core::Vec2 lo, core::Vec2 hi) {
   double t0 = 0.0, t1 = kInf;
   const double ps[2] = {p.x, p.y}, ds[2] = {d.x, d.y}, los[2] = {lo.x, lo.y}, his[2] = {hi.x, hi.y};
   for (int i = 0; i < 2; ++i) {
@@ -36,8 +36,8 @@ double ray_box(Vec2 p, Vec2 d, Vec2 lo, Vec2 hi) {
   return t0 <= t1 + 1e-12 * (1.0 + std::abs(t1)) ? t0 : kInf;
 }
 
-double ray_segment(Vec2 p, Vec2 d, const Segment& s) {
-  const Vec2 e = s.b - s.a, w = s.a - p;
+double ray_segment(core::Vec2 p, core::Vec2 d, const Segment& s) {
+  const core::Vec2 e = s.b - s.a, w = s.a - p;
   const double denom = cross(d, e);
   if (denom != 0.0) {
     const double t = cross(w, e) / denom, u = cross(w, d) / denom;
@@ -51,7 +51,7 @@ double ray_segment(Vec2 p, Vec2 d, const Segment& s) {
 }
 
 // ---------------------------------------------------------------------------------------------
-ReferenceGridCaster::ReferenceGridCaster(const OccupancyGrid& grid, Border border,
+ReferenceGridCaster::ReferenceGridCaster(const artifacts::OccupancyGrid& grid, Border border,
                                          double max_range_m)
     : grid_(grid), border_(border), max_range_m_(max_range_m) {
   check_max_range(max_range_m);
@@ -62,22 +62,22 @@ bool ReferenceGridCaster::blocked(int row, int col) const {
   return blocks(grid_.at({row, col}));
 }
 
-double ReferenceGridCaster::range_m(Vec2 origin, double theta_rad) const {
-  const GridGeometry& g = grid_.geometry();
+double ReferenceGridCaster::range_m(core::Vec2 origin, double theta_rad) const {
+  const core::GridGeometry& g = grid_.geometry();
   const double res = g.resolution_m();
-  const Vec2 d{std::cos(theta_rad), std::sin(theta_rad)};
+  const core::Vec2 d{std::cos(theta_rad), std::sin(theta_rad)};
   const double step = res / 2;
   double best = kInf;
   for (long i = 0;; ++i) {
     const double ts = double(i) * step;
     if (ts > std::min(best, max_range_m_) + 3 * res) break;
-    const CellIndex c = g.cell_of(origin + ts * d);
+    const core::CellIndex c = g.cell_of(origin + ts * d);
     for (int dr = -2; dr <= 2; ++dr)
       for (int dc = -2; dc <= 2; ++dc) {
-        const CellIndex b{c.row + dr, c.col + dc};
+        const core::CellIndex b{c.row + dr, c.col + dc};
         if (!blocked(b.row, b.col)) continue;
-        const Vec2 lo = g.cell_lower_left(b);
-        best = std::min(best, ray_box(origin, d, lo, lo + Vec2{res, res}));
+        const core::Vec2 lo = g.cell_lower_left(b);
+        best = std::min(best, ray_box(origin, d, lo, lo + core::Vec2{res, res}));
       }
   }
   return std::min(best, max_range_m_);
@@ -85,16 +85,16 @@ double ReferenceGridCaster::range_m(Vec2 origin, double theta_rad) const {
 
 // ---------------------------------------------------------------------------------------------
 SegmentCaster::SegmentCaster(std::vector<Segment> segments, double max_range_m,
-                             std::function<bool(Vec2)> is_free)
+                             std::function<bool(core::Vec2)> is_free)
     : segments_(std::move(segments)), max_range_m_(max_range_m), is_free_(std::move(is_free)) {
   check_max_range(max_range_m);
 }
 
-double SegmentCaster::range_m(Vec2 origin, double theta_rad) const {
+double SegmentCaster::range_m(core::Vec2 origin, double theta_rad) const {
   return cast(origin, {std::cos(theta_rad), std::sin(theta_rad)});
 }
 
-double SegmentCaster::cast(Vec2 origin, Vec2 dir) const {
+double SegmentCaster::cast(core::Vec2 origin, core::Vec2 dir) const {
   if (is_free_ && !is_free_(origin)) return 0.0;
   double best = kInf;
   for (const Segment& s : segments_) best = std::min(best, ray_segment(origin, dir, s));
@@ -102,7 +102,8 @@ double SegmentCaster::cast(Vec2 origin, Vec2 dir) const {
 }
 
 // ---------------------------------------------------------------------------------------------
-GridDdaCaster::GridDdaCaster(const OccupancyGrid& grid, Border border, double max_range_m)
+GridDdaCaster::GridDdaCaster(const artifacts::OccupancyGrid& grid, Border border,
+                             double max_range_m)
     : block_(grid.cells().size()),
       rows_(grid.geometry().rows()),
       cols_(grid.geometry().cols()),
@@ -111,20 +112,21 @@ GridDdaCaster::GridDdaCaster(const OccupancyGrid& grid, Border border, double ma
       outside_blocks_(border == Border::Wall),
       max_range_m_(max_range_m) {
   check_max_range(max_range_m);
-  for (std::size_t i = 0; i < block_.size(); ++i) block_[i] = blocks(Cell(grid.cells()[i])) ? 1 : 0;
+  for (std::size_t i = 0; i < block_.size(); ++i)
+    block_[i] = blocks(artifacts::Cell(grid.cells()[i])) ? 1 : 0;
 }
 
-double GridDdaCaster::range_m(Vec2 origin, double theta_rad) const {
+double GridDdaCaster::range_m(core::Vec2 origin, double theta_rad) const {
   return cast(origin, {std::cos(theta_rad), std::sin(theta_rad)});
 }
 
-double GridDdaCaster::cast(Vec2 origin, Vec2 dir) const {
+double GridDdaCaster::cast(core::Vec2 origin, core::Vec2 dir) const {
   // Work in cell units: x, y are the origin's coordinates in cells, t is in cells along dir.
   const double x = (origin.x - origin_.x) / res_, y = (origin.y - origin_.y) / res_;
   const double fx = std::floor(x), fy = std::floor(y);
   // Far outside the int range: nothing a grid of <= kMaxSide cells can answer.
   if (!(std::abs(fx) < 4e6 && std::abs(fy) < 4e6))
-    fail("ray origin (", origin.x, ", ", origin.y, ") is far outside the grid");
+    core::fail("ray origin (", origin.x, ", ", origin.y, ") is far outside the grid");
   int c = int(fx), r = int(fy);
   // The origin touches the closed squares of its own cell and, on a cell boundary, of the cells
   // behind that boundary.

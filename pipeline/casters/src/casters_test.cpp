@@ -16,9 +16,10 @@ constexpr double kPi = std::numbers::pi;
 
 // The most literal oracle of all: the ray against the closed square of EVERY blocking cell
 // (and a ring of border cells around the grid). Only for tiny grids.
-double brute_force(const OccupancyGrid& g, Border border, double max_range, Vec2 p, double th) {
-  const GridGeometry& geo = g.geometry();
-  const Vec2 d{std::cos(th), std::sin(th)};
+double brute_force(const artifacts::OccupancyGrid& g, Border border, double max_range, core::Vec2 p,
+                   double th) {
+  const core::GridGeometry& geo = g.geometry();
+  const core::Vec2 d{std::cos(th), std::sin(th)};
   double best = max_range;
   const double res = geo.resolution_m();
   for (int r = -1; r <= geo.rows(); ++r)
@@ -26,8 +27,8 @@ double brute_force(const OccupancyGrid& g, Border border, double max_range, Vec2
       const bool outside = !geo.contains({r, c});
       const bool b = outside ? border == Border::Wall : blocks(g.at({r, c}));
       if (!b) continue;
-      const Vec2 lo = geo.cell_lower_left({r, c});
-      best = std::min(best, ray_box(p, d, lo, lo + Vec2{res, res}));
+      const core::Vec2 lo = geo.cell_lower_left({r, c});
+      best = std::min(best, ray_box(p, d, lo, lo + core::Vec2{res, res}));
     }
   return best;
 }
@@ -47,16 +48,16 @@ TEST(RayPrimitives, BoxAndSegmentAreClosed) {
 // The analytic room of the issue: 2 m x 3 m inside, the border as its wall, 5 cm cells.
 class RoomTest : public ::testing::Test {
  protected:
-  OccupancyGrid grid{GridGeometry(60, 40, 0.05), Cell::Free};
+  artifacts::OccupancyGrid grid{core::GridGeometry(60, 40, 0.05), artifacts::Cell::Free};
 };
 
 TEST_F(RoomTest, AxisRaysMatchTheWallsExactly) {
   const ReferenceGridCaster ref(grid, Border::Wall, 12.0);
   const GridDdaCaster dda(grid, Border::Wall, 12.0);
-  const GridGeometry& g = grid.geometry();
+  const core::GridGeometry& g = grid.geometry();
   for (int r = 0; r < g.rows(); ++r)
     for (int c = 0; c < g.cols(); ++c) {
-      const Vec2 p = g.cell_center({r, c});
+      const core::Vec2 p = g.cell_center({r, c});
       const double expect[4] = {2.0 - p.x, 3.0 - p.y, p.x, p.y};
       for (int q = 0; q < 4; ++q) {
         const double th = q * kPi / 2;
@@ -69,7 +70,7 @@ TEST_F(RoomTest, AxisRaysMatchTheWallsExactly) {
 TEST_F(RoomTest, MaxRangeCapsAndBorderCanBeOpen) {
   const GridDdaCaster capped(grid, Border::Wall, 1.0);
   const ReferenceGridCaster ref_capped(grid, Border::Wall, 1.0);
-  const Vec2 p = grid.geometry().cell_center({30, 20});  // (1.025, 1.525)
+  const core::Vec2 p = grid.geometry().cell_center({30, 20});  // (1.025, 1.525)
   EXPECT_DOUBLE_EQ(capped.range_m(p, kPi / 2), 1.0);
   EXPECT_DOUBLE_EQ(ref_capped.range_m(p, kPi / 2), 1.0);
   EXPECT_NEAR(capped.range_m(p, 0), 2.0 - 1.025, 1e-12);
@@ -82,11 +83,11 @@ TEST_F(RoomTest, MaxRangeCapsAndBorderCanBeOpen) {
 }
 
 TEST(Casters, OriginInsideAnObstacleReadsZero) {
-  OccupancyGrid g = testmaps::room(10, 10, 0.1);
-  g.set({5, 5}, Cell::Unknown);
+  artifacts::OccupancyGrid g = testmaps::room(10, 10, 0.1);
+  g.set({5, 5}, artifacts::Cell::Unknown);
   const ReferenceGridCaster ref(g, Border::Wall, 5.0);
   const GridDdaCaster dda(g, Border::Wall, 5.0);
-  for (CellIndex c : {CellIndex{0, 0}, CellIndex{5, 5}, CellIndex{9, 3}}) {
+  for (core::CellIndex c : {core::CellIndex{0, 0}, core::CellIndex{5, 5}, core::CellIndex{9, 3}}) {
     EXPECT_EQ(ref.range_m(g.geometry().cell_center(c), 0.7), 0.0);
     EXPECT_EQ(dda.range_m(g.geometry().cell_center(c), 0.7), 0.0);
   }
@@ -98,20 +99,20 @@ TEST(Casters, OriginInsideAnObstacleReadsZero) {
 TEST(Casters, NoLeakBetweenCellsTouchingAtACorner) {
   const double res = 0.05;
   for (int quadrant = 0; quadrant < 4; ++quadrant) {
-    OccupancyGrid g(GridGeometry(20, 20, res), Cell::Free);
+    artifacts::OccupancyGrid g(core::GridGeometry(20, 20, res), artifacts::Cell::Free);
     const int sx = (quadrant == 0 || quadrant == 3) ? 1 : -1;
     const int sy = quadrant < 2 ? 1 : -1;
     // The ray from the centre of (10, 10) at 45 + 90 q degrees passes the corner shared by
     // (10, 10), (10, 10 + sx), (10 + sy, 10), (10 + sy, 10 + sx); block the two side cells.
-    g.set({10, 10 + sx}, Cell::Occupied);
-    g.set({10 + sy, 10}, Cell::Occupied);
+    g.set({10, 10 + sx}, artifacts::Cell::Occupied);
+    g.set({10 + sy, 10}, artifacts::Cell::Occupied);
     const double th = kPi / 4 + quadrant * kPi / 2;
-    const Vec2 p = g.geometry().cell_center({10, 10});
+    const core::Vec2 p = g.geometry().cell_center({10, 10});
     const double expect = std::sqrt(2.0) * res / 2;
     EXPECT_NEAR(ReferenceGridCaster(g, Border::Wall, 12).range_m(p, th), expect, 1e-12);
     EXPECT_NEAR(GridDdaCaster(g, Border::Wall, 12).range_m(p, th), expect, 1e-12);
     // The same from further back, through a chain of corners.
-    const Vec2 q = g.geometry().cell_center({10 - 3 * sy, 10 - 3 * sx});
+    const core::Vec2 q = g.geometry().cell_center({10 - 3 * sy, 10 - 3 * sx});
     EXPECT_NEAR(GridDdaCaster(g, Border::Wall, 12).range_m(q, th),
                 3 * std::sqrt(2.0) * res + expect, 1e-12);
     EXPECT_NEAR(ReferenceGridCaster(g, Border::Wall, 12).range_m(q, th),
@@ -121,15 +122,15 @@ TEST(Casters, NoLeakBetweenCellsTouchingAtACorner) {
 
 // A diagonal "staircase" wall (cells touching only at corners) must be opaque at every angle.
 TEST(Casters, StaircaseWallIsOpaque) {
-  OccupancyGrid g(GridGeometry(40, 40, 0.05), Cell::Free);
-  for (int i = 0; i < 40; ++i) g.set({i, 39 - i}, Cell::Occupied);  // anti-diagonal
+  artifacts::OccupancyGrid g(core::GridGeometry(40, 40, 0.05), artifacts::Cell::Free);
+  for (int i = 0; i < 40; ++i) g.set({i, 39 - i}, artifacts::Cell::Occupied);  // anti-diagonal
   const GridDdaCaster dda(g, Border::MaxRange, 12);
   const ReferenceGridCaster ref(g, Border::MaxRange, 12);
-  const Vec2 p = g.geometry().cell_center({5, 5});
+  const core::Vec2 p = g.geometry().cell_center({5, 5});
   for (int k = 0; k < 360; ++k) {
     const double th = k * kPi / 180;
     const double r = dda.range_m(p, th);
-    const Vec2 end = p + r * Vec2{std::cos(th), std::sin(th)};
+    const core::Vec2 end = p + r * core::Vec2{std::cos(th), std::sin(th)};
     // Hits at the staircase or still inside the lower-left triangle (range capped by the grid
     // only in directions away from it).
     if (std::cos(th) > 0.01 && std::sin(th) > 0.01) {
@@ -144,17 +145,18 @@ TEST(Casters, AgreeWithBruteForceOnRandomMaps) {
   std::mt19937_64 rng(7);
   int compared = 0, graze = 0;
   for (int m = 0; m < 8; ++m) {
-    OccupancyGrid g(GridGeometry(18, 23, 0.1, {-1.0, 2.0}), Cell::Free);
+    artifacts::OccupancyGrid g(core::GridGeometry(18, 23, 0.1, {-1.0, 2.0}), artifacts::Cell::Free);
     std::bernoulli_distribution occ(0.08 + 0.02 * m), unk(0.02);
     for (int r = 0; r < 18; ++r)
       for (int c = 0; c < 23; ++c)
-        g.set({r, c}, occ(rng) ? Cell::Occupied : (unk(rng) ? Cell::Unknown : Cell::Free));
+        g.set({r, c}, occ(rng) ? artifacts::Cell::Occupied
+                               : (unk(rng) ? artifacts::Cell::Unknown : artifacts::Cell::Free));
     const Border border = m % 2 ? Border::Wall : Border::MaxRange;
     const ReferenceGridCaster ref(g, border, 3.0);
     const GridDdaCaster dda(g, border, 3.0);
     for (int r = 0; r < 18; ++r)
       for (int c = 0; c < 23; ++c) {
-        const Vec2 p = g.geometry().cell_center({r, c});
+        const core::Vec2 p = g.geometry().cell_center({r, c});
         for (int k = 0; k < 48; ++k) {  // 7.5 degrees: 45, 90, ... included
           const double th = k * 2 * kPi / 48;
           const double bf = brute_force(g, border, 3.0, p, th);
@@ -162,7 +164,7 @@ TEST(Casters, AgreeWithBruteForceOnRandomMaps) {
           ++compared;
           if (std::abs(a - bf) > 1e-9 || std::abs(b - bf) > 1e-9) {
             // Allowed only for rays that graze a corner (the range jumps under a 1e-9 m shift).
-            const Vec2 side{-std::sin(th) * 1e-9, std::cos(th) * 1e-9};
+            const core::Vec2 side{-std::sin(th) * 1e-9, std::cos(th) * 1e-9};
             const double s1 = brute_force(g, border, 3.0, p + side, th);
             const double s2 = brute_force(g, border, 3.0, p - side, th);
             ASSERT_TRUE(std::abs(s1 - bf) > 1e-6 || std::abs(s2 - bf) > 1e-6)
@@ -177,10 +179,11 @@ TEST(Casters, AgreeWithBruteForceOnRandomMaps) {
 }
 
 TEST(Casters, SegmentCasterOnAPolygonRoomWithAHole) {
-  PolygonWithHoles room;
+  artifacts::PolygonWithHoles room;
   room.outer = {{0, 0}, {4, 0}, {4, 3}, {0, 3}};
   room.holes = {{{1, 1}, {1, 2}, {2, 2}, {2, 1}}};  // clockwise
-  const SegmentCaster s(polygon_segments({room}), 12.0, [room](Vec2 p) { return inside(room, p); });
+  const SegmentCaster s(polygon_segments({room}), 12.0,
+                        [room](core::Vec2 p) { return inside(room, p); });
   EXPECT_NEAR(s.range_m({0.5, 1.5}, 0), 0.5, 1e-12);
   EXPECT_NEAR(s.range_m({3.0, 1.5}, kPi), 1.0, 1e-12);
   EXPECT_NEAR(s.range_m({3.0, 1.5}, 0), 1.0, 1e-12);
@@ -191,10 +194,10 @@ TEST(Casters, SegmentCasterOnAPolygonRoomWithAHole) {
 }
 
 TEST(Casters, RejectBadMaxRange) {
-  const OccupancyGrid g = testmaps::room(5, 5, 0.1);
-  EXPECT_THROW({ GridDdaCaster c(g, Border::Wall, 0.0); }, Error);
-  EXPECT_THROW({ ReferenceGridCaster c(g, Border::Wall, NAN); }, Error);
-  EXPECT_THROW({ SegmentCaster c({}, -1.0); }, Error);
+  const artifacts::OccupancyGrid g = testmaps::room(5, 5, 0.1);
+  EXPECT_THROW({ GridDdaCaster c(g, Border::Wall, 0.0); }, core::Error);
+  EXPECT_THROW({ ReferenceGridCaster c(g, Border::Wall, NAN); }, core::Error);
+  EXPECT_THROW({ SegmentCaster c({}, -1.0); }, core::Error);
 }
 
 }  // namespace

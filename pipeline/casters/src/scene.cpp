@@ -11,14 +11,14 @@ const char* to_string(Border b) { return b == Border::Wall ? "wall" : "max-range
 Border border_from_string(const std::string& s) {
   if (s == "wall") return Border::Wall;
   if (s == "max-range") return Border::MaxRange;
-  fail("unknown border '", s, "': expected wall or max-range");
+  core::fail("unknown border '", s, "': expected wall or max-range");
 }
 
 namespace {
 
 // Blocking state of any cell index, outside included.
 struct BlockView {
-  const OccupancyGrid& grid;
+  const artifacts::OccupancyGrid& grid;
   Border border;
   bool operator()(int row, int col) const {
     if (!grid.geometry().contains({row, col})) return border == Border::Wall;
@@ -30,7 +30,7 @@ struct BlockView {
 // horizontal grid line (y = line) and then each vertical one (x = line), in cell units. With
 // merge == false every unit edge is its own run.
 template <class Emit>
-void boundary_runs(const OccupancyGrid& grid, Border border, bool merge, Emit&& emit) {
+void boundary_runs(const artifacts::OccupancyGrid& grid, Border border, bool merge, Emit&& emit) {
   const BlockView blocked{grid, border};
   const int rows = grid.geometry().rows(), cols = grid.geometry().cols();
   auto scan = [&](int lines, int length, auto&& differs, bool horizontal) {
@@ -55,9 +55,9 @@ void boundary_runs(const OccupancyGrid& grid, Border border, bool merge, Emit&& 
       cols, rows, [&](int c, int r) { return blocked(r, c - 1) != blocked(r, c); }, false);
 }
 
-std::vector<Segment> collect(const OccupancyGrid& grid, Border border, bool merge) {
-  const GridGeometry& g = grid.geometry();
-  const Vec2 o = g.origin_m();
+std::vector<Segment> collect(const artifacts::OccupancyGrid& grid, Border border, bool merge) {
+  const core::GridGeometry& g = grid.geometry();
+  const core::Vec2 o = g.origin_m();
   const double res = g.resolution_m();
   std::vector<Segment> out;
   boundary_runs(grid, border, merge, [&](bool horizontal, int line, int from, int to) {
@@ -71,20 +71,20 @@ std::vector<Segment> collect(const OccupancyGrid& grid, Border border, bool merg
 
 }  // namespace
 
-std::vector<Segment> grid_boundary_segments(const OccupancyGrid& grid, Border border) {
+std::vector<Segment> grid_boundary_segments(const artifacts::OccupancyGrid& grid, Border border) {
   return collect(grid, border, true);
 }
 
-std::vector<Segment> grid_boundary_unit_edges(const OccupancyGrid& grid, Border border) {
+std::vector<Segment> grid_boundary_unit_edges(const artifacts::OccupancyGrid& grid, Border border) {
   return collect(grid, border, false);
 }
 
-std::vector<Segment> polygon_segments(const std::vector<PolygonWithHoles>& polygons,
-                                      const GridGeometry* outline) {
+std::vector<Segment> polygon_segments(const std::vector<artifacts::PolygonWithHoles>& polygons,
+                                      const core::GridGeometry* outline) {
   std::vector<Segment> out;
-  auto ring = [&](const Ring& r) {
+  auto ring = [&](const artifacts::Ring& r) {
     for (std::size_t i = 0; i < r.size(); ++i) {
-      const Vec2 a = r[i], b = r[(i + 1) % r.size()];
+      const core::Vec2 a = r[i], b = r[(i + 1) % r.size()];
       if (!(a == b)) out.push_back({a, b});
     }
   };
@@ -93,7 +93,7 @@ std::vector<Segment> polygon_segments(const std::vector<PolygonWithHoles>& polyg
     for (const auto& h : p.holes) ring(h);
   }
   if (outline) {
-    const Vec2 o = outline->origin_m();
+    const core::Vec2 o = outline->origin_m();
     const double w = outline->width_m(), h = outline->height_m();
     ring({o, {o.x + w, o.y}, {o.x + w, o.y + h}, {o.x, o.y + h}});
   }
@@ -104,11 +104,11 @@ namespace {
 
 // Crossing-number test (even-odd rule) with points on an edge reported separately.
 // Returns +1 inside, 0 on the boundary, -1 outside.
-int ring_side(const Ring& r, Vec2 p) {
+int ring_side(const artifacts::Ring& r, core::Vec2 p) {
   bool in = false;
   for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
-    const Vec2 a = r[j], b = r[i];
-    const Vec2 e = b - a;
+    const core::Vec2 a = r[j], b = r[i];
+    const core::Vec2 e = b - a;
     if (cross(e, p - a) == 0.0 && dot(p - a, p - b) <= 0.0) return 0;
     if ((a.y > p.y) != (b.y > p.y)) {
       const double x = a.x + (p.y - a.y) * e.x / e.y;
@@ -120,7 +120,7 @@ int ring_side(const Ring& r, Vec2 p) {
 
 }  // namespace
 
-bool inside(const PolygonWithHoles& polygon, Vec2 p) {
+bool inside(const artifacts::PolygonWithHoles& polygon, core::Vec2 p) {
   if (polygon.outer.size() < 3) return false;
   const int outer = ring_side(polygon.outer, p);
   if (outer < 0) return false;
@@ -134,38 +134,39 @@ bool inside(const PolygonWithHoles& polygon, Vec2 p) {
   return true;
 }
 
-bool inside_any(const std::vector<PolygonWithHoles>& polygons, Vec2 p) {
+bool inside_any(const std::vector<artifacts::PolygonWithHoles>& polygons, core::Vec2 p) {
   for (const auto& poly : polygons)
     if (inside(poly, p)) return true;
   return false;
 }
 
-TableLattice table_lattice(const GridGeometry& source, double resolution_m) {
+TableLattice table_lattice(const core::GridGeometry& source, double resolution_m) {
   const double src = source.resolution_m();
   if (!std::isfinite(resolution_m) || resolution_m <= 0.0)
-    fail("table resolution ", resolution_m, " m is invalid: expected a finite length > 0");
+    core::fail("table resolution ", resolution_m, " m is invalid: expected a finite length > 0");
   const double ratio = resolution_m / src;
   const double m = std::round(ratio);
   if (ratio < 1.0 - 1e-9)
-    fail("table resolution ", resolution_m, " m is finer than the grid's ", src,
-         " m: the table cannot hold detail the grid does not have; use --res ", src,
-         " m or an odd multiple of it");
+    core::fail("table resolution ", resolution_m, " m is finer than the grid's ", src,
+               " m: the table cannot hold detail the grid does not have; use --res ", src,
+               " m or an odd multiple of it");
   if (std::abs(ratio - m) > 1e-6 * m)
-    fail("table resolution ", resolution_m, " m is not an integer multiple of the grid's ", src,
-         " m (ratio ", ratio, "): use an odd multiple such as ", src, ", ", 3 * src, " or ",
-         5 * src, " m");
+    core::fail("table resolution ", resolution_m, " m is not an integer multiple of the grid's ",
+               src, " m (ratio ", ratio, "): use an odd multiple such as ", src, ", ", 3 * src,
+               " or ", 5 * src, " m");
   const long factor = long(m);
   if (factor % 2 == 0)
-    fail("table resolution ", resolution_m, " m is an even multiple (", factor, ") of the grid's ",
-         src,
-         " m: table cell centres would fall on source cell corners; use an odd multiple such as ",
-         (factor - 1) * src, " or ", (factor + 1) * src, " m");
+    core::fail(
+        "table resolution ", resolution_m, " m is an even multiple (", factor, ") of the grid's ",
+        src,
+        " m: table cell centres would fall on source cell corners; use an odd multiple such as ",
+        (factor - 1) * src, " or ", (factor + 1) * src, " m");
   if (factor > source.rows() && factor > source.cols())
-    fail("table resolution ", resolution_m, " m is coarser than the whole grid (", source.rows(),
-         " x ", source.cols(), " cells of ", src, " m)");
+    core::fail("table resolution ", resolution_m, " m is coarser than the whole grid (",
+               source.rows(), " x ", source.cols(), " cells of ", src, " m)");
   const int f = int(factor);
   const int rows = (source.rows() + f - 1) / f, cols = (source.cols() + f - 1) / f;
-  return {GridGeometry(rows, cols, src * f, source.origin_m()), f};
+  return {core::GridGeometry(rows, cols, src * f, source.origin_m()), f};
 }
 
 }  // namespace floorcast::casters

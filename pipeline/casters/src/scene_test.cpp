@@ -29,7 +29,7 @@ std::multiset<std::tuple<int, int, int, int>> unit_cover(const std::vector<Segme
 
 TEST(Scene, MergedRunsCoverExactlyTheUnitBoundaryEdges) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    const OccupancyGrid g = testmaps::floor_plan(90, 70, 0.05, seed);
+    const artifacts::OccupancyGrid g = testmaps::floor_plan(90, 70, 0.05, seed);
     for (Border b : {Border::Wall, Border::MaxRange}) {
       const auto merged = grid_boundary_segments(g, b);
       const auto unit = grid_boundary_unit_edges(g, b);
@@ -43,7 +43,8 @@ TEST(Scene, MergedRunsCoverExactlyTheUnitBoundaryEdges) {
 
 TEST(Scene, RoomBoundary) {
   // 4 x 3 cells all free: with a wall border, its outline; open border, nothing.
-  const OccupancyGrid g(GridGeometry(3, 4, 0.5, {1.0, 2.0}), Cell::Free);
+  const artifacts::OccupancyGrid g(core::GridGeometry(3, 4, 0.5, {1.0, 2.0}),
+                                   artifacts::Cell::Free);
   const auto wall = grid_boundary_segments(g, Border::Wall);
   ASSERT_EQ(wall.size(), 4u);
   EXPECT_EQ(wall[0], (Segment{{1.0, 2.0}, {3.0, 2.0}}));
@@ -53,7 +54,7 @@ TEST(Scene, RoomBoundary) {
 }
 
 TEST(Scene, TableLattice) {
-  const GridGeometry src(1000, 998, 0.01, {2.0, -3.0});
+  const core::GridGeometry src(1000, 998, 0.01, {2.0, -3.0});
   const auto same = table_lattice(src, 0.01);
   EXPECT_EQ(same.factor, 1);
   EXPECT_EQ(same.geometry, src);
@@ -64,19 +65,19 @@ TEST(Scene, TableLattice) {
   EXPECT_DOUBLE_EQ(five.geometry.resolution_m(), 0.05);
   EXPECT_EQ(five.geometry.origin_m(), src.origin_m());
   // The table centre is the centre of the source cell source_cell() names.
-  const CellIndex t{17, 41};
-  const Vec2 a = five.geometry.cell_center(t), b = src.cell_center(five.source_cell(t));
+  const core::CellIndex t{17, 41};
+  const core::Vec2 a = five.geometry.cell_center(t), b = src.cell_center(five.source_cell(t));
   EXPECT_NEAR(a.x, b.x, 1e-12);
   EXPECT_NEAR(a.y, b.y, 1e-12);
   EXPECT_EQ(table_lattice(src, 0.03).factor, 3);
 }
 
 TEST(Scene, TableLatticeRefusesWhatTheGridCannotSupport) {
-  const GridGeometry src(100, 100, 0.01);
+  const core::GridGeometry src(100, 100, 0.01);
   auto msg = [&](double res) {
     try {
       table_lattice(src, res);
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -90,7 +91,7 @@ TEST(Scene, TableLatticeRefusesWhatTheGridCannotSupport) {
 }
 
 TEST(Scene, PointInPolygonWithHoles) {
-  PolygonWithHoles p;
+  artifacts::PolygonWithHoles p;
   p.outer = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
   p.holes = {{{1, 1}, {1, 3}, {3, 3}, {3, 1}}};
   EXPECT_TRUE(inside(p, {0.5, 0.5}));
@@ -99,7 +100,7 @@ TEST(Scene, PointInPolygonWithHoles) {
   EXPECT_TRUE(inside(p, {0, 2}));  // on the outer edge
   EXPECT_TRUE(inside(p, {1, 2}));  // on the hole's edge
   EXPECT_EQ(polygon_segments({p}).size(), 8u);
-  const GridGeometry g(10, 10, 1.0);
+  const core::GridGeometry g(10, 10, 1.0);
   EXPECT_EQ(polygon_segments({p}, &g).size(), 12u);
 }
 
@@ -107,7 +108,7 @@ TEST(Scene, BorderNames) {
   EXPECT_EQ(border_from_string("wall"), Border::Wall);
   EXPECT_EQ(border_from_string("max-range"), Border::MaxRange);
   EXPECT_STREQ(to_string(Border::MaxRange), "max-range");
-  EXPECT_THROW(border_from_string("open"), Error);
+  EXPECT_THROW(border_from_string("open"), core::Error);
 }
 
 }  // namespace

@@ -45,12 +45,12 @@ Octant make_octant(const std::vector<Segment>& segs, int rows, int cols, bool fx
   o.l0 = flag ? -0.5 : o.nc - 0.5;
   o.v.resize(std::size_t(o.nc));
   o.h.resize(std::size_t(o.nc));
-  auto tf = [&](Vec2 p) {
-    Vec2 q{fx ? -p.x : p.x, fy ? -p.y : p.y};
-    return sw ? Vec2{q.y, q.x} : q;
+  auto tf = [&](core::Vec2 p) {
+    core::Vec2 q{fx ? -p.x : p.x, fy ? -p.y : p.y};
+    return sw ? core::Vec2{q.y, q.x} : q;
   };
   for (const Segment& s : segs) {
-    const Vec2 a = tf(s.a), b = tf(s.b);
+    const core::Vec2 a = tf(s.a), b = tf(s.b);
     if (a.x == b.x) {
       const long j = std::lround(o.l0 + 0.5 - a.x);  // the strip holding the line x = a.x
       if (j < 0 || j >= o.nc) continue;              // behind every column: never hit
@@ -149,13 +149,13 @@ void overlay(const std::vector<Piece>& s, const std::vector<Piece>& p, std::vect
 }  // namespace
 
 template <class T>
-void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border border,
-                 const std::vector<Vec2>& dirs, double max_range_m,
+void sweep_table(const artifacts::OccupancyGrid& grid, const TableLattice& lat, Border border,
+                 const std::vector<core::Vec2>& dirs, double max_range_m,
                  const std::vector<std::uint8_t>& mask, double encode_scale, T* out,
                  const ParallelFor& parallel) {
-  const GridGeometry& g = grid.geometry();
+  const core::GridGeometry& g = grid.geometry();
   const double res = g.resolution_m();
-  const Vec2 o = g.origin_m();
+  const core::Vec2 o = g.origin_m();
   std::vector<Segment> segs = grid_boundary_segments(grid, border);
   for (Segment& s : segs) {  // to integer cell units (exact: they are multiples of res)
     s.a = {std::round((s.a.x - o.x) / res), std::round((s.a.y - o.y) / res)};
@@ -165,7 +165,7 @@ void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border bord
   for (int i = 0; i < 8; ++i)
     oct[i] = make_octant(segs, g.rows(), g.cols(), i & 1, (i >> 1) & 1, (i >> 2) & 1);
   const int m = lat.factor, A = int(dirs.size());
-  const GridGeometry& tg = lat.geometry;
+  const core::GridGeometry& tg = lat.geometry;
   const double t_max = max_range_m / res;
   const double kMax = double(std::numeric_limits<T>::max());
   // The cast cells, listed per source column (for headings mostly along x, whose sweep lines
@@ -199,10 +199,11 @@ void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border bord
     std::vector<double> cuts;
     for (int b = 0; b < nb; ++b) {
       T* row_out = dense.get() + std::size_t(b) * std::size_t(cast);
-      const Vec2 d = dirs[std::size_t(k0 + b)];
+      const core::Vec2 d = dirs[std::size_t(k0 + b)];
       const bool fx = d.x < 0, fy = d.y<0, sw = std::abs(d.y)> std::abs(d.x);
       const Octant& oc = oct[int(fx) | (int(fy) << 1) | (int(sw) << 2)];
-      const Vec2 D = sw ? Vec2{std::abs(d.y), std::abs(d.x)} : Vec2{std::abs(d.x), std::abs(d.y)};
+      const core::Vec2 D =
+          sw ? core::Vec2{std::abs(d.y), std::abs(d.x)} : core::Vec2{std::abs(d.x), std::abs(d.y)};
       const double s = D.y / D.x;
       const bool flag = sw ? fy : fx;   // reflection of canonical x's axis
       const bool flag2 = sw ? fx : fy;  // and of canonical y's
@@ -250,12 +251,12 @@ void sweep_table(const OccupancyGrid& grid, const TableLattice& lat, Border bord
     for (int blk = 0; blk < blocks; ++blk) block(blk);
 }
 
-template void sweep_table<std::uint16_t>(const OccupancyGrid&, const TableLattice&, Border,
-                                         const std::vector<Vec2>&, double,
+template void sweep_table<std::uint16_t>(const artifacts::OccupancyGrid&, const TableLattice&,
+                                         Border, const std::vector<core::Vec2>&, double,
                                          const std::vector<std::uint8_t>&, double, std::uint16_t*,
                                          const ParallelFor&);
-template void sweep_table<std::uint8_t>(const OccupancyGrid&, const TableLattice&, Border,
-                                        const std::vector<Vec2>&, double,
+template void sweep_table<std::uint8_t>(const artifacts::OccupancyGrid&, const TableLattice&,
+                                        Border, const std::vector<core::Vec2>&, double,
                                         const std::vector<std::uint8_t>&, double, std::uint8_t*,
                                         const ParallelFor&);
 

@@ -9,7 +9,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 namespace fs = std::filesystem;
 
 namespace {
@@ -37,8 +37,7 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   if (::access(dir.c_str(), W_OK) != 0)
     fail(target_.string(), ": cannot write: directory ", dir.string(), " is not writable (",
          std::strerror(errno), ")");
-  if (fs::is_directory(target_, ec))
-    fail(target_.string(), ": cannot write: it is a directory");
+  if (fs::is_directory(target_, ec)) fail(target_.string(), ": cannot write: it is a directory");
   temp_ = target_;
   temp_ += ".tmp." + random_suffix();
 }
@@ -84,4 +83,4 @@ void write_file_atomically(const fs::path& target, std::string_view bytes) {
   });
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -6,7 +6,7 @@
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 namespace {
 
 TEST(AtomicFile, CommitReplacesTarget) {
@@ -51,4 +51,4 @@ TEST(ReadFile, RefusesOversizedFileBeforeAllocating) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::core

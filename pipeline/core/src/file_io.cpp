@@ -4,13 +4,14 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) fail(path.string(), ": cannot read: ", ec.message());
-  if (size > max_bytes) fail(path.string(), ": is ", size, " bytes, more than the ", max_bytes, " accepted");
+  if (size > max_bytes)
+    fail(path.string(), ": is ", size, " bytes, more than the ", max_bytes, " accepted");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path.string(), ": cannot open");
   std::string data(size, '\0');
@@ -19,4 +20,4 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) 
   return data;
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::core

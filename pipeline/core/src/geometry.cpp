@@ -2,7 +2,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 
 GridGeometry::GridGeometry(int rows, int cols, double resolution_m, Vec2 origin_m)
     : rows_(rows), cols_(cols), resolution_m_(resolution_m), origin_m_(origin_m) {
@@ -16,4 +16,4 @@ GridGeometry::GridGeometry(int rows, int cols, double resolution_m, Vec2 origin_
     fail("grid origin (", origin_m.x, ", ", origin_m.y, ") is not finite");
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -7,7 +7,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 namespace {
 
 TEST(GridGeometry, CellCentresAndEdges) {
@@ -58,4 +58,4 @@ TEST(GridGeometry, RejectsBadValues) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::core

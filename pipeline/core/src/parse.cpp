@@ -5,7 +5,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 namespace {
 
 std::string_view trim(std::string_view s) {
@@ -52,4 +52,4 @@ Pose2 parse_pose(std::string_view text, std::string_view what) {
   return {v[0], v[1], v[2]};
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::core

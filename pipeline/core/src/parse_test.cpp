@@ -6,7 +6,7 @@
 #include "floorcast/core/time.hpp"
 #include "floorcast/core/union_find.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 namespace {
 
 TEST(ParseNumberList, ParsesWithSpacesAndSigns) {
@@ -65,4 +65,4 @@ TEST(UnionFind, SmallestMemberIsTheRoot) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -6,7 +6,7 @@
 
 #include "floorcast/core/angle_bins.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 namespace {
 constexpr double kPi = std::numbers::pi;
 
@@ -48,4 +48,4 @@ TEST(AngleBins, NearestAndAngle) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace floorcast {
+namespace floorcast::core {
 namespace {
 
 // FIPS 180-4 / NIST example vectors.
@@ -26,4 +26,4 @@ TEST(Sha256, IncrementalEqualsOneShot) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::core

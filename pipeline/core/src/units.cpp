@@ -6,7 +6,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 
 double unit_scale_m(std::string_view unit, std::string_view what) {
   if (unit == "mm") return 0.001;
@@ -22,7 +22,8 @@ double parse_length_m(std::string_view text, std::string_view what) {
   double value = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (ec != std::errc() || end == s.data())
-    fail(what, ": '", text, "' is not a length: expected a number with an optional unit (5cm, 50mm, 0.05)");
+    fail(what, ": '", text,
+         "' is not a length: expected a number with an optional unit (5cm, 50mm, 0.05)");
   std::string_view unit(end, std::size_t(s.data() + s.size() - end));
   while (!unit.empty() && unit.front() == ' ') unit.remove_prefix(1);
   const double scale = unit.empty() ? 1.0 : unit_scale_m(unit, what);
@@ -31,4 +32,4 @@ double parse_length_m(std::string_view text, std::string_view what) {
   return metres;
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -4,7 +4,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 namespace {
 
 TEST(ParseLength, AcceptsUnits) {
@@ -27,4 +27,4 @@ TEST(ParseLength, RejectsGarbageNamingTheOption) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::core

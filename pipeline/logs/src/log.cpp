@@ -37,39 +37,42 @@ struct LineParser {
   std::size_t line_no = 0;
   const std::vector<std::string_view>* f = nullptr;
 
-  [[noreturn]] void error(const std::string& what) const { fail(name, ":", line_no, ": ", what); }
+  [[noreturn]] void error(const std::string& what) const {
+    core::fail(name, ":", line_no, ": ", what);
+  }
   void need(std::size_t n) const {
-    if (f->size() < n) error(str_cat((*f)[0], ": ", f->size(), " fields, expected at least ", n));
+    if (f->size() < n)
+      error(core::str_cat((*f)[0], ": ", f->size(), " fields, expected at least ", n));
   }
   double num(std::size_t i, const char* field) const {
-    if (i >= f->size()) error(str_cat((*f)[0], ": missing field ", field));
+    if (i >= f->size()) error(core::str_cat((*f)[0], ": missing field ", field));
     const std::string_view s = (*f)[i];
     double v = 0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
-      error(str_cat((*f)[0], ": field ", field, " = '", s, "' is not a finite number"));
+      error(core::str_cat((*f)[0], ": field ", field, " = '", s, "' is not a finite number"));
     return v;
   }
   std::size_t count(std::size_t i, const char* field) const {
     const double v = num(i, field);
     if (v < 0 || v != std::floor(v) || v > double(kMaxReadings))
-      error(str_cat((*f)[0], ": ", field, " = ", v, " is not a count in 0..", kMaxReadings));
+      error(core::str_cat((*f)[0], ": ", field, " = ", v, " is not a count in 0..", kMaxReadings));
     return std::size_t(v);
   }
   bool flag(std::size_t i, const char* field) const {
     const double v = num(i, field);
-    if (v != 0 && v != 1) error(str_cat((*f)[0], ": ", field, " = ", v, ": expected 0 or 1"));
+    if (v != 0 && v != 1) error(core::str_cat((*f)[0], ": ", field, " = ", v, ": expected 0 or 1"));
     return v == 1;
   }
 };
 
 bool coarse(std::string_view s) { return s.find_first_of("eE") != std::string_view::npos; }
 
-TimePoint carmen_time(const LineParser& p, std::size_t ipc, std::size_t logger) {
+core::TimePoint carmen_time(const LineParser& p, std::size_t ipc, std::size_t logger) {
   const double t = p.num(ipc, "ipc_timestamp");
   if (logger < p.f->size() && coarse((*p.f)[ipc]) && !coarse((*p.f)[logger]))
-    return time_at(p.num(logger, "logger_timestamp"));
-  return time_at(t);
+    return core::time_at(p.num(logger, "logger_timestamp"));
+  return core::time_at(t);
 }
 
 std::vector<float> read_ranges(const LineParser& p, std::size_t first, std::size_t n,
@@ -77,7 +80,7 @@ std::vector<float> read_ranges(const LineParser& p, std::size_t first, std::size
   std::vector<float> r(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = p.num(first + i, "range");
-    if (v < 0) p.error(str_cat("range ", i, " = ", v, " is negative"));
+    if (v < 0) p.error(core::str_cat("range ", i, " = ", v, " is negative"));
     r[i] = v >= no_return_m ? 0.0f : float(v);
   }
   return r;
@@ -102,7 +105,7 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
       // ODOM x y theta tv rv accel ipc_timestamp ipc_hostname logger_timestamp
       p.need(8);
       OdometryRecord o;
-      o.pose = {p.num(1, "x"), p.num(2, "y"), wrap_angle(p.num(3, "theta"))};
+      o.pose = {p.num(1, "x"), p.num(2, "y"), core::wrap_angle(p.num(3, "theta"))};
       o.v_mps = p.num(4, "tv");
       o.w_radps = p.num(5, "rv");
       o.stamp = carmen_time(p, 7, 9);
@@ -115,9 +118,10 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
       ScanRecord s;
       s.ranges = read_ranges(p, 2, n, no_return_m);
       const std::size_t b = 2 + n;
-      s.reference = Pose2{p.num(b, "x"), p.num(b + 1, "y"), wrap_angle(p.num(b + 2, "theta"))};
-      s.odometry = Pose2{p.num(b + 3, "odom_x"), p.num(b + 4, "odom_y"),
-                         wrap_angle(p.num(b + 5, "odom_theta"))};
+      s.reference =
+          core::Pose2{p.num(b, "x"), p.num(b + 1, "y"), core::wrap_angle(p.num(b + 2, "theta"))};
+      s.odometry = core::Pose2{p.num(b + 3, "odom_x"), p.num(b + 4, "odom_y"),
+                               core::wrap_angle(p.num(b + 5, "odom_theta"))};
       s.stamp = carmen_time(p, b + 6, b + 8);
       const double fov = std::numbers::pi;
       s.angle_min_rad = -fov / 2;
@@ -143,8 +147,8 @@ Log read_carmen(std::istream& in, std::string_view name, double no_return_m) {
       const std::size_t b = 9 + n + 1 + nrem;
       p.need(b + 12);
       // The robot pose is the reference (and the odometry, as CARMEN logs only one pose here).
-      const Pose2 robot{p.num(b + 3, "robot_x"), p.num(b + 4, "robot_y"),
-                        wrap_angle(p.num(b + 5, "robot_theta"))};
+      const core::Pose2 robot{p.num(b + 3, "robot_x"), p.num(b + 4, "robot_y"),
+                              core::wrap_angle(p.num(b + 5, "robot_theta"))};
       s.reference = robot;
       s.odometry = robot;
       s.stamp = carmen_time(p, b + 11, b + 13);
@@ -170,38 +174,40 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
     if (!header) {
       if (f.size() != 2 || f[0] != "floorcast-log")
         p.error("expected the header 'floorcast-log 1'");
-      if (f[1] != "1") p.error(str_cat("format version ", f[1], " is not supported (expected 1)"));
+      if (f[1] != "1")
+        p.error(core::str_cat("format version ", f[1], " is not supported (expected 1)"));
       header = true;
       continue;
     }
     const std::string_view type = f[0];
     if (type == "ODOM") {
       p.need(7);
-      log.odometry.push_back({time_at(p.num(1, "t")),
-                              {p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))},
+      log.odometry.push_back({core::time_at(p.num(1, "t")),
+                              {p.num(2, "x"), p.num(3, "y"), core::wrap_angle(p.num(4, "theta"))},
                               p.num(5, "v"),
                               p.num(6, "w")});
     } else if (type == "SCAN") {
       p.need(5);
       ScanRecord s;
-      s.stamp = time_at(p.num(1, "t"));
+      s.stamp = core::time_at(p.num(1, "t"));
       s.angle_min_rad = p.num(2, "angle_min");
       s.angle_increment_rad = p.num(3, "angle_increment");
       const std::size_t n = p.count(4, "n");
-      if (f.size() != 5 + n) p.error(str_cat("SCAN: ", f.size() - 5, " ranges, header says ", n));
+      if (f.size() != 5 + n)
+        p.error(core::str_cat("SCAN: ", f.size() - 5, " ranges, header says ", n));
       s.ranges = read_ranges(p, 5, n, std::numeric_limits<double>::infinity());
       log.scans.push_back(std::move(s));
     } else if (type == "REF") {
       p.need(5);
-      const TimePoint t = time_at(p.num(1, "t"));
+      const core::TimePoint t = core::time_at(p.num(1, "t"));
       if (log.scans.empty() || log.scans.back().stamp != t)
         p.error("REF must follow the SCAN with the same timestamp");
       log.scans.back().reference =
-          Pose2{p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))};
+          core::Pose2{p.num(2, "x"), p.num(3, "y"), core::wrap_angle(p.num(4, "theta"))};
     } else if (type == "HAZARD") {
       p.need(10);
       HazardRecord h;
-      h.stamp = time_at(p.num(1, "t"));
+      h.stamp = core::time_at(p.num(1, "t"));
       h.bump_left = p.flag(2, "bump_left");
       h.bump_right = p.flag(3, "bump_right");
       h.wheel_drop_left = p.flag(4, "wheel_drop_left");
@@ -214,8 +220,8 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
     } else if (type == "EST") {
       p.need(10);
       EstimateRecord e;
-      e.stamp = time_at(p.num(1, "t"));
-      e.pose = {p.num(2, "x"), p.num(3, "y"), wrap_angle(p.num(4, "theta"))};
+      e.stamp = core::time_at(p.num(1, "t"));
+      e.pose = {p.num(2, "x"), p.num(3, "y"), core::wrap_angle(p.num(4, "theta"))};
       e.var_x = p.num(5, "var_x");
       e.cov_xy = p.num(6, "cov_xy");
       e.var_y = p.num(7, "var_y");
@@ -223,10 +229,11 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
       e.lost = p.num(9, "lost");
       log.estimates.push_back(e);
     } else {
-      p.error(str_cat("unknown record type '", type, "' (expected ODOM, SCAN, REF, HAZARD, EST)"));
+      p.error(core::str_cat("unknown record type '", type,
+                            "' (expected ODOM, SCAN, REF, HAZARD, EST)"));
     }
   }
-  if (!header) fail(name, ": empty log (no 'floorcast-log 1' header)");
+  if (!header) core::fail(name, ": empty log (no 'floorcast-log 1' header)");
   return log;
 }
 
@@ -234,15 +241,15 @@ LogWriter::LogWriter(std::ostream& out) : out_(out) { out_ << "floorcast-log 1\n
 
 void LogWriter::write(const OdometryRecord& o) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "ODOM %.6f %.6f %.6f %.6f %.4f %.4f\n", to_seconds(o.stamp),
+  std::snprintf(buf, sizeof buf, "ODOM %.6f %.6f %.6f %.6f %.4f %.4f\n", core::to_seconds(o.stamp),
                 o.pose.x, o.pose.y, o.pose.theta, o.v_mps, o.w_radps);
   out_ << buf;
 }
 
 void LogWriter::write(const ScanRecord& s) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "SCAN %.6f %.9f %.9f %zu", to_seconds(s.stamp), s.angle_min_rad,
-                s.angle_increment_rad, s.ranges.size());
+  std::snprintf(buf, sizeof buf, "SCAN %.6f %.9f %.9f %zu", core::to_seconds(s.stamp),
+                s.angle_min_rad, s.angle_increment_rad, s.ranges.size());
   out_ << buf;
   for (float r : s.ranges) {
     std::snprintf(buf, sizeof buf, " %.4f", double(r));
@@ -250,15 +257,15 @@ void LogWriter::write(const ScanRecord& s) {
   }
   out_ << "\n";
   if (s.reference) {
-    std::snprintf(buf, sizeof buf, "REF %.6f %.6f %.6f %.6f\n", to_seconds(s.stamp), s.reference->x,
-                  s.reference->y, s.reference->theta);
+    std::snprintf(buf, sizeof buf, "REF %.6f %.6f %.6f %.6f\n", core::to_seconds(s.stamp),
+                  s.reference->x, s.reference->y, s.reference->theta);
     out_ << buf;
   }
 }
 
 void LogWriter::write(const HazardRecord& h) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "HAZARD %.6f %d %d %d %d %d %d %d %d\n", to_seconds(h.stamp),
+  std::snprintf(buf, sizeof buf, "HAZARD %.6f %d %d %d %d %d %d %d %d\n", core::to_seconds(h.stamp),
                 h.bump_left, h.bump_right, h.wheel_drop_left, h.wheel_drop_right, h.cliff_left,
                 h.cliff_front_left, h.cliff_front_right, h.cliff_right);
   out_ << buf;
@@ -267,24 +274,24 @@ void LogWriter::write(const HazardRecord& h) {
 void LogWriter::write(const EstimateRecord& e) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "EST %.6f %.6f %.6f %.6f %.9g %.9g %.9g %.9g %.6f\n",
-                to_seconds(e.stamp), e.pose.x, e.pose.y, e.pose.theta, e.var_x, e.cov_xy, e.var_y,
-                e.var_theta, e.lost);
+                core::to_seconds(e.stamp), e.pose.x, e.pose.y, e.pose.theta, e.var_x, e.cov_xy,
+                e.var_y, e.var_theta, e.lost);
   out_ << buf;
 }
 
 void LogWriter::check(std::string_view name) const {
-  if (!out_) fail(name, ": writing the log failed");
+  if (!out_) core::fail(name, ": writing the log failed");
 }
 
 struct LogFileWriter::Impl {
-  AtomicFile file;
+  core::AtomicFile file;
   std::ofstream out;
   LogWriter writer;
   explicit Impl(const std::filesystem::path& path)
       : file(path), out(open(file.temp_path())), writer(out) {}
   static std::ofstream open(const std::filesystem::path& p) {
     std::ofstream f(p, std::ios::binary | std::ios::trunc);
-    if (!f) fail(p.string(), ": cannot open for writing");
+    if (!f) core::fail(p.string(), ": cannot open for writing");
     return f;
   }
 };
@@ -298,14 +305,14 @@ void LogFileWriter::commit() {
   impl_->out.flush();
   impl_->writer.check(impl_->file.target().string());
   impl_->out.close();
-  if (!impl_->out) fail(impl_->file.target().string(), ": closing the log failed");
+  if (!impl_->out) core::fail(impl_->file.target().string(), ": closing the log failed");
   impl_->file.commit();
 }
 
 void write_floorcast_log(std::ostream& out, const Log& log) {
   // Records are written in time order, as the runtime records them.
   struct Item {
-    TimePoint t;
+    core::TimePoint t;
     int kind;
     std::size_t i;
   };
@@ -341,14 +348,14 @@ void write_floorcast_log(std::ostream& out, const Log& log) {
 void write_floorcast_log_file(const std::filesystem::path& path, const Log& log) {
   std::ostringstream out;
   write_floorcast_log(out, log);
-  write_file_atomically(path, out.str());
+  core::write_file_atomically(path, out.str());
 }
 
 Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m) {
-  std::string bytes = read_file(path);
+  std::string bytes = core::read_file(path);
   if (bytes.size() >= 2 && std::uint8_t(bytes[0]) == 0x1f && std::uint8_t(bytes[1]) == 0x8b) {
     gzFile gz = gzopen(path.c_str(), "rb");
-    if (!gz) fail(path.string(), ": cannot open as gzip");
+    if (!gz) core::fail(path.string(), ": cannot open as gzip");
     std::string out;
     char buf[1 << 16];
     for (;;) {
@@ -357,13 +364,13 @@ Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m) 
         int err = 0;
         const std::string msg = gzerror(gz, &err);
         gzclose(gz);
-        fail(path.string(), ": gzip: ", msg);
+        core::fail(path.string(), ": gzip: ", msg);
       }
       if (n == 0) break;
       out.append(buf, std::size_t(n));
       if (out.size() > (std::size_t{1} << 32)) {
         gzclose(gz);
-        fail(path.string(), ": decompresses to more than 4 GiB");
+        core::fail(path.string(), ": decompresses to more than 4 GiB");
       }
     }
     gzclose(gz);
@@ -381,18 +388,19 @@ Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m) 
   return read_carmen(in, path.string(), carmen_no_return_m);
 }
 
-Pose2 odometry_at(const std::vector<OdometryRecord>& odo, TimePoint t) {
-  if (odo.empty()) fail("odometry_at: the log has no odometry");
+core::Pose2 odometry_at(const std::vector<OdometryRecord>& odo, core::TimePoint t) {
+  if (odo.empty()) core::fail("odometry_at: the log has no odometry");
   if (t <= odo.front().stamp) return odo.front().pose;
   if (t >= odo.back().stamp) return odo.back().pose;
-  const auto it = std::upper_bound(
-      odo.begin(), odo.end(), t, [](TimePoint v, const OdometryRecord& o) { return v < o.stamp; });
+  const auto it =
+      std::upper_bound(odo.begin(), odo.end(), t,
+                       [](core::TimePoint v, const OdometryRecord& o) { return v < o.stamp; });
   const OdometryRecord& b = *it;
   const OdometryRecord& a = *(it - 1);
   const double s =
-      b.stamp > a.stamp ? to_seconds(t - a.stamp) / to_seconds(b.stamp - a.stamp) : 0.0;
+      b.stamp > a.stamp ? core::to_seconds(t - a.stamp) / core::to_seconds(b.stamp - a.stamp) : 0.0;
   return {a.pose.x + s * (b.pose.x - a.pose.x), a.pose.y + s * (b.pose.y - a.pose.y),
-          wrap_angle(a.pose.theta + s * angle_diff(b.pose.theta, a.pose.theta))};
+          core::wrap_angle(a.pose.theta + s * core::angle_diff(b.pose.theta, a.pose.theta))};
 }
 
 }  // namespace floorcast::logs

@@ -36,7 +36,7 @@ TEST(Carmen, ReadsTheQuirks) {
   const Log log = read_carmen(in, "t.log");
   EXPECT_EQ(log.format, "carmen");
   ASSERT_EQ(log.odometry.size(), 1u);
-  EXPECT_EQ(log.odometry[0].stamp, time_at(12.5));
+  EXPECT_EQ(log.odometry[0].stamp, core::time_at(12.5));
   EXPECT_DOUBLE_EQ(log.odometry[0].pose.x, 0.5);
   ASSERT_EQ(log.scans.size(), 4u);
   EXPECT_EQ(log.skipped_lines, 4u);  // comment, PARAM, NEFF, SYNC
@@ -50,14 +50,14 @@ TEST(Carmen, ReadsTheQuirks) {
   ASSERT_TRUE(log.scans[0].reference && log.scans[0].odometry);
   EXPECT_DOUBLE_EQ(log.scans[0].reference->y, 2.0);
   EXPECT_DOUBLE_EQ(log.scans[0].odometry->x, 1.1);
-  EXPECT_EQ(log.scans[0].stamp, time_at(13.0));
+  EXPECT_EQ(log.scans[0].stamp, core::time_at(13.0));
   // 360: half degrees from -90 to +89.5; 361 and 181 include both ends.
   EXPECT_NEAR(log.scans[1].angle_increment_rad, 0.5 * deg, 1e-12);
   EXPECT_NEAR(log.scans[2].angle_increment_rad, 0.5 * deg, 1e-12);
   EXPECT_NEAR(log.scans[2].angle_min_rad + 360 * log.scans[2].angle_increment_rad, 90 * deg, 1e-12);
   EXPECT_NEAR(log.scans[3].angle_increment_rad, 1 * deg, 1e-12);
   // A coarse exponent-form ipc timestamp yields to the finer logger timestamp.
-  EXPECT_EQ(log.scans[2].stamp, time_at(1134860001.25));
+  EXPECT_EQ(log.scans[2].stamp, core::time_at(1134860001.25));
 }
 
 TEST(Carmen, ReadsRobotLaser1) {
@@ -73,7 +73,7 @@ TEST(Carmen, ReadsRobotLaser1) {
   EXPECT_EQ(s.ranges[2], 0.0f);  // beyond the laser's maximum range (50 m)
   EXPECT_DOUBLE_EQ(s.reference->x, 1.5);
   EXPECT_NEAR(s.reference->theta, 0.2, 1e-12);
-  EXPECT_EQ(s.stamp, time_at(100.25));
+  EXPECT_EQ(s.stamp, core::time_at(100.25));
 }
 
 TEST(Carmen, ErrorsNameLineAndField) {
@@ -81,7 +81,7 @@ TEST(Carmen, ErrorsNameLineAndField) {
     std::istringstream in(text);
     try {
       read_carmen(in, "bad.log");
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -96,24 +96,24 @@ TEST(Carmen, ErrorsNameLineAndField) {
 
 TEST(FloorcastLog, RoundTrips) {
   Log log;
-  log.odometry.push_back({time_at(1.0), {0.1, 0.2, 0.3}, 0.2, 0.1});
-  log.odometry.push_back({time_at(2.0), {0.3, 0.2, -3.0}, 0.2, -0.1});
+  log.odometry.push_back({core::time_at(1.0), {0.1, 0.2, 0.3}, 0.2, 0.1});
+  log.odometry.push_back({core::time_at(2.0), {0.3, 0.2, -3.0}, 0.2, -0.1});
   ScanRecord s;
-  s.stamp = time_at(1.5);
+  s.stamp = core::time_at(1.5);
   s.angle_min_rad = 0;
   s.angle_increment_rad = 2 * std::numbers::pi / 4;
   s.ranges = {1.0f, 0.0f, 2.5f, 3.25f};
-  s.reference = Pose2{4, 5, 0.25};
+  s.reference = core::Pose2{4, 5, 0.25};
   log.scans.push_back(s);
-  s.stamp = time_at(1.8);
+  s.stamp = core::time_at(1.8);
   s.reference.reset();
   log.scans.push_back(s);
   HazardRecord h;
-  h.stamp = time_at(1.6);
+  h.stamp = core::time_at(1.6);
   h.bump_left = true;
   h.cliff_front_right = true;
   log.hazards.push_back(h);
-  log.estimates.push_back({time_at(1.7), {4, 5, 0.25}, 0.01, 0.001, 0.02, 0.003, 0.25});
+  log.estimates.push_back({core::time_at(1.7), {4, 5, 0.25}, 0.01, 0.001, 0.02, 0.003, 0.25});
   std::ostringstream out;
   write_floorcast_log(out, log);
   std::istringstream in(out.str());
@@ -136,22 +136,22 @@ TEST(FloorcastLog, RoundTrips) {
   testing::TempDir dir;
   write_floorcast_log_file(dir / "a.log", log);
   EXPECT_EQ(read_log_file(dir / "a.log").scans.size(), 2u);
-  EXPECT_EQ(back.scans[1].stamp, time_at(1.8));  // to the microsecond the format keeps
+  EXPECT_EQ(back.scans[1].stamp, core::time_at(1.8));  // to the microsecond the format keeps
 }
 
 // The streaming writer writes exactly what the whole-log writer writes for records in time
 // order, and its file appears only on commit().
 TEST(FloorcastLog, StreamsRecordsAsTheyCome) {
   Log log;
-  log.odometry.push_back({time_at(10.0), {0.1, 0.2, 0.3}, 0.2, 0.1});
+  log.odometry.push_back({core::time_at(10.0), {0.1, 0.2, 0.3}, 0.2, 0.1});
   ScanRecord s;
-  s.stamp = time_at(10.25);
+  s.stamp = core::time_at(10.25);
   s.angle_min_rad = -1;
   s.angle_increment_rad = 0.5;
   s.ranges = {1.0f, 0.0f, 2.5f, 3.25f, 4.0f};
-  s.reference = Pose2{1, 2, 0.5};
+  s.reference = core::Pose2{1, 2, 0.5};
   log.scans.push_back(s);
-  log.estimates.push_back({time_at(10.3), {1, 2, 0.5}, 0.01, 0, 0.02, 0.003, 0.1});
+  log.estimates.push_back({core::time_at(10.3), {1, 2, 0.5}, 0.01, 0, 0.02, 0.003, 0.1});
   std::ostringstream whole;
   write_floorcast_log(whole, log);
   testing::TempDir dir;
@@ -173,7 +173,7 @@ TEST(FloorcastLog, StreamsRecordsAsTheyCome) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "aborted.log"));
   EXPECT_EQ(testing::count_files(dir.path()), 1);
-  EXPECT_THROW(LogFileWriter(dir / "missing-dir" / "x.log"), Error);
+  EXPECT_THROW(LogFileWriter(dir / "missing-dir" / "x.log"), core::Error);
 }
 
 TEST(FloorcastLog, RefusesBadInput) {
@@ -182,7 +182,7 @@ TEST(FloorcastLog, RefusesBadInput) {
     try {
       read_floorcast_log(in, "f.log");
       ADD_FAILURE() << "accepted: " << text;
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
     }
   };
@@ -203,13 +203,13 @@ TEST(Logs, ReadsGzipAndInterpolatesOdometry) {
   gzclose(gz);
   const Log log = read_log_file(dir / "x.log.gz");
   ASSERT_EQ(log.odometry.size(), 2u);
-  const Pose2 mid = odometry_at(log.odometry, time_at(1.5));
+  const core::Pose2 mid = odometry_at(log.odometry, core::time_at(1.5));
   EXPECT_DOUBLE_EQ(mid.x, 0.5);
   // Heading along the shorter arc: 0 -> 3.0 rad.
   EXPECT_NEAR(mid.theta, 1.5, 1e-12);
-  EXPECT_DOUBLE_EQ(odometry_at(log.odometry, time_at(0.0)).x, 0.0);
-  EXPECT_DOUBLE_EQ(odometry_at(log.odometry, time_at(9.0)).x, 1.0);
-  EXPECT_THROW(odometry_at({}, time_at(1.0)), Error);
+  EXPECT_DOUBLE_EQ(odometry_at(log.odometry, core::time_at(0.0)).x, 0.0);
+  EXPECT_DOUBLE_EQ(odometry_at(log.odometry, core::time_at(9.0)).x, 1.0);
+  EXPECT_THROW(odometry_at({}, core::time_at(1.0)), core::Error);
 }
 
 // The real log, when present: 910 FLASER scans of 180 beams, 14,541 ODOM lines.

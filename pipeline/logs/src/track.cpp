@@ -16,8 +16,8 @@ namespace floorcast::logs {
 
 void write_track_row(std::ostream& out, const TrackRow& r) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f\n", to_seconds(r.stamp), r.pose.x, r.pose.y,
-                r.pose.theta);
+  std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f\n", core::to_seconds(r.stamp), r.pose.x,
+                r.pose.y, r.pose.theta);
   out << buf;
 }
 
@@ -29,16 +29,16 @@ void write_track(std::ostream& out, const std::vector<TrackRow>& rows) {
 void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows) {
   std::ostringstream out;
   write_track(out, rows);
-  write_file_atomically(path, out.str());
+  core::write_file_atomically(path, out.str());
 }
 
 std::vector<TrackRow> read_track(std::istream& in, std::string_view name) {
   std::string line;
   std::size_t n = 0;
-  if (!std::getline(in, line)) fail(name, ": empty track (expected the header t,x,y,theta)");
+  if (!std::getline(in, line)) core::fail(name, ": empty track (expected the header t,x,y,theta)");
   ++n;
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "t,x,y,theta") fail(name, ":1: header is '", line, "', expected 't,x,y,theta'");
+  if (line != "t,x,y,theta") core::fail(name, ":1: header is '", line, "', expected 't,x,y,theta'");
   std::vector<TrackRow> rows;
   while (std::getline(in, line)) {
     ++n;
@@ -50,16 +50,16 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name) {
     for (int k = 0; k < 4; ++k) {
       const auto [q, ec] = std::from_chars(p, end, v[k]);
       if (ec != std::errc() || !std::isfinite(v[k]) || (k < 3 ? (q == end || *q != ',') : q != end))
-        fail(name, ":", n, ": expected four numbers t,x,y,theta, got '", line, "'");
+        core::fail(name, ":", n, ": expected four numbers t,x,y,theta, got '", line, "'");
       p = q + 1;
     }
-    rows.push_back({time_at(v[0]), {v[1], v[2], v[3]}});
+    rows.push_back({core::time_at(v[0]), {v[1], v[2], v[3]}});
   }
   return rows;
 }
 
 std::vector<TrackRow> read_track_file(const std::filesystem::path& path) {
-  std::istringstream in(read_file(path));
+  std::istringstream in(core::read_file(path));
   return read_track(in, path.string());
 }
 
@@ -73,20 +73,20 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
   EvalResult r;
   r.rows = track.size();
   struct Err {
-    TimePoint t;
+    core::TimePoint t;
     double pos, head;
   };
   std::vector<Err> errs;
   for (const auto& row : track) {
     auto it = std::lower_bound(ref.begin(), ref.end(), row.stamp,
-                               [](const TrackRow& a, TimePoint t) { return a.stamp < t; });
+                               [](const TrackRow& a, core::TimePoint t) { return a.stamp < t; });
     const TrackRow* best = nullptr;
     if (it != ref.end()) best = &*it;
     if (it != ref.begin() && (!best || row.stamp - (it - 1)->stamp < best->stamp - row.stamp))
       best = &*(it - 1);
     if (!best || std::chrono::abs(best->stamp - row.stamp) > o.max_dt) continue;
     errs.push_back({row.stamp, std::hypot(row.pose.x - best->pose.x, row.pose.y - best->pose.y),
-                    std::abs(angle_diff(row.pose.theta, best->pose.theta))});
+                    std::abs(core::angle_diff(row.pose.theta, best->pose.theta))});
   }
   r.matched = errs.size();
   std::size_t start = errs.size();
@@ -129,9 +129,9 @@ void print_eval(std::ostream& out, const EvalResult& r) {
                 "heading_rmse_deg: %.3f\nmax_position_error_m: %.4f\nmax_heading_error_deg: %.3f\n"
                 "time_lost_s: %.3f\nrows_lost: %zu\n",
                 r.rows, r.matched, r.converged ? "yes" : "no", r.rows_to_converge,
-                to_seconds(r.time_to_converge), r.evaluated, r.position_rmse_m,
+                core::to_seconds(r.time_to_converge), r.evaluated, r.position_rmse_m,
                 r.heading_rmse_rad * kDeg, r.max_position_error_m, r.max_heading_error_rad * kDeg,
-                to_seconds(r.time_lost), r.rows_lost);
+                core::to_seconds(r.time_lost), r.rows_lost);
   out << buf;
 }
 

@@ -11,8 +11,8 @@ namespace floorcast::logs {
 namespace {
 
 TEST(Track, RoundTripsAndRefusesBadRows) {
-  const std::vector<TrackRow> rows = {{time_at(0.5), {1, 2, 0.25}},
-                                      {time_at(1.5), {-1, 2.125, -3}}};
+  const std::vector<TrackRow> rows = {{core::time_at(0.5), {1, 2, 0.25}},
+                                      {core::time_at(1.5), {-1, 2.125, -3}}};
   std::ostringstream out;
   write_track(out, rows);
   EXPECT_EQ(out.str().substr(0, 12), "t,x,y,theta\n");
@@ -20,10 +20,10 @@ TEST(Track, RoundTripsAndRefusesBadRows) {
   const auto back = read_track(in, "t.csv");
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[1].pose.y, 2.125);
-  EXPECT_EQ(back[1].stamp, time_at(1.5));
+  EXPECT_EQ(back[1].stamp, core::time_at(1.5));
   auto bad = [](const std::string& text) {
     std::istringstream s(text);
-    EXPECT_THROW(read_track(s, "b.csv"), Error) << text;
+    EXPECT_THROW(read_track(s, "b.csv"), core::Error) << text;
   };
   bad("");
   bad("x,y\n");
@@ -35,7 +35,7 @@ TEST(Track, RoundTripsAndRefusesBadRows) {
 TEST(Track, EvaluatesConvergenceRmseAndLostTime) {
   std::vector<TrackRow> ref, track;
   for (int i = 0; i < 100; ++i) {
-    ref.push_back({time_at(double(i)), {double(i) * 0.1, 0, 0}});
+    ref.push_back({core::time_at(double(i)), {double(i) * 0.1, 0, 0}});
     double ex = 0.0, eth = 0.0;
     if (i < 10)
       ex = 3.0;  // before convergence: far off
@@ -43,22 +43,22 @@ TEST(Track, EvaluatesConvergenceRmseAndLostTime) {
       ex = 2.0;  // briefly lost
     else
       ex = (i % 2 ? 0.05 : -0.05), eth = 0.01;
-    track.push_back({time_at(double(i) + 0.01), {double(i) * 0.1 + ex, 0, eth}});
+    track.push_back({core::time_at(double(i) + 0.01), {double(i) * 0.1 + ex, 0, eth}});
   }
   const EvalResult r = evaluate_track(track, ref);
   EXPECT_EQ(r.rows, 100u);
   EXPECT_EQ(r.matched, 100u);
   EXPECT_TRUE(r.converged);
   EXPECT_EQ(r.rows_to_converge, 10u);
-  EXPECT_NEAR(to_seconds(r.time_to_converge), 10.0, 1e-9);
+  EXPECT_NEAR(core::to_seconds(r.time_to_converge), 10.0, 1e-9);
   EXPECT_EQ(r.evaluated, 90u);
   EXPECT_NEAR(r.position_rmse_m, std::sqrt((87 * 0.0025 + 3 * 4.0) / 90), 1e-9);
   EXPECT_NEAR(r.max_position_error_m, 2.0, 1e-9);
   EXPECT_EQ(r.rows_lost, 3u);
-  EXPECT_NEAR(to_seconds(r.time_lost), 3.0, 1e-9);
+  EXPECT_NEAR(core::to_seconds(r.time_lost), 3.0, 1e-9);
   EXPECT_NEAR(r.heading_rmse_rad, std::sqrt(87 * 1e-4 / 90), 1e-9);
   // Nothing within max_dt: nothing matched, not converged.
-  for (auto& t : track) t.stamp += seconds(10.5);
+  for (auto& t : track) t.stamp += core::seconds(10.5);
   const EvalResult none = evaluate_track(track, ref);
   EXPECT_FALSE(none.converged);
   EXPECT_EQ(none.matched, 0u);

@@ -9,23 +9,29 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
 
-namespace floorcast {
+namespace floorcast::manifest {
 namespace fs = std::filesystem;
 
 double metres_per(LengthUnit u) {
   switch (u) {
-    case LengthUnit::Millimetre: return 0.001;
-    case LengthUnit::Centimetre: return 0.01;
-    case LengthUnit::Metre: return 1.0;
+    case LengthUnit::Millimetre:
+      return 0.001;
+    case LengthUnit::Centimetre:
+      return 0.01;
+    case LengthUnit::Metre:
+      return 1.0;
   }
   return 1.0;
 }
 
 const char* to_string(LengthUnit u) {
   switch (u) {
-    case LengthUnit::Millimetre: return "mm";
-    case LengthUnit::Centimetre: return "cm";
-    case LengthUnit::Metre: return "m";
+    case LengthUnit::Millimetre:
+      return "mm";
+    case LengthUnit::Centimetre:
+      return "cm";
+    case LengthUnit::Metre:
+      return "m";
   }
   return "m";
 }
@@ -33,12 +39,13 @@ const char* to_string(LengthUnit u) {
 const ModuleSpec& Building::module(int id) const {
   for (const auto& m : modules)
     if (m.id == id) return m;
-  fail(file.string(), ": no module ", id, " (modules are ", modules.empty() ? -1 : modules.front().id,
-       "..", modules.empty() ? -1 : modules.back().id, ")");
+  core::fail(file.string(), ": no module ", id, " (modules are ",
+             modules.empty() ? -1 : modules.front().id, "..",
+             modules.empty() ? -1 : modules.back().id, ")");
 }
 
-std::vector<Portal> Building::portals_of(int id) const {
-  std::vector<Portal> out;
+std::vector<artifacts::Portal> Building::portals_of(int id) const {
+  std::vector<artifacts::Portal> out;
   for (const auto& p : portals) {
     if (p.from.module == id) out.push_back({p.id, p.kind, p.to.module, p.from.a, p.from.b});
     if (p.to.module == id) out.push_back({p.id, p.kind, p.from.module, p.to.a, p.to.b});
@@ -56,8 +63,8 @@ class Field {
 
   [[noreturn]] void error(const std::string& what) const {
     const auto mark = node_.Mark();
-    fail(file_->string(), mark.line >= 0 ? str_cat(":", mark.line + 1) : std::string(), ": ",
-         path_.empty() ? std::string("top level") : "'" + path_ + "'", ": ", what);
+    core::fail(file_->string(), mark.line >= 0 ? core::str_cat(":", mark.line + 1) : std::string(),
+               ": ", path_.empty() ? std::string("top level") : "'" + path_ + "'", ": ", what);
   }
 
   bool has(const std::string& key) const { return node_.IsMap() && node_[key]; }
@@ -68,7 +75,7 @@ class Field {
     return Field(child, path_.empty() ? key : path_ + "." + key, file_);
   }
   Field at(std::size_t i) const {
-    return Field(node_[i], str_cat(path_, "[", i, "]"), file_);
+    return Field(node_[i], core::str_cat(path_, "[", i, "]"), file_);
   }
   std::size_t size() const { return node_.size(); }
 
@@ -104,7 +111,7 @@ class Field {
   }
   double as_positive() const {
     const double v = as_double();
-    if (!(v > 0)) error(str_cat("expected a number > 0, got ", v));
+    if (!(v > 0)) error(core::str_cat("expected a number > 0, got ", v));
     return v;
   }
   int as_int(int lo, int hi) const {
@@ -115,16 +122,17 @@ class Field {
     } catch (const YAML::Exception&) {
       error("expected an integer, got '" + node_.Scalar() + "'");
     }
-    if (v < lo || v > hi) error(str_cat("expected an integer in ", lo, "..", hi, ", got ", v));
+    if (v < lo || v > hi)
+      error(core::str_cat("expected an integer in ", lo, "..", hi, ", got ", v));
     return int(v);
   }
-  Vec2 as_vec2() const {
+  core::Vec2 as_vec2() const {
     if (!node_.IsSequence() || node_.size() != 2) error("expected a point [x, y]");
     return {at(0).as_double(), at(1).as_double()};
   }
-  std::vector<Vec2> as_points() const {
+  std::vector<core::Vec2> as_points() const {
     if (!node_.IsSequence()) error("expected a list of points [[x, y], ...]");
-    std::vector<Vec2> out;
+    std::vector<core::Vec2> out;
     for (std::size_t i = 0; i < node_.size(); ++i) out.push_back(at(i).as_vec2());
     return out;
   }
@@ -172,8 +180,9 @@ PortalEnd read_portal_end(const Field& f, const Building& b) {
   PortalEnd e;
   const Field mod = f["module"];
   e.module = mod.as_int(0, 1'000'000);
-  if (std::none_of(b.modules.begin(), b.modules.end(), [&](const ModuleSpec& m) { return m.id == e.module; }))
-    mod.error(str_cat("no module ", e.module, " in this building"));
+  if (std::none_of(b.modules.begin(), b.modules.end(),
+                   [&](const ModuleSpec& m) { return m.id == e.module; }))
+    mod.error(core::str_cat("no module ", e.module, " in this building"));
   const auto seg = f["segment"].as_points();
   if (seg.size() != 2) f["segment"].error("expected two points [[x0, y0], [x1, y1]]");
   if (seg[0] == seg[1]) f["segment"].error("the two ends are the same point");
@@ -185,19 +194,21 @@ PortalEnd read_portal_end(const Field& f, const Building& b) {
 }  // namespace
 
 Building load_building(const fs::path& path) {
-  const std::string text = read_file(path, std::size_t{16} << 20);
+  const std::string text = core::read_file(path, std::size_t{16} << 20);
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    fail(path.string(), ":", e.mark.line + 1, ":", e.mark.column + 1, ": YAML syntax error: ", e.msg);
+    core::fail(path.string(), ":", e.mark.line + 1, ":", e.mark.column + 1,
+               ": YAML syntax error: ", e.msg);
   }
   Building b;
   b.file = path;
   // Sources resolve against the manifest's own directory, as absolute paths (building.hpp).
   const fs::path base = fs::absolute(path).parent_path();
   const Field top(root, "", &b.file);
-  top.allow_only({"format_version", "name", "robot_radius_m", "clearance_m", "defaults", "modules", "portals"});
+  top.allow_only({"format_version", "name", "robot_radius_m", "clearance_m", "defaults", "modules",
+                  "portals"});
   if (top["format_version"].as_int(1, 1000) != 1)
     top["format_version"].error("this build reads format_version 1");
   b.name = top["name"].as_string();
@@ -219,22 +230,23 @@ Building load_building(const fs::path& path) {
   if (mods.size() == 0) mods.error("a building needs at least one module");
   for (std::size_t i = 0; i < mods.size(); ++i) {
     const Field f = mods.at(i);
-    f.allow_only({"id", "name", "plan", "walls", "boundary", "pixel_size_m", "resolution_m", "csv_units",
-                  "origin_m", "building_offset_m", "floor", "seeds", "gap_close_m"});
+    f.allow_only({"id", "name", "plan", "walls", "boundary", "pixel_size_m", "resolution_m",
+                  "csv_units", "origin_m", "building_offset_m", "floor", "seeds", "gap_close_m"});
     ModuleSpec m = defaults;
     m.id = f["id"].as_int(0, 999);
     for (const auto& other : b.modules)
-      if (other.id == m.id) f["id"].error(str_cat("module id ", m.id, " appears twice"));
-    m.name = f.has("name") ? f["name"].as_string() : str_cat("module ", m.id);
+      if (other.id == m.id) f["id"].error(core::str_cat("module id ", m.id, " appears twice"));
+    m.name = f.has("name") ? f["name"].as_string() : core::str_cat("module ", m.id);
     m.plan = f["plan"].as_existing_file(base);
     read_module_options(f, m, base);
     if (f.has("seeds")) m.seeds = f["seeds"].as_points();
     if (m.resolution_m + 1e-12 < m.pixel_size_m)
-      f.error(str_cat("resolution_m ", m.resolution_m, " is finer than the print's pixel_size_m ",
-                      m.pixel_size_m));
+      f.error(core::str_cat("resolution_m ", m.resolution_m,
+                            " is finer than the print's pixel_size_m ", m.pixel_size_m));
     b.modules.push_back(std::move(m));
   }
-  std::sort(b.modules.begin(), b.modules.end(), [](const auto& x, const auto& y) { return x.id < y.id; });
+  std::sort(b.modules.begin(), b.modules.end(),
+            [](const auto& x, const auto& y) { return x.id < y.id; });
 
   if (top.has("portals")) {
     const Field ps = top["portals"];
@@ -247,8 +259,8 @@ Building load_building(const fs::path& path) {
       for (const auto& other : b.portals)
         if (other.id == p.id) f["id"].error("portal id '" + p.id + "' appears twice");
       try {
-        p.kind = portal_kind_from_string(f["kind"].as_string());
-      } catch (const Error& e) {
+        p.kind = artifacts::portal_kind_from_string(f["kind"].as_string());
+      } catch (const core::Error& e) {
         f["kind"].error(e.what());
       }
       p.from = read_portal_end(f["from"], b);
@@ -260,4 +272,4 @@ Building load_building(const fs::path& path) {
   return b;
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::manifest

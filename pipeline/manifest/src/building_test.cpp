@@ -5,7 +5,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/testing/testing.hpp"
 
-namespace floorcast {
+namespace floorcast::manifest {
 namespace {
 
 class BuildingTest : public ::testing::Test {
@@ -25,7 +25,7 @@ class BuildingTest : public ::testing::Test {
   std::string error_of(const std::string& yaml) {
     try {
       load_building(write(yaml));
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       return e.what();
     }
     return "";
@@ -79,7 +79,7 @@ TEST_F(BuildingTest, ParsesEveryField) {
   ASSERT_TRUE(m0.origin_m.has_value());
   EXPECT_DOUBLE_EQ(m0.origin_m->x, 1.5);
   EXPECT_FALSE(m0.walls.has_value());
-  EXPECT_THROW(b.module(7), Error);
+  EXPECT_THROW(b.module(7), core::Error);
   const auto ps = b.portals_of(1);
   ASSERT_EQ(ps.size(), 1u);
   EXPECT_EQ(ps[0].target_module, 0);
@@ -102,21 +102,26 @@ TEST_F(BuildingTest, BadValuesAreNamed) {
     y.replace(y.find(from), from.size(), to);
     return error_of(y);
   };
-  EXPECT_NE(with("pixel_size_m: 0.01", "pixel_size_m: abc").find("defaults.pixel_size_m"), std::string::npos);
+  EXPECT_NE(with("pixel_size_m: 0.01", "pixel_size_m: abc").find("defaults.pixel_size_m"),
+            std::string::npos);
   EXPECT_NE(with("pixel_size_m: 0.01", "pixel_size_m: .nan").find("finite"), std::string::npos);
   EXPECT_NE(with("pixel_size_m: 0.01", "pixel_size_m: -1").find("> 0"), std::string::npos);
-  EXPECT_NE(with("csv_units: cm", "csv_units: inch").find("expected mm, cm or m"), std::string::npos);
+  EXPECT_NE(with("csv_units: cm", "csv_units: inch").find("expected mm, cm or m"),
+            std::string::npos);
   EXPECT_NE(with("floor: 1", "floor: [1]").find("modules[0].floor"), std::string::npos);
-  EXPECT_NE(with("modules/01/plan.png", "modules/01/nope.png").find("does not exist"), std::string::npos);
+  EXPECT_NE(with("modules/01/plan.png", "modules/01/nope.png").find("does not exist"),
+            std::string::npos);
   EXPECT_NE(with("kind: door", "kind: window").find("expected door or lift"), std::string::npos);
   EXPECT_NE(with("{module: 1,", "{module: 5,").find("no module 5"), std::string::npos);
   EXPECT_NE(with("- id: 0", "- id: 1").find("appears twice"), std::string::npos);
-  EXPECT_NE(with("seeds: [[2.0, 3.5], [4, 4]]", "seeds: [[2.0]]").find("[x, y]"), std::string::npos);
+  EXPECT_NE(with("seeds: [[2.0, 3.5], [4, 4]]", "seeds: [[2.0]]").find("[x, y]"),
+            std::string::npos);
   EXPECT_NE(with("resolution_m: 0.05", "resolution_m: 0.001").find("finer"), std::string::npos);
-  EXPECT_NE(with("format_version: 1", "format_version: 2").find("format_version"), std::string::npos);
+  EXPECT_NE(with("format_version: 1", "format_version: 2").find("format_version"),
+            std::string::npos);
   EXPECT_NE(with("name: test campus\n", "").find("missing key 'name'"), std::string::npos);
   EXPECT_NE(error_of("modules: [\n").find("YAML syntax error"), std::string::npos);
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::manifest

@@ -15,7 +15,7 @@ namespace floorcast::picture {
 
 Canvas::Canvas(int width, int height, Rgb background) : width_(width), height_(height) {
   if (width < 1 || height < 1 || width > 16384 || height > 16384)
-    fail("picture: canvas ", width, " x ", height, " outside 1..16384 pixels per side");
+    core::fail("picture: canvas ", width, " x ", height, " outside 1..16384 pixels per side");
   rgb_.resize(std::size_t(width) * std::size_t(height) * 3);
   for (std::size_t i = 0; i < rgb_.size(); i += 3) {
     rgb_[i] = background.r;
@@ -25,7 +25,8 @@ Canvas::Canvas(int width, int height, Rgb background) : width_(width), height_(h
 }
 
 Rgb Canvas::at(int x, int y) const {
-  if (x < 0 || y < 0 || x >= width_ || y >= height_) fail("picture: pixel ", x, ",", y, " outside");
+  if (x < 0 || y < 0 || x >= width_ || y >= height_)
+    core::fail("picture: pixel ", x, ",", y, " outside");
   const std::size_t i = (std::size_t(y) * std::size_t(width_) + std::size_t(x)) * 3;
   return {rgb_[i], rgb_[i + 1], rgb_[i + 2]};
 }
@@ -89,7 +90,8 @@ void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
   for (int s = 24; s >= 0; s -= 8) out.push_back(std::uint8_t(v >> s));
 }
 
-void chunk(std::vector<std::uint8_t>& out, const char type[4], const std::vector<std::uint8_t>& data) {
+void chunk(std::vector<std::uint8_t>& out, const char type[4],
+           const std::vector<std::uint8_t>& data) {
   put_u32(out, std::uint32_t(data.size()));
   const std::size_t start = out.size();
   out.insert(out.end(), type, type + 4);
@@ -112,7 +114,7 @@ std::vector<std::uint8_t> encode_png(const Canvas& canvas) {
   uLongf bound = compressBound(uLong(raw.size()));
   std::vector<std::uint8_t> z(bound);
   if (compress2(z.data(), &bound, raw.data(), uLong(raw.size()), 6) != Z_OK)
-    fail("picture: zlib could not compress the image");
+    core::fail("picture: zlib could not compress the image");
   z.resize(bound);
   std::vector<std::uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   std::vector<std::uint8_t> ihdr;
@@ -127,19 +129,22 @@ std::vector<std::uint8_t> encode_png(const Canvas& canvas) {
 
 void write_png(const Canvas& canvas, const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ext != ".png") fail(path.string(), ": pictures are written as PNG; name the file *.png");
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext != ".png")
+    core::fail(path.string(), ": pictures are written as PNG; name the file *.png");
   const auto bytes = encode_png(canvas);
-  write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  core::write_file_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
-double MapCanvas::fit_scale(Vec2 size_m, int max_side) {
+double MapCanvas::fit_scale(core::Vec2 size_m, int max_side) {
   const double longer = std::max(size_m.x, size_m.y);
-  if (!(longer > 0) || max_side < 1) fail("picture: empty map extent");
+  if (!(longer > 0) || max_side < 1) core::fail("picture: empty map extent");
   return double(max_side) / longer;
 }
 
-void MapCanvas::pose(Vec2 p, double theta, Rgb c, double length_px) {
+void MapCanvas::pose(core::Vec2 p, double theta, Rgb c, double length_px) {
   const double x = px(p.x), y = py(p.y);
   canvas_.disc(x, y, std::max(1.5, length_px / 4), c);
   canvas_.line(x, y, x + length_px * std::cos(theta), y - length_px * std::sin(theta), c, 2);

@@ -40,7 +40,8 @@ TEST(Png, ChunksCrcsAndPixelsDecode) {
       EXPECT_EQ(be32(png, i + 8), 5u);
       EXPECT_EQ(be32(png, i + 12), 3u);
     }
-    if (type == "IDAT") idat.insert(idat.end(), png.begin() + long(i + 8), png.begin() + long(i + 8 + len));
+    if (type == "IDAT")
+      idat.insert(idat.end(), png.begin() + long(i + 8), png.begin() + long(i + 8 + len));
     i += 12 + len;
   }
   EXPECT_EQ(types, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
@@ -48,8 +49,8 @@ TEST(Png, ChunksCrcsAndPixelsDecode) {
   uLongf n = uLongf(raw.size());
   ASSERT_EQ(uncompress(raw.data(), &n, idat.data(), uLong(idat.size())), Z_OK);
   ASSERT_EQ(n, raw.size());
-  EXPECT_EQ(raw[0], 0);                     // filter byte of row 0
-  EXPECT_EQ(raw[1], kRed.r);                // pixel (0, 0)
+  EXPECT_EQ(raw[0], 0);                             // filter byte of row 0
+  EXPECT_EQ(raw[1], kRed.r);                        // pixel (0, 0)
   EXPECT_EQ(raw[2 * 16 + 1 + 4 * 3 + 2], kBlue.b);  // pixel (4, 2)
 }
 
@@ -60,9 +61,9 @@ TEST(Canvas, ClipsAndRefusesAbsurdSizes) {
   c.disc(5, 5, 1.0, kRed);
   EXPECT_EQ(c.at(5, 5).r, kRed.r);
   c.set(-1, 3, kRed);  // ignored
-  EXPECT_THROW(Canvas(0, 10), Error);
-  EXPECT_THROW(Canvas(100000, 10), Error);
-  EXPECT_THROW(c.at(10, 0), Error);
+  EXPECT_THROW(Canvas(0, 10), core::Error);
+  EXPECT_THROW(Canvas(100000, 10), core::Error);
+  EXPECT_THROW(c.at(10, 0), core::Error);
 }
 
 TEST(MapCanvas, YUpInTheMapIsUpInThePicture) {
@@ -82,7 +83,7 @@ TEST(WritePng, AtomicAndOnlyUnderAPngName) {
   std::ifstream in(dir / "a.png", std::ios::binary);
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(bytes.size(), encode_png(c).size());
-  EXPECT_THROW(write_png(c, dir / "a.jpg"), Error);
+  EXPECT_THROW(write_png(c, dir / "a.jpg"), core::Error);
   EXPECT_FALSE(std::filesystem::exists(dir / "a.jpg"));
   std::filesystem::remove_all(dir);
 }

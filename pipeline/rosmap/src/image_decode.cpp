@@ -5,7 +5,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/rosmap/image_header.hpp"
 
-namespace floorcast {
+namespace floorcast::rosmap {
 
 struct DecodedImage::Pixels {
   cv::Mat mat;
@@ -18,15 +18,16 @@ DecodedImage decode_image_checked(const std::string& bytes, const std::string& n
     img = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
                        cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    fail(name, ": cannot decode the ", to_string(header.format), " image: ", e.what());
+    core::fail(name, ": cannot decode the ", to_string(header.format), " image: ", e.what());
   }
   if (img.empty())
-    fail(name, ": cannot decode the ", to_string(header.format), " image (corrupt or truncated)");
+    core::fail(name, ": cannot decode the ", to_string(header.format),
+               " image (corrupt or truncated)");
   if (img.cols != header.width || img.rows != header.height)
-    fail(name, ": decoded ", img.cols, " x ", img.rows, " pixels, the header said ", header.width,
-         " x ", header.height);
+    core::fail(name, ": decoded ", img.cols, " x ", img.rows, " pixels, the header said ",
+               header.width, " x ", header.height);
   if (img.depth() != CV_8U && img.depth() != CV_16U)
-    fail(name, ": unsupported sample type: expected 8 or 16 bit");
+    core::fail(name, ": unsupported sample type: expected 8 or 16 bit");
   DecodedImage out;
   out.width_ = img.cols;
   out.height_ = img.rows;
@@ -38,4 +39,4 @@ DecodedImage decode_image_checked(const std::string& bytes, const std::string& n
   return out;
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

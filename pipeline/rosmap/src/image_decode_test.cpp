@@ -8,7 +8,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::rosmap {
 namespace {
 
 std::string encode(const cv::Mat& m, const std::string& ext) {
@@ -46,13 +46,13 @@ TEST(ImageDecode, RefusesWhatIsNotAnImageNamingIt) {
   try {
     decode_image_checked("definitely not an image", "x.png");
     FAIL() << "no throw";
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("x.png"), std::string::npos);
   }
   std::string png = encode(cv::Mat(40, 40, CV_8UC1, cv::Scalar(7)), ".png");
   png.resize(png.size() / 2);
-  EXPECT_THROW(decode_image_checked(png, "half.png"), Error);
+  EXPECT_THROW(decode_image_checked(png, "half.png"), core::Error);
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

@@ -5,7 +5,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::rosmap {
 
 const char* to_string(ImageFormat f) {
   switch (f) {
@@ -37,17 +37,18 @@ std::uint16_t le16(std::string_view b, std::size_t at) {
 
 void check_size(long long w, long long h, const std::string& name, std::size_t max_pixels) {
   if (w <= 0 || h <= 0)
-    fail(name, ": image is ", w, " x ", h, " pixels: expected a non-empty image");
+    core::fail(name, ": image is ", w, " x ", h, " pixels: expected a non-empty image");
   if (w > kMaxImageSide || h > kMaxImageSide || std::size_t(w) * std::size_t(h) > max_pixels)
-    fail(name, ": header declares ", w, " x ", h, " pixels, more than the ", max_pixels,
-         " pixels accepted (refused before decoding)");
+    core::fail(name, ": header declares ", w, " x ", h, " pixels, more than the ", max_pixels,
+               " pixels accepted (refused before decoding)");
 }
 
 ImageHeader probe_png(std::string_view b, const std::string& name, std::size_t max_pixels) {
   // PNG: 8-byte signature, then the IHDR chunk: length, "IHDR", width, height (big-endian),
   // bit depth, colour type (ISO/IEC 15948, 11.2.2).
-  if (b.size() < 33) fail(name, ": truncated PNG header (", b.size(), " bytes)");
-  if (std::memcmp(b.data() + 12, "IHDR", 4) != 0) fail(name, ": PNG without IHDR chunk at byte 12");
+  if (b.size() < 33) core::fail(name, ": truncated PNG header (", b.size(), " bytes)");
+  if (std::memcmp(b.data() + 12, "IHDR", 4) != 0)
+    core::fail(name, ": PNG without IHDR chunk at byte 12");
   ImageHeader h;
   h.format = ImageFormat::Png;
   const std::uint32_t w = be32(b, 16), ht = be32(b, 20);
@@ -74,11 +75,11 @@ ImageHeader probe_png(std::string_view b, const std::string& name, std::size_t m
       h.channels = 4;
       break;
     default:
-      fail(name, ": PNG colour type ", colour, " at byte 25 is not valid");
+      core::fail(name, ": PNG colour type ", colour, " at byte 25 is not valid");
   }
   if (h.bit_depth != 1 && h.bit_depth != 2 && h.bit_depth != 4 && h.bit_depth != 8 &&
       h.bit_depth != 16)
-    fail(name, ": PNG bit depth ", h.bit_depth, " at byte 24 is not valid");
+    core::fail(name, ": PNG bit depth ", h.bit_depth, " at byte 24 is not valid");
   return h;
 }
 
@@ -86,7 +87,7 @@ ImageHeader probe_bmp(std::string_view b, const std::string& name, std::size_t m
   // BMP: 14-byte file header, then a DIB header whose first field is its size; 12 bytes for the
   // OS/2 BITMAPCOREHEADER (16-bit sizes), >= 40 for BITMAPINFOHEADER and later (32-bit sizes,
   // negative height = top-down rows).
-  if (b.size() < 26) fail(name, ": truncated BMP header (", b.size(), " bytes)");
+  if (b.size() < 26) core::fail(name, ": truncated BMP header (", b.size(), " bytes)");
   const std::uint32_t dib = le32(b, 14);
   ImageHeader h;
   h.format = ImageFormat::Bmp;
@@ -96,13 +97,13 @@ ImageHeader probe_bmp(std::string_view b, const std::string& name, std::size_t m
     ht = le16(b, 20);
     h.bit_depth = le16(b, 24);
   } else if (dib >= 40) {
-    if (b.size() < 30) fail(name, ": truncated BMP header (", b.size(), " bytes)");
+    if (b.size() < 30) core::fail(name, ": truncated BMP header (", b.size(), " bytes)");
     w = std::int32_t(le32(b, 18));
     ht = std::int32_t(le32(b, 22));
     if (ht < 0) ht = -ht;
     h.bit_depth = le16(b, 28);
   } else {
-    fail(name, ": BMP DIB header size ", dib, " at byte 14 is not valid");
+    core::fail(name, ": BMP DIB header size ", dib, " at byte 14 is not valid");
   }
   check_size(w, ht, name, max_pixels);
   h.width = int(w);
@@ -129,18 +130,19 @@ ImageHeader probe_pnm(std::string_view b, const std::string& name, std::size_t m
       break;
     }
     if (i >= b.size() || !std::isdigit(static_cast<unsigned char>(b[i])))
-      fail(name, ": PNM header field ", k + 1, " at byte ", i, " is not a number");
+      core::fail(name, ": PNM header field ", k + 1, " at byte ", i, " is not a number");
     long long v = 0;
     while (i < b.size() && std::isdigit(static_cast<unsigned char>(b[i]))) {
       v = v * 10 + (b[i] - '0');
-      if (v > (1LL << 40)) fail(name, ": PNM header number at byte ", i, " is absurdly large");
+      if (v > (1LL << 40))
+        core::fail(name, ": PNM header number at byte ", i, " is absurdly large");
       ++i;
     }
     values[k] = v;
   }
   check_size(values[0], values[1], name, max_pixels);
   if (values[2] < 1 || values[2] > 65535)
-    fail(name, ": PNM maxval ", values[2], " is out of range 1..65535");
+    core::fail(name, ": PNM maxval ", values[2], " is out of range 1..65535");
   ImageHeader h;
   h.format = ImageFormat::Pnm;
   h.width = int(values[0]);
@@ -160,8 +162,8 @@ ImageHeader probe_image_header(std::string_view b, const std::string& name,
   if (b.size() >= 2 && b[0] == 'B' && b[1] == 'M') return probe_bmp(b, name, max_pixels);
   if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6')
     return probe_pnm(b, name, max_pixels);
-  if (b.empty()) fail(name, ": empty file: expected a PNG, BMP or PGM image");
-  fail(name, ": not a PNG, BMP or PNM image (unrecognised signature in the first bytes)");
+  if (b.empty()) core::fail(name, ": empty file: expected a PNG, BMP or PGM image");
+  core::fail(name, ": not a PNG, BMP or PNM image (unrecognised signature in the first bytes)");
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

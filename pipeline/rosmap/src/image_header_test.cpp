@@ -7,7 +7,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::rosmap {
 namespace {
 
 std::string encode(const cv::Mat& m, const std::string& ext) {
@@ -49,21 +49,21 @@ TEST(ImageHeader, RefusesHugeDeclaredSizeBeforeDecoding) {
   try {
     probe_image_header(png, "huge.png");
     FAIL() << "expected an error";
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("huge.png"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("100000 x 100000"), std::string::npos);
   }
-  EXPECT_THROW(probe_image_header("P5 100000 100000 255\n", "huge.pgm"), Error);
+  EXPECT_THROW(probe_image_header("P5 100000 100000 255\n", "huge.pgm"), core::Error);
 }
 
 TEST(ImageHeader, RefusesZeroSizeTruncatedAndUnknown) {
-  EXPECT_THROW(probe_image_header("P5 0 10 255\n", "zero.pgm"), Error);
-  EXPECT_THROW(probe_image_header("\x89PNG\r\n\x1a\n\0\0", "short.png"), Error);
-  EXPECT_THROW(probe_image_header("BM\x10", "short.bmp"), Error);
-  EXPECT_THROW(probe_image_header("GIF89a....", "x.gif"), Error);
-  EXPECT_THROW(probe_image_header("", "empty.png"), Error);
-  EXPECT_THROW(probe_image_header("P5 10 x 255\n", "bad.pgm"), Error);
+  EXPECT_THROW(probe_image_header("P5 0 10 255\n", "zero.pgm"), core::Error);
+  EXPECT_THROW(probe_image_header("\x89PNG\r\n\x1a\n\0\0", "short.png"), core::Error);
+  EXPECT_THROW(probe_image_header("BM\x10", "short.bmp"), core::Error);
+  EXPECT_THROW(probe_image_header("GIF89a....", "x.gif"), core::Error);
+  EXPECT_THROW(probe_image_header("", "empty.png"), core::Error);
+  EXPECT_THROW(probe_image_header("P5 10 x 255\n", "bad.pgm"), core::Error);
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

@@ -14,7 +14,7 @@
 #include "floorcast/rosmap/image_decode.hpp"
 #include "floorcast/rosmap/image_header.hpp"
 
-namespace floorcast {
+namespace floorcast::rosmap {
 
 const char* to_string(RosMapMode m) {
   switch (m) {
@@ -32,70 +32,71 @@ RosMapMode ros_map_mode_from_string(const std::string& s, const std::string& wha
   if (s == "trinary") return RosMapMode::Trinary;
   if (s == "scale") return RosMapMode::Scale;
   if (s == "raw") return RosMapMode::Raw;
-  fail(what, ": mode '", s, "' is not one of trinary, scale, raw");
+  core::fail(what, ": mode '", s, "' is not one of trinary, scale, raw");
 }
 
 void RosMapMetadata::validate(const std::string& where) const {
   if (!std::isfinite(resolution_m) || resolution_m <= 0)
-    fail(where, ": resolution ", resolution_m, " must be a finite number > 0");
+    core::fail(where, ": resolution ", resolution_m, " must be a finite number > 0");
   if (!std::isfinite(origin_x_m) || !std::isfinite(origin_y_m) || !std::isfinite(origin_yaw_rad))
-    fail(where, ": origin must be finite");
+    core::fail(where, ": origin must be finite");
   if (!(free_thresh >= 0 && free_thresh <= 1) || !(occupied_thresh >= 0 && occupied_thresh <= 1))
-    fail(where, ": occupied_thresh ", occupied_thresh, " and free_thresh ", free_thresh,
-         " must lie in [0, 1]");
+    core::fail(where, ": occupied_thresh ", occupied_thresh, " and free_thresh ", free_thresh,
+               " must lie in [0, 1]");
   if (free_thresh > occupied_thresh)
-    fail(where, ": free_thresh ", free_thresh, " is above occupied_thresh ", occupied_thresh);
+    core::fail(where, ": free_thresh ", free_thresh, " is above occupied_thresh ", occupied_thresh);
 }
 
 namespace {
 
 std::string at_line(const std::filesystem::path& file, const YAML::Node& n) {
-  return str_cat(file.string(), ":", n.Mark().line + 1);
+  return core::str_cat(file.string(), ":", n.Mark().line + 1);
 }
 
 double yaml_double(const std::filesystem::path& file, const YAML::Node& n, const char* key) {
   try {
     const double v = n.as<double>();
-    if (!std::isfinite(v)) fail(at_line(file, n), ": ", key, " is not finite");
+    if (!std::isfinite(v)) core::fail(at_line(file, n), ": ", key, " is not finite");
     return v;
   } catch (const YAML::Exception&) {
-    fail(at_line(file, n), ": ", key, " must be a number, got '", n.Scalar(), "'");
+    core::fail(at_line(file, n), ": ", key, " must be a number, got '", n.Scalar(), "'");
   }
 }
 
 }  // namespace
 
 RosMapMetadata read_ros_map_yaml(const std::filesystem::path& yaml_path) {
-  const std::string text = read_file(yaml_path, std::size_t{1} << 20);
+  const std::string text = core::read_file(yaml_path, std::size_t{1} << 20);
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    fail(yaml_path.string(), ":", e.mark.line + 1, ": not valid YAML: ", e.msg);
+    core::fail(yaml_path.string(), ":", e.mark.line + 1, ": not valid YAML: ", e.msg);
   }
-  if (!root.IsMap()) fail(yaml_path.string(), ": expected a mapping of map_server keys");
+  if (!root.IsMap()) core::fail(yaml_path.string(), ": expected a mapping of map_server keys");
   static const std::set<std::string> kKnown = {"image",           "resolution",  "origin", "negate",
                                                "occupied_thresh", "free_thresh", "mode"};
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     if (!kKnown.count(key))
-      fail(at_line(yaml_path, kv.first), ": unknown key '", key,
-           "' (expected image, resolution, origin, negate, occupied_thresh, free_thresh, mode)");
+      core::fail(
+          at_line(yaml_path, kv.first), ": unknown key '", key,
+          "' (expected image, resolution, origin, negate, occupied_thresh, free_thresh, mode)");
   }
   for (const char* key :
        {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"})
-    if (!root[key]) fail(yaml_path.string(), ": missing required key '", key, "'");
+    if (!root[key]) core::fail(yaml_path.string(), ": missing required key '", key, "'");
 
   RosMapMetadata m;
   const YAML::Node image = root["image"];
   if (!image.IsScalar() || image.Scalar().empty())
-    fail(at_line(yaml_path, image), ": image must be a file name");
+    core::fail(at_line(yaml_path, image), ": image must be a file name");
   m.image = image.Scalar();
   if (m.image.is_relative()) m.image = yaml_path.parent_path() / m.image;
   m.resolution_m = yaml_double(yaml_path, root["resolution"], "resolution");
   const YAML::Node origin = root["origin"];
   if (!origin.IsSequence() || origin.size() != 3)
-    fail(at_line(yaml_path, origin), ": origin must be a list [x, y, yaw]");
+    core::fail(at_line(yaml_path, origin), ": origin must be a list [x, y, yaw]");
   m.origin_x_m = yaml_double(yaml_path, origin[0], "origin x");
   m.origin_y_m = yaml_double(yaml_path, origin[1], "origin y");
   m.origin_yaw_rad = yaml_double(yaml_path, origin[2], "origin yaw");
@@ -107,7 +108,7 @@ RosMapMetadata read_ros_map_yaml(const std::filesystem::path& yaml_path) {
   else if (ns == "1" || ns == "true")
     m.negate = true;
   else
-    fail(at_line(yaml_path, negate), ": negate must be 0 or 1, got '", ns, "'");
+    core::fail(at_line(yaml_path, negate), ": negate must be 0 or 1, got '", ns, "'");
   m.occupied_thresh = yaml_double(yaml_path, root["occupied_thresh"], "occupied_thresh");
   m.free_thresh = yaml_double(yaml_path, root["free_thresh"], "free_thresh");
   if (root["mode"])
@@ -119,7 +120,7 @@ RosMapMetadata read_ros_map_yaml(const std::filesystem::path& yaml_path) {
 RosMap load_ros_map_image(const RosMapMetadata& meta) {
   const std::string name = meta.image.string();
   meta.validate(name);
-  const std::string bytes = read_file(meta.image, std::size_t{1} << 30);
+  const std::string bytes = core::read_file(meta.image, std::size_t{1} << 30);
   DecodedImage decoded = decode_image_checked(bytes, name);
   // A view of the decoder's buffer (decode_image_checked returns 8 or 16 bit samples only).
   cv::Mat img(decoded.height(), decoded.width(),
@@ -175,29 +176,33 @@ RosMap load_ros_map(const std::filesystem::path& yaml_path) {
   return load_ros_map_image(read_ros_map_yaml(yaml_path));
 }
 
-OccupancyGrid to_occupancy_grid(const RosMap& map, bool ignore_yaw) {
+artifacts::OccupancyGrid to_occupancy_grid(const RosMap& map, bool ignore_yaw) {
   const std::string name = map.meta.image.string();
   if (map.meta.mode == RosMapMode::Raw)
-    fail(name,
-         ": a raw-mode map holds colour values, not occupancy; load it in trinary or scale mode");
+    core::fail(
+        name,
+        ": a raw-mode map holds colour values, not occupancy; load it in trinary or scale mode");
   if (map.meta.origin_yaw_rad != 0.0 && !ignore_yaw)
-    fail(name, ": origin yaw is ", map.meta.origin_yaw_rad,
-         " rad; floorcast map frames are not rotated against the image (pass --ignore-yaw to take "
-         "the "
-         "image axes as the map axes)");
-  const GridGeometry geometry(map.height, map.width, map.meta.resolution_m,
-                              {map.meta.origin_x_m, map.meta.origin_y_m});
+    core::fail(
+        name, ": origin yaw is ", map.meta.origin_yaw_rad,
+        " rad; floorcast map frames are not rotated against the image (pass --ignore-yaw to take "
+        "the "
+        "image axes as the map axes)");
+  const core::GridGeometry geometry(map.height, map.width, map.meta.resolution_m,
+                                    {map.meta.origin_x_m, map.meta.origin_y_m});
   std::vector<std::uint8_t> cells(map.data.size());
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const int v = map.data[i];
-    cells[i] = std::uint8_t(v == 100 ? Cell::Occupied : v == 0 ? Cell::Free : Cell::Unknown);
+    cells[i] = std::uint8_t(v == 100 ? artifacts::Cell::Occupied
+                            : v == 0 ? artifacts::Cell::Free
+                                     : artifacts::Cell::Unknown);
   }
-  return OccupancyGrid(geometry, std::move(cells));
+  return artifacts::OccupancyGrid(geometry, std::move(cells));
 }
 
-void write_ros_map(const OccupancyGrid& grid, const std::filesystem::path& image_path,
+void write_ros_map(const artifacts::OccupancyGrid& grid, const std::filesystem::path& image_path,
                    const std::filesystem::path& yaml_path) {
-  const GridGeometry& g = grid.geometry();
+  const core::GridGeometry& g = grid.geometry();
   // map_saver's trinary values: free 254, occupied 0, unknown 205. With the thresholds below,
   // map_server reads them back as occ = 1/255 < 0.196 (free), 1 > 0.65 (occupied) and
   // 50/255 = 0.19608 in [0.196, 0.65] (unknown).
@@ -205,8 +210,8 @@ void write_ros_map(const OccupancyGrid& grid, const std::filesystem::path& image
   for (int r = 0; r < g.rows(); ++r) {
     std::uint8_t* out = img.ptr<std::uint8_t>(g.rows() - 1 - r);
     for (int c = 0; c < g.cols(); ++c) {
-      const Cell v = grid.at({r, c});
-      out[c] = v == Cell::Free ? 254 : v == Cell::Occupied ? 0 : 205;
+      const artifacts::Cell v = grid.at({r, c});
+      out[c] = v == artifacts::Cell::Free ? 254 : v == artifacts::Cell::Occupied ? 0 : 205;
     }
   }
   std::string bytes;
@@ -219,10 +224,10 @@ void write_ros_map(const OccupancyGrid& grid, const std::filesystem::path& image
     bytes.append(reinterpret_cast<const char*>(img.data), img.total());
   } else if (ext == ".png") {
     std::vector<std::uint8_t> buf;
-    if (!cv::imencode(".png", img, buf)) fail(image_path.string(), ": PNG encoding failed");
+    if (!cv::imencode(".png", img, buf)) core::fail(image_path.string(), ": PNG encoding failed");
     bytes.assign(buf.begin(), buf.end());
   } else {
-    fail(image_path.string(), ": ROS map image must end in .pgm or .png");
+    core::fail(image_path.string(), ": ROS map image must end in .pgm or .png");
   }
   char yaml[512];
   std::snprintf(yaml, sizeof yaml,
@@ -230,8 +235,8 @@ void write_ros_map(const OccupancyGrid& grid, const std::filesystem::path& image
                 "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n",
                 image_path.filename().string().c_str(), g.resolution_m(), g.origin_m().x,
                 g.origin_m().y);
-  write_file_atomically(image_path, bytes);
-  write_file_atomically(yaml_path, yaml);
+  core::write_file_atomically(image_path, bytes);
+  core::write_file_atomically(yaml_path, yaml);
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

@@ -11,7 +11,7 @@
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
 
-namespace floorcast {
+namespace floorcast::rosmap {
 namespace {
 
 using floorcast::testing::TempDir;
@@ -72,12 +72,12 @@ TEST(RosMap, AlphaIsNotAColourAndScaleMarksTransparentUnknown) {
 
 TEST(RosMap, WriteThenReadRoundTripsEveryCell) {
   TempDir dir;
-  const GridGeometry g(5, 7, 0.05, {-1.25, 3.5});
-  OccupancyGrid grid(g, Cell::Free);
-  grid.set({0, 0}, Cell::Occupied);
-  grid.set({4, 6}, Cell::Unknown);
-  grid.set({2, 3}, Cell::Occupied);
-  grid.set({1, 5}, Cell::Unknown);
+  const core::GridGeometry g(5, 7, 0.05, {-1.25, 3.5});
+  artifacts::OccupancyGrid grid(g, artifacts::Cell::Free);
+  grid.set({0, 0}, artifacts::Cell::Occupied);
+  grid.set({4, 6}, artifacts::Cell::Unknown);
+  grid.set({2, 3}, artifacts::Cell::Occupied);
+  grid.set({1, 5}, artifacts::Cell::Unknown);
   for (const char* ext : {".pgm", ".png"}) {
     const auto image = dir / (std::string("m") + ext);
     const auto yaml = dir / (std::string("m") + ext + ".yaml");
@@ -91,7 +91,7 @@ TEST(RosMap, WriteThenReadRoundTripsEveryCell) {
     EXPECT_EQ(to_occupancy_grid(back), grid) << ext;
   }
   // map_saver's bytes: P5 header, bottom grid row last.
-  const std::string pgm = read_file(dir / "m.pgm");
+  const std::string pgm = core::read_file(dir / "m.pgm");
   EXPECT_EQ(pgm.rfind("P5\n", 0), 0u);
   EXPECT_EQ(std::uint8_t(pgm[pgm.size() - 7]), 0);  // cell (0, 0): image bottom-left, occupied
   EXPECT_EQ(std::uint8_t(pgm[pgm.size() - 6]), 254);
@@ -100,12 +100,12 @@ TEST(RosMap, WriteThenReadRoundTripsEveryCell) {
 TEST(RosMap, YawIsRefusedUnlessIgnored) {
   RosMap m = load_ros_map(kTestdata / "tiny.yaml");
   m.meta.origin_yaw_rad = 0.5;
-  EXPECT_THROW(to_occupancy_grid(m), Error);
-  const OccupancyGrid g = to_occupancy_grid(m, true);
-  EXPECT_EQ(g.geometry().origin_m(), (Vec2{1.5, -2.0}));
-  EXPECT_EQ(g.at({1, 0}), Cell::Occupied);
-  EXPECT_EQ(g.at({1, 1}), Cell::Unknown);
-  EXPECT_EQ(g.at({0, 0}), Cell::Free);
+  EXPECT_THROW(to_occupancy_grid(m), core::Error);
+  const artifacts::OccupancyGrid g = to_occupancy_grid(m, true);
+  EXPECT_EQ(g.geometry().origin_m(), (core::Vec2{1.5, -2.0}));
+  EXPECT_EQ(g.at({1, 0}), artifacts::Cell::Occupied);
+  EXPECT_EQ(g.at({1, 1}), artifacts::Cell::Unknown);
+  EXPECT_EQ(g.at({0, 0}), artifacts::Cell::Free);
 }
 
 TEST(RosMap, BadYamlNamesFileLineAndKey) {
@@ -121,7 +121,7 @@ TEST(RosMap, BadYamlNamesFileLineAndKey) {
     try {
       load_ros_map(dir / "bad.yaml");
       ADD_FAILURE() << "no error for: " << text;
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
     }
@@ -154,11 +154,11 @@ TEST(RosMap, CorruptAndHugeImagesAreRefused) {
   write_text(dir / "m.pgm", "P5\n4 4\n255\n\x01\x02");  // 16 pixels declared, 2 present
   RosMapMetadata meta;
   meta.image = dir / "m.pgm";
-  EXPECT_THROW(load_ros_map_image(meta), Error);
+  EXPECT_THROW(load_ros_map_image(meta), core::Error);
   write_text(dir / "m.pgm", "P5\n100000 100000\n255\n");
-  EXPECT_THROW(load_ros_map_image(meta), Error);
+  EXPECT_THROW(load_ros_map_image(meta), core::Error);
   meta.image = dir / "missing.pgm";
-  EXPECT_THROW(load_ros_map_image(meta), Error);
+  EXPECT_THROW(load_ros_map_image(meta), core::Error);
 }
 
 // map_server's own test maps and the values its tests expect
@@ -239,4 +239,4 @@ TEST(RosMapDataset, ReproducesMapServerExpectedValues) {
 }
 
 }  // namespace
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

@@ -17,8 +17,9 @@ constexpr std::size_t kMaxManifestBytes = std::size_t{1} << 20;
 constexpr std::size_t kMaxManifestLines = 100'000;
 
 bool is_hex64(std::string_view s) {
-  return s.size() == 64 &&
-         std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+  return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
 }
 
 // [A-Za-z0-9._+-][A-Za-z0-9._+/-]*, as the shell verifier accepts.
@@ -47,30 +48,33 @@ bool leaves_bundle(std::string_view p) {
 std::vector<ManifestEntry> read_manifest(const fs::path& dir) {
   const fs::path file = dir / "MANIFEST.sha256";
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) fail("verify-bundle: ", dir.string(), ": not a directory");
-  if (!fs::is_regular_file(file, ec)) fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 is missing");
-  const std::string text = read_file(file, kMaxManifestBytes);
+  if (!fs::is_directory(dir, ec)) core::fail("verify-bundle: ", dir.string(), ": not a directory");
+  if (!fs::is_regular_file(file, ec))
+    core::fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 is missing");
+  const std::string text = core::read_file(file, kMaxManifestBytes);
   std::vector<ManifestEntry> entries;
   std::set<std::string> seen;
   std::istringstream in(text);
   std::size_t line_no = 0;
   for (std::string line; std::getline(in, line);) {
     if (++line_no > kMaxManifestLines)
-      fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 has more than ", kMaxManifestLines, " lines");
-    if (line.size() < 67 || !is_hex64(std::string_view(line).substr(0, 64)) || line.compare(64, 2, "  ") != 0 ||
-        !is_path_syntax(std::string_view(line).substr(66)))
-      fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 line ", line_no, " is malformed: ", line);
+      core::fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 has more than ",
+                 kMaxManifestLines, " lines");
+    if (line.size() < 67 || !is_hex64(std::string_view(line).substr(0, 64)) ||
+        line.compare(64, 2, "  ") != 0 || !is_path_syntax(std::string_view(line).substr(66)))
+      core::fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 line ", line_no,
+                 " is malformed: ", line);
     ManifestEntry e{line.substr(0, 64), line.substr(66)};
     if (leaves_bundle(e.path))
-      fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 line ", line_no,
-           " names a path outside the bundle: ", line);
+      core::fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 line ", line_no,
+                 " names a path outside the bundle: ", line);
     if (!seen.insert(e.path).second)
-      fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 lists ", e.path, " twice");
+      core::fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 lists ", e.path, " twice");
     entries.push_back(std::move(e));
   }
   for (const char* required : {"bin/floorcast", "data/building.yaml", "BUNDLE.txt"})
     if (!seen.count(required))
-      fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 does not list ", required);
+      core::fail("verify-bundle: ", dir.string(), ": MANIFEST.sha256 does not list ", required);
   return entries;
 }
 
@@ -79,11 +83,14 @@ void verify_listed_file(const fs::path& dir, const std::vector<ManifestEntry>& m
   const auto it = std::find_if(manifest.begin(), manifest.end(),
                                [&](const ManifestEntry& e) { return e.path == relative_path; });
   if (it == manifest.end())
-    fail("verify-bundle: ", dir.string(), ": ", relative_path, " is not in MANIFEST.sha256 (unexpected file)");
+    core::fail("verify-bundle: ", dir.string(), ": ", relative_path,
+               " is not in MANIFEST.sha256 (unexpected file)");
   std::error_code ec;
-  if (!fs::exists(dir / it->path, ec)) fail("verify-bundle: ", dir.string(), ": ", it->path, " is missing");
-  if (sha256_file(dir / it->path) != it->sha256)
-    fail("verify-bundle: ", dir.string(), ": ", it->path, " does not match MANIFEST.sha256 (modified or corrupt)");
+  if (!fs::exists(dir / it->path, ec))
+    core::fail("verify-bundle: ", dir.string(), ": ", it->path, " is missing");
+  if (core::sha256_file(dir / it->path) != it->sha256)
+    core::fail("verify-bundle: ", dir.string(), ": ", it->path,
+               " does not match MANIFEST.sha256 (modified or corrupt)");
 }
 
 Report verify_bundle(const fs::path& dir, Depth depth) {
@@ -93,29 +100,33 @@ Report verify_bundle(const fs::path& dir, Depth depth) {
 
   // Only regular files and directories (a link could point anywhere), nothing unlisted.
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
-    if (ec) fail("verify-bundle: ", dir.string(), ": cannot list: ", ec.message());
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (ec) core::fail("verify-bundle: ", dir.string(), ": cannot list: ", ec.message());
     const fs::path rel = it->path().lexically_relative(dir);  // never follows links
     const auto status = it->symlink_status();
     if (fs::is_directory(status)) continue;
     if (!fs::is_regular_file(status))
-      fail("verify-bundle: ", dir.string(), ": ", rel.string(), " is not a regular file (links and devices are refused)");
+      core::fail("verify-bundle: ", dir.string(), ": ", rel.string(),
+                 " is not a regular file (links and devices are refused)");
     if (rel == "MANIFEST.sha256") continue;
     if (!listed.count(rel.generic_string()))
-      fail("verify-bundle: ", dir.string(), ": ", rel.string(), " is not in MANIFEST.sha256 (unexpected file)");
+      core::fail("verify-bundle: ", dir.string(), ": ", rel.string(),
+                 " is not in MANIFEST.sha256 (unexpected file)");
   }
   Report r;
   for (const auto& e : manifest) {
     const fs::path p = dir / e.path;
-    if (!fs::is_regular_file(fs::symlink_status(p, ec))) fail("verify-bundle: ", dir.string(), ": ", e.path, " is missing");
+    if (!fs::is_regular_file(fs::symlink_status(p, ec)))
+      core::fail("verify-bundle: ", dir.string(), ": ", e.path, " is missing");
     r.bytes += fs::file_size(p, ec);
     ++r.files;
   }
   if (depth == Depth::Full)
     for (const auto& e : manifest)
-      if (sha256_file(dir / e.path) != e.sha256)
-        fail("verify-bundle: ", dir.string(), ": ", e.path, " does not match MANIFEST.sha256 (modified or corrupt)");
+      if (core::sha256_file(dir / e.path) != e.sha256)
+        core::fail("verify-bundle: ", dir.string(), ": ", e.path,
+                   " does not match MANIFEST.sha256 (modified or corrupt)");
   return r;
 }
 

@@ -25,13 +25,13 @@ class BundleTest : public ::testing::Test {
   }
   void write_manifest(const std::string& extra = "") {
     std::string m;
-    for (const auto& f : files) m += sha256_file(dir / f) + "  " + f + "\n";
+    for (const auto& f : files) m += core::sha256_file(dir / f) + "  " + f + "\n";
     testing::write_text(dir / "MANIFEST.sha256", m + extra);
   }
   std::string error_of(Depth d = Depth::Full) {
     try {
       verify_bundle(dir.path(), d);
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       return e.what();
     }
     return "";
@@ -51,7 +51,8 @@ TEST_F(BundleTest, TamperedFileIsNamed) {
   testing::write_text(dir / "floors/00/rays.h5", std::string(5000, 's'));
   EXPECT_EQ(error_of(Depth::Structure), "");  // same names, sizes: only the sums tell
   EXPECT_NE(error_of().find("floors/00/rays.h5 does not match MANIFEST.sha256"), std::string::npos);
-  EXPECT_THROW(verify_listed_file(dir.path(), read_manifest(dir.path()), "floors/00/rays.h5"), Error);
+  EXPECT_THROW(verify_listed_file(dir.path(), read_manifest(dir.path()), "floors/00/rays.h5"),
+               core::Error);
 }
 
 TEST_F(BundleTest, MissingUnexpectedAndLinkedFilesAreRefused) {
@@ -59,7 +60,8 @@ TEST_F(BundleTest, MissingUnexpectedAndLinkedFilesAreRefused) {
   EXPECT_NE(error_of(Depth::Structure).find("BUNDLE.txt is missing"), std::string::npos);
   testing::write_text(dir / "BUNDLE.txt", "version 0.1.0\n");
   testing::write_text(dir / "floors/00/extra.h5", "x");
-  EXPECT_NE(error_of(Depth::Structure).find("floors/00/extra.h5 is not in MANIFEST.sha256"), std::string::npos);
+  EXPECT_NE(error_of(Depth::Structure).find("floors/00/extra.h5 is not in MANIFEST.sha256"),
+            std::string::npos);
   std::filesystem::remove(dir / "floors/00/extra.h5");
   std::filesystem::create_symlink("/etc/passwd", dir / "data/link");
   const std::string link_error = error_of(Depth::Structure);
@@ -71,7 +73,7 @@ TEST_F(BundleTest, MalformedManifestsAreRefused) {
   EXPECT_NE(error_of().find("line 5 is malformed"), std::string::npos);
   write_manifest(std::string(64, 'a') + "  ../etc/passwd\n");
   EXPECT_NE(error_of().find("outside the bundle"), std::string::npos);
-  write_manifest(sha256_file(dir / "BUNDLE.txt") + "  BUNDLE.txt\n");
+  write_manifest(core::sha256_file(dir / "BUNDLE.txt") + "  BUNDLE.txt\n");
   EXPECT_NE(error_of().find("lists BUNDLE.txt twice"), std::string::npos);
   files.erase(files.begin());  // bin/floorcast
   write_manifest();

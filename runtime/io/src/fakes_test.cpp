@@ -13,38 +13,38 @@ TEST(FakeLink, BytesCrossAndClosingIsSeenByBothEnds) {
   const std::array<std::uint8_t, 3> out{128, 131, 7};
   link.a.write(out);
   std::array<std::uint8_t, 8> in{};
-  ASSERT_EQ(link.b.read(in, TimePoint{}), 3u);
+  ASSERT_EQ(link.b.read(in, core::TimePoint{}), 3u);
   EXPECT_EQ(in[0], 128);
   EXPECT_EQ(in[2], 7);
-  EXPECT_EQ(link.b.read(in, TimePoint{}), 0u);
+  EXPECT_EQ(link.b.read(in, core::TimePoint{}), 0u);
   link.a.close();
-  EXPECT_THROW(link.b.read(in, TimePoint{}), StreamClosedError);
+  EXPECT_THROW(link.b.read(in, core::TimePoint{}), StreamClosedError);
   EXPECT_THROW(link.b.write(out), StreamClosedError);
 }
 
 TEST(FakeClock, AdvancesOnlyWhenTold) {
   testing::FakeClock clock;
-  EXPECT_EQ(clock.now(), TimePoint{});
-  clock.advance(seconds(0.015));
-  EXPECT_NEAR(to_seconds(clock.now()), 0.015, 1e-12);
-  sleep_until(clock, clock.now() + seconds(100));  // returns at once
+  EXPECT_EQ(clock.now(), core::TimePoint{});
+  clock.advance(core::seconds(0.015));
+  EXPECT_NEAR(core::to_seconds(clock.now()), 0.015, 1e-12);
+  sleep_until(clock, clock.now() + core::seconds(100));  // returns at once
 }
 
 TEST(SteadyClock, ScaledClockRunsFaster) {
   SteadyClock fast(50.0);
-  const TimePoint t0 = fast.now();
+  const core::TimePoint t0 = fast.now();
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  const double elapsed = to_seconds(fast.now() - t0);
+  const double elapsed = core::to_seconds(fast.now() - t0);
   EXPECT_GT(elapsed, 0.9);  // >= 20 ms real at 50x; generous above for a loaded machine
-  EXPECT_EQ(fast.real_duration(seconds(1.0)), std::chrono::milliseconds(20));
-  EXPECT_THROW(SteadyClock(0.0), Error);
-  EXPECT_THROW(SteadyClock(-1.0), Error);
+  EXPECT_EQ(fast.real_duration(core::seconds(1.0)), std::chrono::milliseconds(20));
+  EXPECT_THROW(SteadyClock(0.0), core::Error);
+  EXPECT_THROW(SteadyClock(-1.0), core::Error);
 }
 
 TEST(SteadyClock, SleepUntilWaitsTheScaledTime) {
   SteadyClock fast(100.0);
   const auto real0 = std::chrono::steady_clock::now();
-  sleep_until(fast, fast.now() + seconds(1.0));  // 10 ms real
+  sleep_until(fast, fast.now() + core::seconds(1.0));  // 10 ms real
   EXPECT_GE(std::chrono::steady_clock::now() - real0, std::chrono::milliseconds(9));
 }
 
@@ -55,10 +55,10 @@ TEST(FakeScanSource, HandsOutInOrderIntoTheCallersStorage) {
   s.sequence = 4;
   source.push(s);
   Scan out(360);
-  ASSERT_TRUE(source.next(TimePoint{}, out));
+  ASSERT_TRUE(source.next(core::TimePoint{}, out));
   EXPECT_EQ(out.sequence, 4u);
   EXPECT_EQ(out.size(), 1u);
-  EXPECT_FALSE(source.next(TimePoint{}, out));
+  EXPECT_FALSE(source.next(core::TimePoint{}, out));
 }
 
 TEST(DriveCommand, StopIsZero) {

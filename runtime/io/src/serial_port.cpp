@@ -20,7 +20,7 @@ namespace {
 
 // The poll() timeout, in milliseconds rounded up, that waits until `clock` reads `deadline`;
 // 0 for clocks that are not the machine's (see the header).
-int timeout_ms(const Clock& clock, TimePoint deadline) {
+int timeout_ms(const Clock& clock, core::TimePoint deadline) {
   const auto* steady = dynamic_cast<const SteadyClock*>(&clock);
   if (steady == nullptr) return 0;
   const auto left = steady->real_time_of(deadline) - std::chrono::steady_clock::now();
@@ -46,7 +46,8 @@ speed_t speed_of(int baud, const std::string& path) {
     case 230400:
       return B230400;
     default:
-      fail(path, ": baud rate ", baud, " unsupported (9600, 19200, 38400, 57600, 115200, 230400)");
+      core::fail(path, ": baud rate ", baud,
+                 " unsupported (9600, 19200, 38400, 57600, 115200, 230400)");
   }
 }
 
@@ -57,7 +58,8 @@ short wait_for(int fd, short events, int timeout, const std::string& what) {
     const int r = ::poll(&p, 1, timeout);
     if (r > 0) return p.revents;
     if (r == 0) return 0;
-    if (errno != EINTR) throw StreamClosedError(str_cat(what, ": poll: ", std::strerror(errno)));
+    if (errno != EINTR)
+      throw StreamClosedError(core::str_cat(what, ": poll: ", std::strerror(errno)));
   }
 }
 
@@ -73,11 +75,12 @@ void write_all(int fd, std::span<const std::uint8_t> bytes, const std::string& w
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno == EAGAIN) {
       const short ev = wait_for(fd, POLLOUT, 1000, what);
-      if (ev == 0) throw StreamClosedError(str_cat(what, ": write stalled for 1 s"));
-      if (ev & (POLLHUP | POLLERR | POLLNVAL)) throw StreamClosedError(str_cat(what, ": hung up"));
+      if (ev == 0) throw StreamClosedError(core::str_cat(what, ": write stalled for 1 s"));
+      if (ev & (POLLHUP | POLLERR | POLLNVAL))
+        throw StreamClosedError(core::str_cat(what, ": hung up"));
       continue;
     }
-    throw StreamClosedError(str_cat(what, ": write: ", std::strerror(errno)));
+    throw StreamClosedError(core::str_cat(what, ": write: ", std::strerror(errno)));
   }
 }
 
@@ -89,16 +92,16 @@ SerialPort::SerialPort(std::string path, const Clock& clock, SerialOptions optio
   fd_ = ::open(path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) {
     const int err = errno;
-    fail(path_, ": cannot open serial port: ", std::strerror(err),
-         err == EACCES ? " (is the user in the dialout group? docs/hardware.md)" : "",
-         err == EBUSY ? " (another process holds it)" : "");
+    core::fail(path_, ": cannot open serial port: ", std::strerror(err),
+               err == EACCES ? " (is the user in the dialout group? docs/hardware.md)" : "",
+               err == EBUSY ? " (another process holds it)" : "");
   }
   try {
-    if (!::isatty(fd_)) fail(path_, ": not a terminal device");
+    if (!::isatty(fd_)) core::fail(path_, ": not a terminal device");
     if (options.exclusive && ::ioctl(fd_, TIOCEXCL) != 0)
-      fail(path_, ": TIOCEXCL: ", std::strerror(errno));
+      core::fail(path_, ": TIOCEXCL: ", std::strerror(errno));
     termios t{};
-    if (::tcgetattr(fd_, &t) != 0) fail(path_, ": tcgetattr: ", std::strerror(errno));
+    if (::tcgetattr(fd_, &t) != 0) core::fail(path_, ": tcgetattr: ", std::strerror(errno));
     ::cfmakeraw(&t);  // no echo, no line editing, no CR/LF mapping, 8 bits
     t.c_cflag &= ~tcflag_t(CSTOPB | PARENB | CRTSCTS);  // 1 stop bit, no parity, no RTS/CTS
     t.c_cflag |= CLOCAL | CREAD;  // ignore the modem lines, enable the receiver
@@ -106,8 +109,9 @@ SerialPort::SerialPort(std::string path, const Clock& clock, SerialOptions optio
     t.c_cc[VMIN] = 0;
     t.c_cc[VTIME] = 0;
     if (::cfsetispeed(&t, speed) != 0 || ::cfsetospeed(&t, speed) != 0)
-      fail(path_, ": cannot set ", options.baud, " baud");
-    if (::tcsetattr(fd_, TCSANOW, &t) != 0) fail(path_, ": tcsetattr: ", std::strerror(errno));
+      core::fail(path_, ": cannot set ", options.baud, " baud");
+    if (::tcsetattr(fd_, TCSANOW, &t) != 0)
+      core::fail(path_, ": tcsetattr: ", std::strerror(errno));
     flush();
   } catch (...) {
     ::close(fd_);
@@ -124,7 +128,7 @@ SerialPort::~SerialPort() {
 
 void SerialPort::flush() { ::tcflush(fd_, TCIOFLUSH); }
 
-std::size_t SerialPort::read(std::span<std::uint8_t> into, TimePoint deadline) {
+std::size_t SerialPort::read(std::span<std::uint8_t> into, core::TimePoint deadline) {
   if (into.empty()) return 0;
   bool readable_but_empty = false;
   for (;;) {
@@ -133,16 +137,17 @@ std::size_t SerialPort::read(std::span<std::uint8_t> into, TimePoint deadline) {
     // A raw tty with VMIN = VTIME = 0 returns 0 for "nothing yet"; a hang-up shows in poll().
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno != EAGAIN) {
-      if (is_gone(errno)) throw StreamClosedError(str_cat(path_, ": ", std::strerror(errno)));
-      throw StreamClosedError(str_cat(path_, ": read: ", std::strerror(errno)));
+      if (is_gone(errno)) throw StreamClosedError(core::str_cat(path_, ": ", std::strerror(errno)));
+      throw StreamClosedError(core::str_cat(path_, ": read: ", std::strerror(errno)));
     }
     // Nothing was buffered, so a hang-up now is the device gone; so is "readable" twice with
     // nothing to read (end of file on a tty whose other side closed).
-    if (readable_but_empty) throw StreamClosedError(str_cat(path_, ": end of file (device gone)"));
+    if (readable_but_empty)
+      throw StreamClosedError(core::str_cat(path_, ": end of file (device gone)"));
     const int timeout = timeout_ms(clock_, deadline);
     const short ev = wait_for(fd_, POLLIN, timeout, path_);
     if (ev & (POLLHUP | POLLERR | POLLNVAL))
-      throw StreamClosedError(str_cat(path_, ": hung up (device gone)"));
+      throw StreamClosedError(core::str_cat(path_, ": hung up (device gone)"));
     if (ev == 0) return 0;
     readable_but_empty = n == 0;
   }
@@ -152,12 +157,12 @@ void SerialPort::write(std::span<const std::uint8_t> bytes) { write_all(fd_, byt
 
 Pty::Pty(const Clock& clock) : clock_(clock) {
   fd_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd_ < 0) fail("pty: posix_openpt: ", std::strerror(errno));
+  if (fd_ < 0) core::fail("pty: posix_openpt: ", std::strerror(errno));
   char name[128];
   if (::grantpt(fd_) != 0 || ::unlockpt(fd_) != 0 || ::ptsname_r(fd_, name, sizeof name) != 0) {
     const int err = errno;
     ::close(fd_);
-    fail("pty: grantpt/unlockpt/ptsname: ", std::strerror(err));
+    core::fail("pty: grantpt/unlockpt/ptsname: ", std::strerror(err));
   }
   slave_path_ = name;
   // Raw mode on the slave from the start, so nothing the simulator writes before the driver
@@ -186,12 +191,12 @@ void Pty::link(const std::string& link) const {
   std::error_code ec;
   fs::remove(tmp, ec);
   fs::create_symlink(slave_path_, tmp, ec);
-  if (ec) fail(link, ": cannot create a symbolic link to ", slave_path_, ": ", ec.message());
+  if (ec) core::fail(link, ": cannot create a symbolic link to ", slave_path_, ": ", ec.message());
   if (std::rename(tmp.c_str(), link.c_str()) != 0)
-    fail(link, ": cannot rename ", tmp, ": ", std::strerror(errno));
+    core::fail(link, ": cannot rename ", tmp, ": ", std::strerror(errno));
 }
 
-std::size_t Pty::read(std::span<std::uint8_t> into, TimePoint deadline) {
+std::size_t Pty::read(std::span<std::uint8_t> into, core::TimePoint deadline) {
   if (fd_ < 0) throw StreamClosedError("pty: closed");
   if (into.empty()) return 0;
   for (;;) {
@@ -200,7 +205,7 @@ std::size_t Pty::read(std::span<std::uint8_t> into, TimePoint deadline) {
     if (n < 0 && errno == EINTR) continue;
     const bool no_peer = n == 0 || errno == EIO;
     if (!no_peer && errno != EAGAIN)
-      throw StreamClosedError(str_cat("pty ", slave_path_, ": read: ", std::strerror(errno)));
+      throw StreamClosedError(core::str_cat("pty ", slave_path_, ": read: ", std::strerror(errno)));
     const int timeout = timeout_ms(clock_, deadline);
     if (timeout == 0) return 0;
     if (no_peer) {
@@ -232,7 +237,7 @@ void Pty::write(std::span<const std::uint8_t> bytes) {
       if (ev == 0 || (ev & POLLOUT) == 0) return;
       continue;
     }
-    throw StreamClosedError(str_cat("pty ", slave_path_, ": write: ", std::strerror(errno)));
+    throw StreamClosedError(core::str_cat("pty ", slave_path_, ": write: ", std::strerror(errno)));
   }
 }
 

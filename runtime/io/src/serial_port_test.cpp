@@ -14,7 +14,7 @@ namespace {
 
 std::vector<std::uint8_t> read_n(ByteStream& s, const Clock& clock, std::size_t n) {
   std::vector<std::uint8_t> got;
-  const TimePoint deadline = clock.now() + seconds(2.0);
+  const core::TimePoint deadline = clock.now() + core::seconds(2.0);
   std::array<std::uint8_t, 64> buf{};
   while (got.size() < n && clock.now() < deadline) {
     const std::size_t k =
@@ -42,9 +42,9 @@ TEST(Pty, ReadReturnsZeroAtTheDeadline) {
   SerialPort port(pty.slave_path(), clock);
   std::array<std::uint8_t, 4> buf{};
   const auto t0 = clock.now();
-  EXPECT_EQ(port.read(buf, t0 + seconds(0.03)), 0u);
-  EXPECT_GE(clock.now() - t0, seconds(0.025));
-  EXPECT_EQ(pty.read(buf, clock.now() + seconds(0.02)), 0u);
+  EXPECT_EQ(port.read(buf, t0 + core::seconds(0.03)), 0u);
+  EXPECT_GE(clock.now() - t0, core::seconds(0.025));
+  EXPECT_EQ(pty.read(buf, clock.now() + core::seconds(0.02)), 0u);
 }
 
 TEST(Pty, FakeClockMeansDoNotWait) {
@@ -54,8 +54,8 @@ TEST(Pty, FakeClockMeansDoNotWait) {
   SerialPort port(pty.slave_path(), fake);
   std::array<std::uint8_t, 4> buf{};
   const auto t0 = steady.now();
-  EXPECT_EQ(port.read(buf, fake.now() + seconds(10.0)), 0u);
-  EXPECT_LT(steady.now() - t0, seconds(1.0));
+  EXPECT_EQ(port.read(buf, fake.now() + core::seconds(10.0)), 0u);
+  EXPECT_LT(steady.now() - t0, core::seconds(1.0));
 }
 
 TEST(Pty, ClosingTheMasterIsStreamClosedOnTheSlave) {
@@ -64,7 +64,7 @@ TEST(Pty, ClosingTheMasterIsStreamClosedOnTheSlave) {
   SerialPort port(pty.slave_path(), clock);
   pty.close();
   std::array<std::uint8_t, 4> buf{};
-  EXPECT_THROW(port.read(buf, clock.now() + seconds(0.5)), StreamClosedError);
+  EXPECT_THROW(port.read(buf, clock.now() + core::seconds(0.5)), StreamClosedError);
   EXPECT_THROW(port.write(buf), StreamClosedError);
   EXPECT_THROW(pty.read(buf, clock.now()), StreamClosedError);
 }
@@ -74,7 +74,7 @@ TEST(Pty, MasterWithoutPeerWaitsAndDropsWrites) {
   Pty pty(clock);
   std::array<std::uint8_t, 4> buf{1, 2, 3, 4};
   EXPECT_NO_THROW(pty.write(buf));
-  EXPECT_EQ(pty.read(buf, clock.now() + seconds(0.02)), 0u);
+  EXPECT_EQ(pty.read(buf, clock.now() + core::seconds(0.02)), 0u);
 }
 
 TEST(Pty, LinkPointsAtTheSlaveAndFollowsANewPty) {
@@ -101,12 +101,12 @@ TEST(SerialPort, RefusesMissingPathsAndNonTerminalsAndOddBauds) {
   try {
     SerialPort p("/nonexistent/ttyUSB9", clock);
     FAIL() << "opened a missing port";
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/ttyUSB9"), std::string::npos);
   }
-  EXPECT_THROW(SerialPort("/dev/null", clock), Error);
+  EXPECT_THROW(SerialPort("/dev/null", clock), core::Error);
   Pty pty(clock);
-  EXPECT_THROW(SerialPort(pty.slave_path(), clock, SerialOptions{.baud = 12345}), Error);
+  EXPECT_THROW(SerialPort(pty.slave_path(), clock, SerialOptions{.baud = 12345}), core::Error);
   EXPECT_NO_THROW(SerialPort(pty.slave_path(), clock, SerialOptions{.baud = 57600}));
 }
 

@@ -18,10 +18,10 @@ TEST(UdpEndpoint, ParsesAndPrints) {
   EXPECT_EQ(e.port, 5600);
   EXPECT_EQ(e.to_string(), "127.0.0.1:5600");
   EXPECT_EQ(UdpEndpoint::parse("10.1.2.3").port, 0);
-  EXPECT_THROW(UdpEndpoint::parse("localhost:5600"), Error);
-  EXPECT_THROW(UdpEndpoint::parse("127.0.0.1:70000"), Error);
-  EXPECT_THROW(UdpEndpoint::parse("127.0.0.1:"), Error);
-  EXPECT_THROW(UdpEndpoint::parse("127.0.0.1:56x"), Error);
+  EXPECT_THROW(UdpEndpoint::parse("localhost:5600"), core::Error);
+  EXPECT_THROW(UdpEndpoint::parse("127.0.0.1:70000"), core::Error);
+  EXPECT_THROW(UdpEndpoint::parse("127.0.0.1:"), core::Error);
+  EXPECT_THROW(UdpEndpoint::parse("127.0.0.1:56x"), core::Error);
 }
 
 TEST(UdpSocket, SendsAndReceivesOnLoopbackWithTheSender) {
@@ -59,7 +59,7 @@ TEST(UdpSocket, TimesOutWhenNothingCame) {
 
 TEST(UdpSocket, RefusesAnAddressInUse) {
   UdpSocket a;
-  EXPECT_THROW(UdpSocket{a.local()}, Error);
+  EXPECT_THROW(UdpSocket{a.local()}, core::Error);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ extern "C" void on_signal(int) { g_stop = true; }
 int main(int argc, char** argv) {
   namespace fc = floorcast;
   CLI::App app{"lidar-bridge: RPLIDAR A1 on a serial port -> UDP scan datagrams"};
-  app.set_version_flag("--version", std::string("lidar-bridge ") + fc::kVersion);
+  app.set_version_flag("--version", std::string("lidar-bridge ") + fc::core::kVersion);
   std::string port, to = "127.0.0.1:5600", bind = "127.0.0.1:0";
   std::uint64_t count = 0;
   bool quiet = false;
@@ -59,12 +59,12 @@ int main(int argc, char** argv) {
     fc::lidar::BridgeOptions bopt;
     bopt.to = fc::io::UdpEndpoint::parse(to);
     bopt.max_scans = count;
-    fc::TimePoint last_report = clock.now();
+    fc::core::TimePoint last_report = clock.now();
     std::uint64_t since = 0;
     const auto stats =
         fc::lidar::run_bridge(lidar, socket, clock, bopt, g_stop, [&](const fc::io::Scan& s) {
           ++since;
-          if (quiet || clock.now() - last_report < fc::seconds(1.0)) return;
+          if (quiet || clock.now() - last_report < fc::core::seconds(1.0)) return;
           std::fprintf(stderr, "lidar-bridge: %llu revolutions/s, %zu beams, sequence %u\n",
                        static_cast<unsigned long long>(since), s.size(), s.sequence);
           since = 0;

@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             return a;
           }())
         std::abort();
-    } catch (const floorcast::Error&) {
+    } catch (const floorcast::core::Error&) {
     }
   }
   return 0;

@@ -45,19 +45,21 @@ void RplidarDriver::send(Command c) {
   port_.write(bytes);
 }
 
-void RplidarDriver::read_exact(std::span<std::uint8_t> into, TimePoint deadline, const char* what) {
+void RplidarDriver::read_exact(std::span<std::uint8_t> into, core::TimePoint deadline,
+                               const char* what) {
   std::size_t got = 0;
   while (got < into.size()) {
     const std::size_t n = port_.read(into.subspan(got), deadline);
     if (n == 0)
-      fail("RPLIDAR: no answer to ", what, " within ", to_seconds(options_.response_timeout),
-           " s (", got, " of ", into.size(), " bytes; is it powered and on this port?)");
+      core::fail("RPLIDAR: no answer to ", what, " within ",
+                 core::to_seconds(options_.response_timeout), " s (", got, " of ", into.size(),
+                 " bytes; is it powered and on this port?)");
     got += n;
   }
 }
 
 Descriptor RplidarDriver::read_descriptor(Command c) {
-  const TimePoint deadline = clock_.now() + options_.response_timeout;
+  const core::TimePoint deadline = clock_.now() + options_.response_timeout;
   // Anything before A5 5A is left over (nodes still in flight after a STOP, a boot banner).
   // Read byte by byte, so nothing after the descriptor is taken from the stream here.
   std::array<std::uint8_t, kDescriptorSize> d{};
@@ -66,7 +68,7 @@ Descriptor RplidarDriver::read_descriptor(Command c) {
     read_exact({&b, 1}, deadline, name_of(c));
     if (prev == kSyncByte && b == kDescriptorSync2) break;
     prev = b;
-    if (skipped > 8192) fail("RPLIDAR: no response descriptor to ", name_of(c), " in 8 KiB");
+    if (skipped > 8192) core::fail("RPLIDAR: no response descriptor to ", name_of(c), " in 8 KiB");
   }
   d[0] = kSyncByte;
   d[1] = kDescriptorSync2;
@@ -74,11 +76,11 @@ Descriptor RplidarDriver::read_descriptor(Command c) {
   return decode_descriptor(d);
 }
 
-void RplidarDriver::discard_input(Duration quiet) {
+void RplidarDriver::discard_input(core::Duration quiet) {
   std::array<std::uint8_t, 256> sink{};
   // Until the line has been quiet for `quiet`, bounded so a streaming device cannot hold us.
-  const TimePoint give_up =
-      clock_.now() + std::max(quiet * 20, Duration(std::chrono::milliseconds(200)));
+  const core::TimePoint give_up =
+      clock_.now() + std::max(quiet * 20, core::Duration(std::chrono::milliseconds(200)));
   while (port_.read(sink, clock_.now() + quiet) > 0 && clock_.now() < give_up) {
   }
   parser_.reset();
@@ -89,8 +91,8 @@ DeviceInfo RplidarDriver::get_info() {
   send(Command::GetInfo);
   const Descriptor d = read_descriptor(Command::GetInfo);
   if (d != kInfoDescriptor)
-    fail("RPLIDAR: GET_INFO answered with type ", unsigned(d.type), " length ", d.length,
-         " (expected type 4, length 20, single)");
+    core::fail("RPLIDAR: GET_INFO answered with type ", unsigned(d.type), " length ", d.length,
+               " (expected type 4, length 20, single)");
   std::array<std::uint8_t, kInfoSize> p{};
   read_exact(p, clock_.now() + options_.response_timeout, "GET_INFO");
   return decode_info(p);
@@ -101,8 +103,8 @@ Health RplidarDriver::get_health() {
   send(Command::GetHealth);
   const Descriptor d = read_descriptor(Command::GetHealth);
   if (d != kHealthDescriptor)
-    fail("RPLIDAR: GET_HEALTH answered with type ", unsigned(d.type), " length ", d.length,
-         " (expected type 6, length 3, single)");
+    core::fail("RPLIDAR: GET_HEALTH answered with type ", unsigned(d.type), " length ", d.length,
+               " (expected type 6, length 3, single)");
   std::array<std::uint8_t, kHealthSize> p{};
   read_exact(p, clock_.now() + options_.response_timeout, "GET_HEALTH");
   return decode_health(p);
@@ -119,15 +121,15 @@ void RplidarDriver::reset() {
 Health RplidarDriver::ensure_healthy() {
   Health h = get_health();
   if (h.status == HealthStatus::Warning)
-    say(str_cat("RPLIDAR health: warning, code 0x", std::hex, h.error_code));
+    say(core::str_cat("RPLIDAR health: warning, code 0x", std::hex, h.error_code));
   if (h.status != HealthStatus::Error) return h;
-  say(str_cat("RPLIDAR health: error, code 0x", std::hex, h.error_code, "; resetting"));
+  say(core::str_cat("RPLIDAR health: error, code 0x", std::hex, h.error_code, "; resetting"));
   reset();
   h = get_health();
   if (h.status == HealthStatus::Error)
-    fail("RPLIDAR health: still error after a reset (code 0x", std::hex, h.error_code,
-         "): the device is in protection stop; power-cycle it and check the motor");
-  say(str_cat("RPLIDAR health after reset: ", to_string(h.status)));
+    core::fail("RPLIDAR health: still error after a reset (code 0x", std::hex, h.error_code,
+               "): the device is in protection stop; power-cycle it and check the motor");
+  say(core::str_cat("RPLIDAR health after reset: ", to_string(h.status)));
   return h;
 }
 
@@ -137,8 +139,8 @@ void RplidarDriver::start_scan() {
   send(Command::Scan);
   const Descriptor d = read_descriptor(Command::Scan);
   if (d != kScanDescriptor)
-    fail("RPLIDAR: SCAN answered with type ", unsigned(d.type), " length ", d.length,
-         " (expected type 0x81, length 5, multiple)");
+    core::fail("RPLIDAR: SCAN answered with type ", unsigned(d.type), " length ", d.length,
+               " (expected type 0x81, length 5, multiple)");
   parser_.reset();
   assembler_.reset();
   scanning_ = true;
@@ -155,7 +157,7 @@ void RplidarDriver::stop() {
   }
 }
 
-bool RplidarDriver::next(TimePoint deadline, io::Scan& out) {
+bool RplidarDriver::next(core::TimePoint deadline, io::Scan& out) {
   if (!scanning_) {
     start_scan();
     last_revolution_ = clock_.now();
@@ -167,8 +169,9 @@ bool RplidarDriver::next(TimePoint deadline, io::Scan& out) {
     const std::size_t n = port_.read(chunk, deadline);
     if (n == 0) {
       if (clock_.now() - last_revolution_ >= options_.scan_silence) {
-        say(str_cat("RPLIDAR: no revolution for ", to_seconds(clock_.now() - last_revolution_),
-                    " s; restarting the scan"));
+        say(core::str_cat("RPLIDAR: no revolution for ",
+                          core::to_seconds(clock_.now() - last_revolution_),
+                          " s; restarting the scan"));
         stop();
       }
       return false;

@@ -23,7 +23,7 @@ class ScriptedLidar final : public io::ByteStream {
   std::vector<std::uint8_t> scan_bytes;  // sent after the SCAN descriptor
   int resets = 0;
 
-  std::size_t read(std::span<std::uint8_t> into, TimePoint) override {
+  std::size_t read(std::span<std::uint8_t> into, core::TimePoint) override {
     std::size_t n = 0;
     while (n < into.size() && !out.empty()) {
       into[n++] = out.front();
@@ -95,7 +95,7 @@ TEST(RplidarDriver, NoAnswerIsAnErrorThatSaysSo) {
   try {
     d.get_info();
     FAIL();
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("no answer to GET_INFO"), std::string::npos) << e.what();
   }
 }
@@ -172,7 +172,7 @@ TEST(RplidarDriver, PersistentHealthErrorIsThrown) {
   FakeClock clock;
   RplidarDriver d(dev, clock);
   io::Scan scan;
-  EXPECT_THROW(d.next(clock.now(), scan), Error);
+  EXPECT_THROW(d.next(clock.now(), scan), core::Error);
   EXPECT_EQ(dev.resets, 1);
 }
 

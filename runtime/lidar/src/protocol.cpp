@@ -22,11 +22,12 @@ std::array<std::uint8_t, kDescriptorSize> encode_descriptor(const Descriptor& d)
 
 Descriptor decode_descriptor(std::span<const std::uint8_t, kDescriptorSize> b) {
   if (b[0] != kSyncByte || b[1] != kDescriptorSync2)
-    fail("RPLIDAR response descriptor: expected A5 5A, got ", unsigned(b[0]), " ", unsigned(b[1]));
+    core::fail("RPLIDAR response descriptor: expected A5 5A, got ", unsigned(b[0]), " ",
+               unsigned(b[1]));
   const std::uint32_t word = std::uint32_t(b[2]) | std::uint32_t(b[3]) << 8 |
                              std::uint32_t(b[4]) << 16 | std::uint32_t(b[5]) << 24;
   const std::uint32_t mode = word >> 30;
-  if (mode > 1) fail("RPLIDAR response descriptor: send mode ", mode, " (expected 0 or 1)");
+  if (mode > 1) core::fail("RPLIDAR response descriptor: send mode ", mode, " (expected 0 or 1)");
   return {word & 0x3FFFFFFFu, SendMode(mode), b[6]};
 }
 
@@ -78,7 +79,7 @@ std::array<std::uint8_t, kHealthSize> encode_health(const Health& h) {
 
 Health decode_health(std::span<const std::uint8_t, kHealthSize> b) {
   if (b[0] > 2)
-    fail("RPLIDAR health: status ", unsigned(b[0]), " (expected 0 good, 1 warning, 2 error)");
+    core::fail("RPLIDAR health: status ", unsigned(b[0]), " (expected 0 good, 1 warning, 2 error)");
   return {HealthStatus(b[0]), std::uint16_t(b[1] | b[2] << 8)};
 }
 

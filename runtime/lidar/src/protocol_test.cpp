@@ -49,8 +49,8 @@ TEST(RplidarProtocol, DescriptorLengthIs30BitsAndModeTheTop2) {
 TEST(RplidarProtocol, DescriptorRefusesBadSyncAndMode) {
   const std::array<std::uint8_t, 7> bad_sync{0xA5, 0x5B, 5, 0, 0, 0x40, 0x81};
   const std::array<std::uint8_t, 7> bad_mode{0xA5, 0x5A, 5, 0, 0, 0x80, 0x81};
-  EXPECT_THROW(decode_descriptor(bad_sync), Error);
-  EXPECT_THROW(decode_descriptor(bad_mode), Error);
+  EXPECT_THROW(decode_descriptor(bad_sync), core::Error);
+  EXPECT_THROW(decode_descriptor(bad_mode), core::Error);
 }
 
 TEST(RplidarProtocol, InfoPayload) {
@@ -78,7 +78,7 @@ TEST(RplidarProtocol, HealthPayload) {
   const std::array<std::uint8_t, 3> good{0, 0, 0};
   EXPECT_EQ(decode_health(good).status, HealthStatus::Good);
   const std::array<std::uint8_t, 3> bad{3, 0, 0};
-  EXPECT_THROW(decode_health(bad), Error);
+  EXPECT_THROW(decode_health(bad), core::Error);
   EXPECT_STREQ(to_string(HealthStatus::Warning), "warning");
 }
 

@@ -9,7 +9,7 @@ namespace floorcast::lidar {
 ScanAssembler::ScanAssembler(std::size_t max_beams)
     : max_beams_(max_beams), building_(max_beams), completed_(max_beams) {
   if (max_beams == 0 || max_beams > 65535)
-    fail("RPLIDAR scan assembler: max_beams ", max_beams, " (expected 1..65535)");
+    core::fail("RPLIDAR scan assembler: max_beams ", max_beams, " (expected 1..65535)");
 }
 
 bool ScanAssembler::add(const Node& n) {

@@ -21,7 +21,7 @@ std::string scans_to_csv(const std::vector<io::Scan>& scans) {
 }
 
 void write_scans_csv(const std::filesystem::path& path, const std::vector<io::Scan>& scans) {
-  write_file_atomically(path, scans_to_csv(scans));
+  core::write_file_atomically(path, scans_to_csv(scans));
 }
 
 }  // namespace floorcast::lidar

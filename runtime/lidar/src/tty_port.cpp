@@ -35,11 +35,11 @@ speed_t speed_of(unsigned baud) {
 
 }  // namespace
 
-Duration real_wait(const io::Clock& clock, TimePoint deadline) {
-  const Duration left = deadline - clock.now();
-  if (left <= Duration::zero()) return Duration::zero();
+core::Duration real_wait(const io::Clock& clock, core::TimePoint deadline) {
+  const core::Duration left = deadline - clock.now();
+  if (left <= core::Duration::zero()) return core::Duration::zero();
   if (const auto* steady = dynamic_cast<const io::SteadyClock*>(&clock))
-    return std::chrono::duration_cast<Duration>(steady->real_duration(left));
+    return std::chrono::duration_cast<core::Duration>(steady->real_duration(left));
   return left;
 }
 
@@ -47,24 +47,24 @@ TtyPort::TtyPort(const std::filesystem::path& path, const io::Clock& clock, unsi
     : path_(path), clock_(clock) {
   const speed_t speed = speed_of(baud);
   if (speed == B0)
-    fail(path.string(), ": baud rate ", baud,
-         " is not one of 9600 19200 38400 57600 115200 230400");
+    core::fail(path.string(), ": baud rate ", baud,
+               " is not one of 9600 19200 38400 57600 115200 230400");
   fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) {
     const int err = errno;
-    fail(path.string(), ": cannot open: ", std::strerror(err),
-         err == EACCES ? " (is the user in the dialout group? docs/hardware.md)" : "");
+    core::fail(path.string(), ": cannot open: ", std::strerror(err),
+               err == EACCES ? " (is the user in the dialout group? docs/hardware.md)" : "");
   }
   if (::ioctl(fd_, TIOCEXCL) != 0 && errno != ENOTTY) {
     const int err = errno;
     ::close(fd_);
-    fail(path.string(), ": cannot open exclusively: ", std::strerror(err));
+    core::fail(path.string(), ": cannot open exclusively: ", std::strerror(err));
   }
   termios t{};
   if (::tcgetattr(fd_, &t) != 0) {
     const int err = errno;
     ::close(fd_);
-    fail(path.string(), ": not a terminal device: ", std::strerror(err));
+    core::fail(path.string(), ": not a terminal device: ", std::strerror(err));
   }
   ::cfmakeraw(&t);
   t.c_cflag |= CLOCAL | CREAD;
@@ -78,7 +78,7 @@ TtyPort::TtyPort(const std::filesystem::path& path, const io::Clock& clock, unsi
   if (::tcsetattr(fd_, TCSANOW, &t) != 0) {
     const int err = errno;
     ::close(fd_);
-    fail(path.string(), ": cannot set raw ", baud, " 8N1: ", std::strerror(err));
+    core::fail(path.string(), ": cannot set raw ", baud, " 8N1: ", std::strerror(err));
   }
   int lines = 0;
   modem_lines_ = ::ioctl(fd_, TIOCMGET, &lines) == 0;
@@ -89,7 +89,7 @@ TtyPort::~TtyPort() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::size_t TtyPort::read(std::span<std::uint8_t> into, TimePoint deadline) {
+std::size_t TtyPort::read(std::span<std::uint8_t> into, core::TimePoint deadline) {
   for (;;) {
     const auto n = ::read(fd_, into.data(), into.size());
     if (n > 0) return std::size_t(n);
@@ -99,15 +99,15 @@ std::size_t TtyPort::read(std::span<std::uint8_t> into, TimePoint deadline) {
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno != EAGAIN) {
       if (errno == EIO || errno == ENODEV || errno == ENXIO)
-        throw io::StreamClosedError(str_cat(path_.string(), ": ", std::strerror(errno)));
-      fail(path_.string(), ": read: ", std::strerror(errno));
+        throw io::StreamClosedError(core::str_cat(path_.string(), ": ", std::strerror(errno)));
+      core::fail(path_.string(), ": read: ", std::strerror(errno));
     }
-    const Duration wait = real_wait(clock_, deadline);
-    if (wait <= Duration::zero()) return 0;
+    const core::Duration wait = real_wait(clock_, deadline);
+    if (wait <= core::Duration::zero()) return 0;
     pollfd p{fd_, POLLIN, 0};
     timespec ts{time_t(wait.count() / 1'000'000'000), long(wait.count() % 1'000'000'000)};
     const int r = ::ppoll(&p, 1, &ts, nullptr);
-    if (r < 0 && errno != EINTR) fail(path_.string(), ": poll: ", std::strerror(errno));
+    if (r < 0 && errno != EINTR) core::fail(path_.string(), ": poll: ", std::strerror(errno));
     if (r > 0 && (p.revents & POLLNVAL)) throw io::StreamClosedError(path_.string() + ": closed");
     if (r == 0) return 0;
   }
@@ -128,8 +128,8 @@ void TtyPort::write(std::span<const std::uint8_t> bytes) {
       continue;
     }
     if (errno == EIO || errno == ENODEV || errno == ENXIO)
-      throw io::StreamClosedError(str_cat(path_.string(), ": ", std::strerror(errno)));
-    fail(path_.string(), ": write: ", std::strerror(errno));
+      throw io::StreamClosedError(core::str_cat(path_.string(), ": ", std::strerror(errno)));
+    core::fail(path_.string(), ": write: ", std::strerror(errno));
   }
 }
 
@@ -137,7 +137,7 @@ void TtyPort::set_dtr(bool on) {
   if (!modem_lines_) return;
   int bit = TIOCM_DTR;
   if (::ioctl(fd_, on ? TIOCMBIS : TIOCMBIC, &bit) != 0)
-    fail(path_.string(), ": cannot ", on ? "set" : "clear", " DTR: ", std::strerror(errno));
+    core::fail(path_.string(), ": cannot ", on ? "set" : "clear", " DTR: ", std::strerror(errno));
 }
 
 }  // namespace floorcast::lidar

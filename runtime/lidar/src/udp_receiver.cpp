@@ -21,8 +21,10 @@ UdpScanReceiver::UdpScanReceiver(const io::Clock& clock, ReceiverOptions options
       datagram_(kMaxDatagramSize + 1),
       ready_(options.max_beams) {
   if (options_.max_beams == 0 || options_.max_beams > kMaxScanBeams)
-    fail("UDP scan receiver: max_beams ", options_.max_beams, " (expected 1..", kMaxScanBeams, ")");
-  if (options_.max_age <= Duration::zero()) fail("UDP scan receiver: max_age must be positive");
+    core::fail("UDP scan receiver: max_beams ", options_.max_beams, " (expected 1..", kMaxScanBeams,
+               ")");
+  if (options_.max_age <= core::Duration::zero())
+    core::fail("UDP scan receiver: max_age must be positive");
   for (auto& s : slots_) s.scan.reserve(options_.max_beams);
 }
 
@@ -31,7 +33,7 @@ bool UdpScanReceiver::newer_than_delivered(std::uint32_t sequence) const {
   return !delivered_ || newer(sequence, *delivered_);
 }
 
-Duration UdpScanReceiver::offset() const {
+core::Duration UdpScanReceiver::offset() const {
   if (offset_now_ && offset_prev_) return std::min(*offset_now_, *offset_prev_);
   return offset_now_ ? *offset_now_ : *offset_prev_;
 }
@@ -131,8 +133,8 @@ void UdpScanReceiver::accept_datagram(std::span<const std::uint8_t> bytes, io::U
 
 void UdpScanReceiver::complete(Slot& slot) {
   slot.used = false;
-  const TimePoint now = clock_.now();
-  const Duration seen = now - TimePoint(Duration(slot.device_time_ns));
+  const core::TimePoint now = clock_.now();
+  const core::Duration seen = now - core::TimePoint(core::Duration(slot.device_time_ns));
   offset_now_ = offset_now_ ? std::min(*offset_now_, seen) : seen;
   if (++offset_count_ == kOffsetWindow) {
     offset_prev_ = offset_now_;
@@ -145,7 +147,7 @@ void UdpScanReceiver::complete(Slot& slot) {
       s.used = false;
       ++stats_.abandoned;
     }
-  const TimePoint stamp = TimePoint(Duration(slot.device_time_ns)) + offset();
+  const core::TimePoint stamp = core::TimePoint(core::Duration(slot.device_time_ns)) + offset();
   if (now - stamp > options_.max_age) {
     ++stats_.stale;
     return;
@@ -161,11 +163,11 @@ void UdpScanReceiver::complete(Slot& slot) {
 }
 
 void UdpScanReceiver::drain() {
-  while (const auto d = socket_.receive(datagram_, Duration::zero()))
+  while (const auto d = socket_.receive(datagram_, core::Duration::zero()))
     accept_datagram(std::span(datagram_).first(std::min(d->size, datagram_.size())), d->from);
 }
 
-bool UdpScanReceiver::next(TimePoint deadline, io::Scan& out) {
+bool UdpScanReceiver::next(core::TimePoint deadline, io::Scan& out) {
   for (;;) {
     drain();
     if (have_ready_ && clock_.now() - ready_.stamp > options_.max_age) {
@@ -186,8 +188,8 @@ bool UdpScanReceiver::next(TimePoint deadline, io::Scan& out) {
       ++stats_.delivered;
       return true;
     }
-    const Duration wait = real_wait(clock_, deadline);
-    if (wait <= Duration::zero()) return false;
+    const core::Duration wait = real_wait(clock_, deadline);
+    if (wait <= core::Duration::zero()) return false;
     const auto d = socket_.receive(datagram_, wait);
     if (!d) return false;
     accept_datagram(std::span(datagram_).first(std::min(d->size, datagram_.size())), d->from);

@@ -24,7 +24,7 @@ io::Scan make_scan(std::size_t n, float range) {
   return s;
 }
 
-Datagrams datagrams_of(std::size_t beams, std::uint32_t seq, Duration device_time,
+Datagrams datagrams_of(std::size_t beams, std::uint32_t seq, core::Duration device_time,
                        std::uint32_t session = 1) {
   Datagrams out;
   std::array<std::uint8_t, kMaxDatagramSize> buf{};
@@ -47,7 +47,7 @@ struct Loopback {
   void send(const Datagrams& ds) {
     for (const auto& d : ds) send(d);
   }
-  bool next(io::Scan& s, Duration wait = 50ms) { return rx.next(clock.now() + wait, s); }
+  bool next(io::Scan& s, core::Duration wait = 50ms) { return rx.next(clock.now() + wait, s); }
 };
 
 TEST(UdpScanReceiver, ReassemblesARevolution) {
@@ -178,7 +178,7 @@ TEST(UdpScanReceiver, DropsARevolutionThatArrivesLate) {
   l.send(datagrams_of(100, 3, 1000ms));
   ASSERT_TRUE(l.next(s));
   EXPECT_EQ(s.sequence, 3u);
-  EXPECT_EQ(s.stamp, TimePoint(1s));  // device time on the receiver's clock
+  EXPECT_EQ(s.stamp, core::TimePoint(1s));  // device time on the receiver's clock
 }
 
 TEST(UdpScanReceiver, DropsAHeldRevolutionNobodyTookInTime) {

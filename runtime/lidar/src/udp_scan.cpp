@@ -42,11 +42,12 @@ std::size_t encode_scan_fragment(const io::Scan& scan, std::uint32_t session,
                                  std::size_t index, std::span<std::uint8_t, kMaxDatagramSize> out) {
   const std::size_t beams = scan.size();
   if (beams == 0 || beams > kMaxScanBeams)
-    fail("UDP scan packet: a revolution of ", beams, " beams (expected 1..", kMaxScanBeams, ")");
+    core::fail("UDP scan packet: a revolution of ", beams, " beams (expected 1..", kMaxScanBeams,
+               ")");
   if (scan.bearing_rad.size() != beams || scan.quality.size() != beams)
-    fail("UDP scan packet: bearing, range and quality arrays differ in length");
+    core::fail("UDP scan packet: bearing, range and quality arrays differ in length");
   const std::size_t count = fragment_count_for(beams);
-  if (index >= count) fail("UDP scan packet: fragment ", index, " of ", count);
+  if (index >= count) core::fail("UDP scan packet: fragment ", index, " of ", count);
   const std::size_t first = index * kBeamsPerFragment;
   const std::size_t k = std::min(kBeamsPerFragment, beams - first);
   std::uint8_t* p = out.data();

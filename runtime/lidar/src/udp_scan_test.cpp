@@ -92,8 +92,8 @@ TEST(UdpScanFormat, RefusesALayoutThatDisagreesWithTheBeamCount) {
 
 TEST(UdpScanFormat, RefusesEmptyAndHugeRevolutions) {
   std::array<std::uint8_t, kMaxDatagramSize> buf{};
-  EXPECT_THROW(encode_scan_fragment(io::Scan{}, 1, 1, 0, 0, buf), Error);
-  EXPECT_THROW(encode_scan_fragment(make_scan(kMaxScanBeams + 1), 1, 1, 0, 0, buf), Error);
+  EXPECT_THROW(encode_scan_fragment(io::Scan{}, 1, 1, 0, 0, buf), core::Error);
+  EXPECT_THROW(encode_scan_fragment(make_scan(kMaxScanBeams + 1), 1, 1, 0, 0, buf), core::Error);
 }
 
 }  // namespace

@@ -52,8 +52,8 @@ BeamLikelihoodTable::BeamLikelihoodTable(const SensorConfig& config, double tabl
                                          double range_scale_m)
     : range_scale_m_(range_scale_m) {
   if (!(range_scale_m > 0) || !(table_max_range_m > 0))
-    fail("beam model: ray table range scale ", range_scale_m, " / max range ", table_max_range_m,
-         " must be > 0");
+    core::fail("beam model: ray table range scale ", range_scale_m, " / max range ",
+               table_max_range_m, " must be > 0");
   const double max_raw = std::ceil(table_max_range_m / range_scale_m);
   for (shift_ = 0; shift_ < 16; ++shift_) {
     step_m_ = range_scale_m * double(1 << shift_);
@@ -62,7 +62,7 @@ BeamLikelihoodTable::BeamLikelihoodTable(const SensorConfig& config, double tabl
     if (std::size_t(rows_) * std::size_t(cols_) <= kMaxEntries) break;
   }
   if (std::size_t(rows_) * std::size_t(cols_) > kMaxEntries)
-    fail("beam model: likelihood table of ", rows_, " x ", cols_, " entries is too large");
+    core::fail("beam model: likelihood table of ", rows_, " x ", cols_, " entries is too large");
   log_p_.resize(std::size_t(rows_) * std::size_t(cols_));
   min_log_p_ = std::numeric_limits<float>::max();
   for (int c = 0; c < cols_; ++c) {
@@ -134,13 +134,13 @@ CalibrationResult learn_intrinsic_parameters(std::span<const double> z,
                                              const SensorConfig& initial, int max_iterations,
                                              double tolerance) {
   if (z.size() != z_star.size())
-    fail("calibrate: ", z.size(), " readings but ", z_star.size(), " expected ranges");
+    core::fail("calibrate: ", z.size(), " readings but ", z_star.size(), " expected ranges");
   CalibrationResult res;
   SensorConfig c = initial;
   std::size_t n = 0;
   for (double zi : z)
     if (zi < c.max_range_m || c.use_max_readings) ++n;
-  if (n < 10) fail("calibrate: ", n, " usable readings; need at least 10");
+  if (n < 10) core::fail("calibrate: ", n, " usable readings; need at least 10");
   res.readings = n;
   double previous = -std::numeric_limits<double>::infinity();
   std::vector<double> e_short_of(z.size(), 0.0);

@@ -13,7 +13,7 @@ SensorConfig global_sensor(SensorConfig c) {
 
 }  // namespace
 
-BeamSensorModel::BeamSensorModel(const SensorConfig& config, const RayTableView& table)
+BeamSensorModel::BeamSensorModel(const SensorConfig& config, const artifacts::RayTableView& table)
     : table_(table),
       mount_x_m_(config.mount_x_m),
       mount_y_m_(config.mount_y_m),
@@ -24,7 +24,7 @@ BeamSensorModel::BeamSensorModel(const SensorConfig& config, const RayTableView&
 
 void BeamSensorModel::prepare(const SelectedBeams& beams, bool global) {
   if (std::size_t(beams.count) > column_.size())
-    fail("mcl: ", beams.count, " beams; the model was configured for ", column_.size());
+    core::fail("mcl: ", beams.count, " beams; the model was configured for ", column_.size());
   active_ = global ? &lut_global_ : &lut_;
   beams_ = beams.count;
   for (int j = 0; j < beams_; ++j) {

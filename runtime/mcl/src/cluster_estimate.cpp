@@ -26,8 +26,9 @@ ClusterSummary ClusterEstimator::estimate(const ParticleSet& p) {
   sets_.reset(0);
   for (int i = 0; i < n; ++i) {
     const auto k = std::size_t(i);
-    const int ix = int(fast_floor(p.x(i) * inv_xy_)), iy = int(fast_floor(p.y(i) * inv_xy_));
-    const int it = std::min(nt - 1, int(heading_0_2pi(p.theta(i)) * inv_theta_));
+    const int ix = int(core::fast_floor(p.x(i) * inv_xy_)),
+              iy = int(core::fast_floor(p.y(i) * inv_xy_));
+    const int it = std::min(nt - 1, int(core::heading_0_2pi(p.theta(i)) * inv_theta_));
     const int before = bins_.size();
     const int b = bins_.insert(BinSet::key(ix, iy, it));
     if (b == before) {
@@ -76,15 +77,16 @@ ClusterSummary ClusterEstimator::estimate(const ParticleSet& p) {
       if (best < 0 || sums_[std::size_t(b)].w > sums_[std::size_t(best)].w) best = b;
     }
   const Sums& sb = sums_[std::size_t(best)];
-  const Pose2 cm{sb.x / sb.w, sb.y / sb.w, std::atan2(sb.sin, sb.cos)};
-  const Pose2 m{tx / tw, ty / tw, std::atan2(ts, tc)};
+  const core::Pose2 cm{sb.x / sb.w, sb.y / sb.w, std::atan2(sb.sin, sb.cos)};
+  const core::Pose2 m{tx / tw, ty / tw, std::atan2(ts, tc)};
   Eigen::Matrix3d cc = Eigen::Matrix3d::Zero(), mc = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n; ++i) {
     const double w = p.weight(i);
-    const Eigen::Vector3d d(p.x(i) - m.x, p.y(i) - m.y, angle_diff(p.theta(i), m.theta));
+    const Eigen::Vector3d d(p.x(i) - m.x, p.y(i) - m.y, core::angle_diff(p.theta(i), m.theta));
     mc.noalias() += w * d * d.transpose();
     if (particle_bin_[std::size_t(i)] == best) {
-      const Eigen::Vector3d dc(p.x(i) - cm.x, p.y(i) - cm.y, angle_diff(p.theta(i), cm.theta));
+      const Eigen::Vector3d dc(p.x(i) - cm.x, p.y(i) - cm.y,
+                               core::angle_diff(p.theta(i), cm.theta));
       cc.noalias() += w * dc * dc.transpose();
     }
   }

@@ -11,7 +11,7 @@
 namespace floorcast::mcl {
 namespace {
 
-ParticleSet cloud(const std::vector<Pose2>& poses, const std::vector<double>& weights) {
+ParticleSet cloud(const std::vector<core::Pose2>& poses, const std::vector<double>& weights) {
   ParticleSet p(int(poses.size()) + 5);
   p.resize(int(poses.size()));
   double s = 0;
@@ -25,7 +25,7 @@ ParticleSet cloud(const std::vector<Pose2>& poses, const std::vector<double>& we
 
 TEST(ClusterEstimator, TheHeavierOfTwoGroupsIsTheEstimate) {
   // Group A around (1, 1), 0.3 of the weight; group B around (5, 5), 0.7; 3 m apart.
-  std::vector<Pose2> poses;
+  std::vector<core::Pose2> poses;
   std::vector<double> w;
   Rng rng(2);
   for (int i = 0; i < 40; ++i) {
@@ -73,7 +73,7 @@ TEST(ClusterEstimator, NeighbouringBinsJoinDistantOnesDoNot) {
   EstimateConfig c;
   c.cluster_xy_m = 0.5;
   // A chain of particles 0.4 m apart is one cluster; a gap of more than one bin splits it.
-  std::vector<Pose2> poses;
+  std::vector<core::Pose2> poses;
   for (int i = 0; i < 6; ++i) poses.push_back({0.1 + 0.4 * i, 0.1, 0});
   poses.push_back({10, 0.1, 0});
   const ParticleSet p = cloud(poses, std::vector<double>(poses.size(), 1.0));

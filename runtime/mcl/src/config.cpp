@@ -125,20 +125,21 @@ T scalar_as(const YAML::Node& node, std::string_view source, const std::string& 
   try {
     return node.as<T>();
   } catch (const YAML::Exception&) {
-    fail(source, ":", node.Mark().line + 1, ": ", key, ": '", node.Scalar(), "' is not ", expected);
+    core::fail(source, ":", node.Mark().line + 1, ": ", key, ": '", node.Scalar(), "' is not ",
+               expected);
   }
 }
 
 void set_field(MclConfig& c, const Field& f, const YAML::Node& node, std::string_view source) {
   const std::string& key = f.doc.path;
   if (!node.IsScalar())
-    fail(source, ":", node.Mark().line + 1, ": ", key, ": expected a scalar value");
+    core::fail(source, ":", node.Mark().line + 1, ": ", key, ": expected a scalar value");
   std::visit(
       [&](const auto& ref) {
         using R = std::decay_t<decltype(ref)>;
         if constexpr (std::is_same_v<R, DoubleRef>) {
           const double v = scalar_as<double>(node, source, key, "a number");
-          if (!std::isfinite(v)) fail(source, ": ", key, ": value is not finite");
+          if (!std::isfinite(v)) core::fail(source, ": ", key, ": value is not finite");
           ref(c) = v * f.scale;
         } else if constexpr (std::is_same_v<R, IntRef>) {
           ref(c) = scalar_as<int>(node, source, key, "an integer");
@@ -155,7 +156,8 @@ void set_field(MclConfig& c, const Field& f, const YAML::Node& node, std::string
             }
           std::string options;
           for (const auto& n : ref.names) options += (options.empty() ? "" : " | ") + n;
-          fail(source, ":", node.Mark().line + 1, ": ", key, ": '", s, "' is not one of ", options);
+          core::fail(source, ":", node.Mark().line + 1, ": ", key, ": '", s, "' is not one of ",
+                     options);
         }
       },
       f.ref);
@@ -199,10 +201,10 @@ MclConfig parse_config_yaml(std::string_view yaml, std::string_view source, cons
   try {
     root = YAML::Load(std::string(yaml));
   } catch (const YAML::Exception& e) {
-    fail(source, ":", e.mark.line + 1, ": not valid YAML: ", e.msg);
+    core::fail(source, ":", e.mark.line + 1, ": not valid YAML: ", e.msg);
   }
   if (root.IsNull()) return c;
-  if (!root.IsMap()) fail(source, ": expected a mapping of sections (motion, sensor, ...)");
+  if (!root.IsMap()) core::fail(source, ": expected a mapping of sections (motion, sensor, ...)");
   for (const auto& top : root) {
     const std::string name = top.first.as<std::string>();
     if (top.second.IsMap()) {
@@ -210,15 +212,15 @@ MclConfig parse_config_yaml(std::string_view yaml, std::string_view source, cons
         const std::string key = name + "." + kv.first.as<std::string>();
         const Field* f = find_field(key);
         if (!f)
-          fail(source, ":", kv.first.Mark().line + 1, ": unknown key '", key,
-               "' (known: ", known_keys(), ")");
+          core::fail(source, ":", kv.first.Mark().line + 1, ": unknown key '", key,
+                     "' (known: ", known_keys(), ")");
         set_field(c, *f, kv.second, source);
       }
     } else {
       const Field* f = find_field(name);
       if (!f)
-        fail(source, ":", top.first.Mark().line + 1, ": unknown key '", name,
-             "' (known: ", known_keys(), ")");
+        core::fail(source, ":", top.first.Mark().line + 1, ": unknown key '", name,
+                   "' (known: ", known_keys(), ")");
       set_field(c, *f, top.second, source);
     }
   }
@@ -226,16 +228,16 @@ MclConfig parse_config_yaml(std::string_view yaml, std::string_view source, cons
 }
 
 MclConfig load_config_file(const std::string& path, const MclConfig& base) {
-  return parse_config_yaml(read_file(path, std::size_t{1} << 20), path, base);
+  return parse_config_yaml(core::read_file(path, std::size_t{1} << 20), path, base);
 }
 
 void apply_config_override(MclConfig& config, std::string_view assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0)
-    fail("--set '", assignment, "': expected section.key=value");
+    core::fail("--set '", assignment, "': expected section.key=value");
   const std::string key(assignment.substr(0, eq));
   const Field* f = find_field(key);
-  if (!f) fail("--set: unknown key '", key, "' (known: ", known_keys(), ")");
+  if (!f) core::fail("--set: unknown key '", key, "' (known: ", known_keys(), ")");
   set_field(config, *f, YAML::Node(std::string(assignment.substr(eq + 1))), "--set");
 }
 
@@ -259,11 +261,11 @@ std::string config_to_yaml(const MclConfig& config) {
 void MclConfig::validate() const {
   auto positive = [](double v, const char* key) {
     if (!(v > 0) || !std::isfinite(v))
-      fail("config: ", key, " = ", v, ": expected a finite value > 0");
+      core::fail("config: ", key, " = ", v, ": expected a finite value > 0");
   };
   auto non_negative = [](double v, const char* key) {
     if (!(v >= 0) || !std::isfinite(v))
-      fail("config: ", key, " = ", v, ": expected a finite value >= 0");
+      core::fail("config: ", key, " = ", v, ": expected a finite value >= 0");
   };
   non_negative(motion.alpha1, "motion.alpha1");
   non_negative(motion.alpha2, "motion.alpha2");
@@ -271,69 +273,73 @@ void MclConfig::validate() const {
   non_negative(motion.alpha4, "motion.alpha4");
   non_negative(motion.min_translation_for_heading_m, "motion.min_translation_for_heading_m");
   if (sensor.beams < 1 || sensor.beams > SensorConfig::kMaxBeams)
-    fail("config: sensor.beams = ", sensor.beams, ": expected 1..", SensorConfig::kMaxBeams);
+    core::fail("config: sensor.beams = ", sensor.beams, ": expected 1..", SensorConfig::kMaxBeams);
   non_negative(sensor.z_hit, "sensor.z_hit");
   non_negative(sensor.z_short, "sensor.z_short");
   non_negative(sensor.z_max, "sensor.z_max");
   non_negative(sensor.z_rand, "sensor.z_rand");
   const double sum = sensor.z_hit + sensor.z_short + sensor.z_max + sensor.z_rand;
   if (std::abs(sum - 1.0) > 1e-6)
-    fail("config: sensor.z_hit + z_short + z_max + z_rand = ", sum, ": expected 1");
+    core::fail("config: sensor.z_hit + z_short + z_max + z_rand = ", sum, ": expected 1");
   if (!sensor.use_max_readings && sensor.z_max != 0.0)
-    fail("config: sensor.z_max = ", sensor.z_max,
-         ": expected 0 when sensor.use_max_readings is false (no-returns are dropped)");
+    core::fail("config: sensor.z_max = ", sensor.z_max,
+               ": expected 0 when sensor.use_max_readings is false (no-returns are dropped)");
   if (sensor.z_hit + sensor.z_rand <= 0)
-    fail("config: sensor.z_hit + z_rand must be > 0 (every reading needs a non-zero density)");
+    core::fail(
+        "config: sensor.z_hit + z_rand must be > 0 (every reading needs a non-zero density)");
   positive(sensor.sigma_hit_m, "sensor.sigma_hit_m");
   positive(sensor.lambda_short_per_m, "sensor.lambda_short_per_m");
   positive(sensor.max_range_m, "sensor.max_range_m");
   non_negative(sensor.min_range_m, "sensor.min_range_m");
   if (sensor.min_range_m >= sensor.max_range_m)
-    fail("config: sensor.min_range_m = ", sensor.min_range_m, ": expected < sensor.max_range_m");
+    core::fail("config: sensor.min_range_m = ", sensor.min_range_m,
+               ": expected < sensor.max_range_m");
   if (!std::isfinite(sensor.mount_x_m) || !std::isfinite(sensor.mount_y_m) ||
       !std::isfinite(sensor.mount_yaw_rad))
-    fail("config: sensor.mount_*: expected finite values");
+    core::fail("config: sensor.mount_*: expected finite values");
   positive(sensor.field_max_distance_m, "sensor.field_max_distance_m");
   if (!(sensor.likelihood_exponent > 0 && sensor.likelihood_exponent <= 1))
-    fail("config: sensor.likelihood_exponent = ", sensor.likelihood_exponent,
-         ": expected in (0, 1]");
+    core::fail("config: sensor.likelihood_exponent = ", sensor.likelihood_exponent,
+               ": expected in (0, 1]");
   constexpr int kMaxParticles = 10'000'000;
   if (particles.count < 1 || particles.count > kMaxParticles)
-    fail("config: particles.count = ", particles.count, ": expected 1..", kMaxParticles);
+    core::fail("config: particles.count = ", particles.count, ": expected 1..", kMaxParticles);
   if (particles.kld) {
     if (particles.min_count < 1 || particles.min_count > particles.max_count ||
         particles.max_count > kMaxParticles)
-      fail("config: particles.min_count = ", particles.min_count,
-           ", max_count = ", particles.max_count,
-           ": expected 1 <= min_count <= max_count <= ", kMaxParticles);
+      core::fail("config: particles.min_count = ", particles.min_count,
+                 ", max_count = ", particles.max_count,
+                 ": expected 1 <= min_count <= max_count <= ", kMaxParticles);
     if (particles.count < particles.min_count || particles.count > particles.max_count)
-      fail("config: particles.count = ", particles.count,
-           ": expected within [particles.min_count, particles.max_count] when particles.kld");
+      core::fail("config: particles.count = ", particles.count,
+                 ": expected within [particles.min_count, particles.max_count] when particles.kld");
     if (!(particles.kld_epsilon > 0 && particles.kld_epsilon < 1))
-      fail("config: particles.kld_epsilon = ", particles.kld_epsilon, ": expected in (0, 1)");
+      core::fail("config: particles.kld_epsilon = ", particles.kld_epsilon, ": expected in (0, 1)");
     if (!(particles.kld_delta > 0 && particles.kld_delta < 1))
-      fail("config: particles.kld_delta = ", particles.kld_delta, ": expected in (0, 1)");
+      core::fail("config: particles.kld_delta = ", particles.kld_delta, ": expected in (0, 1)");
     positive(particles.kld_bin_xy_m, "particles.kld_bin_xy_m");
     positive(particles.kld_bin_theta_rad, "particles.kld_bin_theta_deg");
   }
   if (!(resampling.neff_fraction > 0 && resampling.neff_fraction <= 1))
-    fail("config: resampling.neff_fraction = ", resampling.neff_fraction, ": expected in (0, 1]");
+    core::fail("config: resampling.neff_fraction = ", resampling.neff_fraction,
+               ": expected in (0, 1]");
   if (resampling.interval < 1)
-    fail("config: resampling.interval = ", resampling.interval, ": expected >= 1");
+    core::fail("config: resampling.interval = ", resampling.interval, ": expected >= 1");
   if (!(recovery.alpha_slow > 0 && recovery.alpha_fast <= 1 &&
         recovery.alpha_slow <= recovery.alpha_fast))
-    fail("config: recovery.alpha_slow = ", recovery.alpha_slow,
-         ", alpha_fast = ", recovery.alpha_fast,
-         ": expected 0 < alpha_slow <= alpha_fast <= 1 (recovery.inject: false"
-         " disables injection)");
+    core::fail("config: recovery.alpha_slow = ", recovery.alpha_slow,
+               ", alpha_fast = ", recovery.alpha_fast,
+               ": expected 0 < alpha_slow <= alpha_fast <= 1 (recovery.inject: false"
+               " disables injection)");
   non_negative(gating.min_distance_m, "gating.min_distance_m");
   non_negative(gating.min_angle_rad, "gating.min_angle_deg");
   positive(sensor.global_sigma_hit_m, "sensor.global_sigma_hit_m");
   if (!(sensor.global_likelihood_exponent > 0 && sensor.global_likelihood_exponent <= 1))
-    fail("config: sensor.global_likelihood_exponent = ", sensor.global_likelihood_exponent,
-         ": expected in (0, 1]");
+    core::fail("config: sensor.global_likelihood_exponent = ", sensor.global_likelihood_exponent,
+               ": expected in (0, 1]");
   if (!(estimate.converged_weight > 0 && estimate.converged_weight <= 1))
-    fail("config: estimate.converged_weight = ", estimate.converged_weight, ": expected in (0, 1]");
+    core::fail("config: estimate.converged_weight = ", estimate.converged_weight,
+               ": expected in (0, 1]");
   positive(estimate.converged_sd_m, "estimate.converged_sd_m");
   positive(estimate.cluster_xy_m, "estimate.cluster_xy_m");
   positive(estimate.cluster_theta_rad, "estimate.cluster_theta_deg");

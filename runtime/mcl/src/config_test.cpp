@@ -35,14 +35,14 @@ TEST(Config, UnknownKeyIsAnErrorNamingKeyAndLine) {
   try {
     parse_config_yaml("sensor:\n  beams: 36\n  beamz: 3\n", "x.yaml");
     FAIL();
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("x.yaml:3"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("sensor.beamz"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(parse_config_yaml("nosuch: 1\n", "x.yaml"), Error);
-  EXPECT_THROW(parse_config_yaml("sensor:\n  beams: many\n", "x.yaml"), Error);
-  EXPECT_THROW(parse_config_yaml("motion:\n  noise: pink\n", "x.yaml"), Error);
-  EXPECT_THROW(parse_config_yaml("[1, 2", "x.yaml"), Error);
+  EXPECT_THROW(parse_config_yaml("nosuch: 1\n", "x.yaml"), core::Error);
+  EXPECT_THROW(parse_config_yaml("sensor:\n  beams: many\n", "x.yaml"), core::Error);
+  EXPECT_THROW(parse_config_yaml("motion:\n  noise: pink\n", "x.yaml"), core::Error);
+  EXPECT_THROW(parse_config_yaml("[1, 2", "x.yaml"), core::Error);
 }
 
 TEST(Config, ValidationNamesTheKey) {
@@ -52,7 +52,7 @@ TEST(Config, ValidationNamesTheKey) {
     try {
       c.validate();
       ADD_FAILURE() << assignment << " validated";
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
@@ -63,7 +63,7 @@ TEST(Config, ValidationNamesTheKey) {
     MclConfig c;  // no-returns dropped: z_max must be 0
     apply_config_override(c, "sensor.z_max=0.05");
     apply_config_override(c, "sensor.z_rand=0.05");
-    EXPECT_THROW(c.validate(), Error);
+    EXPECT_THROW(c.validate(), core::Error);
   }
   expect_invalid("particles.count=0", "particles.count");
   expect_invalid("resampling.neff_fraction=1.5", "resampling.neff_fraction");
@@ -75,13 +75,13 @@ TEST(Config, ValidationNamesTheKey) {
         MclConfig c;
         apply_config_override(c, "sensor.beams");
       },
-      Error);
+      core::Error);
   EXPECT_THROW(
       {
         MclConfig c;
         apply_config_override(c, "nope=1");
       },
-      Error);
+      core::Error);
 }
 
 TEST(Config, YamlRoundTripsEveryField) {

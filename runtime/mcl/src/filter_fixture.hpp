@@ -25,18 +25,18 @@ inline SyntheticGrid room_grid(double res = 0.1) {
 
 // Robot poses along a rectangle (2,2) -> (8,2) -> (8,6) -> (2,6) -> (2,2) in the room's
 // corner frame, shifted by the grid origin; steps of 0.2 m, turns in place of 0.3 rad.
-inline std::vector<Pose2> room_drive(Vec2 origin = {-1.0, -2.0}, int laps = 1) {
-  std::vector<Pose2> out;
-  const Vec2 corners[] = {{2, 2}, {8, 2}, {8, 6}, {2, 6}};
-  Pose2 p{origin.x + 2, origin.y + 2, 0};
+inline std::vector<core::Pose2> room_drive(core::Vec2 origin = {-1.0, -2.0}, int laps = 1) {
+  std::vector<core::Pose2> out;
+  const core::Vec2 corners[] = {{2, 2}, {8, 2}, {8, 6}, {2, 6}};
+  core::Pose2 p{origin.x + 2, origin.y + 2, 0};
   out.push_back(p);
   for (int lap = 0; lap < laps; ++lap)
     for (int side = 0; side < 4; ++side) {
-      const Vec2 to = origin + corners[(side + 1) % 4];
+      const core::Vec2 to = origin + corners[(side + 1) % 4];
       const double heading = std::atan2(to.y - p.y, to.x - p.x);
-      while (std::abs(angle_diff(heading, p.theta)) > 1e-9) {
-        const double d = angle_diff(heading, p.theta);
-        p.theta = wrap_angle(p.theta + std::clamp(d, -0.3, 0.3));
+      while (std::abs(core::angle_diff(heading, p.theta)) > 1e-9) {
+        const double d = core::angle_diff(heading, p.theta);
+        p.theta = core::wrap_angle(p.theta + std::clamp(d, -0.3, 0.3));
         out.push_back(p);
       }
       while (std::hypot(to.x - p.x, to.y - p.y) > 1e-9) {

@@ -15,7 +15,7 @@ KldSizer::KldSizer(const ParticlesConfig& config, int capacity)
 
 std::int64_t KldSizer::bin_key(double x, double y, double theta) const {
   return BinSet::key(int(std::floor(x * inv_xy_)), int(std::floor(y * inv_xy_)),
-                     int(std::floor(heading_0_2pi(theta) * inv_theta_)));
+                     int(std::floor(core::heading_0_2pi(theta) * inv_theta_)));
 }
 
 int KldSizer::systematic_size(std::span<const double> cdf, double offset,

@@ -61,14 +61,14 @@ std::vector<float> distance_transform(int rows, int cols,
   return f;
 }
 
-std::vector<std::uint8_t> obstacles_from_table(const RayTableView& t) {
-  const GridGeometry& g = t.geometry();
+std::vector<std::uint8_t> obstacles_from_table(const artifacts::RayTableView& t) {
+  const core::GridGeometry& g = t.geometry();
   std::vector<std::uint8_t> obstacle(g.cell_count(), 0);
   const double res = g.resolution_m();
   const double step = res / 4.0;
   for (int row = 0; row < g.rows(); ++row)
     for (int col = 0; col < g.cols(); ++col) {
-      const CellIndex ci{row, col};
+      const core::CellIndex ci{row, col};
       const std::size_t cell = g.linear(ci);
       if (!t.was_cast(cell)) continue;
       // Only cells next to a non-free cell see an obstacle one cell away; every obstacle cell
@@ -76,21 +76,21 @@ std::vector<std::uint8_t> obstacles_from_table(const RayTableView& t) {
       bool border = false;
       for (int dr = -1; dr <= 1 && !border; ++dr)
         for (int dc = -1; dc <= 1 && !border; ++dc) {
-          const CellIndex nb{row + dr, col + dc};
+          const core::CellIndex nb{row + dr, col + dc};
           border = g.contains(nb) && !t.was_cast(g.linear(nb));
         }
       if (!border) continue;
-      const Vec2 c = g.cell_center(ci);
+      const core::Vec2 c = g.cell_center(ci);
       for (int k = 0; k < t.angles().count(); ++k) {
         const double r = t.range_m(cell, k);
         if (r >= t.max_range_m() - t.range_scale_m() || r > 2.0 * res) continue;
         const double th = t.angles().angle(k);
-        const Vec2 dir{std::cos(th), std::sin(th)};
+        const core::Vec2 dir{std::cos(th), std::sin(th)};
         // The stored range is quantised: walk from just before it to just after it and mark
         // the first cell that is not free.
         for (double s = std::max(0.0, r - t.range_scale_m());
              s <= r + 2.0 * t.range_scale_m() + step; s += step) {
-          const CellIndex hit = g.cell_of(c + s * dir);
+          const core::CellIndex hit = g.cell_of(c + s * dir);
           if (!g.contains(hit)) break;
           const std::size_t h = g.linear(hit);
           if (!t.was_cast(h)) {
@@ -103,7 +103,7 @@ std::vector<std::uint8_t> obstacles_from_table(const RayTableView& t) {
   return obstacle;
 }
 
-LikelihoodField::LikelihoodField(const SensorConfig& c, const RayTableView& table)
+LikelihoodField::LikelihoodField(const SensorConfig& c, const artifacts::RayTableView& table)
     : geometry_(table.geometry()) {
   const auto obstacle = obstacles_from_table(table);
   auto dist = distance_transform(geometry_.rows(), geometry_.cols(), obstacle);

@@ -6,7 +6,8 @@
 
 namespace floorcast::mcl {
 
-LikelihoodFieldModel::LikelihoodFieldModel(const SensorConfig& config, const RayTableView& table)
+LikelihoodFieldModel::LikelihoodFieldModel(const SensorConfig& config,
+                                           const artifacts::RayTableView& table)
     : table_(table),
       field_(config, table),
       mount_x_m_(config.mount_x_m),
@@ -16,7 +17,7 @@ LikelihoodFieldModel::LikelihoodFieldModel(const SensorConfig& config, const Ray
 
 void LikelihoodFieldModel::prepare(const SelectedBeams& beams, bool /*global*/) {
   if (std::size_t(beams.count) > end_x_.size())
-    fail("mcl: ", beams.count, " beams; the model was configured for ", end_x_.size());
+    core::fail("mcl: ", beams.count, " beams; the model was configured for ", end_x_.size());
   beams_ = beams.count;
   for (int j = 0; j < beams_; ++j) {
     const auto k = std::size_t(j);
@@ -27,7 +28,7 @@ void LikelihoodFieldModel::prepare(const SelectedBeams& beams, bool /*global*/) 
 }
 
 int LikelihoodFieldModel::weigh(const PoseArrays& poses, std::span<double> loglik) const {
-  const GridGeometry& g = table_.geometry();
+  const core::GridGeometry& g = table_.geometry();
   const double inv_res = 1.0 / g.resolution_m();
   const double ox = g.origin_m().x, oy = g.origin_m().y;
   const int rows = g.rows(), cols = g.cols();
@@ -53,7 +54,8 @@ int LikelihoodFieldModel::weigh(const PoseArrays& poses, std::span<double> logli
       const double ex = lx + c * bx - s * by, ey = ly + s * bx + c * by;
       // Multiplications by 1/res here, divisions for the sensor's cell: as the model always
       // did (the Intel replay tracks are pinned byte for byte).
-      const double fc = fast_floor((ex - ox) * inv_res), fr = fast_floor((ey - oy) * inv_res);
+      const double fc = core::fast_floor((ex - ox) * inv_res),
+                   fr = core::fast_floor((ey - oy) * inv_res);
       if (fr >= 0 && fr < rows && fc >= 0 && fc < cols)
         sum += field_.log_p(std::size_t(fr) * std::size_t(cols) + std::size_t(fc));
       else

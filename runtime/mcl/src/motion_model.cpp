@@ -6,22 +6,22 @@
 
 namespace floorcast::mcl {
 
-OdometryDelta OdometryDelta::between(const Pose2& a, const Pose2& b,
+OdometryDelta OdometryDelta::between(const core::Pose2& a, const core::Pose2& b,
                                      double min_translation_for_heading_m) {
   const double dx = b.x - a.x, dy = b.y - a.y;
   OdometryDelta u;
   u.trans = std::hypot(dx, dy);
-  const double dtheta = angle_diff(b.theta, a.theta);
+  const double dtheta = core::angle_diff(b.theta, a.theta);
   if (u.trans < min_translation_for_heading_m) {
     u.rot1 = 0.0;  // turning in place (or standing): all the rotation is rot2
   } else {
-    u.rot1 = angle_diff(std::atan2(dy, dx), a.theta);
+    u.rot1 = core::angle_diff(std::atan2(dy, dx), a.theta);
     if (std::abs(u.rot1) > std::numbers::pi / 2) {  // driving backwards
-      u.rot1 = wrap_angle(u.rot1 + std::numbers::pi);
+      u.rot1 = core::wrap_angle(u.rot1 + std::numbers::pi);
       u.trans = -u.trans;
     }
   }
-  u.rot2 = angle_diff(dtheta, u.rot1);
+  u.rot2 = core::angle_diff(dtheta, u.rot1);
   return u;
 }
 

@@ -16,7 +16,7 @@ Moments sample_moments(const MotionModel& m, const OdometryDelta& u, int n, std:
   Rng rng(seed);
   const auto noise = m.noise_for(u);
   Moments s;
-  std::vector<Pose2> p(static_cast<std::size_t>(n));
+  std::vector<core::Pose2> p(static_cast<std::size_t>(n));
   for (auto& q : p) {
     q = m.sample({0, 0, 0}, u, noise, rng);
     s.mx += q.x;
@@ -119,24 +119,24 @@ TEST(MotionModel, TurnInPlace) {
 }
 
 // The decomposition recomposes to the odometry increment (zero noise), forwards and backwards,
-// and the appendix's two slips (cos for y, no delta_rot2) would both fail this.
+// and the appendix's two slips (cos for y, no delta_rot2) would both core::fail this.
 TEST(MotionModel, DecompositionIsExactIncludingBackwards) {
   MotionConfig c;
   c.alpha1 = c.alpha2 = c.alpha3 = c.alpha4 = 0;
   const MotionModel m(c);
   Rng rng(1);
-  const Pose2 a{1.0, 2.0, 0.3};
-  for (const Pose2 d : {Pose2{0.5, 0.2, 0.4}, Pose2{-0.5, 0.1, -0.2}, Pose2{-0.3, -0.3, 2.5},
-                        Pose2{0.0, 0.7, -1.0}}) {
-    const Pose2 b = a.compose(d);
+  const core::Pose2 a{1.0, 2.0, 0.3};
+  for (const core::Pose2 d : {core::Pose2{0.5, 0.2, 0.4}, core::Pose2{-0.5, 0.1, -0.2},
+                              core::Pose2{-0.3, -0.3, 2.5}, core::Pose2{0.0, 0.7, -1.0}}) {
+    const core::Pose2 b = a.compose(d);
     const OdometryDelta u = OdometryDelta::between(a, b, 0.01);
     EXPECT_LE(std::abs(u.rot1), std::numbers::pi / 2 + 1e-12);
-    const Pose2 x0{-4.0, 3.0, -2.0};
-    const Pose2 got = m.sample(x0, u, m.noise_for(u), rng);
-    const Pose2 want = x0.compose(d);
+    const core::Pose2 x0{-4.0, 3.0, -2.0};
+    const core::Pose2 got = m.sample(x0, u, m.noise_for(u), rng);
+    const core::Pose2 want = x0.compose(d);
     EXPECT_NEAR(got.x, want.x, 1e-12);
     EXPECT_NEAR(got.y, want.y, 1e-12);
-    EXPECT_NEAR(angle_diff(got.theta, want.theta), 0, 1e-12);
+    EXPECT_NEAR(core::angle_diff(got.theta, want.theta), 0, 1e-12);
   }
   // Straight backwards: the rotations are 0 and trans is negative, so rotation noise stays
   // small (alpha2 trans^2), not alpha1 * pi^2.

@@ -15,7 +15,8 @@
 namespace floorcast::mcl {
 namespace {
 
-std::unique_ptr<SensorModel> make_sensor_model(const SensorConfig& c, const RayTableView& table) {
+std::unique_ptr<SensorModel> make_sensor_model(const SensorConfig& c,
+                                               const artifacts::RayTableView& table) {
   if (c.model == SensorModelKind::LikelihoodField)
     return std::make_unique<LikelihoodFieldModel>(c, table);
   return std::make_unique<BeamSensorModel>(c, table);
@@ -23,7 +24,7 @@ std::unique_ptr<SensorModel> make_sensor_model(const SensorConfig& c, const RayT
 
 }  // namespace
 
-ParticleFilter::ParticleFilter(const MclConfig& config, const RayTableView& table)
+ParticleFilter::ParticleFilter(const MclConfig& config, const artifacts::RayTableView& table)
     : config_((config.validate(), config)),
       table_(table),
       motion_(config.motion),
@@ -43,13 +44,13 @@ ParticleFilter::ParticleFilter(const MclConfig& config, const RayTableView& tabl
   const std::size_t cells = table_.geometry().cell_count();
   for (std::size_t i = 0; i < cells; ++i)
     if (table_.was_cast(i)) free_cells_.push_back(std::uint32_t(i));
-  if (free_cells_.empty()) fail("mcl: the ray table has no free (cast) cells");
+  if (free_cells_.empty()) core::fail("mcl: the ray table has no free (cast) cells");
 }
 
-Pose2 ParticleFilter::random_free_pose() {
-  const GridGeometry& g = table_.geometry();
+core::Pose2 ParticleFilter::random_free_pose() {
+  const core::GridGeometry& g = table_.geometry();
   const std::uint32_t cell = free_cells_[rng_.below(free_cells_.size())];
-  const Vec2 ll = g.cell_lower_left(g.cell_at(cell));
+  const core::Vec2 ll = g.cell_lower_left(g.cell_at(cell));
   const double res = g.resolution_m();
   return {ll.x + res * rng_.uniform(), ll.y + res * rng_.uniform(),
           rng_.uniform(-std::numbers::pi, std::numbers::pi)};
@@ -77,9 +78,9 @@ void ParticleFilter::start_fresh_cloud() {
   compute_estimate();
 }
 
-void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov) {
+void ParticleFilter::init_gaussian(const core::Pose2& mean, const Eigen::Matrix3d& cov) {
   if (!cov.allFinite() || (cov - cov.transpose()).cwiseAbs().maxCoeff() > 1e-12)
-    fail("mcl: initial covariance must be finite and symmetric");
+    core::fail("mcl: initial covariance must be finite and symmetric");
   Eigen::LLT<Eigen::Matrix3d> llt(cov);
   Eigen::Matrix3d l;
   if (llt.info() == Eigen::Success) {
@@ -88,7 +89,7 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
     // Positive semi-definite (e.g. a zero heading variance): the eigen decomposition's square root.
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
     if (es.eigenvalues().minCoeff() < -1e-12)
-      fail("mcl: initial covariance is not positive semi-definite");
+      core::fail("mcl: initial covariance is not positive semi-definite");
     l = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }
   const int n = config_.particles.count;
@@ -97,28 +98,29 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d e(rng_.normal(), rng_.normal(), rng_.normal());
     const Eigen::Vector3d d = l * e;
-    particles_.set_pose(i, {mean.x + d[0], mean.y + d[1], wrap_angle(mean.theta + d[2])});
+    particles_.set_pose(i, {mean.x + d[0], mean.y + d[1], core::wrap_angle(mean.theta + d[2])});
     particles_.weight(i) = 1.0 / n;
   }
   start_fresh_cloud();
 }
 
-void ParticleFilter::set_particles(std::span<const Pose2> poses, std::span<const double> weights) {
+void ParticleFilter::set_particles(std::span<const core::Pose2> poses,
+                                   std::span<const double> weights) {
   if (poses.empty() || int(poses.size()) > capacity())
-    fail("mcl: ", poses.size(), " particles; expected 1..", capacity());
+    core::fail("mcl: ", poses.size(), " particles; expected 1..", capacity());
   if (!weights.empty() && weights.size() != poses.size())
-    fail("mcl: ", weights.size(), " weights for ", poses.size(), " particles");
+    core::fail("mcl: ", weights.size(), " weights for ", poses.size(), " particles");
   const int n = int(poses.size());
   particles_.resize(n);
   global_mode_ = false;
   double s = 0;
   for (int i = 0; i < n; ++i) {
-    const Pose2& p = poses[std::size_t(i)];
-    particles_.set_pose(i, {p.x, p.y, wrap_angle(p.theta)});
+    const core::Pose2& p = poses[std::size_t(i)];
+    particles_.set_pose(i, {p.x, p.y, core::wrap_angle(p.theta)});
     particles_.weight(i) = weights.empty() ? 1.0 : weights[std::size_t(i)];
     s += particles_.weight(i);
   }
-  if (!(s > 0)) fail("mcl: weights sum to ", s);
+  if (!(s > 0)) core::fail("mcl: weights sum to ", s);
   uniform_weights_ = false;
   std::fill(injected_flag_.begin(), injected_flag_.end(), std::uint8_t{0});
   for (int i = 0; i < n; ++i) particles_.weight(i) /= s;
@@ -126,8 +128,8 @@ void ParticleFilter::set_particles(std::span<const Pose2> poses, std::span<const
   compute_estimate();
 }
 
-bool ParticleFilter::update(const Pose2& odometry, const ScanView& scan) {
-  if (!initialised_) fail("mcl: update before init_global / init_gaussian");
+bool ParticleFilter::update(const core::Pose2& odometry, const ScanView& scan) {
+  if (!initialised_) core::fail("mcl: update before init_global / init_gaussian");
   if (have_odometry_) {
     const OdometryDelta u = OdometryDelta::between(last_odometry_, odometry,
                                                    config_.motion.min_translation_for_heading_m);

@@ -15,7 +15,7 @@ namespace {
 struct BenchWorld {
   testing::SyntheticGrid grid = testing::room_grid(0.05);
   testing::InMemoryTable table{grid, 360, 12.0};
-  std::vector<Pose2> path = testing::room_drive({-1.0, -2.0}, 1);
+  std::vector<core::Pose2> path = testing::room_drive({-1.0, -2.0}, 1);
   std::vector<std::vector<float>> scans;
   BenchWorld() {
     Rng rng(1);

@@ -21,21 +21,22 @@ constexpr double kDeg = std::numbers::pi / 180;
 
 struct RunResult {
   double pos_err = 0, heading_err = 0;
-  std::vector<Pose2> estimates;
+  std::vector<core::Pose2> estimates;
 };
 
 // Drives the room with odometry = truth increments perturbed by the motion model (alpha 0.01),
 // 360-beam scans with 2 cm noise, and returns the final error.
-RunResult drive(ParticleFilter& f, const std::vector<Pose2>& truth, const Pose2& mount = {},
-                std::uint64_t seed = 99, std::size_t kidnap_at = 0, std::size_t kidnap_skip = 0) {
+RunResult drive(ParticleFilter& f, const std::vector<core::Pose2>& truth,
+                const core::Pose2& mount = {}, std::uint64_t seed = 99, std::size_t kidnap_at = 0,
+                std::size_t kidnap_skip = 0) {
   const auto& w = room_world();
   Rng rng(seed);
   MotionConfig mc;
   mc.alpha1 = mc.alpha2 = mc.alpha3 = mc.alpha4 = 0.01;
   const MotionModel noise(mc);
-  Pose2 odom{5, 5, 1};  // odometry frame unrelated to the map
+  core::Pose2 odom{5, 5, 1};  // odometry frame unrelated to the map
   RunResult r;
-  std::vector<Pose2> path = truth;
+  std::vector<core::Pose2> path = truth;
   if (kidnap_at > 0) {
     // At kidnap_at the robot is carried kidnap_skip poses ahead along its route (odometry sees
     // nothing) and drives on from there.
@@ -44,9 +45,9 @@ RunResult drive(ParticleFilter& f, const std::vector<Pose2>& truth, const Pose2&
   }
   for (std::size_t i = 0; i < path.size(); ++i) {
     if (i > 0) {
-      const Pose2 d = (i == kidnap_at) ? Pose2{} : path[i - 1].between(path[i]);
-      const Pose2 prev = odom;
-      const Pose2 ideal = odom.compose(d);
+      const core::Pose2 d = (i == kidnap_at) ? core::Pose2{} : path[i - 1].between(path[i]);
+      const core::Pose2 prev = odom;
+      const core::Pose2 ideal = odom.compose(d);
       const auto u = OdometryDelta::between(prev, ideal, 0.01);
       odom = noise.sample(prev, u, noise.noise_for(u), rng);
     }
@@ -58,9 +59,9 @@ RunResult drive(ParticleFilter& f, const std::vector<Pose2>& truth, const Pose2&
                   std::hypot(f.estimate().pose.x - path[i].x, f.estimate().pose.y - path[i].y),
                   f.estimate().lost, f.injected_last_resample(), f.size(), f.estimate().n_eff);
   }
-  const Pose2 e = f.estimate().pose;
+  const core::Pose2 e = f.estimate().pose;
   r.pos_err = std::hypot(e.x - path.back().x, e.y - path.back().y);
-  r.heading_err = std::abs(angle_diff(e.theta, path.back().theta));
+  r.heading_err = std::abs(core::angle_diff(e.theta, path.back().theta));
   return r;
 }
 
@@ -72,7 +73,7 @@ MclConfig base_config() {
   return c;
 }
 
-void init_near(ParticleFilter& f, const Pose2& truth) {
+void init_near(ParticleFilter& f, const core::Pose2& truth) {
   f.init_gaussian({truth.x + 0.3, truth.y - 0.2, truth.theta + 0.1},
                   Eigen::Vector3d(0.3 * 0.3, 0.3 * 0.3, 0.2 * 0.2).asDiagonal());
 }
@@ -125,7 +126,7 @@ TEST(ParticleFilter, TracksOnAByteTable) {
 
 TEST(ParticleFilter, AppliesTheMountingOffset) {
   const auto truth = room_drive();
-  const Pose2 mount{0.25, 0.1, 0.5};
+  const core::Pose2 mount{0.25, 0.1, 0.5};
   MclConfig c = base_config();
   c.sensor.mount_x_m = mount.x;
   c.sensor.mount_y_m = mount.y;
@@ -169,36 +170,37 @@ TEST(ParticleFilter, SymmetricMapKeepsTwoModes) {
   c.recovery.inject = false;
   ParticleFilter f(c, t.view);
   Rng rng(3);
-  const Pose2 truth{3.0, 2.0, 0.3};
-  const Pose2 mirror{10.0 - 3.0, 6.0 - 2.0, wrap_angle(0.3 + std::numbers::pi)};
+  const core::Pose2 truth{3.0, 2.0, 0.3};
+  const core::Pose2 mirror{10.0 - 3.0, 6.0 - 2.0, core::wrap_angle(0.3 + std::numbers::pi)};
   // The cloud after global localization's first updates: two blobs, one per hypothesis (a
   // uniform start decides between them by the luck of the draw).
-  std::vector<Pose2> start;
+  std::vector<core::Pose2> start;
   for (int i = 0; i < 4000; ++i) {
-    const Pose2& m = i % 2 ? mirror : truth;
+    const core::Pose2& m = i % 2 ? mirror : truth;
     start.push_back(
         {m.x + 0.1 * rng.normal(), m.y + 0.1 * rng.normal(), m.theta + 0.05 * rng.normal()});
   }
   f.set_particles(start);
   // Turning in place (so the motion noise keeps the cloud diverse); the mirror turns alike.
-  Pose2 truth_now = truth;
+  core::Pose2 truth_now = truth;
   for (int i = 0; i < 10; ++i) {
-    truth_now.theta = wrap_angle(truth.theta + 0.1 * i);
+    truth_now.theta = core::wrap_angle(truth.theta + 0.1 * i);
     const auto ranges = simulate_scan(g, truth_now, {}, 360, 0.0, kDeg, 12.0, 0.02, rng);
-    f.update(Pose2{0, 0, truth_now.theta}, ScanView{0.0, kDeg, ranges});
+    f.update(core::Pose2{0, 0, truth_now.theta}, ScanView{0.0, kDeg, ranges});
   }
-  const Pose2 mirror_now{mirror.x, mirror.y, wrap_angle(truth_now.theta + std::numbers::pi)};
+  const core::Pose2 mirror_now{mirror.x, mirror.y,
+                               core::wrap_angle(truth_now.theta + std::numbers::pi)};
   const auto& e = f.estimate();
   EXPECT_GE(e.clusters, 2);
   EXPECT_LT(e.best_cluster_weight, 0.85);
   int near_truth = 0, near_mirror = 0;
   for (int i = 0; i < f.size(); ++i) {
-    const Pose2 p = f.particle(i);
+    const core::Pose2 p = f.particle(i);
     if (std::hypot(p.x - truth.x, p.y - truth.y) < 0.3 &&
-        std::abs(angle_diff(p.theta, truth_now.theta)) < 0.2)
+        std::abs(core::angle_diff(p.theta, truth_now.theta)) < 0.2)
       ++near_truth;
     if (std::hypot(p.x - mirror.x, p.y - mirror.y) < 0.3 &&
-        std::abs(angle_diff(p.theta, mirror_now.theta)) < 0.2)
+        std::abs(core::angle_diff(p.theta, mirror_now.theta)) < 0.2)
       ++near_mirror;
   }
   EXPECT_GT(near_truth, f.size() / 10);
@@ -237,8 +239,8 @@ TEST(ParticleFilter, LostRisesWhenTheScansStopFitting) {
   EXPECT_LT(f.estimate().lost, 0.2);
   // Scans from elsewhere: the short-term average drops below the long-term one.
   Rng rng(1);
-  const Pose2 elsewhere{-1.0 + 6.0, -2.0 + 4.0, 2.0};
-  Pose2 odom{0, 0, 0};
+  const core::Pose2 elsewhere{-1.0 + 6.0, -2.0 + 4.0, 2.0};
+  core::Pose2 odom{0, 0, 0};
   double peak = 0;
   for (int i = 0; i < 40; ++i) {
     const auto ranges =
@@ -294,12 +296,12 @@ TEST(ParticleFilter, KldShrinksTheCloudOnceConverged) {
 TEST(ParticleFilter, GatesSmallMotionAndPropagatesTheEstimate) {
   MclConfig c;  // default gate: 5 cm, 5 degrees
   ParticleFilter f(c, room_world().table.view);
-  const Pose2 truth{2.0, 1.0, 0.0};
+  const core::Pose2 truth{2.0, 1.0, 0.0};
   f.init_gaussian(truth, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
   Rng rng(2);
   const auto ranges = simulate_scan(room_world().grid, truth, {}, 360, 0.0, kDeg, 12.0, 0.0, rng);
   EXPECT_TRUE(f.update({0, 0, 0}, ScanView{0.0, kDeg, ranges}));
-  const Pose2 before = f.estimate().pose;
+  const core::Pose2 before = f.estimate().pose;
   EXPECT_FALSE(f.update({0.02, 0, 0.01}, ScanView{0.0, kDeg, ranges}));
   EXPECT_FALSE(f.estimate().updated);
   EXPECT_NEAR(f.estimate().pose.x, before.compose({0.02, 0, 0.01}).x, 1e-12);
@@ -314,7 +316,7 @@ TEST(ParticleFilter, GatesSmallMotionAndPropagatesTheEstimate) {
 TEST(ParticleFilter, GateCountsTheDecomposedRotationOfASidewaysStep) {
   MclConfig c;  // default gate: 5 cm, 5 degrees; rot1 defined from 1 cm on
   ParticleFilter f(c, room_world().table.view);
-  const Pose2 truth{2.0, 1.0, 0.0};
+  const core::Pose2 truth{2.0, 1.0, 0.0};
   f.init_gaussian(truth, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
   Rng rng(2);
   const auto ranges = simulate_scan(room_world().grid, truth, {}, 360, 0.0, kDeg, 12.0, 0.0, rng);
@@ -343,8 +345,9 @@ TEST(ParticleFilter, FastLikelihoodMatchesTheFormulas) {
   ASSERT_EQ(dynamic_cast<const BeamSensorModel&>(f.sensor_model()).likelihood_table().shift(), 0);
   const auto& beams = f.selected_beams();
   ASSERT_EQ(beams.count, 36);
-  for (const Pose2 p : {Pose2{3, 1, 0}, Pose2{2.5, 0.5, 1.0}, Pose2{1.5, 4.0, -2.5}}) {
-    const Pose2 laser = p.compose({0.1, 0, 0});
+  for (const core::Pose2 p :
+       {core::Pose2{3, 1, 0}, core::Pose2{2.5, 0.5, 1.0}, core::Pose2{1.5, 4.0, -2.5}}) {
+    const core::Pose2 laser = p.compose({0.1, 0, 0});
     const auto cell = t.view.geometry().cell_of(laser.position());
     const std::size_t lin = t.view.geometry().linear(cell);
     double slow = 0;
@@ -360,15 +363,15 @@ TEST(ParticleFilter, FastLikelihoodMatchesTheFormulas) {
 TEST(ParticleFilter, RefusesBadInput) {
   MclConfig c;
   c.sensor.z_hit = 0.5;
-  EXPECT_THROW(ParticleFilter(c, room_world().table.view), Error);
+  EXPECT_THROW(ParticleFilter(c, room_world().table.view), core::Error);
   ParticleFilter f(MclConfig{}, room_world().table.view);
   std::vector<float> r(360, 1.0f);
-  EXPECT_THROW(f.update({}, ScanView{0, kDeg, r}), Error);  // not initialised
-  EXPECT_THROW(f.init_gaussian({}, -Eigen::Matrix3d::Identity()), Error);
+  EXPECT_THROW(f.update({}, ScanView{0, kDeg, r}), core::Error);  // not initialised
+  EXPECT_THROW(f.init_gaussian({}, -Eigen::Matrix3d::Identity()), core::Error);
   testing::SyntheticGrid full(4, 4, 0.1);
   for (auto& o : full.occupied) o = 1;
   const testing::InMemoryTable t(full, 8, 1.0);
-  EXPECT_THROW(ParticleFilter(MclConfig{}, t.view), Error);
+  EXPECT_THROW(ParticleFilter(MclConfig{}, t.view), core::Error);
 }
 
 }  // namespace

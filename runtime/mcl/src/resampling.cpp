@@ -40,7 +40,7 @@ double effective_sample_size(std::span<const double> w) {
 }
 
 double normal_quantile(double p) {
-  if (!(p > 0 && p < 1)) fail("normal_quantile: p = ", p, " must be in (0, 1)");
+  if (!(p > 0 && p < 1)) core::fail("normal_quantile: p = ", p, " must be in (0, 1)");
   // P. J. Acklam, "An algorithm for computing the inverse normal cumulative distribution".
   static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                              1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
@@ -105,7 +105,7 @@ std::size_t BinSet::slot(std::int64_t key) const {
 int BinSet::insert(std::int64_t key) {
   for (std::size_t s = slot(key);; s = (s + 1) & mask_) {
     if (stamps_[s] != generation_) {
-      if (size_ >= max_keys_) fail("BinSet: more than ", max_keys_, " keys");
+      if (size_ >= max_keys_) core::fail("BinSet: more than ", max_keys_, " keys");
       stamps_[s] = generation_;
       keys_[s] = key;
       ids_[s] = size_;

@@ -23,12 +23,12 @@ SelectedBeams beams_of(const SensorConfig& c, const std::vector<float>& ranges) 
   return b;
 }
 
-std::vector<Pose2> some_poses() {
+std::vector<core::Pose2> some_poses() {
   return {{3, 1, 0},   {2.5, 0.5, 1.0}, {1.5, 4.0, -2.5}, {7.0, 3.0, 3.1},
           {-5, -5, 0}, {3.2, 1.95, 0.5}};  // (-5, -5): off the map; (3.2, 1.95): inside a box
 }
 
-double weigh_one(const SensorModel& m, const Pose2& p) {
+double weigh_one(const SensorModel& m, const core::Pose2& p) {
   const std::vector<double> x{p.x}, y{p.y}, t{p.theta};
   std::vector<double> l(1);
   m.weigh(PoseArrays{x, y, t}, l);
@@ -74,8 +74,9 @@ TEST(BeamSensorModel, MatchesTheFormulas) {
   m.prepare(beams, false);
   ASSERT_EQ(m.likelihood_table().shift(), 0);
   ASSERT_EQ(beams.count, 36);
-  for (const Pose2 p : {Pose2{3, 1, 0}, Pose2{2.5, 0.5, 1.0}, Pose2{1.5, 4.0, -2.5}}) {
-    const Pose2 laser = p.compose({0.1, 0, 0});
+  for (const core::Pose2 p :
+       {core::Pose2{3, 1, 0}, core::Pose2{2.5, 0.5, 1.0}, core::Pose2{1.5, 4.0, -2.5}}) {
+    const core::Pose2 laser = p.compose({0.1, 0, 0});
     const std::size_t lin = t.view.geometry().linear(t.view.geometry().cell_of(laser.position()));
     double slow = 0;
     for (int j = 0; j < beams.count; ++j) {
@@ -127,7 +128,7 @@ TEST(BeamSensorModel, OneLoopForBatchAndSingleU16AndU8) {
       simulate_scan(w.grid, {3, 1, 0}, {0.05, 0, 0}, 360, 0.0, kDeg, 12.0, 0.02, rng);
   const SelectedBeams beams = beams_of(c, ranges);
   const testing::InMemoryTable u8(w.grid, 360, 12.0, 0.05, /*as_u8=*/true);
-  for (const RayTableView* v : {&w.table.view, &u8.view}) {
+  for (const artifacts::RayTableView* v : {&w.table.view, &u8.view}) {
     BeamSensorModel m(c, *v);
     m.prepare(beams, false);
     expect_batch_equals_single(m);
@@ -145,17 +146,17 @@ TEST(LikelihoodFieldModel, MatchesTheFormula) {
       simulate_scan(w.grid, {3, 1, 0}, {0.1, 0, 0}, 360, 0.0, kDeg, 12.0, 0.02, rng);
   const SelectedBeams beams = beams_of(c, ranges);
   m.prepare(beams, false);
-  const GridGeometry& g = w.table.view.geometry();
-  for (const Pose2 p : {Pose2{3, 1, 0}, Pose2{2.5, 0.5, 1.0}}) {
-    const Pose2 laser = p.compose({0.1, 0, 0});
+  const core::GridGeometry& g = w.table.view.geometry();
+  for (const core::Pose2 p : {core::Pose2{3, 1, 0}, core::Pose2{2.5, 0.5, 1.0}}) {
+    const core::Pose2 laser = p.compose({0.1, 0, 0});
     double slow = 0;
     for (int j = 0; j < beams.count; ++j) {
       const auto k = std::size_t(j);
       if (beams.is_max[k]) continue;
       // The end point: the reading along its robot-frame bearing, from the LIDAR's position.
-      const Vec2 e = laser.transform({beams.range_m[k] * std::cos(beams.bearing_rad[k]),
-                                      beams.range_m[k] * std::sin(beams.bearing_rad[k])});
-      const CellIndex ci = g.cell_of(e);
+      const core::Vec2 e = laser.transform({beams.range_m[k] * std::cos(beams.bearing_rad[k]),
+                                            beams.range_m[k] * std::sin(beams.bearing_rad[k])});
+      const core::CellIndex ci = g.cell_of(e);
       slow += g.contains(ci) ? double(m.field().log_p(g.linear(ci)))
                              : double(m.field().log_p_outside());
     }
@@ -185,7 +186,7 @@ TEST(SensorModel, RefusesMoreBeamsThanConfigured) {
   wide.beams = 20;
   Rng rng(1);
   const auto ranges = simulate_scan(w.grid, {3, 1, 0}, {}, 360, 0.0, kDeg, 12.0, 0.0, rng);
-  EXPECT_THROW(m.prepare(beams_of(wide, ranges), false), Error);
+  EXPECT_THROW(m.prepare(beams_of(wide, ranges), false), core::Error);
 }
 
 }  // namespace

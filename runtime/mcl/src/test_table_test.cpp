@@ -17,11 +17,11 @@ TEST(InMemoryTable, HoldsTheReferenceRangesFromCellCentres) {
     SyntheticGrid g(12, 15, 0.25, {rng.uniform(-2, 2), rng.uniform(-2, 2)});
     for (auto& o : g.occupied) o = rng.uniform() < 0.15 ? 1 : 0;
     const InMemoryTable t(g, 72, 5.0, 0.001);
-    const OccupancyGrid grid = g.occupancy();
+    const artifacts::OccupancyGrid grid = g.occupancy();
     const casters::ReferenceGridCaster ref(grid, casters::Border::Wall, 5.0);
     for (std::size_t cell = 0; cell < g.geometry.cell_count(); ++cell) {
       ASSERT_EQ(t.view.was_cast(cell), g.occupied[cell] == 0) << cell;
-      const Vec2 c = g.geometry.cell_center(g.geometry.cell_at(cell));
+      const core::Vec2 c = g.geometry.cell_center(g.geometry.cell_at(cell));
       for (int k = 0; k < 72; ++k) {
         if (!t.view.was_cast(cell)) {
           ASSERT_EQ(t.view.raw(cell, k), 0u);

@@ -23,13 +23,13 @@ int routes_per_module() {
   return env && *env ? std::max(1, std::atoi(env)) : 2;
 }
 
-MapRanges table_ranges(const RayTable& table) {
-  // The table as a RangeSource: the range of the cell holding o in the nearest angle bin.
-  return [view = table.view()](Vec2 o, double angle) { return view.range_m(o, angle); };
+MapRanges table_ranges(const artifacts::RayTable& table) {
+  // The table as a core::RangeSource: the range of the cell holding o in the nearest angle bin.
+  return [view = table.view()](core::Vec2 o, double angle) { return view.range_m(o, angle); };
 }
 
-void write_outputs(const std::filesystem::path& dir, int module, const NavMesh& mesh,
-                   const std::vector<Vec2>& path, const std::vector<Box>& boxes,
+void write_outputs(const std::filesystem::path& dir, int module, const artifacts::NavMesh& mesh,
+                   const std::vector<core::Vec2>& path, const std::vector<Box>& boxes,
                    const SimResult& r) {
   std::filesystem::create_directories(dir);
   char name[32];
@@ -41,8 +41,8 @@ void write_outputs(const std::filesystem::path& dir, int module, const NavMesh& 
                   r.trajectory[i].y, r.trajectory[i].theta);
     csv += line;
   }
-  write_file_atomically(dir / (std::string(name) + ".csv"), csv);
-  Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+  core::write_file_atomically(dir / (std::string(name) + ".csv"), csv);
+  core::Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
   for (const auto& poly : mesh.free_space)
     for (const auto p : poly.outer) {
       lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
@@ -51,7 +51,7 @@ void write_outputs(const std::filesystem::path& dir, int module, const NavMesh& 
   const double ppm = picture::MapCanvas::fit_scale(hi - lo, 900);
   picture::Canvas canvas(int((hi.x - lo.x) * ppm) + 2, int((hi.y - lo.y) * ppm) + 2);
   picture::MapCanvas map(canvas, lo, ppm);
-  auto ring = [&](const Ring& rr, picture::Rgb c) {
+  auto ring = [&](const artifacts::Ring& rr, picture::Rgb c) {
     for (std::size_t i = 0; i < rr.size(); ++i) map.line(rr[i], rr[(i + 1) % rr.size()], c);
   };
   for (const auto& poly : mesh.free_space) {
@@ -85,11 +85,11 @@ TEST(CampusSimulation, RandomRoutesReachTheirGoalsWithAndWithoutBoxes) {
   for (int module = 0; module < 15; ++module) {
     char nn[8];
     std::snprintf(nn, sizeof nn, "%02d", module);
-    const MeshPlanner pl(read_navmesh_file(*dir / nn / "navmesh.h5").mesh);
-    const auto table = RayTable::open(*dir / nn / "rays.h5");
+    const MeshPlanner pl(artifacts::read_navmesh_file(*dir / nn / "navmesh.h5").mesh);
+    const auto table = artifacts::RayTable::open(*dir / nn / "rays.h5");
     const auto ranges = table_ranges(table);
     const auto walls = nav_testing::polygon_edges(pl.mesh().free_space);
-    Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+    core::Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
     for (const auto v : pl.mesh().vertices) {
       lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)};
       hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
@@ -98,7 +98,7 @@ TEST(CampusSimulation, RandomRoutesReachTheirGoalsWithAndWithoutBoxes) {
     for (int k = 0; k < n; ++k) {
       std::optional<MeshPath> p;
       while (!p || p->length_m < 4.0) {
-        const Vec2 a{ux(rng), uy(rng)}, b{ux(rng), uy(rng)};
+        const core::Vec2 a{ux(rng), uy(rng)}, b{ux(rng), uy(rng)};
         if (pl.triangle_at(a) < 0 || pl.triangle_at(b) < 0) continue;
         p = pl.path(pl.locate(a), pl.locate(b));
       }

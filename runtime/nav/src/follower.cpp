@@ -34,7 +34,8 @@ const char* to_string(EventKind k) {
 
 void FollowerConfig::validate() const {
   auto positive = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v > 0)) fail("follower option ", name, " = ", v, ": expected > 0");
+    if (!(std::isfinite(v) && v > 0))
+      core::fail("follower option ", name, " = ", v, ": expected > 0");
   };
   positive(max_v_mps, "max_v_mps");
   positive(max_omega_radps, "max_omega_radps");
@@ -43,7 +44,8 @@ void FollowerConfig::validate() const {
   positive(lookahead_time_s, "lookahead_time_s");
   positive(min_lookahead_m, "min_lookahead_m");
   if (!(max_lookahead_m >= min_lookahead_m))
-    fail("follower option max_lookahead_m = ", max_lookahead_m, ": expected >= min_lookahead_m");
+    core::fail("follower option max_lookahead_m = ", max_lookahead_m,
+               ": expected >= min_lookahead_m");
   positive(rotate_in_place_rad, "rotate_in_place_rad");
   positive(regulated_radius_m, "regulated_radius_m");
   positive(obstacle_slowdown_m, "obstacle_slowdown_m");
@@ -55,16 +57,16 @@ void FollowerConfig::validate() const {
   positive(backoff_speed_mps, "backoff_speed_mps");
   positive(blocked_time_s, "blocked_time_s");
   if (vfh_sectors < 8 || vfh_sectors > 720)
-    fail("follower option vfh_sectors = ", vfh_sectors, ": expected 8 .. 720");
+    core::fail("follower option vfh_sectors = ", vfh_sectors, ": expected 8 .. 720");
   if (!(vfh_threshold_low >= 0 && vfh_threshold_low <= vfh_threshold_high))
-    fail("follower option vfh_threshold_low = ", vfh_threshold_low,
-         ": expected 0 <= low <= vfh_threshold_high");
+    core::fail("follower option vfh_threshold_low = ", vfh_threshold_low,
+               ": expected 0 <= low <= vfh_threshold_high");
 }
 
-PathFollower::PathFollower(const FollowerConfig& config, std::vector<Vec2> path)
+PathFollower::PathFollower(const FollowerConfig& config, std::vector<core::Vec2> path)
     : c_(config), path_(std::move(path)) {
   c_.validate();
-  if (path_.empty()) fail("follower: an empty path");
+  if (path_.empty()) core::fail("follower: an empty path");
   if (path_.size() == 1) path_.push_back(path_.front());
   cum_.assign(path_.size(), 0.0);
   for (std::size_t i = 1; i < path_.size(); ++i)
@@ -73,7 +75,7 @@ PathFollower::PathFollower(const FollowerConfig& config, std::vector<Vec2> path)
   density_.assign(std::size_t(c_.vfh_sectors), 0.0);
 }
 
-Vec2 PathFollower::at_arc(double s) const {
+core::Vec2 PathFollower::at_arc(double s) const {
   if (s >= cum_.back()) return path_.back();
   const auto it = std::upper_bound(cum_.begin(), cum_.end(), s);
   const std::size_t i = std::size_t(it - cum_.begin());  // cum_[i-1] <= s < cum_[i]
@@ -82,14 +84,14 @@ Vec2 PathFollower::at_arc(double s) const {
   return path_[i - 1] + t * (path_[i] - path_[i - 1]);
 }
 
-void PathFollower::project(Vec2 p) {
+void PathFollower::project(core::Vec2 p) {
   // The nearest point among the segments from the current one on, within a short window: the
   // projection only moves forward, so a path that doubles back is not short-cut.
   double best = 1e300, best_s = s_;
   std::size_t best_seg = seg_;
   for (std::size_t i = seg_; i + 1 < path_.size() && cum_[i] <= s_ + 2.0 * c_.max_lookahead_m;
        ++i) {
-    const Vec2 q = closest_on_segment(p, path_[i], path_[i + 1]);
+    const core::Vec2 q = closest_on_segment(p, path_[i], path_[i + 1]);
     const double d = norm(q - p);
     if (d < best - 1e-12) {
       best = d;
@@ -104,7 +106,7 @@ void PathFollower::project(Vec2 p) {
 }
 
 bool PathFollower::vfh_direction(const io::Scan& scan, double target, double carrot_distance,
-                                 double& out, double& nearest_ahead, Vec2& nearest_point) {
+                                 double& out, double& nearest_ahead, core::Vec2& nearest_point) {
   // VFH+ (Ulrich & Borenstein 1998, sections 2.1-2.4) on a robot-centred window: every return
   // within the window adds m = (1 - r / window)^2 to the sectors it blocks after enlargement
   // by the robot radius + safety (gamma = asin(R / r)); a binary histogram with hysteresis
@@ -120,12 +122,12 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double car
   // is followed as planned (it keeps the mesh's clearance), and VFH+ only steers when
   // something unmapped stands in the way. Without this the histogram closes narrow doorways
   // whose jambs the path clears by a few centimetres.
-  const Vec2 goal_dir{std::cos(target), std::sin(target)};
+  const core::Vec2 goal_dir{std::cos(target), std::sin(target)};
   bool corridor_clear = true;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double r = scan.range_m[i];
     if (!(r > 0.0) || !std::isfinite(r)) continue;
-    const Vec2 p = c_.lidar_mount.transform(
+    const core::Vec2 p = c_.lidar_mount.transform(
         {r * std::cos(double(scan.bearing_rad[i])), r * std::sin(double(scan.bearing_rad[i]))});
     const double along = dot(p, goal_dir);
     if (along > 0 && along < carrot_distance &&
@@ -135,7 +137,7 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double car
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double r = scan.range_m[i];
     if (!(r > 0.0) || !std::isfinite(r)) continue;
-    const Vec2 p = c_.lidar_mount.transform(
+    const core::Vec2 p = c_.lidar_mount.transform(
         {r * std::cos(double(scan.bearing_rad[i])), r * std::sin(double(scan.bearing_rad[i]))});
     const double d = norm(p), beta = std::atan2(p.y, p.x);
     // The gap between the base's front edge and a return in its forward swept path.
@@ -164,8 +166,10 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double car
     any_free = any_free || !b;
   }
   if (!any_free) return false;
-  auto sector_of = [&](double a) { return ((int(std::floor(wrap_angle(a) / width)) % n) + n) % n; };
-  auto centre = [&](int k) { return wrap_angle((k + 0.5) * width); };
+  auto sector_of = [&](double a) {
+    return ((int(std::floor(core::wrap_angle(a) / width)) % n) + n) % n;
+  };
+  auto centre = [&](int k) { return core::wrap_angle((k + 0.5) * width); };
   if (corridor_clear || !blocked_sectors_[std::size_t(sector_of(target))]) {
     out = target;
   } else {
@@ -173,9 +177,9 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double car
     for (int k = 0; k < n; ++k) {
       if (blocked_sectors_[std::size_t(k)]) continue;
       const double a = centre(k);
-      const double cost = c_.vfh_mu_target * std::abs(angle_diff(a, target)) +
+      const double cost = c_.vfh_mu_target * std::abs(core::angle_diff(a, target)) +
                           c_.vfh_mu_heading * std::abs(a) +
-                          c_.vfh_mu_previous * std::abs(angle_diff(a, previous_direction_));
+                          c_.vfh_mu_previous * std::abs(core::angle_diff(a, previous_direction_));
       if (cost < best) {
         best = cost;
         out = a;
@@ -186,10 +190,10 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double car
   return true;
 }
 
-io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
-                                    const io::Hazards& hazards, TimePoint now,
+io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& scan,
+                                    const io::Hazards& hazards, core::TimePoint now,
                                     std::vector<Event>& events) {
-  const double dt = have_time_ ? std::clamp(to_seconds(now - last_time_), 0.0, 0.5) : 0.1;
+  const double dt = have_time_ ? std::clamp(core::to_seconds(now - last_time_), 0.0, 0.5) : 0.1;
   last_time_ = now;
   have_time_ = true;
   auto limited = [&](io::DriveCommand want, bool brake) {
@@ -211,8 +215,8 @@ io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
   const bool bumped = hazards.bumped();
   if (bumped && !bumped_before_) {
     recovering_ = true;
-    backoff_end_ = now + seconds(c_.backoff_time_s);
-    turn_end_ = backoff_end_ + seconds(c_.bump_turn_time_s);
+    backoff_end_ = now + core::seconds(c_.backoff_time_s);
+    turn_end_ = backoff_end_ + core::seconds(c_.bump_turn_time_s);
     turn_sign_ = hazards.bump_left && !hazards.bump_right ? -1.0 : 1.0;
     if (hazards.bump_left && hazards.bump_right) turn_sign_ = -1.0;
     Event e;
@@ -238,12 +242,12 @@ io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
   // Pure pursuit: the carrot at the look-ahead arc length beyond the projection.
   const double L = std::clamp(std::abs(last_.v_mps) * c_.lookahead_time_s, c_.min_lookahead_m,
                               c_.max_lookahead_m);
-  const Vec2 carrot_map = at_arc(s_ + L);
-  const Vec2 carrot = pose.inverse().transform(carrot_map);
+  const core::Vec2 carrot_map = at_arc(s_ + L);
+  const core::Vec2 carrot = pose.inverse().transform(carrot_map);
   const double target = std::atan2(carrot.y, carrot.x);
 
   double direction = target, nearest = 1e300;
-  Vec2 nearest_point;
+  core::Vec2 nearest_point;
   const bool free = vfh_direction(scan, target, norm(carrot), direction, nearest, nearest_point);
   const bool must_stop = !free || nearest <= c_.stop_margin_m;
   if (must_stop) {
@@ -256,16 +260,16 @@ io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
     if (!stop_reported_) {
       Event e;
       e.kind = EventKind::ObstacleStop;
-      e.where =
-          pose.transform(nearest < 1e299 ? nearest_point : Vec2{2.0 * c_.robot_radius_m, 0.0});
+      e.where = pose.transform(nearest < 1e299 ? nearest_point
+                                               : core::Vec2{2.0 * c_.robot_radius_m, 0.0});
       events.push_back(e);
       stop_reported_ = true;
     }
-    if (!blocked_reported_ && to_seconds(now - stopped_since_) >= c_.blocked_time_s) {
+    if (!blocked_reported_ && core::to_seconds(now - stopped_since_) >= c_.blocked_time_s) {
       Event e;
       e.kind = EventKind::Blocked;
-      e.where =
-          pose.transform(nearest < 1e299 ? nearest_point : Vec2{2.0 * c_.robot_radius_m, 0.0});
+      e.where = pose.transform(nearest < 1e299 ? nearest_point
+                                               : core::Vec2{2.0 * c_.robot_radius_m, 0.0});
       events.push_back(e);
       blocked_reported_ = true;
     }
@@ -307,8 +311,8 @@ io::DriveCommand PathFollower::step(const Pose2& pose, const io::Scan& scan,
 RouteFollower::RouteFollower(const FollowerConfig& config, Route route)
     : c_(config), route_(std::move(route)), follower_(config, route_.legs.at(0).points) {
   if (route_.legs.size() != route_.handovers.size() + 1)
-    fail("route follower: ", route_.legs.size(), " legs but ", route_.handovers.size(),
-         " hand-overs");
+    core::fail("route follower: ", route_.legs.size(), " legs but ", route_.handovers.size(),
+               " hand-overs");
 }
 
 double RouteFollower::progress() const {
@@ -328,8 +332,8 @@ void RouteFollower::emit_progress(std::vector<Event>& events) {
   }
 }
 
-FollowerOutput RouteFollower::step(const Pose2& pose, const io::Scan& scan,
-                                   const io::Hazards& hazards, TimePoint now) {
+FollowerOutput RouteFollower::step(const core::Pose2& pose, const io::Scan& scan,
+                                   const io::Hazards& hazards, core::TimePoint now) {
   FollowerOutput out;
   if (done_ || waiting_lift_) {
     out.command = io::DriveCommand::stop();
@@ -351,7 +355,7 @@ FollowerOutput RouteFollower::step(const Pose2& pose, const io::Scan& scan,
     const HandOver& h = route_.handovers[leg_];
     Event e;
     e.portal_id = h.portal_id;
-    if (h.kind == PortalKind::Lift) {
+    if (h.kind == artifacts::PortalKind::Lift) {
       e.kind = EventKind::Lift;
       e.lift = LiftState::WaitAtDoor;
       e.module = module();
@@ -372,7 +376,7 @@ FollowerOutput RouteFollower::step(const Pose2& pose, const io::Scan& scan,
 }
 
 void RouteFollower::lift_arrived() {
-  if (!waiting_lift_) fail("route follower: lift_arrived() while not waiting for a lift");
+  if (!waiting_lift_) core::fail("route follower: lift_arrived() while not waiting for a lift");
   waiting_lift_ = false;
   done_before_m_ += route_.legs[leg_].length_m;
   ++leg_;

@@ -32,7 +32,7 @@ TEST(PathFollower, AcceleratesWithinTheLimitsAlongAStraightPath) {
   std::vector<Event> ev;
   double last_v = 0;
   for (int i = 0; i < 20; ++i) {
-    const auto cmd = f.step({0.0, 0.0, 0.0}, empty_scan(), {}, time_at(i * 0.1), ev);
+    const auto cmd = f.step({0.0, 0.0, 0.0}, empty_scan(), {}, core::time_at(i * 0.1), ev);
     EXPECT_LE(cmd.v_mps - last_v, c.max_accel_mps2 * 0.1 + 1e-12);
     EXPECT_LE(cmd.v_mps, c.max_v_mps + 1e-12);
     EXPECT_NEAR(cmd.omega_radps, 0.0, 1e-9);
@@ -46,7 +46,8 @@ TEST(PathFollower, RotatesInPlaceWhenFacingAway) {
   PathFollower f({}, {{0, 0}, {5, 0}});
   std::vector<Event> ev;
   io::DriveCommand cmd;
-  for (int i = 0; i < 10; ++i) cmd = f.step({0, 0, 3.0}, empty_scan(), {}, time_at(i * 0.1), ev);
+  for (int i = 0; i < 10; ++i)
+    cmd = f.step({0, 0, 3.0}, empty_scan(), {}, core::time_at(i * 0.1), ev);
   EXPECT_EQ(cmd.v_mps, 0.0);
   EXPECT_LT(cmd.omega_radps, -0.5);  // the shorter way round from 3 rad to 0 is clockwise
 }
@@ -56,13 +57,15 @@ TEST(PathFollower, StopsInsideTheFootprintMarginThenReportsBlocked) {
   PathFollower f(c, {{0, 0}, {5, 0}});
   std::vector<Event> ev;
   io::DriveCommand cmd;
-  for (int i = 0; i < 10; ++i) cmd = f.step({0, 0, 0}, empty_scan(), {}, time_at(i * 0.1), ev);
+  for (int i = 0; i < 10; ++i)
+    cmd = f.step({0, 0, 0}, empty_scan(), {}, core::time_at(i * 0.1), ev);
   ASSERT_GT(cmd.v_mps, 0.0);
-  cmd = f.step({0, 0, 0}, wall_ahead(0.2), {}, time_at(1.0), ev);
+  cmd = f.step({0, 0, 0}, wall_ahead(0.2), {}, core::time_at(1.0), ev);
   EXPECT_EQ(cmd.v_mps, 0.0);  // braking is not rate-limited
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].kind, EventKind::ObstacleStop);
-  for (int i = 1; i <= 35; ++i) f.step({0, 0, 0}, wall_ahead(0.2), {}, time_at(1.0 + i * 0.1), ev);
+  for (int i = 1; i <= 35; ++i)
+    f.step({0, 0, 0}, wall_ahead(0.2), {}, core::time_at(1.0 + i * 0.1), ev);
   ASSERT_EQ(ev.size(), 2u);
   EXPECT_EQ(ev[1].kind, EventKind::Blocked);
   EXPECT_NEAR(ev[1].where.x, 0.2, 1e-6);
@@ -74,13 +77,14 @@ TEST(PathFollower, BacksOffAndTurnsAwayFromTheBumpedSide) {
   std::vector<Event> ev;
   io::Hazards left;
   left.bump_left = true;
-  auto cmd = f.step({0, 0, 0}, empty_scan(), left, time_at(0.0), ev);
+  auto cmd = f.step({0, 0, 0}, empty_scan(), left, core::time_at(0.0), ev);
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].kind, EventKind::Bump);
   EXPECT_LT(cmd.v_mps, 0.0);
-  cmd = f.step({0, 0, 0}, empty_scan(), {}, time_at(0.5), ev);
+  cmd = f.step({0, 0, 0}, empty_scan(), {}, core::time_at(0.5), ev);
   EXPECT_LT(cmd.v_mps, 0.0);
-  for (int i = 0; i < 5; ++i) cmd = f.step({0, 0, 0}, empty_scan(), {}, time_at(1.1 + 0.1 * i), ev);
+  for (int i = 0; i < 5; ++i)
+    cmd = f.step({0, 0, 0}, empty_scan(), {}, core::time_at(1.1 + 0.1 * i), ev);
   EXPECT_EQ(cmd.v_mps, 0.0);
   EXPECT_LT(cmd.omega_radps, 0.0);  // bumped on the left: turn right
 }
@@ -95,7 +99,7 @@ TEST(PathFollower, SteersThroughTheFreeValleyAroundAnObstacle) {
   }
   std::vector<Event> ev;
   io::DriveCommand cmd;
-  for (int i = 0; i < 10; ++i) cmd = f.step({0, 0, 0}, s, {}, time_at(i * 0.1), ev);
+  for (int i = 0; i < 10; ++i) cmd = f.step({0, 0, 0}, s, {}, core::time_at(i * 0.1), ev);
   EXPECT_GT(std::abs(cmd.omega_radps), 0.2);
 }
 
@@ -108,13 +112,13 @@ TEST(RouteFollower, ProgressPortalAndLiftEvents) {
   door.from_module = 0;
   door.to_module = 1;
   lift.portal_id = "l";
-  lift.kind = PortalKind::Lift;
+  lift.kind = artifacts::PortalKind::Lift;
   lift.from_module = 1;
   lift.to_module = 2;
   r.handovers = {door, lift};
   r.length_m = 8.0;
   RouteFollower f({}, r);
-  Pose2 pose;
+  core::Pose2 pose;
   std::vector<Event> all;
   for (int i = 0; i < 2000 && !f.done(); ++i) {
     if (f.waiting_for_lift()) {
@@ -122,7 +126,7 @@ TEST(RouteFollower, ProgressPortalAndLiftEvents) {
       f.lift_arrived();
     }
     const std::size_t leg = f.leg();
-    const auto out = f.step(pose, empty_scan(), {}, time_at(i * 0.1));
+    const auto out = f.step(pose, empty_scan(), {}, core::time_at(i * 0.1));
     all.insert(all.end(), out.events.begin(), out.events.end());
     if (f.leg() != leg) pose = {0, 0, 0};  // through the door: the next module's frame
     const double v = out.command.v_mps, w = out.command.omega_radps;
@@ -146,7 +150,7 @@ TEST(Simulation, DrivesAroundABoxOnThePathWithoutTouchingIt) {
   const auto p = pl.path(pl.locate({1.0, 1.0}), pl.locate({9.0, 1.0}));
   ASSERT_TRUE(p);
   // The drawn walls: the mesh is eroded by 0.2 m, so the room's walls lie 0.2 m outside it.
-  std::vector<std::pair<Vec2, Vec2>> walls{
+  std::vector<std::pair<core::Vec2, core::Vec2>> walls{
       {{0, 0}, {10.4, 0}},    {{10.4, 0}, {10.4, 5.4}}, {{10.4, 5.4}, {0, 5.4}}, {{0, 5.4}, {0, 0}},
       {{4.0, 0}, {4.0, 3.2}}, {{4.0, 3.2}, {5.4, 3.2}}, {{5.4, 3.2}, {5.4, 0}}};
   const auto ranges = segment_ranges(walls, 12.0);
@@ -156,7 +160,7 @@ TEST(Simulation, DrivesAroundABoxOnThePathWithoutTouchingIt) {
   EXPECT_TRUE(clear.reached);
   EXPECT_GE(clear.min_wall_clearance_m, fc.robot_radius_m);
   // A box on the first leg of the path.
-  const Vec2 a = p->points[0], b = p->points[1];
+  const core::Vec2 a = p->points[0], b = p->points[1];
   const std::vector<Box> boxes{{a + 0.5 * (b - a), 0.15}};
   const auto boxed = simulate(fc, pl, p->points, walls, ranges, boxes, sc);
   EXPECT_TRUE(boxed.reached);

@@ -9,15 +9,15 @@
 
 namespace floorcast::nav {
 
-Vec2 closest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
+core::Vec2 closest_on_segment(core::Vec2 p, core::Vec2 a, core::Vec2 b) {
+  const core::Vec2 ab = b - a;
   const double len2 = dot(ab, ab);
   if (len2 <= 0.0) return a;
   const double t = std::clamp(dot(p - a, ab) / len2, 0.0, 1.0);
   return a + t * ab;
 }
 
-double path_length(const std::vector<Vec2>& points) {
+double path_length(const std::vector<core::Vec2>& points) {
   double l = 0.0;
   for (std::size_t i = 1; i < points.size(); ++i) l += norm(points[i] - points[i - 1]);
   return l;
@@ -29,7 +29,7 @@ constexpr int kMaxBucketSide = 1024;
 
 // Inside or on the boundary of the counter-clockwise triangle abc, with a tolerance relative
 // to the edge lengths so that points on a shared edge are found in one of its two triangles.
-bool in_triangle(Vec2 p, Vec2 a, Vec2 b, Vec2 c) {
+bool in_triangle(core::Vec2 p, core::Vec2 a, core::Vec2 b, core::Vec2 c) {
   const double eps = 1e-12;
   return cross(b - a, p - a) >= -eps * norm(b - a) && cross(c - b, p - b) >= -eps * norm(c - b) &&
          cross(a - c, p - c) >= -eps * norm(a - c);
@@ -39,14 +39,14 @@ bool in_triangle(Vec2 p, Vec2 a, Vec2 b, Vec2 c) {
 // (or to q mirrored in ab, when both lie on one side) crosses ab, clamped to the segment. A*
 // charges the corridor with the polyline through these points, a far better estimate of the
 // funnel's length than edge midpoints on the long thin triangles a CDT makes.
-Vec2 crossing_point(Vec2 c, Vec2 q, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const Vec2 n{-ab.y, ab.x};
+core::Vec2 crossing_point(core::Vec2 c, core::Vec2 q, core::Vec2 a, core::Vec2 b) {
+  const core::Vec2 ab = b - a;
+  const core::Vec2 n{-ab.y, ab.x};
   const double n2 = dot(n, n);
   if (n2 <= 0.0) return a;
   const double sc = dot(c - a, n), sq = dot(q - a, n);
   if ((sc >= 0) == (sq >= 0)) q = q - (2.0 * sq / n2) * n;
-  const Vec2 d = q - c;
+  const core::Vec2 d = q - c;
   const double den = cross(ab, d);
   double t = 0.5;
   if (std::abs(den) > 1e-15) t = cross(c - a, d) / den;
@@ -55,7 +55,7 @@ Vec2 crossing_point(Vec2 c, Vec2 q, Vec2 a, Vec2 b) {
 
 }  // namespace
 
-MeshPlanner::MeshPlanner(NavMesh mesh) : mesh_(std::move(mesh)) {
+MeshPlanner::MeshPlanner(artifacts::NavMesh mesh) : mesh_(std::move(mesh)) {
   mesh_.validate();
   const auto& V = mesh_.vertices;
   const auto& T = mesh_.triangles;
@@ -63,7 +63,7 @@ MeshPlanner::MeshPlanner(NavMesh mesh) : mesh_(std::move(mesh)) {
   lo_ = hi_ = V[std::size_t(T[0][0])];
   for (const auto& t : T)
     for (int k = 0; k < 3; ++k) {
-      const Vec2 p = V[std::size_t(t[k])];
+      const core::Vec2 p = V[std::size_t(t[k])];
       lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)};
       hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
     }
@@ -76,9 +76,9 @@ MeshPlanner::MeshPlanner(NavMesh mesh) : mesh_(std::move(mesh)) {
   const std::size_t nb = std::size_t(bucket_cols_) * std::size_t(bucket_rows_);
   std::vector<std::int32_t> count(nb + 1, 0);
   auto range_of = [&](const std::array<std::int32_t, 3>& t, int& c0, int& c1, int& r0, int& r1) {
-    Vec2 a = V[std::size_t(t[0])], b = a;
+    core::Vec2 a = V[std::size_t(t[0])], b = a;
     for (int k = 1; k < 3; ++k) {
-      const Vec2 p = V[std::size_t(t[k])];
+      const core::Vec2 p = V[std::size_t(t[k])];
       a = {std::min(a.x, p.x), std::min(a.y, p.y)};
       b = {std::max(b.x, p.x), std::max(b.y, p.y)};
     }
@@ -127,7 +127,7 @@ MeshPlanner::MeshPlanner(NavMesh mesh) : mesh_(std::move(mesh)) {
   }
 }
 
-int MeshPlanner::triangle_at(Vec2 p) const {
+int MeshPlanner::triangle_at(core::Vec2 p) const {
   if (mesh_.triangles.empty() || !(p.x >= lo_.x && p.x <= hi_.x && p.y >= lo_.y && p.y <= hi_.y))
     return -1;
   const int c = std::clamp(int((p.x - lo_.x) / bucket_m_), 0, bucket_cols_ - 1);
@@ -142,31 +142,34 @@ int MeshPlanner::triangle_at(Vec2 p) const {
   return -1;
 }
 
-MeshLocation MeshPlanner::locate(Vec2 p) const {
-  if (mesh_.triangles.empty()) fail("navmesh of module ", mesh_.module, " has no triangles");
+MeshLocation MeshPlanner::locate(core::Vec2 p) const {
+  if (mesh_.triangles.empty()) core::fail("navmesh of module ", mesh_.module, " has no triangles");
   if (const int t = triangle_at(p); t >= 0) return {t, p, 0.0};
   MeshLocation best{-1, {}, std::numeric_limits<double>::infinity()};
   const auto& V = mesh_.vertices;
   for (const auto& [t, k] : boundary_) {
     const auto& tri = mesh_.triangles[std::size_t(t)];
-    const Vec2 q = closest_on_segment(p, V[std::size_t(tri[k])], V[std::size_t(tri[(k + 1) % 3])]);
+    const core::Vec2 q =
+        closest_on_segment(p, V[std::size_t(tri[k])], V[std::size_t(tri[(k + 1) % 3])]);
     const double d = norm(q - p);
     if (d < best.distance_m) best = {t, q, d};
   }
   return best;
 }
 
-MeshLocation MeshPlanner::locate_within(Vec2 p, double tolerance_m, const std::string& what) const {
+MeshLocation MeshPlanner::locate_within(core::Vec2 p, double tolerance_m,
+                                        const std::string& what) const {
   const MeshLocation loc = locate(p);
   if (loc.distance_m > tolerance_m)
-    fail(what, " (", p.x, ", ", p.y, ") in module ", mesh_.module,
-         " is not reachable (inside an obstacle or off the map): the nearest reachable point is (",
-         loc.point.x, ", ", loc.point.y, "), ", loc.distance_m, " m away (tolerance ", tolerance_m,
-         " m)");
+    core::fail(
+        what, " (", p.x, ", ", p.y, ") in module ", mesh_.module,
+        " is not reachable (inside an obstacle or off the map): the nearest reachable point is (",
+        loc.point.x, ", ", loc.point.y, "), ", loc.distance_m, " m away (tolerance ", tolerance_m,
+        " m)");
   return loc;
 }
 
-bool MeshPlanner::line_of_sight(int from_triangle, Vec2 p, Vec2 q,
+bool MeshPlanner::line_of_sight(int from_triangle, core::Vec2 p, core::Vec2 q,
                                 const TriangleMask& blocked) const {
   // Walk the triangles the segment pq crosses (Devillers et al. 2002, "straight walk"); false
   // when it leaves the mesh or would enter a blocked triangle. Segments through a vertex or
@@ -175,13 +178,14 @@ bool MeshPlanner::line_of_sight(int from_triangle, Vec2 p, Vec2 q,
   int t = from_triangle, prev = -1;
   for (std::size_t steps = 0; steps <= mesh_.triangles.size(); ++steps) {
     const auto& tri = mesh_.triangles[std::size_t(t)];
-    const Vec2 a = V[std::size_t(tri[0])], b = V[std::size_t(tri[1])], c = V[std::size_t(tri[2])];
+    const core::Vec2 a = V[std::size_t(tri[0])], b = V[std::size_t(tri[1])],
+                     c = V[std::size_t(tri[2])];
     if (in_triangle(q, a, b, c)) return true;
     int next = -1;
     for (int k = 0; k < 3; ++k) {
       const int nb = mesh_.adjacency[std::size_t(t)][k];
       if (nb == prev && prev >= 0) continue;
-      const Vec2 u = V[std::size_t(tri[k])], v = V[std::size_t(tri[(k + 1) % 3])];
+      const core::Vec2 u = V[std::size_t(tri[k])], v = V[std::size_t(tri[(k + 1) % 3])];
       if (cross(v - u, q - u) >= 0.0) continue;  // q not beyond this edge
       const double ou = cross(q - p, u - p), ov = cross(q - p, v - p);
       // The segment leaves through (u, v); through a vertex it leaves through both edges at
@@ -211,13 +215,13 @@ std::optional<std::vector<int>> MeshPlanner::corridor(const MeshLocation& from,
   // g(x) = g(apex) + |apex - x| is then close to the geodesic distance, which a chain of edge
   // points is not on the long thin triangles of a CDT; h: the straight distance to the goal.
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<Vec2> at(n), apex(n);
+  std::vector<core::Vec2> at(n), apex(n);
   std::vector<double> apex_g(n, 0.0);
   std::vector<int> parent(n, -1), apex_tri(n, -1);
   std::vector<std::uint8_t> closed(n, 0);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  const Vec2 goal = to.point;
+  const core::Vec2 goal = to.point;
   const std::size_t s0 = std::size_t(from.triangle);
   g[s0] = 0.0;
   at[s0] = apex[s0] = from.point;
@@ -240,9 +244,9 @@ std::optional<std::vector<int>> MeshPlanner::corridor(const MeshLocation& from,
     for (int k = 0; k < 3; ++k) {
       const int nb = mesh_.adjacency[ts][k];
       if (nb < 0 || closed[std::size_t(nb)] || is_blocked(nb)) continue;
-      const Vec2 a = V[std::size_t(tri[k])], b = V[std::size_t(tri[(k + 1) % 3])];
-      Vec2 x = crossing_point(apex[ts], goal, a, b);
-      Vec2 ap = apex[ts];
+      const core::Vec2 a = V[std::size_t(tri[k])], b = V[std::size_t(tri[(k + 1) % 3])];
+      core::Vec2 x = crossing_point(apex[ts], goal, a, b);
+      core::Vec2 ap = apex[ts];
       double ag = apex_g[ts];
       int atri = apex_tri[ts];
       if (!line_of_sight(atri, ap, x, blocked)) {
@@ -268,12 +272,12 @@ std::optional<std::vector<int>> MeshPlanner::corridor(const MeshLocation& from,
   return std::nullopt;
 }
 
-MeshPath MeshPlanner::funnel(const std::vector<int>& corr, Vec2 from, Vec2 to) const {
+MeshPath MeshPlanner::funnel(const std::vector<int>& corr, core::Vec2 from, core::Vec2 to) const {
   // The portals (left, right) crossed by the corridor, as seen travelling along it. A
   // counter-clockwise triangle has its interior left of edge v[k] -> v[k+1], so leaving across
   // that edge, v[k+1] is on the left and v[k] on the right.
   const auto& V = mesh_.vertices;
-  std::vector<std::pair<Vec2, Vec2>> portals;
+  std::vector<std::pair<core::Vec2, core::Vec2>> portals;
   portals.reserve(corr.size() + 1);
   portals.emplace_back(from, from);
   for (std::size_t i = 0; i + 1 < corr.size(); ++i) {
@@ -282,15 +286,15 @@ MeshPath MeshPlanner::funnel(const std::vector<int>& corr, Vec2 from, Vec2 to) c
     int k = 0;
     while (k < 3 && adj[k] != corr[i + 1]) ++k;
     if (k == 3)
-      fail("navmesh: corridor triangles ", corr[i], " and ", corr[i + 1], " not adjacent");
+      core::fail("navmesh: corridor triangles ", corr[i], " and ", corr[i + 1], " not adjacent");
     portals.emplace_back(V[std::size_t(tri[(k + 1) % 3])], V[std::size_t(tri[k])]);
   }
   portals.emplace_back(to, to);
   // A start or goal on a corridor edge (a mesh edge or vertex) would open the funnel to a
   // straight angle, which its side tests cannot narrow: the portals through the end point
   // itself are not crossed, so they go.
-  auto on = [](Vec2 p, const std::pair<Vec2, Vec2>& e) {
-    const Vec2 d = e.first - e.second;
+  auto on = [](core::Vec2 p, const std::pair<core::Vec2, core::Vec2>& e) {
+    const core::Vec2 d = e.first - e.second;
     const double l2 = dot(d, d);
     return std::abs(cross(d, p - e.second)) <= 1e-12 * l2 && dot(p - e.second, d) >= -1e-12 * l2 &&
            dot(p - e.first, d) <= 1e-12 * l2;
@@ -305,10 +309,10 @@ MeshPath MeshPlanner::funnel(const std::vector<int>& corr, Vec2 from, Vec2 to) c
   // the next corner of the path and restarts the funnel from it.
   MeshPath out;
   out.points.push_back(from);
-  Vec2 apex = from, left = from, right = from;
+  core::Vec2 apex = from, left = from, right = from;
   std::size_t apex_i = 0, left_i = 0, right_i = 0;
   for (std::size_t i = 1; i < portals.size(); ++i) {
-    const Vec2 l = portals[i].first, r = portals[i].second;
+    const core::Vec2 l = portals[i].first, r = portals[i].second;
     if (cross(right - apex, r - apex) >= 0.0) {  // r does not widen the right side
       if (apex == right || cross(left - apex, r - apex) < 0.0) {
         right = r;
@@ -339,14 +343,14 @@ MeshPath MeshPlanner::funnel(const std::vector<int>& corr, Vec2 from, Vec2 to) c
     }
   }
   if (!(out.points.back() == to)) out.points.push_back(to);
-  // Portal ends on the straight line between two corners (collinear mesh vertices, common
-  // along drawn walls) are not bends: drop them and repeated points.
-  std::vector<Vec2> kept{out.points.front()};
+  // artifacts::Portal ends on the straight line between two corners (collinear mesh vertices,
+  // common along drawn walls) are not bends: drop them and repeated points.
+  std::vector<core::Vec2> kept{out.points.front()};
   for (std::size_t i = 1; i < out.points.size(); ++i) {
-    const Vec2 p = out.points[i];
+    const core::Vec2 p = out.points[i];
     if (p == kept.back()) continue;
     if (kept.size() >= 2) {
-      const Vec2 a = kept[kept.size() - 2], b = kept.back();
+      const core::Vec2 a = kept[kept.size() - 2], b = kept.back();
       if (std::abs(cross(b - a, p - b)) <= 1e-12 * norm(b - a) * norm(p - b) &&
           dot(b - a, p - b) > 0.0)
         kept.pop_back();
@@ -365,7 +369,7 @@ void MeshPlanner::shortcut(MeshPath& path, int from_triangle, const TriangleMask
   // that is in sight, which only ever shortens the path.
   auto& P = path.points;
   if (P.size() <= 2) return;
-  std::vector<Vec2> out{P.front()};
+  std::vector<core::Vec2> out{P.front()};
   std::size_t i = 0;
   int tri = from_triangle;
   while (i + 1 < P.size()) {
@@ -390,10 +394,10 @@ std::optional<MeshPath> MeshPlanner::path(const MeshLocation& from, const MeshLo
   if (from.triangle < 0 || to.triangle < 0 ||
       std::size_t(from.triangle) >= mesh_.triangles.size() ||
       std::size_t(to.triangle) >= mesh_.triangles.size())
-    fail("navmesh path: a location outside module ", mesh_.module, "'s mesh");
+    core::fail("navmesh path: a location outside module ", mesh_.module, "'s mesh");
   if (!blocked.empty() && blocked.size() != mesh_.triangles.size())
-    fail("navmesh path: blocked mask has ", blocked.size(), " entries, the mesh ",
-         mesh_.triangles.size(), " triangles");
+    core::fail("navmesh path: blocked mask has ", blocked.size(), " entries, the mesh ",
+               mesh_.triangles.size(), " triangles");
   // The crossing-point metric depends on the direction of travel, so the search runs both
   // ways and keeps the shorter funnel: the second corridor fixes most of the cases where the
   // first went around an obstacle on the longer side.

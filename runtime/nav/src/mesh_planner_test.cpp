@@ -13,7 +13,7 @@ namespace {
 using nav_testing::CellBox;
 using nav_testing::grid_mesh;
 
-void expect_inside(const MeshPath& p, const NavMesh& m) {
+void expect_inside(const MeshPath& p, const artifacts::NavMesh& m) {
   const auto edges = nav_testing::polygon_edges(m.eroded);
   for (std::size_t i = 0; i + 1 < p.points.size(); ++i)
     EXPECT_TRUE(nav_testing::segment_in_free_space(p.points[i], p.points[i + 1], m.eroded, edges))
@@ -54,8 +54,8 @@ TEST(MeshPlanner, AroundAWallEnd) {
   const auto p = pl.path(pl.locate({1.0, 0.5}), pl.locate({7.0, 0.5}));
   ASSERT_TRUE(p);
   ASSERT_EQ(p->points.size(), 4u);
-  EXPECT_EQ(p->points[1], (Vec2{3.0, 4.0}));
-  EXPECT_EQ(p->points[2], (Vec2{4.0, 4.0}));
+  EXPECT_EQ(p->points[1], (core::Vec2{3.0, 4.0}));
+  EXPECT_EQ(p->points[2], (core::Vec2{4.0, 4.0}));
   EXPECT_NEAR(p->length_m, std::hypot(2.0, 3.5) + 1.0 + std::hypot(3.0, 3.5), 1e-12);
 }
 
@@ -69,13 +69,13 @@ TEST(MeshPlanner, ProjectsAPointInsideAPillarAndRefusesBeyondTheTolerance) {
   try {
     pl.locate_within({2.7, 3.0}, 0.5, "goal");
     FAIL() << "no refusal";
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("goal (2.7, 3)"), std::string::npos) << msg;
     EXPECT_NE(msg.find("nearest reachable point is (2, 3)"), std::string::npos) << msg;
   }
   const auto off = pl.locate({-1.0, 7.0});  // off the map, beyond the corner
-  EXPECT_EQ(off.point, (Vec2{0.0, 6.0}));
+  EXPECT_EQ(off.point, (core::Vec2{0.0, 6.0}));
 }
 
 TEST(MeshPlanner, SeparateRegionsHaveNoPath) {
@@ -91,7 +91,7 @@ TEST(MeshPlanner, BlockedTrianglesAreAvoided) {
   TriangleMask mask(m.triangles.size(), 0);
   // Block the middle column except its top cell: the path must climb over y = 2.
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-    Vec2 c{};
+    core::Vec2 c{};
     for (int k = 0; k < 3; ++k) c = c + (1.0 / 3.0) * m.vertices[std::size_t(m.triangles[t][k])];
     if (c.x > 2.0 && c.x < 4.0 && c.y < 2.0) mask[t] = 1;
   }
@@ -127,12 +127,12 @@ TEST(MeshPlanner, MatchesTheVisibilityGraphOracleOnRandomRooms) {
     std::uniform_real_distribution<double> ux(1.5, 1.5 + cols * cell), uy(-2.0, -2.0 + rows * cell);
     // Every other query on the cell lattice's half steps: on mesh edges and vertices, and in
     // line with pillar sides, where the funnel meets its degenerate cases.
-    auto snap = [&](Vec2 p) {
-      return Vec2{1.5 + std::round((p.x - 1.5) / (0.5 * cell)) * 0.5 * cell,
-                  -2.0 + std::round((p.y + 2.0) / (0.5 * cell)) * 0.5 * cell};
+    auto snap = [&](core::Vec2 p) {
+      return core::Vec2{1.5 + std::round((p.x - 1.5) / (0.5 * cell)) * 0.5 * cell,
+                        -2.0 + std::round((p.y + 2.0) / (0.5 * cell)) * 0.5 * cell};
     };
     for (int q = 0; q < 16; ++q) {
-      Vec2 s{ux(rng), uy(rng)}, t{ux(rng), uy(rng)};
+      core::Vec2 s{ux(rng), uy(rng)}, t{ux(rng), uy(rng)};
       if (q % 2) s = snap(s), t = snap(t);
       if (pl.triangle_at(s) < 0 || pl.triangle_at(t) < 0) continue;
       const auto p = pl.path(pl.locate(s), pl.locate(t));

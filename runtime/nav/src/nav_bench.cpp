@@ -15,7 +15,8 @@
 namespace {
 
 namespace nav = floorcast::nav;
-using floorcast::Vec2;
+using floorcast::core::Vec2;
+namespace core = floorcast::core;
 
 const std::optional<std::filesystem::path>& floors() {
   static const auto dir = floorcast::nav_testing::campus_floors(FLOORCAST_FLOORS_DIR);
@@ -33,21 +34,22 @@ void BM_PathInModule(benchmark::State& state) {
     char nn[8];
     std::snprintf(nn, sizeof nn, "%02d", m);
     auto p = std::make_unique<nav::MeshPlanner>(
-        floorcast::read_navmesh_file(*floors() / nn / "navmesh.h5").mesh);
+        floorcast::artifacts::read_navmesh_file(*floors() / nn / "navmesh.h5").mesh);
     if (!best || p->mesh().triangles.size() > best->mesh().triangles.size()) best = std::move(p);
   }
-  Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+  core::Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
   for (const auto v : best->mesh().vertices) {
     lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)};
     hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
   }
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(lo.x, hi.x), uy(lo.y, hi.y);
-  std::vector<std::pair<Vec2, Vec2>> queries;
+  std::vector<std::pair<core::Vec2, core::Vec2>> queries;
   while (queries.size() < 512) {
-    const Vec2 a{ux(rng), uy(rng)}, b{ux(rng), uy(rng)};
+    const core::Vec2 a{ux(rng), uy(rng)}, b{ux(rng), uy(rng)};
     const int ta = best->triangle_at(a), tb = best->triangle_at(b);
-    if (ta >= 0 && tb >= 0 && best->region_of(ta) == best->region_of(tb)) queries.emplace_back(a, b);
+    if (ta >= 0 && tb >= 0 && best->region_of(ta) == best->region_of(tb))
+      queries.emplace_back(a, b);
   }
   std::size_t i = 0;
   double length = 0;
@@ -69,7 +71,7 @@ void BM_Route(benchmark::State& state) {
     state.SkipWithError("no campus artifacts (make floors)");
     return;
   }
-  const auto building = floorcast::load_building(FLOORCAST_BUILDING);
+  const auto building = floorcast::manifest::load_building(FLOORCAST_BUILDING);
   const auto graph = nav::RouteGraph::load(*floors(), building);
   const auto& a = building.module(int(state.range(0)));
   const auto& b = building.module(int(state.range(1)));
@@ -78,19 +80,24 @@ void BM_Route(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
 }
-BENCHMARK(BM_Route)->Args({0, 14})->Args({0, 4})->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_Route)
+    ->Args({0, 14})
+    ->Args({0, 4})
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly();
 
 // One follower step (pure pursuit + VFH+ on a 360-beam scan of a 2 m corridor with a box).
 void BM_FollowerStep(benchmark::State& state) {
   nav::FollowerConfig c;
-  std::vector<Vec2> path;
+  std::vector<core::Vec2> path;
   for (int i = 0; i <= 100; ++i) path.push_back({0.5 * i, 0.1 * std::sin(0.3 * i)});
   nav::PathFollower f(c, path);
   floorcast::io::Scan scan(360);
   for (int i = 0; i < 360; ++i) {
     const double b = -std::numbers::pi + i * std::numbers::pi / 180;
     const double s = std::abs(std::sin(b));
-    double r = s > 1e-6 ? 1.0 / s : 12.0;  // walls at y = +-1
+    double r = s > 1e-6 ? 1.0 / s : 12.0;          // walls at y = +-1
     if (std::abs(b) < 0.15) r = std::min(r, 0.9);  // a box ahead
     scan.push(float(b), float(std::min(r, 12.0)));
   }
@@ -98,7 +105,7 @@ void BM_FollowerStep(benchmark::State& state) {
   double t = 0;
   for (auto _ : state) {
     events.clear();
-    const auto cmd = f.step({1.0, 0.0, 0.05}, scan, {}, floorcast::time_at(t), events);
+    const auto cmd = f.step({1.0, 0.0, 0.05}, scan, {}, floorcast::core::time_at(t), events);
     t += 0.1;
     benchmark::DoNotOptimize(cmd);
   }

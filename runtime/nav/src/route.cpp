@@ -26,10 +26,11 @@ const char* to_string(LiftState s) {
 
 void RouteOptions::validate() const {
   auto positive = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v > 0)) fail("route option ", name, " = ", v, ": expected > 0");
+    if (!(std::isfinite(v) && v > 0)) core::fail("route option ", name, " = ", v, ": expected > 0");
   };
   auto non_negative = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v >= 0)) fail("route option ", name, " = ", v, ": expected >= 0");
+    if (!(std::isfinite(v) && v >= 0))
+      core::fail("route option ", name, " = ", v, ": expected >= 0");
   };
   non_negative(snap_tolerance_m, "snap_tolerance_m");
   non_negative(portal_tolerance_m, "portal_tolerance_m");
@@ -44,7 +45,7 @@ std::vector<int> Route::modules() const {
   return m;
 }
 
-RouteGraph::RouteGraph(const Building& building,
+RouteGraph::RouteGraph(const manifest::Building& building,
                        std::map<int, std::shared_ptr<const MeshPlanner>> planners,
                        RouteOptions options)
     : portals_(building.portals), planners_(std::move(planners)), options_(options) {
@@ -53,17 +54,17 @@ RouteGraph::RouteGraph(const Building& building,
     offset_[m.id] = m.building_offset_m;
     floor_[m.id] = m.floor;
     if (!planners_.count(m.id) || !planners_.at(m.id))
-      fail("route graph: no navigation mesh for module ", m.id);
+      core::fail("route graph: no navigation mesh for module ", m.id);
     if (planners_.at(m.id)->module() != m.id)
-      fail("route graph: the mesh given for module ", m.id, " is module ",
-           planners_.at(m.id)->module(), "'s");
+      core::fail("route graph: the mesh given for module ", m.id, " is module ",
+                 planners_.at(m.id)->module(), "'s");
   }
   // Nodes: both ends of every portal whose midpoints lie near enough to their meshes.
   for (std::size_t i = 0; i < portals_.size(); ++i) {
     const auto& p = portals_[i];
     End e[2];
     bool ok = true;
-    const PortalEnd* sides[2] = {&p.from, &p.to};
+    const manifest::PortalEnd* sides[2] = {&p.from, &p.to};
     for (int s = 0; s < 2; ++s) {
       e[s].portal = int(i);
       e[s].module = sides[s]->module;
@@ -84,7 +85,7 @@ RouteGraph::RouteGraph(const Building& building,
     const auto& spec = portals_[std::size_t(a.portal)];
     const double across = norm(a.mid - a.near.point) + norm(b.mid - b.near.point);
     double cost = across / options_.nominal_speed_mps;
-    if (spec.kind == PortalKind::Lift)
+    if (spec.kind == artifacts::PortalKind::Lift)
       cost += options_.lift_wait_s +
               options_.lift_ride_s_per_floor * std::abs(floor_.at(a.module) - floor_.at(b.module));
     edges_[i].push_back({int(i + 1), cost, across, {}});
@@ -99,23 +100,24 @@ RouteGraph::RouteGraph(const Building& building,
       if (!path) continue;
       const double c = path->length_m / options_.nominal_speed_mps;
       edges_[i].push_back({int(j), c, path->length_m, path->points});
-      std::vector<Vec2> rev(path->points.rbegin(), path->points.rend());
+      std::vector<core::Vec2> rev(path->points.rbegin(), path->points.rend());
       edges_[j].push_back({int(i), c, path->length_m, std::move(rev)});
     }
 }
 
-RouteGraph RouteGraph::load(const std::filesystem::path& floors_dir, const Building& building,
-                            RouteOptions options) {
+RouteGraph RouteGraph::load(const std::filesystem::path& floors_dir,
+                            const manifest::Building& building, RouteOptions options) {
   std::map<int, std::shared_ptr<const MeshPlanner>> planners;
   for (const auto& m : building.modules) {
     char name[16];
     std::snprintf(name, sizeof name, "%02d", m.id);
     const auto file = floors_dir / name / "navmesh.h5";
     if (!std::filesystem::exists(file))
-      fail(file.string(), ": no navigation mesh for module ", m.id, " (make floors builds it)");
-    auto mesh = read_navmesh_file(file).mesh;
+      core::fail(file.string(), ": no navigation mesh for module ", m.id,
+                 " (make floors builds it)");
+    auto mesh = artifacts::read_navmesh_file(file).mesh;
     if (mesh.module != m.id)
-      fail(file.string(), ": holds module ", mesh.module, ", expected module ", m.id);
+      core::fail(file.string(), ": holds module ", mesh.module, ", expected module ", m.id);
     planners[m.id] = std::make_shared<const MeshPlanner>(std::move(mesh));
   }
   return RouteGraph(building, std::move(planners), options);
@@ -123,7 +125,7 @@ RouteGraph RouteGraph::load(const std::filesystem::path& floors_dir, const Build
 
 const MeshPlanner& RouteGraph::planner(int module) const {
   const auto it = planners_.find(module);
-  if (it == planners_.end()) fail("module ", module, " is not in the building");
+  if (it == planners_.end()) core::fail("module ", module, " is not in the building");
   return *it->second;
 }
 
@@ -133,7 +135,7 @@ std::size_t RouteGraph::edge_count() const {
   return n;
 }
 
-Vec2 RouteGraph::to_module_frame(Vec2 p, int from_module, int to_module) const {
+core::Vec2 RouteGraph::to_module_frame(core::Vec2 p, int from_module, int to_module) const {
   return p + offset_.at(from_module) - offset_.at(to_module);
 }
 
@@ -149,7 +151,7 @@ Route RouteGraph::plan(ModulePoint from, ModulePoint to) const {
   struct QEdge {
     std::size_t node;
     double cost_s, length_m;
-    std::vector<Vec2> points;
+    std::vector<core::Vec2> points;
   };
   std::vector<QEdge> from_start, to_goal(n);
   std::vector<std::uint8_t> reaches_goal(n, 0);
@@ -198,12 +200,12 @@ Route RouteGraph::plan(ModulePoint from, ModulePoint to) const {
   }
   if (!std::isfinite(dist[G])) {
     if (from.module == to.module)
-      fail("no route from (", from.p.x, ", ", from.p.y, ") to (", to.p.x, ", ", to.p.y,
-           ") in module ", from.module,
-           ": they lie in separate regions of the mesh and no portal path joins them");
-    fail("no route from module ", from.module, " to module ", to.module,
-         ": no portal path joins them (from the start ", from_start.size(),
-         " portal(s) are reachable; ", unusable_.size(), " portal(s) off the meshes)");
+      core::fail("no route from (", from.p.x, ", ", from.p.y, ") to (", to.p.x, ", ", to.p.y,
+                 ") in module ", from.module,
+                 ": they lie in separate regions of the mesh and no portal path joins them");
+    core::fail("no route from module ", from.module, " to module ", to.module,
+               ": no portal path joins them (from the start ", from_start.size(),
+               " portal(s) are reachable; ", unusable_.size(), " portal(s) off the meshes)");
   }
   // Walk back from G: the node sequence and the edges taken.
   std::vector<std::size_t> nodes{G};
@@ -213,8 +215,8 @@ Route RouteGraph::plan(ModulePoint from, ModulePoint to) const {
   Route r;
   r.cost_s = dist[G];
   RouteLeg leg{from.module, {la.point}, 0.0};
-  auto append = [](RouteLeg& l, const std::vector<Vec2>& pts) {
-    for (const Vec2 p : pts)
+  auto append = [](RouteLeg& l, const std::vector<core::Vec2>& pts) {
+    for (const core::Vec2 p : pts)
       if (l.points.empty() || !(l.points.back() == p)) l.points.push_back(p);
   };
   for (std::size_t k = 1; k < nodes.size(); ++k) {
@@ -233,12 +235,12 @@ Route RouteGraph::plan(ModulePoint from, ModulePoint to) const {
       h.from_module = ea.module;
       h.to_module = eb.module;
       h.to_floor = floor_.at(eb.module);
-      const Vec2 out = ea.mid - ea.near.point, in = eb.near.point - eb.mid;
+      const core::Vec2 out = ea.mid - ea.near.point, in = eb.near.point - eb.mid;
       const double th_out = std::atan2(out.y, out.x), th_in = std::atan2(in.y, in.x);
       h.in_from = {ea.mid.x, ea.mid.y, th_out};
       // A door is driven straight through; a lift car is left the way the robot faces
       // after turning in it, into the new floor's module.
-      h.in_to = {eb.mid.x, eb.mid.y, spec.kind == PortalKind::Door ? th_out : th_in};
+      h.in_to = {eb.mid.x, eb.mid.y, spec.kind == artifacts::PortalKind::Door ? th_out : th_in};
       r.handovers.push_back(h);
       r.legs.push_back(std::move(leg));
       leg = RouteLeg{eb.module, {eb.mid}, 0.0};
@@ -263,7 +265,7 @@ std::string route_csv(const Route& route) {
   std::string out = "module,x,y\n";
   char line[96];
   for (const auto& leg : route.legs)
-    for (const Vec2 p : leg.points) {
+    for (const core::Vec2 p : leg.points) {
       std::snprintf(line, sizeof line, "%d,%.4f,%.4f\n", leg.module, p.x, p.y);
       out += line;
     }

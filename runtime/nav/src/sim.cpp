@@ -11,15 +11,15 @@ namespace floorcast::nav {
 namespace {
 
 // Distance along the ray o + t (cos a, sin a) to segment pq, or +inf.
-double ray_segment(Vec2 o, Vec2 d, Vec2 p, Vec2 q) {
-  const Vec2 e = q - p;
+double ray_segment(core::Vec2 o, core::Vec2 d, core::Vec2 p, core::Vec2 q) {
+  const core::Vec2 e = q - p;
   const double den = cross(d, e);
   if (std::abs(den) < 1e-15) return 1e300;
   const double t = cross(p - o, e) / den, u = cross(p - o, d) / den;
   return (t >= 0 && u >= 0 && u <= 1) ? t : 1e300;
 }
 
-double ray_box(Vec2 o, Vec2 d, const Box& b) {
+double ray_box(core::Vec2 o, core::Vec2 d, const Box& b) {
   // Slab test (Kay & Kajiya 1986).
   double t0 = 0.0, t1 = 1e300;
   const double lo[2] = {b.centre.x - b.half_m, b.centre.y - b.half_m};
@@ -39,13 +39,13 @@ double ray_box(Vec2 o, Vec2 d, const Box& b) {
   return t0;
 }
 
-double box_distance(Vec2 p, const Box& b) {
+double box_distance(core::Vec2 p, const Box& b) {
   const double dx = std::max(std::abs(p.x - b.centre.x) - b.half_m, 0.0);
   const double dy = std::max(std::abs(p.y - b.centre.y) - b.half_m, 0.0);
   return std::hypot(dx, dy);
 }
 
-double wall_distance(Vec2 p, const std::vector<std::pair<Vec2, Vec2>>& walls) {
+double wall_distance(core::Vec2 p, const std::vector<std::pair<core::Vec2, core::Vec2>>& walls) {
   double d = 1e300;
   for (const auto& [a, b] : walls) d = std::min(d, norm(closest_on_segment(p, a, b) - p));
   return d;
@@ -53,13 +53,13 @@ double wall_distance(Vec2 p, const std::vector<std::pair<Vec2, Vec2>>& walls) {
 
 }  // namespace
 
-TriangleMask block_disc(const MeshPlanner& planner, Vec2 centre, double radius_m) {
+TriangleMask block_disc(const MeshPlanner& planner, core::Vec2 centre, double radius_m) {
   const auto& m = planner.mesh();
   TriangleMask mask(m.triangles.size(), 0);
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     const auto& tri = m.triangles[t];
-    const Vec2 a = m.vertices[std::size_t(tri[0])], b = m.vertices[std::size_t(tri[1])],
-               c = m.vertices[std::size_t(tri[2])];
+    const core::Vec2 a = m.vertices[std::size_t(tri[0])], b = m.vertices[std::size_t(tri[1])],
+                     c = m.vertices[std::size_t(tri[2])];
     const bool inside = cross(b - a, centre - a) >= 0 && cross(c - b, centre - b) >= 0 &&
                         cross(a - c, centre - c) >= 0;
     const double d = std::min({norm(closest_on_segment(centre, a, b) - centre),
@@ -70,9 +70,9 @@ TriangleMask block_disc(const MeshPlanner& planner, Vec2 centre, double radius_m
   return mask;
 }
 
-MapRanges segment_ranges(std::vector<std::pair<Vec2, Vec2>> walls, double max_range_m) {
-  return [walls = std::move(walls), max_range_m](Vec2 o, double angle) {
-    const Vec2 d{std::cos(angle), std::sin(angle)};
+MapRanges segment_ranges(std::vector<std::pair<core::Vec2, core::Vec2>> walls, double max_range_m) {
+  return [walls = std::move(walls), max_range_m](core::Vec2 o, double angle) {
+    const core::Vec2 d{std::cos(angle), std::sin(angle)};
     double r = max_range_m;
     for (const auto& [p, q] : walls) r = std::min(r, ray_segment(o, d, p, q));
     return r;
@@ -80,18 +80,19 @@ MapRanges segment_ranges(std::vector<std::pair<Vec2, Vec2>> walls, double max_ra
 }
 
 SimResult simulate(const FollowerConfig& fc, const MeshPlanner& planner,
-                   const std::vector<Vec2>& path, const std::vector<std::pair<Vec2, Vec2>>& walls,
+                   const std::vector<core::Vec2>& path,
+                   const std::vector<std::pair<core::Vec2, core::Vec2>>& walls,
                    const MapRanges& ranges, const std::vector<Box>& boxes, const SimConfig& sim) {
-  if (path.size() < 2) fail("simulate: a path needs two points");
+  if (path.size() < 2) core::fail("simulate: a path needs two points");
   SimResult res;
-  const Vec2 goal = path.back();
-  const Vec2 d0 = path[1] - path[0];
-  Pose2 pose{path[0].x, path[0].y, std::atan2(d0.y, d0.x)};
+  const core::Vec2 goal = path.back();
+  const core::Vec2 d0 = path[1] - path[0];
+  core::Pose2 pose{path[0].x, path[0].y, std::atan2(d0.y, d0.x)};
   PathFollower follower(fc, path);
   io::Scan scan(std::size_t(sim.beams));
   io::Hazards hazards;
   struct Temporary {
-    Vec2 centre;
+    core::Vec2 centre;
     double since_s;
   };
   std::vector<Temporary> temporary;
@@ -112,12 +113,12 @@ SimResult simulate(const FollowerConfig& fc, const MeshPlanner& planner,
       const double b = -std::numbers::pi + 2.0 * std::numbers::pi * i / sim.beams;
       const double a = pose.theta + b;
       double range = std::min(ranges(pose.position(), a), sim.max_range_m);
-      const Vec2 dir{std::cos(a), std::sin(a)};
+      const core::Vec2 dir{std::cos(a), std::sin(a)};
       for (const auto& box : boxes) range = std::min(range, ray_box(pose.position(), dir, box));
       scan.push(float(b), range >= sim.max_range_m ? 0.0f : float(range));
     }
     events.clear();
-    const auto cmd = follower.step(pose, scan, hazards, time_at(t), events);
+    const auto cmd = follower.step(pose, scan, hazards, core::time_at(t), events);
     for (const auto& e : events) {
       if (e.kind == EventKind::Bump) ++res.bumps;
       if (e.kind != EventKind::Blocked) continue;
@@ -143,7 +144,7 @@ SimResult simulate(const FollowerConfig& fc, const MeshPlanner& planner,
       }
     }
     // Unicycle motion over dt (exact arcs).
-    Pose2 next = pose;
+    core::Pose2 next = pose;
     const double v = cmd.v_mps, w = cmd.omega_radps, dt = sim.dt_s;
     if (std::abs(w) < 1e-9) {
       next.x += v * dt * std::cos(pose.theta);
@@ -151,7 +152,7 @@ SimResult simulate(const FollowerConfig& fc, const MeshPlanner& planner,
     } else {
       next.x += v / w * (std::sin(pose.theta + w * dt) - std::sin(pose.theta));
       next.y -= v / w * (std::cos(pose.theta + w * dt) - std::cos(pose.theta));
-      next.theta = wrap_angle(pose.theta + w * dt);
+      next.theta = core::wrap_angle(pose.theta + w * dt);
     }
     // A box in the way presses the bumper and the base does not move (it stops on a bump).
     hazards = {};
@@ -159,7 +160,7 @@ SimResult simulate(const FollowerConfig& fc, const MeshPlanner& planner,
     for (const auto& box : boxes) {
       if (box_distance(next.position(), box) < r) {
         contact = true;
-        const Vec2 rel = pose.inverse().transform(box.centre);
+        const core::Vec2 rel = pose.inverse().transform(box.centre);
         (std::atan2(rel.y, rel.x) > 0 ? hazards.bump_left : hazards.bump_right) = true;
         if (box_distance(pose.position(), box) < r - 1e-9) res.box_collision = true;
       }

@@ -42,8 +42,8 @@ std::unique_ptr<IntelWorld> load_intel(const std::filesystem::path& path, double
                                                           r.geometry.origin_m());
   std::vector<std::uint8_t> free(r.cells.size());
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
-    w->grid->occupied[i] = Cell(r.cells[i]) == Cell::Occupied;
-    free[i] = Cell(r.cells[i]) == Cell::Free;
+    w->grid->occupied[i] = artifacts::Cell(r.cells[i]) == artifacts::Cell::Occupied;
+    free[i] = artifacts::Cell(r.cells[i]) == artifacts::Cell::Free;
   }
   w->table = std::make_unique<mcl::testing::InMemoryTable>(*w->grid, 360, 30.0, 0.01, false, &free);
   const auto t2 = std::chrono::steady_clock::now();
@@ -84,7 +84,7 @@ void print(const char* what, const logs::EvalResult& e, const ReplayResult& r) {
       "max %.1f cm / %.2f deg, lost %.1f s, %.1f us per update\n",
       what, e.rows, e.converged ? "yes" : "no", e.rows_to_converge, e.position_rmse_m * 100,
       e.heading_rmse_rad / kDeg, e.max_position_error_m * 100, e.max_heading_error_rad / kDeg,
-      to_seconds(e.time_lost), r.mean_update_us);
+      core::to_seconds(e.time_lost), r.mean_update_us);
 }
 
 TEST(Intel, TracksAndLocalizesGlobally) {

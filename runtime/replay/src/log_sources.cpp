@@ -7,10 +7,11 @@ namespace floorcast::replay {
 LogScanSource::LogScanSource(const logs::Log& log, std::size_t first, std::size_t end)
     : log_(log), next_(first), end_(end) {
   if (first > end || end > log.scans.size())
-    fail("replay: scans [", first, ", ", end, ") are not within the log's ", log.scans.size());
+    core::fail("replay: scans [", first, ", ", end, ") are not within the log's ",
+               log.scans.size());
 }
 
-bool LogScanSource::next(TimePoint, io::Scan& out) {
+bool LogScanSource::next(core::TimePoint, io::Scan& out) {
   if (next_ >= end_) return false;
   const logs::ScanRecord& s = log_.scans[next_];
   out.clear();
@@ -18,15 +19,16 @@ bool LogScanSource::next(TimePoint, io::Scan& out) {
   out.sequence = std::uint32_t(next_);
   out.uniform = io::UniformBearings{s.angle_min_rad, s.angle_increment_rad};
   for (std::size_t i = 0; i < s.ranges.size(); ++i)
-    out.push(float(wrap_angle(s.angle_min_rad + double(i) * s.angle_increment_rad)), s.ranges[i]);
+    out.push(float(core::wrap_angle(s.angle_min_rad + double(i) * s.angle_increment_rad)),
+             s.ranges[i]);
   current_ = &s;
   ++next_;
   return true;
 }
 
-TimePoint LogClock::now() const {
+core::TimePoint LogClock::now() const {
   const logs::ScanRecord* s = scans_.current();
-  return s ? s->stamp : TimePoint{};
+  return s ? s->stamp : core::TimePoint{};
 }
 
 io::BaseState LogOdometry::poll() {
@@ -49,12 +51,12 @@ io::BaseState ReferenceOdometry::poll() {
   if (!s) return b;
   if (s != done_) {
     if (!s->reference)
-      fail("replay: scan ", scans_.current_index(),
-           " has no reference pose to rebuild odometry from");
+      core::fail("replay: scan ", scans_.current_index(),
+                 " has no reference pose to rebuild odometry from");
     if (previous_reference_) {
       // The reference increment applied to the synthetic odometry frame, then perturbed.
-      const Pose2 ideal_step = previous_reference_->between(*s->reference);
-      const Pose2 ideal = synthetic_.compose(ideal_step);
+      const core::Pose2 ideal_step = previous_reference_->between(*s->reference);
+      const core::Pose2 ideal = synthetic_.compose(ideal_step);
       const auto u =
           mcl::OdometryDelta::between(synthetic_, ideal, config_.min_translation_for_heading_m);
       synthetic_ = noise_.sample(synthetic_, u, noise_.noise_for(u), rng_);

@@ -14,18 +14,18 @@ namespace {
 
 logs::Log two_scans() {
   logs::Log log;
-  log.odometry.push_back({time_at(1.0), {0, 0, 0}, 0, 0});
-  log.odometry.push_back({time_at(2.0), {1, 0, 0}, 0, 0});
+  log.odometry.push_back({core::time_at(1.0), {0, 0, 0}, 0, 0});
+  log.odometry.push_back({core::time_at(2.0), {1, 0, 0}, 0, 0});
   logs::ScanRecord s;
-  s.stamp = time_at(1.5);
+  s.stamp = core::time_at(1.5);
   s.angle_min_rad = -std::numbers::pi / 2;
   s.angle_increment_rad = std::numbers::pi / 180;
   s.ranges = {1.0f, 0.0f, 2.0f};
-  s.reference = Pose2{5, 5, 0};
+  s.reference = core::Pose2{5, 5, 0};
   log.scans.push_back(s);
-  s.stamp = time_at(1.75);
-  s.odometry = Pose2{7, 8, 0.5};  // CARMEN: the odometry pose stored with the scan
-  s.reference = Pose2{5.5, 5, 0.1};
+  s.stamp = core::time_at(1.75);
+  s.odometry = core::Pose2{7, 8, 0.5};  // CARMEN: the odometry pose stored with the scan
+  s.reference = core::Pose2{5.5, 5, 0.1};
   log.scans.push_back(s);
   return log;
 }
@@ -35,13 +35,13 @@ TEST(LogSources, PresentTheScansOdometryAndTimeThroughTheSeams) {
   LogScanSource scans(log, 0, 2);
   const LogClock clock(scans);
   LogOdometry odo(log, scans);
-  EXPECT_EQ(clock.now(), TimePoint{});
+  EXPECT_EQ(clock.now(), core::TimePoint{});
   EXPECT_FALSE(odo.poll().valid);  // before the first scan
 
   io::Scan s(8);
-  ASSERT_TRUE(scans.next(TimePoint{}, s));
-  EXPECT_EQ(s.stamp, time_at(1.5));
-  EXPECT_EQ(clock.now(), time_at(1.5));
+  ASSERT_TRUE(scans.next(core::TimePoint{}, s));
+  EXPECT_EQ(s.stamp, core::time_at(1.5));
+  EXPECT_EQ(clock.now(), core::time_at(1.5));
   EXPECT_EQ(s.sequence, 0u);
   ASSERT_TRUE(s.uniform);
   EXPECT_EQ(s.uniform->angle_min_rad, log.scans[0].angle_min_rad);  // exact, not via float
@@ -51,14 +51,14 @@ TEST(LogSources, PresentTheScansOdometryAndTimeThroughTheSeams) {
   EXPECT_FLOAT_EQ(s.bearing_rad[2], float(-std::numbers::pi / 2 + 2 * std::numbers::pi / 180));
   io::BaseState b = odo.poll();
   EXPECT_TRUE(b.valid);
-  EXPECT_EQ(b.stamp, time_at(1.5));
+  EXPECT_EQ(b.stamp, core::time_at(1.5));
   EXPECT_NEAR(b.odometry.x, 0.5, 1e-12);  // ODOM interpolated at the scan
 
-  ASSERT_TRUE(scans.next(TimePoint{}, s));
+  ASSERT_TRUE(scans.next(core::TimePoint{}, s));
   EXPECT_EQ(scans.current_index(), 1u);
-  EXPECT_DOUBLE_EQ(odo.poll().odometry.y, 8.0);  // the scan's own odometry pose
-  EXPECT_FALSE(scans.next(TimePoint{}, s));      // the end
-  EXPECT_THROW(LogScanSource(log, 1, 3), Error);
+  EXPECT_DOUBLE_EQ(odo.poll().odometry.y, 8.0);    // the scan's own odometry pose
+  EXPECT_FALSE(scans.next(core::TimePoint{}, s));  // the end
+  EXPECT_THROW(LogScanSource(log, 1, 3), core::Error);
 }
 
 TEST(LogSources, ReferenceOdometryFollowsTheReferenceOncePerScan) {
@@ -68,10 +68,10 @@ TEST(LogSources, ReferenceOdometryFollowsTheReferenceOncePerScan) {
   LogScanSource scans(log, 0, 2);
   ReferenceOdometry odo(scans, quiet, 1);
   io::Scan s;
-  scans.next(TimePoint{}, s);
+  scans.next(core::TimePoint{}, s);
   EXPECT_DOUBLE_EQ(odo.poll().odometry.x, 0.0);  // the synthetic frame starts at 0, 0, 0
-  scans.next(TimePoint{}, s);
-  const Pose2 a = odo.poll().odometry, again = odo.poll().odometry;  // one step per scan
+  scans.next(core::TimePoint{}, s);
+  const core::Pose2 a = odo.poll().odometry, again = odo.poll().odometry;  // one step per scan
   EXPECT_NEAR(a.x, 0.5, 1e-12);
   EXPECT_NEAR(a.theta, 0.1, 1e-12);
   EXPECT_EQ(a.x, again.x);
@@ -80,13 +80,13 @@ TEST(LogSources, ReferenceOdometryFollowsTheReferenceOncePerScan) {
   bare.scans[1].reference.reset();
   LogScanSource bs(bare, 0, 2);
   ReferenceOdometry bo(bs, quiet, 1);
-  bs.next(TimePoint{}, s);
+  bs.next(core::TimePoint{}, s);
   bo.poll();
-  bs.next(TimePoint{}, s);
+  bs.next(core::TimePoint{}, s);
   try {
     bo.poll();
     ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("scan 1 has no reference pose"), std::string::npos)
         << e.what();
   }

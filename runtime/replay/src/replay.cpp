@@ -39,11 +39,12 @@ class TrackRecorder final : public robot::EstimateSink {
 
 }  // namespace
 
-ReplayResult replay_log(const logs::Log& log, const RayTableView& table,
+ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& table,
                         const ReplayOptions& o) {
-  if (log.scans.empty()) fail("replay: the log has no scans");
+  if (log.scans.empty()) core::fail("replay: the log has no scans");
   if (o.first_scan >= log.scans.size())
-    fail("replay: first scan ", o.first_scan, " is beyond the log's ", log.scans.size(), " scans");
+    core::fail("replay: first scan ", o.first_scan, " is beyond the log's ", log.scans.size(),
+               " scans");
   const std::size_t end =
       o.max_scans ? std::min(log.scans.size(), o.first_scan + o.max_scans) : log.scans.size();
   robot::MclLocalizer localizer(o.config, table);
@@ -51,10 +52,11 @@ ReplayResult replay_log(const logs::Log& log, const RayTableView& table,
   if (o.global) {
     localizer.filter().init_global();
   } else {
-    std::optional<Pose2> start = o.initial;
+    std::optional<core::Pose2> start = o.initial;
     if (!start) start = first.reference;
     if (!start)
-      fail("replay: no --initial pose and the first scan has no reference pose (use --global)");
+      core::fail(
+          "replay: no --initial pose and the first scan has no reference pose (use --global)");
     const Eigen::Vector3d var = o.initial_sigma.cwiseProduct(o.initial_sigma);
     localizer.filter().init_gaussian(*start, var.asDiagonal());
   }
@@ -86,16 +88,16 @@ ReplayResult replay_log(const logs::Log& log, const RayTableView& table,
   return res;
 }
 
-mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const RayTableView& table,
+mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const artifacts::RayTableView& table,
                                         const mcl::SensorConfig& initial, std::size_t stride) {
-  if (stride < 1) fail("calibrate-sensor: stride must be >= 1");
+  if (stride < 1) core::fail("calibrate-sensor: stride must be >= 1");
   std::vector<double> z, zs;
-  const Pose2 mount{initial.mount_x_m, initial.mount_y_m, initial.mount_yaw_rad};
+  const core::Pose2 mount{initial.mount_x_m, initial.mount_y_m, initial.mount_yaw_rad};
   std::size_t used = 0;
   for (std::size_t i = 0; i < log.scans.size(); i += stride) {
     const auto& s = log.scans[i];
     if (!s.reference) continue;
-    const Pose2 laser = s.reference->compose(mount);
+    const core::Pose2 laser = s.reference->compose(mount);
     const std::ptrdiff_t cell = table.cell_of(laser.position());
     if (cell < 0 || !table.was_cast(std::size_t(cell))) continue;
     const auto lin = std::size_t(cell);
@@ -111,7 +113,8 @@ mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const RayTableView
       zs.push_back(std::min(table.range_m(lin, bin), initial.max_range_m));
     }
   }
-  if (used == 0) fail("calibrate-sensor: no scan with a reference pose in the table's free space");
+  if (used == 0)
+    core::fail("calibrate-sensor: no scan with a reference pose in the table's free space");
   return mcl::learn_intrinsic_parameters(z, zs, initial);
 }
 

@@ -24,8 +24,8 @@ TEST(Replay, TracksASyntheticLogThroughTheMappedTable) {
   const InMemoryTable t(g, 360, 12.0, 0.001);
   floorcast::testing::TempDir dir;
   testing::write_table_file(dir / "rays.h5", t);
-  const RayTable table = RayTable::open(dir / "rays.h5");
-  const RayTableView& view = table.view();
+  const artifacts::RayTable table = artifacts::RayTable::open(dir / "rays.h5");
+  const artifacts::RayTableView& view = table.view();
   EXPECT_EQ(view.geometry(), g.geometry);
   EXPECT_EQ(view.raw(123, 45), t.view.raw(123, 45));
 
@@ -58,14 +58,14 @@ TEST(Replay, TracksASyntheticLogThroughTheMappedTable) {
 TEST(Replay, RefusesWhatItCannotReplay) {
   const SyntheticGrid g = small_room();
   const InMemoryTable t(g, 360, 12.0, 0.001);
-  EXPECT_THROW(replay_log(logs::Log{}, t.view, ReplayOptions{}), Error);
+  EXPECT_THROW(replay_log(logs::Log{}, t.view, ReplayOptions{}), core::Error);
   logs::Log log = drive_log(g);
   for (auto& s : log.scans) s.reference.reset();
-  EXPECT_THROW(replay_log(log, t.view, ReplayOptions{}), Error);  // no initial pose
+  EXPECT_THROW(replay_log(log, t.view, ReplayOptions{}), core::Error);  // no initial pose
   ReplayOptions o;
   o.odometry = OdometrySource::Reference;
   o.global = true;
-  EXPECT_THROW(replay_log(log, t.view, o), Error);  // no reference to rebuild odometry from
+  EXPECT_THROW(replay_log(log, t.view, o), core::Error);  // no reference to rebuild odometry from
 }
 
 // calibrate-sensor on scans simulated with 3 cm noise and 10 % random readings.

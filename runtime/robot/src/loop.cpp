@@ -11,7 +11,7 @@ void Loop::hold_still() {
 
 Cycle Loop::step() {
   ++stats_.cycles;
-  const TimePoint deadline = parts_.clock.now() + config_.scan_timeout;
+  const core::TimePoint deadline = parts_.clock.now() + config_.scan_timeout;
   if (!parts_.scans.next(deadline, scan_)) {
     ++stats_.no_scan;
     hold_still();

@@ -16,10 +16,10 @@ using io::testing::FakeScanSource;
 // Records what the loop hands it and answers with the odometry it got, shifted.
 class RecordingLocalizer final : public Localizer {
  public:
-  std::vector<Pose2> odometry;
+  std::vector<core::Pose2> odometry;
   std::vector<std::uint32_t> sequences;
   std::vector<std::size_t> beams;
-  Estimate update(const Pose2& odom, const io::Scan& scan) override {
+  Estimate update(const core::Pose2& odom, const io::Scan& scan) override {
     odometry.push_back(odom);
     sequences.push_back(scan.sequence);
     beams.push_back(scan.size());
@@ -39,7 +39,7 @@ class RecordingSink final : public EstimateSink {
 
 io::Scan scan_at(double t, std::uint32_t seq, std::size_t beams) {
   io::Scan s;
-  s.stamp = time_at(t);
+  s.stamp = core::time_at(t);
   s.sequence = seq;
   for (std::size_t i = 0; i < beams; ++i) s.push(float(i) * 0.01f, 1.0f + float(i));
   return s;
@@ -76,7 +76,7 @@ TEST(Loop, ScanThenOdometryThenEstimateThenStop) {
   EXPECT_EQ(localizer.beams, (std::vector<std::size_t>{4, 5}));
   EXPECT_DOUBLE_EQ(localizer.odometry[1].x, 2.5);  // the state polled after that scan
   ASSERT_EQ(sink.estimates.size(), 2u);
-  EXPECT_EQ(sink.estimates[0].stamp, time_at(1.2));
+  EXPECT_EQ(sink.estimates[0].stamp, core::time_at(1.2));
   EXPECT_DOUBLE_EQ(sink.estimates[1].pose.x, 3.5);
   EXPECT_EQ(base.commands.size(), 5u);  // one stop per cycle: nothing drives yet
   for (const auto& c : base.commands) EXPECT_TRUE(c.is_stop());

@@ -10,12 +10,13 @@ namespace floorcast::robot {
 
 namespace {
 int checked_bins(int bins) {
-  if (bins < 1) fail("localizer: ", bins, " scan bins, expected at least 1");
+  if (bins < 1) core::fail("localizer: ", bins, " scan bins, expected at least 1");
   return bins;
 }
 }  // namespace
 
-MclLocalizer::MclLocalizer(const mcl::MclConfig& config, const RayTableView& table, int bins)
+MclLocalizer::MclLocalizer(const mcl::MclConfig& config, const artifacts::RayTableView& table,
+                           int bins)
     : filter_(config, table),
       bin_rad_(2 * std::numbers::pi / double(checked_bins(bins))),
       binned_(std::size_t(bins)),
@@ -45,7 +46,7 @@ mcl::ScanView MclLocalizer::view_of(const io::Scan& scan) {
   return {0.0, bin_rad_, binned_};
 }
 
-Estimate MclLocalizer::update(const Pose2& odometry, const io::Scan& scan) {
+Estimate MclLocalizer::update(const core::Pose2& odometry, const io::Scan& scan) {
   filter_.update(odometry, view_of(scan));
   const mcl::Estimate& e = filter_.estimate();
   Estimate out;

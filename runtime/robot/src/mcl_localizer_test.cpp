@@ -67,7 +67,7 @@ TEST(MclLocalizer, BinsIrregularBearings) {
   const mcl::ScanView w = loc.view_of(e);
   EXPECT_EQ(w.ranges[0], 0.0f);
   EXPECT_EQ(w.ranges[2], 5.0f);
-  EXPECT_THROW(MclLocalizer(mcl::MclConfig{}, t.view, 0), Error);
+  EXPECT_THROW(MclLocalizer(mcl::MclConfig{}, t.view, 0), core::Error);
 }
 
 // Through the seam, irregular bearings localize: a robot standing still, scans at jittered
@@ -80,14 +80,14 @@ TEST(MclLocalizer, LocalizesFromIrregularScans) {
   c.gating.min_angle_rad = 0;
   c.particles.count = 3000;  // standing still, nothing diffuses: the cloud must hold the pose
   MclLocalizer loc(c, t.view);
-  const Pose2 truth{3.0, 1.2, 0.4};
+  const core::Pose2 truth{3.0, 1.2, 0.4};
   loc.filter().init_gaussian({3.2, 1.0, 0.45}, Eigen::Vector3d(0.04, 0.04, 0.01).asDiagonal());
   mcl::Rng rng(11);
   Estimate e;
   const casters::GridDdaCaster dda = mcl::testing::exact_caster(g, 12.0);
   for (int k = 0; k < 10; ++k) {
     io::Scan s;
-    s.stamp = time_at(0.2 * k);
+    s.stamp = core::time_at(0.2 * k);
     for (int i = 0; i < 360; ++i) {
       const double b = -std::numbers::pi + (i + rng.uniform(-0.4, 0.4)) * std::numbers::pi / 180;
       const double r = dda.range_m(truth.position(), truth.theta + b);
@@ -101,7 +101,7 @@ TEST(MclLocalizer, LocalizesFromIrregularScans) {
   // 6 degree spread, and the table's 10 cm cells).
   EXPECT_NEAR(e.pose.x, truth.x, 0.08);
   EXPECT_NEAR(e.pose.y, truth.y, 0.08);
-  EXPECT_NEAR(angle_diff(e.pose.theta, truth.theta), 0.0, 3 * std::numbers::pi / 180);
+  EXPECT_NEAR(core::angle_diff(e.pose.theta, truth.theta), 0.0, 3 * std::numbers::pi / 180);
   EXPECT_GT(e.covariance(0, 0), 0.0);
 }
 

@@ -15,8 +15,8 @@ extern "C" void on_stop_signal(int) { g_signal_stop.store(true); }
 
 // How long one read waits: short enough that a drive() or a signal is acted on within a few
 // milliseconds, long enough not to spin.
-constexpr Duration kSlice = std::chrono::milliseconds(5);
-constexpr Duration kQueryTimeout = std::chrono::milliseconds(100);
+constexpr core::Duration kSlice = std::chrono::milliseconds(5);
+constexpr core::Duration kQueryTimeout = std::chrono::milliseconds(100);
 constexpr std::size_t kMaxEvents = 1000;
 
 int to_mmps(double mps) { return int(std::lround(std::clamp(mps, -0.5, 0.5) * 1000.0)); }
@@ -71,16 +71,17 @@ const char* to_string(DriverEvent::Kind k) {
 }
 
 void DriverConfig::validate() const {
-  if (mode != Mode::safe && mode != Mode::full) fail("roomba: driver mode must be safe or full");
+  if (mode != Mode::safe && mode != Mode::full)
+    core::fail("roomba: driver mode must be safe or full");
   wheels.validate();
   if (!(max_wheel_speed_mps > 0 && max_wheel_speed_mps <= 0.5))
-    fail("roomba: max_wheel_speed_mps ", max_wheel_speed_mps, " outside (0, 0.5]");
-  if (!(max_turn_rate_radps > 0)) fail("roomba: max_turn_rate_radps must be > 0");
-  if (!(max_accel_mps2 > 0)) fail("roomba: max_accel_mps2 must be > 0");
-  if (watchdog <= Duration::zero() || stream_timeout <= Duration::zero() ||
-      init_timeout <= Duration::zero() || reconnect_min <= Duration::zero() ||
+    core::fail("roomba: max_wheel_speed_mps ", max_wheel_speed_mps, " outside (0, 0.5]");
+  if (!(max_turn_rate_radps > 0)) core::fail("roomba: max_turn_rate_radps must be > 0");
+  if (!(max_accel_mps2 > 0)) core::fail("roomba: max_accel_mps2 must be > 0");
+  if (watchdog <= core::Duration::zero() || stream_timeout <= core::Duration::zero() ||
+      init_timeout <= core::Duration::zero() || reconnect_min <= core::Duration::zero() ||
       reconnect_max < reconnect_min)
-    fail("roomba: watchdog, stream_timeout, init_timeout and reconnect times must be > 0");
+    core::fail("roomba: watchdog, stream_timeout, init_timeout and reconnect times must be > 0");
 }
 
 Driver::Driver(DriverConfig config, StreamFactory open, const io::Clock& clock,
@@ -92,7 +93,7 @@ Driver::Driver(DriverConfig config, StreamFactory open, const io::Clock& clock,
       odometry_(config_.wheels),
       backoff_(config_.reconnect_min) {
   config_.validate();
-  if (!open_) fail("roomba: driver needs a port factory");
+  if (!open_) core::fail("roomba: driver needs a port factory");
   last_command_ = clock_.now();
   thread_ = std::thread([this] { run(); });
 }
@@ -104,8 +105,8 @@ Driver::~Driver() {
     try {
       send(encode_drive_direct(0, 0));
       send(encode_pause_resume_stream(false));
-      send(encode_start());   // Passive: the OI ignores drive commands until Safe again
-    } catch (const Error&) {  // the port is gone: so are the motors' commands
+      send(encode_start());         // Passive: the OI ignores drive commands until Safe again
+    } catch (const core::Error&) {  // the port is gone: so are the motors' commands
     }
   }
   report(clock_.now(), DriverEvent::Kind::shut_down);
@@ -158,7 +159,7 @@ StreamParser::Stats Driver::stream_stats() const {
   return stats_;
 }
 
-void Driver::report(TimePoint t, DriverEvent::Kind kind, std::string detail) {
+void Driver::report(core::TimePoint t, DriverEvent::Kind kind, std::string detail) {
   DriverEvent e{t, kind, std::move(detail)};
   {
     std::lock_guard lock(mutex_);
@@ -172,7 +173,7 @@ void Driver::send(const std::vector<std::uint8_t>& bytes) { stream_->write(bytes
 
 void Driver::run() {
   while (!quit_) {
-    const TimePoint now = clock_.now();
+    const core::TimePoint now = clock_.now();
     {
       std::unique_lock lock(mutex_);
       if (signal_stop_requested() && phase_ != Phase::halted) {
@@ -181,7 +182,7 @@ void Driver::run() {
         if (stream_) {
           try {
             send(encode_drive_direct(0, 0));
-          } catch (const Error&) {
+          } catch (const core::Error&) {
           }
         }
         out_left_ = out_right_ = 0;
@@ -203,12 +204,13 @@ void Driver::run() {
     } catch (const io::StreamClosedError& e) {
       drop_port(clock_.now(), DriverEvent::Kind::port_closed, e.what());
     } catch (const std::exception& e) {  // nothing may end this thread but quit_
-      drop_port(clock_.now(), DriverEvent::Kind::port_closed, str_cat("driver error: ", e.what()));
+      drop_port(clock_.now(), DriverEvent::Kind::port_closed,
+                core::str_cat("driver error: ", e.what()));
     }
   }
 }
 
-void Driver::connect(TimePoint now) {
+void Driver::connect(core::TimePoint now) {
   if (now < next_attempt_) {
     io::sleep_until(clock_, std::min(next_attempt_, now + kSlice));
     return;
@@ -216,7 +218,7 @@ void Driver::connect(TimePoint now) {
   report(now, DriverEvent::Kind::opening);
   try {
     stream_ = open_();
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     next_attempt_ = now + backoff_;
     backoff_ = std::min(backoff_ * 2, config_.reconnect_max);
     report(now, DriverEvent::Kind::open_failed, e.what());
@@ -229,7 +231,7 @@ void Driver::connect(TimePoint now) {
   }
 }
 
-void Driver::begin_init(TimePoint now) {
+void Driver::begin_init(core::TimePoint now) {
   parser_.reset();
   polling_ = false;
   query_buf_.clear();
@@ -252,15 +254,15 @@ void Driver::begin_init(TimePoint now) {
     phase_ = stay_passive_ ? Phase::passive : Phase::awaiting_mode;
   }
   report(now, DriverEvent::Kind::initialising,
-         str_cat("Start, ", to_string(config_.mode), ", Stream of ", kRuntimePackets.size(),
-                 " packets"));
+         core::str_cat("Start, ", to_string(config_.mode), ", Stream of ", kRuntimePackets.size(),
+                       " packets"));
 }
 
-void Driver::drop_port(TimePoint now, DriverEvent::Kind kind, const std::string& detail) {
+void Driver::drop_port(core::TimePoint now, DriverEvent::Kind kind, const std::string& detail) {
   if (stream_) {
     try {
       send(encode_drive_direct(0, 0));
-    } catch (const Error&) {
+    } catch (const core::Error&) {
     }
   }
   stream_.reset();
@@ -274,16 +276,16 @@ void Driver::drop_port(TimePoint now, DriverEvent::Kind kind, const std::string&
   if ((last_voltage_v_ > 0 && last_voltage_v_ < config_.low_battery_v) ||
       (last_fraction_ > 0 && last_fraction_ < 0.05))
     report(now, DriverEvent::Kind::low_battery,
-           str_cat("the OI stopped answering with the battery at ", last_voltage_v_, " V (",
-                   std::lround(last_fraction_ * 100), " %): charge it"));
+           core::str_cat("the OI stopped answering with the battery at ", last_voltage_v_, " V (",
+                         std::lround(last_fraction_ * 100), " %): charge it"));
   next_attempt_ = now + backoff_;
   backoff_ = std::min(backoff_ * 2, config_.reconnect_max);
 }
 
-void Driver::service(TimePoint now) {
+void Driver::service(core::TimePoint now) {
   std::array<std::uint8_t, 256> buf{};
   const std::size_t n = stream_->read(buf, now + kSlice);
-  const TimePoint t = clock_.now();
+  const core::TimePoint t = clock_.now();
   if (polling_) {
     query_buf_.insert(query_buf_.end(), buf.begin(), buf.begin() + std::ptrdiff_t(n));
     const std::size_t want = query_response_size(kRuntimePackets);
@@ -291,7 +293,7 @@ void Driver::service(TimePoint now) {
       std::optional<Sensors> s;
       try {
         s = decode_query_response(kRuntimePackets, std::span(query_buf_).first(want));
-      } catch (const Error&) {  // misaligned (an OI mode > 3): ask again
+      } catch (const core::Error&) {  // misaligned (an OI mode > 3): ask again
       }
       query_buf_.clear();
       if (s) on_sensors(*s, t);
@@ -350,20 +352,20 @@ void Driver::service(TimePoint now) {
     }
     // Frames come but the mode does not (still Passive: on the charger, or refused).
     drop_port(t, DriverEvent::Kind::no_answer,
-              str_cat("the OI stays in ", to_string(Mode(state_.oi_mode)), " mode, wanted ",
-                      to_string(config_.mode)));
+              core::str_cat("the OI stays in ", to_string(Mode(state_.oi_mode)), " mode, wanted ",
+                            to_string(config_.mode)));
     return;
   }
   if (phase != Phase::awaiting_mode && t - last_frame_ > config_.stream_timeout) {
-    drop_port(
-        t, DriverEvent::Kind::stream_silent,
-        str_cat("no sensor frame for ", std::lround(to_seconds(t - last_frame_) * 1000), " ms"));
+    drop_port(t, DriverEvent::Kind::stream_silent,
+              core::str_cat("no sensor frame for ",
+                            std::lround(core::to_seconds(t - last_frame_) * 1000), " ms"));
     return;
   }
   update_wheels(t, false);
 }
 
-void Driver::on_sensors(const Sensors& s, TimePoint t) {
+void Driver::on_sensors(const Sensors& s, core::TimePoint t) {
   last_frame_ = t;
   io::BaseState st;
   st.stamp = t;
@@ -417,27 +419,28 @@ void Driver::on_sensors(const Sensors& s, TimePoint t) {
     out_left_ = out_right_ = 0;
     stay_passive_ = true;
     report(t, DriverEvent::Kind::passive_drop,
-           str_cat("the Roomba went to ", to_string(s.mode),
-                   " mode by itself; request_safe() re-enters ", to_string(config_.mode)));
+           core::str_cat("the Roomba went to ", to_string(s.mode),
+                         " mode by itself; request_safe() re-enters ", to_string(config_.mode)));
   }
   if (st.battery.voltage_v > 0 && st.battery.voltage_v < config_.low_battery_v) {
     if (!low_battery_reported_)
-      report(t, DriverEvent::Kind::low_battery, str_cat("battery at ", st.battery.voltage_v, " V"));
+      report(t, DriverEvent::Kind::low_battery,
+             core::str_cat("battery at ", st.battery.voltage_v, " V"));
     low_battery_reported_ = true;
   }
 }
 
-void Driver::update_wheels(TimePoint t, bool force_zero) {
+void Driver::update_wheels(core::TimePoint t, bool force_zero) {
   io::DriveCommand target;
   Phase phase;
-  TimePoint last_command;
+  core::TimePoint last_command;
   {
     std::lock_guard lock(mutex_);
     target = target_;
     phase = phase_;
     last_command = last_command_;
   }
-  const double dt = std::clamp(to_seconds(t - last_wheel_update_), 0.0, 0.1);
+  const double dt = std::clamp(core::to_seconds(t - last_wheel_update_), 0.0, 0.1);
   last_wheel_update_ = t;
   double want_r = 0, want_l = 0;
   bool immediate = force_zero || hazard_;
@@ -445,8 +448,8 @@ void Driver::update_wheels(TimePoint t, bool force_zero) {
     if (!watchdog_fired_ && !target.is_stop()) {
       watchdog_fired_ = true;
       report(t, DriverEvent::Kind::watchdog_stop,
-             str_cat("no drive command for ", std::lround(to_seconds(t - last_command) * 1000),
-                     " ms"));
+             core::str_cat("no drive command for ",
+                           std::lround(core::to_seconds(t - last_command) * 1000), " ms"));
     }
     immediate = true;
   } else if (phase == Phase::ready) {

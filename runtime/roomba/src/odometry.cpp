@@ -9,11 +9,11 @@ namespace floorcast::roomba {
 
 void WheelGeometry::validate() const {
   if (!(counts_per_rev > 0) || !std::isfinite(counts_per_rev))
-    fail("roomba: counts_per_rev ", counts_per_rev, " must be > 0");
+    core::fail("roomba: counts_per_rev ", counts_per_rev, " must be > 0");
   if (!(wheel_diameter_m > 0.01 && wheel_diameter_m < 1.0))
-    fail("roomba: wheel_diameter_m ", wheel_diameter_m, " outside (0.01, 1) m");
+    core::fail("roomba: wheel_diameter_m ", wheel_diameter_m, " outside (0.01, 1) m");
   if (!(wheel_base_m > 0.05 && wheel_base_m < 2.0))
-    fail("roomba: wheel_base_m ", wheel_base_m, " outside (0.05, 2) m");
+    core::fail("roomba: wheel_base_m ", wheel_base_m, " outside (0.05, 2) m");
 }
 
 double WheelGeometry::metres_per_count() const {
@@ -26,7 +26,7 @@ WheelOdometry::WheelOdometry(WheelGeometry g) : g_(g) {
 }
 
 OdometryPose WheelOdometry::update(std::uint16_t left_count, std::uint16_t right_count,
-                                   TimePoint stamp) {
+                                   core::TimePoint stamp) {
   current_.stamp = stamp;
   if (!started_) {
     started_ = true;
@@ -40,11 +40,11 @@ OdometryPose WheelOdometry::update(std::uint16_t left_count, std::uint16_t right
   right_ = right_count;
   const double ds = 0.5 * (dl + dr);
   const double dth = (dr - dl) / g_.wheel_base_m;
-  Pose2& p = current_.pose;
+  core::Pose2& p = current_.pose;
   const double mid = p.theta + 0.5 * dth;
   p.x += ds * std::cos(mid);
   p.y += ds * std::sin(mid);
-  p.theta = wrap_angle(p.theta + dth);
+  p.theta = core::wrap_angle(p.theta + dth);
   return current_;
 }
 

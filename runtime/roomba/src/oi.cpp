@@ -15,15 +15,15 @@ std::int16_t get_s16(const std::uint8_t* p) { return std::int16_t(get_u16(p)); }
 
 void check_speed(int v, const char* what) {
   if (v < -kMaxWheelSpeedMmps || v > kMaxWheelSpeedMmps)
-    fail("OI: ", what, " ", v, " mm/s outside -500..500");
+    core::fail("OI: ", what, " ", v, " mm/s outside -500..500");
 }
 
 std::vector<std::uint8_t> with_ids(std::uint8_t op, std::span<const std::uint8_t> ids) {
   if (ids.empty() || ids.size() > 255)
-    fail("OI: ", int(op), " needs 1..255 packet ids, got ", ids.size());
+    core::fail("OI: ", int(op), " needs 1..255 packet ids, got ", ids.size());
   std::vector<std::uint8_t> out{op, std::uint8_t(ids.size())};
   for (const std::uint8_t id : ids) {
-    if (!packet_size(id)) fail("OI: packet id ", int(id), " is not defined");
+    if (!packet_size(id)) core::fail("OI: packet id ", int(id), " is not defined");
     out.push_back(id);
   }
   return out;
@@ -93,7 +93,7 @@ std::vector<std::uint8_t> encode_drive(int velocity_mmps, int radius_mm) {
   check_speed(velocity_mmps, "Drive velocity");
   const bool special = radius_mm == kRadiusStraight || radius_mm == kRadiusStraightAlt;
   if (!special && (radius_mm < -kMaxRadiusMm || radius_mm > kMaxRadiusMm))
-    fail("OI: Drive radius ", radius_mm, " mm outside -2000..2000 (or 32767/32768 straight)");
+    core::fail("OI: Drive radius ", radius_mm, " mm outside -2000..2000 (or 32767/32768 straight)");
   std::vector<std::uint8_t> out{opcode::kDrive};
   put16(out, velocity_mmps);
   put16(out, radius_mm);
@@ -110,7 +110,7 @@ std::vector<std::uint8_t> encode_drive_direct(int right_mmps, int left_mmps) {
 }
 
 std::vector<std::uint8_t> encode_sensors(std::uint8_t packet_id) {
-  if (!packet_size(packet_id)) fail("OI: packet id ", int(packet_id), " is not defined");
+  if (!packet_size(packet_id)) core::fail("OI: packet id ", int(packet_id), " is not defined");
   return {opcode::kSensors, packet_id};
 }
 std::vector<std::uint8_t> encode_query_list(std::span<const std::uint8_t> ids) {
@@ -124,18 +124,19 @@ std::vector<std::uint8_t> encode_pause_resume_stream(bool resume) {
 }
 
 std::vector<std::uint8_t> encode_song(std::uint8_t song, std::span<const Note> notes) {
-  if (song > 4) fail("OI: song number ", int(song), " outside 0..4");
-  if (notes.empty() || notes.size() > 16) fail("OI: a song has 1..16 notes, got ", notes.size());
+  if (song > 4) core::fail("OI: song number ", int(song), " outside 0..4");
+  if (notes.empty() || notes.size() > 16)
+    core::fail("OI: a song has 1..16 notes, got ", notes.size());
   std::vector<std::uint8_t> out{opcode::kSong, song, std::uint8_t(notes.size())};
   for (const Note& n : notes) {
-    if (n.midi < 31 || n.midi > 127) fail("OI: note ", int(n.midi), " outside MIDI 31..127");
+    if (n.midi < 31 || n.midi > 127) core::fail("OI: note ", int(n.midi), " outside MIDI 31..127");
     out.push_back(n.midi);
     out.push_back(n.duration_64ths);
   }
   return out;
 }
 std::vector<std::uint8_t> encode_play(std::uint8_t song) {
-  if (song > 4) fail("OI: song number ", int(song), " outside 0..4");
+  if (song > 4) core::fail("OI: song number ", int(song), " outside 0..4");
   return {opcode::kPlay, song};
 }
 
@@ -151,9 +152,9 @@ std::optional<std::size_t> packet_size(std::uint8_t id) {
 
 void decode_packet(std::uint8_t id, std::span<const std::uint8_t> data, Sensors& out) {
   const auto size = packet_size(id);
-  if (!size) fail("OI: packet id ", int(id), " is not defined");
+  if (!size) core::fail("OI: packet id ", int(id), " is not defined");
   if (data.size() != *size)
-    fail("OI: packet ", int(id), " has ", *size, " data bytes, got ", data.size());
+    core::fail("OI: packet ", int(id), " has ", *size, " data bytes, got ", data.size());
   if (const auto g = group_range(id)) {
     std::size_t at = 0;
     for (int i = g->first; i <= g->second; ++i) {
@@ -196,7 +197,7 @@ void decode_packet(std::uint8_t id, std::span<const std::uint8_t> data, Sensors&
       out.capacity_mah = get_u16(p);
       break;
     case 35:
-      if (p[0] > 3) fail("OI: packet 35 (OI mode) value ", int(p[0]), " outside 0..3");
+      if (p[0] > 3) core::fail("OI: packet 35 (OI mode) value ", int(p[0]), " outside 0..3");
       out.mode = Mode(p[0]);
       break;
     case 43:
@@ -216,7 +217,7 @@ void decode_packet(std::uint8_t id, std::span<const std::uint8_t> data, Sensors&
 
 void encode_packet(std::uint8_t id, const Sensors& s, std::vector<std::uint8_t>& out) {
   const auto size = packet_size(id);
-  if (!size) fail("OI: packet id ", int(id), " is not defined");
+  if (!size) core::fail("OI: packet id ", int(id), " is not defined");
   if (const auto g = group_range(id)) {
     for (int i = g->first; i <= g->second; ++i) encode_packet(std::uint8_t(i), s, out);
     return;
@@ -272,7 +273,7 @@ std::size_t query_response_size(std::span<const std::uint8_t> ids) {
   std::size_t n = 0;
   for (const std::uint8_t id : ids) {
     const auto size = packet_size(id);
-    if (!size) fail("OI: packet id ", int(id), " is not defined");
+    if (!size) core::fail("OI: packet id ", int(id), " is not defined");
     n += *size;
   }
   return n;
@@ -281,7 +282,8 @@ std::size_t query_response_size(std::span<const std::uint8_t> ids) {
 Sensors decode_query_response(std::span<const std::uint8_t> ids,
                               std::span<const std::uint8_t> bytes) {
   if (bytes.size() != query_response_size(ids))
-    fail("OI: Query List answer has ", bytes.size(), " bytes, expected ", query_response_size(ids));
+    core::fail("OI: Query List answer has ", bytes.size(), " bytes, expected ",
+               query_response_size(ids));
   Sensors s;
   std::size_t at = 0;
   for (const std::uint8_t id : ids) {
@@ -298,7 +300,7 @@ std::vector<std::uint8_t> encode_stream_frame(std::span<const std::uint8_t> ids,
     out.push_back(id);
     encode_packet(id, s, out);
   }
-  if (out.size() - 2 > 255) fail("OI: stream frame payload ", out.size() - 2, " bytes > 255");
+  if (out.size() - 2 > 255) core::fail("OI: stream frame payload ", out.size() - 2, " bytes > 255");
   out[1] = std::uint8_t(out.size() - 2);
   const unsigned sum = std::accumulate(out.begin(), out.end(), 0u);
   out.push_back(std::uint8_t((256 - (sum & 0xFF)) & 0xFF));
@@ -335,7 +337,7 @@ bool StreamParser::accept(std::span<const std::uint8_t> frame) {
       decode_packet(id, frame.subspan(at + 1, size), s);
       at += 1 + size;
     }
-  } catch (const Error&) {  // a value out of its range (OI mode > 3)
+  } catch (const core::Error&) {  // a value out of its range (OI mode > 3)
     ++stats_.bad_payload;
     return false;
   }

@@ -33,16 +33,16 @@ TEST(OiCommands, DriveSpecialRadiiAndNegativeRadius) {
   EXPECT_EQ(encode_drive(300, kRadiusTurnCcw), (Bytes{137, 0x01, 0x2C, 0x00, 0x01}));
   EXPECT_EQ(encode_drive(-500, -2000), (Bytes{137, 0xFE, 0x0C, 0xF8, 0x30}));
   EXPECT_EQ(encode_drive(0, 0), (Bytes{137, 0, 0, 0, 0}));
-  EXPECT_THROW(encode_drive(501, 0), Error);
-  EXPECT_THROW(encode_drive(-501, 0), Error);
-  EXPECT_THROW(encode_drive(100, 2001), Error);
-  EXPECT_THROW(encode_drive(100, -2001), Error);
+  EXPECT_THROW(encode_drive(501, 0), core::Error);
+  EXPECT_THROW(encode_drive(-501, 0), core::Error);
+  EXPECT_THROW(encode_drive(100, 2001), core::Error);
+  EXPECT_THROW(encode_drive(100, -2001), core::Error);
 }
 
 TEST(OiCommands, DriveDirectIsRightWheelFirst) {
   EXPECT_EQ(encode_drive_direct(500, -500), (Bytes{145, 0x01, 0xF4, 0xFE, 0x0C}));
   EXPECT_EQ(encode_drive_direct(-1, 1), (Bytes{145, 0xFF, 0xFF, 0x00, 0x01}));
-  EXPECT_THROW(encode_drive_direct(0, 501), Error);
+  EXPECT_THROW(encode_drive_direct(0, 501), core::Error);
 }
 
 TEST(OiCommands, SensorsQueryStreamPause) {
@@ -53,8 +53,8 @@ TEST(OiCommands, SensorsQueryStreamPause) {
   EXPECT_EQ(encode_pause_resume_stream(false), (Bytes{150, 0}));
   EXPECT_EQ(encode_pause_resume_stream(true), (Bytes{150, 1}));
   const std::array<std::uint8_t, 1> bad{59};
-  EXPECT_THROW(encode_stream(bad), Error);
-  EXPECT_THROW(encode_sensors(200), Error);
+  EXPECT_THROW(encode_stream(bad), core::Error);
+  EXPECT_THROW(encode_sensors(200), core::Error);
 }
 
 TEST(OiCommands, SongSpecExampleAndPlay) {
@@ -62,9 +62,9 @@ TEST(OiCommands, SongSpecExampleAndPlay) {
   const std::array<Note, 4> notes{Note{62, 12}, Note{66, 12}, Note{69, 12}, Note{74, 36}};
   EXPECT_EQ(encode_song(0, notes), (Bytes{140, 0, 4, 62, 12, 66, 12, 69, 12, 74, 36}));
   EXPECT_EQ(encode_play(0), (Bytes{141, 0}));
-  EXPECT_THROW(encode_play(5), Error);
+  EXPECT_THROW(encode_play(5), core::Error);
   const std::array<Note, 1> low{Note{30, 8}};
-  EXPECT_THROW(encode_song(0, low), Error);
+  EXPECT_THROW(encode_song(0, low), core::Error);
 }
 
 TEST(OiPackets, SizesPerSpec) {
@@ -97,8 +97,8 @@ TEST(OiPackets, DecodeBitsAndSignedValues) {
   decode_packet(35, Bytes{2}, s);
   EXPECT_EQ(s.mode, Mode::safe);
   EXPECT_TRUE(s.has(7) && s.has(23) && s.has(35) && !s.has(44));
-  EXPECT_THROW(decode_packet(35, Bytes{4}, s), Error);
-  EXPECT_THROW(decode_packet(22, Bytes{1}, s), Error);
+  EXPECT_THROW(decode_packet(35, Bytes{4}, s), core::Error);
+  EXPECT_THROW(decode_packet(22, Bytes{1}, s), core::Error);
 }
 
 TEST(OiStream, SpecExampleFrame) {
@@ -258,22 +258,22 @@ TEST(Odometry, StraightTurnAndWrap) {
   WheelOdometry o;
   const double m = o.geometry().metres_per_count();
   EXPECT_NEAR(m, 3.14159265 * 0.072 / 508.8, 1e-9);
-  o.update(65000, 65000, TimePoint{});
+  o.update(65000, 65000, core::TimePoint{});
   // 1000 counts forward on both wheels, crossing 65535 -> 0.
-  auto p = o.update(std::uint16_t(65000 + 1000), std::uint16_t(65000 + 1000), time_at(1.0));
+  auto p = o.update(std::uint16_t(65000 + 1000), std::uint16_t(65000 + 1000), core::time_at(1.0));
   EXPECT_NEAR(p.pose.x, 1000 * m, 1e-9);
   EXPECT_NEAR(p.pose.y, 0, 1e-12);
-  EXPECT_EQ(p.stamp, time_at(1.0));
+  EXPECT_EQ(p.stamp, core::time_at(1.0));
   // Turn in place counter-clockwise: left back, right forward by k counts: dtheta = 2 k m / b.
   WheelOdometry t;
-  t.update(0, 0, TimePoint{});
-  const auto q = t.update(std::uint16_t(-100), 100, time_at(0.1));
+  t.update(0, 0, core::TimePoint{});
+  const auto q = t.update(std::uint16_t(-100), 100, core::time_at(0.1));
   EXPECT_NEAR(q.pose.theta, 2 * 100 * m / 0.235, 1e-9);
   EXPECT_NEAR(q.pose.x, 0, 1e-12);
   // Reverse with wrap below 0.
   WheelOdometry r;
-  r.update(5, 5, TimePoint{});
-  EXPECT_NEAR(r.update(65535 - 4, 65535 - 4, time_at(0.1)).pose.x, -10 * m, 1e-9);
+  r.update(5, 5, core::TimePoint{});
+  EXPECT_NEAR(r.update(65535 - 4, 65535 - 4, core::time_at(0.1)).pose.x, -10 * m, 1e-9);
 }
 
 TEST(Odometry, QuarterCircleEndsWhereTheArcDoes) {
@@ -282,12 +282,12 @@ TEST(Odometry, QuarterCircleEndsWhereTheArcDoes) {
   const double m = o.geometry().metres_per_count(), b = 0.235, R = 1.0;
   const double total_l = (R - b / 2) * 3.14159265358979 / 2 / m;
   const double total_r = (R + b / 2) * 3.14159265358979 / 2 / m;
-  o.update(0, 0, TimePoint{});
+  o.update(0, 0, core::TimePoint{});
   const int steps = 400;
   OdometryPose p;
   for (int i = 1; i <= steps; ++i)
     p = o.update(std::uint16_t(std::lround(total_l * i / steps)),
-                 std::uint16_t(std::lround(total_r * i / steps)), time_at(0.015 * i));
+                 std::uint16_t(std::lround(total_r * i / steps)), core::time_at(0.015 * i));
   EXPECT_NEAR(p.pose.x, R, 0.002);
   EXPECT_NEAR(p.pose.y, R, 0.002);
   EXPECT_NEAR(p.pose.theta, 3.14159265 / 2, 0.002);

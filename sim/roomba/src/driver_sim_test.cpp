@@ -59,7 +59,7 @@ struct Fixture : ::testing::Test {
       if (e.kind == k) return true;
     return false;
   }
-  std::optional<TimePoint> stop_after(TimePoint t) {
+  std::optional<core::TimePoint> stop_after(core::TimePoint t) {
     return sim->with_device([&](OiDevice& dev) { return dev.first_stop_at_or_after(t); });
   }
   double sim_right() {
@@ -106,7 +106,7 @@ TEST_F(Fixture, DrivesWithinTheLimitsAndOdometryFollows) {
   for (const auto& r : cmds)
     if (r.command.opcode == roomba::opcode::kDriveDirect) {
       peak = std::max(peak, r.command.right_mmps());
-      if (r.command.right_mmps() == 500 && first_full < 0) first_full = to_seconds(r.t - t0);
+      if (r.command.right_mmps() == 500 && first_full < 0) first_full = core::to_seconds(r.t - t0);
     }
   EXPECT_EQ(peak, 500);
   EXPECT_GE(first_full, 0.2);  // 0 -> 0.5 m/s at 2 m/s^2 takes 0.25 s
@@ -221,7 +221,7 @@ TEST_F(Fixture, WatchdogStopsWithin100msOfItsTime) {
 }
 
 TEST_F(Fixture, ExceptionInTheCallerStopsTheMotorsWithin100ms) {
-  TimePoint thrown{};
+  core::TimePoint thrown{};
   try {
     auto d = start();
     ASSERT_TRUE(eventually([&] {
@@ -263,7 +263,7 @@ TEST_F(Fixture, SilentStreamStopsAndReconnects) {
   auto d = start();
   d->drive({0.1, 0.0});
   EXPECT_TRUE(eventually([&] { return sim_right() > 0.0; }));
-  sim->with_device([&](OiDevice& dev) { dev.stall_until(clock.now() + seconds(0.4)); });
+  sim->with_device([&](OiDevice& dev) { dev.stall_until(clock.now() + core::seconds(0.4)); });
   EXPECT_TRUE(eventually([&] { return has_event(*d, K::stream_silent); }));
   EXPECT_TRUE(eventually([&] { return has_event(*d, K::mode_confirmed) && d->ready(); }, 3000ms));
   int confirmed = 0;
@@ -275,7 +275,7 @@ TEST_F(Fixture, LowBatteryThatSilencesTheOiIsReported) {
   auto d = start();
   sim->with_device([&](OiDevice& dev) { dev.set_battery(11800, 90, 3000); });
   EXPECT_TRUE(eventually([&] { return has_event(*d, K::low_battery); }));
-  sim->with_device([&](OiDevice& dev) { dev.stall_until(clock.now() + seconds(10)); });
+  sim->with_device([&](OiDevice& dev) { dev.stall_until(clock.now() + core::seconds(10)); });
   EXPECT_TRUE(eventually([&] { return has_event(*d, K::stream_silent); }));
   int low = 0;
   for (const auto& e : d->events())
@@ -311,10 +311,11 @@ TEST_F(Fixture, QueryListFallbackWhenTheStreamNeverComes) {
 TEST_F(Fixture, NoPortIsReportedWithBackOff) {
   DriverConfig c;
   Driver d(
-      c, []() -> std::unique_ptr<io::ByteStream> { fail("/dev/roomba: no such file"); }, clock);
+      c, []() -> std::unique_ptr<io::ByteStream> { core::fail("/dev/roomba: no such file"); },
+      clock);
   std::this_thread::sleep_for(400ms);
   int failed = 0;
-  std::vector<TimePoint> at;
+  std::vector<core::TimePoint> at;
   for (const auto& e : d.events())
     if (e.kind == K::open_failed) {
       ++failed;

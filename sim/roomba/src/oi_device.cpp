@@ -9,7 +9,7 @@ using roomba::Mode;
 namespace op = roomba::opcode;
 
 namespace {
-constexpr Duration kFramePeriod = std::chrono::milliseconds(15);  // OI spec, Stream 148
+constexpr core::Duration kFramePeriod = std::chrono::milliseconds(15);  // OI spec, Stream 148
 }
 
 OiDevice::OiDevice(roomba::WheelGeometry wheels, std::uint32_t seed) : wheels_(wheels), rng_(seed) {
@@ -20,7 +20,7 @@ OiDevice::OiDevice(roomba::WheelGeometry wheels, std::uint32_t seed) : wheels_(w
   sensors_.capacity_mah = 3000;
 }
 
-void OiDevice::receive(std::span<const std::uint8_t> bytes, TimePoint t,
+void OiDevice::receive(std::span<const std::uint8_t> bytes, core::TimePoint t,
                        std::vector<std::uint8_t>& reply) {
   if (t < stalled_until_) return;  // a hung OI drops what it is sent
   decoder_.feed(bytes, [&](const roomba::Command& c) {
@@ -29,7 +29,8 @@ void OiDevice::receive(std::span<const std::uint8_t> bytes, TimePoint t,
   });
 }
 
-void OiDevice::execute(const roomba::Command& c, TimePoint t, std::vector<std::uint8_t>& reply) {
+void OiDevice::execute(const roomba::Command& c, core::TimePoint t,
+                       std::vector<std::uint8_t>& reply) {
   const bool on = mode_ != Mode::off;
   const bool driving = mode_ == Mode::safe || mode_ == Mode::full;
   const double b = wheels_.wheel_base_m;
@@ -120,12 +121,12 @@ void OiDevice::safety_check() {
   }
 }
 
-void OiDevice::advance(TimePoint t, std::vector<std::uint8_t>& out) {
+void OiDevice::advance(core::TimePoint t, std::vector<std::uint8_t>& out) {
   if (!started_) {
     started_ = true;
     last_advance_ = t;
   }
-  const double dt = std::max(0.0, to_seconds(t - last_advance_));
+  const double dt = std::max(0.0, core::to_seconds(t - last_advance_));
   last_advance_ = t;
   const double dr = right_mps_ * dt, dl = left_mps_ * dt;
   right_m_ += dr;
@@ -133,7 +134,7 @@ void OiDevice::advance(TimePoint t, std::vector<std::uint8_t>& out) {
   const double ds = 0.5 * (dr + dl), dth = (dr - dl) / wheels_.wheel_base_m;
   pose_.x += ds * std::cos(pose_.theta + dth / 2);
   pose_.y += ds * std::sin(pose_.theta + dth / 2);
-  pose_.theta = wrap_angle(pose_.theta + dth);
+  pose_.theta = core::wrap_angle(pose_.theta + dth);
   const double m = wheels_.metres_per_count();
   sensors_.left_encoder = std::uint16_t(std::int64_t(std::floor(left_m_ / m)) & 0xFFFF);
   sensors_.right_encoder = std::uint16_t(std::int64_t(std::floor(right_m_ / m)) & 0xFFFF);
@@ -153,7 +154,7 @@ void OiDevice::advance(TimePoint t, std::vector<std::uint8_t>& out) {
   }
 }
 
-std::optional<TimePoint> OiDevice::first_stop_at_or_after(TimePoint t) const {
+std::optional<core::TimePoint> OiDevice::first_stop_at_or_after(core::TimePoint t) const {
   for (const auto& r : commands_)
     if (r.t >= t && r.command.stops_motors()) return r.t;
   return std::nullopt;
@@ -169,7 +170,7 @@ void OiDevice::set_wheel_drops(bool left, bool right) {
   safety_check();
 }
 void OiDevice::set_cliff(std::size_t i, bool on) {
-  if (i > 3) fail("sim roomba: cliff sensor ", i, " outside 0..3");
+  if (i > 3) core::fail("sim roomba: cliff sensor ", i, " outside 0..3");
   sensors_.cliff[i] = on;
   safety_check();
 }

@@ -13,7 +13,7 @@ using Bytes = std::vector<std::uint8_t>;
 
 struct Rig {
   OiDevice d;
-  TimePoint t{};
+  core::TimePoint t{};
   Bytes out;
   Rig() { d.advance(t, out); }  // the device counts time from its first advance
   void send(const Bytes& b) { d.receive(b, t, out); }
@@ -124,7 +124,7 @@ TEST(OiDevice, StallSilencesEverything) {
   Rig r;
   r.send(roomba::encode_start());
   r.send(roomba::encode_stream(roomba::kRuntimePackets));
-  r.d.stall_until(r.t + seconds(0.1));
+  r.d.stall_until(r.t + core::seconds(0.1));
   r.run(0.09);
   r.send(roomba::encode_sensors(7));
   EXPECT_TRUE(r.out.empty());

@@ -6,7 +6,7 @@
 namespace floorcast::sim_roomba {
 
 namespace {
-constexpr Duration kSlice = std::chrono::milliseconds(2);
+constexpr core::Duration kSlice = std::chrono::milliseconds(2);
 }
 
 PtyServer::PtyServer(const io::Clock& clock, std::string link, roomba::WheelGeometry wheels)
@@ -26,7 +26,7 @@ std::string PtyServer::port() const {
   return link_.empty() ? pty_->slave_path() : link_;
 }
 
-void PtyServer::kill_port(Duration down_for) {
+void PtyServer::kill_port(core::Duration down_for) {
   std::lock_guard lock(mutex_);
   pty_->close();
   dead_ = true;
@@ -37,7 +37,7 @@ void PtyServer::run() {
   std::array<std::uint8_t, 512> buf{};
   std::vector<std::uint8_t> out;
   while (!quit_) {
-    const TimePoint now = clock_.now();
+    const core::TimePoint now = clock_.now();
     bool dead;
     {
       std::lock_guard lock(mutex_);

@@ -54,7 +54,7 @@ void inject(sim::PtyServer& server, const std::string& line) {
                     d.sensors().capacity_mah);
     });
   } else if (!what.empty()) {
-    fc::fail("unknown injection '", line, "'");
+    fc::core::fail("unknown injection '", line, "'");
   }
 }
 

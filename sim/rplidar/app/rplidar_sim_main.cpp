@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   namespace fc = floorcast;
   namespace sim = floorcast::sim_rplidar;
   CLI::App app{"rplidar-sim: an RPLIDAR A1 on a pseudo-terminal"};
-  app.set_version_flag("--version", std::string("rplidar-sim ") + fc::kVersion);
+  app.set_version_flag("--version", std::string("rplidar-sim ") + fc::core::kVersion);
   std::string room = "6,4", pose = "2,1,90", link;
   double health_error_after = 0;
   sim::SimOptions o;
@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const auto size = fc::parse_number_list(room, "--room", 2, 2);
-    const auto p = fc::parse_number_list(pose, "--pose", 3, 3);
+    const auto size = fc::core::parse_number_list(room, "--room", 2, 2);
+    const auto p = fc::core::parse_number_list(pose, "--pose", 3, 3);
     const sim::RectangleRoom world(0, 0, size[0], size[1], o.max_range_m);
     fc::io::SteadyClock clock;
     sim::PtyDevice pty(clock);
@@ -69,7 +69,8 @@ int main(int argc, char** argv) {
     bool injected = false;
     while (!g_stop) {
       lidar.step(clock.now() + std::chrono::milliseconds(5));
-      if (health_error_after > 0 && !injected && to_seconds(clock.now()) >= health_error_after) {
+      if (health_error_after > 0 && !injected &&
+          fc::core::to_seconds(clock.now()) >= health_error_after) {
         lidar.inject_health_error(0x8005);
         injected = true;
         std::fprintf(stderr, "rplidar-sim: health error 0x8005 injected\n");

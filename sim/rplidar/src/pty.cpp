@@ -16,13 +16,13 @@ namespace floorcast::sim_rplidar {
 
 PtyDevice::PtyDevice(const io::Clock& clock) : clock_(clock) {
   master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (master_ < 0) fail("pseudo-terminal: posix_openpt: ", std::strerror(errno));
+  if (master_ < 0) core::fail("pseudo-terminal: posix_openpt: ", std::strerror(errno));
   char name[128];
   if (::grantpt(master_) != 0 || ::unlockpt(master_) != 0 ||
       ::ptsname_r(master_, name, sizeof name) != 0) {
     const int err = errno;
     ::close(master_);
-    fail("pseudo-terminal: grantpt/unlockpt/ptsname: ", std::strerror(err));
+    core::fail("pseudo-terminal: grantpt/unlockpt/ptsname: ", std::strerror(err));
   }
   path_ = name;
   slave_ = ::open(name, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
@@ -30,7 +30,7 @@ PtyDevice::PtyDevice(const io::Clock& clock) : clock_(clock) {
   if (slave_ < 0 || ::tcgetattr(slave_, &t) != 0) {
     const int err = errno;
     close();
-    fail("pseudo-terminal: ", name, ": ", std::strerror(err));
+    core::fail("pseudo-terminal: ", name, ": ", std::strerror(err));
   }
   ::cfmakeraw(&t);
   ::tcsetattr(slave_, TCSANOW, &t);
@@ -44,21 +44,21 @@ void PtyDevice::close() {
   slave_ = master_ = -1;
 }
 
-std::size_t PtyDevice::read(std::span<std::uint8_t> into, TimePoint deadline) {
+std::size_t PtyDevice::read(std::span<std::uint8_t> into, core::TimePoint deadline) {
   for (;;) {
     if (master_ < 0) throw io::StreamClosedError("pseudo-terminal: closed");
     const auto n = ::read(master_, into.data(), into.size());
     if (n > 0) return std::size_t(n);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno != EAGAIN)
-      throw io::StreamClosedError(str_cat("pseudo-terminal: read: ", std::strerror(errno)));
-    const Duration wait = lidar::real_wait(clock_, deadline);
-    if (wait <= Duration::zero()) return 0;
+      throw io::StreamClosedError(core::str_cat("pseudo-terminal: read: ", std::strerror(errno)));
+    const core::Duration wait = lidar::real_wait(clock_, deadline);
+    if (wait <= core::Duration::zero()) return 0;
     pollfd p{master_, POLLIN, 0};
     timespec ts{time_t(wait.count() / 1'000'000'000), long(wait.count() % 1'000'000'000)};
     const int r = ::ppoll(&p, 1, &ts, nullptr);
     if (r == 0) return 0;
-    if (r < 0 && errno != EINTR) fail("pseudo-terminal: poll: ", std::strerror(errno));
+    if (r < 0 && errno != EINTR) core::fail("pseudo-terminal: poll: ", std::strerror(errno));
   }
 }
 
@@ -75,7 +75,7 @@ void PtyDevice::write(std::span<const std::uint8_t> bytes) {
       dropped_ += bytes.size() - done;  // nobody is reading: the line carries them into nothing
       return;
     } else {
-      throw io::StreamClosedError(str_cat("pseudo-terminal: write: ", std::strerror(errno)));
+      throw io::StreamClosedError(core::str_cat("pseudo-terminal: write: ", std::strerror(errno)));
     }
   }
 }

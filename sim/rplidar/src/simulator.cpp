@@ -22,30 +22,30 @@ lidar::DeviceInfo SimOptions::default_info() {
 
 void SimOptions::validate() const {
   if (!(scan_hz > 0.5 && scan_hz <= 20.0))
-    fail("rplidar sim: scan_hz ", scan_hz, " (expected 0.5..20)");
+    core::fail("rplidar sim: scan_hz ", scan_hz, " (expected 0.5..20)");
   if (nodes_per_revolution < 1 || nodes_per_revolution > 4000)
-    fail("rplidar sim: nodes_per_revolution ", nodes_per_revolution, " (expected 1..4000)");
+    core::fail("rplidar sim: nodes_per_revolution ", nodes_per_revolution, " (expected 1..4000)");
   // 5 bytes a node at 115200 baud 8N1: the line carries at most 2304 nodes a second.
   if (scan_hz * nodes_per_revolution > lidar::kLineBytesPerSecond / lidar::kNodeSize)
-    fail("rplidar sim: ", scan_hz * nodes_per_revolution,
-         " nodes/s is more than 115200 baud carries (2304)");
+    core::fail("rplidar sim: ", scan_hz * nodes_per_revolution,
+               " nodes/s is more than 115200 baud carries (2304)");
   if (!(max_range_m > 0.0 && max_range_m <= 16.0))
-    fail("rplidar sim: max_range_m ", max_range_m,
-         " (expected (0, 16]: q2 millimetres in 16 bits)");
+    core::fail("rplidar sim: max_range_m ", max_range_m,
+               " (expected (0, 16]: q2 millimetres in 16 bits)");
   if (!(noise_sigma_m >= 0.0))
-    fail("rplidar sim: noise_sigma_m ", noise_sigma_m, " (expected >= 0)");
+    core::fail("rplidar sim: noise_sigma_m ", noise_sigma_m, " (expected >= 0)");
   for (const double p : {no_return_probability, broken_node_probability})
-    if (!(p >= 0.0 && p <= 1.0)) fail("rplidar sim: probability ", p, " (expected 0..1)");
-  if (quality > 63) fail("rplidar sim: quality ", unsigned(quality), " (expected 0..63)");
+    if (!(p >= 0.0 && p <= 1.0)) core::fail("rplidar sim: probability ", p, " (expected 0..1)");
+  if (quality > 63) core::fail("rplidar sim: quality ", unsigned(quality), " (expected 0..63)");
 }
 
 RectangleRoom::RectangleRoom(double x0, double y0, double x1, double y1, double max_range_m)
     : x0_(x0), y0_(y0), x1_(x1), y1_(y1), max_(max_range_m) {
   if (!(x1 > x0 && y1 > y0 && max_range_m > 0))
-    fail("rectangle room: [", x0, ", ", x1, "] x [", y0, ", ", y1, "] is empty");
+    core::fail("rectangle room: [", x0, ", ", x1, "] x [", y0, ", ", y1, "] is empty");
 }
 
-double RectangleRoom::range_m(Vec2 p, double theta) const {
+double RectangleRoom::range_m(core::Vec2 p, double theta) const {
   if (p.x <= x0_ || p.x >= x1_ || p.y <= y0_ || p.y >= y1_) return 0.0;
   const double c = std::cos(theta), s = std::sin(theta);
   double t = std::numeric_limits<double>::infinity();
@@ -57,13 +57,13 @@ double RectangleRoom::range_m(Vec2 p, double theta) const {
 }
 
 RplidarSimulator::RplidarSimulator(io::ByteStream& port, const io::Clock& clock,
-                                   const RangeSource& world, SimOptions options)
+                                   const core::RangeSource& world, SimOptions options)
     : port_(port), clock_(clock), world_(world), options_(options), rng_(options.seed) {
   options_.validate();
   out_.reserve(4096);
 }
 
-void RplidarSimulator::set_pose(const Pose2& p) {
+void RplidarSimulator::set_pose(const core::Pose2& p) {
   std::lock_guard lock(mutex_);
   pose_ = p;
 }
@@ -175,10 +175,10 @@ void RplidarSimulator::append_node(int j) {
   ++stats_.nodes;
 }
 
-void RplidarSimulator::emit_due(TimePoint now) {
+void RplidarSimulator::emit_due(core::TimePoint now) {
   if (!scanning_) return;
   const double rate = options_.scan_hz * options_.nodes_per_revolution;
-  const auto due = std::uint64_t(std::max(0.0, to_seconds(now - scan_start_) * rate));
+  const auto due = std::uint64_t(std::max(0.0, core::to_seconds(now - scan_start_) * rate));
   // Far behind (the process was stopped): resume from now rather than burst.
   if (due > emitted_ + std::uint64_t(options_.nodes_per_revolution)) {
     emitted_ = due - (due % std::uint64_t(options_.nodes_per_revolution));
@@ -189,7 +189,7 @@ void RplidarSimulator::emit_due(TimePoint now) {
   }
 }
 
-void RplidarSimulator::step(TimePoint until) {
+void RplidarSimulator::step(core::TimePoint until) {
   std::array<std::uint8_t, 64> in{};
   const std::size_t n = port_.read(in, until);
   std::lock_guard lock(mutex_);
@@ -216,7 +216,7 @@ void RplidarSimulator::step(TimePoint until) {
   if (!out_.empty()) port_.write(out_);
 }
 
-void RplidarSimulator::run(const std::atomic<bool>& stop, Duration tick) {
+void RplidarSimulator::run(const std::atomic<bool>& stop, core::Duration tick) {
   try {
     while (!stop.load()) step(clock_.now() + tick);
   } catch (const io::StreamClosedError&) {

@@ -63,14 +63,14 @@ TEST(RplidarSimulator, RevolutionsAtFiveAndAHalfHertzSeeTheRoom) {
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));  // the first revolution after SCAN
-  const TimePoint t0 = s.stamp;
+  const core::TimePoint t0 = s.stamp;
   for (int i = 0; i < 5; ++i) {
     ASSERT_TRUE(d.next(b.clock.now() + 1s, s));
     EXPECT_EQ(s.size(), 360u);
     for (std::size_t k = 0; k < s.size(); k += 7)
       EXPECT_NEAR(s.range_m[k], expected_range(s.bearing_rad[k]), 0.001) << "beam " << k;
   }
-  const double hz = 5.0 / to_seconds(s.stamp - t0);
+  const double hz = 5.0 / core::to_seconds(s.stamp - t0);
   EXPECT_NEAR(hz, 5.5, 0.4);
   EXPECT_EQ(d.parser().dropped_bytes(), 0u);
 }
@@ -124,7 +124,7 @@ TEST(RplidarSimulator, AProtectionStopWhileScanningIsResetAndScanningGoesOn) {
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
   b.sim.inject_health_error(0x8005);  // the device stops sending nodes
   bool again = false;
-  const TimePoint give_up = b.clock.now() + 5s;
+  const core::TimePoint give_up = b.clock.now() + 5s;
   while (!again && b.clock.now() < give_up) again = d.next(b.clock.now() + 200ms, s);
   ASSERT_TRUE(again);
   EXPECT_EQ(b.sim.stats().resets, 1u);
@@ -170,16 +170,16 @@ TEST(RectangleRoom, RangesToTheWalls) {
   EXPECT_DOUBLE_EQ(room.range_m({2, 1}, std::numbers::pi / 2), 3.0);
   EXPECT_NEAR(room.range_m({2, 1}, std::numbers::pi), 2.0, 1e-12);
   EXPECT_DOUBLE_EQ(room.range_m({7, 1}, 0.0), 0.0);
-  EXPECT_THROW(RectangleRoom(0, 0, 0, 1), Error);
+  EXPECT_THROW(RectangleRoom(0, 0, 0, 1), core::Error);
 }
 
 TEST(SimOptions, RefusesWhatTheLineCannotCarry) {
   SimOptions o;
   o.nodes_per_revolution = 1000;
-  EXPECT_THROW(o.validate(), Error);
+  EXPECT_THROW(o.validate(), core::Error);
   o = {};
   o.noise_sigma_m = -1;
-  EXPECT_THROW(o.validate(), Error);
+  EXPECT_THROW(o.validate(), core::Error);
 }
 
 }  // namespace

@@ -18,10 +18,10 @@ struct ModuleDesign {
   std::string name;
   int floor = 0;
   double width_m = 0, height_m = 0;
-  Vec2 building_offset_m;         // geometry frame origin in the building frame
+  core::Vec2 building_offset_m;   // geometry frame origin in the building frame
   std::vector<Rect> walls;        // wall solids (union traced exactly)
   std::vector<BulgeRing> curved;  // free-standing curved obstacles (pillars, bands)
-  std::vector<Vec2> seeds;        // geometry frame
+  std::vector<core::Vec2> seeds;  // geometry frame
   // Print and export style: how the module's "CAD export" was made.
   CsvForm form = CsvForm::Plain;
   std::string csv_units = "m";  // mm | cm | m
@@ -35,7 +35,7 @@ struct PortalDesign {
   std::string id;
   std::string kind;  // door | lift
   int from = 0, to = 0;
-  Vec2 from_a, from_b, to_a, to_b;  // geometry frames of the two modules
+  core::Vec2 from_a, from_b, to_a, to_b;  // geometry frames of the two modules
 };
 
 struct CampusDesign {
@@ -52,6 +52,8 @@ CampusDesign make_tiny();
 // Half the print's stroke width: the map frame is the geometry frame shifted by this, so the
 // outline's outer stroke edge is the drawing's lower-left corner (0, 0).
 inline constexpr double kStrokeHalfWidthM = 0.01;
-inline Vec2 to_map(Vec2 g) { return {g.x + kStrokeHalfWidthM, g.y + kStrokeHalfWidthM}; }
+inline core::Vec2 to_map(core::Vec2 g) {
+  return {g.x + kStrokeHalfWidthM, g.y + kStrokeHalfWidthM};
+}
 
 }  // namespace floorcast::campus

@@ -53,9 +53,9 @@ BulgeRing reversed(const BulgeRing& r) {
   return out;
 }
 
-double bbox_distance(const BulgeRing& ring, Vec2 p) {
+double bbox_distance(const BulgeRing& ring, core::Vec2 p) {
   double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
-  for (const Vec2& v : flatten(ring, 0.05)) {
+  for (const core::Vec2& v : flatten(ring, 0.05)) {
     x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
   }
   const double dx = std::max({x0 - p.x, 0.0, p.x - x1}), dy = std::max({y0 - p.y, 0.0, p.y - y1});
@@ -66,7 +66,7 @@ double units_per_m(const std::string& u) {
   if (u == "m") return 1.0;
   if (u == "cm") return 100.0;
   if (u == "mm") return 1000.0;
-  fail("campus-gen: unknown unit ", u);
+  core::fail("campus-gen: unknown unit ", u);
 }
 int unit_decimals(const std::string& u) { return u == "m" ? 4 : u == "cm" ? 2 : 1; }
 
@@ -107,7 +107,7 @@ std::string csv_of(const ModuleDesign& m, const std::vector<BulgeRing>& rings) {
     Polyline p = flatten(r, 0.05);
     p.pop_back();  // flatten repeats the first point
     if (m.repeat_first) p.push_back(p.front());
-    for (Vec2 v : p) {
+    for (core::Vec2 v : p) {
       out += num(v.x * k, dec) + "," + num(v.y * k, dec);
       if (m.csv_z) out += "," + z;
       out += "\n";
@@ -118,7 +118,7 @@ std::string csv_of(const ModuleDesign& m, const std::vector<BulgeRing>& rings) {
 
 // Map frame (metres, y up) to print pixel-edge coordinates (pixel (r, c) covers [c, c+1) x
 // [r, r+1), y down).
-Vec2 px(const ModuleDesign& m, Vec2 map) {
+core::Vec2 px(const ModuleDesign& m, core::Vec2 map) {
   const double hm = m.height_m + 2 * kStrokeHalfWidthM;
   return {m.margin_px[0] + map.x * kPxPerM, m.margin_px[1] + (hm - map.y) * kPxPerM};
 }
@@ -128,18 +128,18 @@ Vec2 px(const ModuleDesign& m, Vec2 map) {
 // edge). Unlike OpenCV's LINE_AA, whose fringe reaches about 0.7 px past the stroke, this keeps
 // an axis-aligned 2 px stroke on a pixel boundary exactly 2 px wide, so the drawing's extent (and
 // with it the crop origin) is exact to the pixel.
-void stroke(cv::Mat& img, Vec2 a, Vec2 b, double half_width = 1.0) {
+void stroke(cv::Mat& img, core::Vec2 a, core::Vec2 b, double half_width = 1.0) {
   const double reach = half_width + 0.5;
   const int c0 = std::max(0, int(std::floor(std::min(a.x, b.x) - reach)));
   const int c1 = std::min(img.cols - 1, int(std::ceil(std::max(a.x, b.x) + reach)));
   const int r0 = std::max(0, int(std::floor(std::min(a.y, b.y) - reach)));
   const int r1 = std::min(img.rows - 1, int(std::ceil(std::max(a.y, b.y) + reach)));
-  const Vec2 d = b - a;
+  const core::Vec2 d = b - a;
   const double len2 = dot(d, d);
   for (int r = r0; r <= r1; ++r) {
     auto* row = img.ptr<unsigned char>(r);
     for (int c = c0; c <= c1; ++c) {
-      const Vec2 p{c + 0.5, r + 0.5};
+      const core::Vec2 p{c + 0.5, r + 0.5};
       const double t = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
       const double dist = norm(p - (a + t * d));
       const double ink = std::clamp(reach - dist, 0.0, 1.0);
@@ -157,28 +157,28 @@ RectilinearPlan plan_of(const ModuleDesign& m) {
 
 void validate(const ModuleDesign& m, const RectilinearPlan& plan) {
   const std::string where = "campus-gen: module " + std::to_string(m.id) + " (" + m.name + "): ";
-  if (m.width_m > 49.98 || m.height_m > 49.98) fail(where, "larger than 50 m x 50 m");
+  if (m.width_m > 49.98 || m.height_m > 49.98) core::fail(where, "larger than 50 m x 50 m");
   if (plan.free_components() != 1)
-    fail(where, "free space has ", plan.free_components(), " components, expected 1");
+    core::fail(where, "free space has ", plan.free_components(), " components, expected 1");
   (void)plan.free_rings();  // throws when two boundaries touch
   for (const BulgeRing& r : m.curved) {
-    for (Vec2 p : flatten(r, 0.05)) {
+    for (core::Vec2 p : flatten(r, 0.05)) {
       if (!plan.is_free(p, 0.45))
-        fail(where, "curved obstacle too close to a wall at ", p.x, ",", p.y);
+        core::fail(where, "curved obstacle too close to a wall at ", p.x, ",", p.y);
     }
   }
   for (std::size_t i = 0; i < m.curved.size(); ++i) {
     for (std::size_t j = i + 1; j < m.curved.size(); ++j) {
-      for (Vec2 p : flatten(m.curved[i], 0.05)) {
-        for (Vec2 q : flatten(m.curved[j], 0.2)) {
+      for (core::Vec2 p : flatten(m.curved[i], 0.05)) {
+        for (core::Vec2 q : flatten(m.curved[j], 0.2)) {
           if (norm(p - q) < 0.5)
-            fail(where, "curved obstacles ", i, " and ", j, " touch at ", p.x, ",", p.y);
+            core::fail(where, "curved obstacles ", i, " and ", j, " touch at ", p.x, ",", p.y);
         }
       }
     }
   }
-  for (Vec2 s : m.seeds) {
-    if (!plan.is_free(s, 0.3)) fail(where, "seed ", s.x, ",", s.y, " not in free space");
+  for (core::Vec2 s : m.seeds) {
+    if (!plan.is_free(s, 0.3)) core::fail(where, "seed ", s.x, ",", s.y, " not in free space");
   }
 }
 
@@ -197,7 +197,7 @@ cv::Mat render_print(const ModuleDesign& m, const RectilinearPlan& plan, Rng& rn
   for (const Polyline& ring : plan.wall_rings()) {
     const std::size_t n = ring.size();
     for (std::size_t i = 0; i < n; ++i) {
-      Vec2 a = to_map(ring[i]), b = to_map(ring[(i + 1) % n]);
+      core::Vec2 a = to_map(ring[i]), b = to_map(ring[(i + 1) % n]);
       const double len_px = norm(b - a) * kPxPerM;
       if (rng.uniform() < style.corner_gap_probability && len_px > 30.0) {
         // Cap of this stroke ends d - 1 px before the corner, the next stroke covers 1 px of
@@ -217,23 +217,23 @@ cv::Mat render_print(const ModuleDesign& m, const RectilinearPlan& plan, Rng& rn
   const int marks =
       style.stray_marks_min + rng.below(style.stray_marks_max - style.stray_marks_min + 1);
   for (int k = 0, tries = 0; k < marks && tries < 10000; ++tries) {
-    const Vec2 g{rng.uniform(0, m.width_m), rng.uniform(0, m.height_m)};
+    const core::Vec2 g{rng.uniform(0, m.width_m), rng.uniform(0, m.height_m)};
     if (!plan.is_free(g, 0.5)) continue;
     bool clear = true;
     for (const BulgeRing& r : m.curved) clear = clear && bbox_distance(r, g) > 0.5;
     if (!clear) continue;
     // Pixel centre (speck) or pixel corner (2 x 2 speck), or a short slanted scratch: all under
     // 3 px across, the size map-tools removes as specks by default.
-    const Vec2 c = px(m, to_map(g));
-    const Vec2 centre{std::floor(c.x) + 0.5, std::floor(c.y) + 0.5};
+    const core::Vec2 c = px(m, to_map(g));
+    const core::Vec2 centre{std::floor(c.x) + 0.5, std::floor(c.y) + 0.5};
     const int kind = rng.below(3);
     if (kind == 0) {
       stroke(img, centre, centre, 0.8);
     } else if (kind == 1) {
-      stroke(img, centre + Vec2{0.5, 0.5}, centre + Vec2{0.5, 0.5}, 1.0);
+      stroke(img, centre + core::Vec2{0.5, 0.5}, centre + core::Vec2{0.5, 0.5}, 1.0);
     } else {
       const double ang = rng.uniform(0, 2 * std::numbers::pi);
-      stroke(img, centre, centre + Vec2{std::cos(ang), std::sin(ang)}, 0.5);
+      stroke(img, centre, centre + core::Vec2{std::cos(ang), std::sin(ang)}, 0.5);
     }
     ++k;
   }
@@ -265,7 +265,7 @@ std::string boundary_csv(const ModuleDesign& m) {
 }
 
 std::string building_yaml(const CampusDesign& c) {
-  auto pt = [](Vec2 p) { return "[" + num(p.x) + ", " + num(p.y) + "]"; };
+  auto pt = [](core::Vec2 p) { return "[" + num(p.x) + ", " + num(p.y) + "]"; };
   std::string y;
   y += "# The building manifest (format: docs/formats.md#buildingyaml, campus: docs/campus.md).\n";
   y += "# Written by tools/campus-gen (deterministic); the module sources beside it are its\n";
@@ -375,19 +375,19 @@ void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::
     const cv::Mat img = render_print(m, plan, rng);
     std::vector<unsigned char> png;
     if (!cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9}))
-      fail("campus-gen: PNG encoding failed for module ", m.id);
-    write_file_atomically(dir / "plan.png",
-                          std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-    write_file_atomically(dir / "walls.csv", walls_csv(m));
-    write_file_atomically(dir / "boundary.csv", boundary_csv(m));
+      core::fail("campus-gen: PNG encoding failed for module ", m.id);
+    core::write_file_atomically(
+        dir / "plan.png", std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    core::write_file_atomically(dir / "walls.csv", walls_csv(m));
+    core::write_file_atomically(dir / "boundary.csv", boundary_csv(m));
   }
-  write_file_atomically(out / "building.yaml", building_yaml(c));
+  core::write_file_atomically(out / "building.yaml", building_yaml(c));
 }
 
 void write_sounds(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   for (const auto& [name, notes] : sound_cues()) {
-    write_file_atomically(dir / (name + ".wav"), wav_notes(notes));
+    core::write_file_atomically(dir / (name + ".wav"), wav_notes(notes));
   }
 }
 
@@ -406,7 +406,7 @@ void write_overview(const CampusDesign& c, const std::filesystem::path& png) {
     y += 30 + it->second * s + 20;
   }
   cv::Mat img(int(y), int(width * s + 20), CV_8UC3, cv::Scalar(255, 255, 255));
-  auto at = [&](const ModuleDesign& m, Vec2 g) {
+  auto at = [&](const ModuleDesign& m, core::Vec2 g) {
     const double base = floor_y[m.floor] + floor_h[m.floor] * s;
     return cv::Point(int(std::lround((10 + (m.building_offset_m.x + g.x) * s) * 16)),
                      int(std::lround((base - (m.building_offset_m.y + g.y) * s) * 16)));
@@ -419,15 +419,15 @@ void write_overview(const CampusDesign& c, const std::filesystem::path& png) {
     const RectilinearPlan plan = plan_of(m);
     for (const Polyline& ring : plan.wall_rings()) {
       std::vector<cv::Point> pts;
-      for (Vec2 p : ring) pts.push_back(at(m, p));
+      for (core::Vec2 p : ring) pts.push_back(at(m, p));
       cv::polylines(img, pts, true, cv::Scalar(40, 40, 40), 1, cv::LINE_AA, 4);
     }
     for (const BulgeRing& r : m.curved) {
       std::vector<cv::Point> pts;
-      for (Vec2 p : flatten(r, 0.1)) pts.push_back(at(m, p));
+      for (core::Vec2 p : flatten(r, 0.1)) pts.push_back(at(m, p));
       cv::polylines(img, pts, true, cv::Scalar(40, 40, 40), 1, cv::LINE_AA, 4);
     }
-    for (Vec2 sd : m.seeds)
+    for (core::Vec2 sd : m.seeds)
       cv::circle(img, at(m, sd), 3 << 4, cv::Scalar(0, 160, 0), cv::FILLED, cv::LINE_AA, 4);
     const cv::Point label = at(m, {1.0, m.height_m - 1.0});
     cv::putText(img, two_digits(m.id), cv::Point(label.x / 16, label.y / 16 + 14),
@@ -442,8 +442,8 @@ void write_overview(const CampusDesign& c, const std::filesystem::path& png) {
   }
   std::vector<unsigned char> buf;
   cv::imencode(".png", img, buf, {cv::IMWRITE_PNG_COMPRESSION, 9});
-  write_file_atomically(png,
-                        std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  core::write_file_atomically(
+      png, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
 }
 
 }  // namespace floorcast::campus

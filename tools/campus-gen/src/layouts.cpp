@@ -112,7 +112,7 @@ class Builder {
     bool round_pillars = false;
     int openings = 2;
     double opening_w = 2.4;
-    std::vector<Vec2> lifts;  // lower-left corners of lift shafts inside the hall
+    std::vector<core::Vec2> lifts;  // lower-left corners of lift shafts inside the hall
     std::function<void(const Region&)> extra;
   };
 
@@ -120,10 +120,10 @@ class Builder {
   ZoneFn hall(HallOpts o) {
     return [this, o](const Region& r) {
       add_openings(r, o.openings, o.opening_w);
-      for (Vec2 l : o.lifts) lift(r, l);
+      for (core::Vec2 l : o.lifts) lift(r, l);
       if (o.extra) o.extra(r);
-      grid_of(r, o.pillars_x, o.pillars_y, 2.0, [&](Vec2 c) {
-        for (Vec2 l : o.lifts) {
+      grid_of(r, o.pillars_x, o.pillars_y, 2.0, [&](core::Vec2 c) {
+        for (core::Vec2 l : o.lifts) {
           if (c.x > l.x - 1.5 && c.x < l.x + kLiftSide + 1.5 && c.y > l.y - 1.5 &&
               c.y < l.y + kLiftSide + 1.5)
             return;
@@ -144,7 +144,7 @@ class Builder {
       add_openings(r, 2, 2.0);
       const int nx = std::max(1, int((r.w() - 3.0) / spacing) + 1);
       const int ny = std::max(1, int((r.h() - 3.0) / spacing) + 1);
-      grid_of(r, nx, ny, 1.5, [&](Vec2 c) { m_.curved.push_back(circle(c, radius)); });
+      grid_of(r, nx, ny, 1.5, [&](core::Vec2 c) { m_.curved.push_back(circle(c, radius)); });
     };
   }
 
@@ -167,7 +167,7 @@ class Builder {
       const double facing = r.above ? -kPi / 2 : kPi / 2;  // towards the corridor
       if (style == Lecture::Fan) {
         // Tiered seating as concentric curved barriers around the lectern near the corridor.
-        const Vec2 focus{r.cx(), r.above ? r.y0 + 2.4 : r.y1 - 2.4};
+        const core::Vec2 focus{r.cx(), r.above ? r.y0 + 2.4 : r.y1 - 2.4};
         const double a0 = r.above ? 0.22 * kPi : -0.78 * kPi;
         for (double rad : {5.0, 8.0, 11.0, 14.0}) {
           m_.curved.push_back(arc_band(focus, rad, rad + 0.25, a0, a0 + 0.56 * kPi));
@@ -176,7 +176,7 @@ class Builder {
       }
       // A round lecture room with its door facing the corridor, and two curved screens.
       const double ro = style == Lecture::SmallRound ? 5.0 : 7.0;
-      const Vec2 c{r.cx(), r.cy() + (r.above ? 1.0 : -1.0)};
+      const core::Vec2 c{r.cx(), r.cy() + (r.above ? 1.0 : -1.0)};
       const double half = std::asin(1.2 / (ro - 0.2));
       m_.curved.push_back(arc_band(c, ro - 0.2, ro, facing + half, facing + 2 * kPi - half));
       const double rs = ro + 2.8;
@@ -187,10 +187,10 @@ class Builder {
 
   // A lift shaft (walls 0.2 m) with its 1.0 m door towards the corridor, and the portal
   // segment across the door's outer face.
-  void lift(const Region& r, Vec2 ll) {
+  void lift(const Region& r, core::Vec2 ll) {
     if (ll.x < r.x0 + 1.0 || ll.x + kLiftSide > r.x1 - 1.0 || ll.y < r.y0 + 1.0 ||
         ll.y + kLiftSide > r.y1 - 1.0)
-      fail("campus-gen: lift at (", ll.x, ", ", ll.y, ") does not fit its zone");
+      core::fail("campus-gen: lift at (", ll.x, ", ", ll.y, ") does not fit its zone");
     const double t = 0.2, s = kLiftSide;
     const Span door{ll.x + 0.6, ll.x + 1.6};
     if (r.above) {
@@ -206,7 +206,7 @@ class Builder {
     m_.walls.push_back({ll.x + s - t, ll.y, ll.x + s, ll.y + s});
   }
 
-  const std::vector<std::pair<Vec2, Vec2>>& lift_doors() const { return lift_doors_; }
+  const std::vector<std::pair<core::Vec2, core::Vec2>>& lift_doors() const { return lift_doors_; }
 
  private:
   void add_openings(const Region& r, int n, double w) {
@@ -215,7 +215,8 @@ class Builder {
       openings_.push_back({c - w / 2, c + w / 2});
     }
   }
-  void grid_of(const Region& r, int nx, int ny, double margin, const std::function<void(Vec2)>& f) {
+  void grid_of(const Region& r, int nx, int ny, double margin,
+               const std::function<void(core::Vec2)>& f) {
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
         const double fx = nx == 1 ? 0.5 : double(i) / (nx - 1);
@@ -227,7 +228,7 @@ class Builder {
 
   ModuleDesign& m_;
   std::vector<Span> openings_;
-  std::vector<std::pair<Vec2, Vec2>> lift_doors_;
+  std::vector<std::pair<core::Vec2, core::Vec2>> lift_doors_;
 };
 
 struct Footprint {
@@ -237,8 +238,8 @@ struct Footprint {
 constexpr Footprint kColumns[5] = {
     {40.0, 30.0}, {49.5, 20.0}, {45.0, 45.0}, {30.0, 30.0}, {35.0, 40.0}};
 // Lift shafts (lower-left corner, geometry frame) in columns 2 and 4, identical on every floor.
-constexpr Vec2 kLift2{38.0, 13.5};
-constexpr Vec2 kLift4{30.0, 13.5};
+constexpr core::Vec2 kLift2{38.0, 13.5};
+constexpr core::Vec2 kLift4{30.0, 13.5};
 
 }  // namespace
 
@@ -253,7 +254,7 @@ CampusDesign make_campus() {
                            "Administration", "Research offices",
                            "Meeting rooms",  "Laboratories",
                            "Studio"};
-  std::vector<std::vector<std::pair<Vec2, Vec2>>> lifts(15);
+  std::vector<std::vector<std::pair<core::Vec2, core::Vec2>>> lifts(15);
   double offset_x[5];
   offset_x[0] = 0;
   for (int j = 1; j < 5; ++j) offset_x[j] = offset_x[j - 1] + kColumns[j - 1].w;
@@ -289,7 +290,7 @@ CampusDesign make_campus() {
         h.opening_w = 3.0;
         h.extra = [&m](const Region& r) {
           // The reception desk: a curved counter facing the corridor.
-          const Vec2 desk{r.cx(), r.y0 + 2.0};
+          const core::Vec2 desk{r.cx(), r.y0 + 2.0};
           m.curved.push_back(arc_band(desk, 2.4, 2.9, 0.15 * kPi, 0.85 * kPi));
           m.curved.push_back(circle({r.x0 + 6.4, r.y0 + 3.0}, 0.3));
           m.curved.push_back(circle({r.x1 - 6.4, r.y0 + 3.0}, 0.3));
@@ -399,7 +400,7 @@ CampusDesign make_campus() {
         break;
       }
       default:
-        fail("campus-gen: no design for module ", id);
+        core::fail("campus-gen: no design for module ", id);
     }
     lifts[std::size_t(id)] = b.lift_doors();
     c.modules.push_back(std::move(m));

@@ -8,23 +8,23 @@
 
 namespace floorcast::campus {
 
-std::vector<Vec2> arc_points(Vec2 a, Vec2 b, double bulge, double max_step) {
+std::vector<core::Vec2> arc_points(core::Vec2 a, core::Vec2 b, double bulge, double max_step) {
   if (bulge == 0.0) return {b};
   // DXF bulge: theta = 4 atan(bulge) is the included angle (positive = counter-clockwise), the
   // sagitta is bulge * chord / 2, and the centre lies on the chord's perpendicular bisector.
-  const Vec2 d = b - a;
+  const core::Vec2 d = b - a;
   const double c = norm(d);
-  if (c == 0.0) fail("arc_points: zero-length arc");
+  if (c == 0.0) core::fail("arc_points: zero-length arc");
   const double theta = 4.0 * std::atan(bulge);
   const double r = c / (2.0 * std::sin(theta / 2.0));  // signed, like theta
   const double s = bulge * c / 2.0;
-  const Vec2 left{-d.y / c, d.x / c};
-  const Vec2 mid = 0.5 * (a + b);
-  const Vec2 centre = mid + (r - s) * left;
+  const core::Vec2 left{-d.y / c, d.x / c};
+  const core::Vec2 mid = 0.5 * (a + b);
+  const core::Vec2 centre = mid + (r - s) * left;
   const double a0 = std::atan2(a.y - centre.y, a.x - centre.x);
   const double radius = std::abs(r);
   const int n = std::max(1, int(std::ceil(std::abs(theta) * radius / max_step)));
-  std::vector<Vec2> out;
+  std::vector<core::Vec2> out;
   out.reserve(std::size_t(n));
   for (int i = 1; i < n; ++i) {
     const double t = a0 + theta * double(i) / double(n);
@@ -40,8 +40,8 @@ Polyline flatten(const BulgeRing& ring, double max_step) {
   out.push_back(ring.front().p);
   for (std::size_t i = 0; i < ring.size(); ++i) {
     const Vertex& v = ring[i];
-    const Vec2 next = ring[(i + 1) % ring.size()].p;
-    for (Vec2 p : arc_points(v.p, next, v.bulge, max_step)) out.push_back(p);
+    const core::Vec2 next = ring[(i + 1) % ring.size()].p;
+    for (core::Vec2 p : arc_points(v.p, next, v.bulge, max_step)) out.push_back(p);
   }
   return out;
 }
@@ -52,7 +52,7 @@ double signed_area(const Polyline& ring) {
   return a / 2.0;
 }
 
-BulgeRing circle(Vec2 centre, double radius) {
+BulgeRing circle(core::Vec2 centre, double radius) {
   const double b = std::tan(std::numbers::pi / 8.0);  // quarter arc: theta = 90 degrees
   return {{{centre.x + radius, centre.y}, b},
           {{centre.x, centre.y + radius}, b},
@@ -60,13 +60,13 @@ BulgeRing circle(Vec2 centre, double radius) {
           {{centre.x, centre.y - radius}, b}};
 }
 
-BulgeRing arc_band(Vec2 centre, double r_in, double r_out, double a0, double a1) {
-  if (!(a1 > a0) || !(r_out > r_in) || !(r_in > 0)) fail("arc_band: bad parameters");
+BulgeRing arc_band(core::Vec2 centre, double r_in, double r_out, double a0, double a1) {
+  if (!(a1 > a0) || !(r_out > r_in) || !(r_in > 0)) core::fail("arc_band: bad parameters");
   const int pieces = int(std::ceil((a1 - a0) / std::numbers::pi - 1e-9));
   const double step = (a1 - a0) / pieces;
   const double b = std::tan(step / 4.0);
   auto at = [&](double r, double t) {
-    return Vec2{centre.x + r * std::cos(t), centre.y + r * std::sin(t)};
+    return core::Vec2{centre.x + r * std::cos(t), centre.y + r * std::sin(t)};
   };
   BulgeRing ring;
   // Outer arc counter-clockwise, straight end, inner arc back clockwise, straight end: the band
@@ -94,7 +94,8 @@ RectilinearPlan::RectilinearPlan(Rect outline, const std::vector<Rect>& walls)
     : outline_(outline), walls_(walls) {
   std::vector<double> xs{outline.x0, outline.x1}, ys{outline.y0, outline.y1};
   for (const Rect& r : walls) {
-    if (!(r.x1 > r.x0 && r.y1 > r.y0)) fail("wall rectangle with no area at ", r.x0, ",", r.y0);
+    if (!(r.x1 > r.x0 && r.y1 > r.y0))
+      core::fail("wall rectangle with no area at ", r.x0, ",", r.y0);
     xs.push_back(std::clamp(r.x0, outline.x0, outline.x1));
     xs.push_back(std::clamp(r.x1, outline.x0, outline.x1));
     ys.push_back(std::clamp(r.y0, outline.y0, outline.y1));
@@ -140,7 +141,7 @@ std::vector<Polyline> RectilinearPlan::trace(const std::vector<std::uint8_t>& ma
     }
   }
   auto pos = [&](int n) {
-    return Vec2{xs_[std::size_t(n % stride)], ys_[std::size_t(n / stride)]};
+    return core::Vec2{xs_[std::size_t(n % stride)], ys_[std::size_t(n / stride)]};
   };
   std::vector<Polyline> rings;
   for (int start = 0; start < int(out.size()); ++start) {
@@ -150,8 +151,8 @@ std::vector<Polyline> RectilinearPlan::trace(const std::vector<std::uint8_t>& ma
       do {
         auto& o = out[std::size_t(cur)];
         if (o.size() > 1 && strict) {
-          const Vec2 p = pos(cur);
-          fail("campus-gen: two boundaries touch at (", p.x, ", ", p.y, ")");
+          const core::Vec2 p = pos(cur);
+          core::fail("campus-gen: two boundaries touch at (", p.x, ", ", p.y, ")");
         }
         const int next = o.back();
         o.pop_back();
@@ -163,7 +164,8 @@ std::vector<Polyline> RectilinearPlan::trace(const std::vector<std::uint8_t>& ma
       Polyline ring;
       const std::size_t n = nodes.size();
       for (std::size_t k = 0; k < n; ++k) {
-        const Vec2 a = pos(nodes[(k + n - 1) % n]), b = pos(nodes[k]), c = pos(nodes[(k + 1) % n]);
+        const core::Vec2 a = pos(nodes[(k + n - 1) % n]), b = pos(nodes[k]),
+                         c = pos(nodes[(k + 1) % n]);
         if (std::abs(cross(b - a, c - b)) > 1e-12) ring.push_back(b);
       }
       rings.push_back(std::move(ring));
@@ -202,7 +204,7 @@ int RectilinearPlan::free_components() const {
   return count;
 }
 
-bool RectilinearPlan::is_free(Vec2 p, double margin) const {
+bool RectilinearPlan::is_free(core::Vec2 p, double margin) const {
   if (p.x - margin < outline_.x0 || p.x + margin > outline_.x1 || p.y - margin < outline_.y0 ||
       p.y + margin > outline_.y1)
     return false;

@@ -18,17 +18,17 @@ struct Rect {
 // bulge = tan(theta / 4) with theta the arc's included angle, positive counter-clockwise; 0 is a
 // straight edge.
 struct Vertex {
-  Vec2 p;
+  core::Vec2 p;
   double bulge = 0.0;
 };
 
 // A closed ring (the edge from the last vertex back to the first is implied).
 using BulgeRing = std::vector<Vertex>;
-using Polyline = std::vector<Vec2>;
+using Polyline = std::vector<core::Vec2>;
 
 // The points of the arc from a to b with the given bulge, excluding a and including b, spaced
 // at most max_step apart along the arc (a straight edge gives just b).
-std::vector<Vec2> arc_points(Vec2 a, Vec2 b, double bulge, double max_step);
+std::vector<core::Vec2> arc_points(core::Vec2 a, core::Vec2 b, double bulge, double max_step);
 
 // The ring as a closed polyline (first point repeated at the end), arcs sampled at max_step.
 Polyline flatten(const BulgeRing& ring, double max_step);
@@ -38,10 +38,10 @@ Polyline flatten(const BulgeRing& ring, double max_step);
 double signed_area(const Polyline& ring);
 
 // A circle as four quarter arcs, counter-clockwise.
-BulgeRing circle(Vec2 centre, double radius);
+BulgeRing circle(core::Vec2 centre, double radius);
 // A curved wall: the band between radii r_in and r_out from angle a0 to a1 (radians,
 // counter-clockwise, a1 > a0), split into arcs of at most 180 degrees.
-BulgeRing arc_band(Vec2 centre, double r_in, double r_out, double a0, double a1);
+BulgeRing arc_band(core::Vec2 centre, double r_in, double r_out, double a0, double a1);
 
 // The union of axis-aligned rectangles, traced exactly on the lattice of their coordinates.
 // `inside` is the outline (cells outside it count as neither wall nor free).
@@ -58,7 +58,7 @@ class RectilinearPlan {
   // Connected components of the free region (4-connected through shared edges).
   int free_components() const;
   // Whether p lies in free space at least `margin` away from every wall and the outline.
-  bool is_free(Vec2 p, double margin = 0.0) const;
+  bool is_free(core::Vec2 p, double margin = 0.0) const;
 
  private:
   std::vector<Polyline> trace(const std::vector<std::uint8_t>& mask, bool strict) const;

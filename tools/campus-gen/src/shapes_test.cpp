@@ -14,10 +14,10 @@ TEST(ArcPoints, BulgeOneIsACounterClockwiseSemicircle) {
   // From (1, 0) to (-1, 0) counter-clockwise about the origin passes through (0, 1).
   const auto pts = arc_points({1, 0}, {-1, 0}, 1.0, 0.01);
   ASSERT_GT(pts.size(), 100u);
-  for (Vec2 p : pts) EXPECT_NEAR(norm(p), 1.0, 1e-12);
-  const Vec2 mid = pts[pts.size() / 2 - 1];
+  for (core::Vec2 p : pts) EXPECT_NEAR(norm(p), 1.0, 1e-12);
+  const core::Vec2 mid = pts[pts.size() / 2 - 1];
   EXPECT_GT(mid.y, 0.99);
-  EXPECT_EQ(pts.back(), (Vec2{-1, 0}));
+  EXPECT_EQ(pts.back(), (core::Vec2{-1, 0}));
 }
 
 TEST(ArcPoints, NegativeBulgeTurnsClockwise) {
@@ -27,7 +27,7 @@ TEST(ArcPoints, NegativeBulgeTurnsClockwise) {
 
 TEST(Circle, FlattensToTheCircleWithCounterClockwiseArea) {
   const Polyline p = flatten(circle({2, 3}, 0.5), 0.005);
-  for (Vec2 v : p) EXPECT_NEAR(norm(v - Vec2{2, 3}), 0.5, 1e-12);
+  for (core::Vec2 v : p) EXPECT_NEAR(norm(v - core::Vec2{2, 3}), 0.5, 1e-12);
   // Polygon area of a finely sampled circle, within the sampling error (chord 5 mm).
   EXPECT_NEAR(signed_area(p), std::numbers::pi * 0.25, 1e-3);
 }
@@ -96,7 +96,7 @@ TEST(RectilinearPlan, ClosedRoomIsASecondComponent) {
 
 TEST(RectilinearPlan, TouchingCornersAreRefused) {
   const RectilinearPlan plan({0, 0, 4, 4}, {{1, 1, 2, 2}, {2, 2, 3, 3}});
-  EXPECT_THROW((void)plan.free_rings(), Error);
+  EXPECT_THROW((void)plan.free_rings(), core::Error);
 }
 
 }  // namespace

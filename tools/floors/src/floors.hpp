@@ -16,11 +16,11 @@ std::string module_dir_name(int id);
 // (defaults applied), the building-wide values it is built with (robot radius, clearance) and
 // the portals it stores. Its stamp file changes exactly when this text does, so editing one
 // module's entry (or a portal) rebuilds that module only.
-std::string module_parameters(const Building& b, int id);
+std::string module_parameters(const manifest::Building& b, int id);
 
 // The make fragment for the modules of `b`: FLOORS_ALL (directory names), and per module its id,
 // name and source files (absolute), plus FLOORS_NN_<id> mapping "3" and "03" to "03".
-std::string make_fragment(const Building& b);
+std::string make_fragment(const manifest::Building& b);
 
 // Writes `text` to `path` unless the file already holds exactly that (keeping its mtime, which
 // is what make compares). Returns true when it wrote.

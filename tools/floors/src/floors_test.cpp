@@ -21,29 +21,31 @@ std::string read(const std::filesystem::path& p) {
 }
 
 TEST(ShippedManifests, CampusLoadsWithFifteenModulesAndARouteFromZeroToFourteen) {
-  const Building b = load_building(kRepo / "data" / "building.yaml");
+  const manifest::Building b = manifest::load_building(kRepo / "data" / "building.yaml");
   ASSERT_EQ(b.modules.size(), 15u);
   std::set<int> reached{0};
   std::vector<int> todo{0};
   while (!todo.empty()) {
     const int m = todo.back();
     todo.pop_back();
-    for (const Portal& p : b.portals_of(m)) {
+    for (const artifacts::Portal& p : b.portals_of(m)) {
       if (reached.insert(p.target_module).second) todo.push_back(p.target_module);
     }
   }
   EXPECT_EQ(reached.size(), 15u);
   bool lift = false;
-  for (const PortalSpec& p : b.portals) lift = lift || p.kind == PortalKind::Lift;
+  for (const manifest::PortalSpec& p : b.portals)
+    lift = lift || p.kind == artifacts::PortalKind::Lift;
   EXPECT_TRUE(lift);
-  for (const ModuleSpec& m : b.modules) {
+  for (const manifest::ModuleSpec& m : b.modules) {
     EXPECT_TRUE(m.walls.has_value()) << m.id;
     EXPECT_FALSE(m.seeds.empty()) << m.id;
   }
 }
 
 TEST(ShippedManifests, PipelineFixtureLoads) {
-  const Building b = load_building(kRepo / "tests" / "pipeline" / "fixture" / "building.yaml");
+  const manifest::Building b =
+      manifest::load_building(kRepo / "tests" / "pipeline" / "fixture" / "building.yaml");
   EXPECT_EQ(b.modules.size(), 2u);
 }
 
@@ -52,20 +54,20 @@ TEST(ModuleParameters, AnEditChangesOnlyThatModulesText) {
   const auto src = kRepo / "tests" / "pipeline" / "fixture";
   std::filesystem::copy(src, dir.path() / "b", std::filesystem::copy_options::recursive);
   const auto yaml = dir.path() / "b" / "building.yaml";
-  const Building before = load_building(yaml);
+  const manifest::Building before = manifest::load_building(yaml);
   std::string text = read(yaml);
   const auto at = text.find("seeds: [[2.21, 0.81]]");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 21, "seeds: [[2.25, 0.81]]");
   testing::write_text(yaml, text);
-  const Building after = load_building(yaml);
+  const manifest::Building after = manifest::load_building(yaml);
   EXPECT_EQ(module_parameters(before, 0), module_parameters(after, 0));
   EXPECT_NE(module_parameters(before, 1), module_parameters(after, 1));
-  // Building-wide values reach every module.
+  // manifest::Building-wide values reach every module.
   const auto r = text.find("robot_radius_m: 0.17");
   text.replace(r, 20, "robot_radius_m: 0.18");
   testing::write_text(yaml, text);
-  const Building wider = load_building(yaml);
+  const manifest::Building wider = manifest::load_building(yaml);
   EXPECT_NE(module_parameters(after, 0), module_parameters(wider, 0));
   EXPECT_NE(module_parameters(after, 1), module_parameters(wider, 1));
 }
@@ -101,7 +103,7 @@ TEST(WriteIfChanged, KeepsTheFileWhenEqual) {
 TEST(ModuleDirName, IsTwoDigits) {
   EXPECT_EQ(module_dir_name(3), "03");
   EXPECT_EQ(module_dir_name(14), "14");
-  EXPECT_THROW(module_dir_name(-1), Error);
+  EXPECT_THROW(module_dir_name(-1), core::Error);
 }
 
 TEST(ReadStats, NamesTheMissingArtifact) {
@@ -109,7 +111,7 @@ TEST(ReadStats, NamesTheMissingArtifact) {
   try {
     (void)read_stats(dir.path());
     FAIL() << "expected an error";
-  } catch (const Error& e) {
+  } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("grid.h5"), std::string::npos) << e.what();
   }
 }

@@ -14,13 +14,14 @@
 namespace floorcast::maptools {
 
 // A ring from a CSV (the first polyline of the file), in metres.
-Ring read_ring_csv(const std::filesystem::path& path, LengthUnit unit);
+artifacts::Ring read_ring_csv(const std::filesystem::path& path, manifest::LengthUnit unit);
 
 // A module's grid options from building.yaml: plan scale, resolution, gap, origin, seeds,
 // boundary (read with the module's csv_units).
-PlanGridOptions plan_grid_options(const ModuleSpec& module);
+PlanGridOptions plan_grid_options(const manifest::ModuleSpec& module);
 // A module's polygon options: erosion robot_radius_m + clearance_m, boundary, seeds, portals.
-NavMeshOptions navmesh_options(const Building& building, const ModuleSpec& module);
+NavMeshOptions navmesh_options(const manifest::Building& building,
+                               const manifest::ModuleSpec& module);
 
 struct GridJob {
   std::filesystem::path plan;                     // CAD print, or
@@ -35,8 +36,9 @@ struct GridJob {
 // The outputs of every grid-making command (grid, from-log), each written atomically: DIR/grid.h5,
 // DIR/grid.pgm + DIR/grid.yaml (ROS trinary) and DIR/preview.png (seeds green, closed openings
 // magenta). DIR is created when missing.
-void write_grid_outputs(const std::filesystem::path& dir, const OccupancyGrid& grid,
-                        const GridProvenance& provenance, const std::vector<Vec2>& seeds = {},
+void write_grid_outputs(const std::filesystem::path& dir, const artifacts::OccupancyGrid& grid,
+                        const artifacts::GridProvenance& provenance,
+                        const std::vector<core::Vec2>& seeds = {},
                         const std::vector<ClosedOpening>& closed = {});
 
 // Writes write_grid_outputs' files and returns the summary line. On a leak it writes only
@@ -51,7 +53,7 @@ struct FromLogJob {
   double max_range_m = 81.83;    // readings at or beyond this are no-returns
   double margin_m = 0.5;         // unknown border around the scanned area
   double occupied_ratio = 0.25;  // occupied when hits >= ratio * (hits + pass-throughs)
-  Pose2 mount;                   // LIDAR pose on the robot (m, m, rad)
+  core::Pose2 mount;             // LIDAR pose on the robot (m, m, rad)
   int module = -1;
   std::filesystem::path out_dir;
 };
@@ -61,7 +63,7 @@ std::string run_from_log_job(const FromLogJob& job);
 
 struct PolygonsJob {
   std::filesystem::path walls;
-  LengthUnit units = LengthUnit::Metre;
+  manifest::LengthUnit units = manifest::LengthUnit::Metre;
   bool units_explicit = false;
   NavMeshOptions options;
   std::optional<std::filesystem::path>
@@ -73,7 +75,8 @@ struct PolygonsJob {
 std::string run_polygons_job(const PolygonsJob& job);
 
 // `map-tools fit`: the fitted, repaired rings as a keyed CSV in metres (written atomically).
-std::string run_fit_job(const std::filesystem::path& walls, LengthUnit units, bool units_explicit,
-                        const FitOptions& fit, const std::filesystem::path& out);
+std::string run_fit_job(const std::filesystem::path& walls, manifest::LengthUnit units,
+                        bool units_explicit, const FitOptions& fit,
+                        const std::filesystem::path& out);
 
 }  // namespace floorcast::maptools

@@ -14,15 +14,16 @@ namespace floorcast::maptools {
 
 struct NavMeshOptions {
   FitOptions fit;
-  double erosion_m = 0.2;        // robot radius + clearance
-  std::optional<Ring> boundary;  // the building outline (map frame); else see build_navmesh
-  std::vector<Vec2> seeds;       // if given, keep only the free regions holding a seed
+  double erosion_m = 0.2;  // robot radius + clearance
+  std::optional<artifacts::Ring>
+      boundary;                   // the building outline (map frame); else see build_navmesh
+  std::vector<core::Vec2> seeds;  // if given, keep only the free regions holding a seed
   int module = -1;
-  std::vector<Portal> portals;
+  std::vector<artifacts::Portal> portals;
 };
 
 struct NavMeshBuild {
-  NavMesh mesh;
+  artifacts::NavMesh mesh;
   std::size_t ring_count = 0;
   std::string outline;  // "boundary", "polyline <id>" or "enclosed by the rings"
 };
@@ -34,7 +35,8 @@ struct NavMeshBuild {
 NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMeshOptions& options,
                            const std::string& source);
 
-bool contains(const PolygonWithHoles& p, Vec2 q);  // inside the outer ring and no hole
+bool contains(const artifacts::PolygonWithHoles& p,
+              core::Vec2 q);  // inside the outer ring and no hole
 
 // How well a grid's free space and polygons agree, on the grid's cells (a cell is "in" the
 // polygons when its centre is): IoU of the free sets, and the largest offset, the symmetric
@@ -44,10 +46,12 @@ struct Agreement {
   double largest_offset_m = 0;
   std::size_t grid_free = 0, polygon_free = 0, both = 0;
 };
-Agreement compare_free_space(const OccupancyGrid& grid, const std::vector<PolygonWithHoles>& free);
+Agreement compare_free_space(const artifacts::OccupancyGrid& grid,
+                             const std::vector<artifacts::PolygonWithHoles>& free);
 
 // navmesh.png: the grid (if given) underneath, the drawn free space outlined blue, the eroded
 // space filled light green, the triangles in dark green, the portals red. PNG bytes.
-std::string render_navmesh_preview(const NavMesh& mesh, const OccupancyGrid* grid);
+std::string render_navmesh_preview(const artifacts::NavMesh& mesh,
+                                   const artifacts::OccupancyGrid* grid);
 
 }  // namespace floorcast::maptools

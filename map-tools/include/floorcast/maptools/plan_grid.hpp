@@ -26,15 +26,16 @@
 namespace floorcast::maptools {
 
 struct PlanGridOptions {
-  double pixel_size_m = 0.01;    // metres per pixel of the print
-  double resolution_m = 0.0;     // grid cell size; 0 = the pixel size
-  double ink_threshold = 0.35;   // a pixel is ink when its darkness (1 - luminance) >= this
-  double speck_size_m = 0.03;    // ink components whose bounding box is smaller are removed
-  double gap_close_m = 0.05;     // breaks in polylines up to this length are closed
-  bool crop = true;              // crop to the drawing's extent (else keep the whole image)
-  Vec2 origin_m;                 // map-frame position of the (cropped) drawing's lower-left corner
-  std::vector<Vec2> seeds;       // free-space seeds, map frame; empty = largest enclosed region
-  std::optional<Ring> boundary;  // closes the outline; outside of it is obstacle (map frame)
+  double pixel_size_m = 0.01;     // metres per pixel of the print
+  double resolution_m = 0.0;      // grid cell size; 0 = the pixel size
+  double ink_threshold = 0.35;    // a pixel is ink when its darkness (1 - luminance) >= this
+  double speck_size_m = 0.03;     // ink components whose bounding box is smaller are removed
+  double gap_close_m = 0.05;      // breaks in polylines up to this length are closed
+  bool crop = true;               // crop to the drawing's extent (else keep the whole image)
+  core::Vec2 origin_m;            // map-frame position of the (cropped) drawing's lower-left corner
+  std::vector<core::Vec2> seeds;  // free-space seeds, map frame; empty = largest enclosed region
+  std::optional<artifacts::Ring>
+      boundary;  // closes the outline; outside of it is obstacle (map frame)
   // Openings in the outer wall up to this width are closed automatically (0: never; a leak is
   // then reported). Interior doorways are never touched: only what the outside reaches is.
   double close_openings_m = 0.0;
@@ -47,21 +48,21 @@ struct PlanGridOptions {
 // The narrowest opening a leaking flood passes on its way from a seed to the drawing's edge:
 // closing it (or giving a boundary) stops the leak.
 struct Leak {
-  Vec2 location_m;  // centre of the opening, map frame
-  double width_m;   // approximate clear width between the ink on both sides
-  Vec2 edge_m;      // where the flood reaches the drawing's edge
+  core::Vec2 location_m;  // centre of the opening, map frame
+  double width_m;         // approximate clear width between the ink on both sides
+  core::Vec2 edge_m;      // where the flood reaches the drawing's edge
 };
 
 // An opening in the outer wall that close_openings_m closed.
 struct ClosedOpening {
-  Vec2 centre_m;
+  core::Vec2 centre_m;
   double width_m;  // extent of the closure (about the opening's width)
 };
 
 struct PlanGridResult {
-  OccupancyGrid grid;
-  std::optional<Leak> leak;   // when set, `grid` shows the leaking flood and must not be used
-  std::vector<Vec2> seeds_m;  // the seeds used (the chosen one when none was given)
+  artifacts::OccupancyGrid grid;
+  std::optional<Leak> leak;         // when set, `grid` shows the leaking flood and must not be used
+  std::vector<core::Vec2> seeds_m;  // the seeds used (the chosen one when none was given)
   std::vector<ClosedOpening> closed_openings;
   int image_width = 0, image_height = 0;                        // decoded print, pixels
   int crop_x = 0, crop_y = 0, crop_width = 0, crop_height = 0;  // kept window, image pixels
@@ -69,18 +70,19 @@ struct PlanGridResult {
   double free_fraction() const;
 };
 
-// Runs steps 1-9 on an image file. Throws floorcast::Error naming the file (and pixel, or
+// Runs steps 1-9 on an image file. Throws floorcast::core::Error naming the file (and pixel, or
 // seed) for undecodable or oversized images, blank drawings, seeds outside the drawing or inside
 // a wall, and a flood with no enclosed region.
 PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGridOptions& options);
 
 // Resamples `grid` to cells of `resolution_m` covering the same extent: a coarse cell is
 // occupied if any overlapped fine cell is, else unknown if any is, else free.
-OccupancyGrid resample_grid(const OccupancyGrid& grid, double resolution_m);
+artifacts::OccupancyGrid resample_grid(const artifacts::OccupancyGrid& grid, double resolution_m);
 
 // preview.png: free white, occupied dark grey, unknown mid grey, seeds green, a leak red (circle
 // at the opening, line to where it reaches the edge), closed openings magenta. PNG bytes.
-std::string render_grid_preview(const OccupancyGrid& grid, const std::vector<Vec2>& seeds,
+std::string render_grid_preview(const artifacts::OccupancyGrid& grid,
+                                const std::vector<core::Vec2>& seeds,
                                 const std::optional<Leak>& leak,
                                 const std::vector<ClosedOpening>& closed = {});
 

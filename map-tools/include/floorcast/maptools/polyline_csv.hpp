@@ -19,9 +19,9 @@ namespace floorcast::maptools {
 
 struct Polyline {
   std::string id;
-  std::vector<Vec2> points;    // metres, map frame
-  std::vector<double> bulges;  // one per point (0 = straight segment to the next point)
-  std::vector<int> lines;      // source line of each point (1-based)
+  std::vector<core::Vec2> points;  // metres, map frame
+  std::vector<double> bulges;      // one per point (0 = straight segment to the next point)
+  std::vector<int> lines;          // source line of each point (1-based)
 };
 
 struct PolylineCsv {

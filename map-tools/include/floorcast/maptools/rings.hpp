@@ -24,27 +24,28 @@ struct FitOptions {
 
 struct NamedRing {
   std::string id;
-  int line = 0;  // first source line
-  Ring ring;     // counter-clockwise
+  int line = 0;          // first source line
+  artifacts::Ring ring;  // counter-clockwise
 };
 
-double signed_area(const Ring& r);  // > 0 for counter-clockwise
+double signed_area(const artifacts::Ring& r);  // > 0 for counter-clockwise
 
 // The points strictly between p0 and p1 on the arc of the given bulge (DXF: bulge = tan(theta/4),
 // theta the included angle, > 0 counter-clockwise), with chords no longer than spacing and no
 // farther than tolerance from the arc. Empty for bulge 0.
-std::vector<Vec2> arc_points(Vec2 p0, Vec2 p1, double bulge, double spacing_m, double tolerance_m);
+std::vector<core::Vec2> arc_points(core::Vec2 p0, core::Vec2 p1, double bulge, double spacing_m,
+                                   double tolerance_m);
 
 // Douglas-Peucker (1973) on an open chain: keeps the end points and every point needed to stay
 // within tolerance of the original chain.
-std::vector<Vec2> simplify_chain(const std::vector<Vec2>& chain, double tolerance_m);
+std::vector<core::Vec2> simplify_chain(const std::vector<core::Vec2>& chain, double tolerance_m);
 
 struct SelfIntersection {
   std::size_t edge_a, edge_b;  // edge i runs from vertex i to vertex i+1 (mod n)
-  Vec2 point;
+  core::Vec2 point;
 };
 // The first pair of non-adjacent edges that touch or cross (O(n^2) with bounding-box rejection).
-std::optional<SelfIntersection> find_self_intersection(const Ring& r);
+std::optional<SelfIntersection> find_self_intersection(const artifacts::Ring& r);
 
 // Fits and repairs one polyline into a counter-clockwise ring. Throws naming `source` and the
 // polyline's id and line.

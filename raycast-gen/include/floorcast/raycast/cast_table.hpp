@@ -1,13 +1,13 @@
 #pragma once
-// Building a ray table (docs/raycast.md): for every table cell whose centre lies in free space
-// and every angle bin k (heading k * 2 pi / angle_count), the exact range from the cell's centre
-// to the obstacle geometry, capped at the max range, streamed row by row into rays.h5 with
-// floorcast::RayTableWriter. Cells not cast read 0.
+// manifest::Building a ray table (docs/raycast.md): for every table cell whose centre lies in free
+// space and every angle bin k (heading k * 2 pi / angle_count), the exact range from the cell's
+// centre to the obstacle geometry, capped at the max range, streamed row by row into rays.h5 with
+// floorcast::artifacts::RayTableWriter. Cells not cast read 0.
 //
 // Usage from a test (e.g. the MCL's), with a small grid:
 //   raycast::CastOptions opt;             // 360 bins, 12 m, border wall, uint16 mm, Embree
 //   opt.angle_count = 72;
-//   RayTable table = raycast::build_table(grid, opt, dir / "rays.h5");
+//   artifacts::RayTable table = raycast::build_table(grid, opt, dir / "rays.h5");
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -55,9 +55,11 @@ struct CastOptions {
   int angle_count = 360;      // 1..3600
   double max_range_m = 12.0;  // > 0, finite
   Border border = Border::Wall;
-  RangeEncoding encoding = RangeEncoding::U16;  // uint16 mm, or uint8 in table cells
+  artifacts::RangeEncoding encoding =
+      artifacts::RangeEncoding::U16;  // uint16 mm, or uint8 in table cells
   GeometrySource geometry = GeometrySource::Grid;
-  std::vector<PolygonWithHoles> polygons;  // the free space, for GeometrySource::Polygons
+  std::vector<artifacts::PolygonWithHoles>
+      polygons;  // the free space, for GeometrySource::Polygons
   CasterKind caster = CasterKind::Embree;
   RayLayout layout = RayLayout::CellsSameAngle;
   // Packet tile for CellsSameAngle: tile_rows x (16 / tile_rows) neighbouring cells (1, 2, 4,
@@ -89,11 +91,12 @@ struct CastSummary {
 };
 
 // Checks options against the grid (resolution, angle count, max range, the encoding's reach,
-// polygons present) and throws floorcast::Error naming the option.
-void validate(const CastOptions& options, const OccupancyGrid& grid);
+// polygons present) and throws floorcast::core::Error naming the option.
+void validate(const CastOptions& options, const artifacts::OccupancyGrid& grid);
 
 // The metadata a table cast from `grid` with `options` carries.
-RayTableMeta table_meta(const OccupancyGrid& grid, const CastOptions& options);
+artifacts::RayTableMeta table_meta(const artifacts::OccupancyGrid& grid,
+                                   const CastOptions& options);
 
 // The casting engine without the file: the lattice, the mask of cells to cast, the geometry and
 // the caster. cast_rows fills table rows [row0, row0 + n) in parallel (TBB), row-major, theta
@@ -102,9 +105,9 @@ RayTableMeta table_meta(const OccupancyGrid& grid, const CastOptions& options);
 // is settled by the same exact arithmetic whichever packet it sits in.
 class TableCaster {
  public:
-  TableCaster(const OccupancyGrid& grid, const CastOptions& options);
+  TableCaster(const artifacts::OccupancyGrid& grid, const CastOptions& options);
   ~TableCaster();
-  const RayTableMeta& meta() const { return meta_; }
+  const artifacts::RayTableMeta& meta() const { return meta_; }
   const std::vector<std::uint8_t>& cast_mask() const { return mask_; }
   std::size_t segment_count() const;
   void cast_rows(int row0, int n, void* out);
@@ -113,21 +116,21 @@ class TableCaster {
 
  private:
   struct Impl;
-  RayTableMeta meta_;
+  artifacts::RayTableMeta meta_;
   std::vector<std::uint8_t> mask_;
   std::unique_ptr<Impl> impl_;
 };
 
 // Casts the whole table and writes it atomically to `out` (no partial file on any error).
-CastSummary cast_table(const OccupancyGrid& grid, const CastOptions& options,
+CastSummary cast_table(const artifacts::OccupancyGrid& grid, const CastOptions& options,
                        const std::filesystem::path& out);
-// cast_table, then RayTable::open of the result.
-RayTable build_table(const OccupancyGrid& grid, const CastOptions& options,
-                     const std::filesystem::path& out);
+// cast_table, then artifacts::RayTable::open of the result.
+artifacts::RayTable build_table(const artifacts::OccupancyGrid& grid, const CastOptions& options,
+                                const std::filesystem::path& out);
 
-// The exact RangeSource for a grid or polygon geometry as `options` describe it (the oracle
+// The exact core::RangeSource for a grid or polygon geometry as `options` describe it (the oracle
 // for verify and for other components' tests): ReferenceGridCaster or SegmentCaster.
-std::unique_ptr<RangeSource> reference_caster(const OccupancyGrid& grid,
-                                              const CastOptions& options);
+std::unique_ptr<core::RangeSource> reference_caster(const artifacts::OccupancyGrid& grid,
+                                                    const CastOptions& options);
 
 }  // namespace floorcast::raycast

@@ -41,7 +41,7 @@ class EmbreeScene {
  public:
   // extent: the box the rays live in (the grid); coordinates are taken relative to its centre
   // so float keeps the most precision.
-  EmbreeScene(std::vector<Segment> segments, const GridGeometry& extent,
+  EmbreeScene(std::vector<Segment> segments, const core::GridGeometry& extent,
               const EmbreeTuning& tuning);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
@@ -54,21 +54,21 @@ class EmbreeScene {
   // the exact range capped at max_range_m, or kUnsettled. tnear (optional) gives each ray a
   // distance it certainly travels before any hit (a clearance): Embree then skips the BVH nodes
   // the ray leaves before it.
-  void cast_same_direction16(const Vec2* origins, int n, Vec2 dir, double max_range_m, double* out,
-                             const float* tnear = nullptr) const;
+  void cast_same_direction16(const core::Vec2* origins, int n, core::Vec2 dir, double max_range_m,
+                             double* out, const float* tnear = nullptr) const;
   // The same for every direction of dirs[0..count): out[k * 16 + i] for ray i, direction k.
   // One packet set up once for all directions (what the table builder calls per tile).
-  void cast_tile16(const Vec2* origins, int n, const Vec2* dirs, int count, double max_range_m,
-                   double* out) const;
+  void cast_tile16(const core::Vec2* origins, int n, const core::Vec2* dirs, int count,
+                   double max_range_m, double* out) const;
   // Up to 16 rays from one origin with directions dirs[0..n) (rtcIntersect16).
-  void cast_same_origin16(Vec2 origin, const Vec2* dirs, int n, double max_range_m,
+  void cast_same_origin16(core::Vec2 origin, const core::Vec2* dirs, int n, double max_range_m,
                           double* out) const;
   // n rays as one stream (rtcIntersect1M); n <= kStreamMax.
   static constexpr int kStreamMax = 256;
-  void cast_stream(const Vec2* origins, const Vec2* dirs, int n, double max_range_m,
+  void cast_stream(const core::Vec2* origins, const core::Vec2* dirs, int n, double max_range_m,
                    double* out) const;
   // One ray (rtcIntersect1).
-  double cast1(Vec2 origin, Vec2 dir, double max_range_m) const;
+  double cast1(core::Vec2 origin, core::Vec2 dir, double max_range_m) const;
 
  private:
   struct Impl;

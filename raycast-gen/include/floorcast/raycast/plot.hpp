@@ -12,14 +12,14 @@
 namespace floorcast::raycast {
 
 struct PlotOptions {
-  CellIndex cell;          // table cell (row, col)
+  core::CellIndex cell;    // table cell (row, col)
   int max_side_px = 1000;  // the picture's longer side
 };
 
 // Writes a PNG atomically. Throws unless the cell is inside the table and `grid` is the
-// table's source (StaleArtifactError).
-void plot_cell(const RayTable& table, const OccupancyGrid& grid,
-               const std::vector<PolygonWithHoles>& polygons, const PlotOptions& options,
+// table's source (core::StaleArtifactError).
+void plot_cell(const artifacts::RayTable& table, const artifacts::OccupancyGrid& grid,
+               const std::vector<artifacts::PolygonWithHoles>& polygons, const PlotOptions& options,
                const std::filesystem::path& out_png);
 
 }  // namespace floorcast::raycast

@@ -42,9 +42,10 @@ struct VerifyReport {
 };
 
 // Checks that `grid` is the table's source (grid_sha256, lattice) and throws
-// StaleArtifactError otherwise; `polygons` are required when the table was cast from polygons.
-VerifyReport verify_table(const RayTable& table, const OccupancyGrid& grid,
-                          const std::vector<PolygonWithHoles>& polygons,
+// core::StaleArtifactError otherwise; `polygons` are required when the table was cast from
+// polygons.
+VerifyReport verify_table(const artifacts::RayTable& table, const artifacts::OccupancyGrid& grid,
+                          const std::vector<artifacts::PolygonWithHoles>& polygons,
                           const VerifyOptions& options);
 
 }  // namespace floorcast::raycast

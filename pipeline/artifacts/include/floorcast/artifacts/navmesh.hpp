@@ -11,11 +11,11 @@
 
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 
 // A closed ring, last point != first point (closure implied). Outer rings counter-clockwise,
 // holes clockwise.
-using Ring = std::vector<Vec2>;
+using Ring = std::vector<core::Vec2>;
 
 struct PolygonWithHoles {
   Ring outer;
@@ -32,16 +32,16 @@ struct Portal {
   std::string id;
   PortalKind kind = PortalKind::Door;
   int target_module = -1;
-  Vec2 a, b;
+  core::Vec2 a, b;
   friend bool operator==(const Portal&, const Portal&) = default;
 };
 
 struct NavMesh {
   int module = -1;
-  double robot_radius_m = 0.0;  // erosion radius applied to `eroded`
+  double robot_radius_m = 0.0;               // erosion radius applied to `eroded`
   std::vector<PolygonWithHoles> free_space;  // as drawn
   std::vector<PolygonWithHoles> eroded;      // every point is a collision-free robot centre
-  std::vector<Vec2> vertices;                // triangulation vertices (map frame, metres)
+  std::vector<core::Vec2> vertices;          // triangulation vertices (map frame, metres)
   std::vector<std::array<std::int32_t, 3>> triangles;  // vertex indices, counter-clockwise
   // adjacency[t][i]: the triangle across edge (v[i], v[(i+1)%3]) of triangle t, -1 if none.
   std::vector<std::array<std::int32_t, 3>> adjacency;
@@ -71,4 +71,4 @@ void write_navmesh_file(const std::filesystem::path& path, const NavMesh& mesh,
                         const NavMeshProvenance& provenance);
 NavMeshFile read_navmesh_file(const std::filesystem::path& path);
 
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

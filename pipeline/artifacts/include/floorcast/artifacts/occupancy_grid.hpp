@@ -8,7 +8,7 @@
 
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 
 // Cell states as stored in grid.h5's /occupancy dataset (uint8). Any other value is refused.
 enum class Cell : std::uint8_t { Free = 0, Occupied = 1, Unknown = 2 };
@@ -16,16 +16,16 @@ enum class Cell : std::uint8_t { Free = 0, Occupied = 1, Unknown = 2 };
 class OccupancyGrid {
  public:
   // All cells `fill`.
-  explicit OccupancyGrid(GridGeometry geometry, Cell fill = Cell::Unknown);
+  explicit OccupancyGrid(core::GridGeometry geometry, Cell fill = Cell::Unknown);
   // Takes row-major cells, row 0 at the bottom; throws unless cells.size() == cell_count() and
   // every value is a Cell.
-  OccupancyGrid(GridGeometry geometry, std::vector<std::uint8_t> cells);
+  OccupancyGrid(core::GridGeometry geometry, std::vector<std::uint8_t> cells);
 
-  const GridGeometry& geometry() const { return geometry_; }
-  Cell at(CellIndex c) const { return Cell(cells_[geometry_.linear(c)]); }
-  void set(CellIndex c, Cell v) { cells_[geometry_.linear(c)] = std::uint8_t(v); }
+  const core::GridGeometry& geometry() const { return geometry_; }
+  Cell at(core::CellIndex c) const { return Cell(cells_[geometry_.linear(c)]); }
+  void set(core::CellIndex c, Cell v) { cells_[geometry_.linear(c)] = std::uint8_t(v); }
   // Outside the grid counts as occupied (the border is a wall).
-  bool occupied_or_outside(CellIndex c) const {
+  bool occupied_or_outside(core::CellIndex c) const {
     return !geometry_.contains(c) || at(c) == Cell::Occupied;
   }
   const std::vector<std::uint8_t>& cells() const { return cells_; }
@@ -38,7 +38,7 @@ class OccupancyGrid {
   friend bool operator==(const OccupancyGrid&, const OccupancyGrid&) = default;
 
  private:
-  GridGeometry geometry_;
+  core::GridGeometry geometry_;
   std::vector<std::uint8_t> cells_;
 };
 
@@ -65,4 +65,4 @@ void write_grid_file(const std::filesystem::path& path, const OccupancyGrid& gri
 // Validates format name and version, shape, dtype, cell values and the recorded hash.
 GridFile read_grid_file(const std::filesystem::path& path);
 
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -16,7 +16,7 @@
 #include "floorcast/core/angle_bins.hpp"
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 
 // uint16: range = value * range_scale_m (default 1 mm, so up to 65.535 m).
 // uint8:  range = value * range_scale_m with range_scale_m = the cell size (255 cells: 12.75 m
@@ -27,12 +27,12 @@ const char* to_string(RangeEncoding e);
 RangeEncoding range_encoding_from_string(const std::string& s);  // "uint16" | "uint8"
 
 struct RayTableMeta {
-  GridGeometry geometry{1, 1, 1.0};
-  AngleBins angles{360};
+  core::GridGeometry geometry{1, 1, 1.0};
+  core::AngleBins angles{360};
   double max_range_m = 12.0;
   RangeEncoding encoding = RangeEncoding::U16;
-  double range_scale_m = 0.001;  // metres per stored unit
-  std::string grid_sha256;       // content_sha256() of the grid it was cast from
+  double range_scale_m = 0.001;          // metres per stored unit
+  std::string grid_sha256;               // content_sha256() of the grid it was cast from
   std::string geometry_source = "grid";  // "grid" (cell boundaries) or "polygons"
   std::string border = "wall";           // "wall" or "max-range"
   std::string generator;                 // e.g. "raycast-gen 0.1.0"
@@ -77,7 +77,7 @@ class RayTableWriter {
 // What a consumer expects of a table; anything set is checked on open.
 struct RayTableExpectation {
   std::optional<std::string> grid_sha256;
-  std::optional<GridGeometry> geometry;
+  std::optional<core::GridGeometry> geometry;
   std::optional<int> angle_count;
 };
 
@@ -109,4 +109,4 @@ class RayTable {
   std::optional<RayTableView> view_;  // over map_ and cast_mask_
 };
 
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -20,27 +20,27 @@
 #include "floorcast/core/geometry.hpp"
 #include "floorcast/core/range_source.hpp"
 
-namespace floorcast {
+namespace floorcast::artifacts {
 
-class RayTableView final : public RangeSource {
+class RayTableView final : public core::RangeSource {
  public:
   // Throws unless range_scale_m and max_range_m are > 0 and finite and both pointers are set.
   // ranges: cell_count * angle_count values; cast_mask: cell_count bytes (1 = cast, free).
-  RayTableView(GridGeometry geometry, AngleBins angles, double range_scale_m, double max_range_m,
-               const std::uint16_t* ranges, const std::uint8_t* cast_mask)
+  RayTableView(core::GridGeometry geometry, core::AngleBins angles, double range_scale_m,
+               double max_range_m, const std::uint16_t* ranges, const std::uint8_t* cast_mask)
       : RayTableView(geometry, angles, range_scale_m, max_range_m, cast_mask) {
-    if (ranges == nullptr) fail("ray table view: no ranges");
+    if (ranges == nullptr) core::fail("ray table view: no ranges");
     u16_ = ranges;
   }
-  RayTableView(GridGeometry geometry, AngleBins angles, double range_scale_m, double max_range_m,
-               const std::uint8_t* ranges, const std::uint8_t* cast_mask)
+  RayTableView(core::GridGeometry geometry, core::AngleBins angles, double range_scale_m,
+               double max_range_m, const std::uint8_t* ranges, const std::uint8_t* cast_mask)
       : RayTableView(geometry, angles, range_scale_m, max_range_m, cast_mask) {
-    if (ranges == nullptr) fail("ray table view: no ranges");
+    if (ranges == nullptr) core::fail("ray table view: no ranges");
     u8_ = ranges;
   }
 
-  const GridGeometry& geometry() const { return geometry_; }
-  const AngleBins& angles() const { return angles_; }
+  const core::GridGeometry& geometry() const { return geometry_; }
+  const core::AngleBins& angles() const { return angles_; }
   double range_scale_m() const { return range_scale_m_; }  // metres per stored unit
   double max_range_m() const { return max_range_m_; }      // stored ranges are capped here
   bool is_u16() const { return u16_ != nullptr; }
@@ -70,22 +70,22 @@ class RayTableView final : public RangeSource {
     return u16_ ? u16_[i] : u8_[i];
   }
   double range_m(std::size_t cell, int k) const { return raw(cell, k) * range_scale_m_; }
-  double range_m(CellIndex c, int k) const { return range_m(geometry_.linear(c), k); }
+  double range_m(core::CellIndex c, int k) const { return range_m(geometry_.linear(c), k); }
 
   // --- Points and headings to cells and bins (the filter's and calibration's arithmetic) ----
   // The linear index of the cell holding (x, y) in the map frame, or -1 off the grid. Divisions,
-  // not multiplications by 1/res: the same cell as GridGeometry::cell_of on a cell edge.
+  // not multiplications by 1/res: the same cell as core::GridGeometry::cell_of on a cell edge.
   std::ptrdiff_t cell_of(double x, double y) const {
-    const Vec2 o = geometry_.origin_m();
+    const core::Vec2 o = geometry_.origin_m();
     const double res = geometry_.resolution_m();
-    const double fc = fast_floor((x - o.x) / res), fr = fast_floor((y - o.y) / res);
+    const double fc = core::fast_floor((x - o.x) / res), fr = core::fast_floor((y - o.y) / res);
     if (!(fr >= 0 && fr < geometry_.rows() && fc >= 0 && fc < geometry_.cols())) return -1;
     return std::ptrdiff_t(std::size_t(fr) * std::size_t(geometry_.cols()) + std::size_t(fc));
   }
-  std::ptrdiff_t cell_of(Vec2 p) const { return cell_of(p.x, p.y); }
+  std::ptrdiff_t cell_of(core::Vec2 p) const { return cell_of(p.x, p.y); }
   // A bearing relative to bin 0's heading, in bins: theta mod 2 pi / step, in [0, count).
   double bins_of_bearing(double theta_rad) const {
-    double b = heading_0_2pi(theta_rad) * (1.0 / angles_.step_rad());
+    double b = core::heading_0_2pi(theta_rad) * (1.0 / angles_.step_rad());
     if (b >= angles_.count()) b -= angles_.count();
     return b;
   }
@@ -93,17 +93,17 @@ class RayTableView final : public RangeSource {
   // bin; in [0, count). Bin of a beam = int(base + bins_of_bearing(bearing)) mod count.
   double bin_base(double heading_rad) const {
     double base =
-        heading_0_2pi(heading_rad - angles_.angle0_rad()) * (1.0 / angles_.step_rad()) + 0.5;
+        core::heading_0_2pi(heading_rad - angles_.angle0_rad()) * (1.0 / angles_.step_rad()) + 0.5;
     if (base >= angles_.count()) base -= angles_.count();
     return base;
   }
   // The bin nearest to a map-frame heading, in [0, count).
   int nearest_bin(double heading_rad) const { return int(bin_base(heading_rad)); }
 
-  // RangeSource: the stored range of the cell holding `origin` (ranges are cast from cell
+  // core::RangeSource: the stored range of the cell holding `origin` (ranges are cast from cell
   // centres, so this is exact to the table's resolution) in the nearest bin; 0 off the grid or
   // in a cell that was not cast (an obstacle).
-  double range_m(Vec2 origin, double theta_rad) const override {
+  double range_m(core::Vec2 origin, double theta_rad) const override {
     const std::ptrdiff_t cell = cell_of(origin);
     if (cell < 0 || !was_cast(std::size_t(cell))) return 0.0;
     const double r = range_m(std::size_t(cell), nearest_bin(theta_rad));
@@ -111,8 +111,8 @@ class RayTableView final : public RangeSource {
   }
 
  private:
-  RayTableView(GridGeometry geometry, AngleBins angles, double range_scale_m, double max_range_m,
-               const std::uint8_t* cast_mask)
+  RayTableView(core::GridGeometry geometry, core::AngleBins angles, double range_scale_m,
+               double max_range_m, const std::uint8_t* cast_mask)
       : geometry_(geometry),
         angles_(angles),
         range_scale_m_(range_scale_m),
@@ -120,13 +120,13 @@ class RayTableView final : public RangeSource {
         cast_mask_(cast_mask) {
     if (!(range_scale_m > 0) || !std::isfinite(range_scale_m) || !(max_range_m > 0) ||
         !std::isfinite(max_range_m))
-      fail("ray table view: range scale ", range_scale_m, " m or max range ", max_range_m,
-           " m is not positive and finite");
-    if (cast_mask == nullptr) fail("ray table view: no cast mask");
+      core::fail("ray table view: range scale ", range_scale_m, " m or max range ", max_range_m,
+                 " m is not positive and finite");
+    if (cast_mask == nullptr) core::fail("ray table view: no cast mask");
   }
 
-  GridGeometry geometry_;
-  AngleBins angles_;
+  core::GridGeometry geometry_;
+  core::AngleBins angles_;
   double range_scale_m_;
   double max_range_m_;
   const std::uint16_t* u16_ = nullptr;  // exactly one of u16_ / u8_ is set
@@ -138,8 +138,8 @@ class RayTableView final : public RangeSource {
 // model of this): per particle a cell and its run, per beam a plain load from the run.
 template <class T>
 concept CellRunTable = requires(const T& t, std::size_t cell, double x) {
-  { t.geometry() } -> std::convertible_to<const GridGeometry&>;
-  { t.angles() } -> std::convertible_to<const AngleBins&>;
+  { t.geometry() } -> std::convertible_to<const core::GridGeometry&>;
+  { t.angles() } -> std::convertible_to<const core::AngleBins&>;
   { t.cell_of(x, x) } -> std::same_as<std::ptrdiff_t>;
   { t.was_cast(cell) } -> std::same_as<bool>;
   { t.bin_base(x) } -> std::same_as<double>;
@@ -147,4 +147,4 @@ concept CellRunTable = requires(const T& t, std::size_t cell, double x) {
 };
 static_assert(CellRunTable<RayTableView>);
 
-}  // namespace floorcast
+}  // namespace floorcast::artifacts

@@ -1,5 +1,5 @@
 #pragma once
-// Exact 2D ray casters behind floorcast::RangeSource (docs/raycast.md#casters).
+// Exact 2D ray casters behind floorcast::core::RangeSource (docs/raycast.md#casters).
 //
 // Semantics shared by all of them: obstacles are CLOSED sets (the closed squares of blocking
 // cells, or closed polygon edges), and the range from p along heading theta is the smallest
@@ -17,10 +17,10 @@ namespace floorcast::casters {
 
 // Smallest t >= 0 at which the ray p + t d (d need not be unit; t is in units of |d|) touches
 // the closed axis-aligned box [lo, hi], or +inf.
-double ray_box(Vec2 p, Vec2 d, Vec2 lo, Vec2 hi);
+double ray_box(core::Vec2 p, core::Vec2 d, core::Vec2 lo, core::Vec2 hi);
 // Smallest t >= 0 at which the ray touches the closed segment s (collinear overlap included),
 // or +inf.
-double ray_segment(Vec2 p, Vec2 d, const Segment& s);
+double ray_segment(core::Vec2 p, core::Vec2 d, const Segment& s);
 
 // The obviously-correct oracle for grids (slow: about 25 box tests per half cell of range).
 // Walks sample points s_i = p + i (res / 2) d and tests every blocking closed square in the 5 x 5
@@ -28,14 +28,14 @@ double ray_segment(Vec2 p, Vec2 d, const Segment& s);
 // lies within res / 4 (per axis) of some sample, so cell_of(q) is within one cell of the sample's
 // cell, and a closed square touching q is cell_of(q) or one of its lower/left neighbours: within
 // two cells of the sample. Walking stops a cell beyond min(best hit, max range).
-class ReferenceGridCaster final : public RangeSource {
+class ReferenceGridCaster final : public core::RangeSource {
  public:
-  ReferenceGridCaster(const OccupancyGrid& grid, Border border, double max_range_m);
-  double range_m(Vec2 origin, double theta_rad) const override;
+  ReferenceGridCaster(const artifacts::OccupancyGrid& grid, Border border, double max_range_m);
+  double range_m(core::Vec2 origin, double theta_rad) const override;
 
  private:
   bool blocked(int row, int col) const;
-  const OccupancyGrid& grid_;
+  const artifacts::OccupancyGrid& grid_;
   Border border_;
   double max_range_m_;
 };
@@ -43,19 +43,19 @@ class ReferenceGridCaster final : public RangeSource {
 // The oracle for any segment set (and the polygon path's exact caster): ray vs every segment.
 // O(segments) per ray. `is_free`, when given, says which origins lie in free space; others
 // read 0.
-class SegmentCaster final : public RangeSource {
+class SegmentCaster final : public core::RangeSource {
  public:
   SegmentCaster(std::vector<Segment> segments, double max_range_m,
-                std::function<bool(Vec2)> is_free = {});
-  double range_m(Vec2 origin, double theta_rad) const override;
+                std::function<bool(core::Vec2)> is_free = {});
+  double range_m(core::Vec2 origin, double theta_rad) const override;
   // Same, with the direction given (unit vector), e.g. a table bin's precomputed cos/sin.
-  double cast(Vec2 origin, Vec2 dir) const;
+  double cast(core::Vec2 origin, core::Vec2 dir) const;
   const std::vector<Segment>& segments() const { return segments_; }
 
  private:
   std::vector<Segment> segments_;
   double max_range_m_;
-  std::function<bool(Vec2)> is_free_;
+  std::function<bool(core::Vec2)> is_free_;
 };
 
 // Exact grid traversal (Amanatides & Woo 1987, "A fast voxel traversal algorithm") in double,
@@ -65,11 +65,11 @@ class SegmentCaster final : public RangeSource {
 // blocking cells that touch at that corner. Every boundary crossing is computed from the
 // boundary's own coordinate (no accumulated increments). About 2-3 ns per cell crossed; the
 // Embree caster's fallback for rays it cannot settle, and a candidate table caster in itself.
-class GridDdaCaster final : public RangeSource {
+class GridDdaCaster final : public core::RangeSource {
  public:
-  GridDdaCaster(const OccupancyGrid& grid, Border border, double max_range_m);
-  double range_m(Vec2 origin, double theta_rad) const override;
-  double cast(Vec2 origin, Vec2 dir) const;
+  GridDdaCaster(const artifacts::OccupancyGrid& grid, Border border, double max_range_m);
+  double range_m(core::Vec2 origin, double theta_rad) const override;
+  double cast(core::Vec2 origin, core::Vec2 dir) const;
 
  private:
   bool blocked(int row, int col) const {
@@ -79,7 +79,7 @@ class GridDdaCaster final : public RangeSource {
   std::vector<std::uint8_t> block_;
   int rows_, cols_;
   double res_;
-  Vec2 origin_;
+  core::Vec2 origin_;
   bool outside_blocks_;
   double max_range_m_;
 };

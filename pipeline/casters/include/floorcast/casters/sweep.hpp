@@ -27,8 +27,8 @@ using ParallelFor = std::function<void(int n, const std::function<void(int)>& bo
 // 0 otherwise; every entry is written (out need not be initialised). encode_scale: metres per
 // stored unit; T is uint16_t or uint8_t. The result does not depend on `parallel`.
 template <class T>
-void sweep_table(const OccupancyGrid& grid, const TableLattice& lattice, Border border,
-                 const std::vector<Vec2>& dirs, double max_range_m,
+void sweep_table(const artifacts::OccupancyGrid& grid, const TableLattice& lattice, Border border,
+                 const std::vector<core::Vec2>& dirs, double max_range_m,
                  const std::vector<std::uint8_t>& mask, double encode_scale, T* out,
                  const ParallelFor& parallel = {});
 

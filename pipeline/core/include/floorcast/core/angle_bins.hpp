@@ -6,7 +6,7 @@
 
 #include "floorcast/core/error.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 
 class AngleBins {
  public:
@@ -40,4 +40,4 @@ class AngleBins {
   double step_rad_;
 };
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -6,7 +6,7 @@
 #include <functional>
 #include <string_view>
 
-namespace floorcast {
+namespace floorcast::core {
 
 class AtomicFile {
  public:
@@ -36,4 +36,4 @@ void write_file_atomically(const std::filesystem::path& target, std::string_view
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write);
 
-}  // namespace floorcast
+}  // namespace floorcast::core

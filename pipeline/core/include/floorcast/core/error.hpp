@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-namespace floorcast {
+namespace floorcast::core {
 
 class Error : public std::runtime_error {
  public:
@@ -34,4 +34,4 @@ template <class... Args>
   throw Error(str_cat(std::forward<Args>(args)...));
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace floorcast {
+namespace floorcast::core {
 
 // theta in [0, 2 pi). Headings already in [-pi, pi) (every particle's) take no fmod.
 inline double heading_0_2pi(double theta) {
@@ -23,4 +23,4 @@ inline double fast_floor(double v) {
   return t > v ? t - 1.0 : t;
 }
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -2,8 +2,8 @@
 // Grid geometry and 2D vocabulary shared by every stage.
 //
 // Map frame (per module): x right, y up, metres, origin at the grid's lower-left corner.
-// Cell (row, col): row counts upward from the bottom edge (y), col rightward (x); cell (0, 0)
-// is the lower-left cell. A cell covers the half-open square
+// artifacts::Cell (row, col): row counts upward from the bottom edge (y), col rightward (x); cell
+// (0, 0) is the lower-left cell. A cell covers the half-open square
 //   [origin.x + col*res, origin.x + (col+1)*res) x [origin.y + row*res, origin.y + (row+1)*res)
 // and its centre is origin + ((col + 0.5)*res, (row + 0.5)*res). Images are stored top row
 // first; converting between image rows and grid rows happens once, at import and export.
@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <optional>
 
-namespace floorcast {
+namespace floorcast::core {
 
 struct Vec2 {
   double x = 0.0;
@@ -64,7 +64,8 @@ class GridGeometry {
   }
 
   Vec2 cell_center(CellIndex c) const {
-    return {origin_m_.x + (c.col + 0.5) * resolution_m_, origin_m_.y + (c.row + 0.5) * resolution_m_};
+    return {origin_m_.x + (c.col + 0.5) * resolution_m_,
+            origin_m_.y + (c.row + 0.5) * resolution_m_};
   }
   Vec2 cell_lower_left(CellIndex c) const {
     return {origin_m_.x + c.col * resolution_m_, origin_m_.y + c.row * resolution_m_};
@@ -90,4 +91,4 @@ class GridGeometry {
   Vec2 origin_m_;
 };
 
-}  // namespace floorcast
+}  // namespace floorcast::core

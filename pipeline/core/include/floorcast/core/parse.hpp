@@ -8,7 +8,7 @@
 #include "floorcast/core/geometry.hpp"
 #include "floorcast/core/pose.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 
 // Splits on commas and parses each element as a finite number (surrounding spaces allowed).
 // Throws floorcast::Error naming `what` unless there are between min_count and max_count
@@ -20,4 +20,4 @@ Vec2 parse_point(std::string_view text, std::string_view what);
 // "x,y,theta" in metres and radians.
 Pose2 parse_pose(std::string_view text, std::string_view what);
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -5,7 +5,7 @@
 
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 
 // Wraps an angle to [-pi, pi).
 inline double wrap_angle(double a) {
@@ -42,4 +42,4 @@ struct Pose2 {
   }
 };
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -6,7 +6,7 @@
 
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast {
+namespace floorcast::core {
 
 class RangeSource {
  public:
@@ -17,4 +17,4 @@ class RangeSource {
   virtual double range_m(Vec2 origin, double theta_rad) const = 0;
 };
 
-}  // namespace floorcast
+}  // namespace floorcast::core

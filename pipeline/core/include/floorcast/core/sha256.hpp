@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-namespace floorcast {
+namespace floorcast::core {
 
 class Sha256 {
  public:
@@ -30,4 +30,4 @@ std::string sha256_hex(std::string_view bytes);
 // Hash of a file's contents; throws floorcast::Error naming the file if it can't be read.
 std::string sha256_file(const std::filesystem::path& path);
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cstdint>
 
-namespace floorcast {
+namespace floorcast::core {
 
 struct RobotClock {
   using rep = std::int64_t;
@@ -26,7 +26,9 @@ inline Duration seconds(double s) {
 }
 inline double to_seconds(Duration d) { return std::chrono::duration<double>(d).count(); }
 // A log's or a device's time stamp in seconds since its epoch <-> TimePoint.
-inline TimePoint time_at(double seconds_since_epoch) { return TimePoint(seconds(seconds_since_epoch)); }
+inline TimePoint time_at(double seconds_since_epoch) {
+  return TimePoint(seconds(seconds_since_epoch));
+}
 inline double to_seconds(TimePoint t) { return to_seconds(t.time_since_epoch()); }
 
-}  // namespace floorcast
+}  // namespace floorcast::core

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace floorcast {
+namespace floorcast::core {
 
 class UnionFind {
  public:
@@ -51,4 +51,4 @@ class UnionFind {
   int n_ = 0;
 };
 
-}  // namespace floorcast
+}  // namespace floorcast::core

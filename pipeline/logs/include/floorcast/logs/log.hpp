@@ -19,24 +19,25 @@ namespace floorcast::logs {
 // Every record's stamp is the log's own time stamp (seconds since the log's epoch, to the
 // nanosecond) on the robot's time line (floorcast/core/time.hpp).
 struct OdometryRecord {
-  TimePoint stamp;
-  Pose2 pose;  // odometry frame, metres and radians
+  core::TimePoint stamp;
+  core::Pose2 pose;  // odometry frame, metres and radians
   double v_mps = 0.0;
   double w_radps = 0.0;
 };
 
 struct ScanRecord {
-  TimePoint stamp;
+  core::TimePoint stamp;
   // Bearing of reading i: angle_min_rad + i * angle_increment_rad, LIDAR frame, counter-clockwise.
   double angle_min_rad = 0.0;
   double angle_increment_rad = 0.0;
-  std::vector<float> ranges;       // metres; 0 = no return
-  std::optional<Pose2> reference;  // pose in the map frame (CARMEN: corrected pose)
-  std::optional<Pose2> odometry;   // odometry pose at the scan (CARMEN: odom_x, odom_y, odom_theta)
+  std::vector<float> ranges;             // metres; 0 = no return
+  std::optional<core::Pose2> reference;  // pose in the map frame (CARMEN: corrected pose)
+  std::optional<core::Pose2>
+      odometry;  // odometry pose at the scan (CARMEN: odom_x, odom_y, odom_theta)
 };
 
 struct HazardRecord {
-  TimePoint stamp;
+  core::TimePoint stamp;
   bool bump_left = false, bump_right = false;
   bool wheel_drop_left = false, wheel_drop_right = false;
   bool cliff_left = false, cliff_front_left = false, cliff_front_right = false, cliff_right = false;
@@ -44,8 +45,8 @@ struct HazardRecord {
 };
 
 struct EstimateRecord {
-  TimePoint stamp;
-  Pose2 pose;                                              // map frame
+  core::TimePoint stamp;
+  core::Pose2 pose;                                        // map frame
   double var_x = 0, cov_xy = 0, var_y = 0, var_theta = 0;  // m^2, m^2, m^2, rad^2
   double lost = 0.0;                                       // the filter's health, 0..1
 };
@@ -118,6 +119,6 @@ Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m =
 
 // The odometry pose at time t, linearly interpolated (heading along the shorter arc) between
 // the records around t; clamped to the first/last record. Throws when there is none.
-Pose2 odometry_at(const std::vector<OdometryRecord>& odometry, TimePoint t);
+core::Pose2 odometry_at(const std::vector<OdometryRecord>& odometry, core::TimePoint t);
 
 }  // namespace floorcast::logs

@@ -20,13 +20,13 @@ struct RenderOptions {
   // A cell that beams end in is occupied when hits >= occupied_ratio * (hits + pass-throughs):
   // people walking by are hit a few times and crossed many more.
   double occupied_ratio = 0.25;
-  Pose2 mount;  // LIDAR pose in the robot frame (the reference poses are robot poses)
+  core::Pose2 mount;  // LIDAR pose in the robot frame (the reference poses are robot poses)
 };
 
 struct RenderedGrid {
-  GridGeometry geometry{1, 1, 1.0};
-  // Row-major, row 0 at the bottom, as grid.h5's /occupancy: floorcast::Cell codes
-  // (occupancy_grid.hpp), so OccupancyGrid(geometry, cells) takes them as they are.
+  core::GridGeometry geometry{1, 1, 1.0};
+  // Row-major, row 0 at the bottom, as grid.h5's /occupancy: floorcast::artifacts::Cell codes
+  // (occupancy_grid.hpp), so artifacts::OccupancyGrid(geometry, cells) takes them as they are.
   std::vector<std::uint8_t> cells;
   std::size_t scans_used = 0;
   std::size_t beams_used = 0;

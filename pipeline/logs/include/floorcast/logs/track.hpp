@@ -12,8 +12,8 @@
 namespace floorcast::logs {
 
 struct TrackRow {
-  TimePoint stamp;  // the scan's
-  Pose2 pose;
+  core::TimePoint stamp;  // the scan's
+  core::Pose2 pose;
 };
 
 void write_track(std::ostream& out, const std::vector<TrackRow>& rows);
@@ -23,8 +23,8 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name);
 std::vector<TrackRow> read_track_file(const std::filesystem::path& path);
 
 struct EvalOptions {
-  Duration max_dt = std::chrono::milliseconds(50);    // a track row matches the reference row
-                                                      // nearest in time, when within this
+  core::Duration max_dt = std::chrono::milliseconds(50);  // a track row matches the reference row
+                                                          // nearest in time, when within this
   double converged_position_m = 0.3;                  // converged: error below both thresholds...
   double converged_heading_rad = 0.1745329251994330;  // 10 degrees
   int converged_hold = 5;                             // ...for this many consecutive rows
@@ -35,15 +35,15 @@ struct EvalResult {
   std::size_t rows = 0;     // track rows
   std::size_t matched = 0;  // with a reference row within max_dt
   bool converged = false;
-  std::size_t rows_to_converge = 0;  // matched rows before the converged stretch starts
-  Duration time_to_converge{};       // from the first matched row
+  std::size_t rows_to_converge = 0;   // matched rows before the converged stretch starts
+  core::Duration time_to_converge{};  // from the first matched row
   // Over the matched rows from convergence on:
   std::size_t evaluated = 0;
   double position_rmse_m = 0.0;
   double heading_rmse_rad = 0.0;
   double max_position_error_m = 0.0;
   double max_heading_error_rad = 0.0;
-  Duration time_lost{};  // duration of rows with position error > lost_position_m
+  core::Duration time_lost{};  // duration of rows with position error > lost_position_m
   std::size_t rows_lost = 0;
 };
 

@@ -10,7 +10,7 @@
 #include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/core/geometry.hpp"
 
-namespace floorcast {
+namespace floorcast::manifest {
 
 enum class LengthUnit { Millimetre, Centimetre, Metre };
 double metres_per(LengthUnit u);
@@ -19,45 +19,45 @@ const char* to_string(LengthUnit u);  // "mm" | "cm" | "m"
 struct ModuleSpec {
   int id = -1;
   std::string name;
-  std::filesystem::path plan;                   // CAD print (PNG/BMP/PGM), absolute
-  std::optional<std::filesystem::path> walls;   // polyline CSV, absolute
+  std::filesystem::path plan;                     // CAD print (PNG/BMP/PGM), absolute
+  std::optional<std::filesystem::path> walls;     // polyline CSV, absolute
   std::optional<std::filesystem::path> boundary;  // optional CSV ring closing the outline
-  double pixel_size_m = 0.01;   // metres per pixel of the print
-  double resolution_m = 0.05;   // grid cell size
+  double pixel_size_m = 0.01;                     // metres per pixel of the print
+  double resolution_m = 0.05;                     // grid cell size
   LengthUnit csv_units = LengthUnit::Metre;
-  std::optional<Vec2> origin_m;  // print pixel (lower-left of drawing) -> map frame override
-  Vec2 building_offset_m;        // where this module's map frame sits in the building frame
+  std::optional<core::Vec2> origin_m;  // print pixel (lower-left of drawing) -> map frame override
+  core::Vec2 building_offset_m;        // where this module's map frame sits in the building frame
   int floor = 0;
-  std::vector<Vec2> seeds;       // free-space seed points, map frame, metres
-  double gap_close_m = 0.05;     // breaks up to this length in polylines are closed
+  std::vector<core::Vec2> seeds;  // free-space seed points, map frame, metres
+  double gap_close_m = 0.05;      // breaks up to this length in polylines are closed
 };
 
 struct PortalEnd {
   int module = -1;
-  Vec2 a, b;  // the passage as a segment in that module's map frame
+  core::Vec2 a, b;  // the passage as a segment in that module's map frame
 };
 
 struct PortalSpec {
   std::string id;
-  PortalKind kind = PortalKind::Door;
+  artifacts::PortalKind kind = artifacts::PortalKind::Door;
   PortalEnd from, to;  // usable both ways
 };
 
 struct Building {
   std::string name;
-  std::filesystem::path file;     // the manifest itself
-  double robot_radius_m = 0.17;   // Roomba 500/600: 0.34 m diameter
-  double clearance_m = 0.03;      // margin added to the radius when eroding free space
+  std::filesystem::path file;    // the manifest itself
+  double robot_radius_m = 0.17;  // Roomba 500/600: 0.34 m diameter
+  double clearance_m = 0.03;     // margin added to the radius when eroding free space
   std::vector<ModuleSpec> modules;
   std::vector<PortalSpec> portals;
 
   const ModuleSpec& module(int id) const;  // throws naming the id if absent
   // The portals touching module `id`, seen from it (a = this module's segment).
-  std::vector<Portal> portals_of(int id) const;
+  std::vector<artifacts::Portal> portals_of(int id) const;
 };
 
 // Parses and validates; relative paths are resolved against the manifest's directory and must
 // exist.
 Building load_building(const std::filesystem::path& path);
 
-}  // namespace floorcast
+}  // namespace floorcast::manifest

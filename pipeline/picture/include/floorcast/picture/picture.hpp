@@ -27,8 +27,8 @@ class Canvas {
   Canvas(int width, int height, Rgb background = kWhite);
   int width() const { return width_; }
   int height() const { return height_; }
-  Rgb at(int x, int y) const;                       // x column, y row from the top
-  void set(int x, int y, Rgb c);                    // ignored outside the canvas
+  Rgb at(int x, int y) const;     // x column, y row from the top
+  void set(int x, int y, Rgb c);  // ignored outside the canvas
   void line(double x0, double y0, double x1, double y1, Rgb c, int thickness = 1);
   void disc(double cx, double cy, double radius, Rgb c);
   void circle(double cx, double cy, double radius, Rgb c);
@@ -50,26 +50,28 @@ void write_png(const Canvas& canvas, const std::filesystem::path& path);
 // at the canvas's bottom-left corner.
 class MapCanvas {
  public:
-  MapCanvas(Canvas& canvas, Vec2 lower_left, double pixels_per_m)
+  MapCanvas(Canvas& canvas, core::Vec2 lower_left, double pixels_per_m)
       : canvas_(canvas), ll_(lower_left), ppm_(pixels_per_m) {}
   // A canvas of the map rectangle [lower_left, upper_right] at most max_side pixels on its
   // longer side (at least 1 pixel per cell of `geometry` when it fits).
-  static double fit_scale(Vec2 size_m, int max_side);
+  static double fit_scale(core::Vec2 size_m, int max_side);
   double px(double x) const { return (x - ll_.x) * ppm_; }
   double py(double y) const { return double(canvas_.height()) - (y - ll_.y) * ppm_; }
-  void line(Vec2 a, Vec2 b, Rgb c, int thickness = 1) {
+  void line(core::Vec2 a, core::Vec2 b, Rgb c, int thickness = 1) {
     canvas_.line(px(a.x), py(a.y), px(b.x), py(b.y), c, thickness);
   }
-  void disc(Vec2 p, double radius_px, Rgb c) { canvas_.disc(px(p.x), py(p.y), radius_px, c); }
-  void circle(Vec2 p, double radius_px, Rgb c) { canvas_.circle(px(p.x), py(p.y), radius_px, c); }
+  void disc(core::Vec2 p, double radius_px, Rgb c) { canvas_.disc(px(p.x), py(p.y), radius_px, c); }
+  void circle(core::Vec2 p, double radius_px, Rgb c) {
+    canvas_.circle(px(p.x), py(p.y), radius_px, c);
+  }
   // An oriented pose marker: a disc and a heading tick `length_px` long.
-  void pose(Vec2 p, double theta, Rgb c, double length_px = 8.0);
+  void pose(core::Vec2 p, double theta, Rgb c, double length_px = 8.0);
   Canvas& canvas() { return canvas_; }
   double pixels_per_m() const { return ppm_; }
 
  private:
   Canvas& canvas_;
-  Vec2 ll_;
+  core::Vec2 ll_;
   double ppm_;
 };
 

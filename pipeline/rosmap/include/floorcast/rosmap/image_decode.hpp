@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-namespace floorcast {
+namespace floorcast::rosmap {
 
 // A decoded raster: height() rows, top row first, of width() pixels, each channels() interleaved
 // samples (1 gray, 3 BGR, 4 BGRA: the decoder's order) of bytes_per_sample() bytes (1, or 2 in
@@ -37,8 +37,8 @@ class DecodedImage {
 };
 
 // Returns the image as stored (8 or 16 bit, 1, 3 or 4 channels; a gray+alpha image comes back
-// as BGRA). Throws floorcast::Error naming `name` when the bytes are not a supported image, are
-// too large, corrupt or truncated, or use a sample type other than 8 or 16 bit unsigned.
+// as BGRA). Throws floorcast::core::Error naming `name` when the bytes are not a supported image,
+// are too large, corrupt or truncated, or use a sample type other than 8 or 16 bit unsigned.
 DecodedImage decode_image_checked(const std::string& bytes, const std::string& name);
 
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

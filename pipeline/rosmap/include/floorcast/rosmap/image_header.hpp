@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-namespace floorcast {
+namespace floorcast::rosmap {
 
 enum class ImageFormat { Png, Bmp, Pnm };
 const char* to_string(ImageFormat f);
@@ -27,10 +27,10 @@ struct ImageHeader {
 inline constexpr std::size_t kMaxImagePixels = std::size_t{1} << 28;
 inline constexpr int kMaxImageSide = 65535;
 
-// Parses the header of PNG, BMP or PNM (PBM/PGM/PPM) bytes. Throws floorcast::Error naming
+// Parses the header of PNG, BMP or PNM (PBM/PGM/PPM) bytes. Throws floorcast::core::Error naming
 // `name` when the bytes are not one of these formats, the header is truncated, a dimension is
 // zero or negative, or width x height exceeds max_pixels.
 ImageHeader probe_image_header(std::string_view bytes, const std::string& name,
                                std::size_t max_pixels = kMaxImagePixels);
 
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

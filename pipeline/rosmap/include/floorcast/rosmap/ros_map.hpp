@@ -12,7 +12,7 @@
 
 #include "floorcast/artifacts/occupancy_grid.hpp"
 
-namespace floorcast {
+namespace floorcast::rosmap {
 
 // map_server's MapMode: how a pixel's occupancy becomes a cell value.
 //  Trinary: occ > occupied_thresh -> 100, occ < free_thresh -> 0, else -1 (unknown).
@@ -38,7 +38,8 @@ struct RosMapMetadata {
   void validate(const std::string& where) const;
 };
 
-// A decoded map in nav_msgs/OccupancyGrid layout: row-major, row 0 = the image's bottom row.
+// A decoded map in nav_msgs/artifacts::OccupancyGrid layout: row-major, row 0 = the image's bottom
+// row.
 struct RosMap {
   RosMapMetadata meta;
   int width = 0;
@@ -65,13 +66,13 @@ RosMap load_ros_map(const std::filesystem::path& yaml_path);
 // 100 -> Occupied, 0 -> Free, anything else -> Unknown; geometry from resolution and origin.
 // Our map frame has no rotation: a non-zero yaw is refused unless ignore_yaw, in which case the
 // image axes are taken as the map frame's axes.
-OccupancyGrid to_occupancy_grid(const RosMap& map, bool ignore_yaw = false);
+artifacts::OccupancyGrid to_occupancy_grid(const RosMap& map, bool ignore_yaw = false);
 
 // Writes the grid as a map_saver trinary pair: image (.pgm -> binary P5, .png -> 8-bit gray) with
 // 254 free, 0 occupied, 205 unknown, top image row = top grid row; YAML naming the image by its
 // file name, resolution, origin [x, y, 0], negate 0, occupied_thresh 0.65, free_thresh 0.196,
 // mode trinary. Both files are written atomically.
-void write_ros_map(const OccupancyGrid& grid, const std::filesystem::path& image_path,
+void write_ros_map(const artifacts::OccupancyGrid& grid, const std::filesystem::path& image_path,
                    const std::filesystem::path& yaml_path);
 
-}  // namespace floorcast
+}  // namespace floorcast::rosmap

@@ -29,11 +29,12 @@ struct Report {
   std::uintmax_t bytes = 0;
 };
 
-// Throws floorcast::Error with the first problem found, naming the file.
+// Throws floorcast::core::Error with the first problem found, naming the file.
 Report verify_bundle(const std::filesystem::path& dir, Depth depth);
 
 // Checks one listed file's SHA-256 (e.g. the table the runtime is about to map).
-void verify_listed_file(const std::filesystem::path& dir, const std::vector<ManifestEntry>& manifest,
+void verify_listed_file(const std::filesystem::path& dir,
+                        const std::vector<ManifestEntry>& manifest,
                         const std::string& relative_path);
 
 }  // namespace floorcast::bundle

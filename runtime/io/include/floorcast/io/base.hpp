@@ -19,8 +19,8 @@ struct Hazards {
 
   bool bumped() const { return bump_left || bump_right; }
   bool any_stop() const {  // what makes the driver stop the wheels whatever it was asked
-    return bump_left || bump_right || wheel_drop_left || wheel_drop_right || cliff[0] ||
-           cliff[1] || cliff[2] || cliff[3];
+    return bump_left || bump_right || wheel_drop_left || wheel_drop_right || cliff[0] || cliff[1] ||
+           cliff[2] || cliff[3];
   }
 };
 
@@ -36,9 +36,9 @@ struct Battery {
 // One sample of the base. odometry: the base's dead-reckoned pose in its odometry frame (x
 // forward, y left at power-on or reset; metres, radians), integrated from wheel encoders.
 struct BaseState {
-  TimePoint stamp;
+  core::TimePoint stamp;
   bool valid = false;  // false: nothing has been received yet (or the link is down)
-  Pose2 odometry;
+  core::Pose2 odometry;
   Hazards hazards;
   Battery battery;
   int oi_mode = 0;  // OI packet 35: 0 off, 1 passive, 2 safe, 3 full; 0 for bases without one

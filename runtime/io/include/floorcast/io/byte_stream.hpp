@@ -12,9 +12,9 @@
 namespace floorcast::io {
 
 // The stream is gone (EIO, ENODEV, hang-up, closed peer): the driver closes it and reconnects.
-class StreamClosedError : public Error {
+class StreamClosedError : public core::Error {
  public:
-  using Error::Error;
+  using core::Error::Error;
 };
 
 class ByteStream {
@@ -23,7 +23,7 @@ class ByteStream {
   // Reads what is available into `into`, waiting until at least one byte arrived or the
   // stream's clock reaches `deadline`; returns the byte count (0: the deadline passed). Throws
   // StreamClosedError when the other side is gone.
-  virtual std::size_t read(std::span<std::uint8_t> into, TimePoint deadline) = 0;
+  virtual std::size_t read(std::span<std::uint8_t> into, core::TimePoint deadline) = 0;
   // Writes all of `bytes` (blocking while the device's buffer is full). Throws
   // StreamClosedError when the other side is gone.
   virtual void write(std::span<const std::uint8_t> bytes) = 0;

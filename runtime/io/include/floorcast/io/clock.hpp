@@ -11,7 +11,7 @@ namespace floorcast::io {
 class Clock {
  public:
   virtual ~Clock() = default;
-  virtual TimePoint now() const = 0;
+  virtual core::TimePoint now() const = 0;
 };
 
 // The machine's monotonic clock, optionally running `scale` times faster than real time (the
@@ -20,11 +20,11 @@ class Clock {
 class SteadyClock final : public Clock {
  public:
   explicit SteadyClock(double scale = 1.0);
-  TimePoint now() const override;
+  core::TimePoint now() const override;
   double scale() const { return scale_; }
-  std::chrono::steady_clock::duration real_duration(Duration robot_time) const;
+  std::chrono::steady_clock::duration real_duration(core::Duration robot_time) const;
   // The real steady_clock instant at which this clock reads `t`.
-  std::chrono::steady_clock::time_point real_time_of(TimePoint t) const;
+  std::chrono::steady_clock::time_point real_time_of(core::TimePoint t) const;
 
  private:
   std::chrono::steady_clock::time_point start_;
@@ -33,6 +33,6 @@ class SteadyClock final : public Clock {
 
 // Sleeps until `clock` reads `t` (returns at once for a FakeClock: sleeping on it is the
 // caller advancing it). Implemented for SteadyClock; other clocks return immediately.
-void sleep_until(const Clock& clock, TimePoint t);
+void sleep_until(const Clock& clock, core::TimePoint t);
 
 }  // namespace floorcast::io

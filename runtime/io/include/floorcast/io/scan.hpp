@@ -26,7 +26,7 @@ struct UniformBearings {
 };
 
 struct Scan {
-  TimePoint stamp;            // when the revolution ended, on the robot's clock
+  core::TimePoint stamp;       // when the revolution ended, on the robot's clock
   std::uint32_t sequence = 0;  // the source's revolution counter
   std::vector<float> bearing_rad;
   std::vector<float> range_m;
@@ -60,7 +60,7 @@ class ScanSource {
   // The next complete revolution, waiting until `deadline` at most. Fills `out` (reusing its
   // storage) and returns true, or returns false when none came in time. Throws on a fault
   // that needs the caller (a device gone for good).
-  virtual bool next(TimePoint deadline, Scan& out) = 0;
+  virtual bool next(core::TimePoint deadline, Scan& out) = 0;
 };
 
 }  // namespace floorcast::io

@@ -26,14 +26,14 @@ struct SerialOptions {
 // closed) throw StreamClosedError; the driver above closes the port and reopens it.
 class SerialPort final : public ByteStream {
  public:
-  // Throws floorcast::Error naming the path and the errno text (ENOENT, EACCES: see
+  // Throws floorcast::core::Error naming the path and the errno text (ENOENT, EACCES: see
   // docs/hardware.md on the dialout group, EBUSY: another process holds the port).
   SerialPort(std::string path, const Clock& clock, SerialOptions options = {});
   ~SerialPort() override;
   SerialPort(const SerialPort&) = delete;
   SerialPort& operator=(const SerialPort&) = delete;
 
-  std::size_t read(std::span<std::uint8_t> into, TimePoint deadline) override;
+  std::size_t read(std::span<std::uint8_t> into, core::TimePoint deadline) override;
   void write(std::span<const std::uint8_t> bytes) override;
 
   const std::string& path() const { return path_; }
@@ -67,7 +67,7 @@ class Pty final : public ByteStream {
   void close();
 
   // Throws StreamClosedError after close().
-  std::size_t read(std::span<std::uint8_t> into, TimePoint deadline) override;
+  std::size_t read(std::span<std::uint8_t> into, core::TimePoint deadline) override;
   void write(std::span<const std::uint8_t> bytes) override;
 
  private:

@@ -23,7 +23,7 @@ struct UdpEndpoint {
   std::uint16_t port = 0;
 
   static UdpEndpoint loopback(std::uint16_t port = 0) { return {0x7F000001, port}; }
-  // "a.b.c.d:port" or "a.b.c.d" (port 0); throws floorcast::Error naming the text.
+  // "a.b.c.d:port" or "a.b.c.d" (port 0); throws floorcast::core::Error naming the text.
   static UdpEndpoint parse(std::string_view text);
   std::string to_string() const;
   friend bool operator==(const UdpEndpoint&, const UdpEndpoint&) = default;
@@ -37,7 +37,7 @@ struct Datagram {
 
 class UdpSocket {
  public:
-  // Binds `local` (an ephemeral port when local.port == 0). Throws floorcast::Error with the
+  // Binds `local` (an ephemeral port when local.port == 0). Throws floorcast::core::Error with the
   // address and errno text.
   explicit UdpSocket(UdpEndpoint local = UdpEndpoint::loopback());
   ~UdpSocket();
@@ -53,7 +53,7 @@ class UdpSocket {
   // Returns false when the datagram was not sent for one of those reasons.
   bool send_to(std::span<const std::uint8_t> bytes, UdpEndpoint to);
   // Waits up to `timeout` (real time) for a datagram; nullopt when none came. Timeout 0 polls.
-  std::optional<Datagram> receive(std::span<std::uint8_t> into, Duration timeout);
+  std::optional<Datagram> receive(std::span<std::uint8_t> into, core::Duration timeout);
   int fd() const { return fd_; }
 
  private:

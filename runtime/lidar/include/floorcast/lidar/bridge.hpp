@@ -19,7 +19,7 @@ struct BridgeOptions {
   // The bridge run's session number (the receiver restarts its sequence on a new one); 0:
   // drawn from the clock and the process id at start.
   std::uint32_t session = 0;
-  Duration poll = std::chrono::milliseconds(200);  // how often `stop` is looked at
+  core::Duration poll = std::chrono::milliseconds(200);  // how often `stop` is looked at
 };
 
 struct BridgeStats {

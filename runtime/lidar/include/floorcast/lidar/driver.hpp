@@ -21,16 +21,16 @@ namespace floorcast::lidar {
 struct DriverOptions {
   std::size_t max_beams = 4096;
   // How long a response descriptor may take (the A1 answers within milliseconds).
-  Duration response_timeout = std::chrono::milliseconds(1000);
+  core::Duration response_timeout = std::chrono::milliseconds(1000);
   // After RESET the A1 reboots and prints a banner; the protocol document asks for a wait
   // before the next request (the SDK waits 2 ms, real units need longer to boot).
-  Duration reset_settle = std::chrono::milliseconds(600);
+  core::Duration reset_settle = std::chrono::milliseconds(600);
   // No revolution for this long while scanning: the device fell silent (a protection stop
   // while spinning, a lost SCAN). The driver says so, stops, and the next call starts the scan
   // again through the health check (and its reset). An A1 revolution takes ~0.18 s.
-  Duration scan_silence = std::chrono::milliseconds(1000);
+  core::Duration scan_silence = std::chrono::milliseconds(1000);
   // After STOP "wait at least 1 ms before sending another request" (protocol document).
-  Duration stop_settle = std::chrono::milliseconds(20);
+  core::Duration stop_settle = std::chrono::milliseconds(20);
   // The motor line: called with true to stop the A1's motor (DTR set) and false to run it
   // (DTR cleared), as the Slamtec SDK does. Empty: no motor control (a pty; an A2/A3).
   std::function<void(bool dtr)> set_dtr;
@@ -61,7 +61,7 @@ class RplidarDriver final : public io::ScanSource {
   // Starts scanning when not yet scanning. Each revolution once, stamped with the clock when
   // its closing start flag arrived; no allocation per scan once `out` has been filled once.
   // After scan_silence without a revolution it stops and returns false; the next call restarts.
-  bool next(TimePoint deadline, io::Scan& out) override;
+  bool next(core::TimePoint deadline, io::Scan& out) override;
 
   const NodeParser& parser() const { return parser_; }
   const ScanAssembler& assembler() const { return assembler_; }
@@ -69,8 +69,8 @@ class RplidarDriver final : public io::ScanSource {
  private:
   void send(Command c);
   Descriptor read_descriptor(Command c);
-  void read_exact(std::span<std::uint8_t> into, TimePoint deadline, const char* what);
-  void discard_input(Duration quiet);
+  void read_exact(std::span<std::uint8_t> into, core::TimePoint deadline, const char* what);
+  void discard_input(core::Duration quiet);
   void say(const std::string& s) const;
 
   io::ByteStream& port_;
@@ -80,7 +80,7 @@ class RplidarDriver final : public io::ScanSource {
   ScanAssembler assembler_;
   bool scanning_ = false;
   std::uint32_t sequence_ = 0;
-  TimePoint last_revolution_;
+  core::TimePoint last_revolution_;
 };
 
 }  // namespace floorcast::lidar

@@ -66,7 +66,7 @@ inline constexpr Descriptor kInfoDescriptor{kInfoSize, SendMode::Single, kTypeIn
 inline constexpr Descriptor kHealthDescriptor{kHealthSize, SendMode::Single, kTypeHealth};
 
 std::array<std::uint8_t, kDescriptorSize> encode_descriptor(const Descriptor& d);
-// Throws floorcast::Error unless the bytes start A5 5A and the mode is 0 or 1.
+// Throws floorcast::core::Error unless the bytes start A5 5A and the mode is 0 or 1.
 Descriptor decode_descriptor(std::span<const std::uint8_t, kDescriptorSize> bytes);
 
 struct DeviceInfo {

@@ -18,14 +18,14 @@ namespace floorcast::lidar {
 
 class TtyPort final : public io::ByteStream {
  public:
-  // Throws floorcast::Error naming the path (missing, busy, permission: "add yourself to the
+  // Throws floorcast::core::Error naming the path (missing, busy, permission: "add yourself to the
   // dialout group", docs/hardware.md).
   TtyPort(const std::filesystem::path& path, const io::Clock& clock, unsigned baud = 115200);
   ~TtyPort() override;
   TtyPort(const TtyPort&) = delete;
   TtyPort& operator=(const TtyPort&) = delete;
 
-  std::size_t read(std::span<std::uint8_t> into, TimePoint deadline) override;
+  std::size_t read(std::span<std::uint8_t> into, core::TimePoint deadline) override;
   void write(std::span<const std::uint8_t> bytes) override;
   void set_dtr(bool on);
   bool has_modem_lines() const { return modem_lines_; }
@@ -40,6 +40,6 @@ class TtyPort final : public io::ByteStream {
 
 // The real time to wait for `clock` to reach `deadline` (scaled for a SteadyClock with a
 // time scale; robot time taken as real time for other clocks); zero when it has passed.
-Duration real_wait(const io::Clock& clock, TimePoint deadline);
+core::Duration real_wait(const io::Clock& clock, core::TimePoint deadline);
 
 }  // namespace floorcast::lidar

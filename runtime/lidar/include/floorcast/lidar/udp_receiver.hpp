@@ -31,7 +31,7 @@ struct ReceiverOptions {
   // any sender at all.
   io::UdpEndpoint allowed_sender = io::UdpEndpoint::loopback(0);
   // The A1 turns at ~5.5 Hz: a revolution older than about two periods is no longer "now".
-  Duration max_age = std::chrono::milliseconds(400);
+  core::Duration max_age = std::chrono::milliseconds(400);
   std::size_t max_beams = 4096;
 };
 
@@ -50,7 +50,7 @@ class UdpScanReceiver final : public io::ScanSource {
   // The latest complete revolution not yet handed out and not older than max_age; waits for
   // one until `deadline`. out.stamp: the revolution's time on this receiver's clock (device
   // time + offset); out.sequence: the bridge's sequence number.
-  bool next(TimePoint deadline, io::Scan& out) override;
+  bool next(core::TimePoint deadline, io::Scan& out) override;
 
   io::UdpEndpoint local() const { return socket_.local(); }
   const ReceiverStats& stats() const { return stats_; }
@@ -75,7 +75,7 @@ class UdpScanReceiver final : public io::ScanSource {
   void complete(Slot& slot);
   void new_session(std::uint32_t session);
   bool newer_than_delivered(std::uint32_t sequence) const;
-  Duration offset() const;
+  core::Duration offset() const;
 
   const io::Clock& clock_;
   ReceiverOptions options_;
@@ -87,7 +87,7 @@ class UdpScanReceiver final : public io::ScanSource {
   std::optional<std::uint32_t> session_, delivered_, ready_sequence_;
   // Sliding minimum of arrival - device time: two half-windows of kOffsetWindow revolutions.
   static constexpr int kOffsetWindow = 32;
-  std::optional<Duration> offset_now_, offset_prev_;
+  std::optional<core::Duration> offset_now_, offset_prev_;
   int offset_count_ = 0;
   ReceiverStats stats_;
 };

@@ -45,8 +45,8 @@ struct ScanPacketHeader {
 
 std::size_t fragment_count_for(std::size_t beams);
 
-// Writes fragment `index` of `scan` into `out`; returns its size. Throws floorcast::Error when
-// the scan has no beams, more than kMaxScanBeams, or index is out of range.
+// Writes fragment `index` of `scan` into `out`; returns its size. Throws floorcast::core::Error
+// when the scan has no beams, more than kMaxScanBeams, or index is out of range.
 std::size_t encode_scan_fragment(const io::Scan& scan, std::uint32_t session,
                                  std::uint32_t sequence, std::int64_t device_time_ns,
                                  std::size_t index, std::span<std::uint8_t, kMaxDatagramSize> out);

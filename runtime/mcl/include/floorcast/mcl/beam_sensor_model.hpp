@@ -15,7 +15,7 @@ namespace floorcast::mcl {
 class BeamSensorModel final : public SensorModel {
  public:
   // The view's storage must outlive the model.
-  BeamSensorModel(const SensorConfig& config, const RayTableView& table);
+  BeamSensorModel(const SensorConfig& config, const artifacts::RayTableView& table);
 
   void prepare(const SelectedBeams& beams, bool global) override;
   int weigh(const PoseArrays& poses, std::span<double> loglik) const override;
@@ -27,7 +27,7 @@ class BeamSensorModel final : public SensorModel {
   template <class T>
   int weigh_runs(const PoseArrays& poses, std::span<double> loglik) const;
 
-  RayTableView table_;
+  artifacts::RayTableView table_;
   double mount_x_m_, mount_y_m_;
   BeamLikelihoodTable lut_;
   BeamLikelihoodTable lut_global_;  // the same with sensor.global_sigma_hit_m

@@ -16,9 +16,9 @@
 namespace floorcast::mcl {
 
 struct ClusterSummary {
-  Pose2 pose;                                            // mean of the best cluster
+  core::Pose2 pose;                                      // mean of the best cluster
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of the best cluster (x, y, theta)
-  Pose2 mean;                                            // weighted mean of all particles
+  core::Pose2 mean;                                      // weighted mean of all particles
   Eigen::Matrix3d mean_covariance = Eigen::Matrix3d::Zero();
   int clusters = 0;
   double best_cluster_weight = 0.0;  // share of the total weight in the best cluster
@@ -38,7 +38,7 @@ class ClusterEstimator {
   int heading_bins_;
   double inv_theta_;
   BinSet bins_;
-  UnionFind sets_;                 // over the occupied bins
+  core::UnionFind sets_;           // over the occupied bins
   std::vector<int> particle_bin_;  // per particle: its bin, then its cluster's root bin
   std::vector<int> ix_, iy_, it_;  // per bin: its integer coordinates
   std::vector<Sums> sums_;         // per root bin

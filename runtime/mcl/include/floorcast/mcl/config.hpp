@@ -127,7 +127,7 @@ struct MclConfig {
   EstimateConfig estimate;
   std::uint64_t seed = 1;
 
-  // Throws floorcast::Error naming the first invalid key and what was expected.
+  // Throws floorcast::core::Error naming the first invalid key and what was expected.
   void validate() const;
   // The most particles the filter will ever hold (what it preallocates).
   int capacity() const { return particles.kld ? particles.max_count : particles.count; }

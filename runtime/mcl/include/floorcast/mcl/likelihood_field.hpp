@@ -22,18 +22,18 @@ std::vector<float> distance_transform(int rows, int cols,
 
 // Cells of the table where its rays end: the obstacles the table was cast against, as seen
 // from free space.
-std::vector<std::uint8_t> obstacles_from_table(const RayTableView& table);
+std::vector<std::uint8_t> obstacles_from_table(const artifacts::RayTableView& table);
 
 class LikelihoodField {
  public:
-  LikelihoodField(const SensorConfig& config, const RayTableView& table);
-  const GridGeometry& geometry() const { return geometry_; }
+  LikelihoodField(const SensorConfig& config, const artifacts::RayTableView& table);
+  const core::GridGeometry& geometry() const { return geometry_; }
   float log_p(std::size_t cell) const { return log_p_[cell]; }
   float log_p_outside() const { return log_p_outside_; }
   double distance_m(std::size_t cell) const { return distance_m_[cell]; }
 
  private:
-  GridGeometry geometry_;
+  core::GridGeometry geometry_;
   std::vector<float> log_p_;
   std::vector<float> distance_m_;
   float log_p_outside_ = 0;

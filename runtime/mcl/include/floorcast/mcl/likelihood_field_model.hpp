@@ -15,7 +15,7 @@ class LikelihoodFieldModel final : public SensorModel {
  public:
   // Builds the field from the table's obstacles (LikelihoodField); the view's storage must
   // outlive the model.
-  LikelihoodFieldModel(const SensorConfig& config, const RayTableView& table);
+  LikelihoodFieldModel(const SensorConfig& config, const artifacts::RayTableView& table);
 
   // `global` changes nothing here: the field keeps sigma_hit_m in global localization (only
   // the filter's likelihood exponent switches).
@@ -25,7 +25,7 @@ class LikelihoodFieldModel final : public SensorModel {
   const LikelihoodField& field() const { return field_; }
 
  private:
-  RayTableView table_;
+  artifacts::RayTableView table_;
   LikelihoodField field_;
   double mount_x_m_, mount_y_m_;
   int beams_ = 0;

@@ -21,7 +21,7 @@ struct OdometryDelta {
   double trans = 0.0;
   double rot2 = 0.0;
 
-  static OdometryDelta between(const Pose2& odom_prev, const Pose2& odom_now,
+  static OdometryDelta between(const core::Pose2& odom_prev, const core::Pose2& odom_now,
                                double min_translation_for_heading_m);
 };
 
@@ -36,7 +36,7 @@ class MotionModel {
   Noise noise_for(const OdometryDelta& u) const;
 
   // One sample of x_t ~ p(x_t | u_t, x_{t-1}).
-  Pose2 sample(const Pose2& x, const OdometryDelta& u, const Noise& n, Rng& rng) const {
+  core::Pose2 sample(const core::Pose2& x, const OdometryDelta& u, const Noise& n, Rng& rng) const {
     const double r1 = u.rot1 - draw(n.rot1_sd, rng);
     const double tr = u.trans - draw(n.trans_sd, rng);
     const double r2 = u.rot2 - draw(n.rot2_sd, rng);
@@ -44,14 +44,14 @@ class MotionModel {
     return {x.x + tr * std::cos(heading), x.y + tr * std::sin(heading), wrap_near(heading + r2)};
   }
 
-  // wrap_angle without fmod for the common case of an angle within one turn of [-pi, pi).
+  // core::wrap_angle without fmod for the common case of an angle within one turn of [-pi, pi).
   static double wrap_near(double a) {
     constexpr double kPi = 3.14159265358979323846, kTwoPi = 2 * kPi;
     if (a >= kPi)
       a -= kTwoPi;
     else if (a < -kPi)
       a += kTwoPi;
-    return (a >= -kPi && a < kPi) ? a : wrap_angle(a);
+    return (a >= -kPi && a < kPi) ? a : core::wrap_angle(a);
   }
 
   // Zero-mean noise with standard deviation sd: Gaussian, or the triangular distribution of

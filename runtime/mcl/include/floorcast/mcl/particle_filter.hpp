@@ -34,9 +34,9 @@
 namespace floorcast::mcl {
 
 struct Estimate {
-  Pose2 pose;                                            // mean of the best cluster
+  core::Pose2 pose;                                      // mean of the best cluster
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of the best cluster (x, y, theta)
-  Pose2 mean;                                            // weighted mean of all particles
+  core::Pose2 mean;                                      // weighted mean of all particles
   Eigen::Matrix3d mean_covariance = Eigen::Matrix3d::Zero();
   int clusters = 0;
   double best_cluster_weight = 0.0;  // share of the total weight in the best cluster
@@ -52,7 +52,7 @@ class ParticleFilter {
  public:
   // The view's storage must outlive the filter. Throws on an invalid configuration or a table
   // without free cells.
-  ParticleFilter(const MclConfig& config, const RayTableView& table);
+  ParticleFilter(const MclConfig& config, const artifacts::RayTableView& table);
   ParticleFilter(const ParticleFilter&) = delete;
   ParticleFilter& operator=(const ParticleFilter&) = delete;
 
@@ -60,12 +60,12 @@ class ParticleFilter {
   // particles.max_count particles with KLD (the uniform belief needs them all), else count.
   void init_global();
   // Initial pose: Gaussian with the given 3x3 covariance (x, y, theta), particles.count.
-  void init_gaussian(const Pose2& mean, const Eigen::Matrix3d& covariance);
+  void init_gaussian(const core::Pose2& mean, const Eigen::Matrix3d& covariance);
   // Sets particles (and normalised weights) directly, e.g. for tests. Size <= capacity.
-  void set_particles(std::span<const Pose2> poses, std::span<const double> weights = {});
+  void set_particles(std::span<const core::Pose2> poses, std::span<const double> weights = {});
 
   // One scan with the odometry pose at its time. Returns estimate().updated.
-  bool update(const Pose2& odometry, const ScanView& scan);
+  bool update(const core::Pose2& odometry, const ScanView& scan);
 
   // The steps of update(), for tests and benchmarks.
   void predict(const OdometryDelta& u);
@@ -78,7 +78,7 @@ class ParticleFilter {
   int size() const { return particles_.size(); }
   int capacity() const { return particles_.capacity(); }
   const ParticleSet& particles() const { return particles_; }
-  Pose2 particle(int i) const { return particles_.pose(i); }
+  core::Pose2 particle(int i) const { return particles_.pose(i); }
   double weight(int i) const { return particles_.weight(i); }
   std::span<const double> weights() const { return particles_.weights(); }
   double w_slow() const { return recovery_.w_slow(); }
@@ -95,17 +95,17 @@ class ParticleFilter {
 
   // log p(z | x) of one pose for the beams selected by the last correct(): the sensor model's
   // own loop on a one-pose span.
-  double measurement_log_likelihood(const Pose2& pose) const {
+  double measurement_log_likelihood(const core::Pose2& pose) const {
     return sensor_->log_likelihood(pose);
   }
 
  private:
   void start_fresh_cloud();
-  Pose2 random_free_pose();
+  core::Pose2 random_free_pose();
   void normalise_from_log();
 
   MclConfig config_;
-  RayTableView table_;
+  artifacts::RayTableView table_;
   MotionModel motion_;
   std::unique_ptr<SensorModel> sensor_;
   RecoveryAverages recovery_;
@@ -125,8 +125,8 @@ class ParticleFilter {
 
   bool initialised_ = false;
   bool have_odometry_ = false;
-  Pose2 last_odometry_;
-  Pose2 updated_pose_;  // the estimate at the last update, which gated scans propagate
+  core::Pose2 last_odometry_;
+  core::Pose2 updated_pose_;  // the estimate at the last update, which gated scans propagate
   long sensor_updates_ = 0;
   int injected_ = 0;
   int outside_count_ = 0;  // particles whose sensor was outside free space at the last correct()

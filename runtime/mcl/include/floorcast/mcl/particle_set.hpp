@@ -29,14 +29,14 @@ class ParticleSet {
   int size() const { return n_; }
   // Sets the count; the contents of new slots are unspecified until written.
   void resize(int n) {
-    if (n < 0 || n > capacity()) fail("mcl: ", n, " particles; the capacity is ", capacity());
+    if (n < 0 || n > capacity()) core::fail("mcl: ", n, " particles; the capacity is ", capacity());
     n_ = n;
   }
 
-  Pose2 pose(int i) const {
+  core::Pose2 pose(int i) const {
     return {x_[std::size_t(i)], y_[std::size_t(i)], theta_[std::size_t(i)]};
   }
-  void set_pose(int i, const Pose2& p) {
+  void set_pose(int i, const core::Pose2& p) {
     x_[std::size_t(i)] = p.x;
     y_[std::size_t(i)] = p.y;
     theta_[std::size_t(i)] = p.theta;

@@ -29,7 +29,7 @@ class SensorModel {
   virtual int weigh(const PoseArrays& poses, std::span<double> loglik) const = 0;
 
   // log p(z | pose) for one pose, by weigh() on a one-pose span.
-  double log_likelihood(const Pose2& pose) const {
+  double log_likelihood(const core::Pose2& pose) const {
     const double x = pose.x, y = pose.y, t = pose.theta;
     double l = 0;
     weigh(PoseArrays{{&x, 1}, {&y, 1}, {&t, 1}}, {&l, 1});

@@ -49,7 +49,7 @@ struct FollowerConfig {
   double backoff_time_s = 1.0;
   double bump_turn_time_s = 1.0;
   double blocked_time_s = 3.0;  // stopped by obstacles this long: report Blocked
-  Pose2 lidar_mount;            // the LIDAR frame in the robot frame
+  core::Pose2 lidar_mount;      // the LIDAR frame in the robot frame
   void validate() const;
 };
 
@@ -61,8 +61,8 @@ struct Event {
   int percent = 0;        // Progress: 25, 50, 75, 100
   std::string portal_id;  // Portal, Lift
   LiftState lift = LiftState::WaitAtDoor;
-  int module = -1;  // the module the robot is in (after a portal: the new one)
-  Vec2 where;       // Blocked: the nearest return, map frame
+  int module = -1;   // the module the robot is in (after a portal: the new one)
+  core::Vec2 where;  // Blocked: the nearest return, map frame
 };
 
 struct FollowerOutput {
@@ -73,43 +73,43 @@ struct FollowerOutput {
 // One leg's controller: pure pursuit toward the carrot, steered through the VFH+ valleys.
 class PathFollower {
  public:
-  PathFollower(const FollowerConfig& config, std::vector<Vec2> path);
+  PathFollower(const FollowerConfig& config, std::vector<core::Vec2> path);
   // The command for this instant; appends ObstacleStop / Bump / Blocked events.
-  io::DriveCommand step(const Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
-                        TimePoint now, std::vector<Event>& events);
+  io::DriveCommand step(const core::Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
+                        core::TimePoint now, std::vector<Event>& events);
   bool reached() const { return reached_; }
   double travelled_m() const { return s_; }  // arc length of the pose's projection
   double length_m() const { return cum_.back(); }
-  const std::vector<Vec2>& path() const { return path_; }
+  const std::vector<core::Vec2>& path() const { return path_; }
 
  private:
-  Vec2 at_arc(double s) const;
-  void project(Vec2 p);
+  core::Vec2 at_arc(double s) const;
+  void project(core::Vec2 p);
   // VFH+ direction (robot frame, radians) nearest the target, nullopt when every sector is
   // blocked; also the distance to the nearest return ahead.
   bool vfh_direction(const io::Scan& scan, double target, double carrot_distance, double& out,
-                     double& nearest_ahead, Vec2& nearest_point);
+                     double& nearest_ahead, core::Vec2& nearest_point);
 
   FollowerConfig c_;
-  std::vector<Vec2> path_;
+  std::vector<core::Vec2> path_;
   std::vector<double> cum_;
   std::size_t seg_ = 0;
   double s_ = 0.0;
   bool reached_ = false;
   io::DriveCommand last_;
-  TimePoint last_time_{};
+  core::TimePoint last_time_{};
   bool have_time_ = false;
   std::vector<std::uint8_t> blocked_sectors_;  // VFH+ binary histogram (hysteresis)
   std::vector<double> density_;
   double previous_direction_ = 0.0;
   // Bump recovery: back off until backoff_end_, then turn until turn_end_.
   bool bumped_before_ = false;
-  TimePoint backoff_end_{}, turn_end_{};
+  core::TimePoint backoff_end_{}, turn_end_{};
   double turn_sign_ = 1.0;
   bool recovering_ = false;
   // Blockage.
   bool stopped_ = false, blocked_reported_ = false;
-  TimePoint stopped_since_{};
+  core::TimePoint stopped_since_{};
   bool stop_reported_ = false;
 };
 
@@ -120,8 +120,8 @@ class PathFollower {
 class RouteFollower {
  public:
   RouteFollower(const FollowerConfig& config, Route route);
-  FollowerOutput step(const Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
-                      TimePoint now);
+  FollowerOutput step(const core::Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
+                      core::TimePoint now);
   void lift_arrived();
   bool done() const { return done_; }
   bool waiting_for_lift() const { return waiting_lift_; }

@@ -18,12 +18,12 @@ namespace floorcast::nav {
 // itself when it lies on the mesh, else its projection onto the nearest mesh boundary edge.
 struct MeshLocation {
   int triangle = -1;
-  Vec2 point;
+  core::Vec2 point;
   double distance_m = 0.0;  // |query - point|; 0 on the mesh
 };
 
 struct MeshPath {
-  std::vector<Vec2> points;  // start, the corners it bends around, goal
+  std::vector<core::Vec2> points;  // start, the corners it bends around, goal
   double length_m = 0.0;
 };
 
@@ -32,19 +32,19 @@ using TriangleMask = std::vector<std::uint8_t>;
 
 class MeshPlanner {
  public:
-  // Validates the mesh (NavMesh::validate) and indexes its triangles for point location.
-  explicit MeshPlanner(NavMesh mesh);
+  // Validates the mesh (artifacts::NavMesh::validate) and indexes its triangles for point location.
+  explicit MeshPlanner(artifacts::NavMesh mesh);
 
-  const NavMesh& mesh() const { return mesh_; }
+  const artifacts::NavMesh& mesh() const { return mesh_; }
   int module() const { return mesh_.module; }
 
   // The triangle containing p (on an edge: one of the two), or -1.
-  int triangle_at(Vec2 p) const;
+  int triangle_at(core::Vec2 p) const;
   // p on the mesh, or its projection onto the nearest boundary edge. Throws on an empty mesh.
-  MeshLocation locate(Vec2 p) const;
+  MeshLocation locate(core::Vec2 p) const;
   // locate(), refused when the projection is farther than tolerance_m: the message names
   // `what` (e.g. "goal"), the module, the point, the nearest reachable point and its distance.
-  MeshLocation locate_within(Vec2 p, double tolerance_m, const std::string& what) const;
+  MeshLocation locate_within(core::Vec2 p, double tolerance_m, const std::string& what) const;
 
   // The shortest path through the corridor A* finds between two located points; nullopt when
   // no corridor joins them (separate regions, or every corridor crosses a blocked triangle).
@@ -58,14 +58,15 @@ class MeshPlanner {
  private:
   std::optional<std::vector<int>> corridor(const MeshLocation& from, const MeshLocation& to,
                                            const TriangleMask& blocked) const;
-  bool line_of_sight(int from_triangle, Vec2 p, Vec2 q, const TriangleMask& blocked) const;
+  bool line_of_sight(int from_triangle, core::Vec2 p, core::Vec2 q,
+                     const TriangleMask& blocked) const;
   void shortcut(MeshPath& path, int from_triangle, const TriangleMask& blocked) const;
-  MeshPath funnel(const std::vector<int>& corridor, Vec2 from, Vec2 to) const;
+  MeshPath funnel(const std::vector<int>& corridor, core::Vec2 from, core::Vec2 to) const;
 
-  NavMesh mesh_;
+  artifacts::NavMesh mesh_;
   // Uniform bucket grid over the mesh's bounding box; bucket b lists the triangles whose
   // bounding boxes overlap it (bucket_start_[b] .. bucket_start_[b+1]).
-  Vec2 lo_, hi_;
+  core::Vec2 lo_, hi_;
   double bucket_m_ = 1.0;
   int bucket_cols_ = 1, bucket_rows_ = 1;
   std::vector<std::int32_t> bucket_start_, bucket_items_;
@@ -76,7 +77,7 @@ class MeshPlanner {
 };
 
 // Shortest distance from p to segment ab and the closest point.
-Vec2 closest_on_segment(Vec2 p, Vec2 a, Vec2 b);
-double path_length(const std::vector<Vec2>& points);
+core::Vec2 closest_on_segment(core::Vec2 p, core::Vec2 a, core::Vec2 b);
+double path_length(const std::vector<core::Vec2>& points);
 
 }  // namespace floorcast::nav

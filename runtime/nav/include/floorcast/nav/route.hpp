@@ -19,7 +19,7 @@ namespace floorcast::nav {
 
 struct ModulePoint {
   int module = -1;
-  Vec2 p;  // metres, that module's map frame
+  core::Vec2 p;  // metres, that module's map frame
 };
 
 struct RouteOptions {
@@ -37,18 +37,18 @@ struct RouteOptions {
 // The route at a portal: where the robot leaves one module and enters the next.
 struct HandOver {
   std::string portal_id;
-  PortalKind kind = PortalKind::Door;
+  artifacts::PortalKind kind = artifacts::PortalKind::Door;
   int from_module = -1, to_module = -1;
   int to_floor = 0;
-  Pose2 in_from;  // at the portal's midpoint in from_module's frame, facing out of it
-  Pose2 in_to;    // the same place in to_module's frame, facing into it
+  core::Pose2 in_from;  // at the portal's midpoint in from_module's frame, facing out of it
+  core::Pose2 in_to;    // the same place in to_module's frame, facing into it
 };
 
 struct RouteLeg {
   int module = -1;
   // Waypoints in the module's frame: the start (or the entry portal's midpoint), the mesh
   // path, and the exit portal's midpoint (or the goal).
-  std::vector<Vec2> points;
+  std::vector<core::Vec2> points;
   double length_m = 0.0;
 };
 
@@ -70,13 +70,13 @@ class RouteGraph {
   // The modules' planners (one per module id) and the building's portals; computes every
   // in-module portal-to-portal path. Portals whose midpoints are off the mesh by more than
   // the tolerance are left out of the graph and named by unusable_portals().
-  RouteGraph(const Building& building, std::map<int, std::shared_ptr<const MeshPlanner>> planners,
-             RouteOptions options = {});
+  RouteGraph(const manifest::Building& building,
+             std::map<int, std::shared_ptr<const MeshPlanner>> planners, RouteOptions options = {});
   // Reads DIR/NN/navmesh.h5 for every module of the building.
-  static RouteGraph load(const std::filesystem::path& floors_dir, const Building& building,
-                         RouteOptions options = {});
+  static RouteGraph load(const std::filesystem::path& floors_dir,
+                         const manifest::Building& building, RouteOptions options = {});
 
-  // The cheapest route, or throws floorcast::Error naming why there is none (a point off the
+  // The cheapest route, or throws floorcast::core::Error naming why there is none (a point off the
   // mesh beyond the tolerance, an unknown module, no portal path).
   Route plan(ModulePoint from, ModulePoint to) const;
 
@@ -86,24 +86,24 @@ class RouteGraph {
   std::size_t edge_count() const;
 
   // The frame change between two modules: translation by the building offsets.
-  Vec2 to_module_frame(Vec2 p, int from_module, int to_module) const;
+  core::Vec2 to_module_frame(core::Vec2 p, int from_module, int to_module) const;
 
  private:
   struct End {  // one side of a portal, in its module
     int portal = -1;
     int module = -1;
-    Vec2 mid;           // portal midpoint, module frame
+    core::Vec2 mid;     // portal midpoint, module frame
     MeshLocation near;  // nearest mesh point
   };
   struct Edge {
     int to = -1;
     double cost_s = 0.0;
     double length_m = 0.0;
-    std::vector<Vec2> points;  // in-module path (empty for portal crossings)
+    std::vector<core::Vec2> points;  // in-module path (empty for portal crossings)
   };
 
-  std::vector<PortalSpec> portals_;
-  std::map<int, Vec2> offset_;
+  std::vector<manifest::PortalSpec> portals_;
+  std::map<int, core::Vec2> offset_;
   std::map<int, int> floor_;
   std::map<int, std::shared_ptr<const MeshPlanner>> planners_;
   RouteOptions options_;

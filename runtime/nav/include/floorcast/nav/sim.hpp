@@ -13,12 +13,12 @@
 namespace floorcast::nav {
 
 struct Box {
-  Vec2 centre;
+  core::Vec2 centre;
   double half_m = 0.15;  // half the side of an axis-aligned square box
 };
 
 // The mapped world's range from `origin` along `angle` (map frame), max_range when none.
-using MapRanges = std::function<double(Vec2 origin, double angle)>;
+using MapRanges = std::function<double(core::Vec2 origin, double angle)>;
 
 struct SimConfig {
   double dt_s = 0.1;          // one control step (the LIDAR at 10 Hz)
@@ -35,18 +35,19 @@ struct SimResult {
   double min_wall_clearance_m = 1e300;  // closest approach of the robot centre to a drawn wall
   double time_s = 0.0;
   int bumps = 0, replans = 0;
-  std::vector<Pose2> trajectory;
+  std::vector<core::Pose2> trajectory;
 };
 
 // A triangle mask blocking every triangle within `radius_m` of `centre`.
-TriangleMask block_disc(const MeshPlanner& planner, Vec2 centre, double radius_m);
+TriangleMask block_disc(const MeshPlanner& planner, core::Vec2 centre, double radius_m);
 
 // Ray casting against segments (walls), for fixtures without a ray table.
-MapRanges segment_ranges(std::vector<std::pair<Vec2, Vec2>> walls, double max_range_m);
+MapRanges segment_ranges(std::vector<std::pair<core::Vec2, core::Vec2>> walls, double max_range_m);
 
 // Drives the path from its first point (heading along its first segment) to its end.
 SimResult simulate(const FollowerConfig& follower, const MeshPlanner& planner,
-                   const std::vector<Vec2>& path, const std::vector<std::pair<Vec2, Vec2>>& walls,
+                   const std::vector<core::Vec2>& path,
+                   const std::vector<std::pair<core::Vec2, core::Vec2>>& walls,
                    const MapRanges& ranges, const std::vector<Box>& boxes, const SimConfig& sim);
 
 }  // namespace floorcast::nav

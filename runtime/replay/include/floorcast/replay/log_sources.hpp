@@ -29,7 +29,7 @@ class LogScanSource final : public io::ScanSource {
 
   // The next scan at once, whatever the deadline (a log never makes anyone wait); false from
   // the end of the range on. The scan's sequence is its index in the log.
-  bool next(TimePoint deadline, io::Scan& out) override;
+  bool next(core::TimePoint deadline, io::Scan& out) override;
 
   // The scan handed out last, and its index in the log; null / `first` before the first.
   const logs::ScanRecord* current() const { return current_; }
@@ -45,7 +45,7 @@ class LogScanSource final : public io::ScanSource {
 class LogClock final : public io::Clock {
  public:
   explicit LogClock(const LogScanSource& scans) : scans_(scans) {}
-  TimePoint now() const override;
+  core::TimePoint now() const override;
 
  private:
   const LogScanSource& scans_;
@@ -79,8 +79,8 @@ class ReferenceOdometry final : public io::BaseSource {
   mcl::MotionConfig config_;
   mcl::MotionModel noise_;
   mcl::Rng rng_;
-  Pose2 synthetic_{0, 0, 0};
-  std::optional<Pose2> previous_reference_;
+  core::Pose2 synthetic_{0, 0, 0};
+  std::optional<core::Pose2> previous_reference_;
   const logs::ScanRecord* done_ = nullptr;  // the scan synthetic_ belongs to
 };
 

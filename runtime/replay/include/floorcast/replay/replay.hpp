@@ -22,8 +22,8 @@ enum class OdometrySource {
 
 struct ReplayOptions {
   mcl::MclConfig config;
-  bool global = false;           // uniform over free cells, else initial (or the first
-  std::optional<Pose2> initial;  // scan's reference pose when initial is unset)
+  bool global = false;                 // uniform over free cells, else initial (or the first
+  std::optional<core::Pose2> initial;  // scan's reference pose when initial is unset)
   Eigen::Vector3d initial_sigma{0.1, 0.1, 0.05};  // m, m, rad
   OdometrySource odometry = OdometrySource::Log;
   mcl::MotionConfig odometry_noise;  // for OdometrySource::Reference (alphas, noise kind)
@@ -42,7 +42,7 @@ struct ReplayResult {
 // The robot loop (robot::Loop) over the log's scans [first_scan, first_scan + max_scans) as
 // log-backed sources (log_sources.hpp), localizing with robot::MclLocalizer, the track
 // collected by the estimate sink; no base is driven.
-ReplayResult replay_log(const logs::Log& log, const RayTableView& table,
+ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& table,
                         const ReplayOptions& options);
 
 // The reference poses of the log's scans as a track.
@@ -51,7 +51,7 @@ std::vector<logs::TrackRow> reference_track(const logs::Log& log);
 // learn_intrinsic_parameters over every reading of every `stride`-th scan with a reference
 // pose; z* from the table at the LIDAR's cell and nearest bin (mounting offset applied), by
 // the view's cell_of / nearest_bin, the arithmetic the filter's beam model uses.
-mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const RayTableView& table,
+mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const artifacts::RayTableView& table,
                                         const mcl::SensorConfig& initial, std::size_t stride = 1);
 
 }  // namespace floorcast::replay

@@ -11,8 +11,8 @@
 namespace floorcast::robot {
 
 struct Estimate {
-  TimePoint stamp;  // the scan's
-  Pose2 pose;       // map frame (m, m, rad)
+  core::TimePoint stamp;  // the scan's
+  core::Pose2 pose;       // map frame (m, m, rad)
   // x, y, theta: m^2, m^2 and rad^2 on the diagonal.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   double lost = 0.0;     // health in [0, 1]: towards 1 when the scans stop fitting the map
@@ -23,7 +23,7 @@ class Localizer {
  public:
   virtual ~Localizer() = default;
   // `odometry`: the base's dead-reckoned pose (odometry frame) at the time of `scan`.
-  virtual Estimate update(const Pose2& odometry, const io::Scan& scan) = 0;
+  virtual Estimate update(const core::Pose2& odometry, const io::Scan& scan) = 0;
 };
 
 }  // namespace floorcast::robot

@@ -35,7 +35,7 @@ class EstimateSink {
 struct LoopConfig {
   // How long a cycle waits for a scan. The RPLIDAR A1 completes a revolution every ~180 ms
   // (5.5 Hz); half a second without one is a stalled device, not a slow one.
-  Duration scan_timeout = std::chrono::milliseconds(500);
+  core::Duration scan_timeout = std::chrono::milliseconds(500);
   // Beams reserved in the loop's scan up front (RPLIDAR A1: ~360 per revolution; CARMEN logs
   // 180..361), so that no cycle allocates.
   std::size_t max_beams = 2048;

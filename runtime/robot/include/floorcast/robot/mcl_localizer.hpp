@@ -12,9 +12,9 @@
 //   no-return (0) when none falls there.
 #include <vector>
 
+#include "floorcast/artifacts/ray_table_view.hpp"
 #include "floorcast/mcl/config.hpp"
 #include "floorcast/mcl/particle_filter.hpp"
-#include "floorcast/artifacts/ray_table_view.hpp"
 #include "floorcast/robot/localizer.hpp"
 
 namespace floorcast::robot {
@@ -23,12 +23,12 @@ class MclLocalizer final : public Localizer {
  public:
   // The table's storage must outlive the localizer. bins: the resolution irregular scans are
   // binned to (>= 1).
-  MclLocalizer(const mcl::MclConfig& config, const RayTableView& table, int bins = 360);
+  MclLocalizer(const mcl::MclConfig& config, const artifacts::RayTableView& table, int bins = 360);
 
   // For the initialisation (init_global, init_gaussian) and inspection.
   mcl::ParticleFilter& filter() { return filter_; }
 
-  Estimate update(const Pose2& odometry, const io::Scan& scan) override;
+  Estimate update(const core::Pose2& odometry, const io::Scan& scan) override;
 
   // The uniform view of `scan` update() hands the filter (valid until the next call).
   mcl::ScanView view_of(const io::Scan& scan);

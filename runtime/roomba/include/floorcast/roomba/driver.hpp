@@ -45,11 +45,11 @@ struct DriverConfig {
   double max_wheel_speed_mps = 0.5;  // <= 0.5 (OI limit)
   double max_turn_rate_radps = 4.0;  // curvature limit of drive(): |omega|
   double max_accel_mps2 = 1.0;       // per wheel, speeding up and slowing down
-  Duration watchdog = seconds(0.5);  // no drive() for this long: stop
-  Duration stream_timeout = seconds(0.2);  // no sensor frame for this long: port dead
-  Duration init_timeout = seconds(1.0);    // Start .. mode confirmed in packet 35
-  Duration reconnect_min = seconds(0.1);   // back-off, doubling up to reconnect_max
-  Duration reconnect_max = seconds(2.0);
+  core::Duration watchdog = core::seconds(0.5);        // no drive() for this long: stop
+  core::Duration stream_timeout = core::seconds(0.2);  // no sensor frame for this long: port dead
+  core::Duration init_timeout = core::seconds(1.0);    // Start .. mode confirmed in packet 35
+  core::Duration reconnect_min = core::seconds(0.1);   // back-off, doubling up to reconnect_max
+  core::Duration reconnect_max = core::seconds(2.0);
   double low_battery_v = 13.0;  // below this, a silent OI is reported as a low battery
   void validate() const;
 };
@@ -72,14 +72,14 @@ struct DriverEvent {
     signal_stop,    // SIGINT/SIGTERM seen
     shut_down,      // destructor: motors stopped, OI left in Passive
   };
-  TimePoint t;
+  core::TimePoint t;
   Kind kind;
   std::string detail;
 };
 const char* to_string(DriverEvent::Kind k);
 
 // Opens the port afresh (same path, or a udev symlink that follows the device); throws
-// floorcast::Error when it cannot.
+// floorcast::core::Error when it cannot.
 using StreamFactory = std::function<std::unique_ptr<io::ByteStream>()>;
 
 class Driver final : public io::BaseSource, public io::DriveSink {
@@ -109,14 +109,14 @@ class Driver final : public io::BaseSource, public io::DriveSink {
  private:
   enum class Phase { disconnected, awaiting_mode, ready, passive, halted };
   void run();
-  void connect(TimePoint now);
-  void service(TimePoint now);
-  void on_sensors(const Sensors& s, TimePoint now);
-  void update_wheels(TimePoint now, bool force_zero);
+  void connect(core::TimePoint now);
+  void service(core::TimePoint now);
+  void on_sensors(const Sensors& s, core::TimePoint now);
+  void update_wheels(core::TimePoint now, bool force_zero);
   void send(const std::vector<std::uint8_t>& bytes);
-  void drop_port(TimePoint now, DriverEvent::Kind kind, const std::string& detail);
-  void report(TimePoint t, DriverEvent::Kind kind, std::string detail = {});
-  void begin_init(TimePoint now);
+  void drop_port(core::TimePoint now, DriverEvent::Kind kind, const std::string& detail);
+  void report(core::TimePoint t, DriverEvent::Kind kind, std::string detail = {});
+  void begin_init(core::TimePoint now);
 
   const DriverConfig config_;
   const StreamFactory open_;
@@ -129,7 +129,7 @@ class Driver final : public io::BaseSource, public io::DriveSink {
   io::BaseState state_;
   Sensors sensors_;
   io::DriveCommand target_;
-  TimePoint last_command_{};
+  core::TimePoint last_command_{};
   bool safe_requested_ = false;
   std::vector<Note> song_;
   std::vector<DriverEvent> events_;
@@ -141,14 +141,14 @@ class Driver final : public io::BaseSource, public io::DriveSink {
   StreamParser parser_;
   WheelOdometry odometry_;
   double out_right_ = 0, out_left_ = 0;  // wheel speeds sent last, m/s
-  TimePoint last_wheel_update_{};
-  TimePoint last_frame_{};
-  TimePoint init_deadline_{};
-  TimePoint next_attempt_{};
-  Duration backoff_;
+  core::TimePoint last_wheel_update_{};
+  core::TimePoint last_frame_{};
+  core::TimePoint init_deadline_{};
+  core::TimePoint next_attempt_{};
+  core::Duration backoff_;
   bool polling_ = false;  // Query List fallback
   std::vector<std::uint8_t> query_buf_;
-  TimePoint query_sent_{};
+  core::TimePoint query_sent_{};
   bool hazard_ = false, watchdog_fired_ = false, low_battery_reported_ = false;
   bool stay_passive_ = false;  // a passive drop not yet answered by request_safe()
   double last_voltage_v_ = 0, last_fraction_ = 0;

@@ -27,8 +27,8 @@ inline int encoder_delta(std::uint16_t old_count, std::uint16_t new_count) {
 }
 
 struct OdometryPose {
-  TimePoint stamp;
-  Pose2 pose;  // robot frame at the first reading: x forward, y left (docs/frames.md)
+  core::TimePoint stamp;
+  core::Pose2 pose;  // robot frame at the first reading: x forward, y left (docs/frames.md)
 };
 
 // Integrates encoder readings into a pose in the odometry frame (docs/frames.md: wherever the
@@ -39,7 +39,7 @@ struct OdometryPose {
 class WheelOdometry {
  public:
   explicit WheelOdometry(WheelGeometry g = {});
-  OdometryPose update(std::uint16_t left_count, std::uint16_t right_count, TimePoint stamp);
+  OdometryPose update(std::uint16_t left_count, std::uint16_t right_count, core::TimePoint stamp);
   // Forgets the reference (after a reconnect the counts may have been reset); the pose stays.
   void rebase() { started_ = false; }
   const OdometryPose& current() const { return current_; }

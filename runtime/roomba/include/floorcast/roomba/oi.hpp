@@ -55,7 +55,8 @@ inline constexpr int kRadiusStraightAlt = 32768;
 inline constexpr int kRadiusTurnCcw = 1;
 inline constexpr int kRadiusTurnCw = -1;
 
-// ---- commands (each returns the exact bytes to send; arguments out of range throw Error) ----
+// ---- commands (each returns the exact bytes to send; arguments out of range throw core::Error)
+// ----
 std::vector<std::uint8_t> encode_start();
 std::vector<std::uint8_t> encode_safe();
 std::vector<std::uint8_t> encode_full();
@@ -107,7 +108,8 @@ struct Sensors {
 };
 
 // Decodes one packet's data bytes (exactly packet_size(id) of them) into `out`. Packets the
-// runtime does not use are accepted and ignored. Throws Error on an unknown id or a wrong size.
+// runtime does not use are accepted and ignored. Throws core::Error on an unknown id or a wrong
+// size.
 void decode_packet(std::uint8_t id, std::span<const std::uint8_t> data, Sensors& out);
 // Encodes `s`'s value of packet `id` (the simulator's side); unused packets encode as zeros.
 void encode_packet(std::uint8_t id, const Sensors& s, std::vector<std::uint8_t>& out);

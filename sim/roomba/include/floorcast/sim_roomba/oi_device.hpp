@@ -22,7 +22,7 @@
 namespace floorcast::sim_roomba {
 
 struct RecordedCommand {
-  TimePoint t;
+  core::TimePoint t;
   roomba::Command command;
 };
 
@@ -31,18 +31,19 @@ class OiDevice {
   explicit OiDevice(roomba::WheelGeometry wheels = {}, std::uint32_t seed = 1);
 
   // Bytes from the host at time t; answers (Sensors, Query List) are appended to `reply`.
-  void receive(std::span<const std::uint8_t> bytes, TimePoint t, std::vector<std::uint8_t>& reply);
+  void receive(std::span<const std::uint8_t> bytes, core::TimePoint t,
+               std::vector<std::uint8_t>& reply);
   // Moves the wheels up to t; appends a stream frame to `out` when one is due (every 15 ms).
-  void advance(TimePoint t, std::vector<std::uint8_t>& out);
+  void advance(core::TimePoint t, std::vector<std::uint8_t>& out);
 
   roomba::Mode mode() const { return mode_; }
   double right_mps() const { return right_mps_; }
   double left_mps() const { return left_mps_; }
-  const Pose2& true_pose() const { return pose_; }  // where the robot really is
+  const core::Pose2& true_pose() const { return pose_; }  // where the robot really is
   const roomba::Sensors& sensors() const { return sensors_; }
   const std::vector<RecordedCommand>& commands() const { return commands_; }
   // The first command at or after t that stops the motors (Drive 0, Drive Direct 0 0, Stop).
-  std::optional<TimePoint> first_stop_at_or_after(TimePoint t) const;
+  std::optional<core::TimePoint> first_stop_at_or_after(core::TimePoint t) const;
   bool streaming() const { return streaming_ && !paused_; }
 
   // ---- hazards in ----
@@ -58,12 +59,12 @@ class OiDevice {
   void inject_garbage(std::size_t bytes) { garbage_ += bytes; }
   void inject_bad_checksums(int frames) { bad_checksums_ += frames; }
   // No answers and no frames until t (an OI that hangs, or a battery too low to answer).
-  void stall_until(TimePoint t) { stalled_until_ = t; }
+  void stall_until(core::TimePoint t) { stalled_until_ = t; }
   // A firmware that ignores Stream 148 (the driver must fall back to Query List 149).
   void ignore_stream(bool on) { ignore_stream_ = on; }
 
  private:
-  void execute(const roomba::Command& c, TimePoint t, std::vector<std::uint8_t>& reply);
+  void execute(const roomba::Command& c, core::TimePoint t, std::vector<std::uint8_t>& reply);
   void stop_wheels() { right_mps_ = left_mps_ = 0; }
   void safety_check();
 
@@ -74,15 +75,15 @@ class OiDevice {
   roomba::Sensors sensors_;
   double right_mps_ = 0, left_mps_ = 0;
   double right_m_ = 0, left_m_ = 0;  // wheel travel since power-on
-  Pose2 pose_;
-  TimePoint last_advance_{};
+  core::Pose2 pose_;
+  core::TimePoint last_advance_{};
   bool started_ = false;
   bool streaming_ = false, paused_ = false;
   std::vector<std::uint8_t> stream_ids_;
-  TimePoint next_frame_{};
+  core::TimePoint next_frame_{};
   std::size_t garbage_ = 0;
   int bad_checksums_ = 0;
-  TimePoint stalled_until_{};
+  core::TimePoint stalled_until_{};
   bool ignore_stream_ = false;
   std::vector<RecordedCommand> commands_;
 };

@@ -33,7 +33,7 @@ class PtyServer {
   }
   // Dead port: closes the master now (the driver sees EIO / hang-up), and after `down_for`
   // opens a new pty and points the link at it. Without a link the new slave path differs.
-  void kill_port(Duration down_for);
+  void kill_port(core::Duration down_for);
   const io::Clock& clock() const { return clock_; }
 
  private:
@@ -44,7 +44,7 @@ class PtyServer {
   mutable std::mutex mutex_;
   OiDevice device_;
   std::unique_ptr<io::Pty> pty_;
-  TimePoint revive_at_{};
+  core::TimePoint revive_at_{};
   bool dead_ = false;
   std::atomic<bool> quit_{false};
   std::thread thread_;

@@ -21,7 +21,7 @@ class PtyDevice final : public io::ByteStream {
   PtyDevice& operator=(const PtyDevice&) = delete;
 
   const std::filesystem::path& path() const { return path_; }
-  std::size_t read(std::span<std::uint8_t> into, TimePoint deadline) override;
+  std::size_t read(std::span<std::uint8_t> into, core::TimePoint deadline) override;
   void write(std::span<const std::uint8_t> bytes) override;
   // The device vanishes: both ends close; the client's next read sees EIO / hang-up.
   void close();

@@ -2,7 +2,7 @@
 // An RPLIDAR A1 that speaks the protocol's bytes (Slamtec protocol document; the codec is
 // floorcast::lidar's) on any io::ByteStream, normally a PtyDevice. It answers GET_INFO,
 // GET_HEALTH, SCAN, STOP and RESET, and while scanning emits revolutions of measurement nodes at
-// scan_hz from a RangeSource seen from the pose it is given (a fixed room here, the campus
+// scan_hz from a core::RangeSource seen from the pose it is given (a fixed room here, the campus
 // table in the world simulator), with Gaussian range noise, no-returns and broken nodes on
 // request, and a health error that puts it in "protection stop" until RESET.
 //
@@ -36,7 +36,7 @@ struct SimOptions {
   std::uint8_t quality = 47;             // of every return (6 bits)
   std::uint64_t seed = 1;
   static lidar::DeviceInfo default_info();
-  void validate() const;  // throws floorcast::Error naming the field
+  void validate() const;  // throws floorcast::core::Error naming the field
 };
 
 struct SimStats {
@@ -46,10 +46,10 @@ struct SimStats {
 
 // An axis-aligned rectangular room [x0, x1] x [y0, y1] (metres): the fixed pattern of the
 // tests and the CLI. Ranges are capped at max_range_m; 0 from outside the room.
-class RectangleRoom final : public RangeSource {
+class RectangleRoom final : public core::RangeSource {
  public:
   RectangleRoom(double x0, double y0, double x1, double y1, double max_range_m = 12.0);
-  double range_m(Vec2 origin, double theta_rad) const override;
+  double range_m(core::Vec2 origin, double theta_rad) const override;
 
  private:
   double x0_, y0_, x1_, y1_, max_;
@@ -57,11 +57,11 @@ class RectangleRoom final : public RangeSource {
 
 class RplidarSimulator {
  public:
-  RplidarSimulator(io::ByteStream& port, const io::Clock& clock, const RangeSource& world,
+  RplidarSimulator(io::ByteStream& port, const io::Clock& clock, const core::RangeSource& world,
                    SimOptions options = {});
 
   // Thread-safe: the world simulator moves the LIDAR while run() serves it.
-  void set_pose(const Pose2& lidar_pose_in_world);
+  void set_pose(const core::Pose2& lidar_pose_in_world);
   void inject_health_error(std::uint16_t code);
   void set_faults(double noise_sigma_m, double no_return_probability,
                   double broken_node_probability);
@@ -69,25 +69,25 @@ class RplidarSimulator {
   bool scanning() const;
 
   // Answers the requests that arrive before `until` and sends the nodes due by then.
-  void step(TimePoint until);
+  void step(core::TimePoint until);
   // step() in slices of `tick` until `stop` is set; returns when the port closes.
-  void run(const std::atomic<bool>& stop, Duration tick = std::chrono::milliseconds(5));
+  void run(const std::atomic<bool>& stop, core::Duration tick = std::chrono::milliseconds(5));
 
  private:
   void handle(std::uint8_t command);
-  void emit_due(TimePoint now);
+  void emit_due(core::TimePoint now);
   void append_node(int index_in_revolution);
   void send(std::span<const std::uint8_t> bytes);
 
   io::ByteStream& port_;
   const io::Clock& clock_;
-  const RangeSource& world_;
+  const core::RangeSource& world_;
   mutable std::mutex mutex_;
   SimOptions options_;
-  Pose2 pose_;
+  core::Pose2 pose_;
   std::optional<std::uint16_t> health_error_;
   bool scanning_ = false;
-  TimePoint scan_start_;
+  core::TimePoint scan_start_;
   std::uint64_t emitted_ = 0;  // nodes sent since scan_start_
   double revolution_offset_deg_ = 0.0;
   std::mt19937_64 rng_;

@@ -15,13 +15,13 @@ namespace floorcast::io::testing {
 
 class FakeClock final : public Clock {
  public:
-  explicit FakeClock(TimePoint start = TimePoint{}) : now_(start) {}
-  TimePoint now() const override { return now_; }
-  void advance(Duration d) { now_ += d; }
-  void set(TimePoint t) { now_ = t; }
+  explicit FakeClock(core::TimePoint start = core::TimePoint{}) : now_(start) {}
+  core::TimePoint now() const override { return now_; }
+  void advance(core::Duration d) { now_ += d; }
+  void set(core::TimePoint t) { now_ = t; }
 
  private:
-  TimePoint now_;
+  core::TimePoint now_;
 };
 
 // One direction of bytes, shared by the two ends of a FakeLink.
@@ -38,7 +38,7 @@ class FakeStream final : public ByteStream {
  public:
   FakeStream(std::shared_ptr<FakeChannel> in, std::shared_ptr<FakeChannel> out)
       : in_(std::move(in)), out_(std::move(out)) {}
-  std::size_t read(std::span<std::uint8_t> into, TimePoint) override {
+  std::size_t read(std::span<std::uint8_t> into, core::TimePoint) override {
     std::lock_guard lock(in_->mutex);
     if (in_->closed && in_->bytes.empty()) throw StreamClosedError("fake stream: closed");
     std::size_t n = 0;
@@ -78,11 +78,12 @@ struct FakeLink {
 class FakeScanSource final : public ScanSource {
  public:
   void push(Scan s) { queue_.push_back(std::move(s)); }
-  bool next(TimePoint, Scan& out) override {
+  bool next(core::TimePoint, Scan& out) override {
     if (queue_.empty()) return false;
     const Scan& s = queue_.front();
     out.clear();
-    for (std::size_t i = 0; i < s.size(); ++i) out.push(s.bearing_rad[i], s.range_m[i], s.quality[i]);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      out.push(s.bearing_rad[i], s.range_m[i], s.quality[i]);
     out.stamp = s.stamp;
     out.sequence = s.sequence;
     out.uniform = s.uniform;

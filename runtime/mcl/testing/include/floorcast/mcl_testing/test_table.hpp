@@ -18,10 +18,10 @@ namespace floorcast::mcl::testing {
 
 // occupied[linear] != 0: obstacle. Row 0 at the bottom.
 struct SyntheticGrid {
-  GridGeometry geometry;
+  core::GridGeometry geometry;
   std::vector<std::uint8_t> occupied;
 
-  SyntheticGrid(int rows, int cols, double res, Vec2 origin = {})
+  SyntheticGrid(int rows, int cols, double res, core::Vec2 origin = {})
       : geometry(rows, cols, res, origin), occupied(std::size_t(rows) * std::size_t(cols), 0) {}
   bool occ(int row, int col) const {
     return row < 0 || col < 0 || row >= geometry.rows() || col >= geometry.cols() ||
@@ -29,11 +29,11 @@ struct SyntheticGrid {
   }
   void set(int row, int col, bool v = true) { occupied[geometry.linear({row, col})] = v ? 1 : 0; }
   // As an occupancy grid: occupied cells Occupied, the others Free.
-  OccupancyGrid occupancy() const {
+  artifacts::OccupancyGrid occupancy() const {
     std::vector<std::uint8_t> cells(occupied.size());
     for (std::size_t i = 0; i < cells.size(); ++i)
-      cells[i] = std::uint8_t(occupied[i] ? Cell::Occupied : Cell::Free);
-    return OccupancyGrid(geometry, std::move(cells));
+      cells[i] = std::uint8_t(occupied[i] ? artifacts::Cell::Occupied : artifacts::Cell::Free);
+    return artifacts::OccupancyGrid(geometry, std::move(cells));
   }
   // Walls around the border and a filled rectangle [r0, r1] x [c0, c1].
   void box(int r0, int c0, int r1, int c1) {
@@ -56,12 +56,12 @@ inline casters::GridDdaCaster exact_caster(const SyntheticGrid& g, double max_ra
 
 // An in-memory ray table (uint16 at range_scale_m, or uint8) cast with exact_caster from every
 // free cell's centre; occupied cells are not cast (ranges 0, mask 0). `view` is the same
-// RayTableView a mapped rays.h5 gives, over this object's vectors.
+// artifacts::RayTableView a mapped rays.h5 gives, over this object's vectors.
 struct InMemoryTable {
   std::vector<std::uint16_t> ranges;
   std::vector<std::uint8_t> u8_ranges;
   std::vector<std::uint8_t> mask;
-  RayTableView view;
+  artifacts::RayTableView view;
 
   // cast: the cells to cast from (default: every non-occupied cell).
   InMemoryTable(const SyntheticGrid& g, int angle_count, double max_range_m,
@@ -72,20 +72,21 @@ struct InMemoryTable {
   InMemoryTable& operator=(const InMemoryTable&) = delete;
 
  private:
-  RayTableView make(const SyntheticGrid& g, int angle_count, double max_range_m,
-                    double range_scale_m, bool as_u8, const std::vector<std::uint8_t>* cast) {
+  artifacts::RayTableView make(const SyntheticGrid& g, int angle_count, double max_range_m,
+                               double range_scale_m, bool as_u8,
+                               const std::vector<std::uint8_t>* cast) {
     const std::size_t cells = g.geometry.cell_count();
     mask.assign(cells, 0);
     if (as_u8)
       u8_ranges.assign(cells * std::size_t(angle_count), 0);
     else
       ranges.assign(cells * std::size_t(angle_count), 0);
-    const AngleBins bins(angle_count);
+    const core::AngleBins bins(angle_count);
     const casters::GridDdaCaster dda = exact_caster(g, max_range_m);
     for (std::size_t i = 0; i < cells; ++i) {
       if (cast ? !(*cast)[i] : g.occupied[i] != 0) continue;
       mask[i] = 1;
-      const Vec2 c = g.geometry.cell_center(g.geometry.cell_at(i));
+      const core::Vec2 c = g.geometry.cell_center(g.geometry.cell_at(i));
       for (int k = 0; k < angle_count; ++k) {
         const double r = dda.range_m(c, bins.angle(k));
         const double q = std::round(r / range_scale_m);
@@ -105,11 +106,11 @@ struct InMemoryTable {
 // A simulated scan from pose (robot frame) with the LIDAR mounted at `mount`: n readings over
 // [angle_min, angle_min + n * inc), exact ranges plus Gaussian noise of sd (0: none).
 template <class Rng>
-std::vector<float> simulate_scan(const SyntheticGrid& g, const Pose2& robot, const Pose2& mount,
-                                 int n, double angle_min, double inc, double max_range, double sd,
-                                 Rng& rng) {
+std::vector<float> simulate_scan(const SyntheticGrid& g, const core::Pose2& robot,
+                                 const core::Pose2& mount, int n, double angle_min, double inc,
+                                 double max_range, double sd, Rng& rng) {
   std::vector<float> out(static_cast<std::size_t>(n));
-  const Pose2 laser = robot.compose(mount);
+  const core::Pose2 laser = robot.compose(mount);
   const casters::GridDdaCaster dda = exact_caster(g, max_range);
   for (int i = 0; i < n; ++i) {
     double r = dda.range_m(laser.position(), laser.theta + angle_min + i * inc);

@@ -24,14 +24,15 @@ struct CellBox {
 
 // A cols x rows room of `cell_m` cells with the pillars `holes` (cells inside are removed),
 // map frame origin at `origin`. eroded = free_space = the room minus the pillars.
-inline NavMesh grid_mesh(int cols, int rows, double cell_m, const std::vector<CellBox>& holes,
-                         Vec2 origin = {}, std::uint32_t diagonal_seed = 1, int module = 0) {
+inline artifacts::NavMesh grid_mesh(int cols, int rows, double cell_m,
+                                    const std::vector<CellBox>& holes, core::Vec2 origin = {},
+                                    std::uint32_t diagonal_seed = 1, int module = 0) {
   auto blocked = [&](int c, int r) {
     for (const auto& h : holes)
       if (c >= h.col0 && c <= h.col1 && r >= h.row0 && r <= h.row1) return true;
     return false;
   };
-  NavMesh m;
+  artifacts::NavMesh m;
   m.module = module;
   m.robot_radius_m = 0.2;
   auto vid = [&](int c, int r) { return std::int32_t(r * (cols + 1) + c); };
@@ -65,7 +66,7 @@ inline NavMesh grid_mesh(int cols, int rows, double cell_m, const std::vector<Ce
         edge[{u, v}] = {int(t), k};
       }
     }
-  PolygonWithHoles p;
+  artifacts::PolygonWithHoles p;
   const double W = cols * cell_m, H = rows * cell_m;
   p.outer = {
       origin, {origin.x + W, origin.y}, {origin.x + W, origin.y + H}, {origin.x, origin.y + H}};
@@ -79,11 +80,11 @@ inline NavMesh grid_mesh(int cols, int rows, double cell_m, const std::vector<Ce
   return m;
 }
 
-inline double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+inline double orient(core::Vec2 a, core::Vec2 b, core::Vec2 c) { return cross(b - a, c - a); }
 
-inline bool on_ring_boundary(Vec2 p, const Ring& ring, double eps) {
+inline bool on_ring_boundary(core::Vec2 p, const artifacts::Ring& ring, double eps) {
   for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Vec2 a = ring[j], ab = ring[i] - ring[j];
+    const core::Vec2 a = ring[j], ab = ring[i] - ring[j];
     const double l2 = dot(ab, ab);
     const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
     if (norm(a + t * ab - p) <= eps) return true;
@@ -92,17 +93,18 @@ inline bool on_ring_boundary(Vec2 p, const Ring& ring, double eps) {
 }
 
 // Inside a ring by crossing number (points on the boundary: either answer).
-inline bool in_ring(Vec2 p, const Ring& ring) {
+inline bool in_ring(core::Vec2 p, const artifacts::Ring& ring) {
   bool in = false;
   for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Vec2 a = ring[j], b = ring[i];
+    const core::Vec2 a = ring[j], b = ring[i];
     if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
   }
   return in;
 }
 
 // In the closure of the free space: inside or on an outer ring, not strictly inside a hole.
-inline bool in_free_space(Vec2 p, const std::vector<PolygonWithHoles>& polys, double eps = 1e-9) {
+inline bool in_free_space(core::Vec2 p, const std::vector<artifacts::PolygonWithHoles>& polys,
+                          double eps = 1e-9) {
   for (const auto& poly : polys) {
     if (!in_ring(p, poly.outer) && !on_ring_boundary(p, poly.outer, eps)) continue;
     bool in_hole = false;
@@ -114,10 +116,10 @@ inline bool in_free_space(Vec2 p, const std::vector<PolygonWithHoles>& polys, do
 }
 
 // Every ring edge of the polygons.
-inline std::vector<std::pair<Vec2, Vec2>> polygon_edges(
-    const std::vector<PolygonWithHoles>& polys) {
-  std::vector<std::pair<Vec2, Vec2>> e;
-  auto add = [&](const Ring& r) {
+inline std::vector<std::pair<core::Vec2, core::Vec2>> polygon_edges(
+    const std::vector<artifacts::PolygonWithHoles>& polys) {
+  std::vector<std::pair<core::Vec2, core::Vec2>> e;
+  auto add = [&](const artifacts::Ring& r) {
     for (std::size_t i = 0; i < r.size(); ++i) e.emplace_back(r[i], r[(i + 1) % r.size()]);
   };
   for (const auto& p : polys) {
@@ -129,11 +131,12 @@ inline std::vector<std::pair<Vec2, Vec2>> polygon_edges(
 
 // The segment ab lies in the closed free space: it crosses no edge properly, and between the
 // polygon vertices it touches every piece's midpoint is in the free space.
-inline bool segment_in_free_space(Vec2 a, Vec2 b, const std::vector<PolygonWithHoles>& polys,
-                                  const std::vector<std::pair<Vec2, Vec2>>& edges,
+inline bool segment_in_free_space(core::Vec2 a, core::Vec2 b,
+                                  const std::vector<artifacts::PolygonWithHoles>& polys,
+                                  const std::vector<std::pair<core::Vec2, core::Vec2>>& edges,
                                   double eps = 1e-9) {
   std::vector<double> ts{0.0, 1.0};
-  const Vec2 ab = b - a;
+  const core::Vec2 ab = b - a;
   const double len = norm(ab);
   for (const auto& [p, q] : edges) {
     const double o1 = orient(a, b, p), o2 = orient(a, b, q), o3 = orient(p, q, a),
@@ -143,7 +146,7 @@ inline bool segment_in_free_space(Vec2 a, Vec2 b, const std::vector<PolygonWithH
         ((o3 > s1 && o4 < -s1) || (o3 < -s1 && o4 > s1)))
       return false;
     if (len > 0)
-      for (const Vec2 v : {p, q}) {
+      for (const core::Vec2 v : {p, q}) {
         const double t = dot(v - a, ab) / (len * len);
         if (t > 0 && t < 1 && norm(a + t * ab - v) <= 1e-7) ts.push_back(t);
       }
@@ -159,9 +162,10 @@ inline bool segment_in_free_space(Vec2 a, Vec2 b, const std::vector<PolygonWithH
 // Length of the exact shortest path from s to t in the closed free space, +inf if none. The
 // path bends only at polygon vertices, so the visibility graph over them (plus s and t) holds
 // it; Dijkstra with visibility tested when an edge is relaxed. O(n^2 e): fixtures only.
-inline double oracle_shortest_length(Vec2 s, Vec2 t, const std::vector<PolygonWithHoles>& polys) {
+inline double oracle_shortest_length(core::Vec2 s, core::Vec2 t,
+                                     const std::vector<artifacts::PolygonWithHoles>& polys) {
   const auto edges = polygon_edges(polys);
-  std::vector<Vec2> nodes{s, t};
+  std::vector<core::Vec2> nodes{s, t};
   for (const auto& [p, q] : edges) nodes.push_back(p);
   std::vector<double> dist(nodes.size(), std::numeric_limits<double>::infinity());
   std::vector<std::uint8_t> done(nodes.size(), 0);

@@ -26,13 +26,13 @@ inline logs::Log drive_log(const SyntheticGrid& g) {
   logs::Log log;
   log.format = "floorcast";
   mcl::Rng rng(3);
-  const Pose2 odom_frame{10, -4, 1.0};
-  Pose2 p{2.0 + 1.0, -1.0 + 1.0, 0.0};
-  TimePoint t{};
+  const core::Pose2 odom_frame{10, -4, 1.0};
+  core::Pose2 p{2.0 + 1.0, -1.0 + 1.0, 0.0};
+  core::TimePoint t{};
   for (int i = 0; i < 60; ++i) {
     if (i % 15 == 0 && i > 0) {
       for (int k = 0; k < 5; ++k) {  // turn left 90 degrees in place
-        p.theta = wrap_angle(p.theta + std::numbers::pi / 10);
+        p.theta = core::wrap_angle(p.theta + std::numbers::pi / 10);
         t += std::chrono::milliseconds(200);
         log.odometry.push_back({t, odom_frame.compose(p), 0, 0});
       }

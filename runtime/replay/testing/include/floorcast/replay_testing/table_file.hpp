@@ -9,15 +9,15 @@ namespace floorcast::replay::testing {
 
 inline void write_table_file(const std::filesystem::path& path,
                              const mcl::testing::InMemoryTable& t) {
-  RayTableMeta m;
+  artifacts::RayTableMeta m;
   m.geometry = t.view.geometry();
   m.angles = t.view.angles();
   m.max_range_m = t.view.max_range_m();
-  m.encoding = t.view.is_u16() ? RangeEncoding::U16 : RangeEncoding::U8;
+  m.encoding = t.view.is_u16() ? artifacts::RangeEncoding::U16 : artifacts::RangeEncoding::U8;
   m.range_scale_m = t.view.range_scale_m();
   m.grid_sha256 = std::string(64, '0');
   m.generator = "replay_test";
-  RayTableWriter w(path, m, t.mask);
+  artifacts::RayTableWriter w(path, m, t.mask);
   w.write_rows(0, m.geometry.rows(),
                t.view.is_u16() ? static_cast<const void*>(t.ranges.data())
                                : static_cast<const void*>(t.u8_ranges.data()));
