@@ -1,5 +1,5 @@
 #pragma once
-// Layered errors (STYLE.md §7): libraries throw floorcast::Error with the context a user needs
+// Layered errors (STYLE.md §7): libraries throw floorcast::core::Error with the context a user needs
 // (file, line, key, value, what was expected); mains turn it into one message and exit code 1.
 #include <sstream>
 #include <stdexcept>

@@ -40,7 +40,7 @@ class GridGeometry {
   static constexpr int kMaxSide = 1'000'000;
   static constexpr std::size_t kMaxCells = std::size_t{1} << 32;
 
-  // Throws floorcast::Error unless rows, cols > 0, rows*cols <= kMaxCells, resolution finite
+  // Throws floorcast::core::Error unless rows, cols > 0, rows*cols <= kMaxCells, resolution finite
   // and > 0, origin finite.
   GridGeometry(int rows, int cols, double resolution_m, Vec2 origin_m = {});
 

@@ -11,7 +11,7 @@
 namespace floorcast::core {
 
 // Splits on commas and parses each element as a finite number (surrounding spaces allowed).
-// Throws floorcast::Error naming `what` unless there are between min_count and max_count
+// Throws floorcast::core::Error naming `what` unless there are between min_count and max_count
 // elements.
 std::vector<double> parse_number_list(std::string_view text, std::string_view what,
                                       std::size_t min_count, std::size_t max_count);

@@ -27,7 +27,7 @@ class Sha256 {
 };
 
 std::string sha256_hex(std::string_view bytes);
-// Hash of a file's contents; throws floorcast::Error naming the file if it can't be read.
+// Hash of a file's contents; throws floorcast::core::Error naming the file if it can't be read.
 std::string sha256_file(const std::filesystem::path& path);
 
 }  // namespace floorcast::core

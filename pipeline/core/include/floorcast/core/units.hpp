@@ -4,7 +4,7 @@
 
 namespace floorcast::core {
 
-// Parses a length to metres. Throws floorcast::Error naming `what` (e.g. "--res") unless the
+// Parses a length to metres. Throws floorcast::core::Error naming `what` (e.g. "--res") unless the
 // text is a finite number with an optional unit mm, cm or m.
 double parse_length_m(std::string_view text, std::string_view what);
 
