@@ -3,7 +3,7 @@
 add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
-  roomba_command.cpp lidar_command.cpp plan_command.cpp)
+  roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
@@ -39,3 +39,9 @@ target_compile_definitions(plan_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FIL
   FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
   FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
 add_dependencies(plan_command_test floorcast)
+
+# `floorcast ports` against both simulators on ptys, and a port that does not exist.
+floorcast_test(ports_command_test SOURCES ports_command_test.cpp
+  LIBS floorcast::sim_roomba floorcast::sim_rplidar floorcast::testing)
+target_compile_definitions(ports_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
+add_dependencies(ports_command_test floorcast)

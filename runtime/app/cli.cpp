@@ -20,6 +20,7 @@ int run_cli(int argc, const char* const* argv) {
   add_verify_bundle_command(app);
   add_roomba_command(app);
   add_lidar_command(app);
+  add_ports_command(app);
   add_plan_command(app);
   try {
     app.parse(argc, argv);

@@ -114,7 +114,10 @@ TEST_F(RoombaCommand, DriveStraightForAWhileThenStops) {
     if (r.command.opcode == roomba::opcode::kDriveDirect)
       peak = std::max(peak, r.command.left_mmps());
   EXPECT_EQ(peak, 200);
-  EXPECT_EQ(sim->with_device([](OiDevice& d) { return d.right_mps(); }), 0.0);
+  // The wheels stopped: the simulator reads the last bytes within a few ms of the exit.
+  EXPECT_TRUE(eventually([&] {
+    return sim->with_device([](OiDevice& d) { return d.right_mps(); }) == 0.0;
+  }));
   const double x = sim->with_device([](OiDevice& d) { return d.true_pose().x; });
   EXPECT_NEAR(x, 0.2 * 0.6, 0.04);  // less the 0.2 s ramp at 1 m/s^2, plus the ramp down
   EXPECT_NE(slurp(p.out_path).find("odometry: x 0.1"), std::string::npos) << slurp(p.out_path);
@@ -163,7 +166,9 @@ TEST_F(RoombaCommand, SigtermStopsTheMotorsWithin100ms) {
   const auto stop = sim->with_device([&](OiDevice& d) { return d.first_stop_at_or_after(t); });
   ASSERT_TRUE(stop);
   EXPECT_LE(*stop - t, 100ms);
-  EXPECT_EQ(sim->with_device([](OiDevice& d) { return d.right_mps(); }), 0.0);
+  EXPECT_TRUE(eventually([&] {
+    return sim->with_device([](OiDevice& d) { return d.right_mps(); }) == 0.0;
+  }));
 }
 
 TEST_F(RoombaCommand, MissingPortIsOneLineAndExitOne) {

@@ -84,6 +84,9 @@ void OiDevice::execute(const roomba::Command& c, core::TimePoint t,
     case op::kSensors:
     case op::kQueryList: {
       if (!on) break;
+      // The OI answers from its state after every command before this one (Start then
+      // Sensors 35 in one write reads Passive), not from the last 15 ms tick.
+      sensors_.mode = mode_;
       std::vector<std::uint8_t> ids;
       if (c.opcode == op::kSensors)
         ids.push_back(c.data[0]);

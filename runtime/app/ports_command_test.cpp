@@ -1,0 +1,106 @@
+// `floorcast ports` run as a process against the Roomba and RPLIDAR simulators on ptys: each is
+// identified by what it answers, and a port that cannot be opened is reported, not fatal.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+#include "floorcast/io/clock.hpp"
+#include "floorcast/io/serial_port.hpp"
+#include "floorcast/sim_roomba/pty_server.hpp"
+#include "floorcast/sim_rplidar/pty.hpp"
+#include "floorcast/sim_rplidar/simulator.hpp"
+#include "floorcast/testing/testing.hpp"
+
+namespace floorcast {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CliRun run(const std::string& args, const testing::TempDir& dir) {
+  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
+  const int status =
+      std::system((std::string(FLOORCAST_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+struct SimulatedLidar {
+  io::SteadyClock clock;
+  sim_rplidar::RectangleRoom room{0, 0, 6, 4};
+  sim_rplidar::PtyDevice pty{clock};
+  sim_rplidar::RplidarSimulator sim;
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  SimulatedLidar() : sim(pty, clock, room) {
+    sim.set_pose({2.0, 1.0, std::numbers::pi / 2});
+    thread = std::thread([this] { sim.run(stop); });
+  }
+  ~SimulatedLidar() {
+    stop = true;
+    thread.join();
+  }
+  std::string port() const { return pty.path().string(); }
+};
+
+std::string line_of(const std::string& out, const std::string& port) {
+  const auto i = out.find(port + ": ");
+  if (i == std::string::npos) return {};
+  return out.substr(i, out.find('\n', i) - i);
+}
+
+TEST(PortsCommand, TellsTheRoombaFromTheRplidar) {
+  io::SteadyClock clock;
+  sim_roomba::PtyServer roomba(clock);
+  SimulatedLidar lidar;
+  testing::TempDir dir;
+  const std::string missing = (dir / "ttyUSB9").string();
+  const auto r = run("ports " + roomba.port() + " " + lidar.port() + " " + missing, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(line_of(r.out, roomba.port()).find("roomba: Roomba Open Interface, mode passive"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(line_of(r.out, lidar.port()).find("rplidar: RPLIDAR model 24"), std::string::npos)
+      << r.out;
+  EXPECT_NE(line_of(r.out, missing).find("unknown: cannot probe"), std::string::npos) << r.out;
+}
+
+TEST(PortsCommand, AScanningRplidarIsRecognisedToo) {
+  SimulatedLidar lidar;
+  testing::TempDir dir;
+  // Leave the simulated A1 scanning, as a crashed program would: it streams unprompted.
+  {
+    io::SerialPort port(lidar.port(), lidar.clock);
+    const std::uint8_t scan[] = {0xA5, 0x20};
+    port.write(scan);
+    std::uint8_t buf[64];
+    ASSERT_GT(port.read(buf, lidar.clock.now() + core::seconds(1.0)), 0u);  // it streams
+  }
+  const auto r = run("ports " + lidar.port(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("rplidar: RPLIDAR"), std::string::npos) << r.out;
+}
+
+TEST(PortsCommand, RefusesAnAbsurdTimeout) {
+  testing::TempDir dir;
+  const auto r = run("ports /dev/null --timeout 100", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--timeout"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace floorcast
