@@ -15,7 +15,7 @@
 #include "floorcast/io/clock.hpp"
 #include "floorcast/lidar/driver.hpp"
 #include "floorcast/lidar/scan_csv.hpp"
-#include "floorcast/lidar/tty_port.hpp"
+#include "floorcast/io/serial_port.hpp"
 #include "floorcast/lidar/udp_receiver.hpp"
 #include "floorcast/picture/picture.hpp"
 
@@ -92,7 +92,7 @@ void run(const std::string& what, const LidarOptions& o) {
     collect(rx, clock, o);
     return;
   }
-  fc::lidar::TtyPort tty(o.port, clock);
+  fc::io::SerialPort tty(o.port, clock);
   fc::lidar::DriverOptions d;
   d.set_dtr = [&tty](bool on) { tty.set_dtr(on); };
   d.report = [](const std::string& s) { std::fprintf(stderr, "floorcast lidar: %s\n", s.c_str()); };

@@ -8,7 +8,6 @@ add_library(floorcast_lidar STATIC
   src/protocol.cpp
   src/scan_assembler.cpp
   src/scan_csv.cpp
-  src/tty_port.cpp
   src/udp_receiver.cpp
   src/udp_scan.cpp
 )

@@ -25,6 +25,14 @@ std::chrono::steady_clock::time_point SteadyClock::real_time_of(core::TimePoint 
   return start_ + real_duration(t.time_since_epoch());
 }
 
+core::Duration real_wait(const Clock& clock, core::TimePoint deadline) {
+  const core::Duration left = deadline - clock.now();
+  if (left <= core::Duration::zero()) return core::Duration::zero();
+  if (const auto* steady = dynamic_cast<const SteadyClock*>(&clock))
+    return std::chrono::duration_cast<core::Duration>(steady->real_duration(left));
+  return left;
+}
+
 void sleep_until(const Clock& clock, core::TimePoint t) {
   if (const auto* steady = dynamic_cast<const SteadyClock*>(&clock))
     std::this_thread::sleep_until(steady->real_time_of(t));

@@ -92,7 +92,7 @@ SerialPort::SerialPort(std::string path, const Clock& clock, SerialOptions optio
   fd_ = ::open(path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) {
     const int err = errno;
-    core::fail(path_, ": cannot open serial port: ", std::strerror(err),
+    core::fail(path_, ": cannot open: ", std::strerror(err),
                err == EACCES ? " (is the user in the dialout group? docs/hardware.md)" : "",
                err == EBUSY ? " (another process holds it)" : "");
   }
@@ -112,6 +112,8 @@ SerialPort::SerialPort(std::string path, const Clock& clock, SerialOptions optio
       core::fail(path_, ": cannot set ", options.baud, " baud");
     if (::tcsetattr(fd_, TCSANOW, &t) != 0)
       core::fail(path_, ": tcsetattr: ", std::strerror(errno));
+    int lines = 0;
+    modem_lines_ = ::ioctl(fd_, TIOCMGET, &lines) == 0;
     flush();
   } catch (...) {
     ::close(fd_);
@@ -127,6 +129,13 @@ SerialPort::~SerialPort() {
 }
 
 void SerialPort::flush() { ::tcflush(fd_, TCIOFLUSH); }
+
+void SerialPort::set_dtr(bool on) {
+  if (!modem_lines_) return;
+  int bit = TIOCM_DTR;
+  if (::ioctl(fd_, on ? TIOCMBIS : TIOCMBIC, &bit) != 0)
+    core::fail(path_, ": cannot ", on ? "set" : "clear", " DTR: ", std::strerror(errno));
+}
 
 std::size_t SerialPort::read(std::span<std::uint8_t> into, core::TimePoint deadline) {
   if (into.empty()) return 0;

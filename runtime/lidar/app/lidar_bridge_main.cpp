@@ -10,7 +10,7 @@
 #include "floorcast/core/version.hpp"
 #include "floorcast/lidar/bridge.hpp"
 #include "floorcast/lidar/driver.hpp"
-#include "floorcast/lidar/tty_port.hpp"
+#include "floorcast/io/serial_port.hpp"
 
 namespace {
 
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     fc::io::SteadyClock clock;
-    fc::lidar::TtyPort tty(port, clock);
+    fc::io::SerialPort tty(port, clock);
     fc::lidar::DriverOptions dopt;
     dopt.set_dtr = [&tty](bool on) { tty.set_dtr(on); };
     dopt.report = [](const std::string& s) {

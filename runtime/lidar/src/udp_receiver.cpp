@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "floorcast/core/error.hpp"
-#include "floorcast/lidar/tty_port.hpp"
+#include "floorcast/io/clock.hpp"
 
 namespace floorcast::lidar {
 namespace {
@@ -188,7 +188,7 @@ bool UdpScanReceiver::next(core::TimePoint deadline, io::Scan& out) {
       ++stats_.delivered;
       return true;
     }
-    const core::Duration wait = real_wait(clock_, deadline);
+    const core::Duration wait = io::real_wait(clock_, deadline);
     if (wait <= core::Duration::zero()) return false;
     const auto d = socket_.receive(datagram_, wait);
     if (!d) return false;

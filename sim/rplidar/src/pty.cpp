@@ -10,7 +10,7 @@
 #include <cstring>
 
 #include "floorcast/core/error.hpp"
-#include "floorcast/lidar/tty_port.hpp"
+#include "floorcast/io/clock.hpp"
 
 namespace floorcast::sim_rplidar {
 
@@ -52,7 +52,7 @@ std::size_t PtyDevice::read(std::span<std::uint8_t> into, core::TimePoint deadli
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno != EAGAIN)
       throw io::StreamClosedError(core::str_cat("pseudo-terminal: read: ", std::strerror(errno)));
-    const core::Duration wait = lidar::real_wait(clock_, deadline);
+    const core::Duration wait = io::real_wait(clock_, deadline);
     if (wait <= core::Duration::zero()) return 0;
     pollfd p{master_, POLLIN, 0};
     timespec ts{time_t(wait.count() / 1'000'000'000), long(wait.count() % 1'000'000'000)};

@@ -35,4 +35,9 @@ class SteadyClock final : public Clock {
 // caller advancing it). Implemented for SteadyClock; other clocks return immediately.
 void sleep_until(const Clock& clock, core::TimePoint t);
 
+// The real time to wait for `clock` to reach `deadline`: scaled for a SteadyClock, robot time
+// taken as real time for other clocks (so a FakeClock deadline still bounds a wait on a real
+// socket); zero when it has passed.
+core::Duration real_wait(const Clock& clock, core::TimePoint deadline);
+
 }  // namespace floorcast::io

@@ -39,11 +39,17 @@ class SerialPort final : public ByteStream {
   const std::string& path() const { return path_; }
   // Discards what the kernel buffered in both directions (stale bytes of a previous run).
   void flush();
+  // The RPLIDAR A1's motor is switched by the USB adapter's DTR line (Slamtec SDK: startMotor()
+  // clears DTR, stopMotor() sets it). A pseudo-terminal has no modem lines: set_dtr() does
+  // nothing there, and has_modem_lines() says so.
+  void set_dtr(bool on);
+  bool has_modem_lines() const { return modem_lines_; }
 
  private:
   std::string path_;
   const Clock& clock_;
   int fd_ = -1;
+  bool modem_lines_ = false;
 };
 
 // A pseudo-terminal pair (posix_openpt, grantpt, unlockpt): the master is this ByteStream, the

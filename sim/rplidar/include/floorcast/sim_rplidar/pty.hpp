@@ -3,8 +3,7 @@
 // path() as from a serial port. The slave side is held open too, so the master never sees EIO
 // between two clients, and it is put in raw mode, so no byte is echoed or translated.
 // write() never blocks: what the slave's buffer cannot take is dropped and counted, as a UART
-// keeps sending whether anyone reads or not. Until the runtime's shared io::Pty (issue 10, the
-// Roomba half) is merged, the RPLIDAR simulator uses this one; both are io::ByteStreams.
+// keeps sending whether anyone reads or not.
 #include <cstdint>
 #include <filesystem>
 
