@@ -13,7 +13,7 @@
 
 #include "floorcast/lidar/udp_receiver.hpp"
 #include "floorcast/lidar/udp_scan.hpp"
-#include "floorcast/sim_rplidar/pty.hpp"
+#include "floorcast/io/serial_port.hpp"
 #include "floorcast/sim_rplidar/simulator.hpp"
 #include "floorcast/testing/testing.hpp"
 
@@ -44,7 +44,7 @@ CliRun run(const std::string& exe, const std::string& args, const testing::TempD
 struct SimulatedLidar {
   io::SteadyClock clock;
   sim_rplidar::RectangleRoom room{0, 0, 6, 4};
-  sim_rplidar::PtyDevice pty{clock};
+  io::Pty pty{clock};
   sim_rplidar::RplidarSimulator sim;
   std::atomic<bool> stop{false};
   std::thread thread;
@@ -56,7 +56,7 @@ struct SimulatedLidar {
     stop = true;
     thread.join();
   }
-  std::string port() const { return pty.path().string(); }
+  std::string port() const { return pty.slave_path(); }
 };
 
 TEST(LidarCommand, InfoAndHealth) {

@@ -13,7 +13,7 @@
 #include "floorcast/io/clock.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/sim_roomba/pty_server.hpp"
-#include "floorcast/sim_rplidar/pty.hpp"
+#include "floorcast/io/serial_port.hpp"
 #include "floorcast/sim_rplidar/simulator.hpp"
 #include "floorcast/testing/testing.hpp"
 
@@ -42,7 +42,7 @@ CliRun run(const std::string& args, const testing::TempDir& dir) {
 struct SimulatedLidar {
   io::SteadyClock clock;
   sim_rplidar::RectangleRoom room{0, 0, 6, 4};
-  sim_rplidar::PtyDevice pty{clock};
+  io::Pty pty{clock};
   sim_rplidar::RplidarSimulator sim;
   std::atomic<bool> stop{false};
   std::thread thread;
@@ -54,7 +54,7 @@ struct SimulatedLidar {
     stop = true;
     thread.join();
   }
-  std::string port() const { return pty.path().string(); }
+  std::string port() const { return pty.slave_path(); }
 };
 
 std::string line_of(const std::string& out, const std::string& port) {

@@ -1,7 +1,6 @@
 # floorcast::sim_rplidar: an RPLIDAR A1 speaking the protocol's bytes on a pseudo-terminal,
 # from a RangeSource (the world simulator of issue 12 reuses it); rplidar-sim is its CLI.
 add_library(floorcast_sim_rplidar STATIC
-  src/pty.cpp
   src/simulator.cpp
 )
 add_library(floorcast::sim_rplidar ALIAS floorcast_sim_rplidar)

@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <thread>
 
 namespace floorcast::io {
 namespace {
@@ -174,24 +173,23 @@ Pty::Pty(const Clock& clock) : clock_(clock) {
     core::fail("pty: grantpt/unlockpt/ptsname: ", std::strerror(err));
   }
   slave_path_ = name;
-  // Raw mode on the slave from the start, so nothing the simulator writes before the driver
-  // opens the port is echoed or translated by the line discipline.
-  const int s = ::open(name, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (s >= 0) {
-    termios t{};
-    if (::tcgetattr(s, &t) == 0) {
-      ::cfmakeraw(&t);
-      ::tcsetattr(s, TCSANOW, &t);
-    }
-    ::close(s);
+  slave_fd_ = ::open(name, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  termios t{};
+  if (slave_fd_ < 0 || ::tcgetattr(slave_fd_, &t) != 0) {
+    const int err = errno;
+    close();
+    core::fail("pty: ", name, ": ", std::strerror(err));
   }
+  ::cfmakeraw(&t);
+  ::tcsetattr(slave_fd_, TCSANOW, &t);
 }
 
 Pty::~Pty() { close(); }
 
 void Pty::close() {
+  if (slave_fd_ >= 0) ::close(slave_fd_);
   if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
+  fd_ = slave_fd_ = -1;
 }
 
 void Pty::link(const std::string& link) const {
@@ -212,20 +210,10 @@ std::size_t Pty::read(std::span<std::uint8_t> into, core::TimePoint deadline) {
     const ssize_t n = ::read(fd_, into.data(), into.size());
     if (n > 0) return std::size_t(n);
     if (n < 0 && errno == EINTR) continue;
-    const bool no_peer = n == 0 || errno == EIO;
-    if (!no_peer && errno != EAGAIN)
+    if (n < 0 && errno != EAGAIN)
       throw StreamClosedError(core::str_cat("pty ", slave_path_, ": read: ", std::strerror(errno)));
-    const int timeout = timeout_ms(clock_, deadline);
-    if (timeout == 0) return 0;
-    if (no_peer) {
-      // No one holds the slave: poll() would report POLLHUP at once, so sleep a little.
-      std::this_thread::sleep_for(std::chrono::milliseconds(std::min(timeout, 5)));
-      continue;
-    }
-    const short ev = wait_for(fd_, POLLIN, timeout, slave_path_);
+    const short ev = wait_for(fd_, POLLIN, timeout_ms(clock_, deadline), slave_path_);
     if (ev == 0) return 0;
-    if ((ev & POLLIN) == 0)
-      std::this_thread::sleep_for(std::chrono::milliseconds(std::min(timeout, 5)));
   }
 }
 
@@ -236,17 +224,15 @@ void Pty::write(std::span<const std::uint8_t> bytes) {
     const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n > 0) {
       done += std::size_t(n);
+    } else if (n < 0 && errno == EINTR) {
       continue;
+    } else if (n < 0 && errno == EAGAIN) {
+      dropped_ += bytes.size() - done;  // nobody is reading: the line carries them into nothing
+      return;
+    } else {
+      throw StreamClosedError(
+          core::str_cat("pty ", slave_path_, ": write: ", std::strerror(errno)));
     }
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && errno == EIO) return;  // no peer: the bytes fall on the floor, as on a cable
-    if (n < 0 && errno == EAGAIN) {
-      // The slave's holder is not reading; drop the rest rather than stall the simulator.
-      const short ev = wait_for(fd_, POLLOUT, 100, slave_path_);
-      if (ev == 0 || (ev & POLLOUT) == 0) return;
-      continue;
-    }
-    throw StreamClosedError(core::str_cat("pty ", slave_path_, ": write: ", std::strerror(errno)));
   }
 }
 

@@ -12,7 +12,7 @@
 
 #include "floorcast/core/parse.hpp"
 #include "floorcast/core/version.hpp"
-#include "floorcast/sim_rplidar/pty.hpp"
+#include "floorcast/io/serial_port.hpp"
 #include "floorcast/sim_rplidar/simulator.hpp"
 
 namespace {
@@ -57,14 +57,11 @@ int main(int argc, char** argv) {
     const auto p = fc::core::parse_number_list(pose, "--pose", 3, 3);
     const sim::RectangleRoom world(0, 0, size[0], size[1], o.max_range_m);
     fc::io::SteadyClock clock;
-    sim::PtyDevice pty(clock);
+    fc::io::Pty pty(clock);
     sim::RplidarSimulator lidar(pty, clock, world, o);
     lidar.set_pose({p[0], p[1], p[2] * std::numbers::pi / 180.0});
-    if (!link.empty()) {
-      std::filesystem::remove(link);
-      std::filesystem::create_symlink(pty.path(), link);
-    }
-    std::printf("%s\n", pty.path().c_str());
+    if (!link.empty()) pty.link(link);
+    std::printf("%s\n", pty.slave_path().c_str());
     std::fflush(stdout);
     bool injected = false;
     while (!g_stop) {

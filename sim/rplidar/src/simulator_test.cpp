@@ -11,7 +11,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/lidar/driver.hpp"
 #include "floorcast/io/serial_port.hpp"
-#include "floorcast/sim_rplidar/pty.hpp"
+#include "floorcast/io/serial_port.hpp"
 
 namespace floorcast::sim_rplidar {
 namespace {
@@ -22,7 +22,7 @@ using namespace std::chrono_literals;
 struct Bench {
   io::SteadyClock clock;
   RectangleRoom room{0, 0, 6, 4};
-  PtyDevice pty{clock};
+  io::Pty pty{clock};
   RplidarSimulator sim;
   std::atomic<bool> stop{false};
   std::thread thread;
@@ -49,7 +49,7 @@ double expected_range(double bearing) {
 
 TEST(RplidarSimulator, InfoAndHealthOnAPty) {
   Bench b;
-  io::SerialPort port(b.pty.path().string(), b.clock);
+  io::SerialPort port(b.pty.slave_path(), b.clock);
   EXPECT_FALSE(port.has_modem_lines());
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   const auto info = d.get_info();
@@ -59,7 +59,7 @@ TEST(RplidarSimulator, InfoAndHealthOnAPty) {
 
 TEST(RplidarSimulator, RevolutionsAtFiveAndAHalfHertzSeeTheRoom) {
   Bench b;
-  io::SerialPort port(b.pty.path().string(), b.clock);
+  io::SerialPort port(b.pty.slave_path(), b.clock);
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));  // the first revolution after SCAN
@@ -81,7 +81,7 @@ TEST(RplidarSimulator, BrokenNodesAndNoReturnsAreSurvived) {
   o.no_return_probability = 0.1;
   o.noise_sigma_m = 0.01;
   Bench b(o);
-  io::SerialPort port(b.pty.path().string(), b.clock);
+  io::SerialPort port(b.pty.slave_path(), b.clock);
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   std::size_t beams = 0, none = 0;
@@ -100,7 +100,7 @@ TEST(RplidarSimulator, BrokenNodesAndNoReturnsAreSurvived) {
 TEST(RplidarSimulator, AHealthErrorIsResetAndScanningGoesOn) {
   Bench b;
   b.sim.inject_health_error(0x8005);
-  io::SerialPort port(b.pty.path().string(), b.clock);
+  io::SerialPort port(b.pty.slave_path(), b.clock);
   std::vector<std::string> said;
   auto o = b.driver_options();
   o.report = [&](const std::string& s) { said.push_back(s); };
@@ -114,7 +114,7 @@ TEST(RplidarSimulator, AHealthErrorIsResetAndScanningGoesOn) {
 
 TEST(RplidarSimulator, AProtectionStopWhileScanningIsResetAndScanningGoesOn) {
   Bench b;
-  io::SerialPort port(b.pty.path().string(), b.clock);
+  io::SerialPort port(b.pty.slave_path(), b.clock);
   std::vector<std::string> said;
   auto o = b.driver_options();
   o.scan_silence = 400ms;
@@ -135,7 +135,7 @@ TEST(RplidarSimulator, AProtectionStopWhileScanningIsResetAndScanningGoesOn) {
 
 TEST(RplidarSimulator, StopEndsTheScan) {
   Bench b;
-  io::SerialPort port(b.pty.path().string(), b.clock);
+  io::SerialPort port(b.pty.slave_path(), b.clock);
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
@@ -148,7 +148,7 @@ TEST(RplidarSimulator, StopEndsTheScan) {
 
 TEST(RplidarSimulator, AVanishedDeviceIsAStreamClosedError) {
   Bench b;
-  io::SerialPort port(b.pty.path().string(), b.clock);
+  io::SerialPort port(b.pty.slave_path(), b.clock);
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));

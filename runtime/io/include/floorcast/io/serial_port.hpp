@@ -52,12 +52,13 @@ class SerialPort final : public ByteStream {
   bool modem_lines_ = false;
 };
 
-// A pseudo-terminal pair (posix_openpt, grantpt, unlockpt): the master is this ByteStream, the
-// slave is a path another process (or the code under test) opens like a serial port. On Linux a
-// master read fails with EIO while no one has the slave open; this class treats that as "no
-// peer yet" (read returns 0 at the deadline, writes are dropped), the way a serial cable with
-// nothing at the far end behaves. close() makes the slave vanish: the slave's holder sees EIO
-// and POLLHUP, the simulators' "dead port".
+// A pseudo-terminal pair (posix_openpt, grantpt, unlockpt), the simulators' device end: the
+// master is this ByteStream, the slave is a path the code under test opens like a serial port.
+// The slave is also held open here and put in raw mode, so the master never sees EIO between
+// two clients and no byte is echoed or translated. write() never blocks: what the slave's
+// buffer cannot take is dropped and counted, as a UART keeps sending whether anyone reads or
+// not (a client's SerialPort flushes what was left waiting when it opens). close() makes the
+// slave vanish: its holder sees EIO and POLLHUP, the simulators' "dead port".
 class Pty final : public ByteStream {
  public:
   explicit Pty(const Clock& clock);
@@ -71,6 +72,8 @@ class Pty final : public ByteStream {
   void link(const std::string& link) const;
   bool is_open() const { return fd_ >= 0; }
   void close();
+  // Bytes write() dropped because nobody read the slave.
+  std::uint64_t dropped_bytes() const { return dropped_; }
 
   // Throws StreamClosedError after close().
   std::size_t read(std::span<std::uint8_t> into, core::TimePoint deadline) override;
@@ -78,8 +81,9 @@ class Pty final : public ByteStream {
 
  private:
   const Clock& clock_;
-  int fd_ = -1;
+  int fd_ = -1, slave_fd_ = -1;
   std::string slave_path_;
+  std::uint64_t dropped_ = 0;
 };
 
 }  // namespace floorcast::io

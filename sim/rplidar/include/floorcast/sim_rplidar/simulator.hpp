@@ -1,6 +1,6 @@
 #pragma once
 // An RPLIDAR A1 that speaks the protocol's bytes (Slamtec protocol document; the codec is
-// floorcast::lidar's) on any io::ByteStream, normally a PtyDevice. It answers GET_INFO,
+// floorcast::lidar's) on any io::ByteStream, normally an io::Pty. It answers GET_INFO,
 // GET_HEALTH, SCAN, STOP and RESET, and while scanning emits revolutions of measurement nodes at
 // scan_hz from a core::RangeSource seen from the pose it is given (a fixed room here, the campus
 // table in the world simulator), with Gaussian range noise, no-returns and broken nodes on
