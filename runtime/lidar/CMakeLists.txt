@@ -34,4 +34,4 @@ floorcast_fuzzer(udp_scan_fuzz SOURCES fuzz/udp_packet_fuzz.cpp LIBS floorcast::
 floorcast_benchmark(lidar_benchmark SOURCES src/lidar_benchmark.cpp LIBS floorcast::lidar)
 
 floorcast_test(lidar_allocation_test SOURCES src/allocation_test.cpp
-  LIBS floorcast::lidar floorcast::io_testing)
+  LIBS floorcast::counting_new floorcast::lidar floorcast::io_testing)

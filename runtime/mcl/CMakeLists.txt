@@ -26,7 +26,7 @@ floorcast_test(mcl_test
 
 # Its own binary: it replaces the global operator new to count allocations.
 floorcast_test(mcl_allocation_test SOURCES src/allocation_test.cpp
-  LIBS floorcast::mcl floorcast::mcl_testing)
+  LIBS floorcast::counting_new floorcast::mcl floorcast::mcl_testing)
 
 floorcast_benchmark(mcl_bench SOURCES src/particle_filter_bench.cpp
   LIBS floorcast::mcl floorcast::mcl_testing)

@@ -20,4 +20,4 @@ floorcast_test(replay_test SOURCES src/replay_test.cpp src/log_sources_test.cpp 
 
 # Its own binary: it replaces the global operator new to count allocations.
 floorcast_test(replay_allocation_test SOURCES src/loop_allocation_test.cpp
-  LIBS floorcast::replay floorcast::replay_testing floorcast::io_testing)
+  LIBS floorcast::counting_new floorcast::replay floorcast::replay_testing floorcast::io_testing)

@@ -3,29 +3,11 @@
 // revolutions must not move the counter.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "floorcast/io_testing/fakes.hpp"
 #include "floorcast/lidar/driver.hpp"
 #include "floorcast/lidar/udp_receiver.hpp"
 #include "floorcast/lidar/udp_scan.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "floorcast/testing/allocations.hpp"
 
 namespace floorcast::lidar {
 namespace {
@@ -48,9 +30,9 @@ TEST(Allocation, DriverHandsOutRevolutionsWithoutAllocating) {
   io::Scan scan;
   ASSERT_TRUE(driver.next(clock.now(), scan));  // warm: the buffers exist from here on
   ASSERT_TRUE(driver.next(clock.now(), scan));
-  const long before = g_allocations.load();
+  const long before = floorcast::testing::allocation_count();
   for (int i = 0; i < 10; ++i) ASSERT_TRUE(driver.next(clock.now(), scan));
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(floorcast::testing::allocation_count() - before, 0);
   EXPECT_EQ(scan.size(), 360u);
 }
 
@@ -71,12 +53,12 @@ TEST(Allocation, UdpReceiverHandsOutRevolutionsWithoutAllocating) {
     send(seq);
     ASSERT_TRUE(rx.next(clock.now() + 1s, got));
   }
-  const long before = g_allocations.load();
+  const long before = floorcast::testing::allocation_count();
   for (std::uint32_t seq = 3; seq <= 22; ++seq) {
     send(seq);
     ASSERT_TRUE(rx.next(clock.now() + 1s, got));
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(floorcast::testing::allocation_count() - before, 0);
   EXPECT_EQ(got.sequence, 22u);
 }
 

@@ -3,27 +3,10 @@
 // move the counter.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <numbers>
 
 #include "filter_fixture.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "floorcast/testing/allocations.hpp"
 
 namespace floorcast::mcl {
 namespace {
@@ -47,10 +30,10 @@ TEST(Allocation, UpdateAllocatesNothing) {
     for (const auto& p : truth)
       scans.push_back(
           testing::simulate_scan(w.grid, p, {}, 360, 0.0, std::numbers::pi / 180, 12.0, 0.02, rng));
-    const long before = g_allocations.load();
+    const long before = floorcast::testing::allocation_count();
     for (std::size_t i = 0; i < truth.size(); ++i)
       f.update(truth[i], ScanView{0.0, std::numbers::pi / 180, scans[i]});
-    EXPECT_EQ(g_allocations.load() - before, 0) << model;
+    EXPECT_EQ(floorcast::testing::allocation_count() - before, 0) << model;
   }
 }
 

@@ -4,9 +4,6 @@
 // must not move the counter once constructed.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <numbers>
 
 #include "floorcast/io_testing/fakes.hpp"
@@ -14,21 +11,7 @@
 #include "floorcast/replay_testing/synthetic_log.hpp"
 #include "floorcast/robot/loop.hpp"
 #include "floorcast/robot/mcl_localizer.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "floorcast/testing/allocations.hpp"
 
 namespace floorcast::replay {
 namespace {
@@ -57,10 +40,10 @@ TEST(LoopAllocation, ACycleAllocatesNothing) {
   robot::LoopConfig lc;
   lc.max_beams = 360;
   robot::Loop loop({clock, scans, base, localizer, sink, nullptr}, lc);
-  const long before = g_allocations.load();
+  const long before = floorcast::testing::allocation_count();
   while (loop.step() != robot::Cycle::NoScan) {
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(floorcast::testing::allocation_count() - before, 0);
   EXPECT_EQ(sink.published, log.scans.size());
 
   // Irregular bearings (binned by the localizer), and a base that is driven.
@@ -76,9 +59,9 @@ TEST(LoopAllocation, ACycleAllocatesNothing) {
     fscans.push(std::move(s));
   }
   robot::Loop driven({fclock, fscans, fbase, localizer, sink, &fbase}, lc);
-  const long before2 = g_allocations.load();
+  const long before2 = floorcast::testing::allocation_count();
   for (int k = 0; k < 10; ++k) EXPECT_EQ(driven.step(), robot::Cycle::Localized);
-  EXPECT_EQ(g_allocations.load() - before2, 0);
+  EXPECT_EQ(floorcast::testing::allocation_count() - before2, 0);
   EXPECT_EQ(fbase.commands.size(), 10u);
 }
 
