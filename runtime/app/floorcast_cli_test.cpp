@@ -17,22 +17,11 @@
 namespace floorcast {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
+using CliRun = testing::CommandResult;
 
 CliRun run(const std::string& args, const floorcast::testing::TempDir& dir,
            const std::string& exe = FLOORCAST_EXE) {
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const int status = std::system((exe + " " + args + " >" + out + " 2>" + err).c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return testing::run_command(exe, args, dir);
 }
 
 TEST(FloorcastCli, PrintConfigShowsEffectiveValuesThatParseBack) {
@@ -105,7 +94,11 @@ TEST(FloorcastCli, RefusesATamperedBundle) {
   floorcast::testing::write_text(b / "BUNDLE.txt", "test bundle\n");
   logs::write_floorcast_log_file(dir / "drive.log", replay::testing::drive_log(g));
   const std::string bd = b.string(), d = dir.path().string();
-  ASSERT_EQ(std::system(("cd " + bd + " && find . -type f ! -name MANIFEST.sha256 | sed 's|^./||' | sort | xargs sha256sum > MANIFEST.sha256").c_str()), 0);
+  ASSERT_EQ(std::system(("cd " + bd +
+                         " && find . -type f ! -name MANIFEST.sha256 | sed 's|^./||' | sort | "
+                         "xargs sha256sum > MANIFEST.sha256")
+                            .c_str()),
+            0);
   CliRun r = run("verify-bundle " + bd, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("OK (4 files"), std::string::npos) << r.out;
@@ -120,7 +113,8 @@ TEST(FloorcastCli, RefusesATamperedBundle) {
   }
   r = run("verify-bundle " + bd, dir);
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("floors/00/rays.h5 does not match MANIFEST.sha256"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("floors/00/rays.h5 does not match MANIFEST.sha256"), std::string::npos)
+      << r.err;
   EXPECT_EQ(run("verify-bundle --quick " + bd, dir).code, 0);  // names and kinds are intact
   r = run(replay, dir);
   EXPECT_EQ(r.code, 1);

@@ -11,9 +11,9 @@
 #include <sstream>
 #include <thread>
 
+#include "floorcast/io/serial_port.hpp"
 #include "floorcast/lidar/udp_receiver.hpp"
 #include "floorcast/lidar/udp_scan.hpp"
-#include "floorcast/io/serial_port.hpp"
 #include "floorcast/sim_rplidar/simulator.hpp"
 #include "floorcast/testing/testing.hpp"
 
@@ -22,22 +22,10 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using CliRun = testing::CommandResult;
 
 CliRun run(const std::string& exe, const std::string& args, const testing::TempDir& dir) {
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const int status = std::system((exe + " " + args + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return testing::run_command(exe, args, dir);
 }
 
 // The simulated A1 in a 6 m x 4 m room at (2, 1), heading +y, served on a pty by a thread.
@@ -107,7 +95,7 @@ TEST(LidarCommand, ScanWritesCsvAndPng) {
   EXPECT_EQ(rows, 3u * 360);
   EXPECT_EQ(last_scan, 2u);
   EXPECT_TRUE(saw_front_wall);
-  const std::string bytes = slurp(png);
+  const std::string bytes = testing::read_text(png);
   ASSERT_GT(bytes.size(), 8u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
   EXPECT_FALSE(lidar.sim.scanning());  // the command stopped the scan on its way out
@@ -190,7 +178,7 @@ TEST(LidarCommand, ScanOverUdp) {
   sender.join();
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("scan 1: sequence"), std::string::npos) << r.out;
-  const std::string text = slurp(csv);
+  const std::string text = testing::read_text(csv);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 2 * 360);
   EXPECT_NE(text.find("0,-177.6169,2.5000,47\n"), std::string::npos) << text.substr(0, 200);
 }

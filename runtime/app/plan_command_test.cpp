@@ -12,22 +12,10 @@
 namespace floorcast {
 namespace {
 
-struct Run {
-  int code;
-  std::string out, err;
-};
+using Run = testing::CommandResult;
 
 Run run(const std::string& args, const testing::TempDir& dir) {
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const int status =
-      std::system((std::string(FLOORCAST_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return testing::run_command(FLOORCAST_EXE, args, dir);
 }
 
 TEST(PlanCommand, ModuleZeroToFourteenWritesTheRouteAndThePicture) {

@@ -13,30 +13,16 @@
 #include "floorcast/io/clock.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/sim_roomba/pty_server.hpp"
-#include "floorcast/io/serial_port.hpp"
 #include "floorcast/sim_rplidar/simulator.hpp"
 #include "floorcast/testing/testing.hpp"
 
 namespace floorcast {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using CliRun = testing::CommandResult;
 
 CliRun run(const std::string& args, const testing::TempDir& dir) {
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const int status =
-      std::system((std::string(FLOORCAST_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return testing::run_command(FLOORCAST_EXE, args, dir);
 }
 
 struct SimulatedLidar {

@@ -17,22 +17,10 @@
 namespace floorcast {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
+using CliRun = testing::CommandResult;
 
 CliRun run(const std::string& args, const floorcast::testing::TempDir& dir) {
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const int status =
-      std::system((std::string(MAPTOOLS_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return testing::run_command(MAPTOOLS_EXE, args, dir);
 }
 
 // The log's scans at its reference poses -> grid.h5: the room's walls occupied, its inside free.
