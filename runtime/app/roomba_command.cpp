@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/io/serial_port.hpp"
+#include "floorcast/io/signals.hpp"
 #include "floorcast/roomba/driver.hpp"
 
 namespace fc = floorcast;
@@ -131,11 +132,11 @@ void drive(const RoombaOptions& o) {
     cmd.omega_radps = v / r;  // positive radius turns left (counter-clockwise), as in the OI
   }
   const double duration = parse_seconds(o.duration, "--for");
-  roomba::install_signal_stop();
+  fc::io::install_stop_signals();
   Session s(o);
   const auto start = s.clock().now();
   const auto end = start + fc::core::seconds(duration);
-  while (s.clock().now() < end && !roomba::signal_stop_requested()) {
+  while (s.clock().now() < end && !fc::io::stop_requested()) {
     s.driver().drive(cmd);  // well inside the watchdog
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -143,7 +144,7 @@ void drive(const RoombaOptions& o) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const auto p = s.driver().poll().odometry;
   std::printf("odometry: x %.3f m, y %.3f m, theta %.1f deg\n", p.x, p.y, p.theta * 180 / M_PI);
-  if (roomba::signal_stop_requested()) fc::core::fail("roomba drive: stopped by a signal");
+  if (fc::io::stop_requested()) fc::core::fail("roomba drive: stopped by a signal");
 }
 
 void beep(const RoombaOptions& o) {

@@ -3,6 +3,7 @@
 # drivers (roomba/, lidar/) link io and core and nothing else.
 add_library(floorcast_io STATIC
   src/clock.cpp
+  src/signals.cpp
   src/serial_port.cpp
   src/udp_socket.cpp
 )

@@ -3,21 +3,14 @@
 // Stops the scan and the motor on SIGINT/SIGTERM. Errors: "lidar-bridge: message", exit 1.
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <string>
 
 #include "floorcast/core/version.hpp"
+#include "floorcast/io/serial_port.hpp"
+#include "floorcast/io/signals.hpp"
 #include "floorcast/lidar/bridge.hpp"
 #include "floorcast/lidar/driver.hpp"
-#include "floorcast/io/serial_port.hpp"
-
-namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop = true; }
-
-}  // namespace
 
 int main(int argc, char** argv) {
   namespace fc = floorcast;
@@ -38,8 +31,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  fc::io::install_stop_signals();
   try {
     fc::io::SteadyClock clock;
     fc::io::SerialPort tty(port, clock);
@@ -61,8 +53,8 @@ int main(int argc, char** argv) {
     bopt.max_scans = count;
     fc::core::TimePoint last_report = clock.now();
     std::uint64_t since = 0;
-    const auto stats =
-        fc::lidar::run_bridge(lidar, socket, clock, bopt, g_stop, [&](const fc::io::Scan& s) {
+    const auto stats = fc::lidar::run_bridge(
+        lidar, socket, clock, bopt, fc::io::stop_flag(), [&](const fc::io::Scan& s) {
           ++since;
           if (quiet || clock.now() - last_report < fc::core::seconds(1.0)) return;
           std::fprintf(stderr, "lidar-bridge: %llu revolutions/s, %zu beams, sequence %u\n",

@@ -3,15 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <csignal>
+
+#include "floorcast/io/signals.hpp"
 
 namespace floorcast::roomba {
 namespace {
-
-std::atomic<bool> g_signal_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void on_stop_signal(int) { g_signal_stop.store(true); }
 
 // How long one read waits: short enough that a drive() or a signal is acted on within a few
 // milliseconds, long enough not to spin.
@@ -22,16 +18,6 @@ constexpr std::size_t kMaxEvents = 1000;
 int to_mmps(double mps) { return int(std::lround(std::clamp(mps, -0.5, 0.5) * 1000.0)); }
 
 }  // namespace
-
-void install_signal_stop() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: a blocking call in the main returns EINTR
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-bool signal_stop_requested() { return g_signal_stop.load(); }
 
 const char* to_string(DriverEvent::Kind k) {
   using K = DriverEvent::Kind;
@@ -176,7 +162,7 @@ void Driver::run() {
     const core::TimePoint now = clock_.now();
     {
       std::unique_lock lock(mutex_);
-      if (signal_stop_requested() && phase_ != Phase::halted) {
+      if (io::stop_requested() && phase_ != Phase::halted) {
         phase_ = Phase::halted;
         lock.unlock();
         if (stream_) {

@@ -4,21 +4,18 @@
 //   passive    dead MS    garbage N    checksum N    stall MS    battery MV
 // Errors: "roomba-sim: message", exit 1.
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <iostream>
 #include <sstream>
 #include <thread>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/io/signals.hpp"
 #include "floorcast/sim_roomba/pty_server.hpp"
 
 namespace fc = floorcast;
 namespace sim = floorcast::sim_roomba;
 
 namespace {
-
-std::atomic<bool> g_quit{false};
-extern "C" void on_signal(int) { g_quit.store(true); }
 
 void inject(sim::PtyServer& server, const std::string& line) {
   std::istringstream in(line);
@@ -71,14 +68,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    fc::io::install_stop_signals();
     fc::io::SteadyClock clock(scale);
     sim::PtyServer server(clock, link);
     std::cout << "roomba-sim: serving " << server.port() << std::endl;
     std::thread input([&] {
       std::string line;
-      while (!g_quit && std::getline(std::cin, line)) {
+      while (!fc::io::stop_requested() && std::getline(std::cin, line)) {
         try {
           inject(server, line);
         } catch (const std::exception& e) {
@@ -87,7 +83,7 @@ int main(int argc, char** argv) {
       }
     });
     input.detach();  // std::getline cannot be interrupted; the process ends under it
-    while (!g_quit) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (!fc::io::stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "roomba-sim: " << e.what() << std::endl;

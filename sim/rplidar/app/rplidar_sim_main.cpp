@@ -3,7 +3,6 @@
 // -> floorcast::sim_rplidar. Errors: "rplidar-sim: message", exit 1.
 #include <CLI/CLI.hpp>
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
@@ -13,14 +12,8 @@
 #include "floorcast/core/parse.hpp"
 #include "floorcast/core/version.hpp"
 #include "floorcast/io/serial_port.hpp"
+#include "floorcast/io/signals.hpp"
 #include "floorcast/sim_rplidar/simulator.hpp"
-
-namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop = true; }
-
-}  // namespace
 
 int main(int argc, char** argv) {
   namespace fc = floorcast;
@@ -50,8 +43,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  fc::io::install_stop_signals();
   try {
     const auto size = fc::core::parse_number_list(room, "--room", 2, 2);
     const auto p = fc::core::parse_number_list(pose, "--pose", 3, 3);
@@ -64,7 +56,7 @@ int main(int argc, char** argv) {
     std::printf("%s\n", pty.slave_path().c_str());
     std::fflush(stdout);
     bool injected = false;
-    while (!g_stop) {
+    while (!fc::io::stop_requested()) {
       lidar.step(clock.now() + std::chrono::milliseconds(5));
       if (health_error_after > 0 && !injected &&
           fc::core::to_seconds(clock.now()) >= health_error_after) {

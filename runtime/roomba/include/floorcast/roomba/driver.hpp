@@ -14,7 +14,8 @@
 //   published, whatever was asked; motion resumes when the hazard is gone and the caller still
 //   asks for it;
 // - the motors are stopped on every way out: the destructor (so an exception unwinding through
-//   the owner), SIGINT/SIGTERM once install_signal_stop() was called, the watchdog (no drive()
+//   the owner), SIGINT/SIGTERM once io::install_stop_signals() was called (floorcast/io/signals.hpp; the
+//   I/O thread checks the flag every few milliseconds and stops the motors for good), the watchdog (no drive()
 //   for `watchdog`), a silent stream (`stream_timeout`) and a closed port;
 // - a drop to Passive mode by the Roomba itself (cliff, wheel drop, charger) is reported and
 //   Safe is re-entered only when request_safe() asks for it (a reconnect in between keeps the
@@ -156,14 +157,7 @@ class Driver final : public io::BaseSource, public io::DriveSink {
   std::thread thread_;
 };
 
-// SIGINT/SIGTERM: install_signal_stop() installs a handler that only sets a lock-free atomic
-// flag (async-signal-safe). Every Driver's I/O thread checks it each few milliseconds and
-// stops the motors for good (signal_stop event); a main polls signal_stop_requested() to end
-// its loop and destroy the driver.
 // "bump left, cliff right": the hazards that are set, for events and the status command.
 std::string hazard_text(const io::Hazards& h);
-
-void install_signal_stop();
-bool signal_stop_requested();
 
 }  // namespace floorcast::roomba
