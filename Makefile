@@ -36,7 +36,8 @@ asan: deps
 # as $(FUZZ_BUILD)/crash-*: add it to the corpus folder, where `make test` replays it for good.
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 30
-fuzz: deps
+fuzz:
+	@scripts/deps.sh clang
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOORCAST_FUZZ=ON -DFLOORCAST_BENCHMARKS=OFF
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
 	@set -e; while IFS='=' read -r name corpus; do [ -n "$$name" ] || continue; \

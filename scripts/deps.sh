@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages floorcast builds and runs with, and does nothing when they are
 # all present. As root it runs apt-get; otherwise it prints the exact command and fails.
+# Arguments name extra packages for one target (scripts/deps.sh clang for `make fuzz`).
 set -euo pipefail
 
 packages=(
@@ -13,6 +14,8 @@ packages=(
   zlib1g-dev
   rsync
 )
+# Extra packages a target needs on top (e.g. `make fuzz`: clang for libFuzzer).
+packages+=("$@")
 
 # One dpkg-query for all packages (a call per package costs ~1.5 s, most of a no-op
 # `make floors`); a package dpkg does not know is not printed, so it counts as missing.
