@@ -14,7 +14,7 @@
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/lidar/udp_receiver.hpp"
 #include "floorcast/lidar/udp_scan.hpp"
-#include "floorcast/sim_rplidar/simulator.hpp"
+#include "floorcast/sim_rplidar/pty_server.hpp"
 #include "floorcast/testing/testing.hpp"
 
 namespace floorcast {
@@ -32,19 +32,8 @@ CliRun run(const std::string& exe, const std::string& args, const testing::TempD
 struct SimulatedLidar {
   io::SteadyClock clock;
   sim_rplidar::RectangleRoom room{0, 0, 6, 4};
-  io::Pty pty{clock};
-  sim_rplidar::RplidarSimulator sim;
-  std::atomic<bool> stop{false};
-  std::thread thread;
-  SimulatedLidar() : sim(pty, clock, room) {
-    sim.set_pose({2.0, 1.0, std::numbers::pi / 2});
-    thread = std::thread([this] { sim.run(stop); });
-  }
-  ~SimulatedLidar() {
-    stop = true;
-    thread.join();
-  }
-  std::string port() const { return pty.slave_path(); }
+  sim_rplidar::PtyServer server{clock, room, {2.0, 1.0, std::numbers::pi / 2}};
+  std::string port() const { return server.port(); }
 };
 
 TEST(LidarCommand, InfoAndHealth) {
@@ -57,7 +46,7 @@ TEST(LidarCommand, InfoAndHealth) {
   r = run(FLOORCAST_EXE, "lidar --port " + lidar.port() + " health", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "status: good\nerror_code: 0x0000\n");
-  lidar.sim.inject_health_error(0x8005);
+  lidar.server.simulator().inject_health_error(0x8005);
   r = run(FLOORCAST_EXE, "lidar --port " + lidar.port() + " health", dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("status: error\nerror_code: 0x8005"), std::string::npos) << r.out;
@@ -98,17 +87,17 @@ TEST(LidarCommand, ScanWritesCsvAndPng) {
   const std::string bytes = testing::read_text(png);
   ASSERT_GT(bytes.size(), 8u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
-  EXPECT_FALSE(lidar.sim.scanning());  // the command stopped the scan on its way out
+  EXPECT_FALSE(lidar.server.simulator().scanning());  // the command stopped the scan on its way out
 }
 
 TEST(LidarCommand, ScanRecoversFromAHealthError) {
   SimulatedLidar lidar;
-  lidar.sim.inject_health_error(0x8005);
+  lidar.server.simulator().inject_health_error(0x8005);
   testing::TempDir dir;
   const auto r = run(FLOORCAST_EXE, "lidar --port " + lidar.port() + " scan --count 1", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("health: error, code 0x8005; resetting"), std::string::npos) << r.err;
-  EXPECT_EQ(lidar.sim.stats().resets, 1u);
+  EXPECT_EQ(lidar.server.simulator().stats().resets, 1u);
 }
 
 TEST(LidarCommand, AMissingPortIsOneLineAndExit1) {

@@ -3,17 +3,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <sstream>
-#include <thread>
 
 #include "floorcast/io/clock.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/sim_roomba/pty_server.hpp"
-#include "floorcast/sim_rplidar/simulator.hpp"
+#include "floorcast/sim_rplidar/pty_server.hpp"
 #include "floorcast/testing/testing.hpp"
 
 namespace floorcast {
@@ -25,22 +23,12 @@ CliRun run(const std::string& args, const testing::TempDir& dir) {
   return testing::run_command(FLOORCAST_EXE, args, dir);
 }
 
+// The simulated A1 in a 6 m x 4 m room at (2, 1), heading +y, served on a pty by a thread.
 struct SimulatedLidar {
   io::SteadyClock clock;
   sim_rplidar::RectangleRoom room{0, 0, 6, 4};
-  io::Pty pty{clock};
-  sim_rplidar::RplidarSimulator sim;
-  std::atomic<bool> stop{false};
-  std::thread thread;
-  SimulatedLidar() : sim(pty, clock, room) {
-    sim.set_pose({2.0, 1.0, std::numbers::pi / 2});
-    thread = std::thread([this] { sim.run(stop); });
-  }
-  ~SimulatedLidar() {
-    stop = true;
-    thread.join();
-  }
-  std::string port() const { return pty.slave_path(); }
+  sim_rplidar::PtyServer server{clock, room, {2.0, 1.0, std::numbers::pi / 2}};
+  std::string port() const { return server.port(); }
 };
 
 std::string line_of(const std::string& out, const std::string& port) {

@@ -2,6 +2,7 @@
 # from a RangeSource (the world simulator of issue 12 reuses it); rplidar-sim is its CLI.
 add_library(floorcast_sim_rplidar STATIC
   src/simulator.cpp
+  src/pty_server.cpp
 )
 add_library(floorcast::sim_rplidar ALIAS floorcast_sim_rplidar)
 target_include_directories(floorcast_sim_rplidar PUBLIC include)

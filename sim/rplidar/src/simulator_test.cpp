@@ -1,7 +1,5 @@
 // The lidar driver on a pseudo-terminal against the simulator: the bytes that are tested are
 // the bytes a real A1 sends (timing included).
-#include "floorcast/sim_rplidar/simulator.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,9 +7,9 @@
 #include <thread>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/io/serial_port.hpp"
 #include "floorcast/lidar/driver.hpp"
-#include "floorcast/io/serial_port.hpp"
-#include "floorcast/io/serial_port.hpp"
+#include "floorcast/sim_rplidar/pty_server.hpp"
 
 namespace floorcast::sim_rplidar {
 namespace {
@@ -22,18 +20,8 @@ using namespace std::chrono_literals;
 struct Bench {
   io::SteadyClock clock;
   RectangleRoom room{0, 0, 6, 4};
-  io::Pty pty{clock};
-  RplidarSimulator sim;
-  std::atomic<bool> stop{false};
-  std::thread thread;
-  explicit Bench(SimOptions o = {}) : sim(pty, clock, room, o) {
-    sim.set_pose({2.0, 1.0, std::numbers::pi / 2});
-    thread = std::thread([this] { sim.run(stop); });
-  }
-  ~Bench() {
-    stop = true;
-    thread.join();
-  }
+  PtyServer server;
+  explicit Bench(SimOptions o = {}) : server(clock, room, {2.0, 1.0, std::numbers::pi / 2}, o) {}
   lidar::DriverOptions driver_options() {
     lidar::DriverOptions d;
     d.reset_settle = 50ms;
@@ -49,7 +37,7 @@ double expected_range(double bearing) {
 
 TEST(RplidarSimulator, InfoAndHealthOnAPty) {
   Bench b;
-  io::SerialPort port(b.pty.slave_path(), b.clock);
+  io::SerialPort port(b.server.port(), b.clock);
   EXPECT_FALSE(port.has_modem_lines());
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   const auto info = d.get_info();
@@ -59,7 +47,7 @@ TEST(RplidarSimulator, InfoAndHealthOnAPty) {
 
 TEST(RplidarSimulator, RevolutionsAtFiveAndAHalfHertzSeeTheRoom) {
   Bench b;
-  io::SerialPort port(b.pty.slave_path(), b.clock);
+  io::SerialPort port(b.server.port(), b.clock);
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));  // the first revolution after SCAN
@@ -81,7 +69,7 @@ TEST(RplidarSimulator, BrokenNodesAndNoReturnsAreSurvived) {
   o.no_return_probability = 0.1;
   o.noise_sigma_m = 0.01;
   Bench b(o);
-  io::SerialPort port(b.pty.slave_path(), b.clock);
+  io::SerialPort port(b.server.port(), b.clock);
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   std::size_t beams = 0, none = 0;
@@ -92,29 +80,29 @@ TEST(RplidarSimulator, BrokenNodesAndNoReturnsAreSurvived) {
     none += std::size_t(std::count(s.range_m.begin(), s.range_m.end(), 0.0f));
   }
   EXPECT_GT(d.parser().dropped_bytes(), 0u);
-  EXPECT_GT(b.sim.stats().broken_nodes, 0u);
+  EXPECT_GT(b.server.simulator().stats().broken_nodes, 0u);
   EXPECT_NEAR(double(none) / double(beams), 0.1, 0.05);
   EXPECT_GT(beams, 4u * 330);  // a broken node costs itself and rarely a neighbour
 }
 
 TEST(RplidarSimulator, AHealthErrorIsResetAndScanningGoesOn) {
   Bench b;
-  b.sim.inject_health_error(0x8005);
-  io::SerialPort port(b.pty.slave_path(), b.clock);
+  b.server.simulator().inject_health_error(0x8005);
+  io::SerialPort port(b.server.port(), b.clock);
   std::vector<std::string> said;
   auto o = b.driver_options();
   o.report = [&](const std::string& s) { said.push_back(s); };
   lidar::RplidarDriver d(port, b.clock, o);
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
-  EXPECT_EQ(b.sim.stats().resets, 1u);
+  EXPECT_EQ(b.server.simulator().stats().resets, 1u);
   ASSERT_FALSE(said.empty());
   EXPECT_NE(said[0].find("code 0x8005"), std::string::npos);
 }
 
 TEST(RplidarSimulator, AProtectionStopWhileScanningIsResetAndScanningGoesOn) {
   Bench b;
-  io::SerialPort port(b.pty.slave_path(), b.clock);
+  io::SerialPort port(b.server.port(), b.clock);
   std::vector<std::string> said;
   auto o = b.driver_options();
   o.scan_silence = 400ms;
@@ -122,12 +110,12 @@ TEST(RplidarSimulator, AProtectionStopWhileScanningIsResetAndScanningGoesOn) {
   lidar::RplidarDriver d(port, b.clock, o);
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
-  b.sim.inject_health_error(0x8005);  // the device stops sending nodes
+  b.server.simulator().inject_health_error(0x8005);  // the device stops sending nodes
   bool again = false;
   const core::TimePoint give_up = b.clock.now() + 5s;
   while (!again && b.clock.now() < give_up) again = d.next(b.clock.now() + 200ms, s);
   ASSERT_TRUE(again);
-  EXPECT_EQ(b.sim.stats().resets, 1u);
+  EXPECT_EQ(b.server.simulator().stats().resets, 1u);
   ASSERT_GE(said.size(), 2u);
   EXPECT_NE(said[0].find("restarting the scan"), std::string::npos) << said[0];
   EXPECT_NE(said[1].find("code 0x8005; resetting"), std::string::npos) << said[1];
@@ -135,33 +123,30 @@ TEST(RplidarSimulator, AProtectionStopWhileScanningIsResetAndScanningGoesOn) {
 
 TEST(RplidarSimulator, StopEndsTheScan) {
   Bench b;
-  io::SerialPort port(b.pty.slave_path(), b.clock);
+  io::SerialPort port(b.server.port(), b.clock);
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
-  EXPECT_TRUE(b.sim.scanning());
+  EXPECT_TRUE(b.server.simulator().scanning());
   d.stop();
   std::this_thread::sleep_for(20ms);
-  EXPECT_FALSE(b.sim.scanning());
+  EXPECT_FALSE(b.server.simulator().scanning());
   EXPECT_EQ(d.get_health().status, lidar::HealthStatus::Good);  // the line is clean again
 }
 
 TEST(RplidarSimulator, AVanishedDeviceIsAStreamClosedError) {
   Bench b;
-  io::SerialPort port(b.pty.slave_path(), b.clock);
+  io::SerialPort port(b.server.port(), b.clock);
   lidar::RplidarDriver d(port, b.clock, b.driver_options());
   io::Scan s;
   ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
-  b.stop = true;
-  b.thread.join();
-  b.pty.close();
+  b.server.close_port();
   EXPECT_THROW(
       {
         while (d.next(b.clock.now() + 1s, s)) {
         }
       },
       io::StreamClosedError);
-  b.thread = std::thread([] {});
 }
 
 TEST(RectangleRoom, RangesToTheWalls) {
