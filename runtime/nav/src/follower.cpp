@@ -257,22 +257,20 @@ io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& sca
       blocked_reported_ = false;
       stop_reported_ = false;
     }
-    if (!stop_reported_) {
+    // Each event once per stop, at the nearest return (map frame).
+    const core::Vec2 where = pose.transform(
+        nearest < 1e299 ? nearest_point : core::Vec2{2.0 * c_.robot_radius_m, 0.0});
+    auto report_once = [&](EventKind kind, bool& reported) {
+      if (reported) return;
       Event e;
-      e.kind = EventKind::ObstacleStop;
-      e.where = pose.transform(nearest < 1e299 ? nearest_point
-                                               : core::Vec2{2.0 * c_.robot_radius_m, 0.0});
+      e.kind = kind;
+      e.where = where;
       events.push_back(e);
-      stop_reported_ = true;
-    }
-    if (!blocked_reported_ && core::to_seconds(now - stopped_since_) >= c_.blocked_time_s) {
-      Event e;
-      e.kind = EventKind::Blocked;
-      e.where = pose.transform(nearest < 1e299 ? nearest_point
-                                               : core::Vec2{2.0 * c_.robot_radius_m, 0.0});
-      events.push_back(e);
-      blocked_reported_ = true;
-    }
+      reported = true;
+    };
+    report_once(EventKind::ObstacleStop, stop_reported_);
+    if (core::to_seconds(now - stopped_since_) >= c_.blocked_time_s)
+      report_once(EventKind::Blocked, blocked_reported_);
     // Turn toward the free direction on the spot (a round base can), else stand still.
     const double turn =
         free ? std::clamp(2.0 * direction, -c_.max_omega_radps, c_.max_omega_radps) : 0.0;
