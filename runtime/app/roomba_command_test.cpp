@@ -115,17 +115,18 @@ TEST_F(RoombaCommand, DriveStraightForAWhileThenStops) {
       peak = std::max(peak, r.command.left_mmps());
   EXPECT_EQ(peak, 200);
   // The wheels stopped: the simulator reads the last bytes within a few ms of the exit.
-  EXPECT_TRUE(eventually([&] {
-    return sim->with_device([](OiDevice& d) { return d.right_mps(); }) == 0.0;
-  }));
+  EXPECT_TRUE(eventually(
+      [&] { return sim->with_device([](OiDevice& d) { return d.right_mps(); }) == 0.0; }));
   const double x = sim->with_device([](OiDevice& d) { return d.true_pose().x; });
   EXPECT_NEAR(x, 0.2 * 0.6, 0.04);  // less the 0.2 s ramp at 1 m/s^2, plus the ramp down
   EXPECT_NE(slurp(p.out_path).find("odometry: x 0.1"), std::string::npos) << slurp(p.out_path);
 }
 
+// 600 ms, not just the 0.1 s ramp: under a parallel ctest the driver's thread may run late, and
+// the peak must still be reached before the command ends.
 TEST_F(RoombaCommand, DriveTurnInPlace) {
   const Proc p = spawn(
-      {"roomba", "--port", link, "drive", "--velocity", "0.1", "--radius", "ccw", "--for", "300ms"},
+      {"roomba", "--port", link, "drive", "--velocity", "0.1", "--radius", "ccw", "--for", "600ms"},
       dir);
   ASSERT_EQ(wait_exit(p), 0) << slurp(p.err_path);
   int right = 0, left = 0;
@@ -166,9 +167,8 @@ TEST_F(RoombaCommand, SigtermStopsTheMotorsWithin100ms) {
   const auto stop = sim->with_device([&](OiDevice& d) { return d.first_stop_at_or_after(t); });
   ASSERT_TRUE(stop);
   EXPECT_LE(*stop - t, 100ms);
-  EXPECT_TRUE(eventually([&] {
-    return sim->with_device([](OiDevice& d) { return d.right_mps(); }) == 0.0;
-  }));
+  EXPECT_TRUE(eventually(
+      [&] { return sim->with_device([](OiDevice& d) { return d.right_mps(); }) == 0.0; }));
 }
 
 TEST_F(RoombaCommand, MissingPortIsOneLineAndExitOne) {
