@@ -7,5 +7,5 @@ target_include_directories(floorcast_robot PUBLIC include)
 target_link_libraries(floorcast_robot PUBLIC floorcast::io floorcast::mcl Eigen3::Eigen)
 floorcast_warnings(floorcast_robot)
 
-floorcast_test(robot_test SOURCES src/loop_test.cpp src/mcl_localizer_test.cpp
+floorcast_test(robot_test SOURCES src/loop_test.cpp src/mcl_localizer_test.cpp src/status_test.cpp
   LIBS floorcast::robot floorcast::io_testing floorcast::mcl_testing)
