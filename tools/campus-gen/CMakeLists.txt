@@ -17,5 +17,7 @@ add_test(NAME campus_gen.committed_data_is_current
   COMMAND bash -c "set -e; t=$(mktemp -d); trap 'rm -rf $t' EXIT; \
     '$<TARGET_FILE:campus-gen>' --out $t/data --sounds $t/data/sounds > /dev/null; \
     '$<TARGET_FILE:campus-gen>' --layout tiny --out $t/fixture > /dev/null; \
+    '$<TARGET_FILE:campus-gen>' --layout lift --out $t/lift > /dev/null; \
     diff -r '${PROJECT_SOURCE_DIR}/data' $t/data; \
-    diff -r '${PROJECT_SOURCE_DIR}/tests/pipeline/fixture' $t/fixture")
+    diff -r '${PROJECT_SOURCE_DIR}/tests/pipeline/fixture' $t/fixture; \
+    diff -r '${PROJECT_SOURCE_DIR}/tests/robot/fixture' $t/lift")

@@ -48,6 +48,8 @@ struct CampusDesign {
 CampusDesign make_campus();
 // Two small rooms with a door between them: the pipeline tests' fixture.
 CampusDesign make_tiny();
+// Three rooms, a door and a lift between two floors: the robot tests' fixture.
+CampusDesign make_lift();
 
 // Half the print's stroke width: the map frame is the geometry frame shifted by this, so the
 // outline's outer stroke edge is the drawing's lower-left corner (0, 0).

@@ -471,4 +471,50 @@ CampusDesign make_tiny() {
   return c;
 }
 
+CampusDesign make_lift() {
+  // The robot tests' building: the tiny fixture's west room (module 0) through a 1.0 m door
+  // into a lift lobby (module 1, floor 0) with a lift shaft as the campus draws them (2.2 m
+  // square, 0.2 m walls, a 1.0 m door in its lower wall), stacked over an upper room (module 2,
+  // floor 1) with the same shaft at the same place: door 0-1 and lift 1-2, the two hand-overs
+  // a route can hold.
+  CampusDesign c;
+  c.name = "lift";
+  const double kShaftX = 0.9, kShaftY = 2.2;  // the shaft's lower-left corner (geometry frame)
+  for (int id = 0; id < 3; ++id) {
+    ModuleDesign m;
+    m.id = id;
+    static const char* const kNames[] = {"West room", "Lift lobby", "Upper room"};
+    m.name.assign(kNames[id]);
+    m.floor = id == 2 ? 1 : 0;
+    m.width_m = 4.0;
+    m.height_m = id == 0 ? 3.0 : 4.7;
+    m.building_offset_m = {id == 0 ? 0.0 : 4.0, 0.0};
+    for (int& px : m.margin_px) px = 20;
+    const double W = m.width_m, H = m.height_m;
+    const std::vector<Span> door{{1.0, 2.0}};
+    cut(m.walls, true, 0, kExt, 0, W, {});
+    cut(m.walls, true, H - kExt, H, 0, W, {});
+    cut(m.walls, false, 0, kExt, 0, H, id == 1 ? door : std::vector<Span>{});
+    cut(m.walls, false, W - kExt, W, 0, H, id == 0 ? door : std::vector<Span>{});
+    if (id == 0) {
+      m.walls.push_back({1.8, 1.9, 2.2, 2.3});  // a square pillar, as in the tiny fixture
+      m.seeds.push_back({1.0, 0.8});
+    } else {
+      const double t = 0.2, side = kLiftSide;
+      cut(m.walls, true, kShaftY, kShaftY + t, kShaftX, kShaftX + side,
+          {{kShaftX + 0.6, kShaftX + 1.6}});
+      m.walls.push_back({kShaftX, kShaftY + side - t, kShaftX + side, kShaftY + side});
+      m.walls.push_back({kShaftX, kShaftY, kShaftX + t, kShaftY + side});
+      m.walls.push_back({kShaftX + side - t, kShaftY, kShaftX + side, kShaftY + side});
+      if (id == 2) m.curved.push_back(circle({2.8, 1.2}, 0.2));  // a round pillar upstairs
+      m.seeds.push_back({3.3, 1.0});
+    }
+    c.modules.push_back(std::move(m));
+  }
+  c.portals.push_back({"d00-01", "door", 0, 1, {4.0, 1.0}, {4.0, 2.0}, {0.0, 1.0}, {0.0, 2.0}});
+  const core::Vec2 la{kShaftX + 0.6, kShaftY}, lb{kShaftX + 1.6, kShaftY};
+  c.portals.push_back({"l01-02", "lift", 1, 2, la, lb, la, lb});
+  return c;
+}
+
 }  // namespace floorcast::campus

@@ -13,15 +13,20 @@ int main(int argc, char** argv) {
   CLI::App app{"campus-gen: the deterministic campus generator (docs/campus.md)"};
   std::string layout = "campus", out, sounds, overview;
   std::uint64_t seed = 2026;
-  app.add_option("--layout", layout, "campus (15 modules) or tiny (2 rooms, the tests' fixture)")
-      ->check(CLI::IsMember({"campus", "tiny"}));
+  app.add_option(
+         "--layout", layout,
+         "campus (15 modules), tiny (2 rooms, the pipeline tests' fixture) or lift (3 rooms on\n"
+         "two floors with a door and a lift, the robot tests' fixture)")
+      ->check(CLI::IsMember({"campus", "tiny", "lift"}));
   app.add_option("--out", out, "directory for building.yaml and modules/NN/")->required();
   app.add_option("--seed", seed, "seed of the print's stray marks and corner gaps");
   app.add_option("--sounds", sounds, "also write the runtime's sound cues (*.wav) here");
   app.add_option("--overview", overview, "also write an overview PNG of every floor here");
   CLI11_PARSE(app, argc, argv);
   try {
-    const campus::CampusDesign c = layout == "campus" ? campus::make_campus() : campus::make_tiny();
+    const campus::CampusDesign c = layout == "campus" ? campus::make_campus()
+                                   : layout == "tiny" ? campus::make_tiny()
+                                                      : campus::make_lift();
     campus::write_campus(c, out, seed);
     if (!sounds.empty()) campus::write_sounds(sounds);
     if (!overview.empty()) campus::write_overview(c, overview);
