@@ -36,7 +36,17 @@ void run_replay(const ReplayArgs& a) {
   replay::ReplayOptions o;
   o.config = a.config.build();
   if (a.config.print) {
-    std::cout << mcl::config_to_yaml(o.config);
+    // With a table, the values that come from it are shown resolved (sensor.max_range_m = 0
+    // is the table's max range).
+    if (!a.rays.empty() && a.bundle.empty()) {
+      const auto table = artifacts::RayTable::open(a.rays);
+      const bool from_table = o.config.sensor.max_range_m == 0;
+      std::cout << mcl::config_to_yaml(o.config.for_table(table.view().max_range_m()));
+      if (from_table)
+        std::cout << "# sensor.max_range_m: from the table " << a.rays << "\n";
+    } else {
+      std::cout << mcl::config_to_yaml(o.config);
+    }
     return;
   }
   if (a.rays.empty() || a.log.empty() || a.out.empty())

@@ -12,6 +12,16 @@ namespace {
 
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
 
+// log Phi(x), also where Phi(x) underflows: below x = -20 (Phi ~ 3e-89) by the asymptotic
+// series of the Mills ratio, Phi(x) = phi(x) / -x * (1 - 1/x^2 + 3/x^4 - ...) (Abramowitz &
+// Stegun 1964, 26.2.12), whose truncation error there is below 15/x^6 ~ 2e-7 relative.
+double log_normal_cdf(double x) {
+  if (x > -20.0) return std::log(normal_cdf(x));
+  const double x2 = x * x;
+  return -0.5 * x2 - std::log(-x) - 0.5 * std::log(2.0 * std::numbers::pi) +
+         std::log1p(-1.0 / x2 + 3.0 / (x2 * x2));
+}
+
 bool valid_reading(float rf, const SensorConfig& c) {
   const double r = double(rf);
   return std::isfinite(r) && r > 0.0 && r >= c.min_range_m && r < c.max_range_m;
@@ -26,9 +36,15 @@ bool no_return(float rf, const SensorConfig& c) {
 double p_hit(double z, double z_star, const SensorConfig& c) {
   if (z < 0 || z > c.max_range_m) return 0.0;
   const double s = c.sigma_hit_m;
-  const double eta = 1.0 / (normal_cdf((c.max_range_m - z_star) / s) - normal_cdf(-z_star / s));
   const double d = (z - z_star) / s;
-  return eta * std::exp(-0.5 * d * d) / (s * std::sqrt(2.0 * std::numbers::pi));
+  // eta = 1 / (Phi(b) - Phi(a)), the Gaussian's mass on [0, z_max]. Computed in log space:
+  // where the table's expected range lies many sigma beyond the sensor's max range (a 20 m
+  // table under a 12 m sensor), both Phi underflow to 0 and the direct formula gives
+  // inf * 0 = NaN, which made whole clouds NaN on logs other than Intel (issue 14).
+  const double b = (c.max_range_m - z_star) / s, a = -z_star / s;
+  const double log_b = log_normal_cdf(b), log_a = log_normal_cdf(a);
+  const double log_mass = log_b + std::log1p(-std::exp(log_a - log_b));
+  return std::exp(-0.5 * d * d - log_mass) / (s * std::sqrt(2.0 * std::numbers::pi));
 }
 
 double p_short(double z, double z_star, const SensorConfig& c) {
@@ -51,6 +67,9 @@ double beam_density(double z, double z_star, const SensorConfig& c) {
 BeamLikelihoodTable::BeamLikelihoodTable(const SensorConfig& config, double table_max_range_m,
                                          double range_scale_m)
     : range_scale_m_(range_scale_m) {
+  if (!(config.max_range_m > 0))
+    core::fail("beam model: sensor.max_range_m = ", config.max_range_m,
+               ": resolve it against the table first (MclConfig::for_table)");
   if (!(range_scale_m > 0) || !(table_max_range_m > 0))
     core::fail("beam model: ray table range scale ", range_scale_m, " / max range ",
                table_max_range_m, " must be > 0");

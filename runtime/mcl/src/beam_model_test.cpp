@@ -20,6 +20,7 @@ double integrate(auto f, double a, double b, int n = 200000) {
 
 TEST(BeamModel, DensitiesAreNormalised) {
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   for (double zs : {0.05, 1.0, 5.0, 11.9}) {
     EXPECT_NEAR(integrate([&](double z) { return p_hit(z, zs, c); }, 0, c.max_range_m), 1.0, 1e-6)
         << zs;
@@ -37,10 +38,46 @@ TEST(BeamModel, DensitiesAreNormalised) {
   EXPECT_NEAR(p_hit(0.0, 0.0, c), 2.0 / (c.sigma_hit_m * std::sqrt(2 * std::numbers::pi)), 1e-9);
 }
 
+// The expected range far beyond the sensor's range (a 20 m table, a 12 m sensor): the
+// Gaussian's mass on [0, z_max] underflows, the density must not (it was NaN: issue 14).
+TEST(BeamModel, HitDensityStaysFiniteAndNormalisedFarBeyondTheMaxRange) {
+  SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
+  for (double zs : {12.5, 14.0, 20.0, 80.0}) {
+    for (double z : {0.2, 6.0, 11.0, 11.99, 12.0}) {
+      const double p = p_hit(z, zs, c);
+      ASSERT_TRUE(std::isfinite(p)) << "z " << z << " z* " << zs;
+      ASSERT_GE(p, 0.0);
+      ASSERT_TRUE(std::isfinite(beam_density(z, zs, c)));
+      ASSERT_GT(beam_density(z, zs, c), 0.0);
+    }
+    // Still a density on [0, z_max]: the truncated Gaussian piles up at z_max (an exponential
+    // of rate (z* - z_max) / sigma^2 there), so integrate its last few centimetres finely.
+    const double tail =
+        std::min(c.max_range_m, 50.0 * c.sigma_hit_m * c.sigma_hit_m / (zs - c.max_range_m));
+    EXPECT_NEAR(
+        integrate([&](double z) { return p_hit(z, zs, c); }, c.max_range_m - tail, c.max_range_m),
+        1.0, 1e-4)
+        << zs;
+  }
+  // Where the direct formula is exact (the mass is not tiny), both agree.
+  for (double zs : {0.0, 3.0, 11.9, 12.2}) {
+    const double s = c.sigma_hit_m;
+    const double mass = 0.5 * std::erfc(-(c.max_range_m - zs) / s / std::numbers::sqrt2) -
+                        0.5 * std::erfc(zs / s / std::numbers::sqrt2);
+    for (double z : {0.0, 2.9, 3.0, 11.95}) {
+      const double d = (z - zs) / s;
+      const double direct = std::exp(-0.5 * d * d) / (s * std::sqrt(2 * std::numbers::pi)) / mass;
+      EXPECT_NEAR(p_hit(z, zs, c), direct, 1e-9 * std::max(1.0, direct)) << z << " " << zs;
+    }
+  }
+}
+
 // The precomputed table holds log(beam_density) at its lattice, for both encodings' scales.
 TEST(BeamModel, TableMatchesFormulas) {
   for (const double scale : {0.001, 0.05}) {
     SensorConfig c;
+    c.max_range_m = 12.0;  // resolved, as the filter does against its table
     c.use_max_readings = true;
     c.z_hit = 0.7;
     c.z_short = 0.1;
@@ -71,6 +108,7 @@ TEST(BeamModel, TableMatchesFormulas) {
 
 TEST(BeamModel, SelectsEvenlySpreadNearestValidBeams) {
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   c.beams = 36;
   std::vector<float> r(360, 2.0f);
   ScanView s{0.0, std::numbers::pi / 180, r};
@@ -110,13 +148,14 @@ TEST(BeamModel, SelectsEvenlySpreadNearestValidBeams) {
   EXPECT_NEAR(b.bearing_rad[0], 0.5 + 5 * std::numbers::pi / 180, 1e-12);
   // Fewer readings than beams: each reading at most once.
   std::vector<float> few(10, 1.0f);
-  select_beams(ScanView{-1.0, 0.2, few}, SensorConfig{}, b);
+  select_beams(ScanView{-1.0, 0.2, few}, c, b);
   EXPECT_EQ(b.count, 10);
 }
 
 // Calibration (Table 6.2) recovers the mixture it was given: readings drawn from p(z | z*).
 TEST(BeamModel, LearnIntrinsicParametersRecoversTheMixture) {
   SensorConfig truth;
+  truth.max_range_m = 12.0;
   truth.z_hit = 0.7;
   truth.z_short = 0.15;
   truth.z_max = 0.05;
@@ -145,6 +184,7 @@ TEST(BeamModel, LearnIntrinsicParametersRecoversTheMixture) {
     zs.push_back(star);
   }
   SensorConfig start;
+  start.max_range_m = 12.0;
   start.use_max_readings = true;
   start.z_hit = 0.25;
   start.z_short = 0.25;

@@ -70,7 +70,7 @@ const std::vector<Field>& fields() {
     d("sensor.z_rand", "1", "weight of p_rand", [](MclConfig& c) -> double& { return c.sensor.z_rand; });
     d("sensor.sigma_hit_m", "m", "standard deviation of p_hit", [](MclConfig& c) -> double& { return c.sensor.sigma_hit_m; });
     d("sensor.lambda_short_per_m", "1/m", "rate of the p_short exponential", [](MclConfig& c) -> double& { return c.sensor.lambda_short_per_m; });
-    d("sensor.max_range_m", "m", "sensor maximum range z_max; readings at or beyond it are no-returns", [](MclConfig& c) -> double& { return c.sensor.max_range_m; });
+    d("sensor.max_range_m", "m", "sensor maximum range z_max; readings at or beyond it are no-returns (0: the ray table's max range)", [](MclConfig& c) -> double& { return c.sensor.max_range_m; });
     d("sensor.min_range_m", "m", "readings closer than this are invalid", [](MclConfig& c) -> double& { return c.sensor.min_range_m; });
     b("sensor.use_max_readings", "score no-returns as z = max_range with p_max (else drop them)", [](MclConfig& c) -> bool& { return c.sensor.use_max_readings; });
     d("sensor.mount_x_m", "m", "LIDAR position in the robot frame, forward", [](MclConfig& c) -> double& { return c.sensor.mount_x_m; });
@@ -289,9 +289,9 @@ void MclConfig::validate() const {
         "config: sensor.z_hit + z_rand must be > 0 (every reading needs a non-zero density)");
   positive(sensor.sigma_hit_m, "sensor.sigma_hit_m");
   positive(sensor.lambda_short_per_m, "sensor.lambda_short_per_m");
-  positive(sensor.max_range_m, "sensor.max_range_m");
+  non_negative(sensor.max_range_m, "sensor.max_range_m");  // 0: the table's (for_table)
   non_negative(sensor.min_range_m, "sensor.min_range_m");
-  if (sensor.min_range_m >= sensor.max_range_m)
+  if (sensor.max_range_m > 0 && sensor.min_range_m >= sensor.max_range_m)
     core::fail("config: sensor.min_range_m = ", sensor.min_range_m,
                ": expected < sensor.max_range_m");
   if (!std::isfinite(sensor.mount_x_m) || !std::isfinite(sensor.mount_y_m) ||
@@ -343,6 +343,22 @@ void MclConfig::validate() const {
   positive(estimate.converged_sd_m, "estimate.converged_sd_m");
   positive(estimate.cluster_xy_m, "estimate.cluster_xy_m");
   positive(estimate.cluster_theta_rad, "estimate.cluster_theta_deg");
+}
+
+MclConfig MclConfig::for_table(double table_max_range_m) const {
+  if (!(table_max_range_m > 0))
+    core::fail("config: the ray table's max range ", table_max_range_m, " m: expected > 0");
+  MclConfig c = *this;
+  if (c.sensor.max_range_m == 0) {
+    c.sensor.max_range_m = table_max_range_m;
+  } else if (c.sensor.max_range_m > table_max_range_m * (1 + 1e-9)) {
+    core::fail("config: sensor.max_range_m = ", c.sensor.max_range_m,
+               " m is beyond the ray table's max range of ", table_max_range_m,
+               " m (the table cannot say what lies farther): set it to at most ", table_max_range_m,
+               ", or 0 for the table's, or cast the table farther (raycast-gen --max-range)");
+  }
+  c.validate();
+  return c;
 }
 
 }  // namespace floorcast::mcl

@@ -105,6 +105,9 @@ std::vector<std::uint8_t> obstacles_from_table(const artifacts::RayTableView& t)
 
 LikelihoodField::LikelihoodField(const SensorConfig& c, const artifacts::RayTableView& table)
     : geometry_(table.geometry()) {
+  if (!(c.max_range_m > 0))
+    core::fail("likelihood field: sensor.max_range_m = ", c.max_range_m,
+               ": resolve it against the table first (MclConfig::for_table)");
   const auto obstacle = obstacles_from_table(table);
   auto dist = distance_transform(geometry_.rows(), geometry_.cols(), obstacle);
   const double norm = 1.0 / (c.sigma_hit_m * std::sqrt(2.0 * std::numbers::pi));

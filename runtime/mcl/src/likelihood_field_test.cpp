@@ -54,6 +54,7 @@ TEST(LikelihoodField, ObstaclesAreWhereTheRaysEnd) {
       }
     }
   SensorConfig sc;
+  sc.max_range_m = 12.0;
   const LikelihoodField f(sc, t.view);
   // A free cell next to the box is 1 cell (0.1 m) from it: distance from centre to centre.
   EXPECT_NEAR(f.distance_m(g.geometry.linear({9, 9})), 0.1, 1e-6);

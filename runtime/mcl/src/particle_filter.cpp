@@ -25,10 +25,10 @@ std::unique_ptr<SensorModel> make_sensor_model(const SensorConfig& c,
 }  // namespace
 
 ParticleFilter::ParticleFilter(const MclConfig& config, const artifacts::RayTableView& table)
-    : config_((config.validate(), config)),
+    : config_((config.validate(), config.for_table(table.max_range_m()))),
       table_(table),
       motion_(config.motion),
-      sensor_(make_sensor_model(config.sensor, table)),
+      sensor_(make_sensor_model(config_.sensor, table)),
       recovery_(config.recovery),
       clusters_(config.estimate, config.capacity()),
       kld_(config.particles, config.capacity()),

@@ -353,8 +353,8 @@ TEST(ParticleFilter, FastLikelihoodMatchesTheFormulas) {
     double slow = 0;
     for (int j = 0; j < beams.count; ++j) {
       const int k = t.view.angles().nearest(p.theta + beams.bearing_rad[std::size_t(j)]);
-      slow +=
-          std::log(beam_density(beams.range_m[std::size_t(j)], t.view.range_m(lin, k), c.sensor));
+      slow += std::log(
+          beam_density(beams.range_m[std::size_t(j)], t.view.range_m(lin, k), f.config().sensor));
     }
     EXPECT_NEAR(f.measurement_log_likelihood(p), slow, 1e-3 * beams.count) << p.x << "," << p.y;
   }

@@ -61,6 +61,7 @@ void expect_batch_equals_single(const SensorModel& m) {
 TEST(BeamSensorModel, MatchesTheFormulas) {
   const auto& w = room_world();
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   c.mount_x_m = 0.1;
   c.mount_yaw_rad = 0.2;
   // A table whose range scale is the lattice step (1 cm, shift 0): no quantisation differences.
@@ -90,6 +91,7 @@ TEST(BeamSensorModel, MatchesTheFormulas) {
 TEST(BeamSensorModel, GlobalModeUsesTheWiderSigma) {
   const auto& w = room_world();
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   BeamSensorModel m(c, w.table.view);
   Rng rng(3);
   const auto ranges = simulate_scan(w.grid, {3, 1, 0}, {}, 360, 0.0, kDeg, 12.0, 0.0, rng);
@@ -107,6 +109,7 @@ TEST(BeamSensorModel, GlobalModeUsesTheWiderSigma) {
 TEST(BeamSensorModel, OutsideTheFreeSpaceScoresThePenalty) {
   const auto& w = room_world();
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   BeamSensorModel m(c, w.table.view);
   Rng rng(3);
   const auto ranges = simulate_scan(w.grid, {3, 1, 0}, {}, 360, 0.0, kDeg, 12.0, 0.0, rng);
@@ -122,6 +125,7 @@ TEST(BeamSensorModel, OutsideTheFreeSpaceScoresThePenalty) {
 TEST(BeamSensorModel, OneLoopForBatchAndSingleU16AndU8) {
   const auto& w = room_world();
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   c.mount_x_m = 0.05;
   Rng rng(5);
   const auto ranges =
@@ -138,6 +142,7 @@ TEST(BeamSensorModel, OneLoopForBatchAndSingleU16AndU8) {
 TEST(LikelihoodFieldModel, MatchesTheFormula) {
   const auto& w = room_world();
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   c.model = SensorModelKind::LikelihoodField;
   c.mount_x_m = 0.1;
   LikelihoodFieldModel m(c, w.table.view);
@@ -169,6 +174,7 @@ TEST(LikelihoodFieldModel, MatchesTheFormula) {
 TEST(LikelihoodFieldModel, OneLoopForBatchAndSingle) {
   const auto& w = room_world();
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   c.model = SensorModelKind::LikelihoodField;
   LikelihoodFieldModel m(c, w.table.view);
   Rng rng(6);
@@ -180,9 +186,11 @@ TEST(LikelihoodFieldModel, OneLoopForBatchAndSingle) {
 TEST(SensorModel, RefusesMoreBeamsThanConfigured) {
   const auto& w = room_world();
   SensorConfig c;
+  c.max_range_m = 12.0;  // resolved, as the filter does against its table
   c.beams = 10;
   BeamSensorModel m(c, w.table.view);
   SensorConfig wide;
+  wide.max_range_m = 12.0;
   wide.beams = 20;
   Rng rng(1);
   const auto ranges = simulate_scan(w.grid, {3, 1, 0}, {}, 360, 0.0, kDeg, 12.0, 0.0, rng);

@@ -89,8 +89,11 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
 }
 
 mcl::CalibrationResult calibrate_sensor(const logs::Log& log, const artifacts::RayTableView& table,
-                                        const mcl::SensorConfig& initial, std::size_t stride) {
+                                        const mcl::SensorConfig& configured, std::size_t stride) {
   if (stride < 1) core::fail("calibrate-sensor: stride must be >= 1");
+  mcl::MclConfig whole;  // the sensor's max range resolved against the table (0: the table's)
+  whole.sensor = configured;
+  const mcl::SensorConfig initial = whole.for_table(table.max_range_m()).sensor;
   std::vector<double> z, zs;
   const core::Pose2 mount{initial.mount_x_m, initial.mount_y_m, initial.mount_yaw_rad};
   std::size_t used = 0;

@@ -51,7 +51,10 @@ struct SensorConfig {
   double z_rand = 0.10;
   double sigma_hit_m = 0.10;
   double lambda_short_per_m = 0.5;
-  double max_range_m = 12.0;  // z_max of the sensor: readings at or beyond it are no-returns
+  // z_max of the sensor: readings at or beyond it are no-returns. 0: the ray table's own max
+  // range (its `max_range_m` attribute), so that a table cast to 20 m is read to 20 m without
+  // a setting; a value above the table's is refused (the table cannot say what lies beyond).
+  double max_range_m = 0.0;
   double min_range_m = 0.15;  // readings closer are invalid (RPLIDAR A1: 0.15 m)
   // When true, no-return readings become z = max_range and are scored by p_max; when false
   // (the appendices) they are dropped, and z_max must then be 0.
@@ -129,6 +132,9 @@ struct MclConfig {
 
   // Throws floorcast::core::Error naming the first invalid key and what was expected.
   void validate() const;
+  // The configuration for a table whose ranges end at table_max_range_m: max_range_m = 0
+  // becomes the table's; a larger one is refused with a message naming both.
+  MclConfig for_table(double table_max_range_m) const;
   // The most particles the filter will ever hold (what it preallocates).
   int capacity() const { return particles.kld ? particles.max_count : particles.count; }
 };
