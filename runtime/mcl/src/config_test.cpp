@@ -125,5 +125,21 @@ TEST(Config, EveryFieldIsDocumented) {
         << f.path << " is not in docs/mcl.md";
 }
 
+// The sensor's max range comes from the table unless set; above the table's it is refused.
+TEST(Config, MaxRangeDefaultsToTheTablesAndRefusesMore) {
+  MclConfig c;
+  EXPECT_EQ(c.for_table(20.0).sensor.max_range_m, 20.0);
+  c.sensor.max_range_m = 8.0;
+  EXPECT_EQ(c.for_table(20.0).sensor.max_range_m, 8.0);
+  c.sensor.max_range_m = 30.0;
+  try {
+    (void)c.for_table(20.0);
+    FAIL() << "30 m accepted over a 20 m table";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("30"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("20"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace floorcast::mcl
