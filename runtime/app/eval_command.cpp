@@ -31,7 +31,13 @@ void run_eval(EvalArgs a) {
   const bool csv = r.size() >= 4 && r.substr(r.size() - 4) == ".csv";
   const auto ref = csv ? logs::read_track_file(r) : replay::reference_track(logs::read_log_file(r));
   if (ref.empty()) core::fail("eval: ", r, " has no reference poses");
-  logs::print_eval(std::cout, logs::evaluate_track(track, ref, a.options));
+  const logs::EvalResult result = logs::evaluate_track(track, ref, a.options);
+  logs::print_eval(std::cout, result);
+  if (result.evaluated == 0)
+    core::fail("eval: nothing to score: ",
+               result.matched == 0 ? "no track row matches a reference row in time"
+                                   : "the track never converged to the reference",
+               " (", result.matched, " of ", result.rows, " rows matched)");
 }
 
 }  // namespace

@@ -71,6 +71,19 @@ TEST(FloorcastCli, ReplayEvalAndCalibrateEndToEnd) {
   const auto pos = r.out.find("position_rmse_m: ");
   ASSERT_NE(pos, std::string::npos);
   EXPECT_LT(std::stod(r.out.substr(pos + 17)), 0.05) << r.out;
+  // A track that never comes near the reference has nothing to score: no error figures (zeros
+  // would read as a perfect run) and a non-zero exit.
+  {
+    std::vector<logs::TrackRow> far = track;
+    for (auto& row : far) row.pose = {40, 40, 0};
+    std::ofstream out(dir / "far.csv");
+    logs::write_track(out, far);
+  }
+  r = run("eval " + d + "/far.csv --reference " + d + "/drive.log", dir);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("converged: no"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("position_rmse_m: n/a"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("never converged"), std::string::npos) << r.err;
   r = run("calibrate-sensor --rays " + d + "/rays.h5 --log " + d + "/drive.log --out " + d +
               "/calib.yaml",
           dir);

@@ -123,15 +123,25 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
 void print_eval(std::ostream& out, const EvalResult& r) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   char buf[512];
+  std::snprintf(buf, sizeof buf, "rows: %zu\nmatched: %zu\nconverged: %s\n", r.rows, r.matched,
+                r.converged ? "yes" : "no");
+  out << buf;
+  if (r.evaluated == 0) {
+    // Nothing to score: a run that never converged has no error figures, and zeros here would
+    // read as a perfect run (issue 14).
+    out << "scans_to_converge: n/a\ntime_to_converge_s: n/a\nevaluated: 0\n"
+           "position_rmse_m: n/a\nheading_rmse_deg: n/a\nmax_position_error_m: n/a\n"
+           "max_heading_error_deg: n/a\ntime_lost_s: n/a\nrows_lost: n/a\n";
+    return;
+  }
   std::snprintf(buf, sizeof buf,
-                "rows: %zu\nmatched: %zu\nconverged: %s\nscans_to_converge: %zu\n"
+                "scans_to_converge: %zu\n"
                 "time_to_converge_s: %.3f\nevaluated: %zu\nposition_rmse_m: %.4f\n"
                 "heading_rmse_deg: %.3f\nmax_position_error_m: %.4f\nmax_heading_error_deg: %.3f\n"
                 "time_lost_s: %.3f\nrows_lost: %zu\n",
-                r.rows, r.matched, r.converged ? "yes" : "no", r.rows_to_converge,
-                core::to_seconds(r.time_to_converge), r.evaluated, r.position_rmse_m,
-                r.heading_rmse_rad * kDeg, r.max_position_error_m, r.max_heading_error_rad * kDeg,
-                core::to_seconds(r.time_lost), r.rows_lost);
+                r.rows_to_converge, core::to_seconds(r.time_to_converge), r.evaluated,
+                r.position_rmse_m, r.heading_rmse_rad * kDeg, r.max_position_error_m,
+                r.max_heading_error_rad * kDeg, core::to_seconds(r.time_lost), r.rows_lost);
   out << buf;
 }
 
