@@ -9,3 +9,13 @@ floorcast_warnings(floorcast_robot)
 
 floorcast_test(robot_test SOURCES src/loop_test.cpp src/mcl_localizer_test.cpp src/status_test.cpp
   LIBS floorcast::robot floorcast::io_testing floorcast::mcl_testing)
+
+# The cues helper's part of issue 12: the Jukebox (CuePlayer over aplay / espeak-ng) and the
+# telemetry CSV writer (TelemetrySink).
+target_sources(floorcast_robot PRIVATE src/jukebox.cpp src/telemetry_csv.cpp)
+floorcast_test(robot_cues_test SOURCES src/jukebox_test.cpp src/telemetry_csv_test.cpp
+  LIBS floorcast::robot)
+target_compile_definitions(robot_cues_test PRIVATE
+  FLOORCAST_SOUNDS_DIR="${PROJECT_SOURCE_DIR}/data/sounds")
+floorcast_test(telemetry_csv_alloc_test SOURCES src/telemetry_csv_alloc_test.cpp
+  LIBS floorcast::robot floorcast::counting_new)
