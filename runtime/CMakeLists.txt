@@ -8,5 +8,6 @@ add_subdirectory(robot)
 add_subdirectory(nav)
 add_subdirectory(replay)
 add_subdirectory(bundle)
+add_subdirectory(report)
 add_subdirectory(app)
 

@@ -3,13 +3,15 @@
 add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
-  roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp)
+  roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp
+  telemetry_command.cpp score_command.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
   PUBLIC CLI11::CLI11
   PRIVATE floorcast::replay floorcast::bundle floorcast::logs floorcast::mcl floorcast::core
-          floorcast::roomba floorcast::lidar floorcast::nav floorcast::picture)
+          floorcast::roomba floorcast::lidar floorcast::nav floorcast::picture
+          floorcast::report floorcast::manifest floorcast::artifacts)
 floorcast_warnings(floorcast_app)
 
 add_executable(floorcast main.cpp)
@@ -45,3 +47,9 @@ floorcast_test(ports_command_test SOURCES ports_command_test.cpp
   LIBS floorcast::sim_roomba floorcast::sim_rplidar floorcast::testing)
 target_compile_definitions(ports_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
 add_dependencies(ports_command_test floorcast)
+
+# `floorcast telemetry` and `floorcast score` on files written in the test (issue 12).
+floorcast_test(report_commands_test SOURCES report_commands_test.cpp LIBS floorcast::artifacts)
+target_compile_definitions(report_commands_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>"
+  FLOORCAST_FIXTURE_BUILDING="${PROJECT_SOURCE_DIR}/tests/pipeline/fixture/building.yaml")
+add_dependencies(report_commands_test floorcast)

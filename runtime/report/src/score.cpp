@@ -266,7 +266,7 @@ picture::Canvas trajectory_plot(const artifacts::OccupancyGrid& grid, int module
                                                 : kLightGrey);
     }
   MapCanvas map(canvas, g.origin_m(), ppm);
-  auto track = [&](const std::vector<PoseRow>& rows, Rgb colour) {
+  auto track = [&](const std::vector<PoseRow>& rows, Rgb colour, int thickness) {
     const PoseRow* prev = nullptr;
     const PoseRow *first = nullptr, *last = nullptr;
     for (const auto& r : rows) {
@@ -277,14 +277,15 @@ picture::Canvas trajectory_plot(const artifacts::OccupancyGrid& grid, int module
       if (!first) first = &r;
       last = &r;
       if (prev && r.t_s - prev->t_s <= max_gap_s)
-        map.line({prev->pose.x, prev->pose.y}, {r.pose.x, r.pose.y}, colour, 2);
+        map.line({prev->pose.x, prev->pose.y}, {r.pose.x, r.pose.y}, colour, thickness);
       prev = &r;
     }
     if (first) map.disc({first->pose.x, first->pose.y}, 5, colour);
     if (last) map.circle({last->pose.x, last->pose.y}, 7, colour);
   };
-  track(truth, kGreen);
-  track(estimate, kRed);
+  // The truth broad beneath, the estimate thin on top: both stay visible where they agree.
+  track(truth, kGreen, 4);
+  track(estimate, kRed, 1);
   canvas.rect(0, 0, w - 1, kHeader - 1, kWhite);
   char title[64];
   std::snprintf(title, sizeof title, "module %02d", module);
@@ -293,6 +294,17 @@ picture::Canvas trajectory_plot(const artifacts::OccupancyGrid& grid, int module
   draw_text(canvas, x, 26, "truth", kGreen);
   x += text_width("truth ") + 8;
   draw_text(canvas, x, 26, "estimate", kRed);
+  // A scale bar: the longest of 0.5, 1, 2, 5, 10, 20, 50 m that fits in 150 pixels.
+  double bar = 0.5;
+  for (const double b : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0})
+    if (b * ppm <= 150) bar = b;
+  const double x1 = w - 10, x0 = x1 - bar * ppm;
+  canvas.line(x0, 32, x1, 32, kBlack, 2);
+  canvas.line(x0, 28, x0, 36, kBlack);
+  canvas.line(x1, 28, x1, 36, kBlack);
+  char label[32];
+  std::snprintf(label, sizeof label, bar < 1 ? "%.1f m" : "%.0f m", bar);
+  draw_text(canvas, int(x1) - text_width(label), 16, label, kBlack);
   return canvas;
 }
 
