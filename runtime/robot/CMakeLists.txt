@@ -19,3 +19,4 @@ target_compile_definitions(robot_cues_test PRIVATE
   FLOORCAST_SOUNDS_DIR="${PROJECT_SOURCE_DIR}/data/sounds")
 floorcast_test(telemetry_csv_alloc_test SOURCES src/telemetry_csv_alloc_test.cpp
   LIBS floorcast::robot floorcast::counting_new)
+floorcast_benchmark(cues_bench SOURCES src/cues_bench.cpp LIBS floorcast::robot)

@@ -171,68 +171,118 @@ Jukebox::Jukebox(JukeboxOptions options) : options_(std::move(options)) {
       read_wav_info(file);  // throws on a damaged file
       wav_[std::size_t(c)] = file;
     }
-  queue_.clear();
+  if (!options_.quiet) worker_ = std::thread([this] { run(); });
 }
 
 Jukebox::~Jukebox() {
-  queue_.clear();
-  if (child_ <= 0) return;
-  using clock = std::chrono::steady_clock;
-  const auto give_up = clock::now() + std::chrono::duration<double>(options_.shutdown_wait_s);
-  while (child_ > 0 && clock::now() < give_up) {
-    reap();
-    if (child_ > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    queue_.clear();
   }
-  if (child_ <= 0) return;
-  ::kill(child_, SIGKILL);  // a player holds no state worth a graceful end
-  int status = 0;
-  while (::waitpid(child_, &status, 0) < 0 && errno == EINTR) {
-  }
-  child_ = -1;
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
 }
 
-void Jukebox::reap() {
-  if (child_ <= 0) return;
-  int status = 0;
-  const pid_t r = ::waitpid(child_, &status, WNOHANG);
-  if (r == child_ || (r < 0 && errno == ECHILD)) child_ = -1;
+bool Jukebox::idle() const {
+  std::lock_guard lock(mutex_);
+  return !busy_ && queue_.empty();
+}
+std::size_t Jukebox::queued() const {
+  std::lock_guard lock(mutex_);
+  return queue_.size();
+}
+std::size_t Jukebox::dropped() const {
+  std::lock_guard lock(mutex_);
+  return dropped_;
+}
+std::size_t Jukebox::spawned() const {
+  std::lock_guard lock(mutex_);
+  return spawned_;
+}
+pid_t Jukebox::child() const {
+  std::lock_guard lock(mutex_);
+  return child_;
 }
 
-void Jukebox::poll() {
-  reap();
-  if (child_ > 0 || queue_.empty()) return;
-  const Pending next = std::move(queue_.front());
-  queue_.pop_front();
-  start(next);
+void Jukebox::log(const std::string& line) {
+  std::lock_guard lock(log_mutex_);
+  options_.log(line);
 }
 
 void Jukebox::play(Cue cue, const std::string& text) {
-  const std::string words = text.empty() ? std::string(default_text(cue)) : text;
+  std::string words = text.empty() ? std::string(default_text(cue)) : text;
   if (options_.quiet) {
-    options_.log(std::string("cue ") + to_string(cue) + ": " + words + " (quiet)");
+    log(std::string("cue ") + to_string(cue) + ": " + words + " (quiet)");
     return;
   }
-  reap();
-  if (child_ > 0 || !queue_.empty()) {
-    if (queue_.size() >= options_.max_queued) {
-      options_.log(std::string("cue ") + to_string(queue_.front().cue) +
-                   ": dropped (the queue is full)");
-      queue_.pop_front();
-      ++dropped_;
+  std::optional<Cue> dropped;
+  {
+    std::lock_guard lock(mutex_);
+    const bool waits = busy_ || !queue_.empty();
+    if (waits && options_.max_queued == 0) {
+      dropped = cue;
+    } else {
+      if (waits && queue_.size() >= options_.max_queued) {
+        dropped = queue_.front().cue;
+        queue_.pop_front();
+      }
+      queue_.push_back({cue, std::move(words)});
     }
-    if (options_.max_queued > 0)
-      queue_.push_back({cue, words});
-    else {
-      options_.log(std::string("cue ") + to_string(cue) + ": dropped (a cue is playing)");
-      ++dropped_;
-    }
-    poll();
-    return;
+    if (dropped) ++dropped_;
   }
-  start({cue, words});
+  wake_.notify_one();
+  if (dropped) log(std::string("cue ") + to_string(*dropped) + ": dropped (cues waiting)");
 }
 
-void Jukebox::start(const Pending& p) {
+void Jukebox::run() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+    if (stop_) return;
+    const Pending p = std::move(queue_.front());
+    queue_.pop_front();
+    busy_ = true;
+    lock.unlock();
+    const pid_t pid = spawn(p);
+    lock.lock();
+    if (pid > 0) {
+      child_ = pid;
+      ++spawned_;
+      // Reaped without blocking, every 10 ms, until it ends or the Jukebox is destroyed.
+      for (;;) {
+        int status = 0;
+        const pid_t r = ::waitpid(pid, &status, WNOHANG);
+        if (r == pid || (r < 0 && errno != EINTR)) break;
+        if (stop_) {
+          lock.unlock();
+          finish(pid);
+          lock.lock();
+          break;
+        }
+        wake_.wait_for(lock, std::chrono::milliseconds(10), [&] { return stop_; });
+      }
+      child_ = -1;
+    }
+    busy_ = false;
+  }
+}
+
+void Jukebox::finish(pid_t pid) {
+  using clock = std::chrono::steady_clock;
+  const auto give_up = clock::now() + std::chrono::duration<double>(options_.shutdown_wait_s);
+  int status = 0;
+  while (clock::now() < give_up) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid || (r < 0 && errno != EINTR)) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);  // a player holds no state worth a graceful end
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+pid_t Jukebox::spawn(const Pending& p) {
   const auto& wav = wav_[std::size_t(p.cue)];
   std::vector<std::string> args;
   std::string how;
@@ -245,8 +295,8 @@ void Jukebox::start(const Pending& p) {
   }
   const std::string line = std::string("cue ") + to_string(p.cue) + ": " + p.text;
   if (args.empty()) {
-    options_.log(line + " (no player: neither aplay with a WAV nor espeak-ng)");
-    return;
+    log(line + " (no player: neither aplay with a WAV nor espeak-ng)");
+    return -1;
   }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -261,12 +311,11 @@ void Jukebox::start(const Pending& p) {
   posix_spawn_file_actions_destroy(&fa);
   if (err != 0) {
     // A sound that cannot be played is not a reason to stop the robot: say so and go on.
-    options_.log(line + " (" + how + " failed to start: " + std::strerror(err) + ")");
-    return;
+    log(line + " (" + how + " failed to start: " + std::strerror(err) + ")");
+    return -1;
   }
-  child_ = pid;
-  ++spawned_;
-  options_.log(line + " (" + how + ")");
+  log(line + " (" + how + ")");
+  return pid;
 }
 
 }  // namespace floorcast::robot

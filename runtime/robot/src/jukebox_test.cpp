@@ -114,13 +114,16 @@ struct FakePlayers {
   }
 };
 
-// Polls the jukebox until nothing plays or queues (at most `timeout`).
-void drain(Jukebox& j, milliseconds timeout = milliseconds(10000)) {
+// Waits until `done()` holds (at most `timeout`); returns whether it does.
+template <class F>
+bool wait_until(F done, milliseconds timeout = milliseconds(10000)) {
   const auto until = steady::now() + timeout;
-  while ((j.playing() || j.queued() > 0) && steady::now() < until) {
-    j.poll();
-    std::this_thread::sleep_for(milliseconds(10));
-  }
+  while (!done() && steady::now() < until) std::this_thread::sleep_for(milliseconds(5));
+  return done();
+}
+// Until nothing plays or waits.
+bool drain(const Jukebox& j) {
+  return wait_until([&] { return j.idle(); });
 }
 
 TEST(Jukebox, PlaysTheWavWithoutBlockingAndReapsThePlayer) {
@@ -135,16 +138,22 @@ TEST(Jukebox, PlaysTheWavWithoutBlockingAndReapsThePlayer) {
   const auto t0 = steady::now();
   j.play(Cue::lost, "lost, relocalizing");
   const auto took = steady::now() - t0;
-  EXPECT_LT(took, milliseconds(100)) << "play() waited for the player (it sleeps 500 ms)";
-  EXPECT_TRUE(j.playing());
-  EXPECT_EQ(j.spawned(), 1u);
+  // play() only queues: it returns in microseconds (docs/performance.md); 50 ms leaves room for
+  // a loaded machine and is still far below the player's 500 ms.
+  EXPECT_LT(took, milliseconds(50)) << "play() waited for the player";
+  EXPECT_TRUE(wait_until([&] { return j.spawned() == 1; }));
+  EXPECT_FALSE(j.idle());
+  EXPECT_GT(j.child(), 0);
 
   const auto calls = f.wait_calls(1);
   ASSERT_EQ(calls.size(), 1u);
   EXPECT_EQ(calls[0], "aplay|-q|" + (f.sounds / "lost.wav").string());
 
-  drain(j);
-  EXPECT_FALSE(j.playing());
+  const auto during = children();
+  ASSERT_EQ(during.size(), 1u);
+  EXPECT_EQ(during[0].first, int(j.child()));
+  ASSERT_TRUE(drain(j));
+  EXPECT_EQ(j.child(), -1);
   EXPECT_TRUE(children().empty()) << "a player was left as a child (zombie or running)";
 }
 
@@ -155,7 +164,7 @@ TEST(Jukebox, AMissingWavFallsBackToSpeech) {
   const auto calls = f.wait_calls(1);
   ASSERT_EQ(calls.size(), 1u);
   EXPECT_EQ(calls[0], "espeak-ng|riding the lift to floor 1");
-  drain(j);
+  EXPECT_TRUE(drain(j));
   EXPECT_TRUE(children().empty());
 }
 
@@ -166,7 +175,7 @@ TEST(Jukebox, AnEmptyTextSpeaksTheCuesOwnWords) {
   const auto calls = f.wait_calls(1);
   ASSERT_EQ(calls.size(), 1u);
   EXPECT_EQ(calls[0], std::string("espeak-ng|") + default_text(Cue::low_battery));
-  drain(j);
+  EXPECT_TRUE(drain(j));
 }
 
 TEST(Jukebox, QuietModeSpawnsNothingAndLogs) {
@@ -180,7 +189,7 @@ TEST(Jukebox, QuietModeSpawnsNothingAndLogs) {
   j.play(Cue::lost, "lost");
   j.play(Cue::start, "starting");
   EXPECT_EQ(j.spawned(), 0u);
-  EXPECT_FALSE(j.playing());
+  EXPECT_TRUE(j.idle());
   std::this_thread::sleep_for(milliseconds(200));
   EXPECT_FALSE(fs::exists(f.calls));
   EXPECT_TRUE(children().empty());
@@ -194,13 +203,14 @@ TEST(Jukebox, CuesWhilePlayingQueueInOrderAndTheOldestIsDroppedWhenFull) {
   o.max_queued = 2;
   Jukebox j(o);
   j.play(Cue::start, "one");
+  ASSERT_TRUE(wait_until([&] { return j.spawned() == 1; }));  // "one" plays for 300 ms
   j.play(Cue::progress_25, "two");
   j.play(Cue::progress_50, "three");
   j.play(Cue::progress_75, "four");  // queue full: "two" is dropped
   EXPECT_EQ(j.spawned(), 1u);
   EXPECT_EQ(j.queued(), 2u);
   EXPECT_EQ(j.dropped(), 1u);
-  drain(j);
+  ASSERT_TRUE(drain(j));
   const auto calls = f.wait_calls(3);
   ASSERT_EQ(calls.size(), 3u);
   EXPECT_EQ(calls[0], "espeak-ng|one");
@@ -237,6 +247,7 @@ TEST(Jukebox, WithoutAnyPlayerItOnlyLogs) {
   EXPECT_TRUE(j.aplay().empty());
   EXPECT_TRUE(j.espeak().empty());
   j.play(Cue::blocked, "blocked");
+  ASSERT_TRUE(drain(j));
   EXPECT_EQ(j.spawned(), 0u);
   ASSERT_EQ(log.size(), 1u);
   EXPECT_NE(log[0].find("no player"), std::string::npos) << log[0];
