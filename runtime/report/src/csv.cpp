@@ -53,8 +53,8 @@ bool CsvReader::next() {
       std::size_t comma = row_.find(',', at);
       if (last && rest_) comma = std::string_view::npos;
       if (!last && comma == std::string_view::npos)
-        core::fail(name_, ":", line_, ":", row_.size() + 1, ": ", c + 1, " fields, expected ",
-                   columns_.size(), " (", join(columns_), ")");
+        core::fail(name_, ":", line_, ":", row_.size() + 1, ": only ", c + 1, " of the ",
+                   columns_.size(), " fields (", join(columns_), ")");
       if (last && comma != std::string_view::npos)
         core::fail(name_, ":", line_, ":", comma + 1, ": more than ", columns_.size(), " fields (",
                    join(columns_), ")");

@@ -70,7 +70,7 @@ TEST(CsvReader, ErrorsNameFileLineAndColumn) {
               CsvReader csv(p, {"t", "x"});
               csv.next();
             }),
-            f + ":2:2: 1 fields, expected 2 (t,x)");
+            f + ":2:2: only 1 of the 2 fields (t,x)");
   testing::write_text(p, "t,x\n1,2,3\n");
   EXPECT_EQ(error_of([&] {
               CsvReader csv(p, {"t", "x"});

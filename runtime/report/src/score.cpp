@@ -32,7 +32,7 @@ std::vector<PoseRow> read_poses(const std::filesystem::path& path, bool truth) {
     if (blank) {
       r.has_pose = false;
     } else {
-      r.pose = {csv.number(2), csv.number(3), csv.number(4, -100.0, 100.0)};
+      r.pose = {csv.number(2), csv.number(3), csv.number(4)};
       if (r.module < 0) csv.fail_at(1, "a pose needs a module (got -1)");
     }
     rows.push_back(r);

@@ -109,7 +109,7 @@ TEST(Telemetry, RefusesMalformedRowsNamingLineAndColumn) {
   EXPECT_EQ(error("0.1,1,1,1,1,1,2,1,0\n"), f + ":2:15: scan: expected 0 or 1, got '2'");
   EXPECT_EQ(error("0.1,1,1,1,1,1,1,1,x\n"), f + ":2:19: module: expected an integer, got 'x'");
   EXPECT_EQ(error("0.1,1,1,1,1\n"),
-            f + ":2:12: 5 fields, expected 9 (" + std::string(robot::kTelemetryHeader) + ")");
+            f + ":2:12: only 5 of the 9 fields (" + std::string(robot::kTelemetryHeader) + ")");
   EXPECT_EQ(error(""), "(accepted)");  // a header alone is an empty run, not an error
 }
 

@@ -126,6 +126,17 @@ bool drain(const Jukebox& j) {
   return wait_until([&] { return j.idle(); });
 }
 
+// kAllCues lists every Cue once, in declaration order (the Jukebox indexes its WAVs by it).
+TEST(Jukebox, EveryCueIsListedWithItsOwnFileName) {
+  std::set<std::string> files;
+  for (std::size_t i = 0; i < kAllCues.size(); ++i) {
+    EXPECT_EQ(std::size_t(kAllCues[i]), i);
+    EXPECT_TRUE(files.insert(to_string(kAllCues[i])).second) << to_string(kAllCues[i]);
+    EXPECT_STRNE(default_text(kAllCues[i]), "?");
+  }
+  EXPECT_EQ(std::size_t(Cue::stopped) + 1, kAllCues.size());  // the enum's last value
+}
+
 TEST(Jukebox, PlaysTheWavWithoutBlockingAndReapsThePlayer) {
   FakePlayers f(0.5);
   write(f.sounds / "lost.wav", wav_bytes(800));
