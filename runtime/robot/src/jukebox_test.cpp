@@ -264,6 +264,22 @@ TEST(Jukebox, WithoutAnyPlayerItOnlyLogs) {
   EXPECT_NE(log[0].find("no player"), std::string::npos) << log[0];
 }
 
+// The machine's own aplay and espeak-ng (Debian's; without a sound card both exit at once with
+// an ALSA error): the player ends, is reaped, and the next cue plays.
+TEST(Jukebox, TheMachinesPlayersEndAndAreReaped) {
+  JukeboxOptions o;
+  o.sounds_dir = FLOORCAST_SOUNDS_DIR;
+  o.log = [](std::string_view) {};
+  Jukebox j(o);
+  if (j.aplay().empty() || j.espeak().empty()) GTEST_SKIP() << "aplay or espeak-ng not on PATH";
+  j.play(Cue::progress_25, "25 percent");  // aplay progress-25.wav
+  j.play(Cue::start, "starting");          // espeak-ng
+  // The WAV is 0.35 s long; espeak-ng's phrase about a second: generous for a loaded machine.
+  ASSERT_TRUE(wait_until([&] { return j.idle(); }, milliseconds(15000)));
+  EXPECT_EQ(j.spawned(), 2u);
+  EXPECT_TRUE(children().empty());
+}
+
 TEST(Jukebox, ADamagedWavIsRefusedAtConstruction) {
   FakePlayers f;
   std::string bad = wav_bytes(800);
