@@ -42,8 +42,7 @@ void run_replay(const ReplayArgs& a) {
       const auto table = artifacts::RayTable::open(a.rays);
       const bool from_table = o.config.sensor.max_range_m == 0;
       std::cout << mcl::config_to_yaml(o.config.for_table(table.view().max_range_m()));
-      if (from_table)
-        std::cout << "# sensor.max_range_m: from the table " << a.rays << "\n";
+      if (from_table) std::cout << "# sensor.max_range_m: from the table " << a.rays << "\n";
     } else {
       std::cout << mcl::config_to_yaml(o.config);
     }
@@ -77,8 +76,12 @@ void run_replay(const ReplayArgs& a) {
   const auto log = logs::read_log_file(a.log);
   const auto res = replay::replay_log(log, table.view(), o);
   logs::write_track_file(a.out, res.track);
-  std::fprintf(stderr, "floorcast replay: %zu scans, %zu updates, %.1f us per update -> %s\n",
-               res.track.size(), res.updates, res.mean_update_us, a.out.c_str());
+  const mcl::UpdateCounts& counts = res.counts;
+  std::fprintf(stderr,
+               "floorcast replay: %zu scans: %zu updated, %zu gated (too little motion), %zu "
+               "without a usable beam, %zu with weights reset; %.1f us per update -> %s\n",
+               res.track.size(), counts.updated, counts.gated, counts.no_usable_beam,
+               counts.weights_reset, res.mean_update_us, a.out.c_str());
 }
 
 }  // namespace

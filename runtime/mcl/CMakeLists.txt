@@ -20,7 +20,7 @@ floorcast_test(mcl_test
   SOURCES src/config_test.cpp src/motion_model_test.cpp src/beam_model_test.cpp
           src/likelihood_field_test.cpp src/resampling_test.cpp src/particle_filter_test.cpp
           src/test_table_test.cpp src/sensor_model_test.cpp src/recovery_test.cpp
-          src/cluster_estimate_test.cpp src/kld_sizer_test.cpp
+          src/cluster_estimate_test.cpp src/kld_sizer_test.cpp src/finite_estimate_test.cpp
   LIBS floorcast::mcl floorcast::mcl_testing)
 
 

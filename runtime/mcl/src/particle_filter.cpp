@@ -144,6 +144,7 @@ bool ParticleFilter::update(const core::Pose2& odometry, const ScanView& scan) {
       // Gated: report the last estimate moved by the odometry since the last update.
       estimate_.pose = updated_pose_.compose(last_odometry_.between(odometry));
       estimate_.updated = false;
+      ++counts_.gated;
       return false;
     }
     predict(u);
@@ -153,6 +154,8 @@ bool ParticleFilter::update(const core::Pose2& odometry, const ScanView& scan) {
   correct(scan);
   compute_estimate();
   estimate_.updated = true;
+  if (beams_.count == 0) ++counts_.no_usable_beam;
+  else ++counts_.updated;
   updated_pose_ = estimate_.pose;
   if (global_mode_) {
     const auto& e = estimate_;
@@ -201,9 +204,18 @@ void ParticleFilter::normalise_from_log() {
   const int n = particles_.size();
   double mx = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) mx = std::max(mx, log_weight_[std::size_t(i)]);
-  double s = 0;
-  for (int i = 0; i < n; ++i)
-    s += (particles_.weight(i) = std::exp(log_weight_[std::size_t(i)] - mx));
+  double s = 0;  // log-sum-exp: the largest term is exp(0) = 1, so 1 <= s <= n
+  if (std::isfinite(mx))
+    for (int i = 0; i < n; ++i)
+      s += (particles_.weight(i) = std::exp(log_weight_[std::size_t(i)] - mx));
+  if (!(s >= 1.0) || !std::isfinite(s)) {
+    // Every log weight -inf, or a NaN among them: no particle explains the scan in a way the
+    // sum can carry. The sensor models floor every density, so this takes a defect upstream;
+    // keep the cloud and weigh it uniformly rather than publish NaN (issue 14).
+    for (int i = 0; i < n; ++i) particles_.weight(i) = 1.0 / n;
+    ++counts_.weights_reset;
+    return;
+  }
   for (int i = 0; i < n; ++i) particles_.weight(i) /= s;
 }
 

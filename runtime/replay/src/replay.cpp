@@ -81,6 +81,7 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
     // A log-backed source has no scan only once the log has ended.
   }
   res.updates = loop.stats().updates;
+  res.counts = localizer.filter().counts();
   res.mean_update_us =
       res.updates ? std::chrono::duration<double, std::micro>(loop.stats().update_time).count() /
                         double(res.updates)

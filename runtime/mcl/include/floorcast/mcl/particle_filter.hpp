@@ -48,6 +48,15 @@ struct Estimate {
   bool updated = false;  // false: the scan was gated out; pose is the last estimate + odometry
 };
 
+// What became of the scans update() was given (replay and the run loop report these).
+struct UpdateCounts {
+  std::size_t updated = 0;         // weighed and the estimate recomputed
+  std::size_t gated = 0;           // too little motion since the last update: odometry only
+  std::size_t no_usable_beam = 0;  // every reading was a no-return, too short or too long:
+                                   // predicted, not weighed
+  std::size_t weights_reset = 0;   // the weights were not finite (or all zero): reset uniform
+};
+
 class ParticleFilter {
  public:
   // The view's storage must outlive the filter. Throws on an invalid configuration or a table
@@ -92,6 +101,7 @@ class ParticleFilter {
   const MclConfig& config() const { return config_; }
   Rng& rng() { return rng_; }
   int injected_last_resample() const { return injected_; }
+  const UpdateCounts& counts() const { return counts_; }
 
   // log p(z | x) of one pose for the beams selected by the last correct(): the sensor model's
   // own loop on a one-pose span.
@@ -132,6 +142,7 @@ class ParticleFilter {
   int outside_count_ = 0;  // particles whose sensor was outside free space at the last correct()
   bool uniform_weights_ = false;  // all weights 1/n (just resampled): log w needs no log()
   Estimate estimate_;
+  UpdateCounts counts_;
 };
 
 }  // namespace floorcast::mcl

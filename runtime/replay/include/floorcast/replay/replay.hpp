@@ -12,6 +12,7 @@
 #include "floorcast/logs/track.hpp"
 #include "floorcast/mcl/beam_model.hpp"
 #include "floorcast/mcl/config.hpp"
+#include "floorcast/mcl/particle_filter.hpp"
 
 namespace floorcast::replay {
 
@@ -36,6 +37,7 @@ struct ReplayResult {
   std::vector<logs::TrackRow> track;  // one row per scan
   std::vector<double> lost;           // the filter's health per row
   std::size_t updates = 0;            // scans that passed the gate
+  mcl::UpdateCounts counts;           // the filter's: updated, gated, no usable beam, reset
   double mean_update_us = 0.0;        // wall time of the updates that ran
 };
 
