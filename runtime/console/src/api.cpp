@@ -241,11 +241,11 @@ robot::Request parse_request(std::string_view body, const Site& site) {
     const auto& g = m->geometry;
     const core::Vec2 lo = g.origin_m(), hi = lo + core::Vec2{g.width_m(), g.height_m()};
     if (x < lo.x || x > hi.x)
-      core::fail("member \"x\": ", x, " m is outside module ", m->id, "'s map [", lo.x, ", ",
-                 hi.x, "]");
+      core::fail("member \"x\": ", x, " m is outside module ", m->id, "'s map [", lo.x, ", ", hi.x,
+                 "]");
     if (y < lo.y || y > hi.y)
-      core::fail("member \"y\": ", y, " m is outside module ", m->id, "'s map [", lo.y, ", ",
-                 hi.y, "]");
+      core::fail("member \"y\": ", y, " m is outside module ", m->id, "'s map [", lo.y, ", ", hi.y,
+                 "]");
     r.pose.x = x;
     r.pose.y = y;
   }

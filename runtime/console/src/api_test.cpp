@@ -84,7 +84,8 @@ TEST_F(Api, StatusJsonCarriesEveryFieldAndTheTwoSigmaEllipse) {
 }
 
 TEST_F(Api, ParsesEveryRequestKind) {
-  const auto start = parse_request(R"({"kind":"set_start","module":1,"x":3,"y":2.5,"theta":7})", site);
+  const auto start =
+      parse_request(R"({"kind":"set_start","module":1,"x":3,"y":2.5,"theta":7})", site);
   EXPECT_EQ(start.kind, robot::Request::Kind::set_start);
   EXPECT_EQ(start.module, 1);
   EXPECT_DOUBLE_EQ(start.pose.x, 3.0);
@@ -135,10 +136,10 @@ TEST_F(Api, MapPngIsTheGridWithRowZeroAtTheBottom) {
   const auto img = testing::decode_png(std::string(png.begin(), png.end()));
   ASSERT_EQ(img.width, 120);
   ASSERT_EQ(img.height, 80);
-  EXPECT_EQ(img.at(60, 0, 0), 40);     // top row: the border wall
-  EXPECT_EQ(img.at(60, 40, 0), 255);   // free inside
-  EXPECT_EQ(img.at(5, 75, 0), 190);    // grid rows 0..9, cols 0..9 unknown: the image's bottom
-  EXPECT_EQ(img.at(1, 5, 0), 40);      // the left wall at the top: the unknown corner is not there
+  EXPECT_EQ(img.at(60, 0, 0), 40);    // top row: the border wall
+  EXPECT_EQ(img.at(60, 40, 0), 255);  // free inside
+  EXPECT_EQ(img.at(5, 75, 0), 190);   // grid rows 0..9, cols 0..9 unknown: the image's bottom
+  EXPECT_EQ(img.at(1, 5, 0), 40);     // the left wall at the top: the unknown corner is not there
 }
 
 TEST_F(Api, MapPngReducesAHugeGridKeepingWalls) {
@@ -183,14 +184,17 @@ TEST(Address, RefusesWhatIsNotHostColonPort) {
   };
   EXPECT_EQ(why("8080"), "address '8080': expected HOST:PORT, e.g. 127.0.0.1:8080");
   EXPECT_EQ(why("127.0.0.1:"), "address '127.0.0.1:': port '' is not a number 0..65535");
-  EXPECT_EQ(why("127.0.0.1:65536"), "address '127.0.0.1:65536': port '65536' is not a number 0..65535");
+  EXPECT_EQ(why("127.0.0.1:65536"),
+            "address '127.0.0.1:65536': port '65536' is not a number 0..65535");
   EXPECT_EQ(why("127.0.0.1:80x"), "address '127.0.0.1:80x': port '80x' is not a number 0..65535");
   EXPECT_EQ(why("127.0.0.1:-1"), "address '127.0.0.1:-1': port '-1' is not a number 0..65535");
-  EXPECT_EQ(why("robot.local:80"), "address 'robot.local:80': host 'robot.local' is not an IPv4 "
-                                   "address (a.b.c.d), localhost or [IPv6]");
+  EXPECT_EQ(why("robot.local:80"),
+            "address 'robot.local:80': host 'robot.local' is not an IPv4 "
+            "address (a.b.c.d), localhost or [IPv6]");
   EXPECT_EQ(why("[zz]:80"), "address '[zz]:80': 'zz' is not an IPv6 address");
-  EXPECT_EQ(why("::1:80"), "address '::1:80': host '::1' is not an IPv4 address (a.b.c.d), "
-                           "localhost or [IPv6]");
+  EXPECT_EQ(why("::1:80"),
+            "address '::1:80': host '::1' is not an IPv4 address (a.b.c.d), "
+            "localhost or [IPv6]");
 }
 
 }  // namespace

@@ -54,12 +54,15 @@ std::string refusal(std::string_view text) {
 
 TEST(FlatObject, RefusesWhatIsNotOneFlatObject) {
   EXPECT_EQ(refusal(""), "malformed JSON: expected '{' (the request is a JSON object) at the end");
-  EXPECT_EQ(refusal("[1]"), "malformed JSON: expected '{' (the request is a JSON object) at byte 0");
+  EXPECT_EQ(refusal("[1]"),
+            "malformed JSON: expected '{' (the request is a JSON object) at byte 0");
   EXPECT_EQ(refusal("{\"a\":1"), "malformed JSON: expected ',' or '}' at the end");
-  EXPECT_EQ(refusal("{\"a\":1} x"), "malformed JSON: expected the end of the body after the "
-                                    "object at byte 8");
-  EXPECT_EQ(refusal("{\"a\":1,}"), "malformed JSON: expected a member name in double quotes at "
-                                   "byte 7");
+  EXPECT_EQ(refusal("{\"a\":1} x"),
+            "malformed JSON: expected the end of the body after the "
+            "object at byte 8");
+  EXPECT_EQ(refusal("{\"a\":1,}"),
+            "malformed JSON: expected a member name in double quotes at "
+            "byte 7");
   EXPECT_EQ(refusal("{a:1}"), "malformed JSON: expected a member name in double quotes at byte 1");
   EXPECT_EQ(refusal("{\"a\" 1}"), "malformed JSON: expected ':' after the member name at byte 5");
   EXPECT_EQ(refusal("{\"a\":{}}"), "member \"a\": expected a string or a number at byte 5");

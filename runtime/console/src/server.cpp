@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "floorcast/artifacts/occupancy_grid.hpp"
-#include "floorcast/core/error.hpp"
 #include "floorcast/console/json.hpp"
+#include "floorcast/core/error.hpp"
 #include "web_assets.hpp"
 
 namespace floorcast::console {
@@ -121,9 +121,9 @@ struct Server::Impl {
       std::lock_guard lock(mutex);
       if (streams >= options.max_streams) {
         res.status = 503;
-        res.set_content("too many open event streams (at most " +
-                            std::to_string(options.max_streams) + ")\n",
-                        "text/plain");
+        res.set_content(
+            "too many open event streams (at most " + std::to_string(options.max_streams) + ")\n",
+            "text/plain");
         return;
       }
       ++streams;
@@ -132,7 +132,7 @@ struct Server::Impl {
     res.set_chunked_content_provider(
         "text/event-stream",
         [this, last = std::uint64_t{0}, first = true](std::size_t,
-                                                     httplib::DataSink& sink) mutable {
+                                                      httplib::DataSink& sink) mutable {
           std::string chunk;
           std::shared_ptr<const std::string> text;
           bool end = false;
@@ -141,7 +141,8 @@ struct Server::Impl {
             if (first) {
               chunk = "retry: 1000\n\n";  // the browser reconnects after a second
             } else {
-              changed.wait_for(lock, options.keep_alive, [&] { return stopping || json_sequence > last; });
+              changed.wait_for(lock, options.keep_alive,
+                               [&] { return stopping || json_sequence > last; });
             }
             end = stopping;
             if (!end && json_sequence > last) {
@@ -271,8 +272,8 @@ struct Server::Impl {
     http.Post("/api/request", [this](const httplib::Request& req, httplib::Response& res) {
       post_request(req, res);
     });
-    http.Get(R"(/api/map/(\d+)\.png)", [this](const httplib::Request& req,
-                                               httplib::Response& res) { get_map(req, res); });
+    http.Get(R"(/api/map/(\d+)\.png)",
+             [this](const httplib::Request& req, httplib::Response& res) { get_map(req, res); });
   }
 };
 
@@ -296,7 +297,8 @@ Server::Server(robot::StatusBoard& board, Site site, const Address& address, Ser
   const std::string where = host_for_url(address.host) + ":" + std::to_string(address.port);
   if (address.port == 0) {
     const int port = http.bind_to_any_port(address.host);
-    if (port <= 0) core::fail("console: cannot listen on ", where, " (not an address of this machine?)");
+    if (port <= 0)
+      core::fail("console: cannot listen on ", where, " (not an address of this machine?)");
     impl_->address.port = port;
   } else if (!http.bind_to_port(address.host, address.port)) {
     core::fail("console: cannot listen on ", where,

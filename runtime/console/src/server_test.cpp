@@ -250,7 +250,8 @@ TEST_F(ServerTest, EventsAreRateLimitedAndTheLastOneArrives) {
     board.publish(s);
     std::this_thread::sleep_for(10ms);
   }
-  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(stream.wait_for("id: 100\n", 2s)) << stream.text();  // the trailing edge
   const int events = count(stream.text(), "event: status");
   EXPECT_GE(events, 3);

@@ -77,8 +77,9 @@ TEST(Site, RefusesAMissingGridNamingMakeFloors) {
     Site::load(dir / "floors", dir / "building.yaml");
     FAIL() << "accepted";
   } catch (const core::Error& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "floors" / "01" / "grid.h5").string() +
-                                         ": no occupancy grid for module 1 (make floors builds it)");
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "floors" / "01" / "grid.h5").string() +
+                  ": no occupancy grid for module 1 (make floors builds it)");
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <vector>
 
 #include "fixture.hpp"
 
@@ -28,15 +30,37 @@ const char* kind_name(robot::Request::Kind k) {
   return "?";
 }
 
-// March along the beam in quarter cells until an occupied cell or 8 m.
-core::Vec2 cast(const artifacts::OccupancyGrid& g, core::Vec2 from, double angle) {
+constexpr double kMaxRange = 8.0;  // m, beyond it a beam has no return
+
+// March along the beam in quarter cells until an occupied cell; no return past kMaxRange.
+std::optional<core::Vec2> cast(const artifacts::OccupancyGrid& g, core::Vec2 from, double angle) {
   const double step = g.geometry().resolution_m() / 4;
   const core::Vec2 d{std::cos(angle), std::sin(angle)};
-  for (double r = 0; r < 8.0; r += step) {
+  for (double r = 0; r < kMaxRange; r += step) {
     const core::Vec2 p = from + r * d;
     if (g.occupied_or_outside(g.geometry().cell_of(p))) return p;
   }
-  return from + 8.0 * d;
+  return std::nullopt;
+}
+
+// Whether a disc of the robot's radius (0.17 m) moves from a to b without touching a wall.
+bool clear(const artifacts::OccupancyGrid& g, core::Vec2 a, core::Vec2 b) {
+  const double len = core::norm(b - a), res = g.geometry().resolution_m();
+  for (double t = 0; t <= len; t += res) {
+    const core::Vec2 p = len > 0 ? a + (t / len) * (b - a) : a;
+    for (double dx = -0.17; dx <= 0.17; dx += res)
+      for (double dy = -0.17; dy <= 0.17; dy += res)
+        if (g.occupied_or_outside(g.geometry().cell_of(p + core::Vec2{dx, dy}))) return false;
+  }
+  return true;
+}
+
+// Straight when it can, else an L around what is in the way (the fixture's pillar).
+std::vector<core::Vec2> route(const artifacts::OccupancyGrid& g, core::Vec2 a, core::Vec2 b) {
+  if (clear(g, a, b)) return {a, b};
+  for (const core::Vec2 corner : {core::Vec2{b.x, a.y}, core::Vec2{a.x, b.y}})
+    if (clear(g, a, corner) && clear(g, corner, b)) return {a, corner, b};
+  return {a, b};
 }
 
 }  // namespace
@@ -107,10 +131,12 @@ void FakeRobot::handle(const robot::Request& r) {
         s_.has_goal = true;
         s_.goal_module = r.module;
         s_.goal = r.pose.position();
-        s_.path = {s_.pose.position(), s_.goal};
+        s_.path = route(grids_[s_.module == 1 ? 1 : 0], s_.pose.position(), s_.goal);
         next_vertex_ = 1;
         driven_m_ = 0;
-        route_m_ = core::norm(s_.goal - s_.pose.position());
+        route_m_ = 0;
+        for (std::size_t i = 1; i < s_.path.size(); ++i)
+          route_m_ += core::norm(s_.path[i] - s_.path[i - 1]);
         announced_ = 0;
         s_.progress = 0;
         s_.state = robot::RunState::driving;
@@ -180,10 +206,11 @@ void FakeRobot::step(double dt) {
   s_.covariance.setZero();
   s_.covariance.diagonal() << 0.05 * 0.05, 0.03 * 0.03, 0.05 * 0.05;
   s_.lost = s_.localized ? 0.05 : 0.9;
-  s_.scan.resize(180);
-  for (std::size_t i = 0; i < s_.scan.size(); ++i)
-    s_.scan[i] = cast(grids_[s_.module == 1 ? 1 : 0], s_.pose.position(),
-                      s_.pose.theta + 2 * std::numbers::pi * double(i) / 180.0);
+  s_.scan.clear();
+  for (int i = 0; i < 360; i += 2)
+    if (const auto p = cast(grids_[s_.module == 1 ? 1 : 0], s_.pose.position(),
+                            s_.pose.theta + std::numbers::pi * i / 180.0))
+      s_.scan.push_back(*p);
   std::uniform_real_distribution<double> ms(0.2, 1.0);
   s_.cycle = {0.4 * ms(rng_), 0.1 * ms(rng_), 6.0 * ms(rng_) + 2.0, 1.5 * ms(rng_), 0};
   s_.cycle.total_ms = s_.cycle.sensors_ms + s_.cycle.lidar_ms + s_.cycle.localization_ms +

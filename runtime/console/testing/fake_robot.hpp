@@ -37,7 +37,7 @@ class FakeRobot {
   robot::Status s_;
   std::size_t next_vertex_ = 0;  // of s_.path, while driving
   double driven_m_ = 0, route_m_ = 0;
-  int announced_ = 0;           // quarters of the route announced
+  int announced_ = 0;  // quarters of the route announced
   double localizing_left_s_ = 0;
   std::mutex mutex_;
   std::condition_variable wake_;

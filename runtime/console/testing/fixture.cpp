@@ -8,8 +8,8 @@ artifacts::OccupancyGrid fixture_grid(int module) {
   using artifacts::Cell;
   const bool hall = module == 0;
   if (module != 0 && module != 1) core::fail("fixture: no module ", module);
-  const core::GridGeometry g = hall ? core::GridGeometry(120, 200, 0.05)
-                                    : core::GridGeometry(80, 120, 0.05, {2.0, 1.0});
+  const core::GridGeometry g =
+      hall ? core::GridGeometry(120, 200, 0.05) : core::GridGeometry(80, 120, 0.05, {2.0, 1.0});
   artifacts::OccupancyGrid grid(g, Cell::Free);
   for (int r = 0; r < g.rows(); ++r)
     for (int c = 0; c < g.cols(); ++c) {

@@ -20,7 +20,8 @@ struct DecodedPng {
 
 inline DecodedPng decode_png(const std::string& png) {
   auto be32 = [&](std::size_t i) {
-    return std::uint32_t(std::uint8_t(png[i])) << 24 | std::uint32_t(std::uint8_t(png[i + 1])) << 16 |
+    return std::uint32_t(std::uint8_t(png[i])) << 24 |
+           std::uint32_t(std::uint8_t(png[i + 1])) << 16 |
            std::uint32_t(std::uint8_t(png[i + 2])) << 8 | std::uint8_t(png[i + 3]);
   };
   if (png.size() < 8 || png.compare(1, 3, "PNG") != 0) throw std::runtime_error("not a PNG");

@@ -16,8 +16,8 @@ struct SiteModule {
   int id = -1;
   std::string name;
   int floor = 0;
-  core::GridGeometry geometry;       // map frame: metres, origin at the grid's lower-left corner
-  std::filesystem::path grid_file;   // its grid.h5, rendered by GET /api/map/N.png
+  core::GridGeometry geometry;      // map frame: metres, origin at the grid's lower-left corner
+  std::filesystem::path grid_file;  // its grid.h5, rendered by GET /api/map/N.png
 };
 
 struct SitePortal {
