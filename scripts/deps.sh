@@ -12,7 +12,10 @@ packages=(
   libhdf5-dev libeigen3-dev libcli11-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev
+  libcpp-httplib-dev
   rsync
+  # Tests only: the map console's browser test (runtime/console/tests/browser_test.py).
+  python3 chromium-headless-shell
 )
 # Extra packages a target needs on top (e.g. `make fuzz`: clang for libFuzzer).
 packages+=("$@")

@@ -46,3 +46,5 @@ add_test(NAME console.browser
           --server $<TARGET_FILE:console-demo-server>
           --out ${CMAKE_CURRENT_BINARY_DIR}/browser_test)
 set_tests_properties(console.browser PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+floorcast_benchmark(console_bench SOURCES src/console_bench.cpp LIBS floorcast::console)
