@@ -1,7 +1,7 @@
 # floorcast::console: the map console in the browser (docs/console.md), an HTTP server over the
 # run loop's StatusBoard. cpp-httplib is Debian's shared library (its header carries no
-# implementation there); it is PRIVATE to this library, and the only new runtime library of
-# `floorcast` (its ssl, crypto, zlib and brotli come with HDF5's curl already).
+# implementation there); it is PRIVATE to this library. It adds libcpp-httplib.so.0.11 and
+# libbrotlienc.so.1 to `floorcast`; ssl, crypto, zlib and brotli's package come with HDF5's curl.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(ZLIB REQUIRED)  # the tests decode the maps' PNGs

@@ -259,7 +259,7 @@ TEST_F(ServerTest, EventsAreRateLimitedAndTheLastOneArrives) {
 }
 
 TEST_F(ServerTest, StoppingEndsOpenStreamsPromptly) {
-  auto server = serve(ServerOptions{});  // keep-alive comments only every 10 s
+  auto server = serve(ServerOptions{});  // keep-alive comments only every 2 s
   StreamReader a(server->port()), b(server->port());
   ASSERT_TRUE(a.wait_for("retry:", 2s));
   ASSERT_TRUE(b.wait_for("retry:", 2s));
@@ -283,6 +283,22 @@ TEST_F(ServerTest, TooManyStreamsGet503) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503);
   EXPECT_EQ(c.Get("/api/status")->status, 200);  // short requests still served
+}
+
+TEST_F(ServerTest, AStreamWhoseClientLeftFreesItsSlot) {
+  ServerOptions o = quick();
+  o.max_streams = 1;
+  const auto server = serve(o);
+  {
+    StreamReader gone(server->port());
+    ASSERT_TRUE(gone.wait_for("retry:", 2s));
+  }  // the client hangs up
+  bool served = false;
+  for (int i = 0; i < 40 && !served; ++i) {
+    StreamReader next(server->port());
+    served = next.wait_for("retry:", 100ms);
+  }
+  EXPECT_TRUE(served) << "the slot of the stream that left was never freed";
 }
 
 TEST_F(ServerTest, AClosedBoardEndsNothingButStaysQuiet) {

@@ -309,7 +309,14 @@
     const es = new EventSource('/api/events');
     es.addEventListener('status', (e) => onStatus(JSON.parse(e.data)));
     es.onopen = () => { app.link = true; $('link').textContent = 'live'; $('link').className = 'link up'; };
-    es.onerror = () => { app.link = false; $('link').textContent = 'offline'; $('link').className = 'link down'; };
+    es.onerror = () => {
+      app.link = false;
+      $('link').textContent = 'offline';
+      $('link').className = 'link down';
+      // The browser retries a dropped stream by itself, but gives up on an HTTP error (a 503
+      // when every stream slot is taken): then start again after a while.
+      if (es.readyState === EventSource.CLOSED) setTimeout(connect, 3000);
+    };
   }
 
   async function main() {

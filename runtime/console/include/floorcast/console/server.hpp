@@ -21,8 +21,9 @@ struct ServerOptions {
   std::size_t max_streams = 4;      // open /api/events streams; more get 503
   std::size_t recent_cycles = 200;  // total_ms values kept for the cycle-time plot
   // A comment line on an idle event stream this often, so a browser that went away is noticed
-  // (the write fails) and frees its thread.
-  std::chrono::milliseconds keep_alive{10'000};
+  // (the second write after it left fails) and frees its stream slot within a few seconds: a
+  // page reloaded a few times in a row must not find every slot held by its dead predecessors.
+  std::chrono::milliseconds keep_alive{2'000};
 };
 
 class Server {
