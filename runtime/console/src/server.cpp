@@ -47,6 +47,7 @@ struct Server::Impl {
   const ServerOptions options;
   httplib::Server http;
   std::thread listener, watcher;
+  std::atomic<bool> listener_done{false};
 
   std::mutex mutex;  // guards everything below
   std::condition_variable changed;
@@ -306,17 +307,19 @@ Server::Server(robot::StatusBoard& board, Site site, const Address& address, Ser
                "machine's)");
   }
   impl_->watcher = std::thread([this] { impl_->watch(); });
-  impl_->listener = std::thread([this] { impl_->http.listen_after_bind(); });
-  // httplib's stop() only stops a server that is already running: wait for it, so that a
-  // Server destroyed at once still joins.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  impl_->listener = std::thread([this] {
+    impl_->http.listen_after_bind();
+    impl_->listener_done = true;
+  });
+  // httplib's stop() only stops a server that is already running: wait until it runs (or the
+  // listener gave up at once), so that a Server destroyed right away still joins.
   while (!impl_->http.is_running()) {
-    if (std::chrono::steady_clock::now() > deadline) {
+    if (impl_->listener_done) {
+      impl_->listener.join();
       {
         std::lock_guard lock(impl_->mutex);
         impl_->stopping = true;
       }
-      impl_->listener.detach();  // never started; nothing of ours is left for it to touch
       impl_->watcher.join();
       core::fail("console: the server on ", where, " did not start");
     }
