@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+
 #include "fixture.hpp"
+#include "floorcast/console/api.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/testing/testing.hpp"
 
@@ -88,6 +93,29 @@ TEST(Site, RefusesDuplicateModulesAndForeignPortals) {
   EXPECT_THROW(Site("x", {{1, "a", 0, g, "a.h5"}, {1, "b", 0, g, "b.h5"}}), core::Error);
   EXPECT_THROW(Site("x", {{1, "a", 0, g, "a.h5"}}, {{"p", "door", 1, 2, {}, {}, {}, {}}}),
                core::Error);
+}
+
+// The campus (`make floors`; FLOORCAST_FLOORS overrides the build's floors directory): every
+// module's geometry, and module 0's picture, as `floorcast run --http` serves them.
+TEST(Site, LoadsTheCampus) {
+  std::filesystem::path floors = FLOORCAST_FLOORS_DIR;
+  if (const char* env = std::getenv("FLOORCAST_FLOORS"); env && *env) floors = env;
+  if (!std::filesystem::exists(floors / "14" / "grid.h5"))
+    GTEST_SKIP() << "no campus floors in " << floors << " (make floors)";
+  const auto t0 = std::chrono::steady_clock::now();
+  const Site site = Site::load(floors, FLOORCAST_BUILDING);
+  const double load_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(site.modules().size(), 15u);
+  EXPECT_EQ(site.modules().front().name, "Entrance hall");
+  EXPECT_GE(site.floors().size(), 2u);
+  EXPECT_FALSE(site.portals().empty());
+  const auto grid = artifacts::read_grid_file(site.find(0)->grid_file).grid;
+  const auto png = map_png(grid);
+  EXPECT_GT(png.size(), 1000u);
+  std::cout << "campus site: 15 modules loaded in " << load_s << " s; module 0's map "
+            << grid.geometry().cols() << " x " << grid.geometry().rows() << " cells, " << png.size()
+            << " bytes of PNG\n";
 }
 
 }  // namespace
