@@ -164,6 +164,10 @@
     }
   }
 
+  // A number as text; the server sends null for a value that is not finite.
+  const fix = (v, digits) => (typeof v === 'number' ? v.toFixed(digits) : '–');
+  const DEG = 180 / Math.PI;
+
   function renderPanel() {
     const st = app.status;
     if (!st) return;
@@ -171,19 +175,20 @@
     el.textContent = st.state;
     el.className = 'state ' + st.state;
     $('message').textContent = st.message;
-    $('progress').value = st.progress;
-    $('progress-text').textContent = Math.round(st.progress * 100) + ' %';
-    $('battery').value = st.battery.fraction;
+    $('progress').value = st.progress || 0;
+    $('progress-text').textContent = fix(st.progress * 100, 0) + ' %';
+    $('battery').value = st.battery.fraction || 0;
     $('battery-text').textContent = st.battery.capacity_mah > 0
-      ? `${Math.round(st.battery.fraction * 100)} % ${st.battery.voltage_v.toFixed(1)} V` : '–';
+      ? `${fix(st.battery.fraction * 100, 0)} % ${fix(st.battery.voltage_v, 1)} V` : '–';
     const m = moduleById(st.module);
     $('pose').textContent = st.localized
-      ? `${m ? m.name : 'module ' + st.module}: ${st.pose.x.toFixed(2)}, ${st.pose.y.toFixed(2)} m, ${(st.pose.theta * 180 / Math.PI).toFixed(0)}°`
+      ? `${m ? m.name : 'module ' + st.module}: ${fix(st.pose.x, 2)}, ${fix(st.pose.y, 2)} m, ${fix(st.pose.theta * DEG, 0)}°`
       : 'not localized';
+    // The ellipse's major semi-axis is 2 sigma: sigma in cm is major * 100 / 2.
     $('sigma').textContent = st.localized
-      ? `${(st.ellipse.major * 50).toFixed(1)} cm, ${(st.heading_sigma * 180 / Math.PI).toFixed(1)}°` : '–';
-    $('clock').textContent = st.t.toFixed(1) + ' s';
-    renderCycles(st.recent_total_ms);
+      ? `${fix(st.ellipse.major * 50, 1)} cm, ${fix(st.heading_sigma * DEG, 1)}°` : '–';
+    $('clock').textContent = fix(st.t, 1) + ' s';
+    renderCycles(st.recent_total_ms.filter((v) => typeof v === 'number'));
   }
 
   // The last cycles' total time against the 20 ms budget (the appendix's Figure 31).
