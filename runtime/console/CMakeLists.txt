@@ -51,3 +51,6 @@ add_test(NAME console.browser
 set_tests_properties(console.browser PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 floorcast_benchmark(console_bench SOURCES src/console_bench.cpp LIBS floorcast::console)
+
+floorcast_fuzzer(console_request_fuzz SOURCES fuzz/request_fuzz.cpp LIBS floorcast::console
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
