@@ -301,6 +301,10 @@ def run(args, work):
               if (Math.abs(d[i] - 25) < 10 && Math.abs(d[i + 1] - 113) < 10 && Math.abs(d[i + 2] - 194) < 10) n++;
             return n; })()""")
         check(blue > 0, f"the route is drawn on the map ({blue} route pixels in the middle of its last leg)")
+        # A quarter of the way: the announcement shows, and the picture has the robot under way.
+        wait_until(dt, "document.getElementById('message').textContent === '25 percent'", 15,
+                   "the 25 percent announcement")
+        print("ok: the page shows the 25 percent announcement")
         size = dt.screenshot(os.path.join(args.out, "console-driving.png"))
         check(size > 10000, f"screenshot saved ({size} bytes)")
 

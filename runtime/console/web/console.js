@@ -151,6 +151,7 @@
         drawPose(ctx, f, st.pose.x, st.pose.y, st.pose.theta, '#7048e8', 22);
       }
     }
+    drawScale(ctx, f);
     if (app.drag && app.mode === 'set_start') {
       const [x0, y0] = toCanvas(f, app.drag.x, app.drag.y);
       ctx.strokeStyle = '#364fc7';
@@ -167,6 +168,22 @@
   // A number as text; the server sends null for a value that is not finite.
   const fix = (v, digits) => (typeof v === 'number' ? v.toFixed(digits) : '–');
   const DEG = 180 / Math.PI;
+
+  // A scale bar at the lower left: the largest of 1, 2, 5, 10, 20 m that fits in 120 px.
+  function drawScale(ctx, f) {
+    const metres = [20, 10, 5, 2, 1, 0.5].find((m) => m * f.s <= 120) || 0.5;
+    const x0 = f.ox + 24, y0 = f.oy + f.hm * f.s - 22, len = metres * f.s;
+    ctx.fillStyle = 'rgba(255, 255, 255, 0.8)';
+    ctx.fillRect(x0 - 4, y0 - 16, len + 8, 22);
+    ctx.strokeStyle = '#1f2933';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.moveTo(x0, y0 - 4); ctx.lineTo(x0, y0); ctx.lineTo(x0 + len, y0); ctx.lineTo(x0 + len, y0 - 4);
+    ctx.stroke();
+    ctx.fillStyle = '#1f2933';
+    ctx.font = '11px system-ui';
+    ctx.fillText(metres + ' m', x0 + 3, y0 - 5);
+  }
 
   function renderPanel() {
     const st = app.status;
@@ -266,6 +283,11 @@
       ev.preventDefault();
     });
     c.addEventListener('mousemove', (ev) => {
+      const f = frame();
+      if (f) {
+        const [x, y] = fromCanvas(f, ...eventPoint(ev));
+        $('cursor').textContent = `module ${f.m.id}: x ${x.toFixed(2)} m, y ${y.toFixed(2)} m`;
+      }
       if (!app.drag) return;
       [app.drag.px, app.drag.py] = eventPoint(ev);
       render();
