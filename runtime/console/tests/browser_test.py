@@ -281,9 +281,9 @@ def run(args, work):
         wait_until(dt, "floorcastConsole.status.has_goal && floorcastConsole.status.path.length >= 4",
                    5, "the route to appear")
         check(dt.evaluate("floorcastConsole.status.state") == "driving", "the robot is driving")
-        time.sleep(1.5)
-        moved = dt.evaluate("Math.hypot(floorcastConsole.status.pose.x - 2, "
-                            "floorcastConsole.status.pose.y - 1.5)")
+        moved = wait_until(dt, "(() => { const d = Math.hypot(floorcastConsole.status.pose.x - 2, "
+                           "floorcastConsole.status.pose.y - 1.5); return d > 0.3 ? d : 0; })()",
+                           10, "the robot to start along the route")
         check(moved > 0.3, f"the robot moved {moved:.2f} m along the route")
         check(dt.evaluate("document.getElementById('progress').value") > 0,
               "the progress bar advanced")
