@@ -34,7 +34,8 @@ floorcast_test(console_test
 target_include_directories(console_test PRIVATE testing src)
 # The campus (`make floors`); Site.LoadsTheCampus skips when it is absent.
 target_compile_definitions(console_test PRIVATE FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
-  FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
+  FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml"
+  CONSOLE_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web")
 
 # The browser test: a Server over a scripted fake robot, driven by headless Chromium through
 # the DevTools protocol (tests/browser_test.py; skips without chromium-headless-shell).

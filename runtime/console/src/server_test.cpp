@@ -108,6 +108,13 @@ TEST_F(ServerTest, ServesThePageFromTheBinary) {
   const auto css = c.Get("/console.css");
   ASSERT_TRUE(css);
   EXPECT_EQ(css->get_header_value("Content-Type"), "text/css; charset=utf-8");
+  // Byte for byte the files of runtime/console/web/ (the embedding changes nothing).
+  for (const char* name : {"index.html", "console.js", "console.css"}) {
+    const auto r = c.Get(std::string("/") + (name == std::string("index.html") ? "" : name));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->body, floorcast::testing::read_text(std::filesystem::path(CONSOLE_WEB_DIR) / name))
+        << name;
+  }
   const auto missing = c.Get("/nothing");
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
