@@ -77,7 +77,22 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
     double pos, head;
   };
   std::vector<Err> errs;
+  // A track of this very log (one row per scan, the scans' own stamps) is matched row by row:
+  // the exact correspondence, and the only one when the log's stamps repeat (the CSAIL log
+  // prints every time stamp as 1.13486e+09: all 406 scans carry the same second, and matching
+  // by time paired every row with one reference pose).
+  bool same_rows = track.size() == ref_in.size() && !track.empty();
+  for (std::size_t i = 0; same_rows && i < track.size(); ++i)
+    same_rows = track[i].stamp == ref_in[i].stamp;
+  if (same_rows) {
+    for (std::size_t i = 0; i < track.size(); ++i) {
+      const TrackRow &row = track[i], &best = ref_in[i];
+      errs.push_back({row.stamp, std::hypot(row.pose.x - best.pose.x, row.pose.y - best.pose.y),
+                      std::abs(core::angle_diff(row.pose.theta, best.pose.theta))});
+    }
+  }
   for (const auto& row : track) {
+    if (same_rows) break;
     auto it = std::lower_bound(ref.begin(), ref.end(), row.stamp,
                                [](const TrackRow& a, core::TimePoint t) { return a.stamp < t; });
     const TrackRow* best = nullptr;
