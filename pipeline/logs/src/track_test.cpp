@@ -64,5 +64,21 @@ TEST(Track, EvaluatesConvergenceRmseAndLostTime) {
   EXPECT_EQ(none.matched, 0u);
 }
 
+// A log whose stamps repeat (CSAIL: every scan stamped 1.13486e+09): the track of that log, one
+// row per scan with the scans' own stamps, is matched row by row.
+TEST(Track, ATrackOfTheLogWithRepeatedStampsIsMatchedRowByRow) {
+  std::vector<TrackRow> ref, track;
+  for (int i = 0; i < 50; ++i) {
+    ref.push_back({core::time_at(1134860000.0), {double(i), 2.0 * i, 0.01 * i}});
+    track.push_back({core::time_at(1134860000.0), {double(i) + 0.03, 2.0 * i, 0.01 * i}});
+  }
+  const EvalResult r = evaluate_track(track, ref);
+  EXPECT_EQ(r.matched, 50u);
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.rows_to_converge, 0u);
+  EXPECT_NEAR(r.position_rmse_m, 0.03, 1e-9);
+  EXPECT_NEAR(r.heading_rmse_rad, 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace floorcast::logs
