@@ -80,7 +80,7 @@ struct SensorConfig {
 
 struct ParticlesConfig {
   int count = 500;   // fixed particle count (appendix V), also the initial count with KLD
-  bool kld = false;  // KLD-sampling (Fox 2003) adapts the count between min and max
+  bool kld = true;  // KLD-sampling (Fox 2003) adapts the count between min and max
   int min_count = 500;
   int max_count = 10000;
   double kld_epsilon = 0.05;  // bound on the K-L divergence
