@@ -2,3 +2,4 @@
 # now and for the world simulator next.
 add_subdirectory(roomba)
 add_subdirectory(rplidar)
+add_subdirectory(world)

@@ -6,7 +6,10 @@
 
 namespace floorcast::io {
 
-SteadyClock::SteadyClock(double scale) : start_(std::chrono::steady_clock::now()), scale_(scale) {
+SteadyClock::SteadyClock(double scale) : SteadyClock(scale, std::chrono::steady_clock::now()) {}
+
+SteadyClock::SteadyClock(double scale, std::chrono::steady_clock::time_point epoch)
+    : start_(epoch), scale_(scale) {
   if (!(scale > 0.0) || scale > 1e6) core::fail("clock: time scale ", scale, " outside (0, 1e6]");
 }
 

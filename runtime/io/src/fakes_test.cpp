@@ -48,6 +48,19 @@ TEST(SteadyClock, SleepUntilWaitsTheScaledTime) {
   EXPECT_GE(std::chrono::steady_clock::now() - real0, std::chrono::milliseconds(9));
 }
 
+TEST(SteadyClock, TwoClocksOnOneEpochReadTheSameTime) {
+  // floorcast-sim writes its epoch; floorcast run --epoch-ns builds its clock on it.
+  const SteadyClock sim(20.0);
+  const SteadyClock run(20.0, sim.epoch());
+  EXPECT_EQ(run.epoch(), sim.epoch());
+  const auto a = sim.now(), b = run.now(), c = sim.now();
+  EXPECT_LE(a, b);
+  EXPECT_LE(b, c);
+  const SteadyClock late(20.0, sim.epoch() - std::chrono::seconds(1));
+  EXPECT_GT(core::to_seconds(late.now()), 19.9);  // 1 s real before, at 20x
+  EXPECT_THROW(SteadyClock(0.0, sim.epoch()), core::Error);
+}
+
 TEST(FakeScanSource, HandsOutInOrderIntoTheCallersStorage) {
   testing::FakeScanSource source;
   Scan s;

@@ -131,13 +131,15 @@ void OiDevice::advance(core::TimePoint t, std::vector<std::uint8_t>& out) {
   }
   const double dt = std::max(0.0, core::to_seconds(t - last_advance_));
   last_advance_ = t;
-  const double dr = right_mps_ * dt, dl = left_mps_ * dt;
-  right_m_ += dr;
-  left_m_ += dl;
-  const double ds = 0.5 * (dr + dl), dth = (dr - dl) / wheels_.wheel_base_m;
-  pose_.x += ds * std::cos(pose_.theta + dth / 2);
-  pose_.y += ds * std::sin(pose_.theta + dth / 2);
-  pose_.theta = core::wrap_angle(pose_.theta + dth);
+  if (!external_motion_) {
+    const double dr = right_mps_ * dt, dl = left_mps_ * dt;
+    right_m_ += dr;
+    left_m_ += dl;
+    const double ds = 0.5 * (dr + dl), dth = (dr - dl) / wheels_.wheel_base_m;
+    pose_.x += ds * std::cos(pose_.theta + dth / 2);
+    pose_.y += ds * std::sin(pose_.theta + dth / 2);
+    pose_.theta = core::wrap_angle(pose_.theta + dth);
+  }
   const double m = wheels_.metres_per_count();
   sensors_.left_encoder = std::uint16_t(std::int64_t(std::floor(left_m_ / m)) & 0xFFFF);
   sensors_.right_encoder = std::uint16_t(std::int64_t(std::floor(right_m_ / m)) & 0xFFFF);
@@ -161,6 +163,14 @@ std::optional<core::TimePoint> OiDevice::first_stop_at_or_after(core::TimePoint 
   for (const auto& r : commands_)
     if (r.t >= t && r.command.stops_motors()) return r.t;
   return std::nullopt;
+}
+
+void OiDevice::set_wheel_travel(double left_m, double right_m) {
+  if (!std::isfinite(left_m) || !std::isfinite(right_m))
+    core::fail("sim roomba: wheel travel ", left_m, ", ", right_m, " is not finite");
+  external_motion_ = true;
+  left_m_ = left_m;
+  right_m_ = right_m;
 }
 
 void OiDevice::set_bumps(bool left, bool right) {

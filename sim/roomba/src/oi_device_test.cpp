@@ -66,6 +66,27 @@ TEST(OiDevice, DriveRadiiAndEncoders) {
   EXPECT_GT(r.d.sensors().right_encoder, 60000);
 }
 
+TEST(OiDevice, ExternalWheelTravelOwnsTheEncoders) {
+  Rig r;
+  r.send(roomba::encode_start());
+  r.send(roomba::encode_safe());
+  r.send(roomba::encode_drive_direct(200, 200));
+  r.run(0.5);
+  const core::Pose2 before = r.d.true_pose();
+  EXPECT_FALSE(r.d.external_motion());
+  // The world simulator says how far the wheels turned; the commanded speeds move nothing.
+  r.d.set_wheel_travel(1.0, -0.5);
+  r.run(0.5);
+  EXPECT_TRUE(r.d.external_motion());
+  EXPECT_EQ(r.d.true_pose().x, before.x);
+  const double m = roomba::WheelGeometry{}.metres_per_count();
+  EXPECT_EQ(r.d.sensors().left_encoder, std::uint16_t(std::floor(1.0 / m)));
+  EXPECT_EQ(r.d.sensors().right_encoder,
+            std::uint16_t(std::int64_t(std::floor(-0.5 / m)) & 0xFFFF));
+  EXPECT_DOUBLE_EQ(r.d.right_mps(), 0.2);  // still what the host commanded
+  EXPECT_THROW(r.d.set_wheel_travel(std::nan(""), 0.0), core::Error);
+}
+
 TEST(OiDevice, StreamsEvery15msAndAnswersQueries) {
   Rig r;
   r.send(roomba::encode_start());

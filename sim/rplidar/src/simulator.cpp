@@ -26,7 +26,8 @@ void SimOptions::validate() const {
   if (nodes_per_revolution < 1 || nodes_per_revolution > 4000)
     core::fail("rplidar sim: nodes_per_revolution ", nodes_per_revolution, " (expected 1..4000)");
   // 5 bytes a node at 115200 baud 8N1: the line carries at most 2304 nodes a second.
-  if (scan_hz * nodes_per_revolution > lidar::kLineBytesPerSecond / lidar::kNodeSize)
+  if (limit_to_line_rate &&
+      scan_hz * nodes_per_revolution > lidar::kLineBytesPerSecond / lidar::kNodeSize)
     core::fail("rplidar sim: ", scan_hz * nodes_per_revolution,
                " nodes/s is more than 115200 baud carries (2304)");
   if (!(max_range_m > 0.0 && max_range_m <= 16.0))
@@ -82,6 +83,11 @@ void RplidarSimulator::set_faults(double noise, double no_return, double broken)
   o.broken_node_probability = broken;
   o.validate();
   options_ = o;
+}
+
+void RplidarSimulator::set_silent(bool on) {
+  std::lock_guard lock(mutex_);
+  silent_ = on;
 }
 
 SimStats RplidarSimulator::stats() const {
@@ -176,7 +182,7 @@ void RplidarSimulator::append_node(int j) {
 }
 
 void RplidarSimulator::emit_due(core::TimePoint now) {
-  if (!scanning_) return;
+  if (!scanning_ || silent_) return;
   const double rate = options_.scan_hz * options_.nodes_per_revolution;
   const auto due = std::uint64_t(std::max(0.0, core::to_seconds(now - scan_start_) * rate));
   // Far behind (the process was stopped): resume from now rather than burst.

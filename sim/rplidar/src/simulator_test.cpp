@@ -149,6 +149,23 @@ TEST(RplidarSimulator, AVanishedDeviceIsAStreamClosedError) {
       io::StreamClosedError);
 }
 
+TEST(RplidarSimulator, ASilentMotorSendsNoRevolutionsUntilItTurnsAgain) {
+  Bench b;
+  io::SerialPort port(b.server.port(), b.clock);
+  lidar::RplidarDriver d(port, b.clock, b.driver_options());
+  io::Scan s;
+  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
+  b.server.simulator().set_silent(true);
+  std::this_thread::sleep_for(50ms);
+  (void)d.next(b.clock.now() + 300ms, s);  // the revolution in flight, if any
+  const auto revolutions = b.server.simulator().stats().revolutions;
+  EXPECT_FALSE(d.next(b.clock.now() + 600ms, s));
+  EXPECT_EQ(b.server.simulator().stats().revolutions, revolutions);
+  b.server.simulator().set_silent(false);
+  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
+  EXPECT_EQ(s.size(), 360u);
+}
+
 TEST(RectangleRoom, RangesToTheWalls) {
   RectangleRoom room{0, 0, 6, 4};
   EXPECT_DOUBLE_EQ(room.range_m({2, 1}, 0.0), 4.0);
@@ -162,6 +179,8 @@ TEST(SimOptions, RefusesWhatTheLineCannotCarry) {
   SimOptions o;
   o.nodes_per_revolution = 1000;
   EXPECT_THROW(o.validate(), core::Error);
+  o.limit_to_line_rate = false;  // a pty has no baud rate (the world simulator)
+  EXPECT_NO_THROW(o.validate());
   o = {};
   o.noise_sigma_m = -1;
   EXPECT_THROW(o.validate(), core::Error);

@@ -20,6 +20,10 @@ class Clock {
 class SteadyClock final : public Clock {
  public:
   explicit SteadyClock(double scale = 1.0);
+  // Another process's clock: the same epoch (floorcast-sim's ready file, `epoch_ns`) and scale
+  // read the same times, so the simulator's truth and the runtime's estimate share one time base.
+  SteadyClock(double scale, std::chrono::steady_clock::time_point epoch);
+  std::chrono::steady_clock::time_point epoch() const { return start_; }
   core::TimePoint now() const override;
   double scale() const { return scale_; }
   std::chrono::steady_clock::duration real_duration(core::Duration robot_time) const;

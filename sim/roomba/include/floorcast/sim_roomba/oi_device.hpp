@@ -39,7 +39,9 @@ class OiDevice {
   roomba::Mode mode() const { return mode_; }
   double right_mps() const { return right_mps_; }
   double left_mps() const { return left_mps_; }
-  const core::Pose2& true_pose() const { return pose_; }  // where the robot really is
+  // Where the robot really is, integrated from the commanded speeds (unless set_wheel_travel()
+  // handed the motion to an external body).
+  const core::Pose2& true_pose() const { return pose_; }
   const roomba::Sensors& sensors() const { return sensors_; }
   const std::vector<RecordedCommand>& commands() const { return commands_; }
   // The first command at or after t that stops the motors (Drive 0, Drive Direct 0 0, Stop).
@@ -54,6 +56,14 @@ class OiDevice {
   void set_battery(std::uint16_t voltage_mv, std::uint16_t charge_mah, std::uint16_t capacity_mah);
   // The Roomba leaves Safe/Full by itself (as on the charger): Passive, wheels stopped.
   void drop_to_passive();
+
+  // ---- motion owned by an external body (the world simulator, sim/world) ----
+  // How far each wheel has turned since power-on (metres of wheel circumference): what the
+  // encoders count from now on. After the first call advance() no longer integrates the
+  // commanded speeds itself: the caller moves the robot (slip, walls, lifts) and true_pose()
+  // keeps its last value.
+  void set_wheel_travel(double left_m, double right_m);
+  bool external_motion() const { return external_motion_; }
 
   // ---- faults on the line ----
   void inject_garbage(std::size_t bytes) { garbage_ += bytes; }
@@ -75,6 +85,7 @@ class OiDevice {
   roomba::Sensors sensors_;
   double right_mps_ = 0, left_mps_ = 0;
   double right_m_ = 0, left_m_ = 0;  // wheel travel since power-on
+  bool external_motion_ = false;
   core::Pose2 pose_;
   core::TimePoint last_advance_{};
   bool started_ = false;

@@ -35,6 +35,10 @@ struct SimOptions {
   double broken_node_probability = 0.0;  // a node sent with its check bit cleared
   std::uint8_t quality = 47;             // of every return (6 bits)
   std::uint64_t seed = 1;
+  // A real A1 on a 115200-baud line carries at most 2304 nodes a second; a pseudo-terminal
+  // has no baud rate. The world simulator turns this off to serve 360 nodes at 10 Hz (the
+  // scans the localization is tuned for) and says so in docs/simulator.md.
+  bool limit_to_line_rate = true;
   static lidar::DeviceInfo default_info();
   void validate() const;  // throws floorcast::core::Error naming the field
 };
@@ -65,6 +69,9 @@ class RplidarSimulator {
   void inject_health_error(std::uint16_t code);
   void set_faults(double noise_sigma_m, double no_return_probability,
                   double broken_node_probability);
+  // A stalled motor (the world's --lidar-silent): no nodes while on, requests still answered;
+  // once off, revolutions resume from the next start flag.
+  void set_silent(bool on);
   SimStats stats() const;
   bool scanning() const;
 
@@ -87,6 +94,7 @@ class RplidarSimulator {
   core::Pose2 pose_;
   std::optional<std::uint16_t> health_error_;
   bool scanning_ = false;
+  bool silent_ = false;
   core::TimePoint scan_start_;
   std::uint64_t emitted_ = 0;  // nodes sent since scan_start_
   double revolution_offset_deg_ = 0.0;

@@ -1,0 +1,246 @@
+// floorcast-sim end to end, in process: a roomba::Driver on the Roomba's pty and a
+// lidar::UdpScanReceiver on loopback see the sim's motion and scans (the real bytes, the real
+// datagrams) at time scale 10; the outputs are well-formed; bad options are refused.
+#pragma GCC diagnostic ignored "-Wstringop-overflow"  // g++ 12 false positive, see oi_test.cpp
+#include "floorcast/sim_world/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+#include "fixture.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/io/serial_port.hpp"
+#include "floorcast/lidar/udp_receiver.hpp"
+#include "floorcast/roomba/driver.hpp"
+
+namespace floorcast::sim_world {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SimulatorOptions, ParsesTheContractsTextsAndRefusesMalformedOnes) {
+  const auto w = parse_window("20:5.5", "--lidar-silent");
+  EXPECT_EQ(w.t_s, 20.0);
+  EXPECT_EQ(w.duration_s, 5.5);
+  EXPECT_NE(error_of([] {
+              parse_window("20", "--lidar-silent");
+            }).find("--lidar-silent '20': expected T:DURATION"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_window("x:5", "--roomba-drop"); }).find("--roomba-drop"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_window("5:0", "--roomba-drop"); }).find("not positive"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_window("-1:2", "--roomba-drop"); }).find("negative"),
+            std::string::npos);
+  const auto p = parse_module_pose("3:1.5,2,0.25", "--start");
+  EXPECT_EQ(p.module, 3);
+  EXPECT_EQ(p.pose.y, 2.0);
+  EXPECT_EQ(p.pose.theta, 0.25);
+  EXPECT_NE(
+      error_of([] { parse_module_pose("1.5,2,0", "--start"); }).find("expected MODULE:x,y,theta"),
+      std::string::npos);
+  EXPECT_NE(error_of([] { parse_module_pose("1.5:2,2,0", "--start"); }).find("not an id"),
+            std::string::npos);
+  const auto k = parse_kidnap("30:1:2,1.5,3.1");
+  EXPECT_EQ(k.t_s, 30.0);
+  EXPECT_EQ(k.to.module, 1);
+  EXPECT_NE(error_of([] { parse_kidnap("30"); }).find("T:MODULE:x,y,theta"), std::string::npos);
+  SimulatorOptions o;
+  parse_lidar("serial", o);
+  EXPECT_EQ(o.lidar, LidarLink::Serial);
+  parse_lidar("udp:127.0.0.1:5601", o);
+  EXPECT_EQ(o.lidar, LidarLink::Udp);
+  EXPECT_EQ(o.lidar_to.port, 5601);
+  EXPECT_NE(
+      error_of([&] { parse_lidar("tcp:1.2.3.4:5", o); }).find("expected udp:HOST:PORT or serial"),
+      std::string::npos);
+}
+
+std::map<std::string, std::string> read_keys(const std::filesystem::path& file) {
+  std::map<std::string, std::string> keys;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) keys[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  return keys;
+}
+
+std::vector<std::string> lines_of(const std::filesystem::path& file) {
+  std::vector<std::string> out;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
+
+TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
+  testing::FixtureBuilding fx("e2e");
+  const auto out = fx.dir / "out";
+  std::filesystem::create_directories(out);
+  constexpr double kScale = 10.0;
+  // The runtime's end of the LIDAR first, so the sim sends to its port.
+  io::SteadyClock boot(kScale);
+  lidar::ReceiverOptions ropt;
+  ropt.bind = io::UdpEndpoint::loopback(0);
+  auto receiver = std::make_unique<lidar::UdpScanReceiver>(boot, ropt);
+
+  SimulatorOptions o;
+  o.floors_dir = fx.floors;
+  o.building_file = fx.building;
+  o.start = {0, {1.0, 2.0, 0.0}};
+  o.time_scale = kScale;
+  o.out_dir = out;
+  o.ready_file = fx.dir / "ready";
+  o.roomba_link = (fx.dir / "roomba").string();
+  o.lidar_to = receiver->local();
+  o.duration_s = 60.0;
+  std::atomic<bool> stop{false};
+  SimulatorSummary summary;
+  std::string failure;
+  std::thread sim([&] {
+    try {
+      summary = run_simulator(o, stop, [](const std::string&) {});
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  });
+  struct Join {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Join() {
+      stop = true;
+      if (t.joinable()) t.join();
+    }
+  } join{stop, sim};
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (!std::filesystem::exists(*o.ready_file) && std::chrono::steady_clock::now() < deadline &&
+         failure.empty())
+    std::this_thread::sleep_for(5ms);
+  ASSERT_TRUE(std::filesystem::exists(*o.ready_file)) << failure;
+  auto keys = read_keys(*o.ready_file);
+  EXPECT_EQ(keys["roomba"], o.roomba_link);
+  EXPECT_EQ(keys["lidar_udp"], o.lidar_to.to_string());
+  EXPECT_EQ(keys["time_scale"], "10");
+  EXPECT_EQ(keys.count("lidar_serial"), 0u);
+  EXPECT_FALSE(keys["pid"].empty());
+  // The runtime's clock on the sim's epoch: both read the same time.
+  const io::SteadyClock clock(kScale, std::chrono::steady_clock::time_point(
+                                          std::chrono::nanoseconds(std::stoll(keys["epoch_ns"]))));
+  receiver.reset();  // the same port, now on the shared clock
+  receiver = std::make_unique<lidar::UdpScanReceiver>(clock, [&] {
+    lidar::ReceiverOptions r = ropt;
+    r.bind = o.lidar_to;
+    return r;
+  }());
+
+  roomba::Driver driver(
+      {}, [&] { return std::make_unique<io::SerialPort>(o.roomba_link, clock); }, clock);
+  ASSERT_TRUE(driver.wait_ready(2000ms));
+
+  // Scans through the bridge: the room's walls from (1, 2) facing +x.
+  io::Scan scan;
+  ASSERT_TRUE(receiver->next(clock.now() + core::seconds(3.0), scan));
+  ASSERT_TRUE(receiver->next(clock.now() + core::seconds(1.0), scan));
+  EXPECT_GT(scan.size(), 340u);  // 360 nodes, 1 % no-returns
+  int near_left = 0, near_back = 0, left = 0, back = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const double b = scan.bearing_rad[i], r = scan.range_m[i];
+    if (r <= 0) continue;
+    if (std::abs(b - std::numbers::pi / 2) < 0.01) ++left, near_left += std::abs(r - 1.70) < 0.04;
+    if (std::abs(std::abs(b) - std::numbers::pi) < 0.01)
+      ++back, near_back += std::abs(r - 0.75) < 0.04;
+  }
+  EXPECT_GT(left, 0);
+  EXPECT_EQ(near_left, left);
+  EXPECT_GT(back, 0);
+  EXPECT_EQ(near_back, back);
+
+  // Drive 0.2 m/s for 3 s of sim time; the odometry the driver integrates follows the truth.
+  const double x0 = driver.poll().odometry.x;
+  const core::TimePoint go = clock.now();
+  while (clock.now() - go < core::seconds(3.0)) {
+    driver.drive({0.2, 0.0});
+    std::this_thread::sleep_for(5ms);
+  }
+  driver.drive(io::DriveCommand::stop());
+  std::this_thread::sleep_for(100ms);  // 1 s of sim time: stopped
+  const double odo = driver.poll().odometry.x - x0;
+  EXPECT_NEAR(odo, 0.6, 0.1);
+  int revolutions = 0;
+  while (receiver->next(clock.now() + core::seconds(0.3), scan) && revolutions < 3) ++revolutions;
+  EXPECT_GE(revolutions, 2);  // still 10 Hz while it drove
+
+  stop = true;
+  sim.join();
+  ASSERT_TRUE(failure.empty()) << failure;
+  EXPECT_GT(summary.bridge_scans, 10u);
+
+  // truth.csv: a row every 50 ms, the robot moved as the odometry says (within the slip).
+  const auto truth = lines_of(out / "truth.csv");
+  ASSERT_GT(truth.size(), 10u);
+  EXPECT_EQ(truth[0], "t,module,x,y,theta");
+  double t_prev = -1, x_last = 0;
+  for (std::size_t i = 1; i < truth.size(); ++i) {
+    std::stringstream ss(truth[i]);
+    std::string f[5];
+    for (auto& x : f) std::getline(ss, x, ',');
+    const double t = std::stod(f[0]);
+    if (i > 1) {
+      EXPECT_NEAR(t - t_prev, 0.05, 1e-6) << truth[i];
+    }
+    t_prev = t;
+    EXPECT_EQ(f[1], "0");
+    x_last = std::stod(f[2]);
+  }
+  EXPECT_NEAR(x_last - 1.0, odo, 0.05);
+  const auto wheels = lines_of(out / "wheels.csv");
+  ASSERT_GE(wheels.size(), 3u);
+  EXPECT_EQ(wheels[0], "t,left_mps,right_mps");
+  EXPECT_NE(std::find_if(
+                wheels.begin(), wheels.end(),
+                [](const std::string& l) { return l.find(",0.2000,0.2000") != std::string::npos; }),
+            wheels.end());
+  EXPECT_EQ(lines_of(out / "events.csv").at(0), "t,kind,detail");
+  EXPECT_TRUE(std::filesystem::is_regular_file(out / "truth-00.png"));
+  for (const auto& e : std::filesystem::directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(Simulator, RefusesAStartInAWallBeforeServingAnything) {
+  testing::FixtureBuilding fx("bad_start");
+  SimulatorOptions o;
+  o.floors_dir = fx.floors;
+  o.building_file = fx.building;
+  o.start = {0, {0.1, 2.0, 0.0}};
+  o.ready_file = fx.dir / "ready";
+  std::atomic<bool> stop{false};
+  EXPECT_NE(error_of([&] { run_simulator(o, stop, {}); }).find("is in a wall"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(*o.ready_file));
+  o.start = {4, {1.0, 2.0, 0.0}};
+  EXPECT_NE(error_of([&] { run_simulator(o, stop, {}); }).find("unknown module 4"),
+            std::string::npos);
+  o.start = {0, {1.0, 2.0, 0.0}};
+  o.kidnap = Kidnap{1.0, {1, {0.05, 1.0, 0.0}}};
+  EXPECT_NE(error_of([&] { run_simulator(o, stop, {}); }).find("--kidnap"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace floorcast::sim_world
