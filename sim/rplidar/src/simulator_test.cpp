@@ -162,8 +162,10 @@ TEST(RplidarSimulator, ASilentMotorSendsNoRevolutionsUntilItTurnsAgain) {
   EXPECT_FALSE(d.next(b.clock.now() + 600ms, s));
   EXPECT_EQ(b.server.simulator().stats().revolutions, revolutions);
   b.server.simulator().set_silent(false);
-  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));
+  ASSERT_TRUE(d.next(b.clock.now() + 2s, s));  // may hold the nodes sent before the stall
+  ASSERT_TRUE(d.next(b.clock.now() + 1s, s));
   EXPECT_EQ(s.size(), 360u);
+  EXPECT_GT(b.server.simulator().stats().revolutions, revolutions);
 }
 
 TEST(RectangleRoom, RangesToTheWalls) {
