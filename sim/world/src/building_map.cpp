@@ -24,6 +24,66 @@ core::Pose2 segment_map(core::Vec2 a0, core::Vec2 b0, core::Vec2 a1, core::Vec2 
   return {a1.x - (c * a0.x - s * a0.y), a1.y - (s * a0.x + c * a0.y), phi};
 }
 
+// Free cells reachable from p without crossing the door line (cells within one cell of the
+// segment (a, b), extended by the car's margins, count as walls), up to `cap`.
+std::size_t enclosed_area(const ModuleMap& m, core::Vec2 p, core::Vec2 a, core::Vec2 b,
+                          std::size_t cap) {
+  const auto& g = m.geometry();
+  const double res = g.resolution_m(), len = core::norm(b - a);
+  const core::Vec2 u = (1.0 / len) * (b - a), n{-u.y, u.x};
+  auto wall = [&](core::CellIndex c) {
+    if (m.blocks_cell(c)) return true;
+    const core::Vec2 q = g.cell_center(c) - a;
+    const double along = dot(q, u);
+    return std::abs(dot(q, n)) <= res && along >= -kCarMarginM - res &&
+           along <= len + kCarMarginM + res;
+  };
+  const auto start = g.cell_containing(p);
+  if (!start || wall(*start)) return 0;
+  std::vector<std::uint8_t> seen(g.cell_count(), 0);
+  std::vector<core::CellIndex> todo{*start};
+  seen[g.linear(*start)] = 1;
+  std::size_t count = 0;
+  while (!todo.empty() && count < cap) {
+    const core::CellIndex c = todo.back();
+    todo.pop_back();
+    ++count;
+    for (const core::CellIndex d :
+         {core::CellIndex{c.row + 1, c.col}, core::CellIndex{c.row - 1, c.col},
+          core::CellIndex{c.row, c.col + 1}, core::CellIndex{c.row, c.col - 1}}) {
+      if (!g.contains(d) || seen[g.linear(d)] || wall(d)) continue;
+      seen[g.linear(d)] = 1;
+      todo.push_back(d);
+    }
+  }
+  return count;
+}
+
+// Which way the car lies behind a lift door (returns the unit normal into it). The contract:
+// away from the module's navmesh. Where the module's drawing includes the shaft (the campus:
+// the shaft is free space, and the mesh runs into it), the mesh is on both sides; then the car
+// is on the side whose free space, closed at the door line, is the smaller (the shaft, not the
+// building).
+core::Vec2 car_side(const ModuleMap& m, const std::string& id, core::Vec2 a, core::Vec2 b,
+                    core::Vec2 n0) {
+  const core::Vec2 mid = 0.5 * (a + b);
+  if (const auto* planner = m.planner()) {
+    const auto& free = planner->mesh().free_space;
+    const bool plus = casters::inside_any(free, mid + 0.6 * n0);
+    const bool minus = casters::inside_any(free, mid - 0.6 * n0);
+    if (plus != minus) return plus ? -1.0 * n0 : n0;
+  }
+  constexpr std::size_t kCap = 400000;  // 1000 m2 at 5 cm: a building, not a shaft
+  const double step = m.geometry().resolution_m() * 3;
+  const std::size_t plus = enclosed_area(m, mid + step * n0, a, b, kCap);
+  const std::size_t minus = enclosed_area(m, mid - step * n0, a, b, kCap);
+  if (plus == minus)
+    core::fail("world: lift ", id, " in module ", m.id(),
+               ": cannot tell the car's side (the navmesh and the free space are alike on both "
+               "sides of the door)");
+  return plus < minus ? n0 : -1.0 * n0;
+}
+
 }  // namespace
 
 bool LiftCar::inside(core::Vec2 p) const {
@@ -125,19 +185,8 @@ BuildingMap BuildingMap::load(const std::filesystem::path& floors_dir,
         const double len = core::norm(c.b - c.a);
         if (!(len > 0)) core::fail("world: lift ", portal.id, " has a zero-length door");
         c.u = (1.0 / len) * (c.b - c.a);
-        const core::Vec2 n0{-c.u.y, c.u.x}, mid = 0.5 * (c.a + c.b);
-        const auto* planner = m.planner();
-        if (!planner)
-          core::fail("world: lift ", portal.id, " in module ", m.id(),
-                     ": the module has no navmesh.h5, which decides the car's side");
-        const auto& free = planner->mesh().free_space;
-        const bool plus = casters::inside_any(free, mid + 0.6 * n0);
-        const bool minus = casters::inside_any(free, mid - 0.6 * n0);
-        if (plus == minus)
-          core::fail("world: lift ", portal.id, " in module ", m.id(),
-                     ": cannot tell the car's side (the navmesh is on ",
-                     plus ? "both sides" : "neither side", " of the door)");
-        c.n = plus ? -1.0 * n0 : n0;
+        const core::Vec2 n0{-c.u.y, c.u.x};
+        c.n = car_side(m, portal.id, c.a, c.b, n0);
         c.width_m = len + 2 * kCarMarginM;
         c.corner = c.a - kCarMarginM * c.u;
         m.cars_.push_back(c);

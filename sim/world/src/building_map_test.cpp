@@ -66,7 +66,9 @@ TEST(BuildingMap, TheLiftCarStandsBehindItsDoorAwayFromTheMesh) {
   EXPECT_FALSE(car.inside({3.5, 4.0}));   // 0.29 m behind the door line: not yet
   EXPECT_FALSE(car.inside({3.5, 5.0}));   // beyond the back wall
   EXPECT_FALSE(car.inside({2.8, 4.46}));  // beside it
+  // Module 2's drawn free space runs into the shaft: the enclosed side decides.
   ASSERT_EQ(map.module(2).cars().size(), 1u);
+  EXPECT_NEAR(map.module(2).cars()[0].n.y, 1.0, 1e-12);
   EXPECT_EQ(map.module(2).cars()[0].destinations[0].module, 1);
 }
 

@@ -208,14 +208,16 @@ SimulatorSummary run_simulator(const SimulatorOptions& o, const std::atomic<bool
     while (t + step <= now && !(o.duration_s && t >= at(*o.duration_s))) {
       t += step;
       ++summary.steps;
-      const auto [l, r] = roomba.with_device([&](sim_roomba::OiDevice& d) {
-        const double left = d.left_mps(), right = d.right_mps();
-        world.step(t, left, right);
-        const auto [el, er] = world.encoder_travel_m();
+      // The OI's lock only for the copies: its pty thread must keep its 15 ms frames.
+      const auto [l, r] = roomba.with_device([](const sim_roomba::OiDevice& d) {
+        return std::pair{d.left_mps(), d.right_mps()};
+      });
+      world.step(t, l, r);
+      const auto [el, er] = world.encoder_travel_m();
+      const auto [bl, br] = world.bumps();
+      roomba.with_device([&](sim_roomba::OiDevice& d) {
         d.set_wheel_travel(el, er);
-        const auto [bl, br] = world.bumps();
         d.set_bumps(bl, br);
-        return std::pair{left, right};
       });
       if (l != last_l || r != last_r) {
         if (wheels) wheels->row(fmt(core::to_seconds(t)) + "," + fmt(l) + "," + fmt(r));

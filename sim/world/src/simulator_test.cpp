@@ -91,65 +91,78 @@ std::vector<std::string> lines_of(const std::filesystem::path& file) {
   return out;
 }
 
-TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
-  testing::FixtureBuilding fx("e2e");
-  const auto out = fx.dir / "out";
-  std::filesystem::create_directories(out);
-  constexpr double kScale = 10.0;
-  // The runtime's end of the LIDAR first, so the sim sends to its port.
-  io::SteadyClock boot(kScale);
-  lidar::ReceiverOptions ropt;
-  ropt.bind = io::UdpEndpoint::loopback(0);
-  auto receiver = std::make_unique<lidar::UdpScanReceiver>(boot, ropt);
-
+// floorcast-sim in a thread on the fixture, with a UDP receiver and the runtime's clock on the
+// sim's epoch (from the ready file), as floorcast run has them.
+struct SimRun {
+  testing::FixtureBuilding fx;
+  std::filesystem::path out;
   SimulatorOptions o;
-  o.floors_dir = fx.floors;
-  o.building_file = fx.building;
-  o.start = {0, {1.0, 2.0, 0.0}};
-  o.time_scale = kScale;
-  o.out_dir = out;
-  o.ready_file = fx.dir / "ready";
-  o.roomba_link = (fx.dir / "roomba").string();
-  o.lidar_to = receiver->local();
-  o.duration_s = 60.0;
   std::atomic<bool> stop{false};
   SimulatorSummary summary;
   std::string failure;
-  std::thread sim([&] {
-    try {
-      summary = run_simulator(o, stop, [](const std::string&) {});
-    } catch (const std::exception& e) {
-      failure = e.what();
-    }
-  });
-  struct Join {
-    std::atomic<bool>& stop;
-    std::thread& t;
-    ~Join() {
-      stop = true;
-      if (t.joinable()) t.join();
-    }
-  } join{stop, sim};
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (!std::filesystem::exists(*o.ready_file) && std::chrono::steady_clock::now() < deadline &&
-         failure.empty())
-    std::this_thread::sleep_for(5ms);
-  ASSERT_TRUE(std::filesystem::exists(*o.ready_file)) << failure;
-  auto keys = read_keys(*o.ready_file);
+  std::thread sim;
+  std::map<std::string, std::string> keys;
+  std::unique_ptr<io::SteadyClock> clock;
+  std::unique_ptr<lidar::UdpScanReceiver> receiver;
+
+  SimRun(const std::string& name, double scale) : fx(name), out(fx.dir / "out") {
+    std::filesystem::create_directories(out);
+    // The runtime's end of the LIDAR first, so the sim sends to its port.
+    io::SteadyClock boot(scale);
+    lidar::ReceiverOptions ropt;
+    ropt.bind = io::UdpEndpoint::loopback(0);
+    receiver = std::make_unique<lidar::UdpScanReceiver>(boot, ropt);
+    o.floors_dir = fx.floors;
+    o.building_file = fx.building;
+    o.start = {0, {1.0, 2.0, 0.0}};
+    o.time_scale = scale;
+    o.out_dir = out;
+    o.ready_file = fx.dir / "ready";
+    o.roomba_link = (fx.dir / "roomba").string();
+    o.lidar_to = receiver->local();
+    o.duration_s = 120.0;
+    sim = std::thread([this] {
+      try {
+        summary = run_simulator(o, stop, [](const std::string&) {});
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+    });
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (!std::filesystem::exists(*o.ready_file) && std::chrono::steady_clock::now() < deadline &&
+           failure.empty())
+      std::this_thread::sleep_for(5ms);
+    if (!std::filesystem::exists(*o.ready_file)) return;
+    keys = read_keys(*o.ready_file);
+    clock = std::make_unique<io::SteadyClock>(
+        scale, std::chrono::steady_clock::time_point(
+                   std::chrono::nanoseconds(std::stoll(keys["epoch_ns"]))));
+    receiver.reset();  // the same port, now on the shared clock
+    ropt.bind = o.lidar_to;
+    receiver = std::make_unique<lidar::UdpScanReceiver>(*clock, ropt);
+  }
+  ~SimRun() { finish(); }
+  void finish() {
+    stop = true;
+    if (sim.joinable()) sim.join();
+  }
+  bool ready() const { return clock != nullptr; }
+};
+
+TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
+  SimRun run("e2e", 10.0);
+  ASSERT_TRUE(run.ready()) << run.failure;
+  auto& o = run.o;
+  auto& keys = run.keys;
+  auto& receiver = run.receiver;
+  const io::SteadyClock& clock = *run.clock;
+  const auto out = run.out;
   EXPECT_EQ(keys["roomba"], o.roomba_link);
   EXPECT_EQ(keys["lidar_udp"], o.lidar_to.to_string());
   EXPECT_EQ(keys["time_scale"], "10");
   EXPECT_EQ(keys.count("lidar_serial"), 0u);
   EXPECT_FALSE(keys["pid"].empty());
-  // The runtime's clock on the sim's epoch: both read the same time.
-  const io::SteadyClock clock(kScale, std::chrono::steady_clock::time_point(
-                                          std::chrono::nanoseconds(std::stoll(keys["epoch_ns"]))));
-  receiver.reset();  // the same port, now on the shared clock
-  receiver = std::make_unique<lidar::UdpScanReceiver>(clock, [&] {
-    lidar::ReceiverOptions r = ropt;
-    r.bind = o.lidar_to;
-    return r;
-  }());
+  EXPECT_LT(std::abs(core::to_seconds(clock.now())), 5.0);  // the sim's times, near 0
 
   roomba::Driver driver(
       {}, [&] { return std::make_unique<io::SerialPort>(o.roomba_link, clock); }, clock);
@@ -188,10 +201,9 @@ TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
   while (receiver->next(clock.now() + core::seconds(0.3), scan) && revolutions < 3) ++revolutions;
   EXPECT_GE(revolutions, 2);  // still 10 Hz while it drove
 
-  stop = true;
-  sim.join();
-  ASSERT_TRUE(failure.empty()) << failure;
-  EXPECT_GT(summary.bridge_scans, 10u);
+  run.finish();
+  ASSERT_TRUE(run.failure.empty()) << run.failure;
+  EXPECT_GT(run.summary.bridge_scans, 10u);
 
   // truth.csv: a row every 50 ms, the robot moved as the odometry says (within the slip).
   const auto truth = lines_of(out / "truth.csv");
@@ -222,6 +234,35 @@ TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
   EXPECT_TRUE(std::filesystem::is_regular_file(out / "truth-00.png"));
   for (const auto& e : std::filesystem::directory_iterator(out))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+// The brief's check: at --time-scale 20 the OI stream still comes every 15 ms and the LIDAR at
+// 10 Hz, in simulated time, on this 2-core machine (rates measured, not assumed; a loaded
+// machine may lose a few, so 80 % of the nominal rate is required).
+TEST(Simulator, AtTimeScale20TheStreamAndTheScansKeepTheirRates) {
+  SimRun run("rates", 20.0);
+  ASSERT_TRUE(run.ready()) << run.failure;
+  const io::SteadyClock& clock = *run.clock;
+  roomba::Driver driver(
+      {}, [&] { return std::make_unique<io::SerialPort>(run.o.roomba_link, clock); }, clock);
+  ASSERT_TRUE(driver.wait_ready(2000ms));
+  io::Scan scan;
+  ASSERT_TRUE(run.receiver->next(clock.now() + core::seconds(3.0), scan));
+  const auto frames0 = driver.stream_stats().frames;
+  const core::TimePoint t0 = clock.now();
+  int scans = 0;
+  while (clock.now() - t0 < core::seconds(10.0))
+    if (run.receiver->next(clock.now() + core::seconds(0.5), scan)) ++scans;
+  const double span = core::to_seconds(clock.now() - t0);
+  const double frames_hz = double(driver.stream_stats().frames - frames0) / span;
+  const double scans_hz = scans / span;
+  std::printf(
+      "time scale 20: OI frames %.1f Hz (nominal 66.7), LIDAR revolutions %.1f Hz (nominal 10)\n",
+      frames_hz, scans_hz);
+  EXPECT_GT(frames_hz, 0.8 * 1000.0 / 15.0);
+  EXPECT_LT(frames_hz, 1.05 * 1000.0 / 15.0);
+  EXPECT_GT(scans_hz, 8.0);
+  EXPECT_LT(scans_hz, 10.5);
 }
 
 TEST(Simulator, RefusesAStartInAWallBeforeServingAnything) {

@@ -73,7 +73,13 @@ FixtureBuilding::FixtureBuilding(const std::string& name)
   clear(m0, 29, 51, 114, 119);  // the door's gap; column 120 stays (the outline)
   write_module(floors, 0, m0, room_mesh(0, {0.25, 0.25}, {5.70, 3.70}));
   write_module(floors, 1, upper_module(true), room_mesh(1, {0.35, 0.25}, {5.80, 3.70}));
-  write_module(floors, 2, upper_module(false), room_mesh(2, {0.35, 0.25}, {5.80, 3.70}));
+  // Module 2's drawing includes the shaft (as the campus's do): its mesh cannot tell the car's
+  // side, its free space can.
+  auto mesh2 = room_mesh(2, {0.35, 0.25}, {5.80, 3.70});
+  mesh2.free_space[0].outer = {{0.35, 0.25}, {5.80, 0.25}, {5.80, 3.70}, {4.00, 3.70},
+                               {4.00, 3.95}, {4.25, 3.95}, {4.25, 5.55}, {2.75, 5.55},
+                               {2.75, 3.95}, {3.00, 3.95}, {3.00, 3.70}, {0.35, 3.70}};
+  write_module(floors, 2, upper_module(false), mesh2);
 
   std::ofstream(building) << R"(format_version: 1
 name: sim_world fixture
