@@ -22,7 +22,10 @@ target_link_libraries(floorcast-sim PRIVATE floorcast::sim_world)
 floorcast_warnings(floorcast-sim)
 
 floorcast_test(sim_world_test
-  SOURCES src/building_map_test.cpp src/world_test.cpp src/simulator_test.cpp
+  SOURCES src/building_map_test.cpp src/world_test.cpp src/simulator_test.cpp src/campus_test.cpp
   testing/fixture.cpp
   LIBS floorcast::sim_world floorcast::roomba floorcast::lidar)
 target_include_directories(sim_world_test PRIVATE testing)
+# The campus (`make floors`); its tests skip when the floors are absent.
+target_compile_definitions(sim_world_test PRIVATE FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
+  FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
