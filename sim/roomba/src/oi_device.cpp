@@ -10,6 +10,7 @@ namespace op = roomba::opcode;
 
 namespace {
 constexpr core::Duration kFramePeriod = std::chrono::milliseconds(15);  // OI spec, Stream 148
+constexpr int kMaxFramesBehind = 4;
 }
 
 OiDevice::OiDevice(roomba::WheelGeometry wheels, std::uint32_t seed) : wheels_(wheels), rng_(seed) {
@@ -148,8 +149,11 @@ void OiDevice::advance(core::TimePoint t, std::vector<std::uint8_t>& out) {
 
   if (t < stalled_until_ || !streaming_ || paused_ || mode_ == Mode::off) return;
   if (t < next_frame_) return;
+  // The frames a late caller missed follow one per call (a scaled clock on a busy machine wakes
+  // the pty thread late now and then); far behind (the process was stopped), the schedule
+  // starts again from now rather than bursting old frames.
   next_frame_ += kFramePeriod;
-  if (next_frame_ <= t) next_frame_ = t + kFramePeriod;  // fell behind: no burst of old frames
+  if (next_frame_ + kMaxFramesBehind * kFramePeriod <= t) next_frame_ = t + kFramePeriod;
   for (; garbage_ > 0; --garbage_) out.push_back(std::uint8_t(rng_()));
   const auto frame = roomba::encode_stream_frame(stream_ids_, sensors_);
   out.insert(out.end(), frame.begin(), frame.end());

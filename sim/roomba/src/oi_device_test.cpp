@@ -99,6 +99,22 @@ TEST(OiDevice, StreamsEvery15msAndAnswersQueries) {
     EXPECT_EQ(s.mode, Mode::passive);
   });
   EXPECT_EQ(frames, 10);
+  // A caller 40 ms late gets the two frames it missed on its next calls, not a lost stream;
+  // one a second late gets no burst of old frames.
+  r.out.clear();
+  r.t += std::chrono::milliseconds(40);
+  r.d.advance(r.t, r.out);
+  r.run(0.004);
+  frames = 0;
+  p.feed(r.out, [&](const roomba::Sensors&) { ++frames; });
+  EXPECT_EQ(frames, 3);
+  r.out.clear();
+  r.t += std::chrono::seconds(1);
+  r.d.advance(r.t, r.out);
+  r.run(0.005);
+  frames = 0;
+  p.feed(r.out, [&](const roomba::Sensors&) { ++frames; });
+  EXPECT_EQ(frames, 1);
   r.out.clear();
   r.send(roomba::encode_pause_resume_stream(false));
   r.run(0.1);

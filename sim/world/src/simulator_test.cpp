@@ -241,11 +241,15 @@ TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
 // 10 Hz, in simulated time, on this 2-core machine (80 % of the nominal rates required). At
 // K = 20 a frame is due every 0.75 ms of real time, so a machine loaded by other builds (load 8
 // on 2 cores) delays the threads past it now and then; the measurement therefore runs on
-// request (FLOORCAST_SIM_RATES=1), and its figures are in docs/performance.md.
+// request (FLOORCAST_SIM_RATES=1), and its figures are in docs/performance.md. The frames are counted
+// by the runtime's roomba::Driver, whose stream timeout (0.2 s of robot time) is 10 ms of real
+// time at K = 20: a stall that long makes it reconnect, and the frames of the reconnect are lost.
 TEST(Simulator, AtTimeScale20TheStreamAndTheScansKeepTheirRates) {
-  if (!std::getenv("FLOORCAST_SIM_RATES"))
-    GTEST_SKIP() << "set FLOORCAST_SIM_RATES=1 to measure the device rates at time scale 20";
-  SimRun run("rates", 20.0);
+  const char* env = std::getenv("FLOORCAST_SIM_RATES");
+  if (!env) GTEST_SKIP() << "set FLOORCAST_SIM_RATES=1 to measure the device rates at time scale 20";
+  // FLOORCAST_SIM_RATES=K > 1 measures at time scale K instead.
+  const double scale = std::atof(env) > 1 ? std::atof(env) : 20.0;
+  SimRun run("rates", scale);
   ASSERT_TRUE(run.ready()) << run.failure;
   const io::SteadyClock& clock = *run.clock;
   roomba::Driver driver(
@@ -261,9 +265,12 @@ TEST(Simulator, AtTimeScale20TheStreamAndTheScansKeepTheirRates) {
   const double span = core::to_seconds(clock.now() - t0);
   const double frames_hz = double(driver.stream_stats().frames - frames0) / span;
   const double scans_hz = scans / span;
+  int silent = 0;
+  for (const auto& e : driver.events()) silent += e.kind == roomba::DriverEvent::Kind::stream_silent;
   std::printf(
-      "time scale 20: OI frames %.1f Hz (nominal 66.7), LIDAR revolutions %.1f Hz (nominal 10)\n",
-      frames_hz, scans_hz);
+      "time scale %.0f: OI frames %.1f Hz (nominal 66.7), LIDAR revolutions %.1f Hz (nominal 10), "
+      "%d stream_silent reconnects of the driver\n",
+      scale, frames_hz, scans_hz, silent);
   EXPECT_GT(frames_hz, 0.8 * 1000.0 / 15.0);
   EXPECT_LT(frames_hz, 1.05 * 1000.0 / 15.0);
   EXPECT_GT(scans_hz, 8.0);
