@@ -11,7 +11,7 @@ namespace op = roomba::opcode;
 namespace {
 constexpr core::Duration kFramePeriod = std::chrono::milliseconds(15);  // OI spec, Stream 148
 constexpr int kMaxFramesBehind = 4;
-}
+}  // namespace
 
 OiDevice::OiDevice(roomba::WheelGeometry wheels, std::uint32_t seed) : wheels_(wheels), rng_(seed) {
   wheels_.validate();

@@ -129,7 +129,8 @@ void parse_lidar(std::string_view text, SimulatorOptions& into) {
 }
 
 SimulatorSummary run_simulator(const SimulatorOptions& o, const std::atomic<bool>& stop,
-                               const std::function<void(const std::string&)>& log) {
+                               const std::function<void(const std::string&)>& log_to) {
+  const std::function<void(const std::string&)> log = log_to ? log_to : [](const std::string&) {};
   o.validate();
   const BuildingMap map = BuildingMap::load(o.floors_dir, o.building_file);
   World world(map, o.world, o.start);
@@ -160,6 +161,16 @@ SimulatorSummary run_simulator(const SimulatorOptions& o, const std::atomic<bool
   if (o.lidar == LidarLink::Udp)
     bridge = std::thread(bridge_loop, lidar.port(), std::cref(clock), o.lidar_to,
                          std::cref(bridge_stop), std::ref(bridge_scans), std::cref(log));
+  // The bridge's thread ends before anything it reads does, on every way out.
+  struct JoinBridge {
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    ~JoinBridge() { join(); }
+    void join() {
+      stop = true;
+      if (thread.joinable()) thread.join();
+    }
+  } join_bridge{bridge_stop, bridge};
 
   if (o.ready_file) {
     std::vector<std::string> lines{"roomba=" + roomba.port()};
@@ -266,8 +277,7 @@ SimulatorSummary run_simulator(const SimulatorOptions& o, const std::atomic<bool
   }
   summary.sim_seconds = core::to_seconds(t);
 
-  bridge_stop = true;
-  if (bridge.joinable()) bridge.join();
+  join_bridge.join();
   summary.bridge_scans = bridge_scans.load();
   summary.revolutions = lidar.simulator().stats().revolutions;
   lidar.close_port();

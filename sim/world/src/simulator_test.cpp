@@ -17,6 +17,7 @@
 
 #include "fixture.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/sha256.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/lidar/udp_receiver.hpp"
 #include "floorcast/roomba/driver.hpp"
@@ -241,12 +242,14 @@ TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
 // 10 Hz, in simulated time, on this 2-core machine (80 % of the nominal rates required). At
 // K = 20 a frame is due every 0.75 ms of real time, so a machine loaded by other builds (load 8
 // on 2 cores) delays the threads past it now and then; the measurement therefore runs on
-// request (FLOORCAST_SIM_RATES=1), and its figures are in docs/performance.md. The frames are counted
-// by the runtime's roomba::Driver, whose stream timeout (0.2 s of robot time) is 10 ms of real
-// time at K = 20: a stall that long makes it reconnect, and the frames of the reconnect are lost.
+// request (FLOORCAST_SIM_RATES=1), and its figures are in docs/performance.md. The frames are
+// counted by the runtime's roomba::Driver, whose stream timeout (0.2 s of robot time) is 10 ms of
+// real time at K = 20: a stall that long makes it reconnect, and the frames of the reconnect are
+// lost.
 TEST(Simulator, AtTimeScale20TheStreamAndTheScansKeepTheirRates) {
   const char* env = std::getenv("FLOORCAST_SIM_RATES");
-  if (!env) GTEST_SKIP() << "set FLOORCAST_SIM_RATES=1 to measure the device rates at time scale 20";
+  if (!env)
+    GTEST_SKIP() << "set FLOORCAST_SIM_RATES=1 to measure the device rates at time scale 20";
   // FLOORCAST_SIM_RATES=K > 1 measures at time scale K instead.
   const double scale = std::atof(env) > 1 ? std::atof(env) : 20.0;
   SimRun run("rates", scale);
@@ -266,7 +269,8 @@ TEST(Simulator, AtTimeScale20TheStreamAndTheScansKeepTheirRates) {
   const double frames_hz = double(driver.stream_stats().frames - frames0) / span;
   const double scans_hz = scans / span;
   int silent = 0;
-  for (const auto& e : driver.events()) silent += e.kind == roomba::DriverEvent::Kind::stream_silent;
+  for (const auto& e : driver.events())
+    silent += e.kind == roomba::DriverEvent::Kind::stream_silent;
   std::printf(
       "time scale %.0f: OI frames %.1f Hz (nominal 66.7), LIDAR revolutions %.1f Hz (nominal 10), "
       "%d stream_silent reconnects of the driver\n",
@@ -293,6 +297,77 @@ TEST(Simulator, RefusesAStartInAWallBeforeServingAnything) {
   o.start = {0, {1.0, 2.0, 0.0}};
   o.kidnap = Kidnap{1.0, {1, {0.05, 1.0, 0.0}}};
   EXPECT_NE(error_of([&] { run_simulator(o, stop, {}); }).find("--kidnap"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace floorcast::sim_world
+
+namespace floorcast::sim_world {
+namespace {
+
+int cli(std::vector<std::string> args, std::string* err) {
+  args.insert(args.begin(), "floorcast-sim");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStderr();
+  const int rc = run_cli(int(argv.size()), argv.data());
+  *err = ::testing::internal::GetCapturedStderr();
+  return rc;
+}
+
+TEST(SimulatorCli, RunsABundleForItsDurationAndWritesTheFiles) {
+  testing::FixtureBuilding fx("cli_bundle");
+  // A bundle's layout (docs/deployment.md) around the fixture, every file in the manifest.
+  const auto b = fx.dir / "bundle";
+  std::filesystem::create_directories(b / "data");
+  std::filesystem::create_directories(b / "bin");
+  std::filesystem::copy(fx.floors, b / "floors", std::filesystem::copy_options::recursive);
+  std::filesystem::copy(fx.building, b / "data" / "building.yaml");
+  std::filesystem::copy(fx.dir / "plan.png", b / "data" / "plan.png");
+  std::ofstream(b / "bin" / "floorcast") << "stand-in\n";
+  std::ofstream(b / "BUNDLE.txt") << "version test\n";
+  std::string manifest;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(b))
+    if (e.is_regular_file())
+      manifest += core::sha256_file(e.path()) + "  " +
+                  std::filesystem::relative(e.path(), b).string() + "\n";
+  std::ofstream(b / "MANIFEST.sha256") << manifest;
+  const auto out = fx.dir / "out";
+  std::filesystem::create_directories(out);
+  std::string err;
+  const int rc =
+      cli({"--bundle", b.string(), "--start", "0:1,2,0", "--time-scale", "10", "--duration", "1",
+           "--out", out.string(), "--lidar", "serial", "--ready", (fx.dir / "ready").string()},
+          &err);
+  EXPECT_EQ(rc, 0) << err;
+  EXPECT_NE(err.find("1.0 s simulated"), std::string::npos) << err;
+  EXPECT_EQ(lines_of(out / "truth.csv").size(), 1u + 21u);  // t = 0 .. 1 s every 50 ms
+  EXPECT_FALSE(read_keys(fx.dir / "ready")["lidar_serial"].empty());
+}
+
+TEST(SimulatorCli, BadOptionsAreRefusedWithOneLineAndExitCode1) {
+  testing::FixtureBuilding fx("cli_bad");
+  const std::vector<std::string> base{"--floors",           fx.floors.string(), "--building",
+                                      fx.building.string(), "--duration",       "1"};
+  const auto with = [&](std::vector<std::string> extra) {
+    auto a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  std::string err;
+  EXPECT_EQ(cli(with({"--start", "9:1,2,0"}), &err), 1);
+  EXPECT_NE(err.find("floorcast-sim: unknown module 9"), std::string::npos) << err;
+  EXPECT_EQ(cli(with({"--start", "0:0.1,2,0"}), &err), 1);
+  EXPECT_NE(err.find("is in a wall"), std::string::npos) << err;
+  EXPECT_EQ(cli(with({"--start", "0:1,2,0", "--lidar-silent", "5"}), &err), 1);
+  EXPECT_NE(err.find("--lidar-silent '5': expected T:DURATION"), std::string::npos) << err;
+  EXPECT_EQ(cli(with({"--start", "0:1,2,0", "--roomba-drop", "5:x"}), &err), 1);
+  EXPECT_NE(err.find("--roomba-drop"), std::string::npos) << err;
+  EXPECT_EQ(cli(with({"--start", "0:1,2,0", "--time-scale", "0"}), &err), 1);
+  EXPECT_NE(err.find("--time-scale 0"), std::string::npos) << err;
+  EXPECT_EQ(cli({"--start", "0:1,2,0"}, &err), 1);
+  EXPECT_NE(err.find("give --bundle DIR, or --floors DIR and --building FILE"), std::string::npos)
+      << err;
 }
 
 }  // namespace

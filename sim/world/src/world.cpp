@@ -301,11 +301,9 @@ void World::step(core::TimePoint t, double left_mps, double right_mps) {
   const core::Pose2 to = arc(from, gl, gr);
   const double c0 = clearance_locked(robot_.module, from.position(), reach, nullptr, nullptr);
   const double c1 = clearance_locked(robot_.module, to.position(), reach, nullptr, nullptr);
-  bool blocked = false;
   if (c1 >= radius || (c0 < radius && c1 >= c0)) {
     robot_.pose = to;
   } else {
-    blocked = true;
     double lo = 0, hi = 1;  // lo: free, hi: in contact
     while ((hi - lo) * std::hypot(gl, gr) > 1e-4) {
       const double mid = 0.5 * (lo + hi);
@@ -329,14 +327,12 @@ void World::step(core::TimePoint t, double left_mps, double right_mps) {
       bump_right_ = both || bearing < 0;
       bump_until_ = t + o_.bump_hold;
     }
-    if (!in_contact_)
+    if (!last_blocked_ || t - *last_blocked_ > core::seconds(kNewBumpAfterS))
       emit(t, wall ? "bump" : "person_contact",
            std::to_string(robot_.module) + " " + fmt(robot_.pose.x) + " " + fmt(robot_.pose.y));
-    in_contact_ = true;
-    bump_until_ = std::max(bump_until_, t);
+    last_blocked_ = t;
   }
-  if (!blocked && t >= bump_until_) bump_left_ = bump_right_ = false;
-  if (!blocked && t >= bump_until_ + core::seconds(kNewBumpAfterS)) in_contact_ = false;
+  if (t >= bump_until_) bump_left_ = bump_right_ = false;
   cross_doors(t, from.position());
   update_lifts(t, left_mps == 0 && right_mps == 0);
   step_people(dt);

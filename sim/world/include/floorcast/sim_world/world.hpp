@@ -130,9 +130,9 @@ class World {
   core::TimePoint now_{};
   core::TimePoint bump_until_{};
   bool bump_left_ = false, bump_right_ = false;
-  bool in_contact_ = false;
-  std::vector<std::vector<Person>> people_;    // per module (index as in map_.modules())
-  std::vector<std::vector<LiftState>> lifts_;  // per module, per car
+  std::optional<core::TimePoint> last_blocked_;  // the last step a contact cut
+  std::vector<std::vector<Person>> people_;      // per module (index as in map_.modules())
+  std::vector<std::vector<LiftState>> lifts_;    // per module, per car
   std::optional<core::TimePoint> stopped_inside_since_;
   bool car_armed_ = true;  // after a ride the robot must leave the car before it leaves again
   std::optional<Ride> ride_;
