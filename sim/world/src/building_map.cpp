@@ -109,6 +109,47 @@ ModuleMap::ModuleMap(const manifest::ModuleSpec& spec, artifacts::OccupancyGrid 
   if (mesh) planner_ = std::make_unique<nav::MeshPlanner>(std::move(*mesh));
 }
 
+void ModuleMap::cover_cars() {
+  const double res = geometry_.resolution_m();
+  const core::Vec2 o = geometry_.origin_m();
+  core::Vec2 lo = o, hi = o + core::Vec2{geometry_.width_m(), geometry_.height_m()};
+  for (const auto& car : cars_)
+    for (const core::Vec2 p :
+         {car.corner, car.corner + car.width_m * car.u, car.corner + car.depth_m * car.n,
+          car.corner + car.width_m * car.u + car.depth_m * car.n}) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    }
+  // Whole cells on the grid's own lattice, one more beyond the box for its walls.
+  const int left = int(std::ceil((o.x - lo.x) / res - 1e-9)) + (lo.x < o.x ? 1 : 0);
+  const int below = int(std::ceil((o.y - lo.y) / res - 1e-9)) + (lo.y < o.y ? 1 : 0);
+  const int right = int(std::ceil((hi.x - o.x) / res - 1e-9)) - geometry_.cols();
+  const int above = int(std::ceil((hi.y - o.y) / res - 1e-9)) - geometry_.rows();
+  const int grow_right = right > 0 ? right + 1 : 0, grow_up = above > 0 ? above + 1 : 0;
+  if (left == 0 && below == 0 && grow_right == 0 && grow_up == 0) return;
+  const core::GridGeometry g(geometry_.rows() + below + grow_up,
+                             geometry_.cols() + left + grow_right, res,
+                             o - core::Vec2{left * res, below * res});
+  artifacts::OccupancyGrid grid(g, artifacts::Cell::Occupied);
+  for (int r = 0; r < geometry_.rows(); ++r)
+    for (int c = 0; c < geometry_.cols(); ++c) grid.set({r + below, c + left}, grid_.at({r, c}));
+  // The added cells are walls, except those reaching into a car (its walls are the exact
+  // segments, which stop rays and the robot first).
+  const double h = res / 2;
+  for (int r = 0; r < g.rows(); ++r)
+    for (int c = 0; c < g.cols(); ++c) {
+      const int r0 = r - below, c0 = c - left;
+      if (r0 >= 0 && r0 < geometry_.rows() && c0 >= 0 && c0 < geometry_.cols()) continue;
+      for (const auto& car : cars_) {
+        const core::Vec2 l = car.local(g.cell_center({r, c}));
+        if (l.x > -h && l.x < car.width_m + h && l.y > -h && l.y < car.depth_m + h)
+          grid.set({r, c}, artifacts::Cell::Free);
+      }
+    }
+  geometry_ = g;
+  grid_ = std::move(grid);
+}
+
 void ModuleMap::open_doorway(const Door& d) {
   const core::Vec2 e = d.b - d.a;
   const double len = core::norm(e);
@@ -218,6 +259,7 @@ BuildingMap BuildingMap::load(const std::filesystem::path& floors_dir,
       }
 
   for (auto& m : map.modules_) {
+    m.cover_cars();
     for (const auto& d : m.doors_) m.open_doorway(d);
     m.caster_ = std::make_unique<casters::GridDdaCaster>(m.grid_, casters::Border::Wall, kMaxCastM);
   }

@@ -202,6 +202,29 @@ TEST(WorldLifts, OnlyWhenInsideAndStopped) {
   }
 }
 
+TEST(WorldLifts, ACarBeyondTheGridIsAddedToIt) {
+  testing::FixtureBuilding fx("lift_outline", true);
+  const auto map = BuildingMap::load(fx.floors, fx.building);
+  const auto& g = map.module(1).geometry();
+  EXPECT_GE(g.origin_m().y + g.height_m(), 3.71 + 1.2);  // the grid grew to hold the car
+  EXPECT_EQ(g.origin_m().x, 0.0);
+  World w(map, exact(), {1, {3.5, 2.5, kPi / 2}});
+  core::TimePoint t{};
+  const auto drive = [&](double l, double r, double s) {
+    for (long i = 0, n = std::lround(s / 0.005); i < n; ++i) {
+      t += std::chrono::milliseconds(5);
+      w.step(t, l, r);
+    }
+  };
+  drive(0.2, 0.2, (4.46 - 2.5) / 0.2);
+  EXPECT_NEAR(w.robot().pose.y, 4.46, 1e-9);
+  EXPECT_NEAR(w.lidar_range({0, 0}, 0.0, 12.0), 4.91 - 4.46, 1e-9);      // the back wall
+  EXPECT_NEAR(w.lidar_range({0, 0}, -kPi / 2, 12.0), 4.09 - 3.5, 1e-9);  // the right wall
+  drive(0, 0, 16.1);
+  EXPECT_EQ(w.robot().module, 2);
+  for (const auto& e : w.take_events()) EXPECT_NE(e.kind, "bump") << e.detail;
+}
+
 TEST(WorldPeople, PeopleWalkAtHalfAMetreASecondAndBlockRays) {
   WorldOptions o = exact();
   o.people_per_module = 1;

@@ -48,18 +48,23 @@ void write_module(const std::filesystem::path& floors, int id, const artifacts::
 }
 
 // Modules 1 and 2: the room right of the door, the lift shaft above it.
-artifacts::OccupancyGrid upper_module(bool door_to_module0) {
-  artifacts::OccupancyGrid g(core::GridGeometry(121, 121, kRes), Cell::Occupied);
+artifacts::OccupancyGrid upper_module(bool door_to_module0, bool lift_on_outline) {
+  artifacts::OccupancyGrid g(core::GridGeometry(lift_on_outline ? 81 : 121, 121, kRes),
+                             Cell::Occupied);
   clear(g, 5, 73, 7, 115);                      // the room: y 0.25..3.70, x 0.35..5.80
   if (door_to_module0) clear(g, 29, 51, 1, 6);  // the door's gap; column 0 stays (the outline)
-  clear(g, 74, 78, 60, 79);   // the lift door's gap in the upper wall: x 3.00..4.00
-  clear(g, 79, 110, 55, 84);  // the shaft: y 3.95..5.55, x 2.75..4.25
+  if (lift_on_outline) {
+    clear(g, 74, 80, 60, 79);  // the lift door's gap through the upper wall, to the grid's edge
+  } else {
+    clear(g, 74, 78, 60, 79);   // the lift door's gap in the upper wall: x 3.00..4.00
+    clear(g, 79, 110, 55, 84);  // the shaft: y 3.95..5.55, x 2.75..4.25
+  }
   return g;
 }
 
 }  // namespace
 
-FixtureBuilding::FixtureBuilding(const std::string& name)
+FixtureBuilding::FixtureBuilding(const std::string& name, bool lift_on_outline)
     : dir(std::filesystem::temp_directory_path() /
           ("fc_sim_world_" + name + "_" + std::to_string(::getpid()))),
       floors(dir / "floors"),
@@ -72,14 +77,15 @@ FixtureBuilding::FixtureBuilding(const std::string& name)
   clear(m0, 5, 73, 5, 113);     // the room: y 0.25..3.70, x 0.25..5.70
   clear(m0, 29, 51, 114, 119);  // the door's gap; column 120 stays (the outline)
   write_module(floors, 0, m0, room_mesh(0, {0.25, 0.25}, {5.70, 3.70}));
-  write_module(floors, 1, upper_module(true), room_mesh(1, {0.35, 0.25}, {5.80, 3.70}));
+  write_module(floors, 1, upper_module(true, lift_on_outline),
+               room_mesh(1, {0.35, 0.25}, {5.80, 3.70}));
   // Module 2's drawing includes the shaft (as the campus's do): its mesh cannot tell the car's
   // side, its free space can.
   auto mesh2 = room_mesh(2, {0.35, 0.25}, {5.80, 3.70});
   mesh2.free_space[0].outer = {{0.35, 0.25}, {5.80, 0.25}, {5.80, 3.70}, {4.00, 3.70},
                                {4.00, 3.95}, {4.25, 3.95}, {4.25, 5.55}, {2.75, 5.55},
                                {2.75, 3.95}, {3.00, 3.95}, {3.00, 3.70}, {0.35, 3.70}};
-  write_module(floors, 2, upper_module(false), mesh2);
+  write_module(floors, 2, upper_module(false, lift_on_outline), mesh2);
 
   std::ofstream(building) << R"(format_version: 1
 name: sim_world fixture

@@ -17,7 +17,9 @@ struct FixtureBuilding {
   std::filesystem::path dir;       // the fixture's root (removed by the destructor)
   std::filesystem::path floors;    // dir/floors (NN/grid.h5, NN/navmesh.h5)
   std::filesystem::path building;  // dir/building.yaml
-  explicit FixtureBuilding(const std::string& name);
+  // lift_on_outline: modules 1 and 2 end at their upper wall (81 rows, no shaft), the lift door
+  // is a gap through it, and the car stands beyond the grid.
+  explicit FixtureBuilding(const std::string& name, bool lift_on_outline = false);
   ~FixtureBuilding();
   FixtureBuilding(const FixtureBuilding&) = delete;
   FixtureBuilding& operator=(const FixtureBuilding&) = delete;

@@ -15,7 +15,8 @@
 //
 // Lift cars (the contract of issue 12): a box 1.2 m deep behind the lift door segment, as wide
 // as the segment plus 0.2 m, on the side away from the module's navmesh; not in any map. Its
-// three walls stop rays and the robot; its door line is closed while it rides.
+// three walls stop rays and the robot; its door line is closed while it rides. A car beyond
+// the module's grid (its lift door on the outline) is added to the grid (ModuleMap::cover_cars).
 #include <array>
 #include <filesystem>
 #include <memory>
@@ -88,6 +89,9 @@ class ModuleMap {
  private:
   friend class BuildingMap;
   void open_doorway(const Door& d);
+  // A car that stands beyond the grid (a lift door on the module's outline): the grid grows on
+  // its own lattice to hold it, walls all round except the car's inside.
+  void cover_cars();
 
   int id_, floor_;
   core::Vec2 offset_;
