@@ -82,5 +82,26 @@ TEST_F(Campus, TheLiftInTheLectureCentreRisesToTheUpperLevel) {
   EXPECT_EQ(w.robot().module, 12);
 }
 
+// Every lift door of the campus: in from 0.9 m before its line, as floorcast run drives, without
+// a bump, and carried to a module on another floor.
+TEST_F(Campus, EveryLiftCarCanBeEnteredAndRidden) {
+  int cars = 0;
+  for (const auto& m : map->modules())
+    for (const auto& car : m.cars()) {
+      ++cars;
+      const core::Vec2 mid = 0.5 * (car.a + car.b);
+      const core::Vec2 from = mid - 0.9 * car.n;
+      World w(*map, exact(), {m.id(), {from.x, from.y, std::atan2(car.n.y, car.n.x)}});
+      core::TimePoint t{};
+      drive(w, t, 0.2, 0.2, 1.65 / 0.2);
+      drive(w, t, 0, 0, 1.0 + 15.0 * 2 + 0.1);
+      const auto events = w.take_events();
+      EXPECT_EQ(count(events, "bump"), 0) << car.id << " in module " << m.id();
+      EXPECT_EQ(count(events, "lift_arrived"), 1) << car.id << " in module " << m.id();
+      EXPECT_NE(map->module(w.robot().module).floor(), m.floor()) << car.id;
+    }
+  EXPECT_EQ(cars, 6);  // 4 lift portals; modules 7 and 9 have one car for their two
+}
+
 }  // namespace
 }  // namespace floorcast::sim_world
