@@ -74,6 +74,16 @@ TEST(SimulatorOptions, ParsesTheContractsTextsAndRefusesMalformedOnes) {
       std::string::npos);
 }
 
+// The driver's timeouts are robot time, real milliseconds at K = 10: relaxed, so a thread that
+// a loaded machine holds up for 20 ms does not make the driver reconnect (and the Roomba, which
+// keeps its last command while nobody talks to it, drive on).
+roomba::DriverConfig relaxed() {
+  roomba::DriverConfig c;
+  c.stream_timeout = core::seconds(2.0);
+  c.watchdog = core::seconds(2.0);
+  return c;
+}
+
 std::map<std::string, std::string> read_keys(const std::filesystem::path& file) {
   std::map<std::string, std::string> keys;
   std::ifstream in(file);
@@ -113,6 +123,9 @@ struct SimRun {
     io::SteadyClock boot(scale);
     lidar::ReceiverOptions ropt;
     ropt.bind = io::UdpEndpoint::loopback(0);
+    // Robot-time limits are real milliseconds at K = 10; on a machine loaded by other builds
+    // the runtime's default (0.4 s) would drop scans the sim sent in time.
+    ropt.max_age = core::seconds(2.0);
     receiver = std::make_unique<lidar::UdpScanReceiver>(boot, ropt);
     o.floors_dir = fx.floors;
     o.building_file = fx.building;
@@ -167,7 +180,7 @@ TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
   EXPECT_LT(std::abs(core::to_seconds(clock.now())), 5.0);  // the sim's times, near 0
 
   roomba::Driver driver(
-      {}, [&] { return std::make_unique<io::SerialPort>(o.roomba_link, clock); }, clock);
+      relaxed(), [&] { return std::make_unique<io::SerialPort>(o.roomba_link, clock); }, clock);
   ASSERT_TRUE(driver.wait_ready(2000ms));
 
   // Scans through the bridge: the room's walls from (1, 2) facing +x.
