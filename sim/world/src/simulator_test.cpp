@@ -117,7 +117,9 @@ struct SimRun {
   std::unique_ptr<io::SteadyClock> clock;
   std::unique_ptr<lidar::UdpScanReceiver> receiver;
 
-  SimRun(const std::string& name, double scale) : fx(name), out(fx.dir / "out") {
+  SimRun(const std::string& name, double scale,
+         const std::function<void(SimulatorOptions&)>& configure = {})
+      : fx(name), out(fx.dir / "out") {
     std::filesystem::create_directories(out);
     // The runtime's end of the LIDAR first, so the sim sends to its port.
     io::SteadyClock boot(scale);
@@ -136,6 +138,7 @@ struct SimRun {
     o.roomba_link = (fx.dir / "roomba").string();
     o.lidar_to = receiver->local();
     o.duration_s = 120.0;
+    if (configure) configure(o);
     sim = std::thread([this] {
       try {
         summary = run_simulator(o, stop, [](const std::string&) {});
@@ -292,6 +295,72 @@ TEST(Simulator, AtTimeScale20TheStreamAndTheScansKeepTheirRates) {
   EXPECT_LT(frames_hz, 1.05 * 1000.0 / 15.0);
   EXPECT_GT(scans_hz, 8.0);
   EXPECT_LT(scans_hz, 10.5);
+}
+
+bool has_event(const roomba::Driver& d, roomba::DriverEvent::Kind k) {
+  for (const auto& e : d.events())
+    if (e.kind == k) return true;
+  return false;
+}
+
+// A wall ahead: the driver reads the bump in packet 7 of the stream (real bytes) and stops.
+TEST(Simulator, TheDriverReadsTheBumpOfAWallInTheStream) {
+  SimRun run("e2e_bump", 10.0, [](SimulatorOptions& o) { o.start = {0, {5.2, 1.0, 0.0}}; });
+  ASSERT_TRUE(run.ready()) << run.failure;
+  const io::SteadyClock& clock = *run.clock;
+  roomba::Driver driver(
+      relaxed(), [&] { return std::make_unique<io::SerialPort>(run.o.roomba_link, clock); }, clock);
+  ASSERT_TRUE(driver.wait_ready(2000ms));
+  const core::TimePoint go = clock.now();
+  bool bumped = false;
+  while (clock.now() - go < core::seconds(4.0) && !bumped) {
+    driver.drive({0.2, 0.0});  // 0.33 m to the wall at x = 5.70
+    bumped = driver.poll().hazards.bump_left && driver.poll().hazards.bump_right;
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_TRUE(bumped);
+  EXPECT_TRUE(has_event(driver, roomba::DriverEvent::Kind::hazard_stop));
+  run.finish();
+  const auto events = lines_of(run.out / "events.csv");
+  ASSERT_GE(events.size(), 2u);
+  EXPECT_NE(events[1].find(",bump,0 5.53"), std::string::npos) << events[1];
+}
+
+// --lidar-silent and --roomba-drop on their schedule, seen by the runtime's ends.
+TEST(Simulator, TheLidarFallsSilentAndTheRoombaPortDropsOnSchedule) {
+  SimRun run("e2e_faults", 10.0, [](SimulatorOptions& o) {
+    o.lidar_silent = Window{3.0, 3.0};
+    o.roomba_drop = Window{3.0, 1.0};
+  });
+  ASSERT_TRUE(run.ready()) << run.failure;
+  const io::SteadyClock& clock = *run.clock;
+  roomba::Driver driver(
+      relaxed(), [&] { return std::make_unique<io::SerialPort>(run.o.roomba_link, clock); }, clock);
+  ASSERT_TRUE(driver.wait_ready(2000ms));
+  io::Scan scan;
+  int before = 0, during = 0, after = 0;
+  while (clock.now() < core::TimePoint(core::seconds(9.0))) {
+    if (!run.receiver->next(clock.now() + core::seconds(0.2), scan)) continue;
+    const double t = core::to_seconds(scan.stamp);
+    if (t < 3.0) ++before;
+    if (t > 3.3 && t < 6.0) ++during;
+    if (t > 7.0) ++after;
+  }
+  EXPECT_GT(before, 3);
+  EXPECT_EQ(during, 0);
+  EXPECT_GT(after, 5);
+  EXPECT_TRUE(has_event(driver, roomba::DriverEvent::Kind::port_closed));
+  int confirmed = 0;
+  for (const auto& e : driver.events())
+    confirmed += e.kind == roomba::DriverEvent::Kind::mode_confirmed;
+  EXPECT_EQ(confirmed, 2);  // before the drop, and on the new pty behind the same link
+  run.finish();
+  std::string kinds;
+  for (const auto& line : lines_of(run.out / "events.csv")) kinds += line + ";";
+  EXPECT_NE(kinds.find("3.0000,lidar_silent,3.000;"), std::string::npos) << kinds;
+  EXPECT_NE(kinds.find("3.0000,roomba_drop,1.000;"), std::string::npos) << kinds;
+  EXPECT_NE(kinds.find("4.0000,roomba_back,;"), std::string::npos) << kinds;
+  EXPECT_NE(kinds.find("6.0000,lidar_back,;"), std::string::npos) << kinds;
 }
 
 TEST(Simulator, RefusesAStartInAWallBeforeServingAnything) {
