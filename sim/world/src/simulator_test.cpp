@@ -323,7 +323,9 @@ TEST(Simulator, TheDriverReadsTheBumpOfAWallInTheStream) {
   run.finish();
   const auto events = lines_of(run.out / "events.csv");
   ASSERT_GE(events.size(), 2u);
-  EXPECT_NE(events[1].find(",bump,0 5.53"), std::string::npos) << events[1];
+  const auto at = events[1].find(",bump,0 ");
+  ASSERT_NE(at, std::string::npos) << events[1];
+  EXPECT_NEAR(std::stod(events[1].substr(at + 8)), 5.70 - 0.17, 1e-3) << events[1];
 }
 
 // --lidar-silent and --roomba-drop on their schedule, seen by the runtime's ends.
