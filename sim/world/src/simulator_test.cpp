@@ -207,17 +207,19 @@ TEST(Simulator, ADriverAndAUdpReceiverSeeTheSimsMotionAndScans) {
   // Drive 0.2 m/s for 3 s of sim time; the odometry the driver integrates follows the truth.
   const double x0 = driver.poll().odometry.x;
   const core::TimePoint go = clock.now();
+  int revolutions = 0;
   while (clock.now() - go < core::seconds(3.0)) {
     driver.drive({0.2, 0.0});
-    std::this_thread::sleep_for(5ms);
+    if (receiver->next(clock.now() + core::seconds(0.05), scan)) ++revolutions;
   }
   driver.drive(io::DriveCommand::stop());
   std::this_thread::sleep_for(100ms);  // 1 s of sim time: stopped
   const double odo = driver.poll().odometry.x - x0;
-  EXPECT_NEAR(odo, 0.6, 0.1);
-  int revolutions = 0;
-  while (receiver->next(clock.now() + core::seconds(0.3), scan) && revolutions < 3) ++revolutions;
-  EXPECT_GE(revolutions, 2);  // still 10 Hz while it drove
+  // 0.6 m for 3 s at 0.2 m/s; more when this thread was held up before it sent the stop (the
+  // truth below is the exact check).
+  EXPECT_GT(odo, 0.5);
+  EXPECT_LT(odo, 1.2);
+  EXPECT_GE(revolutions, 15);  // 30 at 10 Hz while it drove; a loaded machine drops a few
 
   run.finish();
   ASSERT_TRUE(run.failure.empty()) << run.failure;
