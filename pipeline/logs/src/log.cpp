@@ -228,9 +228,15 @@ Log read_floorcast_log(std::istream& in, std::string_view name) {
       e.var_theta = p.num(8, "var_theta");
       e.lost = p.num(9, "lost");
       log.estimates.push_back(e);
+    } else if (type == "CMD") {
+      p.need(4);
+      log.commands.push_back({core::time_at(p.num(1, "t")), p.num(2, "v"), p.num(3, "w")});
+    } else if (type == "MODULE") {
+      p.need(3);
+      log.modules.push_back({core::time_at(p.num(1, "t")), int(p.count(2, "module"))});
     } else {
       p.error(core::str_cat("unknown record type '", type,
-                            "' (expected ODOM, SCAN, REF, HAZARD, EST)"));
+                            "' (expected ODOM, SCAN, REF, HAZARD, EST, CMD, MODULE)"));
     }
   }
   if (!header) core::fail(name, ": empty log (no 'floorcast-log 1' header)");
@@ -279,6 +285,19 @@ void LogWriter::write(const EstimateRecord& e) {
   out_ << buf;
 }
 
+void LogWriter::write(const CommandRecord& c) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "CMD %.6f %.4f %.4f\n", core::to_seconds(c.stamp), c.v_mps,
+                c.w_radps);
+  out_ << buf;
+}
+
+void LogWriter::write(const ModuleRecord& m) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "MODULE %.6f %d\n", core::to_seconds(m.stamp), m.module);
+  out_ << buf;
+}
+
 void LogWriter::check(std::string_view name) const {
   if (!out_) core::fail(name, ": writing the log failed");
 }
@@ -317,7 +336,8 @@ void write_floorcast_log(std::ostream& out, const Log& log) {
     std::size_t i;
   };
   std::vector<Item> items;
-  items.reserve(log.odometry.size() + log.scans.size() + log.hazards.size() + log.estimates.size());
+  items.reserve(log.odometry.size() + log.scans.size() + log.hazards.size() + log.estimates.size() +
+                log.commands.size() + log.modules.size());
   for (std::size_t i = 0; i < log.odometry.size(); ++i)
     items.push_back({log.odometry[i].stamp, 0, i});
   for (std::size_t i = 0; i < log.scans.size(); ++i) items.push_back({log.scans[i].stamp, 1, i});
@@ -325,6 +345,9 @@ void write_floorcast_log(std::ostream& out, const Log& log) {
     items.push_back({log.hazards[i].stamp, 2, i});
   for (std::size_t i = 0; i < log.estimates.size(); ++i)
     items.push_back({log.estimates[i].stamp, 3, i});
+  for (std::size_t i = 0; i < log.commands.size(); ++i)
+    items.push_back({log.commands[i].stamp, 4, i});
+  for (std::size_t i = 0; i < log.modules.size(); ++i) items.push_back({log.modules[i].stamp, 5, i});
   std::stable_sort(items.begin(), items.end(),
                    [](const Item& a, const Item& b) { return a.t < b.t; });
   LogWriter w(out);
@@ -339,8 +362,14 @@ void write_floorcast_log(std::ostream& out, const Log& log) {
       case 2:
         w.write(log.hazards[it.i]);
         break;
-      default:
+      case 3:
         w.write(log.estimates[it.i]);
+        break;
+      case 4:
+        w.write(log.commands[it.i]);
+        break;
+      default:
+        w.write(log.modules[it.i]);
     }
   }
 }

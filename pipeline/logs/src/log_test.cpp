@@ -114,10 +114,14 @@ TEST(FloorcastLog, RoundTrips) {
   h.cliff_front_right = true;
   log.hazards.push_back(h);
   log.estimates.push_back({core::time_at(1.7), {4, 5, 0.25}, 0.01, 0.001, 0.02, 0.003, 0.25});
+  log.commands.push_back({core::time_at(1.75), 0.25, -0.5});
+  log.modules.push_back({core::time_at(1.0), 3});
   std::ostringstream out;
   write_floorcast_log(out, log);
   std::istringstream in(out.str());
   const Log back = read_floorcast_log(in, "x");
+  EXPECT_EQ(back.commands, log.commands);
+  EXPECT_EQ(back.modules, log.modules);
   EXPECT_EQ(back.format, "floorcast");
   ASSERT_EQ(back.odometry.size(), 2u);
   EXPECT_DOUBLE_EQ(back.odometry[1].pose.theta, -3.0);

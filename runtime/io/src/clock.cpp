@@ -10,6 +10,11 @@ SteadyClock::SteadyClock(double scale) : start_(std::chrono::steady_clock::now()
   if (!(scale > 0.0) || scale > 1e6) core::fail("clock: time scale ", scale, " outside (0, 1e6]");
 }
 
+SteadyClock::SteadyClock(double scale, std::chrono::steady_clock::time_point epoch)
+    : SteadyClock(scale) {
+  start_ = epoch;
+}
+
 core::TimePoint SteadyClock::now() const {
   const auto real = std::chrono::steady_clock::now() - start_;
   return core::TimePoint(std::chrono::duration_cast<core::Duration>(

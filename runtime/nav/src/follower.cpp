@@ -333,9 +333,16 @@ void RouteFollower::emit_progress(std::vector<Event>& events) {
 FollowerOutput RouteFollower::step(const core::Pose2& pose, const io::Scan& scan,
                                    const io::Hazards& hazards, core::TimePoint now) {
   FollowerOutput out;
+  step(pose, scan, hazards, now, out);
+  return out;
+}
+
+void RouteFollower::step(const core::Pose2& pose, const io::Scan& scan,
+                         const io::Hazards& hazards, core::TimePoint now, FollowerOutput& out) {
+  out.events.clear();
   if (done_ || waiting_lift_) {
     out.command = io::DriveCommand::stop();
-    return out;
+    return;
   }
   out.command = follower_.step(pose, scan, hazards, now, out.events);
   for (auto& e : out.events) e.module = module();
@@ -348,7 +355,7 @@ FollowerOutput RouteFollower::step(const core::Pose2& pose, const io::Scan& scan
       e.kind = EventKind::GoalReached;
       e.module = module();
       out.events.push_back(e);
-      return out;
+      return;
     }
     const HandOver& h = route_.handovers[leg_];
     Event e;
@@ -360,7 +367,7 @@ FollowerOutput RouteFollower::step(const core::Pose2& pose, const io::Scan& scan
       waiting_lift_ = true;
       out.events.push_back(e);
       emit_progress(out.events);
-      return out;
+      return;
     }
     done_before_m_ += route_.legs[leg_].length_m;
     ++leg_;
@@ -370,7 +377,6 @@ FollowerOutput RouteFollower::step(const core::Pose2& pose, const io::Scan& scan
     out.events.push_back(e);
   }
   emit_progress(out.events);
-  return out;
 }
 
 void RouteFollower::lift_arrived() {

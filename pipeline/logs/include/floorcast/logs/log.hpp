@@ -51,12 +51,30 @@ struct EstimateRecord {
   double lost = 0.0;                                       // the filter's health, 0..1
 };
 
+// What the run loop told the base (floorcast run --record).
+struct CommandRecord {
+  core::TimePoint stamp;
+  double v_mps = 0.0;
+  double w_radps = 0.0;
+  friend bool operator==(const CommandRecord&, const CommandRecord&) = default;
+};
+
+// From this time on, map-frame records (EST) are in this module's frame (floorcast run
+// --record; a single-module log needs none).
+struct ModuleRecord {
+  core::TimePoint stamp;
+  int module = -1;
+  friend bool operator==(const ModuleRecord&, const ModuleRecord&) = default;
+};
+
 struct Log {
   std::string format;  // "carmen" or "floorcast"
   std::vector<OdometryRecord> odometry;
   std::vector<ScanRecord> scans;
   std::vector<HazardRecord> hazards;
   std::vector<EstimateRecord> estimates;
+  std::vector<CommandRecord> commands;
+  std::vector<ModuleRecord> modules;
   std::size_t skipped_lines = 0;  // comments, PARAM, NEFF, SYNC and other message types
 };
 
@@ -83,6 +101,8 @@ class LogWriter {
   void write(const ScanRecord& s);  // SCAN, and REF when the scan has a reference pose
   void write(const HazardRecord& h);
   void write(const EstimateRecord& e);
+  void write(const CommandRecord& c);
+  void write(const ModuleRecord& m);
   // Throws when the stream has failed (disk full, closed pipe), naming `name`.
   void check(std::string_view name) const;
 
@@ -109,7 +129,7 @@ class LogFileWriter {
 };
 
 // A whole log in memory, its records merged into time order (stable: at equal stamps odometry,
-// then scans, hazards, estimates).
+// then scans, hazards, estimates, commands, modules).
 void write_floorcast_log(std::ostream& out, const Log& log);
 void write_floorcast_log_file(const std::filesystem::path& path, const Log& log);  // atomically
 

@@ -20,6 +20,9 @@ class Clock {
 class SteadyClock final : public Clock {
  public:
   explicit SteadyClock(double scale = 1.0);
+  // Times counted from `epoch` instead: two processes given the same epoch and scale agree
+  // on the time (floorcast-sim writes its epoch, `floorcast run --epoch-ns` takes it).
+  SteadyClock(double scale, std::chrono::steady_clock::time_point epoch);
   core::TimePoint now() const override;
   double scale() const { return scale_; }
   std::chrono::steady_clock::duration real_duration(core::Duration robot_time) const;

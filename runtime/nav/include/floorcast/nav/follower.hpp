@@ -122,6 +122,10 @@ class RouteFollower {
   RouteFollower(const FollowerConfig& config, Route route);
   FollowerOutput step(const core::Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
                       core::TimePoint now);
+  // The same into `out`, whose event storage is reused (the run loop's cycle allocates
+  // nothing once it has grown).
+  void step(const core::Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
+            core::TimePoint now, FollowerOutput& out);
   void lift_arrived();
   bool done() const { return done_; }
   bool waiting_for_lift() const { return waiting_lift_; }

@@ -1,0 +1,79 @@
+#pragma once
+// The ray tables of the modules a run passes through, memory-mapped as it goes (issue 12):
+// the current module's and the next one's on the route, never more. Each mapped module has
+// its own MclLocalizer over the mapped table (artifacts::RayTableView over the mapping: no
+// copy). At a door the particle cloud is carried into the next module's frame (carry_to,
+// the ≤ 5 ms switch of docs/performance.md); after a lift the caller re-seeds it. The next
+// module is opened in the background (prepare) while the robot drives the current one, so the
+// switch itself only moves particles; the table left behind is unmapped on the switch.
+#include <filesystem>
+#include <functional>
+#include <future>
+#include <memory>
+#include <vector>
+
+#include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/core/pose.hpp"
+#include "floorcast/mcl/config.hpp"
+#include "floorcast/robot/mcl_localizer.hpp"
+
+namespace floorcast::robot {
+
+// One module's map as the localizer sees it. Not movable: the localizer views the table.
+struct ModuleMap {
+  ModuleMap(int id, artifacts::RayTable mapped, const mcl::MclConfig& config, int bins)
+      : module(id), table(std::move(mapped)), localizer(config, table.view(), bins) {}
+  ModuleMap(const ModuleMap&) = delete;
+  ModuleMap& operator=(const ModuleMap&) = delete;
+
+  int module;
+  artifacts::RayTable table;
+  MclLocalizer localizer;
+};
+
+class ModuleTables {
+ public:
+  // How a module's table is found: floors_dir/NN/rays.h5 by default (table_path()).
+  using PathOf = std::function<std::filesystem::path(int module)>;
+  static PathOf floors_layout(std::filesystem::path floors_dir);
+
+  ModuleTables(PathOf path_of, mcl::MclConfig config, int bins = 360);
+  ~ModuleTables();  // waits for a background open
+  ModuleTables(const ModuleTables&) = delete;
+  ModuleTables& operator=(const ModuleTables&) = delete;
+
+  bool has_current() const { return current_ != nullptr; }
+  // Throws when there is none.
+  ModuleMap& current();
+  int current_module() const { return current_ ? current_->module : -1; }
+
+  // Makes `module` current with an uninitialised cloud (the caller seeds it: start, global,
+  // after a lift). Uses the prepared table when it is that module's; unmaps every other.
+  ModuleMap& switch_to(int module);
+  // Makes `module` current with the current cloud carried into its frame: each particle p
+  // becomes frame_change ⊕ p (a door: the translation between the building offsets,
+  // nav::RouteGraph::to_module_frame). Weights are kept; the new filter starts without an
+  // odometry reference, so its next update takes the odometry it is given as the reference.
+  ModuleMap& carry_to(int module, const core::Pose2& frame_change);
+  // Opens `module` in the background (the next one on the route); no-op when it is current
+  // or already prepared. A different pending module is dropped once it has opened.
+  void prepare(int module);
+  bool prepared(int module) const { return next_module_ == module; }
+  // Mapped tables (current + prepared, opened or being opened).
+  int mapped_count() const;
+
+ private:
+  std::unique_ptr<ModuleMap> open(int module) const;
+  std::unique_ptr<ModuleMap> take_prepared(int module);
+
+  PathOf path_of_;
+  mcl::MclConfig config_;
+  int bins_;
+  std::unique_ptr<ModuleMap> current_;
+  int next_module_ = -1;
+  std::future<std::unique_ptr<ModuleMap>> next_;
+  std::vector<core::Pose2> poses_;  // the carried cloud, sized for the filter's capacity
+  std::vector<double> weights_;
+};
+
+}  // namespace floorcast::robot

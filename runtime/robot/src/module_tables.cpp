@@ -1,0 +1,101 @@
+#include "floorcast/robot/module_tables.hpp"
+
+#include <cstdio>
+
+#include "floorcast/core/error.hpp"
+
+namespace floorcast::robot {
+
+ModuleTables::PathOf ModuleTables::floors_layout(std::filesystem::path floors_dir) {
+  return [dir = std::move(floors_dir)](int module) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%02d", module);
+    return dir / name / "rays.h5";
+  };
+}
+
+ModuleTables::ModuleTables(PathOf path_of, mcl::MclConfig config, int bins)
+    : path_of_(std::move(path_of)),
+      config_(std::move(config)),
+      bins_(bins),
+      poses_(std::size_t(config_.capacity())),
+      weights_(std::size_t(config_.capacity())) {
+  config_.validate();
+}
+
+ModuleTables::~ModuleTables() {
+  if (next_.valid()) next_.wait();
+}
+
+ModuleMap& ModuleTables::current() {
+  if (!current_) core::fail("module tables: no module is current yet");
+  return *current_;
+}
+
+std::unique_ptr<ModuleMap> ModuleTables::open(int module) const {
+  const std::filesystem::path path = path_of_(module);
+  artifacts::RayTable table = artifacts::RayTable::open(path);
+  if (table.meta().module >= 0 && table.meta().module != module)
+    core::fail(path.string(), ": the table is module ", table.meta().module, "'s, expected ",
+               module);
+  return std::make_unique<ModuleMap>(module, std::move(table), config_, bins_);
+}
+
+std::unique_ptr<ModuleMap> ModuleTables::take_prepared(int module) {
+  std::unique_ptr<ModuleMap> map;
+  if (next_.valid()) {
+    if (next_module_ == module) {
+      map = next_.get();  // rethrows the open's error
+    } else {
+      try {
+        next_.get();  // another module's: dropped, and so is its error
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  next_module_ = -1;
+  return map ? std::move(map) : open(module);
+}
+
+ModuleMap& ModuleTables::switch_to(int module) {
+  if (current_ && current_->module == module) return *current_;
+  std::unique_ptr<ModuleMap> map = take_prepared(module);
+  current_ = std::move(map);  // the previous table is unmapped here
+  return *current_;
+}
+
+ModuleMap& ModuleTables::carry_to(int module, const core::Pose2& frame_change) {
+  if (!current_) core::fail("module tables: nothing to carry into module ", module);
+  if (current_->module == module) core::fail("module tables: module ", module, " is current");
+  std::unique_ptr<ModuleMap> to = take_prepared(module);
+  const mcl::ParticleFilter& from = current_->localizer.filter();
+  const int n = from.size();
+  for (int i = 0; i < n; ++i) {
+    poses_[std::size_t(i)] = frame_change.compose(from.particle(i));
+    weights_[std::size_t(i)] = from.weight(i);
+  }
+  mcl::ParticleFilter& f = to->localizer.filter();
+  // init_gaussian first: it clears the new filter's odometry reference and recovery averages,
+  // which set_particles keeps (a filter is built once per mapping, so there are none yet, but
+  // the contract should not depend on that).
+  f.init_gaussian(poses_[0], Eigen::Matrix3d::Identity() * 1e-6);
+  f.set_particles({poses_.data(), std::size_t(n)}, {weights_.data(), std::size_t(n)});
+  current_ = std::move(to);
+  return *current_;
+}
+
+void ModuleTables::prepare(int module) {
+  if ((current_ && current_->module == module) || next_module_ == module) return;
+  if (next_.valid()) {
+    try {
+      next_.get();  // a different pending module is dropped, and so is its error
+    } catch (const std::exception&) {
+    }
+  }
+  next_module_ = module;
+  next_ = std::async(std::launch::async, [this, module] { return open(module); });
+}
+
+int ModuleTables::mapped_count() const { return (current_ ? 1 : 0) + (next_.valid() ? 1 : 0); }
+
+}  // namespace floorcast::robot
