@@ -347,7 +347,8 @@ void write_floorcast_log(std::ostream& out, const Log& log) {
     items.push_back({log.estimates[i].stamp, 3, i});
   for (std::size_t i = 0; i < log.commands.size(); ++i)
     items.push_back({log.commands[i].stamp, 4, i});
-  for (std::size_t i = 0; i < log.modules.size(); ++i) items.push_back({log.modules[i].stamp, 5, i});
+  for (std::size_t i = 0; i < log.modules.size(); ++i)
+    items.push_back({log.modules[i].stamp, 5, i});
   std::stable_sort(items.begin(), items.end(),
                    [](const Item& a, const Item& b) { return a.t < b.t; });
   LogWriter w(out);

@@ -258,8 +258,8 @@ io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& sca
       stop_reported_ = false;
     }
     // Each event once per stop, at the nearest return (map frame).
-    const core::Vec2 where = pose.transform(
-        nearest < 1e299 ? nearest_point : core::Vec2{2.0 * c_.robot_radius_m, 0.0});
+    const core::Vec2 where =
+        pose.transform(nearest < 1e299 ? nearest_point : core::Vec2{2.0 * c_.robot_radius_m, 0.0});
     auto report_once = [&](EventKind kind, bool& reported) {
       if (reported) return;
       Event e;
@@ -337,8 +337,8 @@ FollowerOutput RouteFollower::step(const core::Pose2& pose, const io::Scan& scan
   return out;
 }
 
-void RouteFollower::step(const core::Pose2& pose, const io::Scan& scan,
-                         const io::Hazards& hazards, core::TimePoint now, FollowerOutput& out) {
+void RouteFollower::step(const core::Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
+                         core::TimePoint now, FollowerOutput& out) {
   out.events.clear();
   if (done_ || waiting_lift_) {
     out.command = io::DriveCommand::stop();

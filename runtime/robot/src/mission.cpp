@@ -14,7 +14,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+double ms_between(std::chrono::steady_clock::time_point a,
+                  std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
@@ -80,7 +81,9 @@ const std::vector<FieldDef>& field_defs() {
                    std::function<void(MissionConfig&, double)> set) {
       d.push_back({{std::move(key), std::move(unit), std::move(meaning)}, std::move(set)});
     };
-    auto dur = [](double s) { return std::chrono::duration_cast<core::Duration>(core::seconds(s)); };
+    auto dur = [](double s) {
+      return std::chrono::duration_cast<core::Duration>(core::seconds(s));
+    };
     add("period_s", "s", "one cycle (0.1: 10 Hz)",
         [dur](MissionConfig& c, double v) { c.period = dur(v); });
     add("scan_silence_s", "s", "no scan this long: the LIDAR is silent, the robot stops",
@@ -186,11 +189,12 @@ Mission::Mission(MissionParts parts, const manifest::Building& building,
   status_.path.reserve(512);
   status_.message.reserve(sizeof text_);
   last_message_.reserve(sizeof text_);
-  scan_record_.ranges.reserve(std::max<std::size_t>(config_.max_beams, std::size_t(config_.scan_bins)));
+  scan_record_.ranges.reserve(
+      std::max<std::size_t>(config_.max_beams, std::size_t(config_.scan_bins)));
 }
 
 RunState Mission::state() const {
-  if (!base_ok_ || scan_silent_) return RunState::fault;
+  if ((!first_cycle_ && !base_ok_) || scan_silent_) return RunState::fault;
   if (operator_stopped_) return RunState::stopped;
   switch (mode_) {
     case Mode::idle:
@@ -617,7 +621,9 @@ void Mission::drive_route() {
         say(e.percent == 25   ? Cue::progress_25
             : e.percent == 50 ? Cue::progress_50
                               : Cue::progress_75,
-            e.percent == 25 ? "25 percent" : e.percent == 50 ? "50 percent" : "75 percent");
+            e.percent == 25   ? "25 percent"
+            : e.percent == 50 ? "50 percent"
+                              : "75 percent");
         std::snprintf(text_, sizeof text_, "%d", e.percent);
         event("progress", text_);
         break;
@@ -746,8 +752,8 @@ void Mission::drive_lift(bool scan) {
       }
       {
         const nav::HandOver& h = follower_->route().handovers.at(follower_->leg());
-        const int floors = std::abs(building_.module(h.to_module).floor -
-                                    building_.module(h.from_module).floor);
+        const int floors =
+            std::abs(building_.module(h.to_module).floor - building_.module(h.from_module).floor);
         lift_ride_until_ =
             now_ + std::chrono::duration_cast<core::Duration>(core::seconds(
                        config_.lift_ride_s_per_floor * floors + config_.lift_extra_wait_s));
@@ -775,8 +781,7 @@ void Mission::drive_lift(bool scan) {
       scan_updates_ = true;
       follower_->lift_arrived();
       mode_ = Mode::driving;
-      std::snprintf(text_, sizeof text_, "arrived %s in module %d", lift_portal_.c_str(),
-                    module());
+      std::snprintf(text_, sizeof text_, "arrived %s in module %d", lift_portal_.c_str(), module());
       event("lift", text_);
       on_leg_change();
       return;
@@ -793,15 +798,15 @@ void Mission::lift_reseed() {
   const manifest::PortalEnd* b = portal_end(building_, h.portal_id, h.to_module);
   if (a && b) {
     const core::Vec2 ma = 0.5 * (a->a + a->b), mb = 0.5 * (b->a + b->b);
-    const double phi = std::atan2((b->b - b->a).y, (b->b - b->a).x) -
-                       std::atan2((a->b - a->a).y, (a->b - a->a).x);
+    const double phi =
+        std::atan2((b->b - b->a).y, (b->b - b->a).x) - std::atan2((a->b - a->a).y, (a->b - a->a).x);
     const core::Pose2 from_a = core::Pose2{ma.x, ma.y, 0}.between(pose_now_);
     car = core::Pose2{mb.x, mb.y, phi}.compose(from_a);
   }
   ModuleMap& m = tables_.switch_to(h.to_module);
   const double sxy = config_.lift_seed_sigma_xy_m, st = config_.lift_seed_sigma_theta_rad;
-  m.localizer.filter().init_gaussian(
-      car, Eigen::Vector3d(sxy * sxy, sxy * sxy, st * st).asDiagonal());
+  m.localizer.filter().init_gaussian(car,
+                                     Eigen::Vector3d(sxy * sxy, sxy * sxy, st * st).asDiagonal());
   seed_fresh();
   scan_updates_ = false;  // still in the car: odometry only until it has left
   est_pose_ = pose_now_ = car;

@@ -1,0 +1,271 @@
+// The run loop (Mission) on fakes: a world that integrates the commands exactly and casts its
+// scans from a synthetic building of two rooms (mission_fixture.hpp). Every test asserts on
+// the world's truth, not on the loop's own belief.
+#include "floorcast/robot/mission.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <thread>
+
+#include "floorcast/logs/log.hpp"
+#include "floorcast/replay/replay.hpp"
+#include "floorcast/robot/run_csv.hpp"
+#include "mission_fixture.hpp"
+
+namespace floorcast::robot {
+namespace {
+
+using testing::Rig;
+using testing::Site;
+
+double distance(const core::Pose2& a, core::Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+Site& site() {
+  static Site s;  // the tables take a second to cast: once per binary
+  return s;
+}
+
+TEST(Mission, LocalizesAndDrivesToAGoalInOneModule) {
+  Rig rig(site(), {1.0, 1.0, 0.0});
+  rig.mission.start_at(0, {1.1, 0.95, 0.05});  // 11 cm and 3 degrees off
+  // The goal as the console sends it: a request, taken at the next cycle.
+  Request goal;
+  goal.kind = Request::Kind::set_goal;
+  goal.module = 0;
+  goal.pose = {4.8, 1.2, 0};
+  rig.board.request(goal);
+  double worst = 0, lost = 0;
+  const bool arrived = rig.run_until(
+      [&] {
+        lost = std::max(lost, rig.mission.lost());
+        if (rig.mission.stats().cycles > 20) worst = std::max(worst, rig.error_m());
+        return rig.mission.state() == RunState::arrived;
+      },
+      60);
+  ASSERT_TRUE(arrived);
+  std::printf("lost value while tracking: at most %.3f; worst error %.3f m\n", lost, worst);
+  EXPECT_LT(distance(rig.world.truth(), {4.8, 1.2}), 0.2);
+  EXPECT_LT(worst, 0.15) << "the estimate strayed from the truth while driving";
+  EXPECT_EQ(rig.events.count("start"), 1);
+  EXPECT_EQ(rig.events.count("progress"), 3);
+  EXPECT_EQ(rig.events.count("arrived"), 1);
+  EXPECT_TRUE(rig.cues.heard(Cue::start));
+  EXPECT_TRUE(rig.cues.heard(Cue::progress_50));
+  EXPECT_TRUE(rig.cues.heard(Cue::arrived));
+  // Scans at 5 Hz, cycles at 10 Hz: about every other cycle ran on odometry alone.
+  const auto& st = rig.mission.stats();
+  EXPECT_EQ(std::uint64_t(rig.telemetry.cycles), st.cycles);
+  EXPECT_GT(st.no_scan_cycles, st.cycles / 3);
+  EXPECT_GT(st.scans, st.cycles / 3);
+  EXPECT_GT(st.updates, 10u);
+  EXPECT_TRUE(rig.world.commands.back().is_stop());
+  // The board was published with the state and the route.
+  const Status s = rig.board.latest();
+  EXPECT_GT(s.sequence, 5u);
+  EXPECT_EQ(s.module, 0);
+  EXPECT_FALSE(s.particles.empty());
+}
+
+TEST(Mission, CarriesTheCloudAcrossADoor) {
+  Rig rig(site(), {1.0, 2.0, 0.0});
+  rig.mission.start_at(0, {1.0, 2.0, 0.0});
+  rig.mission.set_goal({1, {4.0, 2.6}});  // building (9.5, 2.6)
+  // The plan opened module 1 in the background (a table and its filter: ~0.3 s of processor
+  // time). The robot needs 15 s to reach the door; on a FakeClock that is a fraction of a
+  // second, so wait for it here, as the robot's drive does.
+  ASSERT_TRUE(rig.tables.prepared(1));
+  while (!rig.tables.ready(1)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  double worst = 0;
+  const bool arrived = rig.run_until(
+      [&] {
+        if (rig.mission.stats().cycles > 10) worst = std::max(worst, rig.error_m());
+        return rig.mission.state() == RunState::arrived;
+      },
+      90);
+  ASSERT_TRUE(arrived);
+  EXPECT_EQ(rig.mission.module(), 1);
+  EXPECT_EQ(rig.mission.stats().portals, 1u);
+  EXPECT_EQ(rig.events.count("portal"), 1);
+  EXPECT_LT(distance(rig.world.truth(), {9.5, 2.6}), 0.2);
+  EXPECT_LT(worst, 0.2);
+  EXPECT_LT(rig.mission.stats().last_switch_ms, 5.0);
+  EXPECT_EQ(rig.tables.mapped_count(), 1);  // module 0 unmapped, nothing after module 1
+}
+
+TEST(Mission, ASilentLidarStopsTheRobotAndItResumes) {
+  Rig rig(site(), {1.0, 1.0, 0.0});
+  rig.world.silent_from = core::time_at(3.0);
+  rig.world.silent_to = core::time_at(6.0);
+  rig.mission.start_at(0, {1.0, 1.0, 0.0});
+  rig.mission.set_goal({0, {5.2, 1.0}});
+  rig.run_until([&] { return rig.clock.now() >= core::time_at(4.5); }, 10);
+  // Past scan_silence without a scan: stopped and saying why.
+  EXPECT_EQ(rig.mission.state(), RunState::fault);
+  EXPECT_EQ(rig.events.count("no_scan"), 1);
+  EXPECT_TRUE(rig.mission.last_command().is_stop());
+  const core::Pose2 held = rig.world.truth();
+  rig.run_until([&] { return rig.clock.now() >= core::time_at(5.9); }, 5);
+  EXPECT_LT(distance(rig.world.truth(), held.position()), 1e-9) << "it moved while blind";
+  ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::arrived; }, 60));
+  EXPECT_EQ(rig.events.count("resumed"), 1);
+  EXPECT_LT(distance(rig.world.truth(), {5.2, 1.0}), 0.2);
+}
+
+TEST(Mission, AKidnapIsLostThenRelocalizedAndTheRouteReplanned) {
+  mcl::MclConfig mcl = testing::test_mcl_config();
+  mcl.particles.kld = true;  // the global localization needs the uniform cloud's particles
+  mcl.particles.min_count = 500;
+  mcl.particles.max_count = 6000;
+  Rig rig(site(), {1.0, 1.0, 0.0}, {}, mcl);
+  rig.mission.start_at(0, {1.0, 1.0, 0.0});
+  rig.mission.set_goal({0, {5.0, 1.0}});
+  double tracking_lost = 0;
+  rig.run_until(
+      [&] {
+        tracking_lost = std::max(tracking_lost, rig.mission.lost());
+        return rig.clock.now() >= core::time_at(4.0);
+      },
+      10);
+  ASSERT_EQ(rig.mission.state(), RunState::driving);
+  std::printf("lost value while tracking: at most %.3f\n", tracking_lost);
+  rig.world.kidnap({3.5, 2.2, 2.0});
+  double after = 0;
+  ASSERT_TRUE(rig.run_until(
+      [&] {
+        after = std::max(after, rig.mission.lost());
+        if (std::getenv("MISSION_DEBUG"))
+          std::printf("t %.1f lost %.3f err %.2f\n", core::to_seconds(rig.clock.now()),
+                      rig.mission.lost(), rig.error_m());
+        return rig.mission.state() == RunState::lost;
+      },
+      10));
+  const double lost_at = rig.events.first("lost")->t;
+  std::printf("lost value after the kidnap: %.3f, lost %.1f s later\n", after, lost_at - 4.0);
+  EXPECT_TRUE(rig.cues.heard(Cue::lost));
+  EXPECT_TRUE(rig.mission.last_command().v_mps == 0.0);  // on the spot
+  ASSERT_TRUE(rig.run_until([&] { return rig.events.count("relocalized") == 1; }, 60));
+  EXPECT_LT(rig.error_m(), 0.3);
+  EXPECT_TRUE(rig.cues.heard(Cue::relocalized));
+  ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::arrived; }, 60));
+  EXPECT_LT(distance(rig.world.truth(), {5.0, 1.0}), 0.25);
+  EXPECT_EQ(rig.mission.stats().lost_events, 1u);
+  EXPECT_EQ(rig.events.count("start"), 2);  // the first plan and the replan
+}
+
+TEST(Mission, TheStopPathStopsTheRobotAndSavesAStateThatResumes) {
+  floorcast::testing::TempDir dir;
+  const auto state = dir / "state.txt";
+  core::Pose2 truth;
+  {
+    Rig rig(site(), {1.0, 1.0, 0.0}, {}, testing::test_mcl_config(), state);
+    rig.mission.start_at(0, {1.0, 1.0, 0.0});
+    rig.mission.set_goal({0, {5.0, 3.0}});
+    rig.run_until([&] { return rig.clock.now() >= core::time_at(5.0); }, 10);
+    ASSERT_EQ(rig.mission.state(), RunState::driving);
+    ASSERT_FALSE(rig.mission.last_command().is_stop());
+    EXPECT_GE(rig.mission.stats().state_writes, 2u);  // every 2 s
+    rig.mission.shutdown();                           // what SIGTERM does
+    EXPECT_TRUE(rig.world.commands.back().is_stop());
+    EXPECT_TRUE(rig.board.closed());
+    truth = rig.world.truth();
+  }
+  const RobotState s = read_state_file(state);
+  EXPECT_EQ(s.module, 0);
+  EXPECT_LT(std::hypot(s.pose.x - truth.x, s.pose.y - truth.y), 0.1);
+  EXPECT_GT(s.covariance(0, 0), 0);
+  EXPECT_NEAR(s.t_s, 5.0, 0.11);
+  // --resume: a new run at the same place starts from the state and tracks.
+  Rig again(site(), truth);
+  again.mission.resume_from(s);
+  again.run_until([] { return false; }, 2);
+  EXPECT_TRUE(again.mission.localized());
+  EXPECT_LT(again.error_m(), 0.1);
+}
+
+TEST(Mission, ARecordedRunReadsBackAndReplays) {
+  floorcast::testing::TempDir dir;
+  const auto flog = dir / "run.flog";
+  core::Pose2 end;
+  {
+    logs::LogFileWriter writer(flog);
+    Rig rig(site(), {1.0, 1.0, 0.0}, {}, testing::test_mcl_config(), {}, &writer.records());
+    rig.mission.start_at(0, {1.0, 1.0, 0.0});
+    rig.mission.set_goal({0, {4.5, 2.0}});
+    ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::arrived; }, 60));
+    end = rig.world.truth();
+    writer.commit();
+  }
+  const logs::Log log = logs::read_log_file(flog);
+  ASSERT_GT(log.scans.size(), 20u);
+  EXPECT_GT(log.odometry.size(), log.scans.size());
+  EXPECT_GT(log.estimates.size(), 10u);
+  EXPECT_EQ(log.commands.size(), log.odometry.size());
+  ASSERT_EQ(log.modules.size(), 1u);
+  EXPECT_EQ(log.modules[0].module, 0);
+  bool moved = false;
+  for (const auto& c : log.commands) moved = moved || c.v_mps > 0.1;
+  EXPECT_TRUE(moved);
+  // `floorcast replay` of the recording: the same table, the recorded start.
+  const auto table = artifacts::RayTable::open(site().floors() / "00" / "rays.h5");
+  replay::ReplayOptions o;
+  o.config = testing::test_mcl_config();
+  o.initial = core::Pose2{1.0, 1.0, 0.0};
+  const auto res = replay::replay_log(log, table.view(), o);
+  ASSERT_EQ(res.track.size(), log.scans.size());
+  const auto& last = res.track.back();
+  EXPECT_LT(std::hypot(last.pose.x - end.x, last.pose.y - end.y), 0.15);
+}
+
+TEST(Mission, GlobalStartLocalizesOnTheSpotThenDrives) {
+  mcl::MclConfig mcl = testing::test_mcl_config();
+  mcl.particles.kld = true;
+  mcl.particles.min_count = 500;
+  mcl.particles.max_count = 6000;
+  Rig rig(site(), {4.0, 1.5, 1.0}, {}, mcl);
+  rig.mission.start_global(0);
+  rig.mission.set_goal({0, {1.0, 1.0}});
+  EXPECT_EQ(rig.mission.state(), RunState::localizing);
+  ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::arrived; }, 90));
+  EXPECT_LT(distance(rig.world.truth(), {1.0, 1.0}), 0.25);
+  EXPECT_EQ(rig.events.count("localized"), 1);
+}
+
+TEST(Mission, CsvSinksWriteTheContractsColumns) {
+  floorcast::testing::TempDir dir;
+  {
+    EstimateCsv est(dir / "estimate.csv");
+    EventCsv ev(dir / "events.csv");
+    est.row(1.5, 3, {1, 2, 0.5});
+    ev.event(1.5, "portal", "d0-1 to module 1");
+    ev.event(2.0, "refused", "a, \"quoted\" reason");
+    EXPECT_FALSE(std::filesystem::exists(dir / "estimate.csv"));  // until committed
+    est.commit();
+    ev.commit();
+  }
+  EXPECT_EQ(floorcast::testing::read_text(dir / "estimate.csv"),
+            "t,module,x,y,theta\n1.500000,3,1.000000,2.000000,0.500000\n");
+  EXPECT_EQ(floorcast::testing::read_text(dir / "events.csv"),
+            "t,kind,detail\n1.500000,portal,d0-1 to module 1\n"
+            "2.000000,refused,\"a, \"\"quoted\"\" reason\"\n");
+}
+
+TEST(MissionConfig, OverridesByKeyAndRefusesUnknownOnes) {
+  MissionConfig c;
+  apply_mission_override(c, "run.lost_threshold=0.7");
+  apply_mission_override(c, "run.period_s=0.05");
+  apply_mission_override(c, "run.max_v_mps=0.2");
+  EXPECT_DOUBLE_EQ(c.lost_threshold, 0.7);
+  EXPECT_EQ(c.period, std::chrono::milliseconds(50));
+  EXPECT_DOUBLE_EQ(c.follower.max_v_mps, 0.2);
+  EXPECT_THROW(apply_mission_override(c, "run.nope=1"), core::Error);
+  EXPECT_THROW(apply_mission_override(c, "run.lost_threshold=abc"), core::Error);
+  c.lost_threshold = 1.5;
+  EXPECT_THROW(c.validate(), core::Error);
+  EXPECT_GT(mission_config_fields().size(), 20u);
+}
+
+}  // namespace
+}  // namespace floorcast::robot

@@ -96,6 +96,11 @@ void ModuleTables::prepare(int module) {
   next_ = std::async(std::launch::async, [this, module] { return open(module); });
 }
 
+bool ModuleTables::ready(int module) const {
+  return next_module_ == module && next_.valid() &&
+         next_.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+}
+
 int ModuleTables::mapped_count() const { return (current_ ? 1 : 0) + (next_.valid() ? 1 : 0); }
 
 }  // namespace floorcast::robot

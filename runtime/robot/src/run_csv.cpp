@@ -9,8 +9,7 @@ namespace floorcast::robot {
 
 CsvFile::CsvFile(const std::filesystem::path& target, const char* header) : atomic_(target) {
   file_ = std::fopen(atomic_.temp_path().c_str(), "wb");
-  if (!file_)
-    core::fail(target.string(), ": cannot open for writing (", std::strerror(errno), ")");
+  if (!file_) core::fail(target.string(), ": cannot open for writing (", std::strerror(errno), ")");
   std::fputs(header, file_);
 }
 

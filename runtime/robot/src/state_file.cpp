@@ -14,12 +14,11 @@ namespace floorcast::robot {
 
 std::size_t format_state(const RobotState& s, char* buffer, std::size_t size) {
   const Eigen::Matrix3d& c = s.covariance;
-  const int n = std::snprintf(
-      buffer, size,
-      "floorcast-state 1\nmodule=%d\nx=%.6f\ny=%.6f\ntheta=%.8f\n"
-      "covariance=%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\nt=%.6f\n",
-      s.module, s.pose.x, s.pose.y, s.pose.theta, c(0, 0), c(0, 1), c(0, 2), c(1, 0), c(1, 1),
-      c(1, 2), c(2, 0), c(2, 1), c(2, 2), s.t_s);
+  const int n = std::snprintf(buffer, size,
+                              "floorcast-state 1\nmodule=%d\nx=%.6f\ny=%.6f\ntheta=%.8f\n"
+                              "covariance=%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\nt=%.6f\n",
+                              s.module, s.pose.x, s.pose.y, s.pose.theta, c(0, 0), c(0, 1), c(0, 2),
+                              c(1, 0), c(1, 1), c(1, 2), c(2, 0), c(2, 1), c(2, 2), s.t_s);
   return n > 0 && std::size_t(n) < size ? std::size_t(n) : 0;
 }
 
@@ -76,13 +75,13 @@ RobotState read_state_file(const std::filesystem::path& path) {
       core::fail(what, ": unknown key (expected module, x, y, theta, covariance, t)");
     }
   }
-  const char* missing = !have_module ? "module"
-                        : !have_x    ? "x"
-                        : !have_y    ? "y"
+  const char* missing = !have_module  ? "module"
+                        : !have_x     ? "x"
+                        : !have_y     ? "y"
                         : !have_theta ? "theta"
-                        : !have_cov  ? "covariance"
-                        : !have_t    ? "t"
-                                     : nullptr;
+                        : !have_cov   ? "covariance"
+                        : !have_t     ? "t"
+                                      : nullptr;
   if (missing) core::fail(name, ": the state has no '", missing, "'");
   if (!s.covariance.allFinite() || (s.covariance - s.covariance.transpose()).cwiseAbs().maxCoeff() >
                                        1e-9 * (1 + s.covariance.cwiseAbs().maxCoeff()))

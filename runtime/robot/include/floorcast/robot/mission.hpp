@@ -68,7 +68,7 @@ struct MissionConfig {
   // Lost: the filter's `lost` (mcl::Estimate::lost, 0..1) above this for `lost_scans`
   // consecutive updates. Default from the measurement of docs/parameters.md#lost: tracking
   // stays below 0.2 on the synthetic world; after a kidnap it passes 0.9 within 3 scans.
-  double lost_threshold = 0.6;
+  double lost_threshold = 0.2;
   int lost_scans = 3;
   // Global localization turns on the spot at this rate: a still robot hands the filter the
   // same scan again and again, and its motion gate (mcl gating.*) lets none through.
@@ -80,9 +80,9 @@ struct MissionConfig {
   double resume_min_sigma_xy_m = 0.05;
   double resume_min_sigma_theta_rad = 0.03490658503988659;  // 2 degrees
   // Lift protocol (issue 12's contract).
-  double lift_depth_m = 0.75;   // driven into the car past the door, and back out
+  double lift_depth_m = 0.75;  // driven into the car past the door, and back out
   double lift_speed_mps = 0.15;
-  double lift_clear_m = 1.0;    // the doorway is open when the nearest return ahead is farther
+  double lift_clear_m = 1.0;  // the doorway is open when the nearest return ahead is farther
   double lift_extra_wait_s = 2.0;
   double lift_ride_s_per_floor = 15.0;
   double lift_seed_sigma_xy_m = 0.2;
@@ -226,11 +226,11 @@ class Mission {
   // Localization.
   Mode mode_ = Mode::idle;
   bool operator_stopped_ = false;
-  bool have_pose_ = false;     // a cloud exists in the current module
-  bool scan_updates_ = true;   // false inside the lift car: predict only
-  bool fresh_cloud_ = false;   // seeded or carried: the filter has no odometry reference yet
-  bool odom_pending_ = false;  // seeded before the base gave odometry
-  core::Pose2 cloud_odom_;     // the odometry the particles are at
+  bool have_pose_ = false;           // a cloud exists in the current module
+  bool scan_updates_ = true;         // false inside the lift car: predict only
+  bool fresh_cloud_ = false;         // seeded or carried: the filter has no odometry reference yet
+  bool odom_pending_ = false;        // seeded before the base gave odometry
+  core::Pose2 cloud_odom_;           // the odometry the particles are at
   core::Pose2 est_pose_, est_odom_;  // the newest estimate and the odometry it belongs to
   core::Pose2 pose_now_;
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();

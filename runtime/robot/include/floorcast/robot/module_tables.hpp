@@ -59,6 +59,8 @@ class ModuleTables {
   // or already prepared. A different pending module is dropped once it has opened.
   void prepare(int module);
   bool prepared(int module) const { return next_module_ == module; }
+  // Prepared and opened: switching to it waits for nothing.
+  bool ready(int module) const;
   // Mapped tables (current + prepared, opened or being opened).
   int mapped_count() const;
 
