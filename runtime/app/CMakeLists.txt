@@ -3,13 +3,14 @@
 add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
-  roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp)
+  roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp
+  run_command.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
   PUBLIC CLI11::CLI11
   PRIVATE floorcast::replay floorcast::bundle floorcast::logs floorcast::mcl floorcast::core
-          floorcast::roomba floorcast::lidar floorcast::nav floorcast::picture)
+          floorcast::roomba floorcast::lidar floorcast::nav floorcast::picture floorcast::robot)
 floorcast_warnings(floorcast_app)
 
 add_executable(floorcast main.cpp)
@@ -45,3 +46,10 @@ floorcast_test(ports_command_test SOURCES ports_command_test.cpp
   LIBS floorcast::sim_roomba floorcast::sim_rplidar floorcast::testing)
 target_compile_definitions(ports_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
 add_dependencies(ports_command_test floorcast)
+
+# `floorcast run` as a process on the simulated Roomba and UDP scans of a synthetic room.
+floorcast_test(run_command_test SOURCES run_command_test.cpp
+  LIBS floorcast::sim_roomba floorcast::lidar floorcast::robot floorcast::mcl_testing
+       floorcast::nav_testing floorcast::replay_testing floorcast::testing)
+target_compile_definitions(run_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
+add_dependencies(run_command_test floorcast)

@@ -15,5 +15,6 @@ void add_roomba_command(CLI::App& app);  // floorcast roomba --port P status|dri
 void add_lidar_command(CLI::App& app);   // floorcast lidar --port P | --udp A info|health|scan
 void add_ports_command(CLI::App& app);   // floorcast ports [PORT ...]
 void add_plan_command(CLI::App& app);    // floorcast plan --from M:x,y --to N:x,y
+void add_run_command(CLI::App& app);     // floorcast run: the robot (docs/running.md)
 
 }  // namespace floorcast::app
