@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -93,17 +94,78 @@ struct Site {
   }
 };
 
+// Two floors of one 6 x 4 m room each (modules 0 and 1, the same frame), joined by a lift
+// whose door is the gap x in [2.5, 3.5] of the top wall (y = 3.9..4.0); the car (x in
+// [2.4, 3.6], y in [4.0, 5.2]) exists in the world but in neither map.
+struct LiftSite {
+  floorcast::testing::TempDir dir;
+  SyntheticGrid world = floor_world(0), upper = floor_world(1);
+  manifest::Building building;
+  std::unique_ptr<nav::RouteGraph> graph;
+
+  static SyntheticGrid floor_world(int floor) {
+    SyntheticGrid g(54, 60, kRes);
+    g.border();
+    g.box(39, 0, 53, 59);  // the top wall and the solid beyond it ...
+    for (int r = 40; r < 52; ++r)
+      for (int c = 24; c < 36; ++c) g.set(r, c, false);  // ... but the car
+    for (int c = 25; c < 35; ++c) g.set(39, c, false);   // and its door
+    if (floor == 0)
+      g.box(10, 10, 14, 14);
+    else
+      g.box(20, 40, 24, 45);
+    return g;
+  }
+  LiftSite() {
+    for (int id = 0; id < 2; ++id) {
+      const SyntheticGrid& w = id == 0 ? world : upper;
+      SyntheticGrid map(40, 60, kRes);  // the room only: the car is in no map
+      for (int r = 0; r < 40; ++r)
+        for (int c = 0; c < 60; ++c) map.set(r, c, w.occ(r, c));
+      const mcl::testing::InMemoryTable t(map, 360, kMaxRange);
+      std::filesystem::create_directories(dir / ("0" + std::to_string(id)));
+      replay::testing::write_table_file(dir / ("0" + std::to_string(id)) / "rays.h5", t);
+      manifest::ModuleSpec m;
+      m.id = id;
+      m.floor = id;
+      building.modules.push_back(m);
+    }
+    building.portals.push_back({"l01",
+                                artifacts::PortalKind::Lift,
+                                {0, {2.5, 3.95}, {3.5, 3.95}},
+                                {1, {2.5, 3.95}, {3.5, 3.95}}});
+    std::map<int, std::shared_ptr<const nav::MeshPlanner>> planners;
+    planners[0] = std::make_shared<const nav::MeshPlanner>(
+        nav_testing::grid_mesh(27, 17, 0.2, {{3, 3, 6, 6}}, {0.3, 0.3}, 1, 0));
+    planners[1] = std::make_shared<const nav::MeshPlanner>(
+        nav_testing::grid_mesh(27, 17, 0.2, {{18, 8, 22, 11}}, {0.3, 0.3}, 2, 1));
+    graph = std::make_unique<nav::RouteGraph>(building, planners);
+  }
+  std::filesystem::path floors() const { return dir.path(); }
+};
+
 // The robot's world on a FakeClock: base (odometry exact), drive sink, LIDAR.
 class FakeWorld final : public io::BaseSource, public io::DriveSink, public io::ScanSource {
  public:
   FakeWorld(const SyntheticGrid& world, io::testing::FakeClock& clock, core::Pose2 truth)
-      : clock_(clock),
-        caster_(mcl::testing::exact_caster(world, kMaxRange)),
-        truth_(truth),
-        pending_(360) {
+      : clock_(clock), truth_(truth), pending_(360) {
+    casters_.push_back(mcl::testing::exact_caster(world, kMaxRange));
     next_scan_ = clock_.now() + scan_period;
     last_ = clock_.now();
   }
+
+  // A lift car (issue 12's protocol as the world simulator runs it): the robot is inside when
+  // its centre is at least 0.5 m past the door line y = door_y and within x0..x1; once inside
+  // with the wheels stopped for 1 s, after ride_s it is on the other floor, same place.
+  struct Lift {
+    double door_y, x0, x1, ride_s;
+  };
+  void add_floor(const SyntheticGrid& g) {
+    casters_.push_back(mcl::testing::exact_caster(g, kMaxRange));
+  }
+  std::optional<Lift> lift;
+  int floor() const { return floor_; }
+  int rides = 0;
 
   core::Duration scan_period = std::chrono::milliseconds(200);
   double range_sd_m = 0.01;
@@ -168,13 +230,38 @@ class FakeWorld final : public io::BaseSource, public io::DriveSink, public io::
     }
     if (t > last_) integrate(core::to_seconds(t - last_));
     last_ = std::max(last_, t);
+    ride(t);
+  }
+  void ride(core::TimePoint t) {
+    if (!lift) return;
+    const bool inside =
+        truth_.y >= lift->door_y + 0.5 && truth_.x >= lift->x0 && truth_.x <= lift->x1;
+    const bool still = command_.is_stop();
+    if (riding_) {
+      if (t >= arrive_at_) {
+        riding_ = false;
+        floor_ = (floor_ + 1) % int(casters_.size());
+        ++rides;
+      }
+      return;
+    }
+    if (!(inside && still)) {
+      still_since_.reset();
+      return;
+    }
+    if (!still_since_) still_since_ = t;
+    if (t - *still_since_ >= std::chrono::seconds(1)) {
+      riding_ = true;
+      still_since_.reset();
+      arrive_at_ = t + core::Duration(std::int64_t(lift->ride_s * 1e9));
+    }
   }
   void cast(core::TimePoint at) {
     pending_.clear();
     constexpr int n = 360;
     const double inc = 2 * std::numbers::pi / n;
     for (int i = 0; i < n; ++i) {
-      double r = caster_.range_m(truth_.position(), truth_.theta + i * inc);
+      double r = casters_[std::size_t(floor_)].range_m(truth_.position(), truth_.theta + i * inc);
       if (r >= kMaxRange)
         r = 0;
       else
@@ -188,7 +275,11 @@ class FakeWorld final : public io::BaseSource, public io::DriveSink, public io::
   }
 
   io::testing::FakeClock& clock_;
-  casters::GridDdaCaster caster_;
+  std::vector<casters::GridDdaCaster> casters_;
+  int floor_ = 0;
+  bool riding_ = false;
+  std::optional<core::TimePoint> still_since_;
+  core::TimePoint arrive_at_{};
   core::Pose2 truth_, odom_;  // odometry frame: x forward, y left at the start
   io::DriveCommand command_;
   core::TimePoint last_{}, next_scan_{};
@@ -259,7 +350,6 @@ inline mcl::MclConfig test_mcl_config() {
 
 // Everything one test run needs, wired as `floorcast run` wires it.
 struct Rig {
-  Site& site;
   io::testing::FakeClock clock;
   FakeWorld world;
   CountingCues cues;
@@ -269,11 +359,11 @@ struct Rig {
   ModuleTables tables;
   Mission mission;
 
-  Rig(Site& s, core::Pose2 truth_building, MissionConfig config = {},
+  template <class AnySite>
+  Rig(AnySite& s, core::Pose2 truth_building, MissionConfig config = {},
       mcl::MclConfig mcl = test_mcl_config(), std::filesystem::path state_file = {},
       logs::LogWriter* record = nullptr, bool keep_events = true)
-      : site(s),
-        world(s.world, clock, truth_building),
+      : world(s.world, clock, truth_building),
         tables(ModuleTables::floors_layout(s.floors()), mcl),
         mission(MissionParts{clock, world, world, world, cues, board, &telemetry, nullptr,
                              keep_events ? &events : nullptr, record, std::move(state_file)},

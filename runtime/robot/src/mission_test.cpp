@@ -95,6 +95,40 @@ TEST(Mission, CarriesTheCloudAcrossADoor) {
   EXPECT_EQ(rig.tables.mapped_count(), 1);  // module 0 unmapped, nothing after module 1
 }
 
+TEST(Mission, RidesALiftAsTheContractSays) {
+  testing::LiftSite lift;
+  MissionConfig config;
+  config.lift_ride_s_per_floor = 3;  // the world's ride below; the loop waits 3 * 1 + 2 s
+  Rig rig(lift, {0.6, 2.5, 0.0}, config);
+  rig.world.add_floor(lift.upper);
+  rig.world.lift = testing::FakeWorld::Lift{4.0, 2.4, 3.6, 3.0};
+  rig.mission.start_at(0, {0.6, 2.5, 0.0});
+  rig.mission.set_goal({1, {5.0, 1.0}});
+  ASSERT_TRUE(rig.tables.prepared(1));
+  while (!rig.tables.ready(1)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  double worst_outside = 0;
+  const bool arrived = rig.run_until(
+      [&] {
+        // Outside the car the estimate follows the truth (both frames coincide here).
+        if (rig.mission.stats().cycles > 10 && rig.world.truth().y < 3.9)
+          worst_outside = std::max(worst_outside, distance(rig.mission.pose(),
+                                                           rig.world.truth().position()));
+        return rig.mission.state() == RunState::arrived;
+      },
+      120);
+  std::string kinds;
+  for (const auto& e : rig.events.events) kinds += e.kind + ":" + e.detail + "; ";
+  ASSERT_TRUE(arrived) << kinds;
+  EXPECT_EQ(rig.world.rides, 1);
+  EXPECT_EQ(rig.world.floor(), 1);
+  EXPECT_EQ(rig.mission.module(), 1);
+  EXPECT_LT(distance(rig.world.truth(), {5.0, 1.0}), 0.2);
+  EXPECT_LT(worst_outside, 0.25);
+  for (Cue c : {Cue::lift_wait, Cue::lift_enter, Cue::lift_ride, Cue::lift_leave})
+    EXPECT_TRUE(rig.cues.heard(c)) << to_string(c);
+  EXPECT_EQ(rig.events.count("lift"), 5) << kinds;  // wait, enter, ride, leave, arrived
+}
+
 TEST(Mission, ASilentLidarStopsTheRobotAndItResumes) {
   Rig rig(site(), {1.0, 1.0, 0.0});
   rig.world.silent_from = core::time_at(3.0);

@@ -1,9 +1,11 @@
 // The module switch at a door (ModuleTables::carry_to, issue 12: <= 5 ms): the current cloud
 // carried into the prepared next module. On the campus tables when `make floors` has built them
-// (modules 0 and 1, mapped as `floorcast run` maps them), else on two synthetic tables.
+// ($FLOORCAST_FLOORS, else the build tree's floors/: modules 0 and 1, mapped as `floorcast run`
+// maps them), else on two synthetic tables.
 // docs/performance.md#module-switch.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -26,7 +28,8 @@ Tables& tables() {
   static std::unique_ptr<Tables> made = [] {
     auto made_here = std::make_unique<Tables>();
     Tables& out = *made_here;
-    const std::filesystem::path campus = FLOORCAST_FLOORS_DIR;
+    const char* env = std::getenv("FLOORCAST_FLOORS");  // as nav_testing::campus_floors
+    const std::filesystem::path campus = env ? env : FLOORCAST_FLOORS_DIR;
     if (std::filesystem::exists(campus / "00" / "rays.h5") &&
         std::filesystem::exists(campus / "01" / "rays.h5")) {
       out.path_of = fc::robot::ModuleTables::floors_layout(campus);
