@@ -18,6 +18,7 @@ floorcast_test(robot_test SOURCES src/loop_test.cpp src/mcl_localizer_test.cpp s
 floorcast_test(mission_test SOURCES src/mission_test.cpp src/state_file_test.cpp
   LIBS floorcast::robot floorcast::io_testing floorcast::mcl_testing floorcast::nav_testing
        floorcast::replay floorcast::replay_testing floorcast::testing)
+target_compile_definitions(mission_test PRIVATE FLOORCAST_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 # Its own binary: counting operator new replaces the global allocator.
 floorcast_test(mission_allocation_test SOURCES src/mission_allocation_test.cpp
   LIBS floorcast::robot floorcast::io_testing floorcast::mcl_testing floorcast::nav_testing

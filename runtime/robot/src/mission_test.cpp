@@ -301,5 +301,11 @@ TEST(MissionConfig, OverridesByKeyAndRefusesUnknownOnes) {
   EXPECT_GT(mission_config_fields().size(), 20u);
 }
 
+TEST(MissionConfig, EveryKeyIsDocumented) {
+  const std::string doc = floorcast::testing::read_text(FLOORCAST_DOCS_DIR "/parameters.md");
+  for (const auto& f : mission_config_fields())
+    EXPECT_NE(doc.find("| `run." + f.key + "` | " + f.unit + " |"), std::string::npos) << f.key;
+}
+
 }  // namespace
 }  // namespace floorcast::robot

@@ -70,7 +70,14 @@ void BM_CarryThroughADoor(benchmark::State& state) {
   }
   state.SetLabel(tables().campus ? "campus modules 0/1" : "synthetic 15 x 10 m");
 }
-BENCHMARK(BM_CarryThroughADoor)->Arg(500)->Arg(5000)->Unit(benchmark::kMillisecond);
+// Each iteration waits (untimed) for a background open of the other module: a fixed count.
+BENCHMARK(BM_CarryThroughADoor)
+    ->Arg(500)
+    ->Arg(5000)
+    ->Iterations(12)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_OpenAModule(benchmark::State& state) {
   fc::mcl::MclConfig c;
@@ -82,7 +89,7 @@ void BM_OpenAModule(benchmark::State& state) {
   }
   state.SetLabel(tables().campus ? "campus modules 0/1" : "synthetic 15 x 10 m");
 }
-BENCHMARK(BM_OpenAModule)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenAModule)->Iterations(6)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
