@@ -1,6 +1,7 @@
 #include "floorcast/robot/module_tables.hpp"
 
 #include <cstdio>
+#include <utility>
 
 #include "floorcast/core/error.hpp"
 
@@ -25,6 +26,14 @@ ModuleTables::ModuleTables(PathOf path_of, mcl::MclConfig config, int bins)
 
 ModuleTables::~ModuleTables() {
   if (next_.valid()) next_.wait();
+  if (retired_.valid()) retired_.wait();
+}
+
+void ModuleTables::retire(std::unique_ptr<ModuleMap> old) {
+  if (!old) return;
+  if (retired_.valid()) retired_.wait();
+  std::shared_ptr<ModuleMap> doomed(std::move(old));
+  retired_ = std::async(std::launch::async, [doomed]() mutable { doomed.reset(); });
 }
 
 ModuleMap& ModuleTables::current() {
@@ -60,7 +69,7 @@ std::unique_ptr<ModuleMap> ModuleTables::take_prepared(int module) {
 ModuleMap& ModuleTables::switch_to(int module) {
   if (current_ && current_->module == module) return *current_;
   std::unique_ptr<ModuleMap> map = take_prepared(module);
-  current_ = std::move(map);  // the previous table is unmapped here
+  retire(std::exchange(current_, std::move(map)));
   return *current_;
 }
 
@@ -80,7 +89,7 @@ ModuleMap& ModuleTables::carry_to(int module, const core::Pose2& frame_change) {
   // the contract should not depend on that).
   f.init_gaussian(poses_[0], Eigen::Matrix3d::Identity() * 1e-6);
   f.set_particles({poses_.data(), std::size_t(n)}, {weights_.data(), std::size_t(n)});
-  current_ = std::move(to);
+  retire(std::exchange(current_, std::move(to)));
   return *current_;
 }
 
@@ -101,6 +110,10 @@ bool ModuleTables::ready(int module) const {
          next_.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
 }
 
-int ModuleTables::mapped_count() const { return (current_ ? 1 : 0) + (next_.valid() ? 1 : 0); }
+int ModuleTables::mapped_count() const {
+  const bool retiring =
+      retired_.valid() && retired_.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
+  return (current_ ? 1 : 0) + (next_.valid() ? 1 : 0) + (retiring ? 1 : 0);
+}
 
 }  // namespace floorcast::robot

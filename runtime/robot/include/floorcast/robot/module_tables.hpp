@@ -5,7 +5,7 @@
 // copy). At a door the particle cloud is carried into the next module's frame (carry_to,
 // the ≤ 5 ms switch of docs/performance.md); after a lift the caller re-seeds it. The next
 // module is opened in the background (prepare) while the robot drives the current one, so the
-// switch itself only moves particles; the table left behind is unmapped on the switch.
+// switch itself only moves particles; the table left behind is unmapped in the background.
 #include <filesystem>
 #include <functional>
 #include <future>
@@ -61,7 +61,7 @@ class ModuleTables {
   bool prepared(int module) const { return next_module_ == module; }
   // Prepared and opened: switching to it waits for nothing.
   bool ready(int module) const;
-  // Mapped tables (current + prepared, opened or being opened).
+  // Mapped tables (current + prepared, opened or being opened, + one being unmapped).
   int mapped_count() const;
 
  private:
@@ -74,6 +74,10 @@ class ModuleTables {
   std::unique_ptr<ModuleMap> current_;
   int next_module_ = -1;
   std::future<std::unique_ptr<ModuleMap>> next_;
+  // The table left behind at a switch is unmapped (and its filter freed: tens of MiB) on a
+  // background thread, so that the switch itself does not wait for the pages to be returned.
+  std::future<void> retired_;
+  void retire(std::unique_ptr<ModuleMap> old);
   std::vector<core::Pose2> poses_;  // the carried cloud, sized for the filter's capacity
   std::vector<double> weights_;
 };
