@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <numbers>
 #include <thread>
 
@@ -176,9 +175,6 @@ TEST(Mission, AKidnapIsLostThenRelocalizedAndTheRouteReplanned) {
   ASSERT_TRUE(rig.run_until(
       [&] {
         after = std::max(after, rig.mission.lost());
-        if (std::getenv("MISSION_DEBUG"))
-          std::printf("t %.1f lost %.3f err %.2f\n", core::to_seconds(rig.clock.now()),
-                      rig.mission.lost(), rig.error_m());
         return rig.mission.state() == RunState::lost;
       },
       10));

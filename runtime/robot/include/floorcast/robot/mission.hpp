@@ -66,8 +66,8 @@ struct MissionConfig {
   // No scan for this long: the LIDAR is silent; stop until scans come again.
   core::Duration scan_silence = std::chrono::milliseconds(600);
   // Lost: the filter's `lost` (mcl::Estimate::lost, 0..1) above this for `lost_scans`
-  // consecutive updates. Default from the measurement of docs/parameters.md#lost: tracking
-  // stays below 0.2 on the synthetic world; after a kidnap it passes 0.9 within 3 scans.
+  // consecutive updates. Default from the measurement of docs/parameters.md#lost: 0.000 while
+  // tracking on the test world, a peak of 0.33 within 13 scans after a kidnap.
   double lost_threshold = 0.2;
   int lost_scans = 3;
   // Global localization turns on the spot at this rate: a still robot hands the filter the
