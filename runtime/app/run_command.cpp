@@ -126,6 +126,9 @@ void run(const RunArgs& a) {
     else
       mcl::apply_config_override(mcl_config, s);
   }
+  // One LIDAR mount for the filter and the follower's avoidance (docs/frames.md).
+  mission_config.follower.lidar_mount = {mcl_config.sensor.mount_x_m, mcl_config.sensor.mount_y_m,
+                                         mcl_config.sensor.mount_yaw_rad};
   mcl_config.validate();
   mission_config.validate();
 
