@@ -24,6 +24,7 @@ int run_cli(int argc, const char* const* argv) {
   add_plan_command(app);
   add_telemetry_command(app);
   add_score_command(app);
+  add_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -17,5 +17,6 @@ void add_ports_command(CLI::App& app);   // floorcast ports [PORT ...]
 void add_plan_command(CLI::App& app);    // floorcast plan --from M:x,y --to N:x,y
 void add_telemetry_command(CLI::App& app);  // floorcast telemetry run.csv [--png cycle.png]
 void add_score_command(CLI::App& app);  // floorcast score --truth T --estimate E ... --out DIR
+void add_run_command(CLI::App& app);     // floorcast run: the robot (docs/running.md)
 
 }  // namespace floorcast::app
