@@ -1,6 +1,7 @@
 # floorcast::nav: paths on the navigation mesh, routes across modules, path following and
 # reactive avoidance. Pure computation over (pose, scan, bumps, time): no I/O, no CGAL/OpenCV.
-add_library(floorcast_nav STATIC src/mesh_planner.cpp src/route.cpp src/follower.cpp src/sim.cpp)
+add_library(floorcast_nav STATIC src/mesh_planner.cpp src/route.cpp src/follower.cpp src/sim.cpp
+  src/detour.cpp)
 add_library(floorcast::nav ALIAS floorcast_nav)
 target_include_directories(floorcast_nav PUBLIC include)
 target_link_libraries(floorcast_nav PUBLIC floorcast::core floorcast::artifacts floorcast::manifest

@@ -2,7 +2,8 @@
 // module, driven by the kinematic simulation with the module's ray table as the LIDAR, first
 // on the map as drawn, then with 5 unmapped boxes dropped on each path. CI runs 2 routes per
 // module; FLOORCAST_SIM_ROUTES=100 runs the issue's full count (docs/navigation.md#figures).
-// FLOORCAST_SIM_OUT=DIR writes each module's first boxed trajectory as CSV + PNG there.
+// FLOORCAST_SIM_OUT=DIR writes each module's first boxed trajectory, and every boxed run that
+// fails, as CSV + PNG there (follow-NN[-route]).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -28,12 +29,15 @@ MapRanges table_ranges(const artifacts::RayTable& table) {
   return [view = table.view()](core::Vec2 o, double angle) { return view.range_m(o, angle); };
 }
 
-void write_outputs(const std::filesystem::path& dir, int module, const artifacts::NavMesh& mesh,
-                   const std::vector<core::Vec2>& path, const std::vector<Box>& boxes,
-                   const SimResult& r) {
+void write_outputs(const std::filesystem::path& dir, int module, int route,
+                   const artifacts::NavMesh& mesh, const std::vector<core::Vec2>& path,
+                   const std::vector<Box>& boxes, const SimResult& r) {
   std::filesystem::create_directories(dir);
   char name[32];
-  std::snprintf(name, sizeof name, "follow-%02d", module);
+  if (route == 0)
+    std::snprintf(name, sizeof name, "follow-%02d", module);
+  else
+    std::snprintf(name, sizeof name, "follow-%02d-%d", module, route);
   std::string csv = "t,x,y,theta\n";
   char line[96];
   for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
@@ -134,7 +138,8 @@ TEST(CampusSimulation, RandomRoutesReachTheirGoalsWithAndWithoutBoxes) {
       if (!(rb.reached && rb.bumps == 0 && !rb.box_collision))
         std::printf("module %d route %d with boxes: reached %d, %d bumps, %d replans, %.0f s\n",
                     module, k, int(rb.reached), rb.bumps, rb.replans, rb.time_s);
-      if (out_env && k == 0) write_outputs(out_env, module, pl.mesh(), p->points, boxes, rb);
+      if (out_env && (k == 0 || !(rb.reached && rb.bumps == 0 && !rb.box_collision)))
+        write_outputs(out_env, module, k, pl.mesh(), p->points, boxes, rb);
     }
   }
   std::printf(
@@ -143,9 +148,8 @@ TEST(CampusSimulation, RandomRoutesReachTheirGoalsWithAndWithoutBoxes) {
       reached, total, too_close, worst_clearance, boxed_ok, boxed_total,
       100.0 * boxed_ok / boxed_total);
   EXPECT_EQ(reached, total);
-  // The issue asks for >= 95 % with boxes; measured 86.7 % (2 a module) and 95.6 % (3 a
-  // module), so the gate is set at what is achieved, not the target (docs/performance.md).
-  EXPECT_GE(double(boxed_ok), 0.80 * boxed_total);
+  // The issue's figure: >= 95 % reach the goal with boxes and without contact.
+  EXPECT_GE(double(boxed_ok), 0.95 * boxed_total);
 }
 
 }  // namespace

@@ -52,10 +52,13 @@ void FollowerConfig::validate() const {
   positive(approach_distance_m, "approach_distance_m");
   positive(min_speed_mps, "min_speed_mps");
   positive(goal_tolerance_m, "goal_tolerance_m");
+  positive(goal_heading_tolerance_rad, "goal_heading_tolerance_rad");
   positive(robot_radius_m, "robot_radius_m");
   positive(vfh_window_m, "vfh_window_m");
   positive(backoff_speed_mps, "backoff_speed_mps");
   positive(blocked_time_s, "blocked_time_s");
+  positive(no_progress_time_s, "no_progress_time_s");
+  positive(progress_step_m, "progress_step_m");
   if (vfh_sectors < 8 || vfh_sectors > 720)
     core::fail("follower option vfh_sectors = ", vfh_sectors, ": expected 8 .. 720");
   if (!(vfh_threshold_low >= 0 && vfh_threshold_low <= vfh_threshold_high))
@@ -63,9 +66,12 @@ void FollowerConfig::validate() const {
                ": expected 0 <= low <= vfh_threshold_high");
 }
 
-PathFollower::PathFollower(const FollowerConfig& config, std::vector<core::Vec2> path)
-    : c_(config), path_(std::move(path)) {
+PathFollower::PathFollower(const FollowerConfig& config, std::vector<core::Vec2> path,
+                           std::optional<double> goal_heading_rad)
+    : c_(config), path_(std::move(path)), goal_heading_(goal_heading_rad) {
   c_.validate();
+  if (goal_heading_ && !std::isfinite(*goal_heading_))
+    core::fail("follower: goal heading ", *goal_heading_, ": expected a finite angle");
   if (path_.empty()) core::fail("follower: an empty path");
   if (path_.size() == 1) path_.push_back(path_.front());
   cum_.assign(path_.size(), 0.0);
@@ -106,7 +112,8 @@ void PathFollower::project(core::Vec2 p) {
 }
 
 bool PathFollower::vfh_direction(const io::Scan& scan, double target, double carrot_distance,
-                                 double& out, double& nearest_ahead, core::Vec2& nearest_point) {
+                                 double& out, double& nearest_ahead, core::Vec2& nearest_point,
+                                 core::Vec2& in_the_way) {
   // VFH+ (Ulrich & Borenstein 1998, sections 2.1-2.4) on a robot-centred window: every return
   // within the window adds m = (1 - r / window)^2 to the sectors it blocks after enlargement
   // by the robot radius + safety (gamma = asin(R / r)); a binary histogram with hysteresis
@@ -124,6 +131,8 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double car
   // whose jambs the path clears by a few centimetres.
   const core::Vec2 goal_dir{std::cos(target), std::sin(target)};
   bool corridor_clear = true;
+  double first_along = 1e300;
+  in_the_way = {2.0 * c_.robot_radius_m * goal_dir.x, 2.0 * c_.robot_radius_m * goal_dir.y};
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double r = scan.range_m[i];
     if (!(r > 0.0) || !std::isfinite(r)) continue;
@@ -131,8 +140,13 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double car
         {r * std::cos(double(scan.bearing_rad[i])), r * std::sin(double(scan.bearing_rad[i]))});
     const double along = dot(p, goal_dir);
     if (along > 0 && along < carrot_distance &&
-        std::abs(cross(goal_dir, p)) < c_.robot_radius_m + c_.stop_margin_m)
+        std::abs(cross(goal_dir, p)) < c_.robot_radius_m + c_.stop_margin_m) {
       corridor_clear = false;
+      if (along < first_along) {
+        first_along = along;
+        in_the_way = p;
+      }
+    }
   }
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double r = scan.range_m[i];
@@ -165,7 +179,10 @@ bool PathFollower::vfh_direction(const io::Scan& scan, double target, double car
       b = 0;
     any_free = any_free || !b;
   }
-  if (!any_free) return false;
+  // A clear swept run to the carrot is followed even when the histogram is closed all round:
+  // between a box and a door jamb every sector can exceed the threshold, and standing still
+  // there waits for ever.
+  if (!any_free && !corridor_clear) return false;
   auto sector_of = [&](double a) {
     return ((int(std::floor(core::wrap_angle(a) / width)) % n) + n) % n;
   };
@@ -194,6 +211,7 @@ io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& sca
                                     const io::Hazards& hazards, core::TimePoint now,
                                     std::vector<Event>& events) {
   const double dt = have_time_ ? std::clamp(core::to_seconds(now - last_time_), 0.0, 0.5) : 0.1;
+  if (!have_time_) progress_since_ = now;
   last_time_ = now;
   have_time_ = true;
   auto limited = [&](io::DriveCommand want, bool brake) {
@@ -233,10 +251,20 @@ io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& sca
 
   project(pose.position());
   const double remaining = norm(path_.back() - pose.position());
-  if (remaining <= c_.goal_tolerance_m ||
+  if (at_goal_position_ || remaining <= c_.goal_tolerance_m ||
       (s_ >= cum_.back() - 1e-9 && remaining <= 2.0 * c_.goal_tolerance_m)) {
-    reached_ = true;
-    return limited(io::DriveCommand::stop(), true);
+    // At the position; with a goal heading, a final turn on the spot to it (the position is
+    // not re-checked: turning in place does not move a differential drive's centre).
+    at_goal_position_ = true;
+    const double error = goal_heading_ ? core::angle_diff(*goal_heading_, pose.theta) : 0.0;
+    if (std::abs(error) <= c_.goal_heading_tolerance_rad) {
+      reached_ = true;
+      return limited(io::DriveCommand::stop(), true);
+    }
+    // Proportional, with a floor so that the last few degrees are not crawled.
+    const double w =
+        std::copysign(std::clamp(2.0 * std::abs(error), 0.3, 0.8 * c_.max_omega_radps), error);
+    return limited({0.0, w}, true);
   }
 
   // Pure pursuit: the carrot at the look-ahead arc length beyond the projection.
@@ -248,8 +276,24 @@ io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& sca
 
   double direction = target, nearest = 1e300;
   core::Vec2 nearest_point;
-  const bool free = vfh_direction(scan, target, norm(carrot), direction, nearest, nearest_point);
+  core::Vec2 in_the_way;
+  const bool free =
+      vfh_direction(scan, target, norm(carrot), direction, nearest, nearest_point, in_the_way);
   const bool must_stop = !free || nearest <= c_.stop_margin_m;
+  // Blockage as lack of progress: the projection onto the path has not moved progress_step_m
+  // on for no_progress_time_s, whatever the base did meanwhile. Reported at the first return
+  // on the run to the carrot (what stands in the way), else ahead of the base.
+  if (s_ >= progress_mark_m_ + c_.progress_step_m) {
+    progress_mark_m_ = s_;
+    progress_since_ = now;
+  } else if (core::to_seconds(now - progress_since_) >= c_.no_progress_time_s) {
+    Event e;
+    e.kind = EventKind::Blocked;
+    e.where = pose.transform(in_the_way);
+    events.push_back(e);
+    progress_since_ = now;
+    blocked_reported_ = true;  // one report per stop, whichever timer fired
+  }
   if (must_stop) {
     if (!stopped_) {
       stopped_ = true;
@@ -257,9 +301,10 @@ io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& sca
       blocked_reported_ = false;
       stop_reported_ = false;
     }
-    // Each event once per stop, at the nearest return (map frame).
-    const core::Vec2 where = pose.transform(
-        nearest < 1e299 ? nearest_point : core::Vec2{2.0 * c_.robot_radius_m, 0.0});
+    // Each event once per stop, at what stops the base (map frame): the return within the
+    // margin ahead, else (a closed histogram) the first return on the run to the carrot.
+    const core::Vec2 where =
+        pose.transform(nearest <= c_.stop_margin_m ? nearest_point : in_the_way);
     auto report_once = [&](EventKind kind, bool& reported) {
       if (reported) return;
       Event e;
@@ -269,8 +314,10 @@ io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& sca
       reported = true;
     };
     report_once(EventKind::ObstacleStop, stop_reported_);
-    if (core::to_seconds(now - stopped_since_) >= c_.blocked_time_s)
+    if (core::to_seconds(now - stopped_since_) >= c_.blocked_time_s && !blocked_reported_) {
       report_once(EventKind::Blocked, blocked_reported_);
+      progress_since_ = now;  // the no-progress timer starts again from this report
+    }
     // Turn toward the free direction on the spot (a round base can), else stand still.
     const double turn =
         free ? std::clamp(2.0 * direction, -c_.max_omega_radps, c_.max_omega_radps) : 0.0;
@@ -307,10 +354,16 @@ io::DriveCommand PathFollower::step(const core::Pose2& pose, const io::Scan& sca
 }
 
 RouteFollower::RouteFollower(const FollowerConfig& config, Route route)
-    : c_(config), route_(std::move(route)), follower_(config, route_.legs.at(0).points) {
+    : c_(config),
+      route_(std::move(route)),
+      follower_(config, route_.legs.at(0).points, leg_goal_heading(0)) {
   if (route_.legs.size() != route_.handovers.size() + 1)
     core::fail("route follower: ", route_.legs.size(), " legs but ", route_.handovers.size(),
                " hand-overs");
+}
+
+std::optional<double> RouteFollower::leg_goal_heading(std::size_t leg) const {
+  return leg + 1 == route_.legs.size() ? route_.goal_heading_rad : std::nullopt;
 }
 
 double RouteFollower::progress() const {
@@ -364,7 +417,7 @@ FollowerOutput RouteFollower::step(const core::Pose2& pose, const io::Scan& scan
     }
     done_before_m_ += route_.legs[leg_].length_m;
     ++leg_;
-    follower_ = PathFollower(c_, route_.legs[leg_].points);
+    follower_ = PathFollower(c_, route_.legs[leg_].points, leg_goal_heading(leg_));
     e.kind = EventKind::Portal;
     e.module = module();
     out.events.push_back(e);
@@ -378,7 +431,7 @@ void RouteFollower::lift_arrived() {
   waiting_lift_ = false;
   done_before_m_ += route_.legs[leg_].length_m;
   ++leg_;
-  follower_ = PathFollower(c_, route_.legs[leg_].points);
+  follower_ = PathFollower(c_, route_.legs[leg_].points, leg_goal_heading(leg_));
 }
 
 }  // namespace floorcast::nav

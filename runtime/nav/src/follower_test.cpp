@@ -4,6 +4,7 @@
 
 #include <numbers>
 
+#include "floorcast/nav/detour.hpp"
 #include "floorcast/nav/sim.hpp"
 #include "floorcast/nav_testing/fixtures.hpp"
 
@@ -69,6 +70,60 @@ TEST(PathFollower, StopsInsideTheFootprintMarginThenReportsBlocked) {
   ASSERT_EQ(ev.size(), 2u);
   EXPECT_EQ(ev[1].kind, EventKind::Blocked);
   EXPECT_NEAR(ev[1].where.x, 0.2, 1e-6);
+}
+
+TEST(PathFollower, ReportsBlockedWhenItMakesNoProgressWithoutStopping) {
+  // The base is commanded forward but does not move (it oscillates or creeps in the real
+  // case): no stop, so only the no-progress timer can report, and again each period.
+  FollowerConfig c;
+  PathFollower f(c, {{0, 0}, {5, 0}});
+  std::vector<Event> ev;
+  std::vector<double> when;
+  for (int i = 0; i <= 130; ++i) {
+    const std::size_t before = ev.size();
+    const auto cmd = f.step({0, 0, 0}, empty_scan(), {}, core::time_at(i * 0.1), ev);
+    EXPECT_GT(cmd.v_mps, 0.0);
+    for (std::size_t k = before; k < ev.size(); ++k) {
+      EXPECT_EQ(ev[k].kind, EventKind::Blocked);
+      when.push_back(i * 0.1);
+    }
+  }
+  ASSERT_EQ(when.size(), 2u);
+  EXPECT_NEAR(when[0], c.no_progress_time_s, 0.11);
+  EXPECT_NEAR(when[1], 2 * c.no_progress_time_s, 0.21);
+}
+
+TEST(PathFollower, ProgressAlongThePathKeepsTheBlockedTimerQuiet) {
+  PathFollower f({}, {{0, 0}, {5, 0}});
+  std::vector<Event> ev;
+  for (int i = 0; i <= 130; ++i)  // 2 cm per step: slow, but on along the path
+    f.step({0.02 * i, 0, 0}, empty_scan(), {}, core::time_at(i * 0.1), ev);
+  EXPECT_TRUE(ev.empty());
+}
+
+TEST(PathFollower, TurnsOnTheSpotToTheGoalHeading) {
+  FollowerConfig c;
+  PathFollower f(c, {{0, 0}, {1, 0}}, std::numbers::pi / 2);
+  core::Pose2 pose{1.0, 0.0, 0.0};  // at the goal position, facing +x
+  std::vector<Event> ev;
+  int turning = 0;
+  for (int i = 0; i < 100 && !f.reached(); ++i) {
+    const auto cmd = f.step(pose, empty_scan(), {}, core::time_at(i * 0.1), ev);
+    EXPECT_EQ(cmd.v_mps, 0.0);
+    if (!f.reached()) {
+      EXPECT_GT(cmd.omega_radps, 0.0);  // counter-clockwise is the shorter way to +pi/2
+      ++turning;
+    }
+    pose.theta += cmd.omega_radps * 0.1;
+  }
+  ASSERT_TRUE(f.reached());
+  EXPECT_GT(turning, 5);
+  EXPECT_LE(std::abs(core::angle_diff(std::numbers::pi / 2, pose.theta)),
+            c.goal_heading_tolerance_rad + 1e-9);
+  // Position-only goals stop at once.
+  PathFollower g(c, {{0, 0}, {1, 0}});
+  g.step({1.0, 0.0, 0.0}, empty_scan(), {}, core::time_at(0.0), ev);
+  EXPECT_TRUE(g.reached());
 }
 
 TEST(PathFollower, BacksOffAndTurnsAwayFromTheBumpedSide) {
@@ -144,6 +199,36 @@ TEST(RouteFollower, ProgressPortalAndLiftEvents) {
   EXPECT_EQ(seen, expect);
 }
 
+TEST(RouteFollower, TheRoutesGoalHeadingAppliesToTheLastLegOnly) {
+  Route r;
+  r.legs = {{0, {{0, 0}, {2, 0}}, 2.0}, {1, {{0, 0}, {2, 0}}, 2.0}};
+  HandOver door;
+  door.portal_id = "d";
+  door.from_module = 0;
+  door.to_module = 1;
+  r.handovers = {door};
+  r.length_m = 4.0;
+  r.goal_heading_rad = -std::numbers::pi / 2;
+  RouteFollower f({}, r);
+  core::Pose2 pose;
+  double heading_at_portal = 1e300;
+  for (int i = 0; i < 2000 && !f.done(); ++i) {
+    const std::size_t leg = f.leg();
+    const auto out = f.step(pose, empty_scan(), {}, core::time_at(i * 0.1));
+    if (f.leg() != leg) {
+      heading_at_portal = pose.theta;
+      pose = {0, 0, 0};
+    }
+    pose.x += out.command.v_mps * 0.1 * std::cos(pose.theta);
+    pose.y += out.command.v_mps * 0.1 * std::sin(pose.theta);
+    pose.theta += out.command.omega_radps * 0.1;
+  }
+  ASSERT_TRUE(f.done());
+  EXPECT_NEAR(heading_at_portal, 0.0, 0.2);  // no turn at the door
+  EXPECT_LE(std::abs(core::angle_diff(-std::numbers::pi / 2, pose.theta)), 0.1 + 1e-9);
+  EXPECT_NEAR(pose.x, 2.0, 0.15);
+}
+
 TEST(Simulation, DrivesAroundABoxOnThePathWithoutTouchingIt) {
   const auto m = nav_testing::grid_mesh(20, 10, 0.5, {{8, 0, 9, 5}}, {0.2, 0.2});
   const MeshPlanner pl(m);
@@ -167,6 +252,54 @@ TEST(Simulation, DrivesAroundABoxOnThePathWithoutTouchingIt) {
   EXPECT_EQ(boxed.bumps, 0);
   EXPECT_FALSE(boxed.box_collision);
   EXPECT_GE(boxed.min_wall_clearance_m, fc.robot_radius_m);
+  // The same with a goal heading: reached facing it.
+  sc.goal_heading_rad = std::numbers::pi;
+  const auto turned = simulate(fc, pl, p->points, walls, ranges, boxes, sc);
+  ASSERT_TRUE(turned.reached);
+  EXPECT_LE(std::abs(core::angle_diff(std::numbers::pi, turned.trajectory.back().theta)),
+            fc.goal_heading_tolerance_rad + 0.16);  // the last step's turn is not recorded
+}
+
+TEST(Detour, GoesRoundABoxInsideATriangleKeepingTheInflation) {
+  // A 4 x 2 m room (cells of 0.5 m, so a box covers part of a triangle only); a box of 0.3 m
+  // on the straight path at (2, 1): the detour keeps the inflation from every return and
+  // rejoins the path beyond it.
+  const auto m = nav_testing::grid_mesh(8, 4, 0.5, {}, {0.0, 0.0});
+  const MeshPlanner pl(m);
+  const Box box{{2.0, 1.0}, 0.15};
+  const core::Pose2 pose{1.2, 1.0, 0.0};
+  io::Scan scan(720);
+  std::vector<core::Vec2> returns;
+  for (int i = 0; i < 720; ++i) {
+    const double b = -std::numbers::pi + i * std::numbers::pi / 360;
+    // Only the box reflects (the room's walls are beyond the window's interest here).
+    const core::Vec2 d{std::cos(b), std::sin(b)};
+    double t = 1e300;
+    for (double s = 0.0; s < 3.0; s += 0.001) {
+      const core::Vec2 q = pose.position() + s * d;
+      if (std::abs(q.x - box.centre.x) <= box.half_m &&
+          std::abs(q.y - box.centre.y) <= box.half_m) {
+        t = s;
+        break;
+      }
+    }
+    scan.push(float(b), t < 1e299 ? float(t) : 0.0f);
+    if (t < 1e299) returns.push_back(pose.position() + t * d);
+  }
+  DetourConfig dc;
+  const auto d = plan_detour(pl, pose, scan, {{1.2, 1.0}, {3.8, 1.0}}, dc);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->front(), pose.position());
+  EXPECT_NEAR(d->back().x, 3.8, 1e-9);
+  for (std::size_t i = 0; i + 1 < d->size(); ++i)
+    for (double t = 0; t <= 1.0; t += 0.01) {
+      const core::Vec2 q = (*d)[i] + t * ((*d)[i + 1] - (*d)[i]);
+      EXPECT_GE(pl.triangle_at(q), 0) << q.x << ", " << q.y;
+      for (const auto r : returns)
+        ASSERT_GE(norm(q - r), dc.inflate_m - dc.cell_m) << q.x << ", " << q.y;
+    }
+  // Nothing in the way at all but the goal inside the box's inflation: no rejoin point.
+  EXPECT_FALSE(plan_detour(pl, pose, scan, {{1.2, 1.0}, {2.0, 1.0}}, dc));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/nav/detour.hpp"
 
 namespace floorcast::nav {
 
@@ -51,6 +52,21 @@ double wall_distance(core::Vec2 p, const std::vector<std::pair<core::Vec2, core:
   return d;
 }
 
+// The points of `path` from arc length s on (the first one interpolated).
+std::vector<core::Vec2> path_from(const std::vector<core::Vec2>& path, double s) {
+  std::vector<core::Vec2> out;
+  double acc = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const double l = norm(path[i + 1] - path[i]);
+    if (out.empty() && acc + l >= s)
+      out.push_back(l > 0 ? path[i] + ((s - acc) / l) * (path[i + 1] - path[i]) : path[i]);
+    if (!out.empty()) out.push_back(path[i + 1]);
+    acc += l;
+  }
+  if (out.empty()) out.push_back(path.back());
+  return out;
+}
+
 }  // namespace
 
 TriangleMask block_disc(const MeshPlanner& planner, core::Vec2 centre, double radius_m) {
@@ -88,7 +104,7 @@ SimResult simulate(const FollowerConfig& fc, const MeshPlanner& planner,
   const core::Vec2 goal = path.back();
   const core::Vec2 d0 = path[1] - path[0];
   core::Pose2 pose{path[0].x, path[0].y, std::atan2(d0.y, d0.x)};
-  PathFollower follower(fc, path);
+  PathFollower follower(fc, path, sim.goal_heading_rad);
   io::Scan scan(std::size_t(sim.beams));
   io::Hazards hazards;
   struct Temporary {
@@ -98,6 +114,10 @@ SimResult simulate(const FollowerConfig& fc, const MeshPlanner& planner,
   std::vector<Temporary> temporary;
   std::vector<Event> events;
   const double r = fc.robot_radius_m;
+  DetourConfig detour;
+  detour.robot_radius_m = fc.robot_radius_m;
+  detour.inflate_m = fc.robot_radius_m + fc.stop_margin_m;
+  detour.lidar_mount = fc.lidar_mount;
   for (double t = 0.0; t < sim.max_time_s; t += sim.dt_s) {
     res.trajectory.push_back(pose);
     res.min_wall_clearance_m =
@@ -127,19 +147,37 @@ SimResult simulate(const FollowerConfig& fc, const MeshPlanner& planner,
       temporary.push_back({e.where, t});
       std::erase_if(temporary,
                     [&](const Temporary& o) { return t - o.since_s > sim.obstacle_decay_s; });
-      TriangleMask mask(planner.mesh().triangles.size(), 0);
-      for (const auto& o : temporary) {
-        const auto m = block_disc(planner, o.centre, 0.25);
-        for (std::size_t k = 0; k < mask.size(); ++k) mask[k] |= m[k];
+      // First a detour on the fine grid round what the scan shows; the mesh replan below
+      // for when none joins the path inside the window (a doorway really closed).
+      if (auto d = plan_detour(planner, pose, scan,
+                               path_from(follower.path(), follower.travelled_m()), detour)) {
+        follower = PathFollower(fc, *d, sim.goal_heading_rad);
+        ++res.replans;
+        continue;
       }
       const auto from = planner.locate(pose.position());
       const auto to = planner.locate(goal);
-      mask[std::size_t(from.triangle)] = 0;
-      mask[std::size_t(to.triangle)] = 0;
-      if (auto p = planner.path(from, to, mask)) {
+      auto masked_path = [&](double radius_m) {
+        TriangleMask mask(planner.mesh().triangles.size(), 0);
+        for (const auto& o : temporary) {
+          const auto m = block_disc(planner, o.centre, radius_m);
+          for (std::size_t k = 0; k < mask.size(); ++k) mask[k] |= m[k];
+        }
+        mask[std::size_t(from.triangle)] = 0;
+        mask[std::size_t(to.triangle)] = 0;
+        return planner.path(from, to, mask);
+      };
+      // The mesh's triangles are coarse: a disc that closes a doorway with a box beside it
+      // shrinks until a corridor opens; with none, a fresh path from where the robot stands
+      // (it may have been pushed off its corridor, e.g. through a door by the avoidance).
+      std::optional<MeshPath> p;
+      for (const double radius : {0.25, 0.1, 0.0})
+        if ((p = masked_path(radius))) break;
+      if (!p) p = planner.path(from, to);
+      if (p) {
         auto pts = p->points;
         pts.front() = pose.position();
-        follower = PathFollower(fc, pts);
+        follower = PathFollower(fc, pts, sim.goal_heading_rad);
         ++res.replans;
       }
     }

@@ -5,6 +5,7 @@
 // Pure computation: step(pose, scan, hazards, time) -> command + events, no I/O, so the main
 // loop, the simulator and the tests call the same code. docs/navigation.md#following.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,8 @@ struct FollowerConfig {
   double approach_distance_m = 0.5;  // slow down within this distance of the goal
   double min_speed_mps = 0.05;       // regulation never drops the speed below this
   double goal_tolerance_m = 0.10;
+  // A goal with a heading: at the position, turn on the spot until within this of it.
+  double goal_heading_tolerance_rad = 0.1;
   // Safety.
   double robot_radius_m = 0.17;
   double stop_margin_m = 0.05;  // stop when a return is within radius + margin ahead
@@ -49,7 +52,12 @@ struct FollowerConfig {
   double backoff_time_s = 1.0;
   double bump_turn_time_s = 1.0;
   double blocked_time_s = 3.0;  // stopped by obstacles this long: report Blocked
-  core::Pose2 lidar_mount;      // the LIDAR frame in the robot frame
+  // No progress along the path (the projection advanced less than progress_step_m) for this
+  // long: report Blocked too, again after each further period. A robot steered away by VFH+
+  // and back by the pursuit oscillates or creeps without ever standing still.
+  double no_progress_time_s = 6.0;
+  double progress_step_m = 0.1;
+  core::Pose2 lidar_mount;  // the LIDAR frame in the robot frame
   void validate() const;
 };
 
@@ -73,7 +81,9 @@ struct FollowerOutput {
 // One leg's controller: pure pursuit toward the carrot, steered through the VFH+ valleys.
 class PathFollower {
  public:
-  PathFollower(const FollowerConfig& config, std::vector<core::Vec2> path);
+  // goal_heading_rad: the heading to turn to at the end (map frame), none = position only.
+  PathFollower(const FollowerConfig& config, std::vector<core::Vec2> path,
+               std::optional<double> goal_heading_rad = std::nullopt);
   // The command for this instant; appends ObstacleStop / Bump / Blocked events.
   io::DriveCommand step(const core::Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
                         core::TimePoint now, std::vector<Event>& events);
@@ -85,10 +95,11 @@ class PathFollower {
  private:
   core::Vec2 at_arc(double s) const;
   void project(core::Vec2 p);
-  // VFH+ direction (robot frame, radians) nearest the target, nullopt when every sector is
-  // blocked; also the distance to the nearest return ahead.
+  // VFH+ direction (robot frame, radians) nearest the target, false when every sector is
+  // blocked; also the gap to the nearest return in the swept path ahead and that return, and
+  // the first return on the straight run to the carrot (2 radii toward it when there is none).
   bool vfh_direction(const io::Scan& scan, double target, double carrot_distance, double& out,
-                     double& nearest_ahead, core::Vec2& nearest_point);
+                     double& nearest_ahead, core::Vec2& nearest_point, core::Vec2& in_the_way);
 
   FollowerConfig c_;
   std::vector<core::Vec2> path_;
@@ -96,6 +107,8 @@ class PathFollower {
   std::size_t seg_ = 0;
   double s_ = 0.0;
   bool reached_ = false;
+  std::optional<double> goal_heading_;
+  bool at_goal_position_ = false;  // turning to goal_heading_
   io::DriveCommand last_;
   core::TimePoint last_time_{};
   bool have_time_ = false;
@@ -111,6 +124,8 @@ class PathFollower {
   bool stopped_ = false, blocked_reported_ = false;
   core::TimePoint stopped_since_{};
   bool stop_reported_ = false;
+  double progress_mark_m_ = 0.0;  // the projection when progress_since_ was last reset
+  core::TimePoint progress_since_{};
 };
 
 // A whole route: one PathFollower per leg, progress over the route's length, portal and lift
@@ -132,6 +147,7 @@ class RouteFollower {
 
  private:
   void emit_progress(std::vector<Event>& events);
+  std::optional<double> leg_goal_heading(std::size_t leg) const;  // the route's, last leg only
   FollowerConfig c_;
   Route route_;
   std::size_t leg_ = 0;

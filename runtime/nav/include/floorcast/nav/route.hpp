@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,10 +59,12 @@ enum class LiftState { WaitAtDoor, Enter, Ride, Leave };
 const char* to_string(LiftState s);
 
 struct Route {
-  std::vector<RouteLeg> legs;        // at least one
-  std::vector<HandOver> handovers;   // handovers[i] joins legs[i] and legs[i + 1]
-  double length_m = 0.0;             // driven metres, all legs
-  double cost_s = 0.0;               // graph cost: driving at the nominal speed + lifts
+  std::vector<RouteLeg> legs;       // at least one
+  std::vector<HandOver> handovers;  // handovers[i] joins legs[i] and legs[i + 1]
+  double length_m = 0.0;            // driven metres, all legs
+  double cost_s = 0.0;              // graph cost: driving at the nominal speed + lifts
+  // The heading to face at the goal (the last leg's module frame, radians); none = any.
+  std::optional<double> goal_heading_rad;
   std::vector<int> modules() const;  // in order of visit
 };
 

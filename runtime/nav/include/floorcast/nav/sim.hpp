@@ -5,6 +5,7 @@
 // report replans around a temporary obstacle on the mesh. Used by the tests and benchmarks;
 // no I/O. docs/navigation.md#simulation.
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "floorcast/nav/follower.hpp"
@@ -27,6 +28,7 @@ struct SimConfig {
   double max_range_m = 12.0;
   double obstacle_decay_s = 30.0;  // a temporary obstacle on the mesh is forgotten after this
   double goal_tolerance_m = 0.15;  // reached = the follower's goal tolerance, checked again here
+  std::optional<double> goal_heading_rad;  // the heading to end in (map frame); none = any
 };
 
 struct SimResult {
