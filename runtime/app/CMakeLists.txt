@@ -3,7 +3,8 @@
 add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
-  roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp)
+  roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp
+  follow_sim_command.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
@@ -45,3 +46,11 @@ floorcast_test(ports_command_test SOURCES ports_command_test.cpp
   LIBS floorcast::sim_roomba floorcast::sim_rplidar floorcast::testing)
 target_compile_definitions(ports_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
 add_dependencies(ports_command_test floorcast)
+
+# `floorcast follow-sim` on a synthetic module, and on the campus (that one skips without build/floors).
+floorcast_test(follow_sim_command_test SOURCES follow_sim_command_test.cpp
+  LIBS floorcast::nav_testing floorcast::artifacts floorcast::testing)
+target_compile_definitions(follow_sim_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>"
+  FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
+  FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
+add_dependencies(follow_sim_command_test floorcast)

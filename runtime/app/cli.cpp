@@ -22,6 +22,7 @@ int run_cli(int argc, const char* const* argv) {
   add_lidar_command(app);
   add_ports_command(app);
   add_plan_command(app);
+  add_follow_sim_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,9 +11,10 @@ void add_replay_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_calibrate_sensor_command(CLI::App& app);
 void add_verify_bundle_command(CLI::App& app);
-void add_roomba_command(CLI::App& app);  // floorcast roomba --port P status|drive|beep
-void add_lidar_command(CLI::App& app);   // floorcast lidar --port P | --udp A info|health|scan
-void add_ports_command(CLI::App& app);   // floorcast ports [PORT ...]
-void add_plan_command(CLI::App& app);    // floorcast plan --from M:x,y --to N:x,y
+void add_roomba_command(CLI::App& app);      // floorcast roomba --port P status|drive|beep
+void add_lidar_command(CLI::App& app);       // floorcast lidar --port P | --udp A info|health|scan
+void add_ports_command(CLI::App& app);       // floorcast ports [PORT ...]
+void add_plan_command(CLI::App& app);        // floorcast plan --from M:x,y --to N:x,y
+void add_follow_sim_command(CLI::App& app);  // floorcast follow-sim --module M --from --to
 
 }  // namespace floorcast::app
