@@ -136,6 +136,41 @@ TEST(LidarBridge, SendsEachRevolutionOverUdp) {
   EXPECT_EQ(rx.stats().bad_crc + rx.stats().foreign + rx.stats().bad_size, 0u);
 }
 
+TEST(LidarBridge, KeepsRunningWhileThePortIsGoneAndSendsAgainOnceItIsBack) {
+  testing::TempDir dir;
+  io::SteadyClock clock;
+  sim_rplidar::RectangleRoom room{0, 0, 6, 4};
+  const std::string link = (dir / "rplidar").string();  // a udev-style link to the pty
+  sim_rplidar::PtyServer server(clock, room, {2.0, 1.0, std::numbers::pi / 2}, {}, link);
+  lidar::ReceiverOptions o;
+  o.bind = io::UdpEndpoint::loopback(0);
+  lidar::UdpScanReceiver rx(clock, o);
+  CliRun r{};
+  std::thread bridge([&] {
+    r = run(LIDAR_BRIDGE_EXE,
+            "--port " + link + " --to " + rx.local().to_string() + " --count 6 --quiet", dir);
+  });
+  io::Scan s;
+  int before = 0, after = 0;
+  for (; before < 3 && rx.next(clock.now() + 5s, s); ++before) {
+  }
+  server.close_port();
+  std::this_thread::sleep_for(1500ms);
+  while (rx.next(clock.now() + 100ms, s)) {  // what was in flight
+  }
+  server.revive();
+  for (; after < 3 && rx.next(clock.now() + 10s, s); ++after) EXPECT_EQ(s.size(), 360u);
+  bridge.join();
+  EXPECT_EQ(before, 3);
+  EXPECT_EQ(after, 3);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("lidar-bridge: RPLIDAR on " + link + " lost ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not back yet"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("port open again"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("scanning again"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sent 6 revolutions"), std::string::npos) << r.err;
+}
+
 TEST(LidarCommand, ScanOverUdp) {
   // A free port: bind an ephemeral one, note it, let it go for the command to bind.
   std::uint16_t port = 0;

@@ -5,6 +5,7 @@ add_library(floorcast_lidar STATIC
   src/bridge.cpp
   src/crc32.cpp
   src/driver.cpp
+  src/reconnecting.cpp
   src/protocol.cpp
   src/scan_assembler.cpp
   src/scan_csv.cpp

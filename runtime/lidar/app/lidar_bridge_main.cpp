@@ -1,9 +1,12 @@
 // lidar-bridge: reads the RPLIDAR on a serial port and sends each revolution as UDP scan
 // datagrams (docs/formats.md) to the runtime. Thin: options -> floorcast::lidar::run_bridge.
-// Stops the scan and the motor on SIGINT/SIGTERM. Errors: "lidar-bridge: message", exit 1.
+// Stops the scan and the motor on SIGINT/SIGTERM. A port that vanishes while it runs is closed
+// and reopened with back-off (lidar::ReconnectingLidar), and sending resumes once the device is
+// back. Errors (the port cannot be opened at start): "lidar-bridge: message", exit 1.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "floorcast/core/version.hpp"
@@ -11,6 +14,7 @@
 #include "floorcast/io/signals.hpp"
 #include "floorcast/lidar/bridge.hpp"
 #include "floorcast/lidar/driver.hpp"
+#include "floorcast/lidar/reconnecting.hpp"
 
 int main(int argc, char** argv) {
   namespace fc = floorcast;
@@ -34,19 +38,28 @@ int main(int argc, char** argv) {
   fc::io::install_stop_signals();
   try {
     fc::io::SteadyClock clock;
-    fc::io::SerialPort tty(port, clock);
+    // The port is reopened by path whenever it vanishes (a udev symlink such as /dev/rplidar
+    // follows the device to its new ttyUSBn).
+    bool modem_lines = true;
+    const auto open_port = [&]() {
+      auto tty = std::make_unique<fc::io::SerialPort>(port, clock);
+      modem_lines = tty->has_modem_lines();
+      auto* raw = tty.get();
+      return fc::lidar::LidarPort{std::move(tty), [raw](bool on) { raw->set_dtr(on); }};
+    };
     fc::lidar::DriverOptions dopt;
-    dopt.set_dtr = [&tty](bool on) { tty.set_dtr(on); };
     dopt.report = [](const std::string& s) {
       std::fprintf(stderr, "lidar-bridge: %s\n", s.c_str());
     };
-    fc::lidar::RplidarDriver lidar(tty, clock, dopt);
-    const auto info = lidar.get_info();
+    fc::lidar::ReconnectOptions ropt;
+    ropt.port_name = port;
+    fc::lidar::ReconnectingLidar lidar(open_port, clock, dopt, ropt);
+    const auto info = lidar.connect();
     std::fprintf(stderr,
                  "lidar-bridge: RPLIDAR model %u firmware %u.%02u hardware %u serial %s%s\n",
                  unsigned(info.model), unsigned(info.firmware_major), unsigned(info.firmware_minor),
                  unsigned(info.hardware), info.serial_hex().c_str(),
-                 tty.has_modem_lines() ? "" : " (no modem lines: the motor is not switched)");
+                 modem_lines ? "" : " (no modem lines: the motor is not switched)");
     fc::io::UdpSocket socket(fc::io::UdpEndpoint::parse(bind));
     fc::lidar::BridgeOptions bopt;
     bopt.to = fc::io::UdpEndpoint::parse(to);
@@ -62,7 +75,6 @@ int main(int argc, char** argv) {
           since = 0;
           last_report = clock.now();
         });
-    lidar.stop();
     std::fprintf(stderr,
                  "lidar-bridge: sent %llu revolutions in %llu datagrams (%llu not sent) to %s\n",
                  static_cast<unsigned long long>(stats.scans),

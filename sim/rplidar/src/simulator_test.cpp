@@ -1,14 +1,18 @@
 // The lidar driver on a pseudo-terminal against the simulator: the bytes that are tested are
 // the bytes a real A1 sends (timing included).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <thread>
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/lidar/driver.hpp"
+#include "floorcast/lidar/reconnecting.hpp"
 #include "floorcast/sim_rplidar/pty_server.hpp"
 
 namespace floorcast::sim_rplidar {
@@ -147,6 +151,66 @@ TEST(RplidarSimulator, AVanishedDeviceIsAStreamClosedError) {
         }
       },
       io::StreamClosedError);
+}
+
+TEST(ReconnectingLidar, AVanishedPortIsReopenedWithBackOffAndScanningResumes) {
+  // The port is a symbolic link that follows the device, as /dev/rplidar does (udev).
+  const std::string link =
+      (std::filesystem::temp_directory_path() / ("floorcast-rplidar-" + std::to_string(::getpid())))
+          .string();
+  io::SteadyClock clock;
+  RectangleRoom room{0, 0, 6, 4};
+  PtyServer server(clock, room, {2.0, 1.0, std::numbers::pi / 2}, {}, link);
+  std::vector<std::string> said;
+  lidar::DriverOptions dopt;
+  dopt.reset_settle = 50ms;
+  dopt.report = [&](const std::string& s) { said.push_back(s); };
+  lidar::ReconnectOptions ropt;
+  ropt.backoff_min = 50ms;
+  ropt.backoff_max = 400ms;
+  ropt.report_interval = 1s;
+  ropt.port_name = link;
+  int opened = 0;
+  lidar::ReconnectingLidar lidar(
+      [&] {
+        ++opened;
+        return lidar::LidarPort{std::make_unique<io::SerialPort>(link, clock), {}};
+      },
+      clock, dopt, ropt);
+  EXPECT_EQ(lidar.connect().model, 0x18);
+  io::Scan s;
+  auto scan_within = [&](core::Duration d) {
+    const auto until = clock.now() + d;
+    while (clock.now() < until)
+      if (lidar.next(std::min(until, clock.now() + 200ms), s)) return true;
+    return false;
+  };
+  ASSERT_TRUE(scan_within(3s));
+  server.close_port();  // the cable pulled: the master closes, the link dangles
+  EXPECT_FALSE(scan_within(2s));
+  EXPECT_FALSE(lidar.connected());
+  const int attempts = opened - 1;
+  // 2 s of 50, 100, 200, 400, 400, ... ms: a handful of tries, not a busy loop.
+  EXPECT_GE(attempts, 4);
+  EXPECT_LE(attempts, 10);
+  server.revive();  // plugged in again: a new pty behind the same link
+  ASSERT_TRUE(scan_within(5s));
+  EXPECT_EQ(lidar.reconnects(), 1);
+  EXPECT_EQ(s.size(), 360u);
+  EXPECT_TRUE(server.simulator().scanning());
+  EXPECT_EQ(server.simulator().stats().resets, 1u);  // the start sequence ran again
+  // Every step said once; the failed attempts rate-limited (first, then once a second).
+  auto count = [&](const std::string& what) {
+    return std::count_if(said.begin(), said.end(),
+                         [&](const std::string& m) { return m.find(what) != std::string::npos; });
+  };
+  EXPECT_EQ(count("lost ("), 1) << said.front();
+  EXPECT_EQ(count("not back yet"), 1);
+  EXPECT_GE(count("still gone after"), 1);
+  EXPECT_LE(count("still gone after"), 3);
+  EXPECT_EQ(count("port open again"), 1);
+  EXPECT_EQ(count("scanning again"), 1);
+  std::filesystem::remove(link);
 }
 
 TEST(RectangleRoom, RangesToTheWalls) {
