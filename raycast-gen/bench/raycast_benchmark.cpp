@@ -33,7 +33,7 @@ const fc::artifacts::OccupancyGrid& floor_map(int side) {
   static std::map<int, fc::artifacts::OccupancyGrid> maps;
   auto it = maps.find(side);
   if (it == maps.end())
-    it = maps.emplace(side, rc::testmaps::floor_plan(side, side, 0.05, 1)).first;
+    it = maps.emplace(side, floorcast::casters::testmaps::floor_plan(side, side, 0.05, 1)).first;
   return it->second;
 }
 
@@ -184,7 +184,7 @@ void BM_TableToFile(benchmark::State& state) {
 void BM_ReferenceCaster(benchmark::State& state) {
   const int side = int(state.range(0));
   const fc::artifacts::OccupancyGrid& grid = floor_map(side);
-  const rc::ReferenceGridCaster ref(grid, rc::Border::Wall, 12.0);
+  const floorcast::casters::ReferenceGridCaster ref(grid, floorcast::casters::Border::Wall, 12.0);
   std::vector<std::pair<fc::core::Vec2, double>> rays;
   std::mt19937_64 rng(3);
   const auto& g = grid.geometry();

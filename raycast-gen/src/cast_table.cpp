@@ -64,7 +64,7 @@ void validate(const CastOptions& o, const artifacts::OccupancyGrid& grid) {
   if (!std::isfinite(o.max_range_m) || o.max_range_m <= 0.0)
     core::fail("--max-range ", o.max_range_m, " m is invalid: expected a finite length > 0");
   const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
-  const TableLattice lat = table_lattice(grid.geometry(), res);
+  const casters::TableLattice lat = casters::table_lattice(grid.geometry(), res);
   if (o.encoding == artifacts::RangeEncoding::U16 && o.max_range_m / 0.001 > 65535.0)
     core::fail("--max-range ", o.max_range_m, " m exceeds uint16's reach of 65.535 m at 1 mm");
   if (o.encoding == artifacts::RangeEncoding::U8 &&
@@ -88,7 +88,7 @@ artifacts::RayTableMeta table_meta(const artifacts::OccupancyGrid& grid, const C
   validate(o, grid);
   const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
   artifacts::RayTableMeta m;
-  m.geometry = table_lattice(grid.geometry(), res).geometry;
+  m.geometry = casters::table_lattice(grid.geometry(), res).geometry;
   m.angles = core::AngleBins(o.angle_count);
   m.max_range_m = o.max_range_m;
   m.encoding = o.encoding;
@@ -105,12 +105,12 @@ artifacts::RayTableMeta table_meta(const artifacts::OccupancyGrid& grid, const C
 struct TableCaster::Impl {
   const artifacts::OccupancyGrid& grid;
   CastOptions opt;
-  TableLattice lattice;
+  casters::TableLattice lattice;
   std::vector<core::Vec2> dirs;
   std::unique_ptr<EmbreeScene> scene;
-  std::unique_ptr<GridDdaCaster> dda;
-  std::unique_ptr<SegmentCaster> segments;
-  std::unique_ptr<ReferenceGridCaster> reference;
+  std::unique_ptr<casters::GridDdaCaster> dda;
+  std::unique_ptr<casters::SegmentCaster> segments;
+  std::unique_ptr<casters::ReferenceGridCaster> reference;
   std::unique_ptr<tbb::global_control> threads;
   std::atomic<std::uint64_t> rays{0}, settled{0};
   double scale;
@@ -124,7 +124,7 @@ struct TableCaster::Impl {
   Impl(const artifacts::OccupancyGrid& g, const CastOptions& o, const artifacts::RayTableMeta& meta)
       : grid(g),
         opt(o),
-        lattice(table_lattice(g.geometry(), meta.geometry.resolution_m())),
+        lattice(casters::table_lattice(g.geometry(), meta.geometry.resolution_m())),
         scale(meta.range_scale_m) {
     opt.progress = nullptr;
     for (int k = 0; k < o.angle_count; ++k) {
@@ -134,16 +134,17 @@ struct TableCaster::Impl {
     if (o.threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       std::size_t(o.threads));
-    std::vector<Segment> segs;
+    std::vector<casters::Segment> segs;
     if (o.geometry == GeometrySource::Grid) {
-      segs = o.merge_segments ? grid_boundary_segments(g, o.border)
-                              : grid_boundary_unit_edges(g, o.border);
-      dda = std::make_unique<GridDdaCaster>(g, o.border, o.max_range_m);
+      segs = o.merge_segments ? casters::grid_boundary_segments(g, o.border)
+                              : casters::grid_boundary_unit_edges(g, o.border);
+      dda = std::make_unique<casters::GridDdaCaster>(g, o.border, o.max_range_m);
       if (o.caster == CasterKind::Reference)
-        reference = std::make_unique<ReferenceGridCaster>(g, o.border, o.max_range_m);
+        reference = std::make_unique<casters::ReferenceGridCaster>(g, o.border, o.max_range_m);
     } else {
-      segs = polygon_segments(o.polygons, o.border == Border::Wall ? &g.geometry() : nullptr);
-      segments = std::make_unique<SegmentCaster>(segs, o.max_range_m);
+      segs = casters::polygon_segments(o.polygons,
+                                       o.border == casters::Border::Wall ? &g.geometry() : nullptr);
+      segments = std::make_unique<casters::SegmentCaster>(segs, o.max_range_m);
     }
     if (o.caster == CasterKind::Embree)
       scene = std::make_unique<EmbreeScene>(std::move(segs), g.geometry(), o.embree);
@@ -154,16 +155,16 @@ struct TableCaster::Impl {
   // Chessboard distance transform (two passes, Rosenfeld & Pfaltz 1966) of the blocking cells:
   // D = 1 for a cell next to a blocking one. The nearest blocking square is then at least
   // (D - 1/2) cells from the centre in the L-infinity norm, hence in the Euclidean one.
-  static std::vector<float> clearances(const artifacts::OccupancyGrid& g, Border border,
-                                       const TableLattice& lat, double eps) {
+  static std::vector<float> clearances(const artifacts::OccupancyGrid& g, casters::Border border,
+                                       const casters::TableLattice& lat, double eps) {
     const core::GridGeometry& geo = g.geometry();
     const int R = geo.rows(), C = geo.cols();
     const int big = std::numeric_limits<int>::max() / 4;
     std::vector<int> d(geo.cell_count());
     for (int r = 0; r < R; ++r)
       for (int c = 0; c < C; ++c) {
-        int v = blocks(g.at({r, c})) ? 0 : big;
-        if (border == Border::Wall) v = std::min({v, r + 1, c + 1, R - r, C - c});
+        int v = casters::blocks(g.at({r, c})) ? 0 : big;
+        if (border == casters::Border::Wall) v = std::min({v, r + 1, c + 1, R - r, C - c});
         d[geo.linear({r, c})] = v;
       }
     auto at = [&](int r, int c) -> int& {
@@ -318,7 +319,7 @@ struct TableCaster::Impl {
 TableCaster::TableCaster(const artifacts::OccupancyGrid& grid, const CastOptions& options)
     : meta_(table_meta(grid, options)) {
   const core::GridGeometry& src = grid.geometry();
-  const TableLattice lat = table_lattice(src, meta_.geometry.resolution_m());
+  const casters::TableLattice lat = casters::table_lattice(src, meta_.geometry.resolution_m());
   mask_.assign(meta_.geometry.cell_count(), 0);
   std::size_t cast = 0;
   for (int r = 0; r < meta_.geometry.rows(); ++r)
@@ -330,7 +331,7 @@ TableCaster::TableCaster(const artifacts::OccupancyGrid& grid, const CastOptions
         free = src.contains(s) && grid.at(s) == artifacts::Cell::Free;
       } else {
         const core::Vec2 p = meta_.geometry.cell_center(t);
-        free = src.cell_containing(p).has_value() && inside_any(options.polygons, p);
+        free = src.cell_containing(p).has_value() && casters::inside_any(options.polygons, p);
       }
       mask_[meta_.geometry.linear(t)] = free ? 1 : 0;
       cast += free;
@@ -366,11 +367,11 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
     if (!m.whole) {
       m.whole.reset(new std::uint8_t[meta_.table_bytes()]);
       if (meta_.encoding == artifacts::RangeEncoding::U16)
-        sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
-                    reinterpret_cast<std::uint16_t*>(m.whole.get()), tbb_for);
+        casters::sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_,
+                             m.scale, reinterpret_cast<std::uint16_t*>(m.whole.get()), tbb_for);
       else
-        sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
-                    m.whole.get(), tbb_for);
+        casters::sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_,
+                             m.scale, m.whole.get(), tbb_for);
       std::size_t cast = 0;
       for (std::uint8_t c : mask_) cast += c;
       m.rays += std::uint64_t(cast) * std::uint64_t(meta_.angles.count());
@@ -453,11 +454,12 @@ artifacts::RayTable build_table(const artifacts::OccupancyGrid& grid, const Cast
 std::unique_ptr<core::RangeSource> reference_caster(const artifacts::OccupancyGrid& grid,
                                                     const CastOptions& o) {
   if (o.geometry == GeometrySource::Grid)
-    return std::make_unique<ReferenceGridCaster>(grid, o.border, o.max_range_m);
+    return std::make_unique<casters::ReferenceGridCaster>(grid, o.border, o.max_range_m);
   auto polygons = o.polygons;
-  return std::make_unique<SegmentCaster>(
-      polygon_segments(o.polygons, o.border == Border::Wall ? &grid.geometry() : nullptr),
-      o.max_range_m, [polygons](core::Vec2 p) { return inside_any(polygons, p); });
+  return std::make_unique<casters::SegmentCaster>(
+      casters::polygon_segments(o.polygons,
+                                o.border == casters::Border::Wall ? &grid.geometry() : nullptr),
+      o.max_range_m, [polygons](core::Vec2 p) { return casters::inside_any(polygons, p); });
 }
 
 }  // namespace floorcast::raycast

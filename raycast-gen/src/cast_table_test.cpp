@@ -56,7 +56,7 @@ TEST(CastTable, AnalyticRoomAndMetadata) {
 
 TEST(CastTable, ObstacleCellsReadZeroAndMaxRangeCaps) {
   TempDir dir;
-  artifacts::OccupancyGrid grid = testmaps::room(40, 40, 0.1);  // walls one cell thick
+  artifacts::OccupancyGrid grid = casters::testmaps::room(40, 40, 0.1);  // walls one cell thick
   grid.set({20, 20}, artifacts::Cell::Occupied);
   grid.set({10, 10}, artifacts::Cell::Unknown);
   CastOptions o;
@@ -78,7 +78,7 @@ TEST(CastTable, ObstacleCellsReadZeroAndMaxRangeCaps) {
 
 TEST(CastTable, IdenticalWhateverTheThreadCount) {
   TempDir dir;
-  const artifacts::OccupancyGrid grid = testmaps::floor_plan(120, 90, 0.05, 11);
+  const artifacts::OccupancyGrid grid = casters::testmaps::floor_plan(120, 90, 0.05, 11);
   CastOptions o;
   o.angle_count = 90;
   o.threads = 1;
@@ -107,8 +107,8 @@ TEST(CastTable, IdenticalWhateverTheThreadCount) {
 // oracle being the obviously-correct reference caster).
 TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
   TempDir dir;
-  const artifacts::OccupancyGrid grid = testmaps::floor_plan(80, 70, 0.05, 3);
-  const ReferenceGridCaster ref(grid, Border::Wall, 12.0);
+  const artifacts::OccupancyGrid grid = casters::testmaps::floor_plan(80, 70, 0.05, 3);
+  const casters::ReferenceGridCaster ref(grid, casters::Border::Wall, 12.0);
   for (CasterKind kind : {CasterKind::Embree, CasterKind::Dda, CasterKind::Sweep}) {
     CastOptions o;
     o.angle_count = 120;
@@ -135,8 +135,8 @@ TEST(CastTable, EmbreeAndDdaTablesMatchTheReference) {
 // table as the 5 cm grid of the same plan, whose boundaries are the same lines.
 TEST(CastTable, CoarserTableKeepsTheSourceGeometry) {
   TempDir dir;
-  const artifacts::OccupancyGrid coarse = testmaps::floor_plan(40, 36, 0.05, 9);
-  const artifacts::OccupancyGrid fine = testmaps::refine(coarse, 5);
+  const artifacts::OccupancyGrid coarse = casters::testmaps::floor_plan(40, 36, 0.05, 9);
+  const artifacts::OccupancyGrid fine = casters::testmaps::refine(coarse, 5);
   CastOptions o;
   o.angle_count = 72;
   const artifacts::RayTable a = build_table(coarse, o, dir / "a.h5");
@@ -179,10 +179,10 @@ TEST(CastTable, SweepEmbreeAndDdaAgreeEverywhere) {
     for (int c = 10; c < 20; ++c)
       if ((r + c) % 2 == 0) checker.set({r, c}, artifacts::Cell::Occupied);
   maps.push_back(checker);
-  maps.push_back(testmaps::refine(maps[0], 3));
+  maps.push_back(casters::testmaps::refine(maps[0], 3));
   int map_index = 0;
   for (const artifacts::OccupancyGrid& g : maps) {
-    for (Border border : {Border::Wall, Border::MaxRange}) {
+    for (casters::Border border : {casters::Border::Wall, casters::Border::MaxRange}) {
       CastOptions o;
       o.angle_count = 72;  // 5 degrees: 45, 135, ... included
       o.max_range_m = 2.0;
@@ -213,7 +213,7 @@ TEST(CastTable, SweepEmbreeAndDdaAgreeEverywhere) {
 // answer must still be settled exactly (against the DDA, entry by entry).
 TEST(CastTable, FinestBinsStayExact) {
   TempDir dir;
-  const artifacts::OccupancyGrid g = testmaps::floor_plan(40, 36, 0.05, 21);
+  const artifacts::OccupancyGrid g = casters::testmaps::floor_plan(40, 36, 0.05, 21);
   CastOptions o;
   o.angle_count = 3600;
   o.max_range_m = 3.0;
@@ -248,7 +248,7 @@ TEST(CastTable, OpenBorderReadsMaxRange) {
   const artifacts::OccupancyGrid grid(core::GridGeometry(20, 20, 0.05), artifacts::Cell::Free);
   CastOptions o;
   o.angle_count = 8;
-  o.border = Border::MaxRange;
+  o.border = casters::Border::MaxRange;
   o.max_range_m = 3.0;
   const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
   EXPECT_EQ(t.meta().border, "max-range");
@@ -285,7 +285,7 @@ TEST(CastTable, PolygonGeometry) {
 
 TEST(CastTable, BadInputIsRefusedAndLeavesNoFile) {
   TempDir dir;
-  const artifacts::OccupancyGrid grid = testmaps::room(20, 20, 0.05);
+  const artifacts::OccupancyGrid grid = casters::testmaps::room(20, 20, 0.05);
   auto err = [&](const CastOptions& o) {
     return error_of([&] { cast_table(grid, o, dir / "rays.h5"); });
   };
@@ -323,7 +323,7 @@ TEST(CastTable, ReadOnlyDirectoryLeavesNothing) {
   std::filesystem::permissions(
       ro, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
   if (::access(ro.c_str(), W_OK) == 0) GTEST_SKIP() << "running as root: permissions not enforced";
-  const artifacts::OccupancyGrid grid = testmaps::room(20, 20, 0.05);
+  const artifacts::OccupancyGrid grid = casters::testmaps::room(20, 20, 0.05);
   EXPECT_NE(error_of([&] { cast_table(grid, {}, ro / "rays.h5"); }), "no error");
   EXPECT_EQ(floorcast::testing::count_files(ro), 0);
 }

@@ -169,7 +169,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (!res_text.empty()) o.resolution_m = core::parse_length_m(res_text, "--res");
     o.angle_count = angles;
     o.max_range_m = core::parse_length_m(max_range_text, "--max-range");
-    o.border = border_from_string(border);
+    o.border = casters::border_from_string(border);
     o.encoding = encoding_from_cli(encoding);
     o.geometry = geometry_source_from_string(geometry);
     o.caster = caster_kind_from_string(caster);

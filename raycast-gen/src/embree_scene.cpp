@@ -30,8 +30,8 @@ void error_callback(void*, RTCError code, const char* message) {
 }  // namespace
 
 struct EmbreeScene::Impl {
-  std::vector<Segment> segments;      // map frame, double: what hits are settled against
-  std::vector<double> end_tolerance;  // 1 nm in units of each segment's parameter
+  std::vector<casters::Segment> segments;  // map frame, double: what hits are settled against
+  std::vector<double> end_tolerance;       // 1 nm in units of each segment's parameter
   core::Vec2 centre;
   double eps = 0;
   RTCDevice device = nullptr;
@@ -60,7 +60,7 @@ struct EmbreeScene::Impl {
   double settle(core::Vec2 origin, core::Vec2 dir, unsigned geom, unsigned prim,
                 double max_range) const {
     if (geom == RTC_INVALID_GEOMETRY_ID) return max_range;
-    const Segment& s = segments[prim];
+    const casters::Segment& s = segments[prim];
     const core::Vec2 e = s.b - s.a, w = s.a - origin;
     const double denom = cross(dir, e);
     if (denom == 0.0) return kUnsettled;
@@ -73,12 +73,12 @@ struct EmbreeScene::Impl {
   }
 };
 
-EmbreeScene::EmbreeScene(std::vector<Segment> segments, const core::GridGeometry& extent,
+EmbreeScene::EmbreeScene(std::vector<casters::Segment> segments, const core::GridGeometry& extent,
                          const EmbreeTuning& tuning)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.segments = std::move(segments);
-  for (const Segment& s : m.segments) m.end_tolerance.push_back(1e-9 / norm(s.b - s.a));
+  for (const casters::Segment& s : m.segments) m.end_tolerance.push_back(1e-9 / norm(s.b - s.a));
   m.coherent = tuning.coherent;
   m.centre = extent.origin_m() + 0.5 * core::Vec2{extent.width_m(), extent.height_m()};
   const double half = 0.5 * std::max(extent.width_m(), extent.height_m());
@@ -110,7 +110,7 @@ EmbreeScene::EmbreeScene(std::vector<Segment> segments, const core::GridGeometry
         geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), n));
     if (!v || !idx) m.check("allocating the geometry buffers");
     for (std::size_t i = 0; i < n; ++i) {
-      const Segment& s = m.segments[i];
+      const casters::Segment& s = m.segments[i];
       const core::Vec2 a = s.a - m.centre, b = s.b - m.centre;
       const double len = norm(b - a);
       if (!(len > 0.0)) core::fail("segment ", i, " has zero length");

@@ -16,7 +16,8 @@ constexpr double kPi = std::numbers::pi;
 TEST(EmbreeScene, AxisRaysInTheRoom) {
   const artifacts::OccupancyGrid grid(core::GridGeometry(60, 40, 0.05),
                                       artifacts::Cell::Free);  // 2 m x 3 m
-  const EmbreeScene scene(grid_boundary_segments(grid, Border::Wall), grid.geometry(), {});
+  const EmbreeScene scene(casters::grid_boundary_segments(grid, casters::Border::Wall),
+                          grid.geometry(), {});
   EXPECT_EQ(scene.segment_count(), 4u);
   const core::Vec2 p{0.525, 1.025};
   const core::Vec2 dirs[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
@@ -37,12 +38,13 @@ TEST(EmbreeScene, AxisRaysInTheRoom) {
 // Every packet layout and flag set agrees with the exact DDA on a floor plan, entry by entry,
 // once unsettled lanes are recast exactly (what TableCaster does).
 TEST(EmbreeScene, AgreesWithTheExactTraversal) {
-  const artifacts::OccupancyGrid grid = testmaps::floor_plan(120, 100, 0.05, 5);
-  const GridDdaCaster dda(grid, Border::Wall, 6.0);
+  const artifacts::OccupancyGrid grid = casters::testmaps::floor_plan(120, 100, 0.05, 5);
+  const casters::GridDdaCaster dda(grid, casters::Border::Wall, 6.0);
   for (bool robust : {false, true}) {
     EmbreeTuning t;
     t.robust = robust;
-    const EmbreeScene scene(grid_boundary_segments(grid, Border::Wall), grid.geometry(), t);
+    const EmbreeScene scene(casters::grid_boundary_segments(grid, casters::Border::Wall),
+                            grid.geometry(), t);
     int n = 0, bad = 0, unsettled = 0;
     const core::GridGeometry& g = grid.geometry();
     for (int r = 0; r < g.rows(); r += 3)
@@ -90,14 +92,14 @@ TEST(EmbreeScene, ArbitrarySegmentsAgreeWithBruteForce) {
   }
   room.holes = {hole};
   const core::GridGeometry extent(200, 200, 0.05);
-  const auto segs = polygon_segments({room}, &extent);
-  const SegmentCaster exact(segs, 12.0);
+  const auto segs = casters::polygon_segments({room}, &extent);
+  const casters::SegmentCaster exact(segs, 12.0);
   const EmbreeScene scene(segs, extent, {});
   int n = 0, bad = 0, unsettled = 0;
   for (int r = 3; r < 200; r += 7)
     for (int c = 3; c < 200; c += 7) {
       const core::Vec2 p = extent.cell_center({r, c});
-      if (!inside(room, p)) continue;
+      if (!casters::inside(room, p)) continue;
       for (int k = 0; k < 360; k += 3) {
         const core::Vec2 d{std::cos(k * kPi / 180), std::sin(k * kPi / 180)};
         const double e = scene.cast1(p, d, 12.0);

@@ -38,7 +38,7 @@ VerifyReport verify_table(const artifacts::RayTable& table, const artifacts::Occ
   o.resolution_m = meta.geometry.resolution_m();
   o.angle_count = meta.angles.count();
   o.max_range_m = meta.max_range_m;
-  o.border = border_from_string(meta.border);
+  o.border = casters::border_from_string(meta.border);
   o.encoding = meta.encoding;
   o.geometry = geometry_source_from_string(meta.geometry_source);
   o.polygons = polygons;

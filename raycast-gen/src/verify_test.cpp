@@ -14,7 +14,7 @@ using floorcast::testing::TempDir;
 
 TEST(Verify, PassesOnAGoodTable) {
   TempDir dir;
-  const artifacts::OccupancyGrid grid = testmaps::floor_plan(60, 50, 0.05, 2);
+  const artifacts::OccupancyGrid grid = casters::testmaps::floor_plan(60, 50, 0.05, 2);
   CastOptions o;
   o.angle_count = 90;
   const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");
@@ -31,7 +31,7 @@ TEST(Verify, PassesOnAGoodTable) {
 // A table whose values are wrong (here: written by hand, every range 1 m) must core::fail.
 TEST(Verify, CatchesWrongRangesAndMasks) {
   TempDir dir;
-  const artifacts::OccupancyGrid grid = testmaps::room(30, 30, 0.05);
+  const artifacts::OccupancyGrid grid = casters::testmaps::room(30, 30, 0.05);
   CastOptions o;
   o.angle_count = 8;
   const artifacts::RayTableMeta meta = table_meta(grid, o);
@@ -57,7 +57,7 @@ TEST(Verify, CatchesWrongRangesAndMasks) {
 
 TEST(Verify, RefusesATableOfAnotherGrid) {
   TempDir dir;
-  artifacts::OccupancyGrid grid = testmaps::room(30, 30, 0.05);
+  artifacts::OccupancyGrid grid = casters::testmaps::room(30, 30, 0.05);
   CastOptions o;
   o.angle_count = 8;
   const artifacts::RayTable t = build_table(grid, o, dir / "rays.h5");

@@ -54,7 +54,7 @@ struct CastOptions {
   double resolution_m = 0.0;  // table cell size; 0 = the grid's (see table_lattice)
   int angle_count = 360;      // 1..3600
   double max_range_m = 12.0;  // > 0, finite
-  Border border = Border::Wall;
+  casters::Border border = casters::Border::Wall;
   artifacts::RangeEncoding encoding =
       artifacts::RangeEncoding::U16;  // uint16 mm, or uint8 in table cells
   GeometrySource geometry = GeometrySource::Grid;

@@ -20,10 +20,6 @@
 
 namespace floorcast::raycast {
 
-// The exact casters and their obstacle geometry are floorcast::casters (pipeline/casters);
-// raycast-gen builds on them by their names.
-using namespace floorcast::casters;
-
 enum class BuildQuality { Low, Medium, High };
 
 struct EmbreeTuning {
@@ -41,7 +37,7 @@ class EmbreeScene {
  public:
   // extent: the box the rays live in (the grid); coordinates are taken relative to its centre
   // so float keeps the most precision.
-  EmbreeScene(std::vector<Segment> segments, const core::GridGeometry& extent,
+  EmbreeScene(std::vector<casters::Segment> segments, const core::GridGeometry& extent,
               const EmbreeTuning& tuning);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
