@@ -19,6 +19,10 @@ floorcast_test(raycast_test
           src/real_map_test.cpp
   LIBS floorcast::raycast floorcast::casters_testing floorcast::hdf5)
 
+# The benchmark's ray groupings (bench/packet_strategies.hpp) against the default's table.
+floorcast_test(raycast_strategies_test SOURCES bench/packet_strategies_test.cpp
+  LIBS floorcast::raycast floorcast::casters_testing)
+
 floorcast_benchmark(raycast_benchmark
   SOURCES bench/raycast_benchmark.cpp
   LIBS floorcast::raycast floorcast::casters_testing)

@@ -14,9 +14,11 @@
 #include "floorcast/casters/casters.hpp"
 #include "floorcast/casters_testing/test_maps.hpp"
 #include "floorcast/raycast/cast_table.hpp"
+#include "packet_strategies.hpp"
 
 namespace fc = floorcast;
 namespace rc = floorcast::raycast;
+namespace rb = floorcast::raycast_bench;
 
 namespace {
 
@@ -63,16 +65,15 @@ rc::CastOptions options_for(Variant v) {
   rc::CastOptions o;
   switch (v) {
     case kStep0Baseline:
-      o.layout = rc::RayLayout::AnglesSameCell;
+      o.packets = std::make_shared<rb::AnglesSameCell>(/*cast_blocked_cells=*/true);
       o.merge_segments = false;
-      o.cast_blocked_cells = true;
       break;
     case kStep1FreeOnly:
-      o.layout = rc::RayLayout::AnglesSameCell;
+      o.packets = std::make_shared<rb::AnglesSameCell>();
       o.merge_segments = false;
       break;
     case kStep2Merged:
-      o.layout = rc::RayLayout::AnglesSameCell;
+      o.packets = std::make_shared<rb::AnglesSameCell>();
       break;
     case kStep3Row16:
       o.tile_rows = 1;
@@ -80,7 +81,7 @@ rc::CastOptions options_for(Variant v) {
     case kStep4Tile4x4:
       break;
     case kStep5Clearance:
-      o.clearance_tnear = true;
+      o.packets = std::make_shared<rb::ClearanceTiles>();
       break;
     case kTile2x8:
       o.tile_rows = 2;
@@ -104,10 +105,10 @@ rc::CastOptions options_for(Variant v) {
       o.embree.device_config = "isa=avx2";
       break;
     case kStream:
-      o.layout = rc::RayLayout::Stream;
+      o.packets = std::make_shared<rb::Stream>();
       break;
     case kSingle:
-      o.layout = rc::RayLayout::Single;
+      o.packets = std::make_shared<rb::Single>();
       break;
     case kDda:
       o.caster = rc::CasterKind::Dda;

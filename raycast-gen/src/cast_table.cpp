@@ -82,6 +82,12 @@ void validate(const CastOptions& o, const artifacts::OccupancyGrid& grid) {
   if (o.tile_rows != 1 && o.tile_rows != 2 && o.tile_rows != 4 && o.tile_rows != 8 &&
       o.tile_rows != 16)
     core::fail("packet tile height ", o.tile_rows, " is not 1, 2, 4, 8 or 16");
+  if (o.packets && o.caster != CasterKind::Embree)
+    core::fail("a packet strategy groups Embree rays: it needs --caster embree, not ",
+               to_string(o.caster));
+  if (o.packets && (o.packets->cells_per_call() < 1 || o.packets->cells_per_call() > 4096))
+    core::fail("packet strategy: ", o.packets->cells_per_call(),
+               " cells per call, expected 1 .. 4096");
 }
 
 artifacts::RayTableMeta table_meta(const artifacts::OccupancyGrid& grid, const CastOptions& o) {
@@ -117,9 +123,6 @@ struct TableCaster::Impl {
   // The sweep casts the whole table at once (it works angle by angle): kept here, rows are
   // copied out of it.
   std::unique_ptr<std::uint8_t[]> whole;  // uninitialised: sweep_table writes every byte
-  // Per table cell: a distance every ray from its centre travels before it can touch a
-  // blocking square (0 when unknown), minus a safety margin for Embree's float error.
-  std::vector<float> clearance;
 
   Impl(const artifacts::OccupancyGrid& g, const CastOptions& o, const artifacts::RayTableMeta& meta)
       : grid(g),
@@ -148,61 +151,7 @@ struct TableCaster::Impl {
     }
     if (o.caster == CasterKind::Embree)
       scene = std::make_unique<EmbreeScene>(std::move(segs), g.geometry(), o.embree);
-    if (scene && o.clearance_tnear && o.geometry == GeometrySource::Grid)
-      clearance = clearances(g, o.border, lattice, scene->extension_m());
-  }
-
-  // Chessboard distance transform (two passes, Rosenfeld & Pfaltz 1966) of the blocking cells:
-  // D = 1 for a cell next to a blocking one. The nearest blocking square is then at least
-  // (D - 1/2) cells from the centre in the L-infinity norm, hence in the Euclidean one.
-  static std::vector<float> clearances(const artifacts::OccupancyGrid& g, casters::Border border,
-                                       const casters::TableLattice& lat, double eps) {
-    const core::GridGeometry& geo = g.geometry();
-    const int R = geo.rows(), C = geo.cols();
-    const int big = std::numeric_limits<int>::max() / 4;
-    std::vector<int> d(geo.cell_count());
-    for (int r = 0; r < R; ++r)
-      for (int c = 0; c < C; ++c) {
-        int v = casters::blocks(g.at({r, c})) ? 0 : big;
-        if (border == casters::Border::Wall) v = std::min({v, r + 1, c + 1, R - r, C - c});
-        d[geo.linear({r, c})] = v;
-      }
-    auto at = [&](int r, int c) -> int& {
-      return d[std::size_t(r) * std::size_t(C) + std::size_t(c)];
-    };
-    for (int r = 0; r < R; ++r)
-      for (int c = 0; c < C; ++c) {
-        int& v = at(r, c);
-        if (c > 0) v = std::min(v, at(r, c - 1) + 1);
-        if (r > 0) {
-          v = std::min(v, at(r - 1, c) + 1);
-          if (c > 0) v = std::min(v, at(r - 1, c - 1) + 1);
-          if (c + 1 < C) v = std::min(v, at(r - 1, c + 1) + 1);
-        }
-      }
-    for (int r = R - 1; r >= 0; --r)
-      for (int c = C - 1; c >= 0; --c) {
-        int& v = at(r, c);
-        if (c + 1 < C) v = std::min(v, at(r, c + 1) + 1);
-        if (r + 1 < R) {
-          v = std::min(v, at(r + 1, c) + 1);
-          if (c + 1 < C) v = std::min(v, at(r + 1, c + 1) + 1);
-          if (c > 0) v = std::min(v, at(r + 1, c - 1) + 1);
-        }
-      }
-    const core::GridGeometry& tg = lat.geometry;
-    std::vector<float> out(tg.cell_count(), 0.0f);
-    for (int r = 0; r < tg.rows(); ++r)
-      for (int c = 0; c < tg.cols(); ++c) {
-        const core::CellIndex s = lat.source_cell({r, c});
-        if (!geo.contains(s)) continue;
-        const int v = at(s.row, s.col);
-        if (v <= 0 || v >= big) continue;
-        // Margin: the extension eps plus float rounding of Embree's t.
-        const double lower = (v - 0.5) * geo.resolution_m() - 2 * eps - 1e-6;
-        out[tg.linear({r, c})] = lower > 0 ? float(lower * (1.0 - 1e-5)) : 0.0f;
-      }
-    return out;
+    if (scene && opt.packets) opt.packets->prepare(g, o, lattice, *scene);
   }
 
   // The exact answer for one ray, from whichever exact caster fits the geometry.
@@ -226,17 +175,18 @@ struct TableCaster::Impl {
     const core::GridGeometry& tg = lattice.geometry;
     const int cols = tg.cols(), A = opt.angle_count;
     const int th = opt.tile_rows, tw = 16 / opt.tile_rows;
+    const bool all_cells = scene && opt.packets && opt.packets->cast_blocked_cells();
     std::fill(out, out + std::size_t(h) * std::size_t(cols) * std::size_t(A), T(0));
     std::vector<core::CellIndex> cells;
     for (int c0 = 0; c0 < cols; c0 += tw)
       for (int r = row0; r < row0 + std::min(h, th); ++r)
         for (int c = c0; c < std::min(cols, c0 + tw); ++c)
-          if (mask[tg.linear({r, c})] || opt.cast_blocked_cells) cells.push_back({r, c});
+          if (mask[tg.linear({r, c})] || all_cells) cells.push_back({r, c});
     for (int r0 = row0 + th; r0 < row0 + h; r0 += th)  // h > th only for tile_rows == 1
       for (int c0 = 0; c0 < cols; c0 += tw)
         for (int r = r0; r < std::min(row0 + h, r0 + th); ++r)
           for (int c = c0; c < std::min(cols, c0 + tw); ++c)
-            if (mask[tg.linear({r, c})] || opt.cast_blocked_cells) cells.push_back({r, c});
+            if (mask[tg.linear({r, c})] || all_cells) cells.push_back({r, c});
     auto store = [&](core::CellIndex c, int k, double r) {
       if (mask[tg.linear(c)])
         out[(std::size_t(c.row - row0) * std::size_t(cols) + std::size_t(c.col)) * A + k] =
@@ -254,7 +204,7 @@ struct TableCaster::Impl {
         const core::Vec2 o = tg.cell_center(c);
         for (int k = 0; k < A; ++k) store(c, k, exact(o, dirs[k]));
       }
-    } else if (opt.layout == RayLayout::CellsSameAngle && clearance.empty()) {
+    } else if (!opt.packets) {
       core::Vec2 origins[16];
       std::vector<double> r(std::size_t(A) * 16);
       for (int i0 = 0; i0 < n; i0 += 16) {
@@ -265,50 +215,21 @@ struct TableCaster::Impl {
           for (int k = 0; k < A; ++k)
             store(cells[i0 + i], k, settle(origins[i], dirs[k], r[std::size_t(k) * 16 + i]));
       }
-    } else if (opt.layout == RayLayout::CellsSameAngle) {  // with clearances
-      core::Vec2 origins[16];
-      double r[16];
-      float tnear[16] = {};
-      for (int i0 = 0; i0 < n; i0 += 16) {
-        const int m = std::min(16, n - i0);
-        for (int i = 0; i < m; ++i) {
-          origins[i] = tg.cell_center(cells[i0 + i]);
-          if (!clearance.empty()) tnear[i] = clearance[tg.linear(cells[i0 + i])];
-        }
-        for (int k = 0; k < A; ++k) {
-          scene->cast_same_direction16(origins, m, dirs[k], opt.max_range_m, r,
-                                       clearance.empty() ? nullptr : tnear);
-          for (int i = 0; i < m; ++i) store(cells[i0 + i], k, settle(origins[i], dirs[k], r[i]));
-        }
-      }
-    } else if (opt.layout == RayLayout::AnglesSameCell) {
-      double r[16];
-      for (core::CellIndex c : cells) {
-        const core::Vec2 o = tg.cell_center(c);
-        for (int k0 = 0; k0 < A; k0 += 16) {
-          const int m = std::min(16, A - k0);
-          scene->cast_same_origin16(o, &dirs[k0], m, opt.max_range_m, r);
-          for (int i = 0; i < m; ++i) store(c, k0 + i, settle(o, dirs[k0 + i], r[i]));
-        }
-      }
-    } else if (opt.layout == RayLayout::Stream) {
-      constexpr int S = EmbreeScene::kStreamMax;
-      core::Vec2 origins[S], ds[S];
-      double r[S];
-      for (int i0 = 0; i0 < n; i0 += S) {
-        const int m = std::min(S, n - i0);
-        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center(cells[i0 + i]);
-        for (int k = 0; k < A; ++k) {
-          std::fill(ds, ds + m, dirs[k]);
-          scene->cast_stream(origins, ds, m, opt.max_range_m, r);
-          for (int i = 0; i < m; ++i) store(cells[i0 + i], k, settle(origins[i], dirs[k], r[i]));
-        }
-      }
     } else {
-      for (core::CellIndex c : cells) {
-        const core::Vec2 o = tg.cell_center(c);
-        for (int k = 0; k < A; ++k)
-          store(c, k, settle(o, dirs[k], scene->cast1(o, dirs[k], opt.max_range_m)));
+      const int g = opt.packets->cells_per_call();
+      std::vector<core::Vec2> origins(static_cast<std::size_t>(g));
+      std::vector<double> r(std::size_t(A) * std::size_t(g));
+      for (int i0 = 0; i0 < n; i0 += g) {
+        const int m = std::min(g, n - i0);
+        for (int i = 0; i < m; ++i) origins[std::size_t(i)] = tg.cell_center(cells[i0 + i]);
+        opt.packets->cast(*scene, std::span(cells).subspan(std::size_t(i0), std::size_t(m)),
+                          std::span(origins).first(std::size_t(m)), dirs, opt.max_range_m,
+                          r.data());
+        for (int i = 0; i < m; ++i)
+          for (int k = 0; k < A; ++k)
+            store(cells[i0 + i], k,
+                  settle(origins[std::size_t(i)], dirs[k],
+                         r[std::size_t(i) * std::size_t(A) + std::size_t(k)]));
       }
     }
     rays += std::uint64_t(n) * std::uint64_t(A);

@@ -90,11 +90,10 @@ TEST(CastTable, IdenticalWhateverTheThreadCount) {
   const std::size_t n = a.meta().entry_count();
   EXPECT_EQ(std::memcmp(a.view().u16_cell(0), b.view().u16_cell(0), n * 2), 0);
   EXPECT_EQ(std::memcmp(a.view().u16_cell(0), c.view().u16_cell(0), n * 2), 0);
-  // Neither do the packet tiles nor starting rays at their clearance change a value by more
-  // than a unit (every entry is settled in double against the hit segment).
+  // Nor do the packet tiles change a value by more than a unit (every entry is settled in
+  // double against the hit segment; the benchmark's groupings: raycast_strategies_test).
   for (int tile_rows : {1, 16}) {
     o.tile_rows = tile_rows;
-    o.clearance_tnear = tile_rows == 16;
     const artifacts::RayTable d = build_table(grid, o, dir / "d.h5");
     int off = 0;
     for (std::size_t i = 0; i < n; ++i)

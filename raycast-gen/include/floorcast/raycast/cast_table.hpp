@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,12 +37,29 @@ enum class CasterKind { Embree, Dda, Sweep, Reference };
 const char* to_string(CasterKind k);  // "embree" | "dda" | "sweep" | "reference"
 CasterKind caster_kind_from_string(const std::string& s);
 
-// How Embree rays are grouped (the benchmark compares them; docs/performance.md#raycast-gen).
-enum class RayLayout {
-  CellsSameAngle,  // rtcIntersect16: a tile of 16 neighbouring free cells, one angle (default)
-  AnglesSameCell,  // rtcIntersect16: one cell, 16 consecutive angles
-  Stream,          // rtcIntersect1M over a row's cells for one angle
-  Single,          // rtcIntersect1 per ray
+struct CastOptions;
+
+// The seam for how a band's Embree rays are grouped into calls. The table builder casts tiles
+// of 16 neighbouring cells, every angle in one packet set-up (EmbreeScene::cast_tile16); the
+// benchmark plugs its alternatives in here (docs/performance.md#raycast-gen: 16 angles from one
+// cell, rtcIntersect1M streams, single rays, rays started at their clearance, casting the
+// blocked cells too), and the product does not carry them.
+class PacketStrategy {
+ public:
+  virtual ~PacketStrategy() = default;
+  // Once per TableCaster, before any cast(), single-threaded: per-table state (e.g. clearances).
+  virtual void prepare(const artifacts::OccupancyGrid& /*grid*/, const CastOptions& /*options*/,
+                       const casters::TableLattice& /*lattice*/, const EmbreeScene& /*scene*/) {}
+  // How many cells cast() takes at most per call.
+  virtual int cells_per_call() const { return 16; }
+  // Also cast the cells that are not free (their rays are thrown away; they still read 0).
+  virtual bool cast_blocked_cells() const { return false; }
+  // The rays from the centres `origins[i]` of `cells[i]` (table lattice) in every direction
+  // dirs[k]: out[i * dirs.size() + k] = the range capped at max_range_m, or kUnsettled (the
+  // caller settles those exactly). Called from several threads at once.
+  virtual void cast(const EmbreeScene& scene, std::span<const core::CellIndex> cells,
+                    std::span<const core::Vec2> origins, std::span<const core::Vec2> dirs,
+                    double max_range_m, double* out) const = 0;
 };
 
 struct CastProgress {
@@ -61,21 +79,16 @@ struct CastOptions {
   std::vector<artifacts::PolygonWithHoles>
       polygons;  // the free space, for GeometrySource::Polygons
   CasterKind caster = CasterKind::Embree;
-  RayLayout layout = RayLayout::CellsSameAngle;
-  // Packet tile for CellsSameAngle: tile_rows x (16 / tile_rows) neighbouring cells (1, 2, 4,
-  // 8 or 16 rows). 4 x 4 is the most compact, hence the most coherent (performance.md).
+  // Packet tile: tile_rows x (16 / tile_rows) neighbouring cells (1, 2, 4, 8 or 16 rows). 4 x 4
+  // is the most compact, hence the most coherent (performance.md). The cells of a band are
+  // listed tile by tile whichever strategy casts them.
   int tile_rows = 4;
+  // Embree only: another grouping of the rays (the benchmark's); empty = the tiles above.
+  std::shared_ptr<PacketStrategy> packets;
   EmbreeTuning embree;
-  bool merge_segments = true;
-  // Start each Embree ray at its cell's clearance (a lower bound of its range from a chessboard
-  // distance transform of the source grid) instead of 0. Measured: no gain (performance.md), so
-  // off by default; kept for the benchmark.
-  bool clearance_tnear = false;  // merge unit boundary edges into maximal runs (benchmark: false)
-  // Benchmark baseline only: also cast the cells that are not free (their rays are thrown away,
-  // they still read 0), to measure what "cast only free cells" saves.
-  bool cast_blocked_cells = false;
-  int threads = 0;                                    // 0 = all cores
-  int module = -1;                                    // recorded in the table
+  bool merge_segments = true;  // merge unit boundary edges into maximal runs (benchmark: false)
+  int threads = 0;             // 0 = all cores
+  int module = -1;             // recorded in the table
   std::function<void(const CastProgress&)> progress;  // called after each slab of rows
 };
 
