@@ -64,7 +64,7 @@ void validate(const CastOptions& o, const artifacts::OccupancyGrid& grid) {
   if (!std::isfinite(o.max_range_m) || o.max_range_m <= 0.0)
     core::fail("--max-range ", o.max_range_m, " m is invalid: expected a finite length > 0");
   const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
-  const TableLattice lat = table_lattice(grid.geometry(), res);
+  const casters::TableLattice lat = casters::table_lattice(grid.geometry(), res);
   if (o.encoding == artifacts::RangeEncoding::U16 && o.max_range_m / 0.001 > 65535.0)
     core::fail("--max-range ", o.max_range_m, " m exceeds uint16's reach of 65.535 m at 1 mm");
   if (o.encoding == artifacts::RangeEncoding::U8 &&
@@ -82,13 +82,19 @@ void validate(const CastOptions& o, const artifacts::OccupancyGrid& grid) {
   if (o.tile_rows != 1 && o.tile_rows != 2 && o.tile_rows != 4 && o.tile_rows != 8 &&
       o.tile_rows != 16)
     core::fail("packet tile height ", o.tile_rows, " is not 1, 2, 4, 8 or 16");
+  if (o.packets && o.caster != CasterKind::Embree)
+    core::fail("a packet strategy groups Embree rays: it needs --caster embree, not ",
+               to_string(o.caster));
+  if (o.packets && (o.packets->cells_per_call() < 1 || o.packets->cells_per_call() > 4096))
+    core::fail("packet strategy: ", o.packets->cells_per_call(),
+               " cells per call, expected 1 .. 4096");
 }
 
 artifacts::RayTableMeta table_meta(const artifacts::OccupancyGrid& grid, const CastOptions& o) {
   validate(o, grid);
   const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
   artifacts::RayTableMeta m;
-  m.geometry = table_lattice(grid.geometry(), res).geometry;
+  m.geometry = casters::table_lattice(grid.geometry(), res).geometry;
   m.angles = core::AngleBins(o.angle_count);
   m.max_range_m = o.max_range_m;
   m.encoding = o.encoding;
@@ -105,26 +111,23 @@ artifacts::RayTableMeta table_meta(const artifacts::OccupancyGrid& grid, const C
 struct TableCaster::Impl {
   const artifacts::OccupancyGrid& grid;
   CastOptions opt;
-  TableLattice lattice;
+  casters::TableLattice lattice;
   std::vector<core::Vec2> dirs;
   std::unique_ptr<EmbreeScene> scene;
-  std::unique_ptr<GridDdaCaster> dda;
-  std::unique_ptr<SegmentCaster> segments;
-  std::unique_ptr<ReferenceGridCaster> reference;
+  std::unique_ptr<casters::GridDdaCaster> dda;
+  std::unique_ptr<casters::SegmentCaster> segments;
+  std::unique_ptr<casters::ReferenceGridCaster> reference;
   std::unique_ptr<tbb::global_control> threads;
   std::atomic<std::uint64_t> rays{0}, settled{0};
   double scale;
   // The sweep casts the whole table at once (it works angle by angle): kept here, rows are
   // copied out of it.
   std::unique_ptr<std::uint8_t[]> whole;  // uninitialised: sweep_table writes every byte
-  // Per table cell: a distance every ray from its centre travels before it can touch a
-  // blocking square (0 when unknown), minus a safety margin for Embree's float error.
-  std::vector<float> clearance;
 
   Impl(const artifacts::OccupancyGrid& g, const CastOptions& o, const artifacts::RayTableMeta& meta)
       : grid(g),
         opt(o),
-        lattice(table_lattice(g.geometry(), meta.geometry.resolution_m())),
+        lattice(casters::table_lattice(g.geometry(), meta.geometry.resolution_m())),
         scale(meta.range_scale_m) {
     opt.progress = nullptr;
     for (int k = 0; k < o.angle_count; ++k) {
@@ -134,74 +137,21 @@ struct TableCaster::Impl {
     if (o.threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       std::size_t(o.threads));
-    std::vector<Segment> segs;
+    std::vector<casters::Segment> segs;
     if (o.geometry == GeometrySource::Grid) {
-      segs = o.merge_segments ? grid_boundary_segments(g, o.border)
-                              : grid_boundary_unit_edges(g, o.border);
-      dda = std::make_unique<GridDdaCaster>(g, o.border, o.max_range_m);
+      segs = o.merge_segments ? casters::grid_boundary_segments(g, o.border)
+                              : casters::grid_boundary_unit_edges(g, o.border);
+      dda = std::make_unique<casters::GridDdaCaster>(g, o.border, o.max_range_m);
       if (o.caster == CasterKind::Reference)
-        reference = std::make_unique<ReferenceGridCaster>(g, o.border, o.max_range_m);
+        reference = std::make_unique<casters::ReferenceGridCaster>(g, o.border, o.max_range_m);
     } else {
-      segs = polygon_segments(o.polygons, o.border == Border::Wall ? &g.geometry() : nullptr);
-      segments = std::make_unique<SegmentCaster>(segs, o.max_range_m);
+      segs = casters::polygon_segments(o.polygons,
+                                       o.border == casters::Border::Wall ? &g.geometry() : nullptr);
+      segments = std::make_unique<casters::SegmentCaster>(segs, o.max_range_m);
     }
     if (o.caster == CasterKind::Embree)
       scene = std::make_unique<EmbreeScene>(std::move(segs), g.geometry(), o.embree);
-    if (scene && o.clearance_tnear && o.geometry == GeometrySource::Grid)
-      clearance = clearances(g, o.border, lattice, scene->extension_m());
-  }
-
-  // Chessboard distance transform (two passes, Rosenfeld & Pfaltz 1966) of the blocking cells:
-  // D = 1 for a cell next to a blocking one. The nearest blocking square is then at least
-  // (D - 1/2) cells from the centre in the L-infinity norm, hence in the Euclidean one.
-  static std::vector<float> clearances(const artifacts::OccupancyGrid& g, Border border,
-                                       const TableLattice& lat, double eps) {
-    const core::GridGeometry& geo = g.geometry();
-    const int R = geo.rows(), C = geo.cols();
-    const int big = std::numeric_limits<int>::max() / 4;
-    std::vector<int> d(geo.cell_count());
-    for (int r = 0; r < R; ++r)
-      for (int c = 0; c < C; ++c) {
-        int v = blocks(g.at({r, c})) ? 0 : big;
-        if (border == Border::Wall) v = std::min({v, r + 1, c + 1, R - r, C - c});
-        d[geo.linear({r, c})] = v;
-      }
-    auto at = [&](int r, int c) -> int& {
-      return d[std::size_t(r) * std::size_t(C) + std::size_t(c)];
-    };
-    for (int r = 0; r < R; ++r)
-      for (int c = 0; c < C; ++c) {
-        int& v = at(r, c);
-        if (c > 0) v = std::min(v, at(r, c - 1) + 1);
-        if (r > 0) {
-          v = std::min(v, at(r - 1, c) + 1);
-          if (c > 0) v = std::min(v, at(r - 1, c - 1) + 1);
-          if (c + 1 < C) v = std::min(v, at(r - 1, c + 1) + 1);
-        }
-      }
-    for (int r = R - 1; r >= 0; --r)
-      for (int c = C - 1; c >= 0; --c) {
-        int& v = at(r, c);
-        if (c + 1 < C) v = std::min(v, at(r, c + 1) + 1);
-        if (r + 1 < R) {
-          v = std::min(v, at(r + 1, c) + 1);
-          if (c + 1 < C) v = std::min(v, at(r + 1, c + 1) + 1);
-          if (c > 0) v = std::min(v, at(r + 1, c - 1) + 1);
-        }
-      }
-    const core::GridGeometry& tg = lat.geometry;
-    std::vector<float> out(tg.cell_count(), 0.0f);
-    for (int r = 0; r < tg.rows(); ++r)
-      for (int c = 0; c < tg.cols(); ++c) {
-        const core::CellIndex s = lat.source_cell({r, c});
-        if (!geo.contains(s)) continue;
-        const int v = at(s.row, s.col);
-        if (v <= 0 || v >= big) continue;
-        // Margin: the extension eps plus float rounding of Embree's t.
-        const double lower = (v - 0.5) * geo.resolution_m() - 2 * eps - 1e-6;
-        out[tg.linear({r, c})] = lower > 0 ? float(lower * (1.0 - 1e-5)) : 0.0f;
-      }
-    return out;
+    if (scene && opt.packets) opt.packets->prepare(g, o, lattice, *scene);
   }
 
   // The exact answer for one ray, from whichever exact caster fits the geometry.
@@ -225,17 +175,18 @@ struct TableCaster::Impl {
     const core::GridGeometry& tg = lattice.geometry;
     const int cols = tg.cols(), A = opt.angle_count;
     const int th = opt.tile_rows, tw = 16 / opt.tile_rows;
+    const bool all_cells = scene && opt.packets && opt.packets->cast_blocked_cells();
     std::fill(out, out + std::size_t(h) * std::size_t(cols) * std::size_t(A), T(0));
     std::vector<core::CellIndex> cells;
     for (int c0 = 0; c0 < cols; c0 += tw)
       for (int r = row0; r < row0 + std::min(h, th); ++r)
         for (int c = c0; c < std::min(cols, c0 + tw); ++c)
-          if (mask[tg.linear({r, c})] || opt.cast_blocked_cells) cells.push_back({r, c});
+          if (mask[tg.linear({r, c})] || all_cells) cells.push_back({r, c});
     for (int r0 = row0 + th; r0 < row0 + h; r0 += th)  // h > th only for tile_rows == 1
       for (int c0 = 0; c0 < cols; c0 += tw)
         for (int r = r0; r < std::min(row0 + h, r0 + th); ++r)
           for (int c = c0; c < std::min(cols, c0 + tw); ++c)
-            if (mask[tg.linear({r, c})] || opt.cast_blocked_cells) cells.push_back({r, c});
+            if (mask[tg.linear({r, c})] || all_cells) cells.push_back({r, c});
     auto store = [&](core::CellIndex c, int k, double r) {
       if (mask[tg.linear(c)])
         out[(std::size_t(c.row - row0) * std::size_t(cols) + std::size_t(c.col)) * A + k] =
@@ -253,7 +204,7 @@ struct TableCaster::Impl {
         const core::Vec2 o = tg.cell_center(c);
         for (int k = 0; k < A; ++k) store(c, k, exact(o, dirs[k]));
       }
-    } else if (opt.layout == RayLayout::CellsSameAngle && clearance.empty()) {
+    } else if (!opt.packets) {
       core::Vec2 origins[16];
       std::vector<double> r(std::size_t(A) * 16);
       for (int i0 = 0; i0 < n; i0 += 16) {
@@ -264,50 +215,21 @@ struct TableCaster::Impl {
           for (int k = 0; k < A; ++k)
             store(cells[i0 + i], k, settle(origins[i], dirs[k], r[std::size_t(k) * 16 + i]));
       }
-    } else if (opt.layout == RayLayout::CellsSameAngle) {  // with clearances
-      core::Vec2 origins[16];
-      double r[16];
-      float tnear[16] = {};
-      for (int i0 = 0; i0 < n; i0 += 16) {
-        const int m = std::min(16, n - i0);
-        for (int i = 0; i < m; ++i) {
-          origins[i] = tg.cell_center(cells[i0 + i]);
-          if (!clearance.empty()) tnear[i] = clearance[tg.linear(cells[i0 + i])];
-        }
-        for (int k = 0; k < A; ++k) {
-          scene->cast_same_direction16(origins, m, dirs[k], opt.max_range_m, r,
-                                       clearance.empty() ? nullptr : tnear);
-          for (int i = 0; i < m; ++i) store(cells[i0 + i], k, settle(origins[i], dirs[k], r[i]));
-        }
-      }
-    } else if (opt.layout == RayLayout::AnglesSameCell) {
-      double r[16];
-      for (core::CellIndex c : cells) {
-        const core::Vec2 o = tg.cell_center(c);
-        for (int k0 = 0; k0 < A; k0 += 16) {
-          const int m = std::min(16, A - k0);
-          scene->cast_same_origin16(o, &dirs[k0], m, opt.max_range_m, r);
-          for (int i = 0; i < m; ++i) store(c, k0 + i, settle(o, dirs[k0 + i], r[i]));
-        }
-      }
-    } else if (opt.layout == RayLayout::Stream) {
-      constexpr int S = EmbreeScene::kStreamMax;
-      core::Vec2 origins[S], ds[S];
-      double r[S];
-      for (int i0 = 0; i0 < n; i0 += S) {
-        const int m = std::min(S, n - i0);
-        for (int i = 0; i < m; ++i) origins[i] = tg.cell_center(cells[i0 + i]);
-        for (int k = 0; k < A; ++k) {
-          std::fill(ds, ds + m, dirs[k]);
-          scene->cast_stream(origins, ds, m, opt.max_range_m, r);
-          for (int i = 0; i < m; ++i) store(cells[i0 + i], k, settle(origins[i], dirs[k], r[i]));
-        }
-      }
     } else {
-      for (core::CellIndex c : cells) {
-        const core::Vec2 o = tg.cell_center(c);
-        for (int k = 0; k < A; ++k)
-          store(c, k, settle(o, dirs[k], scene->cast1(o, dirs[k], opt.max_range_m)));
+      const int g = opt.packets->cells_per_call();
+      std::vector<core::Vec2> origins(static_cast<std::size_t>(g));
+      std::vector<double> r(std::size_t(A) * std::size_t(g));
+      for (int i0 = 0; i0 < n; i0 += g) {
+        const int m = std::min(g, n - i0);
+        for (int i = 0; i < m; ++i) origins[std::size_t(i)] = tg.cell_center(cells[i0 + i]);
+        opt.packets->cast(*scene, std::span(cells).subspan(std::size_t(i0), std::size_t(m)),
+                          std::span(origins).first(std::size_t(m)), dirs, opt.max_range_m,
+                          r.data());
+        for (int i = 0; i < m; ++i)
+          for (int k = 0; k < A; ++k)
+            store(cells[i0 + i], k,
+                  settle(origins[std::size_t(i)], dirs[k],
+                         r[std::size_t(i) * std::size_t(A) + std::size_t(k)]));
       }
     }
     rays += std::uint64_t(n) * std::uint64_t(A);
@@ -318,7 +240,7 @@ struct TableCaster::Impl {
 TableCaster::TableCaster(const artifacts::OccupancyGrid& grid, const CastOptions& options)
     : meta_(table_meta(grid, options)) {
   const core::GridGeometry& src = grid.geometry();
-  const TableLattice lat = table_lattice(src, meta_.geometry.resolution_m());
+  const casters::TableLattice lat = casters::table_lattice(src, meta_.geometry.resolution_m());
   mask_.assign(meta_.geometry.cell_count(), 0);
   std::size_t cast = 0;
   for (int r = 0; r < meta_.geometry.rows(); ++r)
@@ -330,7 +252,7 @@ TableCaster::TableCaster(const artifacts::OccupancyGrid& grid, const CastOptions
         free = src.contains(s) && grid.at(s) == artifacts::Cell::Free;
       } else {
         const core::Vec2 p = meta_.geometry.cell_center(t);
-        free = src.cell_containing(p).has_value() && inside_any(options.polygons, p);
+        free = src.cell_containing(p).has_value() && casters::inside_any(options.polygons, p);
       }
       mask_[meta_.geometry.linear(t)] = free ? 1 : 0;
       cast += free;
@@ -366,11 +288,11 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
     if (!m.whole) {
       m.whole.reset(new std::uint8_t[meta_.table_bytes()]);
       if (meta_.encoding == artifacts::RangeEncoding::U16)
-        sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
-                    reinterpret_cast<std::uint16_t*>(m.whole.get()), tbb_for);
+        casters::sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_,
+                             m.scale, reinterpret_cast<std::uint16_t*>(m.whole.get()), tbb_for);
       else
-        sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_, m.scale,
-                    m.whole.get(), tbb_for);
+        casters::sweep_table(m.grid, m.lattice, m.opt.border, m.dirs, m.opt.max_range_m, mask_,
+                             m.scale, m.whole.get(), tbb_for);
       std::size_t cast = 0;
       for (std::uint8_t c : mask_) cast += c;
       m.rays += std::uint64_t(cast) * std::uint64_t(meta_.angles.count());
@@ -453,11 +375,12 @@ artifacts::RayTable build_table(const artifacts::OccupancyGrid& grid, const Cast
 std::unique_ptr<core::RangeSource> reference_caster(const artifacts::OccupancyGrid& grid,
                                                     const CastOptions& o) {
   if (o.geometry == GeometrySource::Grid)
-    return std::make_unique<ReferenceGridCaster>(grid, o.border, o.max_range_m);
+    return std::make_unique<casters::ReferenceGridCaster>(grid, o.border, o.max_range_m);
   auto polygons = o.polygons;
-  return std::make_unique<SegmentCaster>(
-      polygon_segments(o.polygons, o.border == Border::Wall ? &grid.geometry() : nullptr),
-      o.max_range_m, [polygons](core::Vec2 p) { return inside_any(polygons, p); });
+  return std::make_unique<casters::SegmentCaster>(
+      casters::polygon_segments(o.polygons,
+                                o.border == casters::Border::Wall ? &grid.geometry() : nullptr),
+      o.max_range_m, [polygons](core::Vec2 p) { return casters::inside_any(polygons, p); });
 }
 
 }  // namespace floorcast::raycast

@@ -4,7 +4,7 @@ add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
   roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp
-  telemetry_command.cpp score_command.cpp run_command.cpp)
+  telemetry_command.cpp score_command.cpp run_command.cpp follow_sim_command.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
@@ -60,3 +60,11 @@ floorcast_test(run_command_test SOURCES run_command_test.cpp
        floorcast::nav_testing floorcast::replay_testing floorcast::testing)
 target_compile_definitions(run_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
 add_dependencies(run_command_test floorcast)
+
+# `floorcast follow-sim` on a synthetic module, and on the campus (that one skips without build/floors).
+floorcast_test(follow_sim_command_test SOURCES follow_sim_command_test.cpp
+  LIBS floorcast::nav_testing floorcast::artifacts floorcast::testing)
+target_compile_definitions(follow_sim_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>"
+  FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
+  FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
+add_dependencies(follow_sim_command_test floorcast)
