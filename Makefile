@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test bench asan fuzz format floors clean
+.PHONY: all deps configure build test bench asan fuzz format floors demo clean
 all: build
 
 deps:
@@ -45,6 +45,11 @@ fuzz:
 	  echo "== $$name ($(FUZZ_SECONDS) s)"; \
 	  (cd $(FUZZ_BUILD) && fuzz/$$name -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus/$$name); \
 	done < $(FUZZ_BUILD)/fuzz/fuzzers.txt
+
+# The robot from module 0 to module 14 in the world simulator, scored against its truth
+# (scripts/demo.sh, docs/running.md "make demo"): make demo [KIDNAP=1] [TIME_SCALE=4] [PEOPLE=4].
+demo: floors
+	KIDNAP=$(KIDNAP) TIME_SCALE=$(TIME_SCALE) PEOPLE=$(PEOPLE) scripts/demo.sh $(BUILD)
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

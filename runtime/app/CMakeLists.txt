@@ -11,7 +11,7 @@ target_link_libraries(floorcast_app
   PUBLIC CLI11::CLI11
   PRIVATE floorcast::replay floorcast::bundle floorcast::logs floorcast::mcl floorcast::core
           floorcast::roomba floorcast::lidar floorcast::nav floorcast::picture
-          floorcast::report floorcast::manifest floorcast::artifacts floorcast::robot)
+          floorcast::report floorcast::manifest floorcast::artifacts floorcast::robot floorcast::console)
 floorcast_warnings(floorcast_app)
 
 add_executable(floorcast main.cpp)

@@ -18,6 +18,8 @@
 
 #include "commands.hpp"
 #include "floorcast/bundle/bundle.hpp"
+#include "floorcast/console/server.hpp"
+#include "floorcast/console/site.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/parse.hpp"
 #include "floorcast/io/serial_port.hpp"
@@ -28,10 +30,12 @@
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/mcl/config.hpp"
 #include "floorcast/nav/route.hpp"
+#include "floorcast/robot/jukebox.hpp"
 #include "floorcast/robot/mission.hpp"
 #include "floorcast/robot/module_tables.hpp"
 #include "floorcast/robot/run_csv.hpp"
 #include "floorcast/robot/state_file.hpp"
+#include "floorcast/robot/telemetry_csv.hpp"
 #include "floorcast/roomba/driver.hpp"
 
 namespace fc = floorcast;
@@ -44,18 +48,12 @@ struct RunSite {
   std::filesystem::path floors_dir;
 };
 
-// The browser console of `--http` (runtime/console, issue 12's console part): serves `board`
-// for `site` on `address` until the returned handle is destroyed. Joined by the lead from the
-// console branch (console::Server(StatusBoard&, site, address)); until then it refuses.
-std::shared_ptr<void> start_console(robot::StatusBoard& board, const RunSite& site,
-                                    const std::string& address);
-
 namespace {
 
 struct RunArgs {
   std::string bundle, floors, building, roomba, lidar;
-  std::string start, global, goal, http;
-  bool resume = false, quiet = false, exit_on_arrival = false;
+  std::string start, global, goal, http, sounds;
+  bool resume = false, quiet = false, exit_on_arrival = false, http_allow_remote = false;
   double time_scale = 1.0;
   std::int64_t epoch_ns = -1;
   std::string state, record, telemetry, estimate, events, config;
@@ -72,23 +70,17 @@ std::pair<int, std::string_view> split_module(const std::string& text, const cha
   return {int(id), std::string_view(text).substr(colon + 1)};
 }
 
-// Announcements on the terminal: what the robot says, when no sound is wanted (--quiet) or
-// the jukebox is not there. The jukebox (runtime/robot jukebox.hpp, the cues part of issue 12)
-// is joined by the lead in make_cue_player().
-class TerminalCues final : public robot::CuePlayer {
- public:
-  explicit TerminalCues(bool quiet) : quiet_(quiet) {}
-  void play(robot::Cue cue, const std::string& text) override {
-    if (!quiet_)
-      std::fprintf(stderr, "floorcast run: [%s] %s\n", robot::to_string(cue), text.c_str());
-  }
-
- private:
-  bool quiet_;
-};
-
-std::unique_ptr<robot::CuePlayer> make_cue_player(const RunArgs& a) {
-  return std::make_unique<TerminalCues>(a.quiet);
+// The Jukebox (runtime/robot jukebox.hpp): the bundle's sounds, or those beside building.yaml
+// (data/sounds), played through aplay, else spoken through espeak-ng; --quiet only logs.
+std::unique_ptr<robot::CuePlayer> make_cue_player(const RunArgs& a,
+                                                  const std::filesystem::path& sounds) {
+  robot::JukeboxOptions o;
+  o.sounds_dir = sounds;
+  o.quiet = a.quiet;
+  o.log = [](std::string_view line) {
+    std::fprintf(stderr, "floorcast run: %.*s\n", int(line.size()), line.data());
+  };
+  return std::make_unique<robot::Jukebox>(std::move(o));
 }
 
 std::unique_ptr<io::ScanSource> open_lidar(const std::string& spec, const io::Clock& clock,
@@ -179,10 +171,6 @@ void run(const RunArgs& a) {
     site.building.module(m);
     goal = nav::ModulePoint{m, core::parse_point(rest, "--goal")};
   }
-  if (!a.telemetry.empty())
-    core::fail(
-        "--telemetry: the telemetry writer (robot::TelemetryCsv, issue 12's cues part) is "
-        "not joined into this build yet");
 
   // One time base with the simulator (issue 12's contract).
   std::optional<io::SteadyClock> clock_storage;
@@ -213,27 +201,41 @@ void run(const RunArgs& a) {
 
   // Outputs.
   robot::StatusBoard board;
-  const std::unique_ptr<robot::CuePlayer> cues = make_cue_player(a);
+  const std::filesystem::path sounds = !a.sounds.empty() ? std::filesystem::path(a.sounds)
+                                       : !a.bundle.empty()
+                                           ? std::filesystem::path(a.bundle) / "sounds"
+                                           : building_file.parent_path() / "sounds";
+  const std::unique_ptr<robot::CuePlayer> cues = make_cue_player(a, sounds);
+  std::optional<robot::TelemetryCsv> telemetry;
+  if (!a.telemetry.empty()) telemetry.emplace(a.telemetry);
   std::optional<robot::EstimateCsv> estimate;
   std::optional<robot::EventCsv> events;
   std::optional<logs::LogFileWriter> record;
   if (!a.estimate.empty()) estimate.emplace(a.estimate);
   if (!a.events.empty()) events.emplace(a.events);
   if (!a.record.empty()) record.emplace(a.record);
-  std::shared_ptr<void> console;
-  if (!a.http.empty()) console = start_console(board, site, a.http);
+  std::unique_ptr<console::Server> console;
+  if (!a.http.empty()) {
+    console = console::start(board,
+                             a.bundle.empty() ? console::Site::load(site.floors_dir, site.building)
+                                              : console::Site::load_bundle(a.bundle),
+                             a.http, a.http_allow_remote);
+    std::fprintf(stderr, "floorcast run: console at %s\n", console->url().c_str());
+  }
 
   robot::ModuleTables tables(robot::ModuleTables::floors_layout(site.floors_dir), mcl_config,
                              mission_config.scan_bins);
   robot::Mission mission(
-      robot::MissionParts{clock, *scans, base, base, *cues, board, nullptr,
-                          estimate ? &*estimate : nullptr, events ? &*events : nullptr,
-                          record ? &record->records() : nullptr, a.state},
+      robot::MissionParts{clock, *scans, base, base, *cues, board,
+                          telemetry ? &*telemetry : nullptr, estimate ? &*estimate : nullptr,
+                          events ? &*events : nullptr, record ? &record->records() : nullptr,
+                          a.state},
       site.building, graph, tables, mission_config);
   auto commit = [&] {
     if (estimate) estimate->commit();
     if (events) events->commit();
     if (record) record->commit();
+    if (telemetry) telemetry->close();
   };
   try {
     if (start_pose)
@@ -268,13 +270,6 @@ void run(const RunArgs& a) {
 
 }  // namespace
 
-std::shared_ptr<void> start_console(robot::StatusBoard&, const RunSite&,
-                                    const std::string& address) {
-  core::fail("--http ", address,
-             ": the browser console (runtime/console, issue 12's console part) is not joined "
-             "into this build yet");
-}
-
 void add_run_command(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("run", "drive the robot: localize, plan, follow (docs/running.md)");
@@ -290,6 +285,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--resume", a->resume, "start from the --state file");
   cmd->add_option("--goal", a->goal, "goal MODULE:x,y (m), planned once localized");
   cmd->add_option("--http", a->http, "serve the browser console on ADDR:PORT (loopback)");
+  cmd->add_flag("--http-allow-remote", a->http_allow_remote,
+                "let --http bind a non-loopback address (the console has no authentication)");
+  cmd->add_option("--sounds", a->sounds,
+                  "the cues' WAV files (default: the bundle's sounds/, or beside building.yaml)");
   cmd->add_flag("--quiet", a->quiet, "no audio cues");
   cmd->add_option("--time-scale", a->time_scale, "run the clock K times real time (simulation)")
       ->capture_default_str();

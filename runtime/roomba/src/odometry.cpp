@@ -27,15 +27,31 @@ WheelOdometry::WheelOdometry(WheelGeometry g) : g_(g) {
 
 OdometryPose WheelOdometry::update(std::uint16_t left_count, std::uint16_t right_count,
                                    core::TimePoint stamp) {
+  const core::TimePoint previous = current_.stamp;
   current_.stamp = stamp;
   if (!started_) {
     started_ = true;
+    const bool bridge = bridging_;
+    bridging_ = false;
+    if (bridge) {
+      const double gap_s = core::to_seconds(stamp - previous);
+      const double reach_m = kMaxWheelSpeedMps * gap_s + 2 * m_per_count_;
+      const double dl = encoder_delta(left_, left_count) * m_per_count_;
+      const double dr = encoder_delta(right_, right_count) * m_per_count_;
+      if (gap_s >= 0 && gap_s <= kMaxGapS && std::abs(dl) <= reach_m && std::abs(dr) <= reach_m)
+        return integrate(dl, dr, left_count, right_count);
+    }
     left_ = left_count;
     right_ = right_count;
     return current_;
   }
   const double dl = encoder_delta(left_, left_count) * m_per_count_;
   const double dr = encoder_delta(right_, right_count) * m_per_count_;
+  return integrate(dl, dr, left_count, right_count);
+}
+
+const OdometryPose& WheelOdometry::integrate(double dl, double dr, std::uint16_t left_count,
+                                             std::uint16_t right_count) {
   left_ = left_count;
   right_ = right_count;
   const double ds = 0.5 * (dl + dr);

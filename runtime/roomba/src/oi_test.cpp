@@ -276,6 +276,32 @@ TEST(Odometry, StraightTurnAndWrap) {
   EXPECT_NEAR(r.update(65535 - 4, 65535 - 4, core::time_at(0.1)).pose.x, -10 * m, 1e-9);
 }
 
+// A reconnect: the Roomba drove on during the 2 s gap and its counts went on, so the gap's
+// motion is kept; counts that moved more than the wheels could (a power cycle reset them) only
+// set the new reference.
+TEST(Odometry, AReconnectKeepsTheGapsMotionWhenTheWheelsCouldHaveMadeIt) {
+  WheelOdometry o;
+  const double m = o.geometry().metres_per_count();
+  o.update(100, 100, core::time_at(0.0));
+  o.update(200, 200, core::time_at(0.1));
+  o.rebase();
+  // 2 s at 0.35 m/s: 0.7 m = 1583 counts, within 0.5 m/s x 2 s.
+  auto p = o.update(200 + 1583, 200 + 1583, core::time_at(2.1));
+  EXPECT_NEAR(p.pose.x, (100 + 1583) * m, 1e-9);
+  p = o.update(200 + 1593, 200 + 1593, core::time_at(2.115));
+  EXPECT_NEAR(p.pose.x, (100 + 1593) * m, 1e-9);
+  // Power-cycled: the counts restart near 0 (a jump of -1793 counts after 0.2 s: 0.8 m > 0.1 m).
+  o.rebase();
+  p = o.update(3, 3, core::time_at(2.315));
+  EXPECT_NEAR(p.pose.x, (100 + 1593) * m, 1e-9);
+  p = o.update(13, 13, core::time_at(2.33));
+  EXPECT_NEAR(p.pose.x, (100 + 1603) * m, 1e-9);
+  // A gap too long for the counts to be unambiguous: rebased.
+  o.rebase();
+  p = o.update(113, 113, core::time_at(60.0));
+  EXPECT_NEAR(p.pose.x, (100 + 1603) * m, 1e-9);
+}
+
 TEST(Odometry, QuarterCircleEndsWhereTheArcDoes) {
   // Left wheel on radius R - b/2, right on R + b/2, a quarter turn in 15 ms steps.
   WheelOdometry o;

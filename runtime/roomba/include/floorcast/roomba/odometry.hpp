@@ -40,15 +40,28 @@ class WheelOdometry {
  public:
   explicit WheelOdometry(WheelGeometry g = {});
   OdometryPose update(std::uint16_t left_count, std::uint16_t right_count, core::TimePoint stamp);
-  // Forgets the reference (after a reconnect the counts may have been reset); the pose stays.
-  void rebase() { started_ = false; }
+  // After a reconnect: the next reading is checked against the last one before the gap. The
+  // Roomba keeps driving on its last command while the link is down and its encoders keep
+  // counting, so a change that the wheels could have made in the gap (at most
+  // kMaxWheelSpeedMps, and a gap short enough that the 16-bit counts cannot have wrapped) is
+  // integrated as one step; anything else (a power cycle reset the counts) only sets the new
+  // reference, and the pose stays.
+  void rebase() {
+    bridging_ = started_;
+    started_ = false;
+  }
+  static constexpr double kMaxWheelSpeedMps = 0.5;  // the OI's limit
+  static constexpr double kMaxGapS = 20.0;          // 10 m at 0.5 m/s: well below a wrap (14.5 m)
   const OdometryPose& current() const { return current_; }
   const WheelGeometry& geometry() const { return g_; }
 
  private:
+  const OdometryPose& integrate(double dl, double dr, std::uint16_t left_count,
+                                std::uint16_t right_count);
   WheelGeometry g_;
   double m_per_count_;
   bool started_ = false;
+  bool bridging_ = false;  // rebase()d: the next reading may carry the gap's motion
   std::uint16_t left_ = 0, right_ = 0;
   OdometryPose current_;
 };

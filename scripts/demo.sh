@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# `make demo`: the robot drives the campus from module 0 to module 14 (doors 0-1-2, the lift
+# 2-7-12, doors 12-13-14) in the world simulator with people walking, and the run is scored
+# against the simulator's truth. docs/running.md "make demo".
+#   scripts/demo.sh BUILD_DIR   (env: KIDNAP=1, TIME_SCALE=K, PEOPLE=N, DEMO_OUT=DIR)
+set -euo pipefail
+build=${1:-build}
+out=${DEMO_OUT:-$build/demo}
+floors=$build/floors
+building=data/building.yaml
+K=${TIME_SCALE:-4}
+[ -n "$K" ] || K=4
+people=${PEOPLE:-4}
+[ -n "$people" ] || people=4
+floorcast=$build/runtime/app/floorcast
+sim=$build/sim/world/floorcast-sim
+start=0:20.0,10.0,0
+goal=14:17.5,10.0
+port=$((20000 + RANDOM % 20000))
+for b in "$floorcast" "$sim"; do
+  [ -x "$b" ] || { echo "demo: $b is missing (make build)" >&2; exit 1; }
+done
+
+rm -rf "$out.tmp"
+mkdir -p "$out.tmp/sim"
+sim_args=()
+if [ "${KIDNAP:-0}" = 1 ]; then
+  # Carried 6 m along module 1's corridor without a word, 150 s (robot time) into the run.
+  sim_args+=(--kidnap "150:1:12.0,10.0,0")
+fi
+
+sim_pid="" run_pid=""
+cleanup() {
+  for p in $run_pid $sim_pid; do kill -TERM "$p" 2> /dev/null || true; done
+  wait 2> /dev/null || true
+}
+trap cleanup EXIT
+
+echo "demo: module 0 -> module 14, time scale $K, $people people${KIDNAP:+, kidnap}"
+"$sim" --floors "$floors" --building "$building" --start "$start" --time-scale "$K" \
+  --people "$people" --lidar "udp:127.0.0.1:$port" --out "$out.tmp/sim" \
+  --ready "$out.tmp/ready" "${sim_args[@]}" > "$out.tmp/sim.log" 2>&1 &
+sim_pid=$!
+for _ in $(seq 600); do
+  [ -s "$out.tmp/ready" ] && break
+  kill -0 "$sim_pid" 2> /dev/null || { cat "$out.tmp/sim.log" >&2; exit 1; }
+  sleep 0.05
+done
+[ -s "$out.tmp/ready" ] || { echo "demo: floorcast-sim did not start" >&2; exit 1; }
+epoch=$(sed -n 's/^epoch_ns=//p' "$out.tmp/ready")
+roomba=$(sed -n 's/^roomba=//p' "$out.tmp/ready")
+
+"$floorcast" run --floors "$floors" --building "$building" --roomba "$roomba" \
+  --lidar "udp://127.0.0.1:$port" --start "$start" --goal "$goal" --time-scale "$K" \
+  --epoch-ns "$epoch" --quiet --exit-on-arrival --state "$out.tmp/state.txt" \
+  --estimate "$out.tmp/estimate.csv" --events "$out.tmp/events.csv" \
+  --telemetry "$out.tmp/telemetry.csv" --record "$out.tmp/run.flog" \
+  2>&1 | tee "$out.tmp/run.log" &
+run_pid=$!
+# The whole route is ~10 minutes of robot time; give up after 10 minutes of real time.
+limit=$((SECONDS + 600))
+while kill -0 "$run_pid" 2> /dev/null && [ $SECONDS -lt $limit ]; do sleep 1; done
+if kill -0 "$run_pid" 2> /dev/null; then
+  echo "demo: not arrived after 10 minutes; stopping" >&2
+  kill -TERM "$run_pid" || true
+fi
+wait "$run_pid" || true
+run_pid=""
+kill -TERM "$sim_pid"
+wait "$sim_pid" || true
+sim_pid=""
+
+cp "$out.tmp/sim/truth.csv" "$out.tmp/truth.csv"
+"$floorcast" telemetry "$out.tmp/telemetry.csv" --png "$out.tmp/cycle.png" > "$out.tmp/telemetry.txt"
+"$floorcast" score --truth "$out.tmp/truth.csv" --estimate "$out.tmp/estimate.csv" \
+  --telemetry "$out.tmp/telemetry.csv" --events "$out.tmp/events.csv" \
+  --sim-events "$out.tmp/sim/events.csv" --floors "$floors" --building "$building" \
+  --out "$out.tmp"
+rm -rf "$out"
+mv "$out.tmp" "$out"
+echo "demo: written to $out (summary.json, truth.csv, estimate.csv, traj-NN.png, cycle.png, run.flog)"
