@@ -36,7 +36,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-echo "demo: module 0 -> module 14, time scale $K, $people people${KIDNAP:+, kidnap}"
+echo "demo: module 0 -> module 14, time scale $K, $people people$([ "${KIDNAP:-0}" = 1 ] && echo ", a kidnap")"
 "$sim" --floors "$floors" --building "$building" --start "$start" --time-scale "$K" \
   --people "$people" --lidar "udp:127.0.0.1:$port" --out "$out.tmp/sim" \
   --ready "$out.tmp/ready" "${sim_args[@]}" > "$out.tmp/sim.log" 2>&1 &
