@@ -9,6 +9,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/io/signals.hpp"
+#include "floorcast/roomba/config.hpp"
 #include "floorcast/roomba/driver.hpp"
 
 namespace fc = floorcast;
@@ -17,8 +18,8 @@ namespace roomba = floorcast::roomba;
 namespace {
 
 struct RoombaOptions {
-  std::string port;
-  int baud = 115200;
+  std::string port, config;
+  int baud = 0;  // 0: the configuration's (115200 without one)
   bool full = false;
   std::string timeout = "3s";
   std::string velocity = "0.2";
@@ -63,9 +64,13 @@ const char* yes(bool b) { return b ? "yes" : "no"; }
 class Session {
  public:
   explicit Session(const RoombaOptions& o) : o_(o) {
-    roomba::DriverConfig c;
-    c.mode = o.full ? roomba::Mode::full : roomba::Mode::safe;
-    const fc::io::SerialOptions serial{.baud = o.baud};
+    // The robot's configuration file when given (docs/hardware.md "Configuration"): the
+    // calibrated wheel constants make `status`'s odometry and `drive`'s speeds the robot's own.
+    const roomba::RoombaConfig rc =
+        o.config.empty() ? roomba::RoombaConfig{} : roomba::load_roomba_config(o.config);
+    roomba::DriverConfig c = rc.driver;
+    if (o.full) c.mode = roomba::Mode::full;
+    const fc::io::SerialOptions serial{.baud = o.baud > 0 ? o.baud : rc.baud};
     driver_ = std::make_unique<roomba::Driver>(
         c, [this, serial] { return std::make_unique<fc::io::SerialPort>(o_.port, clock_, serial); },
         clock_,
@@ -163,6 +168,8 @@ void floorcast::app::add_roomba_command(CLI::App& app) {
       app.add_subcommand("roomba", "talk to the Roomba's Open Interface (docs/hardware.md)");
   cmd->add_option("--port", o->port, "serial port (e.g. /dev/roomba, /dev/ttyUSB0)")->required();
   cmd->add_option("--baud", o->baud, "115200 (500/600 series) or 57600 (400 series)");
+  cmd->add_option("--config", o->config,
+                  "the Roomba's configuration (YAML `roomba:` section, docs/hardware.md)");
   cmd->add_flag("--full", o->full,
                 "Full mode instead of Safe (no cliff/wheel-drop stop by the Roomba)");
   cmd->add_option("--timeout", o->timeout, "how long to wait for the OI (default 3s)");

@@ -36,6 +36,7 @@
 #include "floorcast/robot/run_csv.hpp"
 #include "floorcast/robot/state_file.hpp"
 #include "floorcast/robot/telemetry_csv.hpp"
+#include "floorcast/roomba/config.hpp"
 #include "floorcast/roomba/driver.hpp"
 
 namespace fc = floorcast;
@@ -56,7 +57,7 @@ struct RunArgs {
   bool resume = false, quiet = false, exit_on_arrival = false, http_allow_remote = false;
   double time_scale = 1.0;
   std::int64_t epoch_ns = -1;
-  std::string state, record, telemetry, estimate, events, config;
+  std::string state, record, telemetry, estimate, events, config, roomba_config;
   std::vector<std::string> sets;
 };
 
@@ -184,9 +185,14 @@ void run(const RunArgs& a) {
 
   // The devices: each must answer before the robot moves.
   if (!std::filesystem::exists(a.roomba)) core::fail("--roomba ", a.roomba, ": no such device");
-  roomba::DriverConfig rc;
+  const roomba::RoombaConfig roomba_config = a.roomba_config.empty()
+                                                 ? roomba::RoombaConfig{}
+                                                 : roomba::load_roomba_config(a.roomba_config);
+  const io::SerialOptions serial{.baud = roomba_config.baud};
   roomba::Driver base(
-      rc, [&a, &clock] { return std::make_unique<io::SerialPort>(a.roomba, clock); }, clock,
+      roomba_config.driver,
+      [&a, &clock, serial] { return std::make_unique<io::SerialPort>(a.roomba, clock, serial); },
+      clock,
       [](const roomba::DriverEvent& e) {
         using K = roomba::DriverEvent::Kind;
         if (e.kind == K::hazard_stop || e.kind == K::passive_drop || e.kind == K::low_battery ||
@@ -300,6 +306,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--estimate", a->estimate, "t,module,x,y,theta per cycle (CSV)");
   cmd->add_option("--events", a->events, "t,kind,detail per event (CSV)");
   cmd->add_option("--config", a->config, "MCL configuration (YAML; docs/mcl.md)");
+  cmd->add_option("--roomba-config", a->roomba_config,
+                  "the Roomba's constants, limits and timeouts (YAML; docs/hardware.md)");
   cmd->add_option("--set", a->sets,
                   "override one parameter: section.key=value (MCL) or run.key=value (repeatable)");
   cmd->add_flag("--exit-on-arrival", a->exit_on_arrival, "exit 0 once arrived at the goal");
