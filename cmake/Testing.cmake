@@ -2,14 +2,21 @@ include(GoogleTest)
 
 # floorcast_test(NAME SOURCES a_test.cpp ... LIBS lib ...)
 # A GoogleTest executable beside the code it tests; each TEST becomes a ctest entry.
+# REAL_TIME: the tests measure real-time deadlines (a driver and a simulator on a pty, 100 ms
+# stop budgets): run them one at a time, never beside another test, so that on a 2-core
+# machine a neighbour's build-heavy test cannot starve their threads past a deadline.
 function(floorcast_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "REAL_TIME" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   floorcast_warnings(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} floorcast::testing GTest::gtest_main GTest::gmock)
+  set(_serial FALSE)
+  if(ARG_REAL_TIME)
+    set(_serial TRUE)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-    PROPERTIES ENVIRONMENT "FLOORCAST_DATASETS=${FLOORCAST_DATASETS_DIR}"
+    PROPERTIES ENVIRONMENT "FLOORCAST_DATASETS=${FLOORCAST_DATASETS_DIR}" RUN_SERIAL ${_serial}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

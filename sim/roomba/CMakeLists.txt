@@ -13,5 +13,5 @@ add_executable(roomba-sim src/roomba_sim_main.cpp)
 target_link_libraries(roomba-sim PRIVATE floorcast::sim_roomba CLI11::CLI11)
 floorcast_warnings(roomba-sim)
 
-floorcast_test(sim_roomba_test SOURCES src/oi_device_test.cpp src/driver_sim_test.cpp
+floorcast_test(sim_roomba_test REAL_TIME SOURCES src/oi_device_test.cpp src/driver_sim_test.cpp
   LIBS floorcast::sim_roomba floorcast::roomba)

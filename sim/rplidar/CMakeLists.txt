@@ -9,7 +9,7 @@ target_include_directories(floorcast_sim_rplidar PUBLIC include)
 target_link_libraries(floorcast_sim_rplidar PUBLIC floorcast::core floorcast::io floorcast::lidar)
 floorcast_warnings(floorcast_sim_rplidar)
 
-floorcast_test(sim_rplidar_test SOURCES src/simulator_test.cpp LIBS floorcast::sim_rplidar)
+floorcast_test(sim_rplidar_test REAL_TIME SOURCES src/simulator_test.cpp LIBS floorcast::sim_rplidar)
 
 add_executable(rplidar-sim app/rplidar_sim_main.cpp)
 target_link_libraries(rplidar-sim PRIVATE floorcast::sim_rplidar CLI11::CLI11)
