@@ -14,6 +14,8 @@ packages=(
   zlib1g-dev
   libcpp-httplib-dev
   rsync
+  # The cues' players (runtime/robot jukebox: aplay, espeak-ng); their test runs the real ones.
+  alsa-utils espeak-ng
   # Tests only: the map console's browser test (runtime/console/tests/browser_test.py).
   python3 chromium-headless-shell
 )
