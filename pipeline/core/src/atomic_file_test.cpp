@@ -52,3 +52,22 @@ TEST(ReadFile, RefusesOversizedFileBeforeAllocating) {
 
 }  // namespace
 }  // namespace floorcast::core
+
+namespace floorcast::core {
+namespace {
+
+TEST(RefuseOutputOverInput, CatchesTheSameFileUnderAnotherName) {
+  testing::TempDir dir;
+  write_file_atomically(dir / "in.h5", "x");
+  std::filesystem::create_hard_link(dir / "in.h5", dir / "link.h5");
+  EXPECT_THROW(refuse_output_over_input(dir / "in.h5", "--out", {dir / "other", dir / "in.h5"}),
+               Error);
+  EXPECT_THROW(refuse_output_over_input(dir / "link.h5", "--out", {dir / "in.h5"}), Error);
+  EXPECT_THROW(refuse_output_over_input(dir / "." / "in.h5", "--out", {dir / "in.h5"}), Error);
+  EXPECT_NO_THROW(refuse_output_over_input(dir / "new.h5", "--out", {dir / "in.h5"}));
+  write_file_atomically(dir / "other.h5", "x");
+  EXPECT_NO_THROW(refuse_output_over_input(dir / "other.h5", "--out", {dir / "in.h5"}));
+}
+
+}  // namespace
+}  // namespace floorcast::core

@@ -21,3 +21,19 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) 
 }
 
 }  // namespace floorcast::core
+
+namespace floorcast::core {
+
+void refuse_output_over_input(const std::filesystem::path& output, std::string_view option,
+                              std::initializer_list<std::filesystem::path> inputs) {
+  std::error_code ec;
+  if (!std::filesystem::exists(output, ec)) return;
+  for (const std::filesystem::path& input : inputs) {
+    if (input.empty()) continue;
+    if (std::filesystem::equivalent(output, input, ec))
+      fail(option, " ", output.string(), " is the input ", input.string(),
+           ": writing it would destroy the input; choose another output");
+  }
+}
+
+}  // namespace floorcast::core

@@ -1,6 +1,7 @@
 #include "floorcast/core/geometry.hpp"
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/limits.hpp"
 
 namespace floorcast::core {
 
@@ -10,10 +11,12 @@ GridGeometry::GridGeometry(int rows, int cols, double resolution_m, Vec2 origin_
     fail("grid size ", rows, " x ", cols, " is out of range: expected 1..", kMaxSide, " per side");
   if (cell_count() > kMaxCells)
     fail("grid size ", rows, " x ", cols, " has more than ", kMaxCells, " cells");
-  if (!std::isfinite(resolution_m) || resolution_m <= 0.0)
-    fail("grid resolution ", resolution_m, " m is invalid: expected a finite length > 0");
-  if (!std::isfinite(origin_m.x) || !std::isfinite(origin_m.y))
-    fail("grid origin (", origin_m.x, ", ", origin_m.y, ") is not finite");
+  limits::kCellSize.check(resolution_m, "grid resolution");
+  limits::kCoordinate.check(origin_m.x, "grid origin x");
+  limits::kCoordinate.check(origin_m.y, "grid origin y");
+  // The far corner too: every cell centre must be a plausible coordinate.
+  limits::kCoordinate.check(origin_m.x + width_m(), "grid origin x + width");
+  limits::kCoordinate.check(origin_m.y + height_m(), "grid origin y + height");
 }
 
 }  // namespace floorcast::core
