@@ -147,13 +147,14 @@ case $scenario in
     check "floorcast run exits 0 on arrival" [ "$run_status" -eq 0 ]
     check "the LIDAR was silenced" [ "$(sim_events lidar_silent)" -eq 1 ]
     check "the runtime said so" [ "$(run_events no_scan)" -ge 1 ]
-    # From 1 s after the silence (the stale-scan timeout, 0.6 s, and braking) to its end, the
-    # wheels stand still; wheels.csv has a row per change, so the speed at 11 s is the last
-    # row before it.
+    # From 1.3 s after the silence (the stale-scan timeout, 0.6 s, a cycle, and the base's
+    # braking from 0.35 m/s at about 1 m/s^2; 1.0 s left 50 ms on a loaded machine) to its end,
+    # the wheels stand still; wheels.csv has a row per change, so the speed at 11.3 s is the
+    # last row before it.
     check "the wheels stood still while the LIDAR was silent" awk -F, '
       NR > 1 {
-        if ($1 > 11.0 && !seen) { seen = 1; if (l != 0 || r != 0) bad = 1 }
-        if ($1 >= 11.0 && $1 <= 13.9 && ($2 != 0 || $3 != 0)) bad = 1
+        if ($1 > 11.3 && !seen) { seen = 1; if (l != 0 || r != 0) bad = 1 }
+        if ($1 >= 11.3 && $1 <= 13.9 && ($2 != 0 || $3 != 0)) bad = 1
         l = $2; r = $3
       }
       END { if (!seen && (l != 0 || r != 0)) bad = 1; exit bad }' "$work/sim/wheels.csv"

@@ -81,6 +81,14 @@ PathFollower::PathFollower(const FollowerConfig& config, std::vector<core::Vec2>
   density_.assign(std::size_t(c_.vfh_sectors), 0.0);
 }
 
+std::vector<core::Vec2> PathFollower::path_ahead() const {
+  std::vector<core::Vec2> out{at_arc(s_)};
+  for (std::size_t i = 0; i < path_.size(); ++i)
+    if (cum_[i] > s_) out.push_back(path_[i]);
+  if (out.size() == 1) out.push_back(path_.back());
+  return out;
+}
+
 core::Vec2 PathFollower::at_arc(double s) const {
   if (s >= cum_.back()) return path_.back();
   const auto it = std::upper_bound(cum_.begin(), cum_.end(), s);
@@ -430,6 +438,20 @@ void RouteFollower::step(const core::Pose2& pose, const io::Scan& scan, const io
     out.events.push_back(e);
   }
   emit_progress(out.events);
+}
+
+void RouteFollower::replace_leg_path(std::vector<core::Vec2> path) {
+  if (done_ || waiting_lift_) core::fail("route follower: no leg to replace");
+  if (path.empty()) core::fail("route follower: an empty replacement path");
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += norm(path[i] - path[i - 1]);
+  RouteLeg& leg = route_.legs[leg_];
+  const double travelled = follower_.travelled_m();
+  route_.length_m += length - std::max(0.0, leg.length_m - travelled);
+  done_before_m_ += travelled;  // driven on this leg; the new leg starts where the robot is
+  leg.points = std::move(path);
+  leg.length_m = length;
+  follower_ = PathFollower(c_, leg.points, leg_goal_heading(leg_));
 }
 
 void RouteFollower::lift_arrived() {

@@ -199,6 +199,31 @@ TEST(RouteFollower, ProgressPortalAndLiftEvents) {
   EXPECT_EQ(seen, expect);
 }
 
+TEST(RouteFollower, AReplacedLegKeepsWhatWasDrivenInItsProgress) {
+  // 4 m then 4 m through a door; after 2 m of the first leg its rest is replaced by a 3 m
+  // detour (2, 0) -> (2, 1.5) -> (4, 0)... whose length the route takes on.
+  Route r;
+  r.legs = {{0, {{0, 0}, {4, 0}}, 4.0}, {1, {{0, 0}, {4, 0}}, 4.0}};
+  HandOver door;
+  door.portal_id = "d";
+  door.from_module = 0;
+  door.to_module = 1;
+  r.handovers = {door};
+  r.length_m = 8.0;
+  RouteFollower f({}, r);
+  f.step({2.0, 0.0, 0.0}, empty_scan(), {}, core::time_at(0.0));
+  EXPECT_NEAR(f.progress(), 2.0 / 8.0, 1e-9);
+  const auto ahead = f.leg_path_ahead();
+  ASSERT_EQ(ahead.size(), 2u);
+  EXPECT_NEAR(ahead.front().x, 2.0, 1e-9);
+  EXPECT_NEAR(ahead.back().x, 4.0, 1e-9);
+  f.replace_leg_path({{2.0, 0.0}, {2.0, 1.5}, {4.0, 0.0}});  // 1.5 + 2.5 = 4 m
+  EXPECT_NEAR(f.route().length_m, 2.0 + 4.0 + 4.0, 1e-9);
+  EXPECT_NEAR(f.progress(), 2.0 / 10.0, 1e-9);
+  EXPECT_EQ(f.leg(), 0u);
+  EXPECT_EQ(f.route().legs[0].points.size(), 3u);
+}
+
 TEST(RouteFollower, TheRoutesGoalHeadingAppliesToTheLastLegOnly) {
   Route r;
   r.legs = {{0, {{0, 0}, {2, 0}}, 2.0}, {1, {{0, 0}, {2, 0}}, 2.0}};

@@ -8,6 +8,7 @@
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/mcl/motion_model.hpp"
+#include "floorcast/nav/detour.hpp"
 
 namespace floorcast::robot {
 namespace {
@@ -300,6 +301,7 @@ void Mission::begin_global(Mode mode) {
 
 void Mission::set_goal(nav::ModulePoint goal) {
   goal_ = goal;
+  announced_percent_ = 0;
   if (have_pose_ && (mode_ == Mode::ready || mode_ == Mode::driving || mode_ == Mode::arrived))
     plan_route();
 }
@@ -618,6 +620,9 @@ void Mission::drive_route() {
     switch (e.kind) {
       case nav::EventKind::Progress:
         if (e.percent >= 100) break;  // the arrival says it
+        // A replanned route counts from 0 again: each milestone is announced once per goal.
+        if (e.percent <= announced_percent_) break;
+        announced_percent_ = e.percent;
         say(e.percent == 25   ? Cue::progress_25
             : e.percent == 50 ? Cue::progress_50
                               : Cue::progress_75,
@@ -642,15 +647,49 @@ void Mission::drive_route() {
         enter_lift_wait(e.portal_id);
         break;
       case nav::EventKind::Blocked:
-        say(Cue::blocked, "the way is blocked");
         std::snprintf(text_, sizeof text_, "%.2f %.2f", e.where.x, e.where.y);
         event("blocked", text_);
+        go_around();
         break;
       case nav::EventKind::ObstacleStop:
       case nav::EventKind::Bump:
         break;
     }
   }
+}
+
+void Mission::go_around() {
+  // Something the map does not hold stands in the way (or the map's walls are closer than the
+  // mesh promised): first a detour on a fine grid round what the scan shows, joining the path
+  // ahead inside a window (nav::plan_detour); when none joins, a fresh route from where the
+  // robot stands (it may have been pushed off its corridor). Only when neither exists is the
+  // user told the way is blocked; the follower reports again if it stays so. The detour and
+  // the route allocate: they happen on a blockage, not per cycle.
+  ++stats_.replans;
+  if (scan_.size() > 0) {
+    nav::DetourConfig d;
+    d.robot_radius_m = config_.follower.robot_radius_m;
+    d.inflate_m = config_.follower.robot_radius_m + config_.follower.stop_margin_m;
+    d.lidar_mount = config_.follower.lidar_mount;
+    if (auto path = nav::plan_detour(graph_.planner(module()), pose_now_, scan_,
+                                     follower_->leg_path_ahead(), d)) {
+      follower_->replace_leg_path(std::move(*path));
+      event("detour", text_);
+      return;
+    }
+  }
+  try {
+    nav::Route route = graph_.plan({module(), pose_now_.position()}, *goal_);
+    if (route.legs.front().module == module()) {
+      follower_.emplace(config_.follower, std::move(route));
+      event("replanned", text_);
+      on_leg_change();
+      return;
+    }
+  } catch (const core::Error&) {
+    // No route from here either: say so below, and keep trying on the next report.
+  }
+  say(Cue::blocked, "the way is blocked");
 }
 
 void Mission::cross_door(const std::string& portal_id) {

@@ -68,6 +68,56 @@ TEST(Mission, LocalizesAndDrivesToAGoalInOneModule) {
   EXPECT_FALSE(s.particles.empty());
 }
 
+TEST(Mission, GoesRoundAnUnmappedObstacleOnItsRoute) {
+  // A cup open towards the robot across its route, in the world only (the tables and the mesh
+  // were made without it): the follower runs into it and makes no progress,
+  // reports the blockage, and the loop plans a detour round what the scan shows
+  // (nav::plan_detour), then arrives. Measured on the truth.
+  struct BoxedSite : Site {
+    BoxedSite() {
+      world.box(7, 30, 15, 30);   // x [3.0, 3.1), y [0.7, 1.6)
+      world.box(15, 27, 15, 30);  // the cup's rims: x [2.7, 3.1), y [1.5, 1.6)
+      world.box(7, 27, 7, 30);    // ... and y [0.7, 0.8)
+    }
+  };
+  static BoxedSite boxed;
+  // In this 6 x 4 m room the cup hides half the view from inside it, which the filter's lost
+  // value reads as a kidnap (0.27 > 0.2); that path has its own test: here the threshold is
+  // out of reach, so the test sees the detour alone.
+  MissionConfig config;
+  config.lost_threshold = 0.95;
+  Rig rig(boxed, {1.0, 1.0, 0.0}, config);
+  rig.mission.start_at(0, {1.0, 1.0, 0.0});
+  rig.mission.set_goal({0, {4.8, 1.2}});
+  double closest = 1e9;  // the truth's centre to the box
+  double worst = 0;      // the estimate's error
+  const bool arrived = rig.run_until(
+      [&] {
+        const core::Pose2& t = rig.world.truth();
+        auto to_rect = [&](double x0, double x1, double y0, double y1) {
+          return std::hypot(std::max({x0 - t.x, 0.0, t.x - x1}),
+                            std::max({y0 - t.y, 0.0, t.y - y1}));
+        };
+        closest = std::min({closest, to_rect(3.0, 3.1, 0.7, 1.6), to_rect(2.7, 3.1, 1.5, 1.6),
+                            to_rect(2.7, 3.1, 0.7, 0.8)});
+        worst = std::max(worst, rig.error_m());
+        return rig.mission.state() == RunState::arrived;
+      },
+      120);
+  if (!arrived)
+    for (const auto& e : rig.events.events)
+      std::printf("%.1f %s %s\n", e.t, e.kind.c_str(), e.detail.c_str());
+  ASSERT_TRUE(arrived) << "truth " << rig.world.truth().x << ", " << rig.world.truth().y;
+  EXPECT_LT(distance(rig.world.truth(), {4.8, 1.2}), 0.2);
+  EXPECT_GE(rig.events.count("blocked"), 1);
+  EXPECT_GE(rig.events.count("detour") + rig.events.count("replanned"), 1);
+  EXPECT_GE(rig.mission.stats().replans, 1u);
+  EXPECT_GT(closest, 0.17) << "the base touched the box";
+  EXPECT_LT(worst, 0.25) << "the estimate strayed from the truth";
+  std::printf("went round the box: %d blockage(s), closest centre-to-box %.3f m\n",
+              rig.events.count("blocked"), closest);
+}
+
 TEST(Mission, CarriesTheCloudAcrossADoor) {
   Rig rig(site(), {1.0, 2.0, 0.0});
   rig.mission.start_at(0, {1.0, 2.0, 0.0});

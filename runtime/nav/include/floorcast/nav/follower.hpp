@@ -91,6 +91,8 @@ class PathFollower {
   double travelled_m() const { return s_; }  // arc length of the pose's projection
   double length_m() const { return cum_.back(); }
   const std::vector<core::Vec2>& path() const { return path_; }
+  // The rest of the path: from the pose's projection onto it to its end.
+  std::vector<core::Vec2> path_ahead() const;
 
  private:
   core::Vec2 at_arc(double s) const;
@@ -142,6 +144,12 @@ class RouteFollower {
   void step(const core::Pose2& pose, const io::Scan& scan, const io::Hazards& hazards,
             core::TimePoint now, FollowerOutput& out);
   void lift_arrived();
+  // Replaces the rest of the current leg by `path` (from where the robot stands to the leg's
+  // end; a detour round what blocks it, nav::plan_detour): the route's length and progress
+  // keep what was driven.
+  void replace_leg_path(std::vector<core::Vec2> path);
+  // The rest of the current leg from the robot's projection onto it.
+  std::vector<core::Vec2> leg_path_ahead() const { return follower_.path_ahead(); }
   bool done() const { return done_; }
   bool waiting_for_lift() const { return waiting_lift_; }
   std::size_t leg() const { return leg_; }

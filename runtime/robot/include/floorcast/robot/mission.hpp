@@ -128,6 +128,7 @@ struct MissionStats {
   std::uint64_t no_scan_cycles = 0;  // cycles without one (they ran on odometry)
   std::uint64_t updates = 0;         // filter updates (past the motion gate)
   std::uint64_t lost_events = 0;
+  std::uint64_t replans = 0;  // blockages gone round (a detour or a fresh route)
   std::uint64_t portals = 0, lifts = 0;
   std::uint64_t state_writes = 0;
   double max_cycle_ms = 0;
@@ -180,6 +181,7 @@ class Mission {
   void drive_route();
   void drive_lift(bool scan);
   bool doorway_clear() const;
+  void go_around();
   void cross_door(const std::string& portal_id);
   void enter_lift_wait(const std::string& portal_id);
   void lift_reseed();
@@ -241,6 +243,7 @@ class Mission {
   // Navigation.
   std::optional<nav::ModulePoint> goal_;
   bool started_route_ = false;
+  int announced_percent_ = 0;  // the highest progress milestone said for this goal
   std::optional<nav::RouteFollower> follower_;
   nav::FollowerOutput out_;
   io::DriveCommand command_;
