@@ -33,6 +33,9 @@ inline constexpr Quantity kMaxRange{"maximum range", "m", 1e-2, 1e3, false};
 // A length on the floor given as an option (erosion radius, clearance, gap to close, speck
 // size, tolerance): 0 (off) or 0.1 mm to 1 km.
 inline constexpr Quantity kFloorLength{"length", "m", 1e-4, 1e3, true};
+// A time stamp of a log, track or device in seconds since its epoch: |t| <= 4e9 s (a
+// core::TimePoint holds int64 nanoseconds, about +-292 years; Unix time reaches 4e9 in 2096).
+inline constexpr Quantity kTimeStamp{"time stamp", "s", -4e9, 4e9, false};
 // A standard deviation or noise parameter: >= 0, and finite.
 inline constexpr Quantity kNonNegative{"value", "", 0.0, 1e9, true};
 
