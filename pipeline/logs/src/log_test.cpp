@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
 
 namespace floorcast::logs {
@@ -89,9 +90,233 @@ TEST(Carmen, ErrorsNameLineAndField) {
   EXPECT_NE(error_of("ODOM 1 2\n").find("bad.log:1"), std::string::npos);
   EXPECT_NE(error_of("# c\nODOM 1 2 x 0 0 0 1 h 1\n").find("bad.log:2: ODOM: field theta"),
             std::string::npos);
-  EXPECT_NE(error_of("FLASER 5 1 2\n").find("at least"), std::string::npos);
+  EXPECT_NE(error_of("FLASER 5 1 2\n").find("4 fields, expected 16"), std::string::npos);
   EXPECT_NE(error_of("FLASER 1e12 1\n").find("num_readings"), std::string::npos);
   EXPECT_NE(error_of("FLASER 2 1 -2 0 0 0 0 0 0 1 h 1\n").find("negative"), std::string::npos);
+}
+
+// A count that disagrees with the values present is refused, naming file, line and the count:
+// before, a FLASER count of 100 with 180 ranges read 80 ranges as pose and time.
+TEST(Carmen, RefusesACountThatDisagreesWithTheFields) {
+  auto error_of = [](const std::string& text) {
+    std::istringstream in(text);
+    try {
+      read_carmen(in, "bad.log");
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string line = flaser(180, 2.0, "13.0", "13.0");
+  line.replace(0, 10, "FLASER 100");
+  const std::string e = error_of("# c\n" + line);
+  EXPECT_NE(e.find("bad.log:2: FLASER: 191 fields, expected 111 (num_readings = 100"),
+            std::string::npos)
+      << e;
+  // One value too many or too few, and a count one too small.
+  EXPECT_NE(error_of("FLASER 2 1 2 0 0 0 0 0 0 1 h 1 7\n").find("14 fields, expected 13"),
+            std::string::npos);
+  EXPECT_NE(error_of("FLASER 2 1 2 0 0 0 0 0 0 1 h\n").find("12 fields, expected 13"),
+            std::string::npos);
+  EXPECT_NE(error_of("FLASER 1 1 2 0 0 0 0 0 0 1 h 1\n").find("13 fields, expected 12"),
+            std::string::npos);
+  EXPECT_NE(error_of("RLASER 3 1 2 0 0 0 0 0 0 1 h 1\n").find("RLASER: 13 fields, expected 14"),
+            std::string::npos);
+  // ROBOTLASER1: the range count (3 -> 2) and the remission count (2 -> 3) are both checked.
+  const std::string rl =
+      "ROBOTLASER1 0 -1.5707963 3.1415927 0.0174533 50 0.01 0 3 1.0 2.0 60.0 2 5 6 "
+      "1 2 0.1 1.5 2.5 0.2 0.3 0.0 0.5 0.5 0 100.25 host 100.25\n";
+  std::string fewer = rl;
+  fewer.replace(fewer.find(" 0 3 1.0"), 8, " 0 2 1.0");
+  // (the field after the 2 ranges, 60.0, is now read as the remission count)
+  EXPECT_NE(error_of(fewer).find("ROBOTLASER1: 29 fields, expected 86 (num_readings = 2"),
+            std::string::npos)
+      << error_of(fewer);
+  std::string more_rem = rl;
+  more_rem.replace(more_rem.find(" 2 5 6"), 6, " 3 5 6");
+  EXPECT_NE(error_of(more_rem).find("expected 30"), std::string::npos) << error_of(more_rem);
+  EXPECT_NE(error_of("ODOM 0.5 0.25 -0.1 0.3 0.01 0 12.5 pippo 12.5 9\n")
+                .find("ODOM: 11 fields, expected 10"),
+            std::string::npos);
+  EXPECT_EQ(error_of(rl), "no error");
+}
+
+// CARMEN logs are read with their stamps as they are (the Intel and CSAIL logs repeat and
+// step back); the reader counts and locates both for the commands' note.
+TEST(Carmen, CountsRepeatedAndBackwardStamps) {
+  std::istringstream in(flaser(4, 1.0, "10.0", "10.0") + flaser(4, 1.0, "10.0", "10.0") +
+                        "ODOM 0 0 0 0 0 0 5.0 h 5.0\n" + flaser(4, 1.0, "12.0", "12.0") +
+                        flaser(4, 1.0, "11.5", "11.5") + flaser(4, 1.0, "13.0", "13.0"));
+  const Log log = read_carmen(in, "t.log");
+  ASSERT_EQ(log.scans.size(), 5u);
+  EXPECT_EQ(log.scan_time.records, 5u);
+  EXPECT_EQ(log.scan_time.repeated, 1u);
+  EXPECT_EQ(log.scan_time.repeated_lines, std::vector<std::size_t>{2});
+  EXPECT_EQ(log.scan_time.backwards, 1u);
+  EXPECT_EQ(log.scan_time.backwards_lines, std::vector<std::size_t>{5});
+  EXPECT_EQ(log.scan_time.largest_step_back, core::seconds(0.5));
+  const std::string note = time_order_note(log, "t.log");
+  EXPECT_NE(note.find("t.log: 1 of 5 scans repeat the previous stamp (line 2)"), std::string::npos)
+      << note;
+  EXPECT_NE(note.find("1 of 5 scans step back in time (by up to 0.5 s; line 5)"), std::string::npos)
+      << note;
+  std::istringstream clean(flaser(4, 1.0, "10.0", "10.0") + flaser(4, 1.0, "11.0", "11.0"));
+  EXPECT_EQ(time_order_note(read_carmen(clean, "c.log"), "c.log"), "");
+  // Only the first few lines are listed.
+  std::string same;
+  for (int i = 0; i < 9; ++i) same += flaser(2, 1.0, "1.13486e+09", "1.13486e+09");
+  std::istringstream csail(same);
+  const Log c = read_carmen(csail, "csail.log");
+  EXPECT_EQ(c.scan_time.repeated, 8u);
+  EXPECT_NE(time_order_note(c, "csail.log")
+                .find("8 of 9 scans repeat the previous stamp (line 2, 3, 4, 5, 6, ...)"),
+            std::string::npos)
+      << time_order_note(c, "csail.log");
+}
+
+TEST(Logs, AcceptsAByteOrderMark) {
+  std::istringstream carmen("\xEF\xBB\xBFODOM 0.5 0.25 -0.1 0.3 0.01 0 12.5 pippo 12.5\n");
+  EXPECT_EQ(read_carmen(carmen, "b.log").odometry.size(), 1u);
+  std::istringstream own(
+      "\xEF\xBB\xBF"
+      "floorcast-log 1\nODOM 1 0 0 0 0 0\n");
+  EXPECT_EQ(read_floorcast_log(own, "b.log").odometry.size(), 1u);
+  testing::TempDir dir;
+  {
+    std::ofstream f(dir / "bom.log", std::ios::binary);
+    f << "\xEF\xBB\xBF"
+         "floorcast-log 1\nODOM 1 0 0 0 0 0\n";
+  }
+  const Log log = read_log_file(dir / "bom.log");
+  EXPECT_EQ(log.format, "floorcast");
+  EXPECT_EQ(log.odometry.size(), 1u);
+  // Only before the first line: elsewhere it is part of the message type (here an unknown one,
+  // which CARMEN readers skip).
+  std::istringstream late("ODOM 0 0 0 0 0 0 1 h 1\n\xEF\xBB\xBFODOM 0 0 0 0 0 0 2 h 2\n");
+  const Log l = read_carmen(late, "b.log");
+  EXPECT_EQ(l.odometry.size(), 1u);
+  EXPECT_EQ(l.skipped_lines, 1u);
+}
+
+TEST(Logs, RefusesALineLongerThanTheCap) {
+  std::istringstream in("ODOM 0 0 0 0 0 0 1 h 1\n" + std::string(kMaxLineBytes + 10, '1'));
+  try {
+    read_carmen(in, "long.log");
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("long.log:2: line longer than 8 MiB"), std::string::npos)
+        << e.what();
+  }
+  // A line of exactly the cap is read.
+  std::istringstream edge(std::string(kMaxLineBytes - 1, '#') + "\n");
+  EXPECT_EQ(read_carmen(edge, "edge.log").skipped_lines, 1u);
+}
+
+void write_gzip(const std::filesystem::path& path, const std::string& chunk, std::size_t times) {
+  gzFile gz = gzopen(path.c_str(), "wb9");
+  ASSERT_TRUE(gz);
+  for (std::size_t i = 0; i < times; ++i) gzwrite(gz, chunk.data(), unsigned(chunk.size()));
+  gzclose(gz);
+}
+
+// A gzip file that inflates far beyond its size (before: a 14 MB file inflating to 3 GB reached
+// 2.1 GB resident, then std::bad_alloc): the text is capped as it streams in.
+TEST(Logs, CapsTheInflatedText) {
+  testing::TempDir dir;
+  const std::string line = "ODOM 0.5 0.25 -0.1 0.3 0.01 0 12.5 pippo 12.5\n";
+  write_gzip(dir / "bomb.log.gz", line, (3u << 20) / line.size());  // 3 MiB of text
+  EXPECT_LT(std::filesystem::file_size(dir / "bomb.log.gz"), 100u << 10);
+  LogReadOptions o;
+  o.max_text_bytes = std::uint64_t{1} << 20;
+  try {
+    read_log_file(dir / "bomb.log.gz", o);
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find((dir / "bomb.log.gz").string() + ": inflates to more than 1 MiB of text"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("--max-log-mib"), std::string::npos) << m;
+  }
+  o.max_text_bytes = std::uint64_t{4} << 20;
+  EXPECT_EQ(read_log_file(dir / "bomb.log.gz", o).odometry.size(), (3u << 20) / line.size());
+  // A plain file is capped the same way.
+  {
+    std::ofstream f(dir / "big.log", std::ios::binary);
+    for (std::size_t i = 0; i < (2u << 20) / line.size(); ++i) f << line;
+  }
+  o.max_text_bytes = std::uint64_t{1} << 20;
+  try {
+    read_log_file(dir / "big.log", o);
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("big.log: holds more than 1 MiB of text"),
+              std::string::npos)
+        << e.what();
+  }
+  // Zeros without a newline: the line cap refuses them after 8 MiB, not 3 GB.
+  write_gzip(dir / "zeros.log.gz", std::string(1 << 20, '0'), 16);
+  EXPECT_THROW(read_log_file(dir / "zeros.log.gz"), core::Error);
+}
+
+TEST(Logs, RefusesATruncatedGzipAndAMissingFile) {
+  testing::TempDir dir;
+  std::string text;
+  for (int i = 0; i < 2000; ++i)
+    text += core::str_cat("ODOM ", i, " 0 0 0 0 0 ", i, " h ", i, "\n");
+  write_gzip(dir / "x.log.gz", text, 1);
+  std::string bytes = core::read_file(dir / "x.log.gz");
+  {
+    std::ofstream f(dir / "cut.log.gz", std::ios::binary);
+    f << bytes.substr(0, bytes.size() / 2);
+  }
+  try {
+    read_log_file(dir / "cut.log.gz");
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.log.gz: gzip: "), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_log_file(dir / "none.log"), core::Error);
+  EXPECT_THROW(read_log_file(dir.path()), core::Error);
+  EXPECT_EQ(read_log_file(dir / "x.log.gz").odometry.size(), 2000u);
+}
+
+TEST(FloorcastLog, RefusesStampsGoingBackwards) {
+  auto error_of = [](const std::string& text) {
+    std::istringstream in(text);
+    try {
+      read_floorcast_log(in, "f.log");
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string e =
+      error_of("floorcast-log 1\nODOM 2 0 0 0 0 0\nSCAN 1 0 0.1 1 1\nODOM 1.5 0 0 0 0 0\n");
+  EXPECT_NE(
+      e.find("f.log:4: ODOM: t = 1.5 s is earlier than the previous ODOM's t = 2 s at line 2"),
+      std::string::npos)
+      << e;
+  EXPECT_NE(error_of("floorcast-log 1\nSCAN 2 0 0.1 1 1\nSCAN 1 0 0.1 1 1\n").find("f.log:3: SCAN"),
+            std::string::npos);
+  EXPECT_NE(error_of("floorcast-log 1\nCMD 2 0 0\nCMD 1 0 0\n").find("f.log:3: CMD"),
+            std::string::npos);
+  // Kinds are ordered each on its own, and equal stamps are counted, not refused.
+  std::istringstream in(
+      "floorcast-log 1\nODOM 2 0 0 0 0 0\nSCAN 1 0 0.1 1 1\nSCAN 1 0 0.1 1 1\nODOM 2 0 0 0 0 0\n");
+  const Log log = read_floorcast_log(in, "f.log");
+  EXPECT_EQ(log.scan_time.repeated, 1u);
+  EXPECT_EQ(log.odometry_time.repeated, 1u);
+  const std::string note = time_order_note(log, "f.log");
+  EXPECT_NE(note.find("1 of 2 scans repeat the previous stamp (line 4); 1 of 2 ODOM records"),
+            std::string::npos)
+      << note;
+  // Exact field counts.
+  EXPECT_NE(
+      error_of("floorcast-log 1\nODOM 1 0 0 0 0 0 9\n").find("f.log:2: ODOM: 8 fields, expected 7"),
+      std::string::npos);
+  EXPECT_NE(error_of("floorcast-log 1\nCMD 1 0\n").find("CMD: 3 fields, expected 4"),
+            std::string::npos);
 }
 
 TEST(FloorcastLog, RoundTrips) {
@@ -192,7 +417,7 @@ TEST(FloorcastLog, RefusesBadInput) {
   };
   bad("", "header");
   bad("floorcast-log 2\n", "version 2");
-  bad("floorcast-log 1\nSCAN 1 0 0.1 3 1 2\n", "f.log:2: SCAN: 2 ranges, header says 3");
+  bad("floorcast-log 1\nSCAN 1 0 0.1 3 1 2\n", "f.log:2: SCAN: 2 ranges, field n says 3");
   bad("floorcast-log 1\nREF 1 0 0 0\n", "REF must follow");
   bad("floorcast-log 1\nHAZARD 1 0 2 0 0 0 0 0 0\n", "bump_right");
   bad("floorcast-log 1\nWHAT 1\n", "unknown record type");

@@ -11,6 +11,7 @@
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
+#include "floorcast/core/limits.hpp"
 
 namespace floorcast::logs {
 
@@ -38,6 +39,8 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name) {
   if (!std::getline(in, line)) core::fail(name, ": empty track (expected the header t,x,y,theta)");
   ++n;
   if (!line.empty() && line.back() == '\r') line.pop_back();
+  // A spreadsheet's "CSV UTF-8" starts with a byte-order mark.
+  if (line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
   if (line != "t,x,y,theta") core::fail(name, ":1: header is '", line, "', expected 't,x,y,theta'");
   std::vector<TrackRow> rows;
   while (std::getline(in, line)) {
@@ -51,6 +54,8 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name) {
       const auto [q, ec] = std::from_chars(p, end, v[k]);
       if (ec != std::errc() || !std::isfinite(v[k]) || (k < 3 ? (q == end || *q != ',') : q != end))
         core::fail(name, ":", n, ": expected four numbers t,x,y,theta, got '", line, "'");
+      if (k == 0 && !core::limits::kTimeStamp.contains(v[0]))
+        core::limits::kTimeStamp.check(v[0], core::str_cat(name, ":", n, ": t"));
       p = q + 1;
     }
     rows.push_back({core::time_at(v[0]), {v[1], v[2], v[3]}});
@@ -63,8 +68,25 @@ std::vector<TrackRow> read_track_file(const std::filesystem::path& path) {
   return read_track(in, path.string());
 }
 
+void EvalOptions::validate() const {
+  // The thresholds are lengths and angles on the floor (limits.hpp), the time window a duration
+  // of at most a day: a negative or NaN window matched nothing and scored the run as perfect.
+  constexpr core::Quantity kHeading{"heading error", "deg", 1e-3, 180.0, false};
+  constexpr core::Quantity kHold{"row count", "", 1.0, 1e9, false};
+  const core::Quantity positive_length{
+      core::limits::kFloorLength.name, core::limits::kFloorLength.unit,
+      core::limits::kFloorLength.min, core::limits::kFloorLength.max, false};
+  kMaxDt.check(core::to_seconds(max_dt), "eval: --max-dt");
+  positive_length.check(converged_position_m, "eval: --converged-position");
+  kHeading.check(converged_heading_rad * 180.0 / 3.14159265358979323846,
+                 "eval: --converged-heading");
+  kHold.check(double(converged_hold), "eval: --converged-hold");
+  positive_length.check(lost_position_m, "eval: --lost-position");
+}
+
 EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<TrackRow>& ref_in,
                           const EvalOptions& o) {
+  o.validate();
   // Real logs are not always in time order (the Intel log's scan timestamps step back five
   // times): match against the reference sorted by time.
   std::vector<TrackRow> ref = ref_in;

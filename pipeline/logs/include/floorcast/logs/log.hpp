@@ -67,6 +67,29 @@ struct ModuleRecord {
   friend bool operator==(const ModuleRecord&, const ModuleRecord&) = default;
 };
 
+// How a record kind's stamps run in file order. Real logs are not clean: the Intel log's scans
+// step back 4 times (up to 0.86 s) and its ODOM stamps about 1500 times (some to 0); the CSAIL
+// log prints every stamp as 1.13486e+09, so all its scans repeat one second. The readers count
+// and locate these (the first kMaxTimeOrderLines of each) so a command can say so once
+// (time_order_note); floorcast's own format refuses a stamp that goes backwards.
+struct TimeOrder {
+  static constexpr std::size_t kMaxTimeOrderLines = 5;
+  std::size_t records = 0;
+  std::size_t backwards = 0;  // earlier than the previous record of this kind
+  std::size_t repeated = 0;   // equal to the previous record's stamp
+  std::vector<std::size_t> backwards_lines, repeated_lines;  // line numbers, the first few
+  core::Duration largest_step_back{};
+  // Counts `stamp` read at `line`.
+  void add(core::TimePoint stamp, std::size_t line);
+  bool clean() const { return backwards == 0 && repeated == 0; }
+  core::TimePoint last() const { return last_; }  // the latest record's stamp and line
+  std::size_t last_line() const { return last_line_; }
+
+ private:
+  core::TimePoint last_{};
+  std::size_t last_line_ = 0;
+};
+
 struct Log {
   std::string format;  // "carmen" or "floorcast"
   std::vector<OdometryRecord> odometry;
@@ -76,7 +99,21 @@ struct Log {
   std::vector<CommandRecord> commands;
   std::vector<ModuleRecord> modules;
   std::size_t skipped_lines = 0;  // comments, PARAM, NEFF, SYNC and other message types
+  TimeOrder scan_time;            // SCAN / FLASER / RLASER / ROBOTLASER1 stamps in file order
+  TimeOrder odometry_time;        // ODOM stamps in file order
 };
+
+// One sentence for the user when the scans' (or, in floorcast's format, the odometry's) stamps
+// repeat or step back, naming the file, the counts and the first lines; "" when they run
+// forward. CARMEN ODOM stamps are not reported: no command uses them (CARMEN replays take the
+// odometry pose of each scan line).
+std::string time_order_note(const Log& log, std::string_view name);
+
+// Limits of the readers (docs/log-format.md "Limits"): a line longer than kMaxLineBytes and a
+// log whose text (inflated, for a .gz) exceeds LogReadOptions::max_text_bytes are refused with a
+// message naming the file and the cap, before they are held in memory.
+inline constexpr std::size_t kMaxLineBytes = std::size_t{8} << 20;              // 8 MiB
+inline constexpr std::uint64_t kDefaultMaxLogBytes = std::uint64_t{512} << 20;  // 512 MiB
 
 // CARMEN: ODOM, FLASER (any beam count), ROBOTLASER1; '#' comments, PARAM, NEFF and any other
 // message type are skipped (counted). FLASER has no field of view: 180 degrees is assumed,
@@ -84,10 +121,16 @@ struct Log {
 // (180 beams: -90..+89), an odd count including both ends (181: -90..+90, 361: 0.5 degrees).
 // Timestamps are the ipc_timestamp field; one printed in exponent form (1.13486e+09, 10 s
 // resolution) is replaced by the logger timestamp when that one is finer. Ranges at or beyond
-// `no_return_m` (CARMEN's max range marker, 81.83 m in the Intel log) become 0.
+// `no_return_m` (CARMEN's max range marker, 81.83 m in the Intel log) become 0. Every record
+// read must have exactly the fields its counts imply (a count that disagrees with the values
+// present is refused, naming file, line and field); stamps out of order are counted
+// (Log::scan_time, odometry_time), not refused: real CARMEN logs have them. A UTF-8 byte-order
+// mark before the first line is skipped.
 Log read_carmen(std::istream& in, std::string_view name, double no_return_m = 81.0);
 
-// floorcast's own format (docs/log-format.md).
+// floorcast's own format (docs/log-format.md): exact field counts per record; a stamp earlier
+// than the previous record of the same kind is refused (the format is written in time order),
+// a repeated one counted.
 Log read_floorcast_log(std::istream& in, std::string_view name);
 
 // Writes floorcast's format record by record, as a run produces them, so that recording needs
@@ -133,8 +176,18 @@ class LogFileWriter {
 void write_floorcast_log(std::ostream& out, const Log& log);
 void write_floorcast_log_file(const std::filesystem::path& path, const Log& log);  // atomically
 
-// Reads either format from a file, gzip-compressed or not (by its magic bytes); the format is
+struct LogReadOptions {
+  double carmen_no_return_m = 81.0;
+  // The most text a log may hold (after inflating a .gz): a 14 MB gzip file can inflate to
+  // gigabytes, and the records read from it are held in memory. 512 MiB is about 5 hours of a
+  // 360-beam LIDAR at 10 Hz recorded by `floorcast run --record`; the shared logs are 1-2 MB.
+  std::uint64_t max_text_bytes = kDefaultMaxLogBytes;
+};
+
+// Reads either format from a file, gzip-compressed or not (by its magic bytes), streaming line
+// by line from the file or the inflater (nothing but the records is held); the format is
 // floorcast's when the first line is its header, CARMEN otherwise.
+Log read_log_file(const std::filesystem::path& path, const LogReadOptions& options);
 Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m = 81.0);
 
 // The odometry pose at time t, linearly interpolated (heading along the shorter arc) between

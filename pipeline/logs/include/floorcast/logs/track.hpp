@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "floorcast/core/limits.hpp"
 #include "floorcast/core/pose.hpp"
 #include "floorcast/core/time.hpp"
 
@@ -22,6 +23,9 @@ void write_track_file(const std::filesystem::path& path, const std::vector<Track
 std::vector<TrackRow> read_track(std::istream& in, std::string_view name);
 std::vector<TrackRow> read_track_file(const std::filesystem::path& path);
 
+// eval's time window (--max-dt), checked in seconds before it becomes a Duration.
+inline constexpr core::Quantity kMaxDt{"time window", "s", 0.0, 86400.0, true};
+
 struct EvalOptions {
   core::Duration max_dt = std::chrono::milliseconds(50);  // a track row matches the reference row
                                                           // nearest in time, when within this
@@ -29,6 +33,9 @@ struct EvalOptions {
   double converged_heading_rad = 0.1745329251994330;  // 10 degrees
   int converged_hold = 5;                             // ...for this many consecutive rows
   double lost_position_m = 1.0;  // after convergence, rows beyond this count as lost
+  // Throws floorcast::core::Error naming the option (as `floorcast eval` spells it) and its
+  // valid range: max_dt 0..86400 s, positions 0.1 mm..1 km, heading 0.001..180 deg, hold >= 1.
+  void validate() const;
 };
 
 struct EvalResult {
@@ -47,6 +54,7 @@ struct EvalResult {
   std::size_t rows_lost = 0;
 };
 
+// Validates `options` first.
 EvalResult evaluate_track(const std::vector<TrackRow>& track,
                           const std::vector<TrackRow>& reference, const EvalOptions& options = {});
 void print_eval(std::ostream& out, const EvalResult& r);
