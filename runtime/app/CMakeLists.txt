@@ -18,8 +18,9 @@ add_executable(floorcast main.cpp)
 target_link_libraries(floorcast PRIVATE floorcast::app)
 floorcast_warnings(floorcast)
 
+find_package(ZLIB REQUIRED)  # the CLI test writes .gz logs
 floorcast_test(floorcast_cli_test SOURCES floorcast_cli_test.cpp
-  LIBS floorcast::replay_testing floorcast::logs floorcast::mcl floorcast::artifacts)
+  LIBS floorcast::replay_testing floorcast::logs floorcast::mcl floorcast::artifacts ZLIB::ZLIB)
 target_compile_definitions(floorcast_cli_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
 add_dependencies(floorcast_cli_test floorcast)
 

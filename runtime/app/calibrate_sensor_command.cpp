@@ -11,6 +11,7 @@
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
 #include "floorcast/logs/log.hpp"
 #include "floorcast/replay/replay.hpp"
 
@@ -19,6 +20,7 @@ namespace {
 
 struct CalibrateArgs {
   ConfigOptions config;
+  LogOptions log_options;
   std::string rays, log, out;
   std::size_t stride = 1;
 };
@@ -31,8 +33,11 @@ void run_calibrate(const CalibrateArgs& a) {
   }
   if (a.rays.empty() || a.log.empty())
     core::fail("calibrate-sensor: --rays and --log are required");
+  if (a.stride < 1) core::fail("calibrate-sensor: --stride ", a.stride, ": expected >= 1");
+  if (!a.out.empty())
+    core::refuse_output_over_input(a.out, "--out", {a.log, a.rays, a.config.file});
   const auto table = artifacts::RayTable::open(a.rays);
-  const auto log = logs::read_log_file(a.log);
+  const auto log = a.log_options.read(a.log, "calibrate-sensor");
   const auto r = replay::calibrate_sensor(log, table.view(), c.sensor, a.stride);
   c.sensor = r.sensor;
   // The learnt mixture must be a valid configuration as it stands.
@@ -55,6 +60,7 @@ void add_calibrate_sensor_command(CLI::App& app) {
                                  "from scans at known poses (Thrun et al. 2005, p. 160)");
   auto a = std::make_shared<CalibrateArgs>();
   add_config_options(*cmd, a->config);
+  add_log_options(*cmd, a->log_options);
   cmd->add_option("--rays", a->rays, "ray table (rays.h5)");
   cmd->add_option("--log", a->log, "log whose scans carry reference poses");
   cmd->add_option("--stride", a->stride, "use every n-th scan")->capture_default_str();

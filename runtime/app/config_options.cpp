@@ -1,5 +1,9 @@
 #include "config_options.hpp"
 
+#include <iostream>
+
+#include "floorcast/core/error.hpp"
+
 namespace floorcast::app {
 
 mcl::MclConfig ConfigOptions::build() const {
@@ -14,6 +18,24 @@ void add_config_options(CLI::App& cmd, ConfigOptions& o) {
   cmd.add_option("--config", o.file, "MCL configuration (YAML; docs/mcl.md)");
   cmd.add_option("--set", o.sets, "override one parameter: section.key=value (repeatable)");
   cmd.add_flag("--print-config", o.print, "print the effective configuration and exit");
+}
+
+logs::Log LogOptions::read(const std::string& path, std::string_view command) const {
+  // 1 MiB .. 64 GiB: the cap is a guard against inflating bombs, not a quota.
+  if (max_mib < 1 || max_mib > (std::uint64_t{1} << 16))
+    core::fail(command, ": --max-log-mib ", max_mib, ": expected 1 .. 65536 (MiB)");
+  logs::LogReadOptions o;
+  o.max_text_bytes = max_mib << 20;
+  logs::Log log = logs::read_log_file(path, o);
+  const std::string note = logs::time_order_note(log, path);
+  if (!note.empty()) std::cerr << "floorcast " << command << ": note: " << note << "\n";
+  return log;
+}
+
+void add_log_options(CLI::App& cmd, LogOptions& o) {
+  cmd.add_option("--max-log-mib", o.max_mib,
+                 "refuse a log whose text (inflated, for .gz) exceeds this many MiB")
+      ->capture_default_str();
 }
 
 }  // namespace floorcast::app

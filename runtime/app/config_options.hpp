@@ -2,9 +2,12 @@
 // The MCL configuration options replay and calibrate-sensor share: --config FILE, --set
 // section.key=value (repeatable), --print-config (docs/mcl.md).
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "floorcast/logs/log.hpp"
 #include "floorcast/mcl/config.hpp"
 
 namespace floorcast::app {
@@ -18,5 +21,15 @@ struct ConfigOptions {
 };
 
 void add_config_options(CLI::App& cmd, ConfigOptions& options);
+
+// --max-log-mib for the commands that read a log (replay, eval, calibrate-sensor).
+struct LogOptions {
+  std::uint64_t max_mib = logs::kDefaultMaxLogBytes >> 20;
+  // Reads the log under the cap; a note on its time order (logs::time_order_note) goes to
+  // stderr once, prefixed "floorcast COMMAND: note: ".
+  logs::Log read(const std::string& path, std::string_view command) const;
+};
+
+void add_log_options(CLI::App& cmd, LogOptions& options);
 
 }  // namespace floorcast::app

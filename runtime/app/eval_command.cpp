@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "config_options.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/logs/log.hpp"
 #include "floorcast/logs/track.hpp"
@@ -18,25 +19,33 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct EvalArgs {
   std::string track, reference;
+  LogOptions log_options;
   logs::EvalOptions options;
   double max_dt_s = core::to_seconds(logs::EvalOptions{}.max_dt);
   double converged_heading_deg = logs::EvalOptions{}.converged_heading_rad / kDeg;
 };
 
 void run_eval(EvalArgs a) {
+  // Checked in seconds before it becomes a Duration (a NaN has no Duration); then every option
+  // against its range: a window of -1 or NaN matched nothing and printed a perfect 0 RMSE.
+  logs::kMaxDt.check(a.max_dt_s, "eval: --max-dt");
   a.options.max_dt = core::seconds(a.max_dt_s);
   a.options.converged_heading_rad = a.converged_heading_deg * kDeg;
+  a.options.validate();
   const auto track = logs::read_track_file(a.track);
   const std::string& r = a.reference;
   const bool csv = r.size() >= 4 && r.substr(r.size() - 4) == ".csv";
-  const auto ref = csv ? logs::read_track_file(r) : replay::reference_track(logs::read_log_file(r));
+  const auto ref =
+      csv ? logs::read_track_file(r) : replay::reference_track(a.log_options.read(r, "eval"));
   if (ref.empty()) core::fail("eval: ", r, " has no reference poses");
   const logs::EvalResult result = logs::evaluate_track(track, ref, a.options);
   logs::print_eval(std::cout, result);
   if (result.evaluated == 0)
     core::fail("eval: nothing to score: ",
-               result.matched == 0 ? "no track row matches a reference row in time"
-                                   : "the track never converged to the reference",
+               result.rows == 0      ? core::str_cat(a.track, " has no rows, only its header")
+               : result.matched == 0 ? core::str_cat("no track row matches a reference row within ",
+                                                     a.max_dt_s, " s (--max-dt)")
+                                     : std::string("the track never converged to the reference"),
                " (", result.matched, " of ", result.rows, " rows matched)");
 }
 
@@ -49,6 +58,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("track", a->track, "track.csv")->required();
   cmd->add_option("--reference", a->reference, "reference: track.csv or a log with reference poses")
       ->required();
+  add_log_options(*cmd, a->log_options);
   cmd->add_option("--max-dt", a->max_dt_s, "match rows within this time (s)")
       ->capture_default_str();
   cmd->add_option("--converged-position", eo.converged_position_m,

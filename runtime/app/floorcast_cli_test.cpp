@@ -1,6 +1,7 @@
 // The `floorcast` command end to end: it is run as a process, as a user runs it.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <zlib.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -91,6 +92,163 @@ TEST(FloorcastCli, ReplayEvalAndCalibrateEndToEnd) {
   const mcl::MclConfig c = mcl::load_config_file(d + "/calib.yaml");
   EXPECT_NO_THROW(c.validate());
   EXPECT_GT(c.sensor.z_hit, 0.5);
+}
+
+// Issue 16, the localization commands: every hostile input or option is refused with exit 1, a
+// message naming the file, line, option or range, and no output left behind.
+class HostileInputs : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto g = replay::testing::small_room();
+    const mcl::testing::InMemoryTable t(g, 360, 12.0, 0.001);
+    replay::testing::write_table_file(dir / "rays.h5", t);
+    logs::write_floorcast_log_file(dir / "drive.log", replay::testing::drive_log(g));
+    d = dir.path().string();
+  }
+  // `replay` on the small room with `extra` options, expecting a refusal mentioning `want`.
+  void refused(const std::string& args, const std::string& want) {
+    const CliRun r = run(args, dir);
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("floorcast: ", 0), 0u) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "track.csv")) << args;
+  }
+  std::string replay(const std::string& extra, const std::string& log = "drive.log") {
+    return "replay --rays " + d + "/rays.h5 --log " + d + "/" + log + " --out " + d +
+           "/track.csv " + extra;
+  }
+  floorcast::testing::TempDir dir;
+  std::string d;
+};
+
+TEST_F(HostileInputs, OutputNamingAnInputIsRefusedAndTheInputKept) {
+  const std::string before = floorcast::testing::read_text(dir / "drive.log");
+  CliRun r = run(
+      "replay --rays " + d + "/rays.h5 --log " + d + "/drive.log --out " + d + "/drive.log", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  std::filesystem::create_symlink(dir / "rays.h5", dir / "link.h5");
+  r = run("replay --rays " + d + "/rays.h5 --log " + d + "/drive.log --out " + d + "/link.h5", dir);
+  EXPECT_EQ(r.code, 1) << r.err;
+  r = run("calibrate-sensor --rays " + d + "/rays.h5 --log " + d + "/drive.log --out " + d +
+              "/./drive.log",
+          dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_EQ(floorcast::testing::read_text(dir / "drive.log"), before);
+}
+
+TEST_F(HostileInputs, ValuesOutsideTheirRangeAreRefusedWithTheRange) {
+  refused(replay("--odometry reference --odometry-noise=-0.02,0.002,0.01,0.001"),
+          "--odometry-noise alpha1: -0.02 is outside the plausible motion noise coefficient range");
+  refused(replay("--initial-sigma=-0.1,0.1,3"),
+          "--initial-sigma x: -0.1 m is outside the plausible length range 0 or 0.0001 .. 1000 m");
+  refused(replay("--initial-sigma 0.1,0.1,-3"), "--initial-sigma theta");
+  refused(replay("--set particles.kld_bin_xy_m=0"),
+          "particles.kld_bin_xy_m: 0 m is outside the plausible cell size range 0.001 .. 10 m");
+  refused(replay("--set sensor.max_range_m=1e308"), "sensor.max_range_m: 1e+308 m is outside");
+  refused(replay("--initial 1e6,-1e6,0"),
+          "the start pose (1000000, -1000000, 0) (--initial) is outside the map: the ray table "
+          "covers x 2 .. 9 m, y -1 .. 4 m");
+  refused(replay("--initial 2.05,-0.95,0"), "that the table did not cast");  // the wall
+  refused(replay("--max-log-mib 0"), "--max-log-mib 0: expected 1 .. 65536");
+  // The same run with sane values works.
+  const CliRun ok = run(replay("--initial 3,0,0 --max-scans 5"), dir);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+TEST_F(HostileInputs, BadLogsAreRefusedNamingFileAndLine) {
+  // A FLASER count smaller than the ranges present.
+  {
+    std::ofstream f(dir / "short.log");
+    f << "FLASER 100";
+    for (int i = 0; i < 180; ++i) f << " 1.5";
+    f << " 3 0 0 3 0 0 10.0 host 10.0\n";
+  }
+  refused(replay("", "short.log"), d + "/short.log:1: FLASER: 191 fields, expected 111");
+  // floorcast's own format going backwards in time.
+  {
+    std::ofstream f(dir / "back.log");
+    f << "floorcast-log 1\nODOM 2 0 0 0 0 0\nODOM 1 0 0 0 0 0\n";
+  }
+  refused(replay("", "back.log"), d + "/back.log:3: ODOM: t = 1 s is earlier");
+  // A gzip file inflating past the cap: 2 MiB of odometry lines in a few kilobytes.
+  {
+    const std::string line = "ODOM 0.5 0.25 -0.1 0.3 0.01 0 12.5 pippo 12.5\n";
+    gzFile gz = gzopen((dir / "big.log.gz").c_str(), "wb9");
+    ASSERT_TRUE(gz);
+    for (std::size_t i = 0; i < (2u << 20) / line.size(); ++i)
+      ASSERT_GT(gzwrite(gz, line.data(), unsigned(line.size())), 0);
+    gzclose(gz);
+  }
+  ASSERT_LT(std::filesystem::file_size(dir / "big.log.gz"), 64u << 10);
+  refused(replay("--max-log-mib 1", "big.log.gz"),
+          d + "/big.log.gz: inflates to more than 1 MiB of text, the cap on a log's size");
+  const CliRun r =
+      run("eval " + d + "/drive.log --reference " + d + "/big.log.gz --max-log-mib 1", dir);
+  EXPECT_EQ(r.code, 1);
+}
+
+// A CARMEN log whose stamps all repeat (as the CSAIL log's) replays, with one note that says so.
+TEST_F(HostileInputs, RepeatedCarmenStampsAreReportedOnce) {
+  const logs::Log drive = logs::read_log_file(dir / "drive.log");
+  {
+    std::ofstream f(dir / "same.log");
+    f << "\xEF\xBB\xBF# a CARMEN log with a byte-order mark and one stamp for every scan\n";
+    for (const auto& s : drive.scans) {
+      // FLASER's 180 bearings from -90 degrees: take every other reading of the 360 from -180.
+      f << "FLASER 180";
+      for (std::size_t i = 90; i < 270; ++i) {
+        const double r = double(s.ranges[i]);
+        f << " " << (r > 0 ? r : 81.83);
+      }
+      const core::Pose2 p = *s.reference;
+      f << " " << p.x << " " << p.y << " " << p.theta << " " << p.x << " " << p.y << " " << p.theta
+        << " 1.13486e+09 host 1.13486e+09\n";
+    }
+  }
+  const CliRun r = run(replay("--max-scans 10", "same.log"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("floorcast replay: note: " + d +
+                       "/same.log: 59 of 60 scans repeat the previous stamp (line 3, 4, 5, 6, 7, "
+                       "...)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("note:"), r.err.rfind("note:")) << r.err;  // once
+}
+
+TEST_F(HostileInputs, EvalWithNothingToScoreOrBadOptionsExitsNonZero) {
+  ASSERT_EQ(run(replay(""), dir).code, 0);
+  const std::string ref = " --reference " + d + "/drive.log";
+  floorcast::testing::write_text(dir / "empty.csv", "t,x,y,theta\n");
+  CliRun r = run("eval " + d + "/empty.csv" + ref, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("position_rmse_m: n/a"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("has no rows, only its header"), std::string::npos) << r.err;
+  // No row near the reference in time.
+  {
+    auto track = logs::read_track_file(dir / "track.csv");
+    for (auto& row : track) row.stamp += std::chrono::hours(1);
+    logs::write_track_file(dir / "late.csv", track);
+  }
+  r = run("eval " + d + "/late.csv" + ref, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("position_rmse_m: n/a"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("no track row matches a reference row within 0.05 s"), std::string::npos)
+      << r.err;
+  for (const char* bad :
+       {"--max-dt=-1", "--max-dt nan", "--max-dt inf", "--converged-hold 0",
+        "--converged-position=-1", "--converged-heading 0", "--lost-position nan"}) {
+    r = run("eval " + d + "/track.csv" + ref + " " + bad, dir);
+    EXPECT_EQ(r.code, 1) << bad;
+    EXPECT_NE(r.err.find("eval: --"), std::string::npos) << bad << ": " << r.err;
+    EXPECT_EQ(r.out, "") << bad;
+  }
+  // A track saved with a byte-order mark is read.
+  floorcast::testing::write_text(dir / "bom.csv",
+                                 "\xEF\xBB\xBF" + floorcast::testing::read_text(dir / "track.csv"));
+  r = run("eval " + d + "/bom.csv" + ref, dir);
+  EXPECT_EQ(r.code, 0) << r.err;
 }
 
 // A deployed bundle: verify-bundle accepts it intact, and both verify-bundle and replay --bundle

@@ -13,6 +13,7 @@
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/bundle/bundle.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
 #include "floorcast/core/parse.hpp"
 #include "floorcast/logs/log.hpp"
 #include "floorcast/logs/track.hpp"
@@ -25,6 +26,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct ReplayArgs {
   ConfigOptions config;
+  LogOptions log_options;
   std::string rays, log, out, initial, bundle;
   std::string sigma = "0.1,0.1,3", odometry = "log", odometry_noise = "0.02,0.002,0.01,0.001";
   bool global = false;
@@ -72,8 +74,11 @@ void run_replay(const ReplayArgs& a) {
     bundle::verify_listed_file(a.bundle, bundle::read_manifest(a.bundle), a.rays);
     table_path = std::filesystem::path(a.bundle) / a.rays;
   }
+  // The track must not replace what it was computed from (replay --log X --out X).
+  core::refuse_output_over_input(a.out, "--out", {a.log, table_path, a.config.file});
+  o.validate();  // before the table and the log are read
   const auto table = artifacts::RayTable::open(table_path);
-  const auto log = logs::read_log_file(a.log);
+  const auto log = a.log_options.read(a.log, "replay");
   const auto res = replay::replay_log(log, table.view(), o);
   logs::write_track_file(a.out, res.track);
   const mcl::UpdateCounts& counts = res.counts;
@@ -90,6 +95,7 @@ void add_replay_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("replay", "run a log through the filter and write track.csv");
   auto a = std::make_shared<ReplayArgs>();
   add_config_options(*cmd, a->config);
+  add_log_options(*cmd, a->log_options);
   cmd->add_option("--rays", a->rays,
                   "ray table (rays.h5); with --bundle, a path inside the bundle");
   cmd->add_option("--bundle", a->bundle,

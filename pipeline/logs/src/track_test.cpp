@@ -32,6 +32,55 @@ TEST(Track, RoundTripsAndRefusesBadRows) {
   bad("t,x,y,theta\n1,nan,0,0\n");
 }
 
+TEST(Track, AcceptsAByteOrderMarkAndRefusesStampsBeyondTheClock) {
+  std::istringstream bom("\xEF\xBB\xBFt,x,y,theta\r\n1,2,3,0.5\r\n");
+  const auto rows = read_track(bom, "bom.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(rows[0].pose.y, 3.0);
+  std::istringstream far("t,x,y,theta\n1e300,0,0,0\n");
+  try {
+    read_track(far, "far.csv");
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("far.csv:2: t: 1e+300 s is outside the plausible time "
+                                         "stamp range"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// Options that matched nothing (a negative or NaN window) or anything (a hold of 0) scored a
+// run as perfect; they are refused with their range.
+TEST(Track, EvalOptionsOutOfRangeAreRefused) {
+  const std::vector<TrackRow> rows = {{core::time_at(0.5), {1, 2, 0.25}}};
+  auto error_of = [&](const EvalOptions& o) {
+    try {
+      evaluate_track(rows, rows, o);
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("evaluated");
+  };
+  EXPECT_EQ(error_of({}), "evaluated");
+  EvalOptions o;
+  o.max_dt = -std::chrono::seconds(1);
+  EXPECT_EQ(error_of(o),
+            "eval: --max-dt: -1 s is outside the plausible time window range 0 .. 86400 s");
+  o = {};
+  o.converged_hold = 0;
+  EXPECT_NE(error_of(o).find("eval: --converged-hold: 0 is outside"), std::string::npos);
+  o = {};
+  o.converged_position_m = std::nan("");
+  EXPECT_NE(error_of(o).find("eval: --converged-position: nan is not a finite"), std::string::npos)
+      << error_of(o);
+  o = {};
+  o.converged_heading_rad = 0;
+  EXPECT_NE(error_of(o).find("eval: --converged-heading: 0 deg"), std::string::npos);
+  o = {};
+  o.lost_position_m = -1;
+  EXPECT_NE(error_of(o).find("eval: --lost-position: -1 m"), std::string::npos);
+}
+
 TEST(Track, EvaluatesConvergenceRmseAndLostTime) {
   std::vector<TrackRow> ref, track;
   for (int i = 0; i < 100; ++i) {

@@ -11,11 +11,43 @@
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
+#include "floorcast/core/limits.hpp"
 
 namespace floorcast::mcl {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The valid range of every numeric parameter, in the YAML file's unit (docs/parameters.md).
+// Lengths and cell sizes are the shared physical quantities of limits.hpp; the rest are the
+// model's own. Each is the one rule for its key, whether it came from a file, --set, or (for
+// the motion noise) replay's --odometry-noise.
+constexpr core::Quantity positive(const core::Quantity& q) {
+  return {q.name, q.unit, q.min, q.max, false};
+}
+constexpr core::Quantity kLength = core::limits::kFloorLength;  // 0 or 0.1 mm..1 km
+constexpr core::Quantity kPositiveLength = positive(core::limits::kFloorLength);
+constexpr core::Quantity kBinXy = core::limits::kCellSize;  // 1 mm..10 m
+// 0 (the ray table's) or a plausible sensor range: 1 cm..1 km.
+constexpr core::Quantity kSensorRange{core::limits::kMaxRange.name, core::limits::kMaxRange.unit,
+                                      core::limits::kMaxRange.min, core::limits::kMaxRange.max,
+                                      true};
+// Thrun et al. 2005, p. 136: variances per squared motion; 1 is already a standard deviation
+// as large as the motion itself.
+constexpr core::Quantity kAlpha{"motion noise coefficient", "", 0.0, 10.0, false};
+constexpr core::Quantity kWeight{"mixture weight", "", 0.0, 1.0, false};
+constexpr core::Quantity kRate{"rate", "1/m", 1e-3, 1e3, false};
+constexpr core::Quantity kMount{"LIDAR mount offset", "m", -10.0, 10.0, false};
+constexpr core::Quantity kAngleDeg{"angle", "deg", -360.0, 360.0, false};
+constexpr core::Quantity kGateDeg{"angle", "deg", 0.0, 360.0, false};
+constexpr core::Quantity kBinDeg{"bin size", "deg", 0.1, 360.0, false};
+constexpr core::Quantity kExponent{"likelihood exponent", "", 1e-6, 1.0, false};
+constexpr core::Quantity kBeams{"beam count", "", 1.0, double(SensorConfig::kMaxBeams), false};
+constexpr core::Quantity kParticles{"particle count", "", 1.0, 1e7, false};
+constexpr core::Quantity kKldBound{"probability", "", 1e-6, 0.999, false};
+constexpr core::Quantity kFraction{"fraction", "", 1e-6, 1.0, false};
+constexpr core::Quantity kInterval{"update count", "", 1.0, 1e6, false};
+constexpr core::Quantity kAverageRate{"averaging rate", "", 1e-9, 1.0, false};
 
 struct EnumSpec {
   std::vector<std::string> names;
@@ -36,17 +68,21 @@ struct Field {
   ConfigField doc;
   std::variant<DoubleRef, IntRef, BoolRef, U64Ref, EnumSpec> ref;
   double scale = 1.0;  // stored = yaml value * scale (degrees in the file, radians inside)
+  // The valid range in the file's unit (MclConfig::validate); none for bools, enums, the seed.
+  const core::Quantity* bound = nullptr;
 };
 
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = [] {
     std::vector<Field> t;
-    auto d = [&](std::string path, std::string unit, std::string meaning, DoubleRef r,
-                 double scale = 1.0) {
-      t.push_back({{std::move(path), std::move(unit), std::move(meaning)}, std::move(r), scale});
+    auto d = [&](std::string path, std::string unit, std::string meaning, const core::Quantity& q,
+                 DoubleRef r, double scale = 1.0) {
+      t.push_back(
+          {{std::move(path), std::move(unit), std::move(meaning)}, std::move(r), scale, &q});
     };
-    auto i = [&](std::string path, std::string unit, std::string meaning, IntRef r) {
-      t.push_back({{std::move(path), std::move(unit), std::move(meaning)}, std::move(r)});
+    auto i = [&](std::string path, std::string unit, std::string meaning, const core::Quantity& q,
+                 IntRef r) {
+      t.push_back({{std::move(path), std::move(unit), std::move(meaning)}, std::move(r), 1.0, &q});
     };
     auto b = [&](std::string path, std::string meaning, BoolRef r) {
       t.push_back({{std::move(path), "bool", std::move(meaning)}, std::move(r)});
@@ -55,51 +91,51 @@ const std::vector<Field>& fields() {
       t.push_back({{std::move(path), "enum", std::move(meaning)}, std::move(spec)});
     };
     // clang-format off
-    d("motion.alpha1", "rad^2/rad^2", "rotation noise from rotation", [](MclConfig& c) -> double& { return c.motion.alpha1; });
-    d("motion.alpha2", "rad^2/m^2", "rotation noise from translation", [](MclConfig& c) -> double& { return c.motion.alpha2; });
-    d("motion.alpha3", "m^2/m^2", "translation noise from translation", [](MclConfig& c) -> double& { return c.motion.alpha3; });
-    d("motion.alpha4", "m^2/rad^2", "translation noise from rotation", [](MclConfig& c) -> double& { return c.motion.alpha4; });
+    d("motion.alpha1", "rad^2/rad^2", "rotation noise from rotation", kAlpha, [](MclConfig& c) -> double& { return c.motion.alpha1; });
+    d("motion.alpha2", "rad^2/m^2", "rotation noise from translation", kAlpha, [](MclConfig& c) -> double& { return c.motion.alpha2; });
+    d("motion.alpha3", "m^2/m^2", "translation noise from translation", kAlpha, [](MclConfig& c) -> double& { return c.motion.alpha3; });
+    d("motion.alpha4", "m^2/rad^2", "translation noise from rotation", kAlpha, [](MclConfig& c) -> double& { return c.motion.alpha4; });
     e("motion.noise", "noise distribution of the motion samples: gaussian | triangular", enum_spec<MotionNoise>({"gaussian", "triangular"}, [](MclConfig& c) -> MotionNoise& { return c.motion.noise; }));
-    d("motion.min_translation_for_heading_m", "m", "below this translation delta_rot1 is 0", [](MclConfig& c) -> double& { return c.motion.min_translation_for_heading_m; });
+    d("motion.min_translation_for_heading_m", "m", "below this translation delta_rot1 is 0", kLength, [](MclConfig& c) -> double& { return c.motion.min_translation_for_heading_m; });
     b("motion.uncertain_short_direction", "perturb rotations as if |rot1| were 90 degrees when the translation is shorter than its own noise", [](MclConfig& c) -> bool& { return c.motion.uncertain_short_direction; });
     e("sensor.model", "measurement model: beam | likelihood_field", enum_spec<SensorModelKind>({"beam", "likelihood_field"}, [](MclConfig& c) -> SensorModelKind& { return c.sensor.model; }));
-    i("sensor.beams", "count", "bearings used per scan, spread evenly", [](MclConfig& c) -> int& { return c.sensor.beams; });
-    d("sensor.z_hit", "1", "weight of p_hit (z_hit + z_short + z_max + z_rand = 1)", [](MclConfig& c) -> double& { return c.sensor.z_hit; });
-    d("sensor.z_short", "1", "weight of p_short", [](MclConfig& c) -> double& { return c.sensor.z_short; });
-    d("sensor.z_max", "1", "weight of p_max (0 unless use_max_readings)", [](MclConfig& c) -> double& { return c.sensor.z_max; });
-    d("sensor.z_rand", "1", "weight of p_rand", [](MclConfig& c) -> double& { return c.sensor.z_rand; });
-    d("sensor.sigma_hit_m", "m", "standard deviation of p_hit", [](MclConfig& c) -> double& { return c.sensor.sigma_hit_m; });
-    d("sensor.lambda_short_per_m", "1/m", "rate of the p_short exponential", [](MclConfig& c) -> double& { return c.sensor.lambda_short_per_m; });
-    d("sensor.max_range_m", "m", "sensor maximum range z_max; readings at or beyond it are no-returns (0: the ray table's max range)", [](MclConfig& c) -> double& { return c.sensor.max_range_m; });
-    d("sensor.min_range_m", "m", "readings closer than this are invalid", [](MclConfig& c) -> double& { return c.sensor.min_range_m; });
+    i("sensor.beams", "count", "bearings used per scan, spread evenly", kBeams, [](MclConfig& c) -> int& { return c.sensor.beams; });
+    d("sensor.z_hit", "1", "weight of p_hit (z_hit + z_short + z_max + z_rand = 1)", kWeight, [](MclConfig& c) -> double& { return c.sensor.z_hit; });
+    d("sensor.z_short", "1", "weight of p_short", kWeight, [](MclConfig& c) -> double& { return c.sensor.z_short; });
+    d("sensor.z_max", "1", "weight of p_max (0 unless use_max_readings)", kWeight, [](MclConfig& c) -> double& { return c.sensor.z_max; });
+    d("sensor.z_rand", "1", "weight of p_rand", kWeight, [](MclConfig& c) -> double& { return c.sensor.z_rand; });
+    d("sensor.sigma_hit_m", "m", "standard deviation of p_hit", kPositiveLength, [](MclConfig& c) -> double& { return c.sensor.sigma_hit_m; });
+    d("sensor.lambda_short_per_m", "1/m", "rate of the p_short exponential", kRate, [](MclConfig& c) -> double& { return c.sensor.lambda_short_per_m; });
+    d("sensor.max_range_m", "m", "sensor maximum range z_max; readings at or beyond it are no-returns (0: the ray table's max range)", kSensorRange, [](MclConfig& c) -> double& { return c.sensor.max_range_m; });
+    d("sensor.min_range_m", "m", "readings closer than this are invalid", kLength, [](MclConfig& c) -> double& { return c.sensor.min_range_m; });
     b("sensor.use_max_readings", "score no-returns as z = max_range with p_max (else drop them)", [](MclConfig& c) -> bool& { return c.sensor.use_max_readings; });
-    d("sensor.mount_x_m", "m", "LIDAR position in the robot frame, forward", [](MclConfig& c) -> double& { return c.sensor.mount_x_m; });
-    d("sensor.mount_y_m", "m", "LIDAR position in the robot frame, left", [](MclConfig& c) -> double& { return c.sensor.mount_y_m; });
-    d("sensor.mount_yaw_deg", "deg", "LIDAR heading in the robot frame, counter-clockwise", [](MclConfig& c) -> double& { return c.sensor.mount_yaw_rad; }, kDeg);
-    d("sensor.likelihood_exponent", "1", "tempering: weights use p(z | x)^exponent", [](MclConfig& c) -> double& { return c.sensor.likelihood_exponent; });
-    d("sensor.global_sigma_hit_m", "m", "sigma_hit of the beam model until a global localization has converged", [](MclConfig& c) -> double& { return c.sensor.global_sigma_hit_m; });
-    d("sensor.global_likelihood_exponent", "1", "likelihood exponent until a global localization has converged", [](MclConfig& c) -> double& { return c.sensor.global_likelihood_exponent; });
-    d("sensor.field_max_distance_m", "m", "likelihood field: distances are clamped to this", [](MclConfig& c) -> double& { return c.sensor.field_max_distance_m; });
-    i("particles.count", "count", "particles (fixed count; initial count with KLD)", [](MclConfig& c) -> int& { return c.particles.count; });
+    d("sensor.mount_x_m", "m", "LIDAR position in the robot frame, forward", kMount, [](MclConfig& c) -> double& { return c.sensor.mount_x_m; });
+    d("sensor.mount_y_m", "m", "LIDAR position in the robot frame, left", kMount, [](MclConfig& c) -> double& { return c.sensor.mount_y_m; });
+    d("sensor.mount_yaw_deg", "deg", "LIDAR heading in the robot frame, counter-clockwise", kAngleDeg, [](MclConfig& c) -> double& { return c.sensor.mount_yaw_rad; }, kDeg);
+    d("sensor.likelihood_exponent", "1", "tempering: weights use p(z | x)^exponent", kExponent, [](MclConfig& c) -> double& { return c.sensor.likelihood_exponent; });
+    d("sensor.global_sigma_hit_m", "m", "sigma_hit of the beam model until a global localization has converged", kPositiveLength, [](MclConfig& c) -> double& { return c.sensor.global_sigma_hit_m; });
+    d("sensor.global_likelihood_exponent", "1", "likelihood exponent until a global localization has converged", kExponent, [](MclConfig& c) -> double& { return c.sensor.global_likelihood_exponent; });
+    d("sensor.field_max_distance_m", "m", "likelihood field: distances are clamped to this", kPositiveLength, [](MclConfig& c) -> double& { return c.sensor.field_max_distance_m; });
+    i("particles.count", "count", "particles (fixed count; initial count with KLD)", kParticles, [](MclConfig& c) -> int& { return c.particles.count; });
     b("particles.kld", "adapt the particle count by KLD-sampling", [](MclConfig& c) -> bool& { return c.particles.kld; });
-    i("particles.min_count", "count", "KLD: fewest particles", [](MclConfig& c) -> int& { return c.particles.min_count; });
-    i("particles.max_count", "count", "KLD: most particles (the preallocated capacity)", [](MclConfig& c) -> int& { return c.particles.max_count; });
-    d("particles.kld_epsilon", "1", "KLD: bound on the K-L divergence", [](MclConfig& c) -> double& { return c.particles.kld_epsilon; });
-    d("particles.kld_delta", "1", "KLD: probability that the bound is exceeded", [](MclConfig& c) -> double& { return c.particles.kld_delta; });
-    d("particles.kld_bin_xy_m", "m", "KLD: histogram bin size in x and y", [](MclConfig& c) -> double& { return c.particles.kld_bin_xy_m; });
-    d("particles.kld_bin_theta_deg", "deg", "KLD: histogram bin size in heading", [](MclConfig& c) -> double& { return c.particles.kld_bin_theta_rad; }, kDeg);
+    i("particles.min_count", "count", "KLD: fewest particles", kParticles, [](MclConfig& c) -> int& { return c.particles.min_count; });
+    i("particles.max_count", "count", "KLD: most particles (the preallocated capacity)", kParticles, [](MclConfig& c) -> int& { return c.particles.max_count; });
+    d("particles.kld_epsilon", "1", "KLD: bound on the K-L divergence", kKldBound, [](MclConfig& c) -> double& { return c.particles.kld_epsilon; });
+    d("particles.kld_delta", "1", "KLD: probability that the bound is exceeded", kKldBound, [](MclConfig& c) -> double& { return c.particles.kld_delta; });
+    d("particles.kld_bin_xy_m", "m", "KLD: histogram bin size in x and y", kBinXy, [](MclConfig& c) -> double& { return c.particles.kld_bin_xy_m; });
+    d("particles.kld_bin_theta_deg", "deg", "KLD: histogram bin size in heading", kBinDeg, [](MclConfig& c) -> double& { return c.particles.kld_bin_theta_rad; }, kDeg);
     e("resampling.method", "systematic | multinomial", enum_spec<ResamplerKind>({"systematic", "multinomial"}, [](MclConfig& c) -> ResamplerKind& { return c.resampling.method; }));
-    d("resampling.neff_fraction", "1", "resample when N_eff < neff_fraction * N", [](MclConfig& c) -> double& { return c.resampling.neff_fraction; });
-    i("resampling.interval", "updates", "consider resampling every n-th sensor update", [](MclConfig& c) -> int& { return c.resampling.interval; });
-    d("recovery.alpha_slow", "1", "augmented MCL: decay of the long-term likelihood average", [](MclConfig& c) -> double& { return c.recovery.alpha_slow; });
-    d("recovery.alpha_fast", "1", "augmented MCL: decay of the short-term likelihood average", [](MclConfig& c) -> double& { return c.recovery.alpha_fast; });
+    d("resampling.neff_fraction", "1", "resample when N_eff < neff_fraction * N", kFraction, [](MclConfig& c) -> double& { return c.resampling.neff_fraction; });
+    i("resampling.interval", "updates", "consider resampling every n-th sensor update", kInterval, [](MclConfig& c) -> int& { return c.resampling.interval; });
+    d("recovery.alpha_slow", "1", "augmented MCL: decay of the long-term likelihood average", kAverageRate, [](MclConfig& c) -> double& { return c.recovery.alpha_slow; });
+    d("recovery.alpha_fast", "1", "augmented MCL: decay of the short-term likelihood average", kAverageRate, [](MclConfig& c) -> double& { return c.recovery.alpha_fast; });
     b("recovery.inject", "inject uniform particles with probability max(0, 1 - w_fast / w_slow)", [](MclConfig& c) -> bool& { return c.recovery.inject; });
-    d("gating.min_distance_m", "m", "motion needed before a scan updates the filter", [](MclConfig& c) -> double& { return c.gating.min_distance_m; });
-    d("gating.min_angle_deg", "deg", "rotation needed before a scan updates the filter", [](MclConfig& c) -> double& { return c.gating.min_angle_rad; }, kDeg);
-    d("estimate.cluster_xy_m", "m", "cluster bin size in x and y", [](MclConfig& c) -> double& { return c.estimate.cluster_xy_m; });
-    d("estimate.cluster_theta_deg", "deg", "cluster bin size in heading", [](MclConfig& c) -> double& { return c.estimate.cluster_theta_rad; }, kDeg);
-    d("estimate.converged_weight", "1", "global localization converged: share of the weight in the best cluster", [](MclConfig& c) -> double& { return c.estimate.converged_weight; });
-    d("estimate.converged_sd_m", "m", "global localization converged: best cluster's position standard deviations below", [](MclConfig& c) -> double& { return c.estimate.converged_sd_m; });
+    d("gating.min_distance_m", "m", "motion needed before a scan updates the filter", kLength, [](MclConfig& c) -> double& { return c.gating.min_distance_m; });
+    d("gating.min_angle_deg", "deg", "rotation needed before a scan updates the filter", kGateDeg, [](MclConfig& c) -> double& { return c.gating.min_angle_rad; }, kDeg);
+    d("estimate.cluster_xy_m", "m", "cluster bin size in x and y", kBinXy, [](MclConfig& c) -> double& { return c.estimate.cluster_xy_m; });
+    d("estimate.cluster_theta_deg", "deg", "cluster bin size in heading", kBinDeg, [](MclConfig& c) -> double& { return c.estimate.cluster_theta_rad; }, kDeg);
+    d("estimate.converged_weight", "1", "global localization converged: share of the weight in the best cluster", kFraction, [](MclConfig& c) -> double& { return c.estimate.converged_weight; });
+    d("estimate.converged_sd_m", "m", "global localization converged: best cluster's position standard deviations below", kPositiveLength, [](MclConfig& c) -> double& { return c.estimate.converged_sd_m; });
     t.push_back({{"seed", "integer", "seed of every random draw"}, U64Ref([](MclConfig& c) -> std::uint64_t& { return c.seed; })});
     // clang-format on
     return t;
@@ -258,26 +294,40 @@ std::string config_to_yaml(const MclConfig& config) {
   return out.str();
 }
 
+namespace {
+
+// Every bounded field of `c` whose path starts with `section` against its range, named
+// `prefix` + the path (less the section when `strip` is set: "--odometry-noise alpha1").
+void check_bounds(const MclConfig& config, std::string_view section, std::string_view prefix,
+                  bool strip) {
+  MclConfig& c = const_cast<MclConfig&>(config);  // the accessors are shared with the setters
+  for (const Field& f : fields()) {
+    if (!f.bound || !std::string_view(f.doc.path).starts_with(section)) continue;
+    const std::string what =
+        core::str_cat(prefix, strip ? f.doc.path.substr(section.size()) : f.doc.path);
+    std::visit(
+        [&](const auto& ref) {
+          using R = std::decay_t<decltype(ref)>;
+          if constexpr (std::is_same_v<R, DoubleRef>)
+            f.bound->check(ref(c) / f.scale, what);
+          else if constexpr (std::is_same_v<R, IntRef>)
+            f.bound->check(double(ref(c)), what);
+        },
+        f.ref);
+  }
+}
+
+}  // namespace
+
+void MotionConfig::validate(std::string_view what) const {
+  MclConfig c;
+  c.motion = *this;
+  check_bounds(c, "motion.", core::str_cat(what, " "), true);
+}
+
 void MclConfig::validate() const {
-  auto positive = [](double v, const char* key) {
-    if (!(v > 0) || !std::isfinite(v))
-      core::fail("config: ", key, " = ", v, ": expected a finite value > 0");
-  };
-  auto non_negative = [](double v, const char* key) {
-    if (!(v >= 0) || !std::isfinite(v))
-      core::fail("config: ", key, " = ", v, ": expected a finite value >= 0");
-  };
-  non_negative(motion.alpha1, "motion.alpha1");
-  non_negative(motion.alpha2, "motion.alpha2");
-  non_negative(motion.alpha3, "motion.alpha3");
-  non_negative(motion.alpha4, "motion.alpha4");
-  non_negative(motion.min_translation_for_heading_m, "motion.min_translation_for_heading_m");
-  if (sensor.beams < 1 || sensor.beams > SensorConfig::kMaxBeams)
-    core::fail("config: sensor.beams = ", sensor.beams, ": expected 1..", SensorConfig::kMaxBeams);
-  non_negative(sensor.z_hit, "sensor.z_hit");
-  non_negative(sensor.z_short, "sensor.z_short");
-  non_negative(sensor.z_max, "sensor.z_max");
-  non_negative(sensor.z_rand, "sensor.z_rand");
+  // Each value against its own range (the field table), then the rules that tie values together.
+  check_bounds(*this, "", "config: ", false);
   const double sum = sensor.z_hit + sensor.z_short + sensor.z_max + sensor.z_rand;
   if (std::abs(sum - 1.0) > 1e-6)
     core::fail("config: sensor.z_hit + z_short + z_max + z_rand = ", sum, ": expected 1");
@@ -287,62 +337,23 @@ void MclConfig::validate() const {
   if (sensor.z_hit + sensor.z_rand <= 0)
     core::fail(
         "config: sensor.z_hit + z_rand must be > 0 (every reading needs a non-zero density)");
-  positive(sensor.sigma_hit_m, "sensor.sigma_hit_m");
-  positive(sensor.lambda_short_per_m, "sensor.lambda_short_per_m");
-  non_negative(sensor.max_range_m, "sensor.max_range_m");  // 0: the table's (for_table)
-  non_negative(sensor.min_range_m, "sensor.min_range_m");
   if (sensor.max_range_m > 0 && sensor.min_range_m >= sensor.max_range_m)
     core::fail("config: sensor.min_range_m = ", sensor.min_range_m,
-               ": expected < sensor.max_range_m");
-  if (!std::isfinite(sensor.mount_x_m) || !std::isfinite(sensor.mount_y_m) ||
-      !std::isfinite(sensor.mount_yaw_rad))
-    core::fail("config: sensor.mount_*: expected finite values");
-  positive(sensor.field_max_distance_m, "sensor.field_max_distance_m");
-  if (!(sensor.likelihood_exponent > 0 && sensor.likelihood_exponent <= 1))
-    core::fail("config: sensor.likelihood_exponent = ", sensor.likelihood_exponent,
-               ": expected in (0, 1]");
-  constexpr int kMaxParticles = 10'000'000;
-  if (particles.count < 1 || particles.count > kMaxParticles)
-    core::fail("config: particles.count = ", particles.count, ": expected 1..", kMaxParticles);
+               ": expected < sensor.max_range_m = ", sensor.max_range_m);
   if (particles.kld) {
-    if (particles.min_count < 1 || particles.min_count > particles.max_count ||
-        particles.max_count > kMaxParticles)
+    if (particles.min_count > particles.max_count)
       core::fail("config: particles.min_count = ", particles.min_count,
-                 ", max_count = ", particles.max_count,
-                 ": expected 1 <= min_count <= max_count <= ", kMaxParticles);
+                 ", max_count = ", particles.max_count, ": expected min_count <= max_count");
     if (particles.count < particles.min_count || particles.count > particles.max_count)
-      core::fail("config: particles.count = ", particles.count,
-                 ": expected within [particles.min_count, particles.max_count] when particles.kld");
-    if (!(particles.kld_epsilon > 0 && particles.kld_epsilon < 1))
-      core::fail("config: particles.kld_epsilon = ", particles.kld_epsilon, ": expected in (0, 1)");
-    if (!(particles.kld_delta > 0 && particles.kld_delta < 1))
-      core::fail("config: particles.kld_delta = ", particles.kld_delta, ": expected in (0, 1)");
-    positive(particles.kld_bin_xy_m, "particles.kld_bin_xy_m");
-    positive(particles.kld_bin_theta_rad, "particles.kld_bin_theta_deg");
+      core::fail("config: particles.count = ", particles.count, ": expected within [",
+                 particles.min_count, ", ", particles.max_count,
+                 "] (particles.min_count, max_count) when particles.kld");
   }
-  if (!(resampling.neff_fraction > 0 && resampling.neff_fraction <= 1))
-    core::fail("config: resampling.neff_fraction = ", resampling.neff_fraction,
-               ": expected in (0, 1]");
-  if (resampling.interval < 1)
-    core::fail("config: resampling.interval = ", resampling.interval, ": expected >= 1");
-  if (!(recovery.alpha_slow > 0 && recovery.alpha_fast <= 1 &&
-        recovery.alpha_slow <= recovery.alpha_fast))
+  if (recovery.alpha_slow > recovery.alpha_fast)
     core::fail("config: recovery.alpha_slow = ", recovery.alpha_slow,
                ", alpha_fast = ", recovery.alpha_fast,
                ": expected 0 < alpha_slow <= alpha_fast <= 1 (recovery.inject: false"
                " disables injection)");
-  non_negative(gating.min_distance_m, "gating.min_distance_m");
-  non_negative(gating.min_angle_rad, "gating.min_angle_deg");
-  positive(sensor.global_sigma_hit_m, "sensor.global_sigma_hit_m");
-  if (!(sensor.global_likelihood_exponent > 0 && sensor.global_likelihood_exponent <= 1))
-    core::fail("config: sensor.global_likelihood_exponent = ", sensor.global_likelihood_exponent,
-               ": expected in (0, 1]");
-  if (!(estimate.converged_weight > 0 && estimate.converged_weight <= 1))
-    core::fail("config: estimate.converged_weight = ", estimate.converged_weight,
-               ": expected in (0, 1]");
-  positive(estimate.converged_sd_m, "estimate.converged_sd_m");
-  positive(estimate.cluster_xy_m, "estimate.cluster_xy_m");
-  positive(estimate.cluster_theta_rad, "estimate.cluster_theta_deg");
 }
 
 MclConfig MclConfig::for_table(double table_max_range_m) const {

@@ -84,6 +84,78 @@ TEST(Config, ValidationNamesTheKey) {
       core::Error);
 }
 
+// Every numeric key has a valid range (issue 16: a KLD bin of 0, sensor.max_range_m = 1e308,
+// which became "-2147483647 entries", negative noise), given in the message, and the same rule
+// applies whether the value came from a file or from --set.
+TEST(Config, EveryNumericKeyHasARangeNamedInTheMessage) {
+  auto message = [](const MclConfig& c) {
+    try {
+      c.validate();
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("valid");
+  };
+  for (const auto& f : config_fields()) {
+    if (f.unit == "bool" || f.unit == "enum" || f.path == "seed") continue;
+    for (const char* v : {"1e308", "-1e308"}) {
+      MclConfig c;
+      if (f.unit == "count" || f.unit == "updates") {
+        // int fields: YAML refuses 1e308 outright; the largest int is beyond every range.
+        apply_config_override(c, f.path + (v[0] == '-' ? "=-2147483647" : "=2147483647"));
+      } else {
+        apply_config_override(c, f.path + "=" + v);
+      }
+      const std::string m = message(c);
+      EXPECT_NE(m.find("config: " + f.path + ": "), std::string::npos) << f.path << ": " << m;
+      EXPECT_NE(m.find(" range "), std::string::npos) << f.path << ": " << m;
+    }
+  }
+  MclConfig c;
+  apply_config_override(c, "particles.kld_bin_xy_m=0");
+  EXPECT_EQ(message(c),
+            "config: particles.kld_bin_xy_m: 0 m is outside the plausible cell size range 0.001 .. "
+            "10 m");
+  c = {};
+  apply_config_override(c, "particles.kld_bin_theta_deg=0");
+  EXPECT_NE(message(c).find("particles.kld_bin_theta_deg: 0 deg is outside the plausible bin size "
+                            "range 0.1 .. 360 deg"),
+            std::string::npos)
+      << message(c);
+  c = {};
+  apply_config_override(c, "sensor.max_range_m=1e308");
+  EXPECT_NE(message(c).find("sensor.max_range_m: 1e+308 m is outside the plausible maximum range "
+                            "range 0 or 0.01 .. 1000 m"),
+            std::string::npos)
+      << message(c);
+  // The YAML path reaches the same rule (and the centimetre slip is pointed out).
+  EXPECT_NE(message(parse_config_yaml("sensor:\n  max_range_m: 3000\n", "x.yaml"))
+                .find("config: sensor.max_range_m: 3000 m is outside the plausible maximum range "
+                      "range 0 or 0.01 .. 1000 m (was it given in millimetres?"),
+            std::string::npos)
+      << message(parse_config_yaml("sensor:\n  max_range_m: 3000\n", "x.yaml"));
+  // Limits are inclusive: the edges validate.
+  c = {};
+  apply_config_override(c, "particles.kld_bin_xy_m=0.001");
+  apply_config_override(c, "sensor.beams=3600");
+  apply_config_override(c, "sensor.max_range_m=1000");
+  EXPECT_EQ(message(c), "valid");
+}
+
+TEST(Config, MotionNoiseAloneIsCheckedByTheSameRule) {
+  MotionConfig m;
+  EXPECT_NO_THROW(m.validate("--odometry-noise"));
+  m.alpha3 = -0.01;
+  try {
+    m.validate("replay: --odometry-noise");
+    ADD_FAILURE() << "validated";
+  } catch (const core::Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "replay: --odometry-noise alpha3: -0.01 is outside the plausible motion noise "
+                 "coefficient range 0 .. 10");
+  }
+}
+
 TEST(Config, YamlRoundTripsEveryField) {
   MclConfig c;
   apply_config_override(c, "motion.noise=triangular");

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/limits.hpp"
 #include "floorcast/replay/log_sources.hpp"
 #include "floorcast/robot/loop.hpp"
 #include "floorcast/robot/mcl_localizer.hpp"
@@ -37,10 +38,48 @@ class TrackRecorder final : public robot::EstimateSink {
   ReplayResult& out_;
 };
 
+// The pose a tracking replay starts from must lie on the table's free space: a start of
+// (1e6, -1e6) on a 4 x 3 m map ran a whole track 1000 km away.
+void check_start(const core::Pose2& start, const artifacts::RayTableView& table,
+                 std::string_view from) {
+  const core::GridGeometry& g = table.geometry();
+  const core::Vec2 o = g.origin_m();
+  const std::string pose = core::str_cat("the start pose (", start.x, ", ", start.y, ", ",
+                                         start.theta, ") (", from, ")");
+  const std::ptrdiff_t cell = table.cell_of(start.x, start.y);
+  if (cell < 0)
+    core::fail("replay: ", pose, " is outside the map: the ray table covers x ", o.x, " .. ",
+               o.x + g.width_m(), " m, y ", o.y, " .. ", o.y + g.height_m(),
+               " m (use --global when the start is unknown)");
+  if (!table.was_cast(std::size_t(cell))) {
+    const core::CellIndex c = g.cell_at(std::size_t(cell));
+    core::fail("replay: ", pose, " lies in cell (row ", c.row, ", col ", c.col,
+               ") that the table did not cast (an occupied or unknown cell, not free space; "
+               "use --global when the start is unknown)");
+  }
+}
+
 }  // namespace
+
+void ReplayOptions::validate() const {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  // Standard deviations of the start: lengths on the floor (0: exact) and up to a full turn.
+  constexpr core::Quantity kHeadingSigma{"angle", "deg", 0.0, 360.0, false};
+  core::limits::kFloorLength.check(initial_sigma.x(), "replay: --initial-sigma x");
+  core::limits::kFloorLength.check(initial_sigma.y(), "replay: --initial-sigma y");
+  kHeadingSigma.check(initial_sigma.z() / kDeg, "replay: --initial-sigma theta");
+  // Where the start lies is checked against the table's map (replay_log): its extent says more
+  // than the 100 km of limits::kCoordinate.
+  if (initial &&
+      !(std::isfinite(initial->x) && std::isfinite(initial->y) && std::isfinite(initial->theta)))
+    core::fail("replay: --initial ", initial->x, ",", initial->y, ",", initial->theta,
+               ": expected finite numbers");
+  odometry_noise.validate("replay: --odometry-noise");
+}
 
 ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& table,
                         const ReplayOptions& o) {
+  o.validate();
   if (log.scans.empty()) core::fail("replay: the log has no scans");
   if (o.first_scan >= log.scans.size())
     core::fail("replay: first scan ", o.first_scan, " is beyond the log's ", log.scans.size(),
@@ -57,6 +96,9 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
     if (!start)
       core::fail(
           "replay: no --initial pose and the first scan has no reference pose (use --global)");
+    check_start(*start, table,
+                o.initial ? std::string("--initial")
+                          : core::str_cat("the reference pose of scan ", o.first_scan));
     const Eigen::Vector3d var = o.initial_sigma.cwiseProduct(o.initial_sigma);
     localizer.filter().init_gaussian(*start, var.asDiagonal());
   }

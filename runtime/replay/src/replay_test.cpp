@@ -68,6 +68,60 @@ TEST(Replay, RefusesWhatItCannotReplay) {
   EXPECT_THROW(replay_log(log, t.view, o), core::Error);  // no reference to rebuild odometry from
 }
 
+// Issue 16: a start 1000 km off a 7 x 5 m map, a start in a wall, negative standard deviations
+// and negative odometry noise (which turned 39 of 40 rows NaN) are refused before a track.
+TEST(Replay, RefusesAStartOffTheMapAndOptionsOutOfRange) {
+  const SyntheticGrid g = small_room();
+  const InMemoryTable t(g, 360, 12.0, 0.001);
+  const logs::Log log = drive_log(g);
+  auto error_of = [&](const ReplayOptions& o) {
+    try {
+      replay_log(log, t.view, o);
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("replayed");
+  };
+  ReplayOptions o;
+  o.max_scans = 3;
+  EXPECT_EQ(error_of(o), "replayed");
+  o.initial = core::Pose2{1e6, -1e6, 0};
+  EXPECT_EQ(error_of(o),
+            "replay: the start pose (1000000, -1000000, 0) (--initial) is outside the map: the ray "
+            "table covers x 2 .. 9 m, y -1 .. 4 m (use --global when the start is unknown)");
+  o.initial = core::Pose2{2.05, 1.0, 0};  // the border wall
+  EXPECT_NE(error_of(o).find("lies in cell (row 20, col 0) that the table did not cast"),
+            std::string::npos)
+      << error_of(o);
+  o.initial = core::Pose2{1e9, 0, 0};
+  EXPECT_NE(error_of(o).find("the start pose (1000000000, 0, 0) (--initial) is outside the map"),
+            std::string::npos)
+      << error_of(o);
+  o.initial.reset();
+  logs::Log off = log;
+  off.scans[0].reference = core::Pose2{-50, 0, 0};
+  try {
+    replay_log(off, t.view, o);
+    ADD_FAILURE() << "replayed";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("(the reference pose of scan 0) is outside the map"),
+              std::string::npos)
+        << e.what();
+  }
+  o.initial_sigma = {-0.1, 0.1, 0.05};
+  EXPECT_NE(error_of(o).find("replay: --initial-sigma x: -0.1 m is outside"), std::string::npos);
+  o.initial_sigma = {0.1, 0.1, std::nan("")};
+  EXPECT_NE(error_of(o).find("--initial-sigma theta"), std::string::npos) << error_of(o);
+  o.initial_sigma = {0.1, 0.1, 0.05};
+  o.odometry = OdometrySource::Reference;
+  o.odometry_noise.alpha1 = -0.02;
+  EXPECT_EQ(error_of(o),
+            "replay: --odometry-noise alpha1: -0.02 is outside the plausible motion noise "
+            "coefficient range 0 .. 10");
+  o.odometry_noise.alpha1 = 0.02;
+  EXPECT_EQ(error_of(o), "replayed");
+}
+
 // calibrate-sensor on scans simulated with 3 cm noise and 10 % random readings.
 TEST(Replay, CalibratesTheSensorModel) {
   const SyntheticGrid g = small_room();

@@ -24,7 +24,7 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name);
 std::vector<TrackRow> read_track_file(const std::filesystem::path& path);
 
 // eval's time window (--max-dt), checked in seconds before it becomes a Duration.
-inline constexpr core::Quantity kMaxDt{"time window", "s", 0.0, 86400.0, true};
+inline constexpr core::Quantity kMaxDt{"time window", "s", 0.0, 86400.0, false};
 
 struct EvalOptions {
   core::Duration max_dt = std::chrono::milliseconds(50);  // a track row matches the reference row

@@ -35,6 +35,10 @@ struct MotionConfig {
   // goes with it. With this switch both rotations are perturbed as if |rot1| and |rot2| were at
   // least 90 degrees in that case (docs/mcl.md, "Motion"). Off: Table 5.6 as printed.
   bool uncertain_short_direction = false;
+
+  // The motion.* rules of MclConfig::validate() for a MotionConfig used on its own (replay's
+  // --odometry-noise): throws naming `what` and the coefficient ("--odometry-noise alpha1").
+  void validate(std::string_view what) const;
 };
 
 struct SensorConfig {
@@ -79,7 +83,7 @@ struct SensorConfig {
 };
 
 struct ParticlesConfig {
-  int count = 500;   // fixed particle count (appendix V), also the initial count with KLD
+  int count = 500;  // fixed particle count (appendix V), also the initial count with KLD
   bool kld = true;  // KLD-sampling (Fox 2003) adapts the count between min and max
   int min_count = 500;
   int max_count = 10000;
@@ -130,7 +134,8 @@ struct MclConfig {
   EstimateConfig estimate;
   std::uint64_t seed = 1;
 
-  // Throws floorcast::core::Error naming the first invalid key and what was expected.
+  // Throws floorcast::core::Error naming the first invalid key, its value and its valid range
+  // (every numeric key has one, docs/parameters.md), or the rule between keys it breaks.
   void validate() const;
   // The configuration for a table whose ranges end at table_max_range_m: max_range_m = 0
   // becomes the table's; a larger one is refused with a message naming both.

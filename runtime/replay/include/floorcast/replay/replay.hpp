@@ -31,6 +31,9 @@ struct ReplayOptions {
   std::uint64_t odometry_seed = 7;
   std::size_t first_scan = 0;  // replay scans [first_scan, first_scan + max_scans)
   std::size_t max_scans = 0;   // 0: to the end
+  // Throws naming the option (as `floorcast replay` spells it) and its valid range: sigmas
+  // 0 or 0.1 mm..1 km and 0..360 deg, |initial| <= 100 km, the odometry noise as motion.*.
+  void validate() const;
 };
 
 struct ReplayResult {
@@ -43,7 +46,9 @@ struct ReplayResult {
 
 // The robot loop (robot::Loop) over the log's scans [first_scan, first_scan + max_scans) as
 // log-backed sources (log_sources.hpp), localizing with robot::MclLocalizer, the track
-// collected by the estimate sink; no base is driven.
+// collected by the estimate sink; no base is driven. Validates `options`; a tracking start (the
+// initial pose, or the first scan's reference) outside the table's grid or in a cell it did
+// not cast is refused, naming the pose and the map's extent.
 ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& table,
                         const ReplayOptions& options);
 
