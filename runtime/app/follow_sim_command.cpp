@@ -14,6 +14,7 @@
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
 #include "floorcast/core/parse.hpp"
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/nav/sim.hpp"
@@ -139,6 +140,10 @@ void floorcast::app::add_follow_sim_command(CLI::App& app) {
       char nn[16];
       std::snprintf(nn, sizeof nn, "%02d", o->module);
       const std::filesystem::path dir = std::filesystem::path(o->floors) / nn;
+      for (const std::string& out : {o->out, o->png})
+        if (!out.empty())
+          fc::core::refuse_output_over_input(out, out == o->out ? "--out" : "--png",
+                                             {o->building, dir / "navmesh.h5", dir / "rays.h5"});
       const fc::nav::MeshPlanner planner(fc::artifacts::read_navmesh_file(dir / "navmesh.h5").mesh);
       const fc::nav::RouteOptions route;
       const auto a = planner.locate_within(from, route.snap_tolerance_m, "start");

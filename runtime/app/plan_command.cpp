@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
 #include "floorcast/core/parse.hpp"
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/nav/route.hpp"
@@ -127,6 +128,10 @@ void floorcast::app::add_plan_command(CLI::App& app) {
       const auto from = parse_module_point(o->from, "--from");
       const auto to = parse_module_point(o->to, "--to");
       const auto building = fc::manifest::load_building(o->building);
+      // Outputs never replace the building manifest (the floors' artifacts are *.h5, named by
+      // the loader, and are guarded by their own writers).
+      fc::core::refuse_output_over_input(o->out, "--out", {o->building});
+      if (!o->png.empty()) fc::core::refuse_output_over_input(o->png, "--png", {o->building});
       const auto t0 = std::chrono::steady_clock::now();
       const auto graph = fc::nav::RouteGraph::load(o->floors, building, o->route);
       const auto t1 = std::chrono::steady_clock::now();

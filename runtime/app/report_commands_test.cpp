@@ -38,6 +38,15 @@ TEST(TelemetryCommand, PrintsTheStagesAndTheRateAndDrawsThePlot) {
   EXPECT_NE(r.out.find("5.00 Hz"), std::string::npos) << r.out;
   EXPECT_EQ(read_text(tmp / "cycle.png").substr(1, 3), "PNG");
 
+  // --png naming the CSV it reads (here through a symbolic link) is refused; the CSV is kept.
+  fs::create_symlink(tmp / "run.csv", tmp / "link.png");
+  const auto over = run_command(
+      kExe, "telemetry " + (tmp / "run.csv").string() + " --png " + (tmp / "link.png").string(),
+      tmp);
+  EXPECT_EQ(over.code, 1);
+  EXPECT_NE(over.err.find("--png"), std::string::npos) << over.err;
+  EXPECT_EQ(read_text(tmp / "run.csv"), csv);
+
   write_text(tmp / "bad.csv", csv + "20.0,0.5,1.0,x,0.5,2.5,1,1,0\n");
   const auto bad = run_command(kExe, "telemetry " + (tmp / "bad.csv").string(), tmp);
   EXPECT_EQ(bad.code, 1);
@@ -86,6 +95,17 @@ TEST(ScoreCommand, WritesTheSummaryAndOnePicturePerModule) {
   EXPECT_NE(r.out.find("rmse_m           0.0200"), std::string::npos) << r.out;
   EXPECT_EQ(read_text(tmp / "out" / "traj-00.png").substr(1, 3), "PNG");
   EXPECT_EQ(read_text(tmp / "out" / "traj-01.png").substr(1, 3), "PNG");
+
+  // summary.json that is one of the inputs (a hard link to the truth) is refused, and kept.
+  fs::create_directories(tmp.path() / "over");
+  fs::create_hard_link(tmp / "truth.csv", tmp / "over" / "summary.json");
+  std::string over_args = args;
+  over_args.replace(over_args.rfind(" --out "), std::string::npos,
+                    " --out " + (tmp / "over").string());
+  const auto over = run_command(kExe, over_args, tmp);
+  EXPECT_EQ(over.code, 1);
+  EXPECT_NE(over.err.find("--out"), std::string::npos) << over.err;
+  EXPECT_EQ(read_text(tmp / "truth.csv"), truth);
 
   write_text(tmp / "estimate.csv", est + "9.0,1,1.0,abc,0\n");
   const auto bad = run_command(kExe, args, tmp);

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
@@ -21,6 +22,7 @@
 #include "floorcast/console/server.hpp"
 #include "floorcast/console/site.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
 #include "floorcast/core/parse.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/io/signals.hpp"
@@ -141,6 +143,14 @@ void run(const RunArgs& a) {
     building_file = a.building;
   }
   site.building = manifest::load_building(building_file);
+  // No output may replace an input of the run (the state file is both, by design).
+  for (const auto& [out, option] : {std::pair{a.record, "--record"},
+                                    {a.telemetry, "--telemetry"},
+                                    {a.estimate, "--estimate"},
+                                    {a.events, "--events"}})
+    if (!out.empty())
+      core::refuse_output_over_input(out, option,
+                                     {building_file, a.config, a.roomba_config, a.state});
   nav::RouteOptions route_options;
   route_options.lift_ride_s_per_floor = mission_config.lift_ride_s_per_floor;
   const nav::RouteGraph graph =

@@ -15,6 +15,7 @@
 #include "floorcast/bundle/bundle.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/report/score.hpp"
 
@@ -66,6 +67,10 @@ void floorcast::app::add_score_command(CLI::App& app) {
         fc::core::fail("score: module ", m, " of the truth or estimate is not in ",
                        building_file.string());
 
+    for (const std::string& input :
+         {o->truth, o->estimate, o->telemetry, o->events, o->sim_events, building_file.string()})
+      if (!input.empty())
+        fc::core::refuse_output_over_input(fs::path(o->out) / "summary.json", "--out", {input});
     std::error_code ec;
     fs::create_directories(o->out, ec);
     if (ec) fc::core::fail("score: cannot create ", o->out, ": ", ec.message());

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "floorcast/core/file_io.hpp"
 #include "floorcast/report/telemetry.hpp"
 
 namespace fc = floorcast;
@@ -20,6 +21,7 @@ void floorcast::app::add_telemetry_command(CLI::App& app) {
   cmd->add_option("csv", o->csv, "the telemetry CSV")->required();
   cmd->add_option("--png", o->png, "draw the five stage plots (ms against t) into this PNG");
   cmd->callback([o] {
+    if (!o->png.empty()) fc::core::refuse_output_over_input(o->png, "--png", {o->csv});
     const auto rows = fc::report::read_telemetry(o->csv);
     fc::report::print_telemetry_stats(std::cout, fc::report::telemetry_stats(rows));
     if (!o->png.empty()) {
