@@ -99,6 +99,20 @@ TEST(FollowSimCommand, RefusesAnUnknownModuleAndAGoalOffTheMeshInOneLine) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--boxes -1: expected 0 .. 1000"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "traj.csv"));
+  // An output naming an input (issue 16): the mesh and the manifest are kept.
+  const std::string mesh = testing::read_text(dir / "floors/00/navmesh.h5");
+  r = run(args(dir, "--module 0 --from 0.6,0.8 --to 5.4,0.8 --out " +
+                        (dir / "floors/00/navmesh.h5").string()),
+          dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  r = run(args(dir, "--module 0 --from 0.6,0.8 --to 5.4,0.8 --out " + (dir / "traj.csv").string() +
+                        " --png " + (dir / "building.yaml").string()),
+          dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--png"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::read_text(dir / "floors/00/navmesh.h5"), mesh);
+  EXPECT_FALSE(std::filesystem::exists(dir / "traj.csv"));
 }
 
 TEST(FollowSimCommand, OnTheCampusWithTheModulesRayTable) {

@@ -449,6 +449,20 @@ TEST(Logs, ReadsTheIntelLog) {
   EXPECT_EQ(log.odometry.size(), 14541u);
   EXPECT_EQ(log.scans[0].ranges.size(), 180u);
   EXPECT_EQ(log.skipped_lines, 2u + 2u + 910u);  // comments, PARAM, NEFF
+  // Its scan stamps step back four times (docs/log-format.md "Time order").
+  EXPECT_EQ(log.scan_time.backwards, 4u);
+  EXPECT_EQ(log.scan_time.backwards_lines, (std::vector<std::size_t>{5647, 10805, 11190, 12936}));
+  EXPECT_EQ(log.scan_time.repeated, 0u);
+}
+
+// The CSAIL log prints every stamp as 1.13486e+09: read, with the repeats counted.
+TEST(Logs, ReadsTheCsailLog) {
+  FLOORCAST_DATASET_OR_SKIP(path, "logs/csail-corrected.log.gz");
+  const Log log = read_log_file(path);
+  EXPECT_EQ(log.scans.size(), 406u);
+  EXPECT_EQ(log.scans[0].ranges.size(), 361u);
+  EXPECT_EQ(log.scan_time.repeated, 404u);
+  EXPECT_EQ(log.scan_time.backwards, 0u);
 }
 
 }  // namespace

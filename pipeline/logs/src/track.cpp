@@ -87,7 +87,7 @@ void EvalOptions::validate() const {
 EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<TrackRow>& ref_in,
                           const EvalOptions& o) {
   o.validate();
-  // Real logs are not always in time order (the Intel log's scan timestamps step back five
+  // Real logs are not always in time order (the Intel log's scan timestamps step back four
   // times): match against the reference sorted by time.
   std::vector<TrackRow> ref = ref_in;
   std::stable_sort(ref.begin(), ref.end(),
