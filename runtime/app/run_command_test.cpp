@@ -171,4 +171,25 @@ TEST(RunCommand, AMissingDeviceIsAnErrorAtTheStart) {
   EXPECT_NE(r.err.find("no such device"), std::string::npos) << r.err;
 }
 
+// An output naming an input of the run (issue 16) is refused before any device is opened, and
+// the input is kept.
+TEST(RunCommand, AnOutputNamingAnInputIsRefused) {
+  Room room;
+  const auto d = room.dir.path();
+  const std::string building = fc::testing::read_text(d / "building.yaml");
+  for (const char* option : {"--record", "--telemetry", "--estimate", "--events"}) {
+    const auto r = fc::testing::run_command(
+        FLOORCAST_EXE,
+        "run --floors " + (d / "floors").string() + " --building " +
+            (d / "building.yaml").string() +
+            " --roomba /dev/floorcast-no-such-port --lidar udp://127.0.0.1:1 --start 0:2,1.5,0 " +
+            option + " " + (d / "." / "building.yaml").string(),
+        room.dir);
+    EXPECT_EQ(r.code, 1) << option;
+    EXPECT_NE(r.err.find(std::string(option) + " "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is the input"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(fc::testing::read_text(d / "building.yaml"), building);
+}
+
 }  // namespace
