@@ -74,8 +74,11 @@ Triangulation triangulate(const std::vector<artifacts::PolygonWithHoles>& polygo
     insert_ring(cdt, p.outer);
     for (const artifacts::Ring& h : p.holes) insert_ring(cdt, h);
   }
-  mark_domains(cdt);
   Triangulation out;
+  // Nothing to triangulate (no rings, or only degenerate ones): CGAL's triangulation has no
+  // faces to mark below dimension 2, and walking them would read past its infinite vertex.
+  if (cdt.dimension() < 2) return out;
+  mark_domains(cdt);
   for (auto v : cdt.finite_vertex_handles()) v->info() = -1;
   std::int32_t next = 0;
   for (Face_handle f : cdt.finite_face_handles()) {

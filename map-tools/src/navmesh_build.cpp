@@ -2,14 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "cgal_ops.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/maptools/bounds.hpp"
 
 namespace floorcast::maptools {
 namespace {
+
+std::string fmt_m(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
 
 // Crossing-number test (Jordan curve); points on the boundary may go either way.
 bool in_ring(const artifacts::Ring& r, core::Vec2 q) {
@@ -27,7 +35,38 @@ core::Vec2 centroid(const artifacts::Ring& r) {
   return (1.0 / double(r.size())) * c;
 }
 
+// Forward: the rasteriser below, shared with compare_free_space.
+cv::Mat rasterize(const core::GridGeometry& g,
+                  const std::vector<artifacts::PolygonWithHoles>& polys);
+
 }  // namespace
+
+WidestPlace widest_place(const std::vector<artifacts::PolygonWithHoles>& free) {
+  // The largest inscribed disc, on a raster: the free space drawn on cells of about 1/1000 of
+  // its extent (at least 1 mm), the Euclidean distance transform (Felzenszwalb & Huttenlocher
+  // 2012, via OpenCV) at every free cell, the farthest cell. Accurate to about one cell: good
+  // enough to tell a user how wide a room is, not to decide what is safe.
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const artifacts::PolygonWithHoles& p : free)
+    for (const core::Vec2& v : p.outer)
+      x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x),
+      y1 = std::max(y1, v.y);
+  WidestPlace out;
+  if (!(x0 < x1 && y0 < y1)) return out;
+  const double cell = std::max(1e-3, std::max(x1 - x0, y1 - y0) / 1000.0);
+  const core::GridGeometry g(int(std::ceil((y1 - y0) / cell)) + 2,
+                             int(std::ceil((x1 - x0) / cell)) + 2, cell, {x0 - cell, y0 - cell});
+  const cv::Mat in = rasterize(g, free);
+  cv::Mat dist;
+  cv::distanceTransform(in, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  double mx = 0;
+  cv::Point at;
+  cv::minMaxLoc(dist, nullptr, &mx, nullptr, &at);
+  if (mx <= 0) return out;
+  out.width_m = 2 * mx * cell;
+  out.centre_m = g.cell_center({g.rows() - 1 - at.y, at.x});
+  return out;
+}
 
 bool contains(const artifacts::PolygonWithHoles& p, core::Vec2 q) {
   if (!in_ring(p.outer, q)) return false;
@@ -39,11 +78,24 @@ bool contains(const artifacts::PolygonWithHoles& p, core::Vec2 q) {
 NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMeshOptions& opt,
                            const std::string& source) {
   opt.fit.validate();
-  if (!std::isfinite(opt.erosion_m) || opt.erosion_m < 0)
-    core::fail("erosion radius ", opt.erosion_m, " must be >= 0");
+  bounds::kErosion.check(opt.erosion_m,
+                         "erosion radius (--erode, or robot_radius_m + clearance_m)");
   std::vector<NamedRing> rings;
   rings.reserve(polylines.size());
-  for (const Polyline& pl : polylines) rings.push_back(fit_ring(pl, opt.fit, source));
+  std::size_t fitted_vertices = 0, largest_ring = 0;
+  for (const Polyline& pl : polylines) {
+    rings.push_back(fit_ring(pl, opt.fit, source));
+    fitted_vertices += rings.back().ring.size();
+    if (rings.back().ring.size() > rings[largest_ring].ring.size()) largest_ring = rings.size() - 1;
+  }
+  if (opt.boundary) fitted_vertices += opt.boundary->size();
+  if (fitted_vertices > bounds::kMaxFittedVertices)
+    core::fail(source, ": ", fitted_vertices, " vertices after fitting within the tolerance ",
+               opt.fit.tolerance_m, " m (the largest ring, polyline ", rings[largest_ring].id,
+               " at line ", rings[largest_ring].line, ", has ", rings[largest_ring].ring.size(),
+               "); the exact polygon stage takes at most ", bounds::kMaxFittedVertices,
+               " (docs/reliability.md): split the module, or raise --tolerance if the detail "
+               "is finer than the robot needs");
 
   NavMeshBuild out;
   out.ring_count = rings.size();
@@ -97,6 +149,17 @@ NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMesh
   }
   if (fs.drawn.empty())
     core::fail(source, ": the polygons leave no free space (outline: ", out.outline, ")");
+  if (fs.eroded.empty()) {
+    // A units slip (--erode 20 meant in cm) or a robot wider than the rooms: say how wide the
+    // free space is, so the user sees which of the two it was.
+    const WidestPlace w = widest_place(fs.drawn);
+    core::fail(source, ": erosion radius ", opt.erosion_m,
+               " m leaves no free space: the free space is at most about ", fmt_m(w.width_m),
+               " m wide (its widest place is at (", fmt_m(w.centre_m.x), ", ", fmt_m(w.centre_m.y),
+               ") m), so a robot needs a radius below ", fmt_m(w.width_m / 2),
+               " m (the radius is --erode, or robot_radius_m + clearance_m of building.yaml)",
+               opt.erosion_m >= 10 ? "; was it given in centimetres?" : "");
+  }
 
   cgal::Triangulation t = cgal::triangulate(fs.eroded);
   artifacts::NavMesh& m = out.mesh;

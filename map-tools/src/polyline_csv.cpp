@@ -7,7 +7,9 @@
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
+#include "floorcast/core/limits.hpp"
 #include "floorcast/core/units.hpp"
+#include "floorcast/maptools/bounds.hpp"
 
 namespace floorcast::maptools {
 namespace {
@@ -99,6 +101,8 @@ PolylineCsv parse_polyline_csv(std::string_view text, const std::string& name,
                                std::string_view default_unit, bool unit_is_explicit) {
   Reader rd(name, default_unit, unit_is_explicit);
   PolylineCsv out;
+  // A UTF-8 byte-order mark (spreadsheet exports on Windows write one) is not part of the header.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   std::vector<std::pair<int, std::string_view>> lines;
   {
     int n = 0;
@@ -178,6 +182,9 @@ PolylineCsv parse_polyline_csv(std::string_view text, const std::string& name,
       const auto [end, ec] = std::from_chars(b.data(), b.data() + b.size(), bulge);
       if (end != b.data() + b.size() || ec != std::errc() || !std::isfinite(bulge))
         core::fail(name, ":", line_no, ": field 'bulge' is not a finite number: '", b, "'");
+      bounds::kBulge.check(bulge, core::str_cat(name, ":", line_no, ": field 'bulge' (",
+                                                "tan of a quarter of the arc's angle: 1 is a "
+                                                "semicircle)"));
     }
     pl->points.push_back({x, y});
     pl->bulges.push_back(bulge);
@@ -185,7 +192,14 @@ PolylineCsv parse_polyline_csv(std::string_view text, const std::string& name,
   }
   const double s = rd.scale();
   for (Polyline& pl : out.polylines)
-    for (core::Vec2& v : pl.points) v = s * v;
+    for (std::size_t k = 0; k < pl.points.size(); ++k) {
+      core::Vec2& v = pl.points[k];
+      v = s * v;
+      // In metres, after the unit: a coordinate of 1e300 (or a bit flip) must not become a mesh.
+      const std::string where = core::str_cat(name, ":", pl.lines[k], ": polyline ", pl.id);
+      core::limits::kCoordinate.check(v.x, where + " x");
+      core::limits::kCoordinate.check(v.y, where + " y");
+    }
   out.unit = rd.unit();
   if (out.polylines.empty()) core::fail(name, ": no polyline rows");
   return out;

@@ -5,14 +5,13 @@
 #include <numbers>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/maptools/bounds.hpp"
 
 namespace floorcast::maptools {
 
 void FitOptions::validate() const {
-  if (!std::isfinite(spacing_m) || spacing_m <= 0)
-    core::fail("--spacing ", spacing_m, " must be > 0");
-  if (!std::isfinite(tolerance_m) || tolerance_m <= 0)
-    core::fail("--tolerance ", tolerance_m, " must be > 0");
+  bounds::kSpacing.check(spacing_m, "--spacing");
+  bounds::kTolerance.check(tolerance_m, "--tolerance");
   if (!std::isfinite(close_tolerance_m) || close_tolerance_m < 0)
     core::fail("close tolerance ", close_tolerance_m, " must be >= 0");
 }
@@ -42,7 +41,13 @@ std::vector<core::Vec2> arc_points(core::Vec2 p0, core::Vec2 p1, double bulge, d
     const double max_step = 2.0 * std::acos(1.0 - tolerance_m / radius);
     n = std::max(n, int(std::ceil(std::abs(theta) / max_step - 1e-9)));
   }
-  n = std::clamp(n, 1, 100000);
+  // The bulge is bounded (bounds::kBulge), so theta < 2 pi and the radius is finite; a node count
+  // past the vertex budget is refused by the caller rather than silently capped.
+  n = std::max(n, 1);
+  if (double(n) > double(bounds::kMaxDenseVertices))
+    core::fail("an arc of radius ", radius, " m and ", std::abs(theta) * 180 / std::numbers::pi,
+               " deg needs ", n, " nodes at spacing ", spacing_m, " m, more than the ",
+               bounds::kMaxDenseVertices, " vertices a polyline file may have");
   const double a0 = std::atan2(p0.y - centre.y, p0.x - centre.x);
   std::vector<core::Vec2> out;
   for (int k = 1; k < n; ++k) {
@@ -62,19 +67,26 @@ double point_segment_distance(core::Vec2 p, core::Vec2 a, core::Vec2 b) {
   return norm(p - (a + t * ab));
 }
 
-void dp(const std::vector<core::Vec2>& c, std::size_t i, std::size_t j, double tol,
+// Iterative (an explicit stack of spans): a chain of 200 000 vertices recursed as deep as it is
+// long would overflow the thread's stack.
+void dp(const std::vector<core::Vec2>& c, std::size_t first, std::size_t last, double tol,
         std::vector<char>& keep) {
-  if (j <= i + 1) return;
-  double worst = -1;
-  std::size_t at = i;
-  for (std::size_t k = i + 1; k < j; ++k) {
-    const double d = point_segment_distance(c[k], c[i], c[j]);
-    if (d > worst) worst = d, at = k;
-  }
-  if (worst > tol) {
-    keep[at] = 1;
-    dp(c, i, at, tol, keep);
-    dp(c, at, j, tol, keep);
+  std::vector<std::pair<std::size_t, std::size_t>> spans{{first, last}};
+  while (!spans.empty()) {
+    const auto [i, j] = spans.back();
+    spans.pop_back();
+    if (j <= i + 1) continue;
+    double worst = -1;
+    std::size_t at = i;
+    for (std::size_t k = i + 1; k < j; ++k) {
+      const double d = point_segment_distance(c[k], c[i], c[j]);
+      if (d > worst) worst = d, at = k;
+    }
+    if (worst > tol) {
+      keep[at] = 1;
+      spans.emplace_back(i, at);
+      spans.emplace_back(at, j);
+    }
   }
 }
 
@@ -114,21 +126,41 @@ std::vector<core::Vec2> simplify_chain(const std::vector<core::Vec2>& chain, dou
 }
 
 std::optional<SelfIntersection> find_self_intersection(const artifacts::Ring& r) {
+  // Sort and sweep (the broad phase of Baraff 1992): edges ordered by their least x; each is
+  // tested only against the edges that start within its x extent, after a y-extent rejection.
+  // O(n log n + pairs overlapping in x), so a 200 000-vertex ring is checked in milliseconds
+  // where all pairs took minutes. The pair reported is the least (edge_a, edge_b) that touches,
+  // as an all-pairs scan would find it first.
   const std::size_t n = r.size();
+  struct Box {
+    double x0, x1, y0, y1;
+  };
+  std::vector<Box> box(n);
+  std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) {
     const core::Vec2 a = r[i], b = r[(i + 1) % n];
-    const double ax0 = std::min(a.x, b.x), ax1 = std::max(a.x, b.x), ay0 = std::min(a.y, b.y),
-                 ay1 = std::max(a.y, b.y);
-    for (std::size_t j = i + 1; j < n; ++j) {
+    box[i] = {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)};
+    order[i] = i;
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) {
+    return box[p].x0 < box[q].x0 || (box[p].x0 == box[q].x0 && p < q);
+  });
+  std::optional<SelfIntersection> best;
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::size_t e = order[s];
+    const Box& be = box[e];
+    for (std::size_t t = s + 1; t < n && box[order[t]].x0 <= be.x1; ++t) {
+      const std::size_t f = order[t];
+      const std::size_t i = std::min(e, f), j = std::max(e, f);
       if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // adjacent edges share a vertex
-      const core::Vec2 c = r[j], d = r[(j + 1) % n];
-      if (std::max(c.x, d.x) < ax0 || std::min(c.x, d.x) > ax1 || std::max(c.y, d.y) < ay0 ||
-          std::min(c.y, d.y) > ay1)
-        continue;
-      if (segments_touch(a, b, c, d)) return SelfIntersection{i, j, crossing_point(a, b, c, d)};
+      const Box& bf = box[f];
+      if (bf.y1 < be.y0 || bf.y0 > be.y1) continue;
+      if (best && (i > best->edge_a || (i == best->edge_a && j >= best->edge_b))) continue;
+      const core::Vec2 a = r[i], b = r[(i + 1) % n], c = r[j], d = r[(j + 1) % n];
+      if (segments_touch(a, b, c, d)) best = SelfIntersection{i, j, crossing_point(a, b, c, d)};
     }
   }
-  return std::nullopt;
+  return best;
 }
 
 NamedRing fit_ring(const Polyline& pl, const FitOptions& opt, const std::string& source) {
@@ -148,11 +180,21 @@ NamedRing fit_ring(const Polyline& pl, const FitOptions& opt, const std::string&
   for (std::size_t i = 0; i < pts.size(); ++i) {
     dense.push_back(pts[i]);
     from_arc.push_back(0);
-    for (const core::Vec2& q :
-         arc_points(pts[i], pts[(i + 1) % pts.size()], bulges[i], opt.spacing_m, opt.tolerance_m)) {
+    std::vector<core::Vec2> arc_nodes;
+    try {
+      arc_nodes =
+          arc_points(pts[i], pts[(i + 1) % pts.size()], bulges[i], opt.spacing_m, opt.tolerance_m);
+    } catch (const core::Error& e) {
+      core::fail(source, ":", i < pl.lines.size() ? pl.lines[i] : line, ": polyline ", pl.id,
+                 ": bulge ", bulges[i], ": ", e.what());
+    }
+    for (const core::Vec2& q : arc_nodes) {
       dense.push_back(q);
       from_arc.push_back(1);
     }
+    if (dense.size() > bounds::kMaxDenseVertices)
+      core::fail(where, " has more than ", bounds::kMaxDenseVertices,
+                 " vertices once its arcs are sampled (the limit of a polyline file)");
   }
   // 2. Drop duplicate consecutive vertices (CAD exports repeat corners).
   artifacts::Ring ring;
@@ -169,15 +211,13 @@ NamedRing fit_ring(const Polyline& pl, const FitOptions& opt, const std::string&
   if (ring.size() < 3)
     core::fail(where, " has ", ring.size(), " distinct point", ring.size() == 1 ? "" : "s",
                ": a ring needs at least 3");
-  // 3. Simplify densely sampled runs (consecutive segments shorter than the node spacing) within
-  //    the tolerance; corners between long segments, and arc nodes, stay as they are.
+  // 3. Simplify the runs between arc nodes within the tolerance (Douglas-Peucker): a CAD
+  //    export samples curves densely (a 3 km circle at 10 cm is 200 000 vertices, 1 300 within
+  //    1 cm), and the exact Boolean stage costs grow with every vertex it is given. A corner
+  //    deviating more than the tolerance from its neighbours' chord stays; arc nodes, placed by
+  //    spacing and tolerance already, stay as they are.
   const std::size_t n = ring.size();
-  std::vector<char> anchor(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double in = norm(ring[i] - ring[(i + n - 1) % n]),
-                 out = norm(ring[(i + 1) % n] - ring[i]);
-    anchor[i] = arc[i] || in >= opt.spacing_m || out >= opt.spacing_m;
-  }
+  std::vector<char> anchor(arc.begin(), arc.end());
   std::size_t start = 0;
   while (start < n && !anchor[start]) ++start;
   if (start == n) {
@@ -203,8 +243,14 @@ NamedRing fit_ring(const Polyline& pl, const FitOptions& opt, const std::string&
     i = j;
   } while (i != start);
   if (fitted.size() < 3) fitted = ring;
-  // 4. Validity and orientation.
-  if (const auto x = find_self_intersection(fitted)) {
+  // 4. Validity and orientation. Simplification can make two close runs cross (a thin wall
+  //    drawn as one ring): then the ring as drawn is kept if it is simple.
+  auto x = find_self_intersection(fitted);
+  if (x && fitted.size() != ring.size() && !find_self_intersection(ring)) {
+    fitted = ring;
+    x.reset();
+  }
+  if (x) {
     const std::size_t m = fitted.size();
     core::fail(where, " intersects itself at (", x->point.x, ", ", x->point.y, "): edge (",
                fitted[x->edge_a].x, ", ", fitted[x->edge_a].y, ")-(", fitted[(x->edge_a + 1) % m].x,

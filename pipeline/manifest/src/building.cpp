@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "floorcast/core/error.hpp"
@@ -191,6 +192,29 @@ PortalEnd read_portal_end(const Field& f, const Building& b) {
   return e;
 }
 
+// yaml-cpp keeps every key of a mapping as parsed but lookups return the first, so a repeated
+// key (a module's `seeds` pasted twice, the second meant) would be ignored silently: refuse it,
+// naming both lines. Walks the whole document (mappings in sequences in mappings...).
+void refuse_duplicate_keys(const YAML::Node& node, const fs::path& file, const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      refuse_duplicate_keys(node[i], file, core::str_cat(path, "[", i, "]"));
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> seen;  // key -> first line (1-based)
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    if (!it->first.IsScalar()) continue;
+    const std::string key = it->first.Scalar();
+    const int line = it->first.Mark().line + 1;
+    const std::string where = path.empty() ? key : path + "." + key;
+    if (const auto [at, fresh] = seen.emplace(key, line); !fresh)
+      core::fail(file.string(), ":", line, ": duplicate key '", where, "' (first at line ",
+                 at->second, "): YAML reads only the first; remove one");
+    refuse_duplicate_keys(it->second, file, where);
+  }
+}
+
 }  // namespace
 
 Building load_building(const fs::path& path) {
@@ -202,6 +226,7 @@ Building load_building(const fs::path& path) {
     core::fail(path.string(), ":", e.mark.line + 1, ":", e.mark.column + 1,
                ": YAML syntax error: ", e.msg);
   }
+  refuse_duplicate_keys(root, path, "");
   Building b;
   b.file = path;
   // Sources resolve against the manifest's own directory, as absolute paths (building.hpp).

@@ -35,6 +35,15 @@ struct NavMeshBuild {
 NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMeshOptions& options,
                            const std::string& source);
 
+// The widest place of some free space: the centre and diameter of (about) its largest
+// inscribed disc, i.e. how wide the roomiest part is; an erosion radius of half the width or
+// more leaves nothing. Width 0 for no free space.
+struct WidestPlace {
+  core::Vec2 centre_m;
+  double width_m = 0;
+};
+WidestPlace widest_place(const std::vector<artifacts::PolygonWithHoles>& free);
+
 bool contains(const artifacts::PolygonWithHoles& p,
               core::Vec2 q);  // inside the outer ring and no hole
 

@@ -44,7 +44,8 @@ struct SelfIntersection {
   std::size_t edge_a, edge_b;  // edge i runs from vertex i to vertex i+1 (mod n)
   core::Vec2 point;
 };
-// The first pair of non-adjacent edges that touch or cross (O(n^2) with bounding-box rejection).
+// The first pair of non-adjacent edges that touch or cross (least edge_a, then edge_b), by a
+// sort-and-sweep over the edges' x extents.
 std::optional<SelfIntersection> find_self_intersection(const artifacts::Ring& r);
 
 // Fits and repairs one polyline into a counter-clockwise ring. Throws naming `source` and the
