@@ -1,6 +1,9 @@
 #pragma once
 // Internal: the one option form of map-tools that is not a plain number list (those parse with
 // floorcast/core/parse.hpp): "x,y" lengths, each part with an optional unit ("1.5m,300cm").
+#include <initializer_list>
+#include <new>
+#include <opencv2/core.hpp>
 #include <string>
 
 #include "floorcast/core/error.hpp"
@@ -24,6 +27,31 @@ inline manifest::LengthUnit length_unit(const std::string& text, const std::stri
   return scale == 0.001  ? manifest::LengthUnit::Millimetre
          : scale == 0.01 ? manifest::LengthUnit::Centimetre
                          : manifest::LengthUnit::Metre;
+}
+
+// Runs a command's body; what escapes the validation as a library's exception is turned into
+// a message naming the command and its inputs: a bare std::bad_alloc or a raw OpenCV assertion
+// tells a user nothing. (Inputs are validated first; this is the net under that.)
+template <class Body>
+void guarded(std::string_view command, std::initializer_list<std::string_view> inputs,
+             Body&& body) {
+  std::string named;
+  for (std::string_view i : inputs)
+    if (!i.empty()) named += core::str_cat(named.empty() ? "" : ", ", i);
+  if (named.empty()) named = "(no input)";
+  try {
+    body();
+  } catch (const cv::Exception& e) {
+    core::fail(command, " ", named, ": image processing failed in ", e.func, " (OpenCV: ", e.err,
+               "): the image or an option (--pixel-size, --res, --gap-close, --speck) is outside "
+               "what the step supports");
+  } catch (const std::bad_alloc&) {
+    core::fail(command, " ", named,
+               ": out of memory: the input or an option asks for more than this machine has "
+               "(docs/reliability.md lists the limits)");
+  } catch (const std::length_error&) {
+    core::fail(command, " ", named, ": an input or option asks for a buffer larger than possible");
+  }
 }
 
 }  // namespace floorcast::maptools::cli

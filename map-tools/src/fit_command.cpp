@@ -24,12 +24,14 @@ void add_fit_command(CLI::App& app, std::ostream& out) {
   cmd->add_option("--out", a->out, "output CSV")->required();
   cli::add_fit_options(cmd, a->fit);
   cmd->callback([a, &out] {
-    const bool explicit_units = !a->fit.units.empty();
-    out << run_fit_job(a->walls,
-                       explicit_units ? cli::length_unit(a->fit.units, "--units")
-                                      : manifest::LengthUnit::Metre,
-                       explicit_units, cli::fit_options(a->fit), a->out)
-        << std::endl;
+    cli::guarded("fit", {a->walls}, [&] {
+      const bool explicit_units = !a->fit.units.empty();
+      out << run_fit_job(a->walls,
+                         explicit_units ? cli::length_unit(a->fit.units, "--units")
+                                        : manifest::LengthUnit::Metre,
+                         explicit_units, cli::fit_options(a->fit), a->out)
+          << std::endl;
+    });
   });
 }
 

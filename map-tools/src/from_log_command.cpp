@@ -3,6 +3,7 @@
 // run_from_log_job's (the same files as `grid` writes); this file only parses options.
 #include <memory>
 
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "floorcast/core/parse.hpp"
 #include "floorcast/core/units.hpp"
@@ -38,16 +39,18 @@ void add_from_log_command(CLI::App& app, std::ostream& out) {
   cmd->add_option("--mount", a->mount, "LIDAR pose on the robot x,y,yaw (m, m, rad)");
   cmd->add_option("--module", a->module, "building module id to record");
   cmd->callback([a, &out] {
-    FromLogJob job;
-    job.log = a->log;
-    job.out_dir = a->out;
-    job.resolution_m = core::parse_length_m(a->res, "--res");
-    job.max_range_m = core::parse_length_m(a->max_range, "--max-range");
-    job.margin_m = core::parse_length_m(a->margin, "--margin");
-    job.occupied_ratio = a->occupied_ratio;
-    if (!a->mount.empty()) job.mount = core::parse_pose(a->mount, "--mount");
-    job.module = a->module;
-    out << run_from_log_job(job) << "\n";
+    cli::guarded("from-log", {a->log}, [&] {
+      FromLogJob job;
+      job.log = a->log;
+      job.out_dir = a->out;
+      job.resolution_m = core::parse_length_m(a->res, "--res");
+      job.max_range_m = core::parse_length_m(a->max_range, "--max-range");
+      job.margin_m = core::parse_length_m(a->margin, "--margin");
+      job.occupied_ratio = a->occupied_ratio;
+      if (!a->mount.empty()) job.mount = core::parse_pose(a->mount, "--mount");
+      job.module = a->module;
+      out << run_from_log_job(job) << "\n";
+    });
   });
 }
 

@@ -47,45 +47,50 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
   cmd->add_option("--from-ros", a->from_ros, "import a ROS map_server YAML instead of a print");
   cmd->add_flag("--ignore-yaw", a->ignore_yaw, "with --from-ros: take the image axes as map axes");
   cmd->callback([a, cmd, &out] {
-    GridJob job;
-    job.out_dir = a->out;
-    if (!a->building.empty()) {
-      if (a->module < 0) core::fail("--building needs --module N");
-      const manifest::Building b = manifest::load_building(a->building);
-      const manifest::ModuleSpec& m = b.module(a->module);
-      job.plan = m.plan;
-      job.options = plan_grid_options(m);
-      job.module = m.id;
-    } else if (a->module >= 0) {
-      job.module = a->module;
-    }
-    if (!a->plan.empty()) job.plan = a->plan;
-    if (!a->from_ros.empty()) job.from_ros = a->from_ros;
-    if (job.plan.empty() && !job.from_ros)
-      core::fail("grid: give PLAN, --building with --module, or --from-ros");
-    job.ignore_yaw = a->ignore_yaw;
-    PlanGridOptions& o = job.options;
-    if (!a->pixel_size.empty())
-      o.pixel_size_m = core::parse_length_m(a->pixel_size, "--pixel-size");
-    if (!a->res.empty()) {
-      o.resolution_m = core::parse_length_m(a->res, "--res");
-      job.ros_resolution_m = o.resolution_m;
-    }
-    if (cmd->count("--threshold")) o.ink_threshold = a->threshold;
-    if (!a->speck.empty()) o.speck_size_m = core::parse_length_m(a->speck, "--speck");
-    if (!a->gap_close.empty()) o.gap_close_m = core::parse_length_m(a->gap_close, "--gap-close");
-    if (!a->origin.empty()) o.origin_m = cli::parse_length_point(a->origin, "--origin");
-    if (!a->seeds.empty()) {
-      o.seeds.clear();
-      for (const auto& s : a->seeds) o.seeds.push_back(cli::parse_length_point(s, "--seed"));
-    }
-    if (!a->boundary.empty()) {
-      o.boundary = read_ring_csv(a->boundary, cli::length_unit(a->units, "--units"));
-    }
-    if (!a->close_openings.empty())
-      o.close_openings_m = core::parse_length_m(a->close_openings, "--close-openings");
-    if (a->no_crop) o.crop = false;
-    out << run_grid_job(job) << std::endl;
+    cli::guarded("grid", {a->plan, a->from_ros, a->building}, [&] {
+      GridJob job;
+      job.out_dir = a->out;
+      if (!a->building.empty()) {
+        if (a->module < 0) core::fail("--building needs --module N");
+        const manifest::Building b = manifest::load_building(a->building);
+        const manifest::ModuleSpec& m = b.module(a->module);
+        job.plan = m.plan;
+        job.options = plan_grid_options(m);
+        job.module = m.id;
+        job.inputs.push_back(a->building);
+        if (m.boundary) job.inputs.push_back(*m.boundary);
+      } else if (a->module >= 0) {
+        job.module = a->module;
+      }
+      if (!a->plan.empty()) job.plan = a->plan;
+      if (!a->from_ros.empty()) job.from_ros = a->from_ros;
+      if (job.plan.empty() && !job.from_ros)
+        core::fail("grid: give PLAN, --building with --module, or --from-ros");
+      job.ignore_yaw = a->ignore_yaw;
+      PlanGridOptions& o = job.options;
+      if (!a->pixel_size.empty())
+        o.pixel_size_m = core::parse_length_m(a->pixel_size, "--pixel-size");
+      if (!a->res.empty()) {
+        o.resolution_m = core::parse_length_m(a->res, "--res");
+        job.ros_resolution_m = o.resolution_m;
+      }
+      if (cmd->count("--threshold")) o.ink_threshold = a->threshold;
+      if (!a->speck.empty()) o.speck_size_m = core::parse_length_m(a->speck, "--speck");
+      if (!a->gap_close.empty()) o.gap_close_m = core::parse_length_m(a->gap_close, "--gap-close");
+      if (!a->origin.empty()) o.origin_m = cli::parse_length_point(a->origin, "--origin");
+      if (!a->seeds.empty()) {
+        o.seeds.clear();
+        for (const auto& s : a->seeds) o.seeds.push_back(cli::parse_length_point(s, "--seed"));
+      }
+      if (!a->boundary.empty()) {
+        o.boundary = read_ring_csv(a->boundary, cli::length_unit(a->units, "--units"));
+        job.inputs.push_back(a->boundary);
+      }
+      if (!a->close_openings.empty())
+        o.close_openings_m = core::parse_length_m(a->close_openings, "--close-openings");
+      if (a->no_crop) o.crop = false;
+      out << run_grid_job(job) << std::endl;
+    });
   });
 }
 

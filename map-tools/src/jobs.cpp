@@ -8,12 +8,16 @@
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
+#include "floorcast/core/limits.hpp"
 #include "floorcast/core/sha256.hpp"
 #include "floorcast/core/version.hpp"
 #include "floorcast/logs/log.hpp"
 #include "floorcast/logs/render.hpp"
+#include "floorcast/maptools/bounds.hpp"
 #include "floorcast/maptools/polyline_csv.hpp"
 #include "floorcast/rosmap/ros_map.hpp"
+#include "output_set.hpp"
 
 namespace floorcast::maptools {
 namespace {
@@ -34,6 +38,25 @@ std::string fmt(int decimals, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
+}
+
+// --out naming an input (`grid --from-ros DIR/grid.yaml --out DIR`) would destroy the input
+// while it is read: refused before anything is written (same device and inode, so links and
+// other spellings are caught).
+void refuse_outputs_over_inputs(const std::vector<std::filesystem::path>& outputs,
+                                const std::vector<std::filesystem::path>& inputs) {
+  for (const auto& o : outputs)
+    for (const auto& i : inputs)
+      if (!i.empty()) core::refuse_output_over_input(o, "--out", {i});
+}
+
+const std::vector<std::string> kGridOutputs = {"grid.h5", "grid.pgm", "grid.yaml", "preview.png"};
+
+std::vector<std::filesystem::path> under(const std::filesystem::path& dir,
+                                         const std::vector<std::string>& names) {
+  std::vector<std::filesystem::path> out;
+  for (const auto& n : names) out.push_back(dir / n);
+  return out;
 }
 
 }  // namespace
@@ -73,14 +96,28 @@ void write_grid_outputs(const std::filesystem::path& dir, const artifacts::Occup
                         const std::vector<core::Vec2>& seeds,
                         const std::vector<ClosedOpening>& closed) {
   make_out_dir(dir);
-  artifacts::write_grid_file(dir / "grid.h5", grid, provenance);
-  rosmap::write_ros_map(grid, dir / "grid.pgm", dir / "grid.yaml");
-  core::write_file_atomically(dir / "preview.png",
-                              render_grid_preview(grid, seeds, std::nullopt, closed));
+  OutputSet set;
+  set.add(dir / "grid.h5", [&](const std::filesystem::path& tmp) {
+    artifacts::write_grid_file(tmp, grid, provenance);
+  });
+  const rosmap::RosMapFiles ros = rosmap::encode_ros_map(grid, dir / "grid.pgm");
+  set.add_bytes(dir / "grid.pgm", ros.image);
+  set.add_bytes(dir / "grid.yaml", ros.yaml);
+  set.add_bytes(dir / "preview.png", render_grid_preview(grid, seeds, std::nullopt, closed));
+  set.commit();
 }
 
 std::string run_grid_job(const GridJob& job) {
   const auto t0 = Clock::now();
+  {
+    std::vector<std::filesystem::path> inputs = job.inputs;
+    inputs.push_back(job.plan);
+    if (job.from_ros) {
+      inputs.push_back(*job.from_ros);
+      inputs.push_back(rosmap::read_ros_map_yaml(*job.from_ros).image);
+    }
+    refuse_outputs_over_inputs(under(job.out_dir, kGridOutputs), inputs);
+  }
   make_out_dir(job.out_dir);
   artifacts::OccupancyGrid grid(core::GridGeometry(1, 1, 1.0));
   artifacts::GridProvenance prov;
@@ -124,6 +161,11 @@ std::string run_grid_job(const GridJob& job) {
                           " px (crop ", r.crop_width, "x", r.crop_height, " at ", r.crop_x, ",",
                           r.crop_y, ", ", r.specks_removed, " specks removed)");
   }
+  if (grid.count(artifacts::Cell::Free) == 0)
+    core::fail(prov.source, ": the grid has no free cell (", grid.geometry().cols(), " x ",
+               grid.geometry().rows(), " cells at ", grid.geometry().resolution_m(),
+               " m, each overlapping a wall or the unknown): a coarser cell than the rooms "
+               "(--res, resolution_m) or a print without free space");
   write_grid_outputs(job.out_dir, grid, prov, seeds, closed);
   const core::GridGeometry& g = grid.geometry();
   const double free = 100.0 * double(grid.count(artifacts::Cell::Free)) / double(g.cell_count());
@@ -139,6 +181,12 @@ std::string run_grid_job(const GridJob& job) {
 
 std::string run_polygons_job(const PolygonsJob& job) {
   const auto t0 = Clock::now();
+  {
+    std::vector<std::filesystem::path> inputs = job.inputs;
+    inputs.push_back(job.walls);
+    if (job.grid) inputs.push_back(*job.grid);
+    refuse_outputs_over_inputs(under(job.out_dir, {"navmesh.h5", "navmesh.png"}), inputs);
+  }
   make_out_dir(job.out_dir);
   const PolylineCsv csv = read_polyline_csv(job.walls, to_string(job.units), job.units_explicit);
   const NavMeshBuild b = build_navmesh(csv.polylines, job.options, job.walls.string());
@@ -153,9 +201,13 @@ std::string run_polygons_job(const PolygonsJob& job) {
   const std::filesystem::path grid_path = job.grid.value_or(job.out_dir / "grid.h5");
   if (job.grid || std::filesystem::exists(grid_path))
     grid = artifacts::read_grid_file(grid_path).grid;
-  artifacts::write_navmesh_file(job.out_dir / "navmesh.h5", b.mesh, prov);
-  core::write_file_atomically(job.out_dir / "navmesh.png",
-                              render_navmesh_preview(b.mesh, grid ? &*grid : nullptr));
+  OutputSet set;
+  set.add(job.out_dir / "navmesh.h5", [&](const std::filesystem::path& tmp) {
+    artifacts::write_navmesh_file(tmp, b.mesh, prov);
+  });
+  set.add_bytes(job.out_dir / "navmesh.png",
+                render_navmesh_preview(b.mesh, grid ? &*grid : nullptr));
+  set.commit();
   std::string agreement;
   if (grid) {
     const Agreement a = compare_free_space(*grid, b.mesh.free_space);
@@ -173,6 +225,12 @@ std::string run_polygons_job(const PolygonsJob& job) {
 }
 
 std::string run_from_log_job(const FromLogJob& job) {
+  core::limits::kCellSize.check(job.resolution_m, "from-log --res");
+  core::limits::kMaxRange.check(job.max_range_m, "from-log --max-range");
+  bounds::kMargin.check(job.margin_m, "from-log --margin");
+  if (!(job.occupied_ratio > 0 && job.occupied_ratio <= 1))
+    core::fail("from-log --occupied-ratio ", job.occupied_ratio, " must lie in (0, 1]");
+  refuse_outputs_over_inputs(under(job.out_dir, kGridOutputs), {job.log});
   logs::RenderOptions o;
   o.resolution_m = job.resolution_m;
   o.max_range_m = job.max_range_m;
@@ -182,6 +240,11 @@ std::string run_from_log_job(const FromLogJob& job) {
   const logs::Log log = logs::read_log_file(job.log, o.max_range_m);
   const logs::RenderedGrid r = logs::render_scans(log, o);
   const artifacts::OccupancyGrid grid(r.geometry, r.cells);
+  if (grid.count(artifacts::Cell::Free) == 0)
+    core::fail(job.log.string(), ": no cell was seen free (", r.scans_used, " scans, ",
+               r.beams_used, " beams used at --max-range ", job.max_range_m,
+               " m): the grid would be all unknown or occupied; check --max-range and the log's "
+               "range units");
   artifacts::GridProvenance prov;
   prov.source = job.log.string();
   prov.source_sha256 = core::sha256_file(job.log);
@@ -201,6 +264,7 @@ std::string run_fit_job(const std::filesystem::path& walls, manifest::LengthUnit
                         bool units_explicit, const FitOptions& fit,
                         const std::filesystem::path& out) {
   fit.validate();
+  refuse_outputs_over_inputs({out}, {walls});
   const PolylineCsv csv = read_polyline_csv(walls, to_string(units), units_explicit);
   std::vector<Polyline> fitted;
   std::size_t before = 0, after = 0;

@@ -4,31 +4,32 @@
 #include <cmath>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/limits.hpp"
 #include "floorcast/core/sha256.hpp"
+#include "floorcast/maptools/bounds.hpp"
 #include "plan_grid/steps.hpp"
 
 namespace floorcast::maptools {
 
 void PlanGridOptions::validate() const {
-  auto positive = [](double v, const char* what) {
-    if (!std::isfinite(v) || v <= 0) core::fail(what, ": ", v, " must be a finite length > 0");
-  };
-  positive(pixel_size_m, "pixel size");
-  if (resolution_m != 0) positive(resolution_m, "resolution");
+  using core::limits::kCellSize;
+  using core::limits::kCoordinate;
+  kCellSize.check(pixel_size_m, "pixel size (--pixel-size, pixel_size_m)");
+  if (resolution_m != 0) kCellSize.check(resolution_m, "grid resolution (--res, resolution_m)");
   if (resolution_m != 0 && resolution_m + 1e-12 < pixel_size_m)
     core::fail("resolution ", resolution_m, " m is finer than the print's pixel size ",
                pixel_size_m, " m: a grid cell must cover at least one pixel");
   if (!(ink_threshold > 0 && ink_threshold <= 1))
     core::fail("ink threshold ", ink_threshold, " must lie in (0, 1]");
-  if (!std::isfinite(speck_size_m) || speck_size_m < 0)
-    core::fail("speck size ", speck_size_m, " must be >= 0");
-  if (!std::isfinite(gap_close_m) || gap_close_m < 0)
-    core::fail("gap close ", gap_close_m, " must be >= 0");
-  if (!std::isfinite(close_openings_m) || close_openings_m < 0)
-    core::fail("close openings ", close_openings_m, " must be a length >= 0");
-  if (!std::isfinite(origin_m.x) || !std::isfinite(origin_m.y)) core::fail("origin must be finite");
-  for (const core::Vec2& s : seeds)
-    if (!std::isfinite(s.x) || !std::isfinite(s.y)) core::fail("seed point is not finite");
+  bounds::kSpeck.check(speck_size_m, "speck size (--speck)");
+  bounds::kGapClose.check(gap_close_m, "gap to close (--gap-close, gap_close_m)");
+  core::limits::kFloorLength.check(close_openings_m, "opening width (--close-openings)");
+  kCoordinate.check(origin_m.x, "origin x (--origin, origin_m)");
+  kCoordinate.check(origin_m.y, "origin y (--origin, origin_m)");
+  for (const core::Vec2& s : seeds) {
+    kCoordinate.check(s.x, "seed x (--seed, seeds)");
+    kCoordinate.check(s.y, "seed y (--seed, seeds)");
+  }
   if (boundary && boundary->size() < 3)
     core::fail("boundary ring has ", boundary->size(), " points: a ring needs at least 3");
 }
@@ -65,8 +66,30 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   PlanGridResult res{
       artifacts::OccupancyGrid(core::GridGeometry(1, 1, 1.0)), {}, {}, {}, ink.cols, ink.rows};
   threshold_ink(ink, opt.ink_threshold);  // 2
-  res.specks_removed =
-      remove_specks(ink, int(std::ceil(opt.speck_size_m / opt.pixel_size_m - 1e-9)));  // 3
+  // The options' bounds are absolute; these are relative to the print. Both are in pixels of at
+  // most kSpeck / kCellSize.min = 1000 and kGapClose / kCellSize.min = 1000, so no int overflows.
+  const int speck_px = int(std::ceil(opt.speck_size_m / opt.pixel_size_m - 1e-9));
+  const int gap_px = gap_radius_px(opt.gap_close_m, opt.pixel_size_m);
+  const auto extent = [&] {
+    return core::str_cat(ink.cols, " x ", ink.rows, " px = ", ink.cols * opt.pixel_size_m, " x ",
+                         ink.rows * opt.pixel_size_m, " m at ", opt.pixel_size_m, " m/px");
+  };
+  if (speck_px > std::max(ink.cols, ink.rows))
+    core::fail(name, ": --speck ", opt.speck_size_m, " m (", speck_px,
+               " px) is larger than the whole print (", extent(),
+               "): it would remove every ink component; specks are dust and dots of mm to cm");
+  if (2 * gap_px + 1 > std::min(ink.cols, ink.rows))
+    core::fail(name, ": --gap-close ", opt.gap_close_m, " m needs a closing disc of ",
+               2 * gap_px + 1, " px, larger than the print (", extent(),
+               "): it would fill the whole drawing; gaps to close are mm to cm");
+  const int ink_before = speck_px > 1 ? cv::countNonZero(ink) : 0;
+  res.specks_removed = remove_specks(ink, speck_px);  // 3
+  if (ink_before > 0 && cv::countNonZero(ink) == 0)
+    core::fail(name, ": --speck ", opt.speck_size_m, " m removes all of the drawing (",
+               res.specks_removed,
+               " ink components, every one smaller than that on both sides); lower --speck "
+               "(default 3cm) or check --pixel-size ",
+               opt.pixel_size_m, " m");
 
   // 4. A view, not a copy: outside the crop there is only paper, so filters that look past the
   // view's edge see the same as they would at an image border of paper.
@@ -80,7 +103,7 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
 
   if (opt.boundary) draw_boundary(ink, *opt.boundary, fr);  // 5
 
-  const int r = gap_radius_px(opt.gap_close_m, opt.pixel_size_m);  // 6
+  const int r = gap_px;  // 6
   cv::Mat fill = close_gaps(ink, r);
   std::vector<cv::Point> seed_px =
       place_seeds(opt.seeds, ink, fill, fr, r, crop.tl(), opt.gap_close_m, name);

@@ -35,35 +35,42 @@ void add_polygons_command(CLI::App& app, std::ostream& out) {
                   "keep only free regions holding these x,y points (repeatable)");
   cmd->add_option("--grid", a->grid, "grid.h5 to compare with (default DIR/grid.h5 when present)");
   cmd->callback([a, &out] {
-    PolygonsJob job;
-    job.out_dir = a->out;
-    if (!a->building.empty()) {
-      if (a->module < 0) core::fail("--building needs --module N");
-      const manifest::Building b = manifest::load_building(a->building);
-      const manifest::ModuleSpec& m = b.module(a->module);
-      if (!m.walls) core::fail(a->building, ": module ", m.id, " has no walls CSV");
-      job.walls = *m.walls;
-      job.units = m.csv_units;
-      job.options = navmesh_options(b, m);
-    } else {
-      job.options.module = a->module;
-    }
-    if (!a->walls.empty()) job.walls = a->walls;
-    if (job.walls.empty()) core::fail("polygons: give WALLS.csv or --building with --module");
-    if (!a->fit.units.empty()) {
-      job.units = cli::length_unit(a->fit.units, "--units");
-      job.units_explicit = true;
-    }
-    job.options.fit = cli::fit_options(a->fit);
-    if (!a->radius.empty()) job.options.erosion_m = core::parse_length_m(a->radius, "--erode");
-    if (!a->boundary.empty()) job.options.boundary = read_ring_csv(a->boundary, job.units);
-    if (!a->seeds.empty()) {
-      job.options.seeds.clear();
-      for (const auto& s : a->seeds)
-        job.options.seeds.push_back(cli::parse_length_point(s, "--seed"));
-    }
-    if (!a->grid.empty()) job.grid = a->grid;
-    out << run_polygons_job(job) << std::endl;
+    cli::guarded("polygons", {a->walls, a->building}, [&] {
+      PolygonsJob job;
+      job.out_dir = a->out;
+      if (!a->building.empty()) {
+        if (a->module < 0) core::fail("--building needs --module N");
+        const manifest::Building b = manifest::load_building(a->building);
+        const manifest::ModuleSpec& m = b.module(a->module);
+        if (!m.walls) core::fail(a->building, ": module ", m.id, " has no walls CSV");
+        job.walls = *m.walls;
+        job.units = m.csv_units;
+        job.options = navmesh_options(b, m);
+        job.inputs.push_back(a->building);
+        if (m.boundary) job.inputs.push_back(*m.boundary);
+      } else {
+        job.options.module = a->module;
+      }
+      if (!a->walls.empty()) job.walls = a->walls;
+      if (job.walls.empty()) core::fail("polygons: give WALLS.csv or --building with --module");
+      if (!a->fit.units.empty()) {
+        job.units = cli::length_unit(a->fit.units, "--units");
+        job.units_explicit = true;
+      }
+      job.options.fit = cli::fit_options(a->fit);
+      if (!a->radius.empty()) job.options.erosion_m = core::parse_length_m(a->radius, "--erode");
+      if (!a->boundary.empty()) {
+        job.options.boundary = read_ring_csv(a->boundary, job.units);
+        job.inputs.push_back(a->boundary);
+      }
+      if (!a->seeds.empty()) {
+        job.options.seeds.clear();
+        for (const auto& s : a->seeds)
+          job.options.seeds.push_back(cli::parse_length_point(s, "--seed"));
+      }
+      if (!a->grid.empty()) job.grid = a->grid;
+      out << run_polygons_job(job) << std::endl;
+    });
   });
 }
 

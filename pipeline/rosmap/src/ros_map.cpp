@@ -11,6 +11,7 @@
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
+#include "floorcast/core/limits.hpp"
 #include "floorcast/rosmap/image_decode.hpp"
 #include "floorcast/rosmap/image_header.hpp"
 
@@ -36,10 +37,10 @@ RosMapMode ros_map_mode_from_string(const std::string& s, const std::string& wha
 }
 
 void RosMapMetadata::validate(const std::string& where) const {
-  if (!std::isfinite(resolution_m) || resolution_m <= 0)
-    core::fail(where, ": resolution ", resolution_m, " must be a finite number > 0");
-  if (!std::isfinite(origin_x_m) || !std::isfinite(origin_y_m) || !std::isfinite(origin_yaw_rad))
-    core::fail(where, ": origin must be finite");
+  core::limits::kCellSize.check(resolution_m, core::str_cat(where, ": resolution"));
+  core::limits::kCoordinate.check(origin_x_m, core::str_cat(where, ": origin x"));
+  core::limits::kCoordinate.check(origin_y_m, core::str_cat(where, ": origin y"));
+  if (!std::isfinite(origin_yaw_rad)) core::fail(where, ": origin yaw must be finite");
   if (!(free_thresh >= 0 && free_thresh <= 1) || !(occupied_thresh >= 0 && occupied_thresh <= 1))
     core::fail(where, ": occupied_thresh ", occupied_thresh, " and free_thresh ", free_thresh,
                " must lie in [0, 1]");
@@ -200,8 +201,8 @@ artifacts::OccupancyGrid to_occupancy_grid(const RosMap& map, bool ignore_yaw) {
   return artifacts::OccupancyGrid(geometry, std::move(cells));
 }
 
-void write_ros_map(const artifacts::OccupancyGrid& grid, const std::filesystem::path& image_path,
-                   const std::filesystem::path& yaml_path) {
+RosMapFiles encode_ros_map(const artifacts::OccupancyGrid& grid,
+                           const std::filesystem::path& image_path) {
   const core::GridGeometry& g = grid.geometry();
   // map_saver's trinary values: free 254, occupied 0, unknown 205. With the thresholds below,
   // map_server reads them back as occ = 1/255 < 0.196 (free), 1 > 0.65 (occupied) and
@@ -235,8 +236,14 @@ void write_ros_map(const artifacts::OccupancyGrid& grid, const std::filesystem::
                 "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n",
                 image_path.filename().string().c_str(), g.resolution_m(), g.origin_m().x,
                 g.origin_m().y);
-  core::write_file_atomically(image_path, bytes);
-  core::write_file_atomically(yaml_path, yaml);
+  return {std::move(bytes), yaml};
+}
+
+void write_ros_map(const artifacts::OccupancyGrid& grid, const std::filesystem::path& image_path,
+                   const std::filesystem::path& yaml_path) {
+  const RosMapFiles files = encode_ros_map(grid, image_path);
+  core::write_file_atomically(image_path, files.image);
+  core::write_file_atomically(yaml_path, files.yaml);
 }
 
 }  // namespace floorcast::rosmap

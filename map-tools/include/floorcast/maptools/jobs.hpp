@@ -31,17 +31,20 @@ struct GridJob {
   double ros_resolution_m = 0;  // --res for an imported ROS map (0 = keep its resolution)
   int module = -1;
   std::filesystem::path out_dir;
+  // Other files the command read (building.yaml, the boundary CSV): no output may be one of them.
+  std::vector<std::filesystem::path> inputs;
 };
 
 // The outputs of every grid-making command (grid, from-log), each written atomically: DIR/grid.h5,
 // DIR/grid.pgm + DIR/grid.yaml (ROS trinary) and DIR/preview.png (seeds green, closed openings
-// magenta). DIR is created when missing.
+// magenta), committed together: a failure writing any leaves none. DIR is created when missing.
 void write_grid_outputs(const std::filesystem::path& dir, const artifacts::OccupancyGrid& grid,
                         const artifacts::GridProvenance& provenance,
                         const std::vector<core::Vec2>& seeds = {},
                         const std::vector<ClosedOpening>& closed = {});
 
-// Writes write_grid_outputs' files and returns the summary line. On a leak it writes only
+// Writes write_grid_outputs' files and returns the summary line; refuses an output that is an
+// input (--out naming the plan's or the ROS map's directory). On a leak it writes only
 // DIR/preview.png (showing the leak) and throws, naming the opening's location and width.
 std::string run_grid_job(const GridJob& job);
 
@@ -69,9 +72,11 @@ struct PolygonsJob {
   std::optional<std::filesystem::path>
       grid;  // compare with this grid (default DIR/grid.h5 if present)
   std::filesystem::path out_dir;
+  std::vector<std::filesystem::path> inputs;  // as GridJob::inputs
 };
 
-// Writes DIR/navmesh.h5 and DIR/navmesh.png; reports agreement with the grid when there is one.
+// Writes DIR/navmesh.h5 and DIR/navmesh.png (together or neither); refuses an output that is an
+// input; reports agreement with the grid when there is one.
 std::string run_polygons_job(const PolygonsJob& job);
 
 // `map-tools fit`: the fitted, repaired rings as a keyed CSV in metres (written atomically).

@@ -75,4 +75,12 @@ artifacts::OccupancyGrid to_occupancy_grid(const RosMap& map, bool ignore_yaw = 
 void write_ros_map(const artifacts::OccupancyGrid& grid, const std::filesystem::path& image_path,
                    const std::filesystem::path& yaml_path);
 
+// write_ros_map's two files as bytes (the YAML names image_path's file name), for a caller that
+// commits them together with other outputs.
+struct RosMapFiles {
+  std::string image, yaml;
+};
+RosMapFiles encode_ros_map(const artifacts::OccupancyGrid& grid,
+                           const std::filesystem::path& image_path);
+
 }  // namespace floorcast::rosmap
