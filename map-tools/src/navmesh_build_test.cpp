@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "floorcast/core/error.hpp"
 
@@ -122,6 +123,50 @@ TEST(NavMeshBuild, AgreementWithAGridDetectsAnOffset) {
       grid, {artifacts::PolygonWithHoles{{{0.3, 0}, {5.3, 0}, {5.3, 3}, {0.3, 3}}, {}}});
   EXPECT_NEAR(same.iou, 1.0, 1e-9);
   EXPECT_NEAR(same.largest_offset_m, 0.0, 1e-9);
+}
+
+TEST(NavMeshBuild, ErosionLeavingNothingIsRefusedWithTheWidth) {
+  // A 3 x 4 m room eroded by 1.5 m (a units slip; it crashed the triangulation): nothing left.
+  const std::vector<Polyline> room = {ring("room", {{0, 0}, {3, 0}, {3, 4}, {0, 4}})};
+  NavMeshOptions o;
+  o.erosion_m = 1.5;
+  try {
+    build_navmesh(room, o, "room.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("room.csv: erosion radius 1.5 m leaves no free space"), std::string::npos)
+        << m;
+    EXPECT_NE(m.find("at most about 3.00 m wide"), std::string::npos) << m;
+    EXPECT_NE(m.find("below 1.50 m"), std::string::npos) << m;
+  }
+  o.erosion_m = 1.45;
+  EXPECT_GT(build_navmesh(room, o, "room.csv").mesh.triangles.size(), 0u);
+  o.erosion_m = 20;  // 20 cm given as metres
+  EXPECT_THROW(build_navmesh(room, o, "room.csv"), core::Error);
+  const WidestPlace w =
+      widest_place(build_navmesh(room, NavMeshOptions{}, "room.csv").mesh.free_space);
+  EXPECT_NEAR(w.width_m, 3.0, 0.02);
+  EXPECT_NEAR(w.centre_m.x, 1.5, 0.02);
+}
+
+TEST(NavMeshBuild, TooManyFittedVerticesAreRefused) {
+  // A zigzag no simplification within 1 cm removes: 30 000 corners, over the 20 000 limit.
+  Polyline z{"zig", {}, {}, {7}};
+  const int n = 30000;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * k / n, r = 60 + (k % 2 ? 0.05 : -0.05);
+    z.points.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  try {
+    build_navmesh({z}, NavMeshOptions{}, "zig.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("zig.csv: 30000 vertices after fitting"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 20000"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -56,5 +56,26 @@ TEST(PolylineCsv, BadFieldsNameFileLineAndField) {
   expect_error("polyline,x,y,bulge\nA,0,0,x\n", "bulge");
 }
 
+TEST(PolylineCsv, ByteOrderMarkIsAccepted) {
+  const PolylineCsv csv = parse_polyline_csv("\xEF\xBB\xBFx,y\n0,0\n1,0\n1,1\n", "bom.csv", "m");
+  ASSERT_EQ(csv.polylines.size(), 1u);
+  EXPECT_EQ(csv.polylines[0].points.size(), 3u);
+  const PolylineCsv keyed =
+      parse_polyline_csv("\xEF\xBB\xBFpolyline,x,y\nA,0,0\nA,1,0\nA,1,1\n", "bom.csv", "m");
+  EXPECT_TRUE(keyed.keyed);
+}
+
+TEST(PolylineCsv, ImplausibleCoordinatesAndBulgesAreRefused) {
+  // 1e300 m became a navmesh; 2e5 mm is fine (200 m), 2e8 mm (200 km) is not.
+  expect_error("0,0\n1e300,0\n1,1\n", "walls.csv:2: polyline 1 x: 1e+300 m is outside");
+  expect_error("0,0\n0,2e8\n1,1\n", "polyline 1 y", "mm");
+  EXPECT_NO_THROW(parse_polyline_csv("0,0\n0,2e5\n1,1\n", "walls.csv", "mm"));
+  // A bulge of 1e20 became a straight edge, 1e6 a 2000 km circle; 100 (357.7 deg) is the bound.
+  expect_error("polyline,x,y,bulge\nA,0,0,1e20\nA,1,0,0\nA,1,1,0\n", "walls.csv:2: field 'bulge'");
+  expect_error("polyline,x,y,bulge\nA,0,0,0\nA,1,0,-1e6\nA,1,1,0\n", "walls.csv:3");
+  EXPECT_NO_THROW(
+      parse_polyline_csv("polyline,x,y,bulge\nA,0,0,1\nA,1,0,-100\n", "walls.csv", "m"));
+}
+
 }  // namespace
 }  // namespace floorcast::maptools

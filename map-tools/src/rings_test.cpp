@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "floorcast/core/error.hpp"
 
@@ -83,6 +84,71 @@ TEST(Rings, RefusesWhatCannotBeRepaired) {
   // A bow tie: edges (0,0)-(2,2) and (2,0)-(0,2) cross at (1, 1).
   expect_error({"bow", {{0, 0}, {2, 2}, {2, 0}, {0, 2}}, {}, {5, 6, 7, 8}},
                "polyline bow intersects itself at (1, 1)");
+}
+
+TEST(Rings, SweepFindsTheSamePairAsAllPairs) {
+  // Random 12-gons (many self-intersecting): the sweep's pair is the least pair that touches.
+  std::uint32_t seed = 12345;
+  auto rnd = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return double(seed >> 8) / double(1u << 24);
+  };
+  int crossing = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    artifacts::Ring r;
+    for (int k = 0; k < 12; ++k) r.push_back({std::round(rnd() * 8), std::round(rnd() * 8)});
+    std::optional<std::pair<std::size_t, std::size_t>> expect;
+    const std::size_t n = r.size();
+    for (std::size_t i = 0; i < n && !expect; ++i)
+      for (std::size_t j = i + 1; j < n && !expect; ++j) {
+        if (j == i + 1 || (i == 0 && j == n - 1)) continue;
+        artifacts::Ring two{r[i], r[(i + 1) % n], r[j], r[(j + 1) % n]};
+        // Edges 0 and 2 of `two` are the pair; a 4-ring tests exactly that pair.
+        if (const auto x = find_self_intersection(two); x && x->edge_a == 0 && x->edge_b == 2)
+          expect = std::pair{i, j};
+      }
+    const auto got = find_self_intersection(r);
+    ASSERT_EQ(got.has_value(), expect.has_value()) << trial;
+    if (got) {
+      ++crossing;
+      EXPECT_EQ(got->edge_a, expect->first) << trial;
+      EXPECT_EQ(got->edge_b, expect->second) << trial;
+    }
+  }
+  EXPECT_GT(crossing, 100);
+}
+
+TEST(Rings, LongSmoothRingIsSimplifiedWithinTolerance) {
+  // The polygon: 200 000 vertices 10 cm apart on a 3.18 km circle (no segment shorter
+  // than the node spacing, so nothing is a "dense run"); within 1 cm it needs ~1 300.
+  const int n = 200000;
+  const double radius = n * 0.1 / (2 * std::numbers::pi);
+  Polyline pl{"big", {}, {}, {}};
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * k / n;
+    pl.points.push_back({radius * std::cos(a), radius * std::sin(a)});
+  }
+  pl.lines.push_back(2);
+  FitOptions opt;
+  const NamedRing r = fit_ring(pl, opt, "big.csv");
+  EXPECT_LT(r.ring.size(), 3000u);
+  EXPECT_GT(r.ring.size(), 500u);
+  for (int k = 0; k < n; k += 997)
+    ASSERT_LE(distance_to_ring(pl.points[std::size_t(k)], r.ring), opt.tolerance_m + 1e-9) << k;
+  // Real corners stay: a square keeps its four.
+  const NamedRing sq = fit_ring({"sq", {{0, 0}, {4, 0}, {4, 3}, {0, 3}}, {}, {1}}, opt, "sq.csv");
+  EXPECT_EQ(sq.ring.size(), 4u);
+}
+
+TEST(Rings, ImplausibleFitOptionsAreRefused) {
+  FitOptions o;
+  o.tolerance_m = 0;
+  EXPECT_THROW(o.validate(), core::Error);
+  o.tolerance_m = 5;  // 5 m: meant in mm
+  EXPECT_THROW(o.validate(), core::Error);
+  o = FitOptions{};
+  o.spacing_m = 1e9;
+  EXPECT_THROW(o.validate(), core::Error);
 }
 
 }  // namespace

@@ -22,11 +22,6 @@ std::vector<std::pair<int, int>> cell_ranges(int cells, double units_per_cell) {
 artifacts::OccupancyGrid resample_free(const cv::Mat& free, const Frame& fr, double resolution_m) {
   const double ppc = resolution_m / fr.p;
   const int cols = int(std::ceil(fr.w / ppc - 1e-9)), rows = int(std::ceil(fr.h / ppc - 1e-9));
-  // A grid of one cell across (--res 1000 on a 4 m room) holds no map: every cell straddles a wall.
-  if (cols < 3 || rows < 3)
-    core::fail("grid resolution ", resolution_m, " m gives ", cols, " x ", rows,
-               " cells for a drawing of ", fr.w * fr.p, " x ", fr.h * fr.p,
-               " m: a map needs at least 3 cells across (was --res given in cm?)");
   const core::GridGeometry g(rows, cols, resolution_m, fr.origin);
   const auto cr = cell_ranges(cols, ppc), rr = cell_ranges(rows, ppc);
   std::vector<std::uint8_t> cells(g.cell_count(), std::uint8_t(artifacts::Cell::Occupied));
@@ -62,10 +57,6 @@ artifacts::OccupancyGrid resample_grid(const artifacts::OccupancyGrid& grid, dou
   core::limits::kCellSize.check(resolution_m, "grid resolution (--res)");
   const int cols = int(std::ceil(fg.cols() / ppc - 1e-9)),
             rows = int(std::ceil(fg.rows() / ppc - 1e-9));
-  if (cols < 3 || rows < 3)
-    core::fail("grid resolution ", resolution_m, " m gives ", cols, " x ", rows,
-               " cells for a map of ", fg.width_m(), " x ", fg.height_m(),
-               " m: a map needs at least 3 cells across");
   const core::GridGeometry g(rows, cols, resolution_m, fg.origin_m());
   const auto cr = plan_grid::cell_ranges(cols, ppc), rr = plan_grid::cell_ranges(rows, ppc);
   std::vector<std::uint8_t> cells(g.cell_count());

@@ -123,5 +123,22 @@ TEST_F(BuildingTest, BadValuesAreNamed) {
   EXPECT_NE(error_of("modules: [\n").find("YAML syntax error"), std::string::npos);
 }
 
+TEST_F(BuildingTest, DuplicateKeyIsRefusedNamingBothLines) {
+  // Top level: the second robot_radius_m (line 4) was meant; YAML would read the first.
+  const std::string top = error_of(
+      "format_version: 1\nname: t\nrobot_radius_m: 0.17\nrobot_radius_m: 0.25\nmodules: []\n");
+  EXPECT_NE(top.find("building.yaml:4: duplicate key 'robot_radius_m' (first at line 3)"),
+            std::string::npos)
+      << top;
+  // Inside a module of the list: named by its path.
+  const std::string nested = error_of(
+      "format_version: 1\nname: t\nmodules:\n  - id: 0\n    plan: modules/00/plan.png\n"
+      "    seeds: [[1, 1]]\n    seeds: [[2, 2]]\n");
+  EXPECT_NE(nested.find(":7: duplicate key 'modules[0].seeds' (first at line 6)"),
+            std::string::npos)
+      << nested;
+  EXPECT_EQ(error_of(kGood), "");
+}
+
 }  // namespace
 }  // namespace floorcast::manifest

@@ -149,6 +149,29 @@ TEST(RosMap, BadYamlNamesFileLineAndKey) {
   expect_error("[1, 2", "bad.yaml");
 }
 
+TEST(RosMap, ImplausibleResolutionAndOriginAreRefused) {
+  TempDir dir;
+  ASSERT_TRUE(cv::imwrite((dir / "m.pgm").string(), cv::Mat(2, 2, CV_8UC1, cv::Scalar(255))));
+  auto error_of = [&](const std::string& resolution, const std::string& origin) {
+    write_text(dir / "m.yaml", "image: m.pgm\nresolution: " + resolution + "\norigin: [" + origin +
+                                   ", 0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
+                                   "free_thresh: 0.196\n");
+    try {
+      load_ros_map(dir / "m.yaml");
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // 1e-40 m and 1e-300 m cells made the ray tables hang downstream; 1e307 overflowed the extent.
+  for (const char* r : {"1e-40", "1e-300", "1e307", "0", "-0.05"})
+    EXPECT_NE(error_of(r, "0").find("resolution"), std::string::npos) << r;
+  EXPECT_NE(error_of("50", "0").find("was it given in millimetres? 50 mm = 0.05 m"),
+            std::string::npos);
+  EXPECT_NE(error_of("0.05", "1e20").find("origin x: 1e+20 m is outside"), std::string::npos);
+  EXPECT_EQ(error_of("0.05", "-12.5"), "");
+}
+
 TEST(RosMap, CorruptAndHugeImagesAreRefused) {
   TempDir dir;
   write_text(dir / "m.pgm", "P5\n4 4\n255\n\x01\x02");  // 16 pixels declared, 2 present
