@@ -2,8 +2,12 @@
 //   BM_PlanToGrid:      a 9600 x 6784 px print (1 cm px) to a 5 cm grid, file to grid, <= 2 s
 //   BM_PolygonsNavMesh: polygons + erosion + triangulation for 500 wall polygons,   <= 1 s
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -11,6 +15,7 @@
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/maptools/navmesh_build.hpp"
 #include "floorcast/maptools/plan_grid.hpp"
+#include "floorcast/maptools/polyline_csv.hpp"
 
 namespace floorcast::maptools {
 namespace {
@@ -89,6 +94,61 @@ void BM_PolygonsNavMesh(benchmark::State& state) {
   state.counters["triangles"] = double(triangles);
 }
 BENCHMARK(BM_PolygonsNavMesh)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Issue 16: a valid 200 000-vertex polygon (a 4.9 MB CSV: 10 cm apart on a 3.18 km circle) took
+// 240 s and 7.8 GB and aborted in GMP. CSV text -> parse -> fit -> exact Booleans -> erosion ->
+// triangulation. Peak RSS is the process's (getrusage), so run this benchmark alone.
+void BM_PolygonsLargeRing(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const double radius = n * 0.1 / (2 * std::numbers::pi);
+  std::string csv;
+  for (int k = 0; k < n; ++k) {
+    char line[64];
+    const double a = 2 * std::numbers::pi * k / n;
+    std::snprintf(line, sizeof line, "%.6f,%.6f\n", radius * std::cos(a), radius * std::sin(a));
+    csv += line;
+  }
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const PolylineCsv parsed = parse_polyline_csv(csv, "ring.csv", "m");
+    const NavMeshBuild b = build_navmesh(parsed.polylines, NavMeshOptions{}, "ring.csv");
+    triangles = b.mesh.triangles.size();
+    benchmark::DoNotOptimize(triangles);
+  }
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["csv_MB"] = double(csv.size()) / 1e6;
+  state.counters["triangles"] = double(triangles);
+  state.counters["peak_rss_MiB"] = double(ru.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_PolygonsLargeRing)
+    ->Arg(20000)
+    ->Arg(200000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// The worst case the vertex limit (bounds::kMaxFittedVertices) is set by: a zigzag of 5 cm teeth
+// that no simplification within 1 cm removes, so every vertex reaches the exact stages.
+void BM_PolygonsZigzag(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const double radius = n * 0.0125 / (2 * std::numbers::pi);
+  Polyline z{"zig", {}, {}, {1}};
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * k / n, r = radius + (k % 2 ? 0.05 : -0.05);
+    z.points.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const NavMeshBuild b = build_navmesh({z}, NavMeshOptions{}, "zigzag");
+    triangles = b.mesh.triangles.size();
+    benchmark::DoNotOptimize(triangles);
+  }
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["triangles"] = double(triangles);
+  state.counters["peak_rss_MiB"] = double(ru.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_PolygonsZigzag)->Arg(5000)->Arg(15000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace floorcast::maptools

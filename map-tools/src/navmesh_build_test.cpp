@@ -151,7 +151,7 @@ TEST(NavMeshBuild, ErosionLeavingNothingIsRefusedWithTheWidth) {
 }
 
 TEST(NavMeshBuild, TooManyFittedVerticesAreRefused) {
-  // A zigzag no simplification within 1 cm removes: 30 000 corners, over the 20 000 limit.
+  // A zigzag no simplification within 1 cm removes: 30 000 corners, over the 15 000 limit.
   Polyline z{"zig", {}, {}, {7}};
   const int n = 30000;
   for (int k = 0; k < n; ++k) {
@@ -165,7 +165,7 @@ TEST(NavMeshBuild, TooManyFittedVerticesAreRefused) {
     EXPECT_NE(std::string(e.what()).find("zig.csv: 30000 vertices after fitting"),
               std::string::npos)
         << e.what();
-    EXPECT_NE(std::string(e.what()).find("at most 20000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 15000"), std::string::npos) << e.what();
   }
 }
 

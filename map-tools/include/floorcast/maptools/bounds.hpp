@@ -32,7 +32,8 @@ inline constexpr core::Quantity kMargin{"margin", "m", 0.0, 100.0, true};
 inline constexpr std::size_t kMaxDenseVertices = 2'000'000;
 // Vertices of all rings after fitting, what the exact Boolean and Minkowski stages get: their
 // cost grows faster than linearly with the vertices that no simplification within the tolerance
-// removes. At this size the worst case (a zigzag of 20 000 corners) runs about 10 s and 0.6 GB.
-inline constexpr std::size_t kMaxFittedVertices = 20'000;
+// removes. At this size the worst case (a zigzag of 15 000 corners, BM_PolygonsZigzag) takes
+// about 9 CPU-s and 0.4 GB.
+inline constexpr std::size_t kMaxFittedVertices = 15'000;
 
 }  // namespace floorcast::maptools::bounds
