@@ -7,7 +7,9 @@
 #include <sstream>
 #include <vector>
 
+#include "cli_util.hpp"
 #include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/testing/testing.hpp"
 
@@ -88,6 +90,26 @@ TEST(MapToolsRunCli, FitHasItsOwnCommand) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("map-tools fit: walls.csv 1 polylines", 0), 0u) << r.out;
   EXPECT_NE(core::read_file(dir / "fitted.csv", 1 << 20).find("4"), std::string::npos);
+}
+
+TEST(MapToolsRunCli, LibraryExceptionsAreNamedWithCommandAndInput) {
+  auto message = [](auto thrower) {
+    try {
+      cli::guarded("grid", {"plan.png", "", "building.yaml"}, thrower);
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string cv_msg = message([] {
+    throw cv::Exception(cv::Error::StsNoMem, "Failed to allocate", "dilate", "morph.cpp", 1);
+  });
+  EXPECT_NE(cv_msg.find("grid plan.png, building.yaml: image processing failed in dilate"),
+            std::string::npos)
+      << cv_msg;
+  const std::string mem = message([] { throw std::bad_alloc(); });
+  EXPECT_NE(mem.find("grid plan.png, building.yaml: out of memory"), std::string::npos) << mem;
+  EXPECT_EQ(message([] {}), "");
 }
 
 }  // namespace
