@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/limits.hpp"
 #include "steps.hpp"
 
 namespace floorcast::maptools {
@@ -53,6 +54,7 @@ artifacts::OccupancyGrid resample_grid(const artifacts::OccupancyGrid& grid, dou
     core::fail("resolution ", resolution_m, " m is finer than the grid's ", fg.resolution_m(),
                " m");
   const double ppc = resolution_m / fg.resolution_m();
+  core::limits::kCellSize.check(resolution_m, "grid resolution (--res)");
   const int cols = int(std::ceil(fg.cols() / ppc - 1e-9)),
             rows = int(std::ceil(fg.rows() / ppc - 1e-9));
   const core::GridGeometry g(rows, cols, resolution_m, fg.origin_m());
