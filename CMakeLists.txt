@@ -40,4 +40,6 @@ add_subdirectory(runtime)
 add_subdirectory(sim)
 add_subdirectory(tools)
 add_subdirectory(tests)
+# Last: its install() rules name the targets above (the Debian packages, make package).
+add_subdirectory(packaging)
 floorcast_write_fuzzer_list()

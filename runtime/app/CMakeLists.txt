@@ -4,7 +4,8 @@ add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
   roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp
-  telemetry_command.cpp score_command.cpp run_command.cpp follow_sim_command.cpp)
+  telemetry_command.cpp score_command.cpp run_command.cpp follow_sim_command.cpp
+  robot_yaml.cpp service_command.cpp udev_rules.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app

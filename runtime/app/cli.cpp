@@ -25,6 +25,7 @@ int run_cli(int argc, const char* const* argv) {
   add_telemetry_command(app);
   add_score_command(app);
   add_run_command(app);
+  add_service_command(app);
   add_follow_sim_command(app);
   try {
     app.parse(argc, argv);

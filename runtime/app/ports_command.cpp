@@ -14,7 +14,6 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +24,7 @@
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/lidar/driver.hpp"
 #include "floorcast/roomba/oi.hpp"
+#include "udev_rules.hpp"
 
 namespace {
 
@@ -35,40 +35,8 @@ using namespace std::chrono_literals;
 struct PortsOptions {
   std::vector<std::string> ports;
   double timeout_s = 0.3;
+  std::string sysfs = "/sys";  // where the USB identities are read (a fake tree in tests)
 };
-
-struct UsbIdentity {
-  std::string vendor, product, serial;  // empty when the port is not a USB adapter
-};
-
-std::string read_line(const fs::path& p) {
-  std::ifstream in(p);
-  std::string s;
-  std::getline(in, s);
-  return s;
-}
-
-// The USB device behind a tty: /sys/class/tty/NAME/device, then up the parents to the one with
-// idVendor (the adapter; its interface directories sit below it).
-UsbIdentity usb_identity(const std::string& port) {
-  std::error_code ec;
-  const fs::path real = fs::canonical(port, ec);
-  if (ec) return {};
-  fs::path dev = fs::path("/sys/class/tty") / real.filename() / "device";
-  dev = fs::canonical(dev, ec);
-  if (ec) return {};
-  for (fs::path p = dev; p.has_parent_path() && p != p.root_path(); p = p.parent_path())
-    if (fs::exists(p / "idVendor", ec))
-      return {read_line(p / "idVendor"), read_line(p / "idProduct"), read_line(p / "serial")};
-  return {};
-}
-
-std::string udev_rule(const UsbIdentity& id, const char* name) {
-  std::string rule = "SUBSYSTEM==\"tty\", ATTRS{idVendor}==\"" + id.vendor +
-                     "\", ATTRS{idProduct}==\"" + id.product + "\"";
-  if (!id.serial.empty()) rule += ", ATTRS{serial}==\"" + id.serial + "\"";
-  return rule + ", SYMLINK+=\"" + name + "\", GROUP=\"dialout\", MODE=\"0660\"";
-}
 
 // Bytes that arrive on `port` until `deadline`.
 std::size_t drain(fc::io::ByteStream& port, fc::core::TimePoint deadline) {
@@ -142,7 +110,7 @@ void run_ports(const PortsOptions& o) {
     std::printf("no serial ports (/dev/ttyUSB*, /dev/ttyACM*): is the USB cable plugged in?\n");
     return;
   }
-  std::vector<std::string> rules;
+  std::vector<fc::app::FoundDevice> found;
   for (const auto& path : ports) {
     Probe p;
     try {
@@ -150,20 +118,17 @@ void run_ports(const PortsOptions& o) {
     } catch (const std::exception& e) {
       p = {"", std::string("cannot probe: ") + e.what()};
     }
-    const UsbIdentity id = usb_identity(path);
+    const fc::app::UsbIdentity id = fc::app::usb_identity(path, o.sysfs);
     std::printf("%s: %s: %s", path.c_str(), p.device.empty() ? "unknown" : p.device.c_str(),
                 p.detail.c_str());
     if (!id.vendor.empty())
       std::printf(" (usb %s:%s%s%s)", id.vendor.c_str(), id.product.c_str(),
                   id.serial.empty() ? "" : " serial ", id.serial.c_str());
     std::printf("\n");
-    if (!p.device.empty() && !id.vendor.empty())
-      rules.push_back(udev_rule(id, p.device.c_str()));
+    if (!p.device.empty() && !id.empty()) found.push_back({path, p.device, id});
   }
-  if (!rules.empty()) {
-    std::printf("\nudev rules (/etc/udev/rules.d/99-floorcast.rules, then `udevadm trigger`):\n");
-    for (const auto& r : rules) std::printf("%s\n", r.c_str());
-  }
+  const std::string advice = fc::app::udev_advice(found);
+  if (!advice.empty()) std::printf("\n%s", advice.c_str());
 }
 
 }  // namespace
@@ -174,6 +139,8 @@ void floorcast::app::add_ports_command(CLI::App& app) {
       "ports", "find which serial port is the Roomba and which the RPLIDAR (probes each)");
   cmd->add_option("ports", o->ports, "ports to probe (default: /dev/ttyUSB*, /dev/ttyACM*)");
   cmd->add_option("--timeout", o->timeout_s, "wait this long for each answer (s)")
+      ->capture_default_str();
+  cmd->add_option("--sysfs", o->sysfs, "read USB identities below this sysfs root (tests)")
       ->capture_default_str();
   cmd->callback([o] { run_ports(*o); });
 }
