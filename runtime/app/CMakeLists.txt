@@ -69,3 +69,16 @@ target_compile_definitions(follow_sim_command_test PRIVATE FLOORCAST_EXE="$<TARG
   FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
   FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
 add_dependencies(follow_sim_command_test floorcast)
+
+# /etc/floorcast/robot.yaml and the udev rules the package ships (packaging/), issue 17.
+floorcast_test(app_packaging_test SOURCES robot_yaml_test.cpp udev_rules_test.cpp
+  LIBS floorcast::app floorcast::core floorcast::testing)
+target_compile_definitions(app_packaging_test PRIVATE
+  FLOORCAST_ROBOT_YAML="${PROJECT_SOURCE_DIR}/packaging/etc/robot.yaml"
+  FLOORCAST_UDEV_RULES="${PROJECT_SOURCE_DIR}/packaging/udev/60-floorcast.rules")
+target_include_directories(app_packaging_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# `floorcast service` as floorcast.service runs it (robot.yaml -> floorcast run).
+floorcast_test(service_command_test SOURCES service_command_test.cpp LIBS floorcast::testing)
+target_compile_definitions(service_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
+add_dependencies(service_command_test floorcast)

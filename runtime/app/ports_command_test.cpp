@@ -69,6 +69,36 @@ TEST(PortsCommand, AScanningRplidarIsRecognisedToo) {
   EXPECT_NE(r.out.find("rplidar: RPLIDAR"), std::string::npos) << r.out;
 }
 
+// The Roomba's pty given a USB identity in a fake sysfs tree (as Linux lays out an FTDI cable):
+// ports names the packaged rule that gives it /dev/roomba and prints the serial-pinned line.
+TEST(PortsCommand, RecommendsTheUdevRuleForWhatItFinds) {
+  io::SteadyClock clock;
+  sim_roomba::PtyServer roomba(clock);
+  testing::TempDir dir;
+  const auto tty = std::filesystem::canonical(roomba.port()).filename().string();
+  const auto usb = dir / "sys/devices/pci0000:00/usb1/1-2";
+  std::filesystem::create_directories(usb / "1-2:1.0");
+  testing::write_text(usb / "idVendor", "0403\n");
+  testing::write_text(usb / "idProduct", "6015\n");
+  testing::write_text(usb / "serial", "DN026XYZ\n");
+  std::filesystem::create_directories(dir / "sys/class/tty" / tty);
+  std::filesystem::create_directory_symlink(usb / "1-2:1.0",
+                                            dir / "sys/class/tty" / tty / "device");
+  const auto r = run("ports " + roomba.port() + " --sysfs " + (dir / "sys").string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(line_of(r.out, roomba.port()).find("(usb 0403:6015 serial DN026XYZ)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(roomba.port() + ": /dev/roomba by the package's rule for usb 0403:6015 "
+                                       "(/lib/udev/rules.d/60-floorcast.rules)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("SUBSYSTEM==\"tty\", ATTRS{idVendor}==\"0403\", ATTRS{idProduct}==\"6015\", "
+                       "ATTRS{serial}==\"DN026XYZ\", SYMLINK+=\"roomba\""),
+            std::string::npos)
+      << r.out;
+}
+
 TEST(PortsCommand, RefusesAnAbsurdTimeout) {
   testing::TempDir dir;
   const auto r = run("ports /dev/null --timeout 100", dir);
