@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test bench asan fuzz format floors demo clean
+.PHONY: all deps configure build test bench asan fuzz format floors demo clean package
 all: build
 
 deps:
@@ -21,6 +21,12 @@ build: configure
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 600
+
+# The Debian packages floorcast-runtime and floorcast-tools in $(DIST)/, lintian-checked
+# (scripts/package.sh, docs/deployment.md#make-package). Builds only the four packaged programs.
+package: configure
+	cmake --build $(BUILD) -j $(JOBS) --target floorcast lidar-bridge map-tools raycast-gen
+	scripts/package.sh --build $(BUILD) --out $(DIST) --lintian
 
 # Every Google Benchmark target lands in $(BUILD)/bench/; run them all, one after another.
 bench: build

@@ -8,6 +8,9 @@
 # make -j2 floors                  modules in parallel
 # make bundle                      dist/floorcast-bundle-$(VERSION).tar (+ the unpacked directory)
 # make deploy ROBOT=user@host:/path   rsync over ssh (or ROBOT=/some/dir), verified on arrival
+# make deploy ROBOT=user@host        the Debian way: make package too, install floorcast-runtime
+#                                    on the robot, the bundle into /var/lib/floorcast/bundles,
+#                                    restart floorcast.service (ROBOT_ROOT=DIR: into a root prefix)
 #
 # A module rebuilds only when its sources, its parameters (its building.yaml entry with the
 # building-wide values and its portals: $(FLOORS_DIR)/NN/module.params, rewritten only when they
@@ -41,6 +44,11 @@ RUNTIME_CONFIG ?= $(if $(wildcard runtime/config),runtime/config,runtime-default
 SOUNDS         ?= data/sounds
 BUNDLE_TAR     ?= 1   # 0: only the unpacked directory (what deploy copies), no tar beside it
 ROBOT          ?=
+ROBOT_ROOT     ?=
+# A bare host (no path, not a local directory) or a root prefix: the packages travel with the
+# bundle.
+DEPLOY_PACKAGES = $(if $(ROBOT_ROOT),1,$(if $(ROBOT),$(if $(findstring :,$(ROBOT))$(findstring /,$(ROBOT))$(wildcard $(ROBOT)),,1)))
+DEPLOY_DEBS    ?= $(if $(DEPLOY_PACKAGES),$(DIST)/floorcast-runtime_$(VERSION)_$(shell dpkg --print-architecture).deb)
 
 .PHONY: floors floors-run floors-modules bundle bundle-run deploy deploy-run FORCE
 
@@ -129,9 +137,9 @@ bundle-run:
 	  --config $(RUNTIME_CONFIG) --sounds $(SOUNDS) --version $(VERSION) --out $(DIST) \
 	  $(if $(filter 0,$(strip $(BUNDLE_TAR))),--no-tar)
 
-deploy: bundle
+deploy: bundle $(if $(DEPLOY_PACKAGES),package)
 	+@$(FLOORS_MAKE) deploy-run
 
 deploy-run:
-	@[ -n "$(ROBOT)" ] || { echo "deploy: set ROBOT=user@host:/path (or a local directory)" >&2; exit 1; }
-	@scripts/deploy.sh $(DIST)/floorcast-bundle-$(VERSION) '$(ROBOT)'
+	@[ -n "$(ROBOT)$(ROBOT_ROOT)" ] || { echo "deploy: set ROBOT=user@host (packages, bundle, service), ROBOT=user@host:/path or a local directory (the bundle), or ROBOT_ROOT=DIR" >&2; exit 1; }
+	@scripts/deploy.sh $(foreach d,$(DEPLOY_DEBS),--package $(d)) $(DIST)/floorcast-bundle-$(VERSION) '$(or $(ROBOT_ROOT),$(ROBOT))'

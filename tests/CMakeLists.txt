@@ -24,3 +24,4 @@ foreach(scenario module door lift kidnap lidar-silent port-drop sigterm)
   set_tests_properties(robot.e2e.${scenario} PROPERTIES FIXTURES_REQUIRED robot_floors
     TIMEOUT 400 RUN_SERIAL TRUE)
 endforeach()
+add_subdirectory(package)
