@@ -18,6 +18,10 @@ packages=(
   alsa-utils espeak-ng
   # Tests only: the map console's browser test (runtime/console/tests/browser_test.py).
   python3 chromium-headless-shell
+  # make package and its tests (tests/package): dpkg-shlibdeps (Depends), man pages from --help,
+  # lintian, systemd-analyze and systemd-sysusers / systemd-tmpfiles (the maintainer scripts in a
+  # dpkg --root install).
+  dpkg-dev help2man lintian systemd
 )
 # Extra packages a target needs on top (e.g. `make fuzz`: clang for libFuzzer).
 packages+=("$@")
