@@ -11,6 +11,11 @@ include(GNUInstallDirs)
 # the library they load, libhdf5_serial.so.103, is in the standard directory. Not rewritten at
 # install time either: CMake 3.25 fails to (it expects the build RUNPATH with a trailing ':').
 set_target_properties(floorcast lidar-bridge map-tools raycast-gen PROPERTIES SKIP_BUILD_RPATH ON)
+# Full RELRO (Debian's hardening "bindnow"): the symbol bindings are resolved at start and the
+# GOT made read-only. Linker-only, so it touches neither the compiled code nor the tests.
+foreach(_exe floorcast lidar-bridge map-tools raycast-gen)
+  target_link_options(${_exe} PRIVATE -Wl,-z,relro -Wl,-z,now)
+endforeach()
 
 # floorcast-runtime
 install(TARGETS floorcast lidar-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

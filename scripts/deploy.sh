@@ -36,7 +36,9 @@ priv=        # the command prefix for what needs root on the robot
 rsync_path=()
 
 # ---- where to -------------------------------------------------------------------------------
-bundles=/var/lib/floorcast/bundles
+# Where the robot keeps its bundles (robot.yaml's default names .../current). Overridable only
+# for the test that plays the robot on this machine (tests/package, deploy_host).
+bundles=${FLOORCAST_DEPLOY_BUNDLES:-/var/lib/floorcast/bundles}
 if [ ${#packages[@]} -gt 0 ]; then
   case $robot in
     /*) mode=root root=${robot%/} path=${robot%/}$bundles ;;

@@ -253,6 +253,60 @@ case $step in
     rm -rf "$work/robot" "$b"
     ;;
 
+  deploy_host)
+    need_packages
+    # make deploy ROBOT=user@host with the robot played by this machine: ssh and scp run here,
+    # the user is not root (id -u says 1000) so everything privileged goes through sudo, and
+    # apt-get installs into a root prefix. What is checked is what deploy.sh asks of the robot.
+    fake=$work/fake-robot shims=$work/shims log=$work/robot.log
+    rm -rf "$fake" "$shims" "$log"
+    mkdir -p "$shims" "$fake/tmp"
+    shim() { printf '#!/usr/bin/env bash\n%s\n' "$2" > "$shims/$1" && chmod +x "$shims/$1"; }
+    shim ssh 'while [[ $1 == -* ]]; do shift 2; done; host=$1; shift; echo "ssh $host: $*" >> '"$log"'; exec bash -c "$*"'
+    shim scp 'args=(); for a in "$@"; do case $a in -q) ;; -o|BatchMode=yes) ;; *) args+=("$a") ;; esac; done
+dest=${args[-1]#*:}; unset "args[-1]"; echo "scp ${args[*]##*/} -> $dest" >> '"$log"'; cp "${args[@]}" "$dest/"'
+    shim id '[ "${1:-}" = -u ] && { echo 1000; exit 0; }; exec /usr/bin/id "$@"'
+    shim sudo '[ "$1" = -n ] || { echo "sudo without -n" >> '"$log"'; exit 1; }; shift; echo "sudo $*" >> '"$log"'; exec "$@"'
+    shim apt-get 'echo "apt-get $*" >> '"$log"'; [ "$1" = install ] || exit 0; debs=(); for a in "$@"; do [[ $a == *.deb ]] && debs+=("$a"); done
+mkdir -p '"$fake"'/var/lib/dpkg/info '"$fake"'/var/lib/dpkg/updates; touch '"$fake"'/var/lib/dpkg/status
+dpkg --root='"$fake"' --force-script-chrootless --force-depends -i "${debs[@]}" > /dev/null 2>&1'
+    shim systemctl 'echo "systemctl $*" >> '"$log"
+    shim journalctl 'echo "journalctl $*" >> '"$log"
+    b=$work/floorcast-bundle-$version
+    rm -rf "$b"
+    mkdir -p "$b/bin" "$b/data"
+    cp "$build/runtime/app/floorcast" "$b/bin/floorcast"
+    cp "$repo/scripts/verify-bundle.sh" "$b/bin/verify-bundle.sh"
+    printf 'name: test\nmodules: []\n' > "$b/data/building.yaml"
+    echo "floorcast bundle $version (package_test.sh)" > "$b/BUNDLE.txt"
+    (cd "$b" && find . -type f | sed 's|^\./||' | sort | xargs -d '\n' sha256sum) > "$work/manifest-host"
+    mv "$work/manifest-host" "$b/MANIFEST.sha256"
+    status=0
+    PATH=$shims:$PATH TMPDIR=$fake/tmp FLOORCAST_DEPLOY_BUNDLES=$fake/var/lib/floorcast/bundles \
+      "$repo/scripts/deploy.sh" --package "$runtime" "$b" robot@roomba.test > "$work/out-host" 2>&1 || status=$?
+    cat "$work/out-host" "$log"
+    check "make deploy ROBOT=user@host succeeds" [ "$status" -eq 0 ]
+    check "... copies the package to the robot" grep -q "^scp $(basename "$runtime") -> /tmp/floorcast-deploy\." "$log"
+    check "... installs it with apt-get, as root through sudo -n" grep -q "^sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y /tmp/floorcast-deploy\..*/$(basename "$runtime")" "$log"
+    check "... which installed it" test -x "$fake/usr/bin/floorcast"
+    check "... rsyncs the bundle as root" grep -q "^sudo rsync --server" "$log"
+    check "... into the robot's bundles, current switched" [ "$(readlink "$fake/var/lib/floorcast/bundles/current")" = "floorcast-bundle-$version" ]
+    check "... verified there" grep -qF "verify-bundle: $fake/var/lib/floorcast/bundles/floorcast-bundle-$version.incoming: OK" "$work/out-host"
+    check "... then enables and restarts floorcast.service, in that order" \
+      bash -c "grep -n '^systemctl ' '$log' | cut -d: -f2- | tr '\n' ';' | grep -qx 'systemctl enable --quiet floorcast.service;systemctl restart floorcast.service;systemctl is-active --quiet floorcast.service;'"
+    check "... and says so" grep -qF "deploy: floorcast.service restarted on robot@roomba.test" "$work/out-host"
+    check "nothing privileged ran without sudo -n" bash -c "! grep -q 'sudo without -n' '$log'"
+    # A service that does not stay up: deploy shows its journal and fails.
+    shim systemctl 'echo "systemctl $*" >> '"$log"'; [ "$1" != is-active ]'
+    status=0
+    PATH=$shims:$PATH TMPDIR=$fake/tmp FLOORCAST_DEPLOY_BUNDLES=$fake/var/lib/floorcast/bundles \
+      "$repo/scripts/deploy.sh" --package "$runtime" "$b" robot@roomba.test > "$work/out-host" 2>&1 || status=$?
+    check "a service that is not running after the restart fails the deploy" [ "$status" -ne 0 ]
+    check "... showing its journal" grep -q "^journalctl -u floorcast.service -n 15 --no-pager" "$log"
+    check "... and saying where to look" grep -qF "floorcast.service is not running on robot@roomba.test" "$work/out-host"
+    rm -rf "$fake" "$shims" "$b"
+    ;;
+
   *)
     echo "package_test.sh: unknown step $step" >&2
     exit 2
