@@ -82,8 +82,7 @@ void for_each_key(const YAML::Node& map, std::string_view source, const std::str
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
     const auto it = handlers.find(key);
     if (it == handlers.end())
-      core::fail(source, ":", line, ": unknown key '", prefix, key, "' (expected ",
-                 prefix.empty() ? "" : prefix, expected, ")");
+      core::fail(source, ":", line, ": unknown key '", prefix, key, "' (expected ", expected, ")");
     if (!seen.insert(key).second) core::fail(source, ":", line, ": ", prefix, key, " given twice");
     it->second(Field{kv.second, source, prefix + key, line});
   }

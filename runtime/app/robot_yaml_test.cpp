@@ -105,7 +105,7 @@ TEST(RobotYaml, RefusesNamingFileLineAndKey) {
   EXPECT_THAT(error_of(kMinimal + start + "colour: red\n"),
               HasSubstr("robot.yaml:5: unknown key 'colour'"));
   EXPECT_THAT(error_of(kMinimal + "start:\n  mode: global\n  module: 1\n  speed: 2\n"),
-              HasSubstr("robot.yaml:7: unknown key 'start.speed'"));
+              HasSubstr("robot.yaml:7: unknown key 'start.speed' (expected mode, module, pose)"));
   EXPECT_THAT(error_of(kMinimal + "start: {mode: global, module: -1}\n"),
               HasSubstr("robot.yaml:4: start.module: expected a module id"));
   EXPECT_THAT(error_of(kMinimal + "start: {mode: global, module: one}\n"),

@@ -9,5 +9,6 @@ set_tests_properties(package.build PROPERTIES FIXTURES_SETUP packages TIMEOUT 30
 foreach(step lintian contents install deploy deploy_host)
   add_test(NAME package.${step}
     COMMAND ${_pkg_test} ${step} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${_pkg_work})
-  set_tests_properties(package.${step} PROPERTIES FIXTURES_REQUIRED packages TIMEOUT 300)
+  set_tests_properties(package.${step} PROPERTIES FIXTURES_REQUIRED packages TIMEOUT 300
+    SKIP_RETURN_CODE 77)
 endforeach()

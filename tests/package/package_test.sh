@@ -40,6 +40,11 @@ check_libraries() {
   check "$(basename "$1"): every library ldd shows comes with Depends" [ "$status" -eq 0 ]
 }
 
+# dpkg --root and the maintainer scripts' chown need root (the brief's CI runs as root).
+need_root() {
+  if [ "$(id -u)" != 0 ]; then echo "skip - $step needs root (dpkg --root, chown)"; exit 77; fi
+}
+
 install_root() {  # install_root DIR DEB...: dpkg --root with the maintainer scripts run here
   local root=$1
   shift
@@ -128,6 +133,7 @@ case $step in
 
   install)
     need_packages
+    need_root
     root=$work/root
     check "dpkg --root installs both packages, maintainer scripts included" install_root "$root" "$runtime" "$tools"
     cat "$work/dpkg.log"
@@ -217,6 +223,7 @@ case $step in
 
   deploy)
     need_packages
+    need_root
     # A bundle made by hand (the pipeline tests cover make bundle): the installed floorcast
     # checks it on arrival, and robot.yaml points at its `current` link.
     b=$work/floorcast-bundle-$version
@@ -255,6 +262,7 @@ case $step in
 
   deploy_host)
     need_packages
+    need_root
     # make deploy ROBOT=user@host with the robot played by this machine: ssh and scp run here,
     # the user is not root (id -u says 1000) so everything privileged goes through sudo, and
     # apt-get installs into a root prefix. What is checked is what deploy.sh asks of the robot.
