@@ -141,5 +141,5 @@ deploy: bundle $(if $(DEPLOY_PACKAGES),package)
 	+@$(FLOORS_MAKE) deploy-run
 
 deploy-run:
-	@[ -n "$(ROBOT)$(ROBOT_ROOT)" ] || { echo "deploy: set ROBOT=user@host (packages, bundle, service), ROBOT=user@host:/path or a local directory (the bundle), or ROBOT_ROOT=DIR" >&2; exit 1; }
+	@[ -n "$(ROBOT)$(ROBOT_ROOT)" ] || { echo "deploy: set ROBOT=user@host:/path or a local directory (the bundle), ROBOT=user@host (packages, bundle and service) or ROBOT_ROOT=DIR (the same into a root prefix)" >&2; exit 1; }
 	@scripts/deploy.sh $(foreach d,$(DEPLOY_DEBS),--package $(d)) $(DIST)/floorcast-bundle-$(VERSION) '$(or $(ROBOT_ROOT),$(ROBOT))'
