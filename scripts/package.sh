@@ -40,6 +40,7 @@ changelog_version=$(sed -n '1s/^floorcast (\([^)]*\)).*/\1/p' "$pk/debian/change
 arch=$(dpkg --print-architecture)
 maintainer=$(sed -n 's/^ -- \(.*>\)  .*/\1/p' "$pk/debian/changelog" | head -n 1)
 mkdir -p "$out"
+out=$(cd "$out" && pwd)  # dpkg-shlibdeps runs in a scratch directory below it
 
 # Per package: the binaries, extra control fields, description.
 declare -A binaries=([runtime]="floorcast lidar-bridge" [tools]="map-tools raycast-gen")
