@@ -280,7 +280,8 @@ mkdir -p '"$fake"'/var/lib/dpkg/info '"$fake"'/var/lib/dpkg/updates; touch '"$fa
 dpkg --root='"$fake"' --force-script-chrootless --force-depends -i "${debs[@]}" > /dev/null 2>&1'
     shim systemctl 'echo "systemctl $*" >> '"$log"
     shim journalctl 'echo "journalctl $*" >> '"$log"
-    b=$work/floorcast-bundle-$version
+    # Its own bundle directory: package.deploy may run beside it.
+    b=$work/host/floorcast-bundle-$version
     rm -rf "$b"
     mkdir -p "$b/bin" "$b/data"
     cp "$build/runtime/app/floorcast" "$b/bin/floorcast"
@@ -312,7 +313,7 @@ dpkg --root='"$fake"' --force-script-chrootless --force-depends -i "${debs[@]}" 
     check "a service that is not running after the restart fails the deploy" [ "$status" -ne 0 ]
     check "... showing its journal" grep -q "^journalctl -u floorcast.service -n 15 --no-pager" "$log"
     check "... and saying where to look" grep -qF "floorcast.service is not running on robot@roomba.test" "$work/out-host"
-    rm -rf "$fake" "$shims" "$b"
+    rm -rf "$fake" "$shims" "$work/host"
     ;;
 
   *)
