@@ -4,7 +4,8 @@ add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
   replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
   roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp
-  telemetry_command.cpp score_command.cpp run_command.cpp follow_sim_command.cpp)
+  telemetry_command.cpp score_command.cpp run_command.cpp follow_sim_command.cpp
+  robot_yaml.cpp service_command.cpp udev_rules.cpp)
 add_library(floorcast::app ALIAS floorcast_app)
 target_include_directories(floorcast_app PUBLIC include)
 target_link_libraries(floorcast_app
@@ -69,3 +70,16 @@ target_compile_definitions(follow_sim_command_test PRIVATE FLOORCAST_EXE="$<TARG
   FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors"
   FLOORCAST_BUILDING="${PROJECT_SOURCE_DIR}/data/building.yaml")
 add_dependencies(follow_sim_command_test floorcast)
+
+# /etc/floorcast/robot.yaml and the udev rules the package ships (packaging/), issue 17.
+floorcast_test(app_packaging_test SOURCES robot_yaml_test.cpp udev_rules_test.cpp
+  LIBS floorcast::app floorcast::core floorcast::testing)
+target_compile_definitions(app_packaging_test PRIVATE
+  FLOORCAST_ROBOT_YAML="${PROJECT_SOURCE_DIR}/packaging/etc/robot.yaml"
+  FLOORCAST_UDEV_RULES="${PROJECT_SOURCE_DIR}/packaging/udev/60-floorcast.rules")
+target_include_directories(app_packaging_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# `floorcast service` as floorcast.service runs it (robot.yaml -> floorcast run).
+floorcast_test(service_command_test SOURCES service_command_test.cpp LIBS floorcast::testing)
+target_compile_definitions(service_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")
+add_dependencies(service_command_test floorcast)
