@@ -7,11 +7,42 @@
 namespace floorcast::h5 {
 
 void quiet() {
-  static const bool once = [] {
+  // Per thread: a thread-safe HDF5 (Debian's) keeps one error stack, and one automatic printer,
+  // per thread, so a writer thread silenced nothing when only the main thread had (the 42 lines
+  // of diagnostics before a disk-full message, issue 16).
+  static thread_local const bool once = [] {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
   }();
   (void)once;
+}
+
+namespace {
+// The operating system's reason in HDF5's error stack, if a frame carries one (the sec2 driver
+// records "..., errno = 28, error message = 'No space left on device', ..."); else the
+// innermost frame's description.
+herr_t find_reason(unsigned n, const H5E_error2_t* e, void* data) {
+  auto* out = static_cast<std::string*>(data);
+  if (e->desc == nullptr) return 0;
+  const std::string desc = e->desc;
+  const std::string key = "error message = '";
+  const auto at = desc.find(key);
+  if (at != std::string::npos) {
+    const auto end = desc.find('\'', at + key.size());
+    *out = desc.substr(at + key.size(), end == std::string::npos ? end : end - at - key.size());
+    return 1;  // stop: the system's reason is the one to show
+  }
+  if (n == 0) *out = desc;
+  return 0;
+}
+}  // namespace
+
+std::string last_error() {
+  std::string reason;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, find_reason, &reason);
+  for (char& c : reason)
+    if (c == '\n') c = ' ';
+  return reason.empty() ? std::string("unknown HDF5 error") : reason;
 }
 
 File File::create(const std::filesystem::path& path, const std::string& display_name,
@@ -22,7 +53,8 @@ File File::create(const std::filesystem::path& path, const std::string& display_
   File f;
   f.name_ = display_name;
   f.file_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
-  if (f.file_.get() < 0) core::fail(display_name, ": cannot create HDF5 file ", path.string());
+  if (f.file_.get() < 0)
+    core::fail(display_name, ": cannot create HDF5 file ", path.string(), ": ", last_error());
   return f;
 }
 
@@ -40,9 +72,14 @@ File File::open_read(const std::filesystem::path& path) {
 }
 
 void File::close() {
-  if (file_.get() >= 0 && H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0)
-    core::fail(name_, ": flushing failed");
-  file_.reset();
+  quiet();
+  if (file_.get() >= 0 && H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) {
+    const std::string why = last_error();
+    file_.reset();
+    core::fail(name_, ": writing failed: ", why);
+  }
+  if (file_.get() >= 0 && H5Fclose(file_.release()) < 0)
+    core::fail(name_, ": writing failed: ", last_error());
 }
 
 bool File::has_attr(const std::string& attr) const {
@@ -165,17 +202,18 @@ std::vector<double> File::get_doubles(const std::string& attr, std::size_t expec
 
 void File::write_dataset(const std::string& path, hid_t mem_type, const std::vector<hsize_t>& shape,
                          const void* data) {
+  quiet();
   Handle space(H5Screate_simple(int(shape.size()), shape.data(), nullptr), H5Sclose);
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   Handle ds(H5Dcreate2(file_.get(), path.c_str(), mem_type, space.get(), lcpl.get(), H5P_DEFAULT,
                        H5P_DEFAULT),
             H5Dclose);
-  if (ds.get() < 0) core::fail(name_, ": cannot create dataset ", path);
+  if (ds.get() < 0) core::fail(name_, ": cannot create dataset ", path, ": ", last_error());
   std::size_t n = 1;
   for (hsize_t s : shape) n *= s;
   if (n > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    core::fail(name_, ": cannot write dataset ", path);
+    core::fail(name_, ": cannot write dataset ", path, ": ", last_error());
 }
 
 bool File::exists(const std::string& path) const {
@@ -188,18 +226,52 @@ void File::create_group(const std::string& path) {
   if (g.get() < 0) core::fail(name_, ": cannot create group ", path);
 }
 
-std::vector<hsize_t> File::dataset_shape(const std::string& path, H5T_class_t cls,
-                                         std::size_t element_size, int rank) const {
-  // Check each link level so that "/a/b" on a file without "/a" is a clean error.
+void File::check_hard_links(const std::string& path) const {
+  // Every level of the path must be a hard link in this file: a soft link could alias another
+  // object, an external link reads another file, outside every hash and manifest (issue 16).
   std::size_t pos = 0;
-  while ((pos = path.find('/', pos + 1)) != std::string::npos) {
-    if (H5Lexists(file_.get(), path.substr(0, pos).c_str(), H5P_DEFAULT) <= 0)
+  for (;;) {
+    pos = path.find('/', pos + 1);
+    const std::string level = path.substr(0, pos);
+    if (H5Lexists(file_.get(), level.c_str(), H5P_DEFAULT) <= 0)
       core::fail(name_, ": missing dataset ", path);
+    H5L_info_t info{};
+    if (H5Lget_info(file_.get(), level.c_str(), &info, H5P_DEFAULT) < 0)
+      core::fail(name_, ": cannot inspect link ", level);
+    if (info.type != H5L_TYPE_HARD)
+      core::fail(name_, ": ", level, " is ",
+                 info.type == H5L_TYPE_EXTERNAL ? "an external link (to another file)"
+                 : info.type == H5L_TYPE_SOFT   ? "a soft link"
+                                                : "a user-defined link",
+                 ": floorcast artifacts hold their data themselves; refused");
+    if (pos == std::string::npos) break;
   }
-  if (H5Lexists(file_.get(), path.c_str(), H5P_DEFAULT) <= 0)
-    core::fail(name_, ": missing dataset ", path);
+}
+
+Handle File::open_dataset(const std::string& path) const {
+  quiet();
+  check_hard_links(path);
   Handle ds(H5Dopen2(file_.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
   if (ds.get() < 0) core::fail(name_, ": ", path, " is not a dataset");
+  Handle dcpl(H5Dget_create_plist(ds.get()), H5Pclose);
+  if (dcpl.get() < 0) core::fail(name_, ": cannot inspect dataset ", path);
+  if (H5Pget_layout(dcpl.get()) == H5D_VIRTUAL)
+    core::fail(name_, ": dataset ", path,
+               " is a virtual dataset (its data lives in other files): refused");
+  if (H5Pget_external_count(dcpl.get()) != 0)
+    core::fail(name_, ": dataset ", path,
+               " has external storage (its data lives in other files): refused");
+  // floorcast writes no filter; a compressed dataset can inflate far beyond the file (a 4 KB
+  // file declaring 2^32 cells), so it is refused before anything is sized from it.
+  if (H5Pget_nfilters(dcpl.get()) != 0)
+    core::fail(name_, ": dataset ", path,
+               " is compressed or filtered: floorcast writes none (rebuild it)");
+  return ds;
+}
+
+std::vector<hsize_t> File::dataset_shape(const std::string& path, H5T_class_t cls,
+                                         std::size_t element_size, int rank) const {
+  Handle ds = open_dataset(path);
   Handle type(H5Dget_type(ds.get()), H5Tclose);
   if (H5Tget_class(type.get()) != cls || H5Tget_size(type.get()) != element_size)
     core::fail(name_, ": dataset ", path, " has the wrong type: expected ",
@@ -209,8 +281,8 @@ std::vector<hsize_t> File::dataset_shape(const std::string& path, H5T_class_t cl
   if (r != rank) core::fail(name_, ": dataset ", path, " has rank ", r, ", expected ", rank);
   std::vector<hsize_t> shape(static_cast<std::size_t>(rank));
   H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr);
-  // A hostile header can declare any extent; floorcast never compresses, so a dataset can't hold
-  // more bytes than the file. Refuse before anyone allocates for it.
+  // A hostile header can declare any extent; unfiltered data can't be larger than the file.
+  // Refuse before anyone allocates for it.
   long double bytes = element_size;
   for (hsize_t s : shape) bytes *= static_cast<long double>(s);
   hsize_t file_size = 0;
@@ -222,10 +294,10 @@ std::vector<hsize_t> File::dataset_shape(const std::string& path, H5T_class_t cl
 }
 
 void File::read_dataset(const std::string& path, hid_t mem_type, void* out) const {
-  Handle ds(H5Dopen2(file_.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
-  if (ds.get() < 0) core::fail(name_, ": missing dataset ", path);
+  Handle ds = open_dataset(path);
   if (H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
-    core::fail(name_, ": cannot read dataset ", path, " (truncated or corrupt file)");
+    core::fail(name_, ": cannot read dataset ", path,
+               " (truncated or corrupt file): ", last_error());
 }
 
 }  // namespace floorcast::h5

@@ -29,6 +29,12 @@ class Handle {
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
   hid_t get() const { return id_; }
+  // Gives the id up without closing it.
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
   void reset() {
     if (id_ >= 0 && close_) close_(id_);
     id_ = -1;
@@ -71,16 +77,24 @@ class File {
                                      std::size_t element_size, int rank) const;
   // Reads a whole dataset into `out` (caller sized it from dataset_shape, after its own checks).
   void read_dataset(const std::string& path, hid_t mem_type, void* out) const;
+  // Opens a dataset after refusing what would take its data from elsewhere or inflate it: a
+  // link level that is not a hard link (external or soft), a virtual dataset, external storage,
+  // any filter (compression). Errors name the file and the object.
+  Handle open_dataset(const std::string& path) const;
   void create_group(const std::string& path);
   bool exists(const std::string& path) const;
 
  private:
+  void check_hard_links(const std::string& path) const;
   Handle file_;
   std::string name_;
 };
 
-// Silences HDF5's automatic error printing for the life of the process (errors are reported
-// through floorcast::core::Error instead).
+// Silences HDF5's automatic error printing for the calling thread (errors are reported through
+// floorcast::core::Error instead). Idempotent and cheap: call it before any HDF5 call on a thread.
 void quiet();
+// The reason of the last failure on this thread's HDF5 error stack, e.g. "No space left on
+// device", for one-line messages.
+std::string last_error();
 
 }  // namespace floorcast::h5

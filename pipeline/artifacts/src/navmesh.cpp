@@ -20,6 +20,10 @@ PortalKind portal_kind_from_string(const std::string& s) {
 void NavMesh::validate() const {
   if (!std::isfinite(robot_radius_m) || robot_radius_m < 0)
     core::fail("navmesh: robot radius ", robot_radius_m, " m is invalid");
+  // A mesh the robot cannot plan on is not a mesh: map-tools refuses to write one.
+  if (triangles.empty()) core::fail("navmesh: has no triangles (no free space to plan on)");
+  if (module < -1 || module > kMaxModuleId)
+    core::fail("navmesh: module ", module, " is out of range -1 .. ", kMaxModuleId);
   if (adjacency.size() != triangles.size())
     core::fail("navmesh: ", adjacency.size(), " adjacency rows for ", triangles.size(),
                " triangles");
@@ -53,10 +57,16 @@ void NavMesh::validate() const {
       if (!back) core::fail("navmesh: adjacency of triangles ", t, " and ", n, " is not symmetric");
     }
   }
-  for (const Portal& p : portals)
+  for (const Portal& p : portals) {
     if (!std::isfinite(p.a.x) || !std::isfinite(p.a.y) || !std::isfinite(p.b.x) ||
         !std::isfinite(p.b.y))
       core::fail("navmesh: portal '", p.id, "' has a non-finite end");
+    if (p.target_module < 0 || p.target_module > kMaxModuleId)
+      core::fail("navmesh: portal '", p.id, "' leads to module ", p.target_module,
+                 ", expected 0 .. ", kMaxModuleId);
+    if (p.target_module == module && module >= 0)
+      core::fail("navmesh: portal '", p.id, "' leads to its own module ", module);
+  }
 }
 
 namespace {
@@ -109,6 +119,24 @@ std::vector<std::array<T, N>> read_2d(const h5::File& f, const std::string& path
   return v;
 }
 
+// An offset table (CSR: item i spans [offsets[i], offsets[i + 1]) of `count` elements) is checked
+// whole before any element is read through it: first 0, last `count`, never decreasing, so every
+// span lies inside the elements (a forged table must not index out of bounds).
+void check_offsets(const h5::File& f, const std::string& path,
+                   const std::vector<std::int64_t>& offsets, std::size_t count) {
+  if (offsets.empty())
+    core::fail(f.name(), ": ", path, " is empty: expected at least one offset (0)");
+  if (offsets.front() != 0)
+    core::fail(f.name(), ": ", path, "[0] = ", offsets.front(), ", expected 0");
+  for (std::size_t i = 1; i < offsets.size(); ++i)
+    if (offsets[i] < offsets[i - 1] || offsets[i] > std::int64_t(count))
+      core::fail(f.name(), ": ", path, "[", i, "] = ", offsets[i], " is outside ", offsets[i - 1],
+                 " .. ", count, " (offsets must not decrease nor pass the ", count, " elements)");
+  if (offsets.back() != std::int64_t(count))
+    core::fail(f.name(), ": ", path, " ends at ", offsets.back(), ", expected ", count,
+               " (the element count)");
+}
+
 std::vector<PolygonWithHoles> read_polygons(const h5::File& f, const std::string& group) {
   const auto pts = read_2d<double, 2>(f, group + "/points", H5T_FLOAT, H5T_NATIVE_DOUBLE);
   const auto offsets =
@@ -121,8 +149,7 @@ std::vector<PolygonWithHoles> read_polygons(const h5::File& f, const std::string
   if (offsets.size() != rings + 1 || hole.size() != rings)
     core::fail(f.name(), ": ", group, ": ring tables disagree (", offsets.size(), " offsets, ",
                rings, " owners, ", hole.size(), " hole flags)");
-  if (offsets.front() != 0 || offsets.back() != std::int64_t(pts.size()))
-    core::fail(f.name(), ": ", group, "/ring_offsets does not span the ", pts.size(), " points");
+  check_offsets(f, group + "/ring_offsets", offsets, pts.size());
   std::vector<PolygonWithHoles> polys;
   for (std::size_t r = 0; r < rings; ++r) {
     if (offsets[r + 1] - offsets[r] < 3)

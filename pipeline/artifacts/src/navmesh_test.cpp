@@ -35,11 +35,12 @@ TEST(NavMeshFile, RoundTrip) {
             std::string::npos);
 }
 
-TEST(NavMeshFile, EmptyMeshRoundTrips) {
+TEST(NavMeshFile, EmptyMeshIsRefused) {
+  // Nothing to plan on is not a mesh (issue 16: it was reported as validated).
   testing::TempDir dir;
   NavMesh m;
-  write_navmesh_file(dir / "navmesh.h5", m, {});
-  EXPECT_EQ(read_navmesh_file(dir / "navmesh.h5").mesh, m);
+  EXPECT_THROW(write_navmesh_file(dir / "navmesh.h5", m, {}), core::Error);
+  EXPECT_EQ(testing::count_files(dir.path()), 0);
 }
 
 TEST(NavMesh, ValidateCatchesBrokenTopology) {

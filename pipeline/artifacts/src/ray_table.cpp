@@ -5,12 +5,20 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <numbers>
 
 #include "common.hpp"
+#include "floorcast/artifacts/mapping_fault.hpp"
+#include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/core/atomic_file.hpp"
+#include "floorcast/core/crc32c.hpp"
+#include "floorcast/core/limits.hpp"
 
 namespace floorcast::artifacts {
 
@@ -23,20 +31,41 @@ RangeEncoding range_encoding_from_string(const std::string& s) {
 }
 
 void RayTableMeta::validate() const {
-  if (!std::isfinite(max_range_m) || max_range_m <= 0)
-    core::fail("max range ", max_range_m, " m is invalid: expected a finite length > 0");
-  if (!std::isfinite(range_scale_m) || range_scale_m <= 0)
-    core::fail("range scale ", range_scale_m, " m is invalid: expected a finite length > 0");
+  core::limits::kMaxRange.check(max_range_m, "max_range_m");
+  // A stored unit from 0.1 mm (finer than any table needs) to a 10 m cell (uint8 tables).
+  static constexpr core::Quantity kRangeScale{"range scale", "m", 1e-4, 10.0, false};
+  kRangeScale.check(range_scale_m, "range_scale_m");
+  if (max_range_m < 2 * range_scale_m)
+    core::fail("max range ", max_range_m, " m is less than two stored units of ", range_scale_m,
+               " m: every range would read 0 or 1 unit");
   const double max_units = encoding == RangeEncoding::U16 ? 65535.0 : 255.0;
   if (max_range_m > range_scale_m * max_units * (1 + 1e-12))
     core::fail("max range ", max_range_m, " m does not fit ", to_string(encoding), " at ",
                range_scale_m, " m per unit (at most ", range_scale_m * max_units, " m)");
+  if (!(std::abs(angles.angle0_rad()) <= 2 * std::numbers::pi))
+    core::fail("angle0_rad ", angles.angle0_rad(), " is outside -2 pi .. 2 pi");
+  if (module < -1 || module > kMaxModuleId)
+    core::fail("module ", module, " is out of range -1 .. ", kMaxModuleId);
   if (geometry_source != "grid" && geometry_source != "polygons")
     core::fail("geometry source '", geometry_source, "' is unknown: expected grid or polygons");
   if (border != "wall" && border != "max-range")
     core::fail("border '", border, "' is unknown: expected wall or max-range");
-  if (grid_sha256.size() != 64)
+  if (grid_sha256.size() != 64 || !std::all_of(grid_sha256.begin(), grid_sha256.end(), [](char c) {
+        return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+      }))
     core::fail("grid_sha256 '", grid_sha256, "' is not a SHA-256 hex digest");
+}
+
+std::string RayTableMeta::canonical_text(std::size_t cast_cells, std::size_t block_cells) const {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "floorcast.rays/%d rows %d cols %d res %.17g origin %.17g %.17g angles %d angle0 "
+                "%.17g max_range %.17g dtype %s scale %.17g module %d cast %zu block %zu\n",
+                kRaysFormatVersion, geometry.rows(), geometry.cols(), geometry.resolution_m(),
+                geometry.origin_m().x, geometry.origin_m().y, angles.count(), angles.angle0_rad(),
+                max_range_m, to_string(encoding), range_scale_m, module, cast_cells, block_cells);
+  return core::str_cat(buf, "grid ", grid_sha256, " geometry ", geometry_source, " border ", border,
+                       " generator ", generator, "\n");
 }
 
 // ---------------------------------------------------------------- writer
@@ -46,6 +75,11 @@ struct RayTableWriter::Impl {
   h5::File h5;
   h5::Handle dataset;
   int next_row = 0;
+  // The block checksums, accumulated as rows stream in: cells_in_block of the current block
+  // are in `crc`.
+  std::vector<std::uint32_t> block_crc;
+  std::uint32_t crc = 0;
+  std::size_t cells_in_block = 0;
   explicit Impl(const std::filesystem::path& target) : file(target) {}
 };
 
@@ -78,8 +112,15 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
   f.set_string("border", meta_.border);
   f.set_int("module", meta_.module);
   std::size_t cast = 0;
-  for (std::uint8_t m : cast_mask) cast += m != 0;
+  for (std::uint8_t m : cast_mask) {
+    if (m > 1) core::fail(target.string(), ": cast mask value ", int(m), ", expected 0 or 1");
+    cast += m;
+  }
   f.set_int("cast_cells", std::int64_t(cast));
+  f.set_string("checksum", "crc32c");
+  f.set_int("checksum_block_cells", std::int64_t(kRaysBlockCells));
+  f.set_int("cast_mask_crc32c", core::crc32c(cast_mask.data(), cast_mask.size()));
+  f.set_int("metadata_crc32c", core::crc32c(meta_.canonical_text(cast, kRaysBlockCells)));
   const auto& g = meta_.geometry;
   f.write_dataset("/cast_mask", H5T_NATIVE_UINT8, {hsize_t(g.rows()), hsize_t(g.cols())},
                   cast_mask.data());
@@ -101,6 +142,7 @@ RayTableWriter::~RayTableWriter() = default;
 
 void RayTableWriter::write_rows(int row0, int row_count, const void* values) {
   if (!impl_) core::fail("ray table writer: already committed");
+  h5::quiet();  // rows may come from another thread (cast_table writes on one)
   if (row0 != impl_->next_row || row_count < 0 || row0 + row_count > meta_.geometry.rows())
     core::fail(impl_->h5.name(), ": rows ", row0, "..", row0 + row_count,
                " written out of order (next is ", impl_->next_row, " of ", meta_.geometry.rows(),
@@ -115,8 +157,25 @@ void RayTableWriter::write_rows(int row0, int row_count, const void* values) {
   if (H5Dwrite(impl_->dataset.get(), mem_type(meta_.encoding), mspace.get(), fspace.get(),
                H5P_DEFAULT, values) < 0)
     core::fail(impl_->h5.name(), ": writing rows ", row0, "..", row0 + row_count,
-               " failed (disk full?)");
+               " failed: ", h5::last_error());
   impl_->next_row += row_count;
+  // Checksums of the blocks these rows fill, over the bytes as stored.
+  const std::size_t cell_bytes = std::size_t(meta_.angles.count()) * meta_.bytes_per_range();
+  std::size_t cells = std::size_t(row_count) * std::size_t(meta_.geometry.cols());
+  const auto* p = static_cast<const std::uint8_t*>(values);
+  Impl& m = *impl_;
+  while (cells > 0) {
+    const std::size_t n = std::min(cells, kRaysBlockCells - m.cells_in_block);
+    m.crc = core::crc32c(p, n * cell_bytes, m.crc);
+    p += n * cell_bytes;
+    cells -= n;
+    m.cells_in_block += n;
+    if (m.cells_in_block == kRaysBlockCells) {
+      m.block_crc.push_back(m.crc);
+      m.crc = 0;
+      m.cells_in_block = 0;
+    }
+  }
 }
 
 void RayTableWriter::commit() {
@@ -124,58 +183,135 @@ void RayTableWriter::commit() {
   if (impl_->next_row != meta_.geometry.rows())
     core::fail(impl_->h5.name(), ": only ", impl_->next_row, " of ", meta_.geometry.rows(),
                " rows were written");
-  impl_->dataset.reset();
-  impl_->h5.close();
+  h5::quiet();
+  Impl& m = *impl_;
+  if (m.cells_in_block > 0) m.block_crc.push_back(m.crc);
+  m.dataset.reset();
+  m.h5.write_dataset("/range_crc32c", H5T_NATIVE_UINT32, {hsize_t(m.block_crc.size())},
+                     m.block_crc.data());
+  m.h5.close();
   impl_->file.commit();
   impl_.reset();
 }
 
 // ---------------------------------------------------------------- reader
 
+// The mapping and what verifies it. On the heap, so the view's pointers survive moves.
+struct RayTable::Guard final : BlockCheck {
+  std::string path;
+  int fd = -1;
+  void* map = nullptr;
+  std::size_t map_len = 0;
+  const std::uint8_t* base = nullptr;  // /ranges in the mapping
+  std::uint64_t end_offset = 0;        // the file must hold at least this many bytes
+  std::size_t cell_bytes = 0, cells = 0, block_cells = 1;
+  unsigned block_shift = 0;
+  std::uint32_t max_raw = 0;  // ceil(max range / scale): no stored value may exceed it
+  bool u16 = true;
+  std::vector<std::uint32_t> crc;
+  std::unique_ptr<std::atomic<std::uint8_t>[]> verified;
+  int fault_slot = -1;
+
+  ~Guard() override {
+    fault_registry::unregister_mapping(fault_slot);
+    if (map) ::munmap(map, map_len);
+    if (fd >= 0) ::close(fd);
+  }
+
+  void verify_block(std::size_t b) const override {
+    if (b >= crc.size()) core::fail(path, ": block ", b, " is outside the table's ", crc.size());
+    const std::size_t c0 = b * block_cells, c1 = std::min(cells, c0 + block_cells);
+    // The file must still hold the block: a table overwritten in place shrinks first (cp
+    // truncates), and reading a page past the end would be SIGBUS.
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || std::uint64_t(st.st_size) < end_offset)
+      core::fail(path, ": the file was truncated or overwritten in place while mapped (",
+                 st.st_size, " bytes, the table needs ", end_offset,
+                 "): replace tables by rename, never by cp over them");
+    const std::uint8_t* p = base + c0 * cell_bytes;
+    const std::size_t n = (c1 - c0) * cell_bytes;
+    if (core::crc32c(p, n) != crc[b])
+      core::fail(path, ": ranges of cells ", c0, " .. ", c1 - 1, " (checksum block ", b,
+                 ") do not match their CRC-32C: the table is corrupt or was modified; rebuild "
+                 "it (make floors)");
+    std::uint32_t top = 0;
+    if (u16) {
+      const auto* v = reinterpret_cast<const std::uint16_t*>(p);
+      for (std::size_t i = 0; i < n / 2; ++i) top = std::max<std::uint32_t>(top, v[i]);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) top = std::max<std::uint32_t>(top, p[i]);
+    }
+    if (top > max_raw)
+      core::fail(path, ": cells ", c0, " .. ", c1 - 1, " hold a stored range of ", top,
+                 " units, beyond the max range's ", max_raw, ": corrupt table; rebuild it");
+    verified[b].store(1, std::memory_order_release);
+  }
+};
+
+RayTable::RayTable() = default;
+
 RayTable::RayTable(RayTable&& o) noexcept { *this = std::move(o); }
 
 RayTable& RayTable::operator=(RayTable&& o) noexcept {
   if (this != &o) {
-    unmap();
+    view_.reset();
+    guard_.reset();
     path_ = std::move(o.path_);
     meta_ = std::move(o.meta_);
-    // The view's pointers stay valid: the mapping moves as is, and a moved vector keeps its
-    // buffer.
+    // The view's pointers stay valid: the guard (mapping, flags) moves as a pointer, and a
+    // moved vector keeps its buffer.
     cast_mask_ = std::move(o.cast_mask_);
-    map_ = o.map_;
-    map_len_ = o.map_len_;
+    guard_ = std::move(o.guard_);
     view_ = o.view_;
-    o.map_ = nullptr;
-    o.map_len_ = 0;
     o.view_.reset();
   }
   return *this;
 }
 
-RayTable::~RayTable() { unmap(); }
+RayTable::~RayTable() {
+  view_.reset();
+  guard_.reset();
+}
 
-void RayTable::unmap() {
-  if (map_) ::munmap(map_, map_len_);
-  map_ = nullptr;
+std::size_t RayTable::block_count() const { return guard_ ? guard_->crc.size() : 0; }
+
+std::size_t RayTable::verified_block_count() const {
+  std::size_t n = 0;
+  for (std::size_t b = 0; b < block_count(); ++b)
+    n += guard_->verified[b].load(std::memory_order_relaxed);
+  return n;
+}
+
+void RayTable::verify_all() const {
+  for (std::size_t b = 0; b < block_count(); ++b)
+    if (guard_->verified[b].load(std::memory_order_acquire) == 0) guard_->verify_block(b);
 }
 
 namespace {
 std::string short_hash(const std::string& h) { return h.substr(0, 12); }
+
+// An integer attribute as a value of [lo, hi], checked before it is narrowed (a module of
+// 2^32 + 3 must not become 3).
+std::int64_t int_in(const h5::File& f, const char* attr, std::int64_t lo, std::int64_t hi) {
+  const std::int64_t v = f.get_int(attr);
+  if (v < lo || v > hi)
+    core::fail(f.name(), ": attribute ", attr, " = ", v, " is out of range ", lo, " .. ", hi);
+  return v;
+}
 }  // namespace
 
 RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpectation& expect) {
   RayTable t;
   t.path_ = path;
+  auto g = std::make_unique<Guard>();
+  g->path = path.string();
   haddr_t offset = HADDR_UNDEF;
   {
     auto f = h5::File::open_read(path);
-    detail::check_header(f, kRaysFormat, kRaysFormatVersion, "raycast-gen");
+    detail::check_header(f, kRaysFormat, kRaysFormatVersion, "raycast-gen; make floors");
     RayTableMeta m;
     m.geometry = detail::read_geometry(f);
-    const auto angle_count = f.get_int("angle_count");
-    if (angle_count < 1 || angle_count > core::AngleBins::kMaxCount)
-      core::fail(f.name(), ": attribute angle_count = ", angle_count, " is out of range 1..",
-                 core::AngleBins::kMaxCount);
+    const auto angle_count = int_in(f, "angle_count", 1, core::AngleBins::kMaxCount);
     m.angles = core::AngleBins(int(angle_count), f.get_double("angle0_rad"));
     m.max_range_m = f.get_double("max_range_m");
     m.encoding = [&] {
@@ -190,12 +326,22 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
     m.geometry_source = f.get_string("geometry_source");
     m.border = f.get_string("border");
     m.generator = f.get_string("generator");
-    m.module = int(f.get_int("module"));
+    m.module = int(int_in(f, "module", -1, kMaxModuleId));
     try {
       m.validate();
     } catch (const core::Error& e) {
       core::fail(f.name(), ": ", e.what());
     }
+    const std::size_t cells = m.geometry.cell_count();
+    const auto cast_cells = std::size_t(int_in(f, "cast_cells", 0, std::int64_t(cells)));
+    if (f.get_string("checksum") != "crc32c")
+      core::fail(f.name(), ": attribute checksum is '", f.get_string("checksum"),
+                 "', expected crc32c");
+    const auto block_cells =
+        std::size_t(int_in(f, "checksum_block_cells", 1, std::int64_t(kRaysMaxBlockCells)));
+    if ((block_cells & (block_cells - 1)) != 0)
+      core::fail(f.name(), ": attribute checksum_block_cells = ", block_cells,
+                 " is not a power of two");
 
     const auto mask_shape = f.dataset_shape("/cast_mask", H5T_INTEGER, 1, 2);
     if (mask_shape[0] != hsize_t(m.geometry.rows()) || mask_shape[1] != hsize_t(m.geometry.cols()))
@@ -207,24 +353,52 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
       core::fail(f.name(), ": /ranges is ", shape[0], " x ", shape[1], " x ", shape[2],
                  ", expected ", m.geometry.rows(), " x ", m.geometry.cols(), " x ",
                  m.angles.count());
+    const std::size_t blocks = (cells + block_cells - 1) / block_cells;
+    const auto crc_shape = f.dataset_shape("/range_crc32c", H5T_INTEGER, 4, 1);
+    if (crc_shape[0] != blocks)
+      core::fail(f.name(), ": /range_crc32c has ", crc_shape[0], " checksums, expected ", blocks,
+                 " (one per ", block_cells, " cells)");
 
-    h5::Handle ds(H5Dopen2(f.id(), "/ranges", H5P_DEFAULT), H5Dclose);
+    h5::Handle ds = f.open_dataset("/ranges");
     h5::Handle type(H5Dget_type(ds.get()), H5Tclose);
     const hid_t native = m.encoding == RangeEncoding::U16 ? H5T_NATIVE_UINT16 : H5T_NATIVE_UINT8;
     if (H5Tequal(type.get(), native) <= 0)
       core::fail(f.name(), ": /ranges is not stored as native ", to_string(m.encoding),
                  " (byte order or sign differ): it cannot be mapped");
     h5::Handle dcpl(H5Dget_create_plist(ds.get()), H5Pclose);
-    if (H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS || H5Pget_nfilters(dcpl.get()) != 0)
-      core::fail(
-          f.name(),
-          ": /ranges is chunked or filtered: it cannot be mapped (rebuild with raycast-gen)");
+    if (H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS)
+      core::fail(f.name(), ": /ranges is chunked: it cannot be mapped (rebuild with raycast-gen)");
     offset = H5Dget_offset(ds.get());
     if (offset == HADDR_UNDEF)
       core::fail(f.name(), ": /ranges has no storage allocated (incomplete file)");
 
-    t.cast_mask_.resize(m.geometry.cell_count());
+    t.cast_mask_.resize(cells);
     f.read_dataset("/cast_mask", H5T_NATIVE_UINT8, t.cast_mask_.data());
+    std::size_t cast = 0;
+    for (std::size_t i = 0; i < cells; ++i) {
+      if (t.cast_mask_[i] > 1)
+        core::fail(f.name(), ": /cast_mask of cell ", i, " is ", int(t.cast_mask_[i]),
+                   ", expected 0 or 1");
+      cast += t.cast_mask_[i];
+    }
+    if (cast != cast_cells)
+      core::fail(f.name(), ": /cast_mask has ", cast, " cells cast, attribute cast_cells says ",
+                 cast_cells);
+    // After the specific checks above, the checksum of all attributes: any other lie.
+    const auto meta_crc = std::uint32_t(int_in(f, "metadata_crc32c", 0, 0xFFFFFFFFll));
+    if (core::crc32c(m.canonical_text(cast_cells, block_cells)) != meta_crc)
+      core::fail(f.name(),
+                 ": the attributes do not match metadata_crc32c: corrupt or edited "
+                 "(an origin, a resolution or a range scale that changed would move "
+                 "every range); rebuild it (make floors)");
+    if (core::crc32c(t.cast_mask_.data(), cells) !=
+        std::uint32_t(int_in(f, "cast_mask_crc32c", 0, 0xFFFFFFFFll)))
+      core::fail(f.name(), ": /cast_mask does not match cast_mask_crc32c: corrupt; rebuild it");
+    g->crc.resize(blocks);
+    f.read_dataset("/range_crc32c", H5T_NATIVE_UINT32, g->crc.data());
+    g->cells = cells;
+    g->block_cells = block_cells;
+    while ((std::size_t{1} << g->block_shift) < block_cells) ++g->block_shift;
     t.meta_ = std::move(m);
   }
   const RayTableMeta& m = t.meta_;
@@ -244,36 +418,37 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
         path.string(), ": has ", m.angles.count(), " angles, expected ", *expect.angle_count,
         ": rebuild it with raycast-gen --angles ", *expect.angle_count));
 
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) core::fail(path.string(), ": cannot open: ", std::strerror(errno));
+  g->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (g->fd < 0) core::fail(path.string(), ": cannot open: ", std::strerror(errno));
   struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    ::close(fd);
-    core::fail(path.string(), ": cannot stat");
-  }
+  if (::fstat(g->fd, &st) != 0) core::fail(path.string(), ": cannot stat");
   const std::size_t bytes = m.table_bytes();
-  if (std::uint64_t(offset) + bytes > std::uint64_t(st.st_size)) {
-    ::close(fd);
+  g->end_offset = std::uint64_t(offset) + bytes;
+  if (g->end_offset > std::uint64_t(st.st_size))
     core::fail(path.string(), ": truncated: /ranges needs ", bytes, " bytes at offset ", offset,
                " but the file has ", st.st_size);
-  }
   const std::size_t page = std::size_t(::sysconf(_SC_PAGESIZE));
   const std::size_t map_off = std::size_t(offset) / page * page;
   const std::size_t skew = std::size_t(offset) - map_off;
-  t.map_len_ = bytes + skew;
-  t.map_ = ::mmap(nullptr, t.map_len_, PROT_READ, MAP_SHARED, fd, off_t(map_off));
-  ::close(fd);
-  if (t.map_ == MAP_FAILED) {
-    t.map_ = nullptr;
-    core::fail(path.string(), ": mmap failed: ", std::strerror(errno));
-  }
-  const auto* base = static_cast<const std::uint8_t*>(t.map_) + skew;
+  g->map_len = bytes + skew;
+  void* map = ::mmap(nullptr, g->map_len, PROT_READ, MAP_SHARED, g->fd, off_t(map_off));
+  if (map == MAP_FAILED) core::fail(path.string(), ": mmap failed: ", std::strerror(errno));
+  g->map = map;
+  g->fault_slot = fault_registry::register_mapping(map, g->map_len, g->path.c_str());
+  g->base = static_cast<const std::uint8_t*>(map) + skew;
+  g->u16 = m.encoding == RangeEncoding::U16;
+  g->cell_bytes = std::size_t(m.angles.count()) * m.bytes_per_range();
+  g->max_raw = std::uint32_t(std::ceil(m.max_range_m / m.range_scale_m * (1 - 1e-12)));
+  g->verified = std::make_unique<std::atomic<std::uint8_t>[]>(g->crc.size());
+  for (std::size_t b = 0; b < g->crc.size(); ++b) g->verified[b].store(0);
   if (m.encoding == RangeEncoding::U16)
     t.view_.emplace(m.geometry, m.angles, m.range_scale_m, m.max_range_m,
-                    reinterpret_cast<const std::uint16_t*>(base), t.cast_mask_.data());
+                    reinterpret_cast<const std::uint16_t*>(g->base), t.cast_mask_.data());
   else
-    t.view_.emplace(m.geometry, m.angles, m.range_scale_m, m.max_range_m, base,
+    t.view_.emplace(m.geometry, m.angles, m.range_scale_m, m.max_range_m, g->base,
                     t.cast_mask_.data());
+  t.view_->check_blocks_on_first_touch(g.get(), g->verified.get(), g->block_shift);
+  t.guard_ = std::move(g);
   return t;
 }
 

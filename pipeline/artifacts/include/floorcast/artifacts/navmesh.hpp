@@ -36,6 +36,10 @@ struct Portal {
   friend bool operator==(const Portal&, const Portal&) = default;
 };
 
+// Module ids are building.yaml's (two digits in build/floors/NN); a portal's target or a file's
+// module beyond this is a forged or corrupt value.
+inline constexpr int kMaxModuleId = 9999;
+
 struct NavMesh {
   int module = -1;
   double robot_radius_m = 0.0;               // erosion radius applied to `eroded`
@@ -47,8 +51,9 @@ struct NavMesh {
   std::vector<std::array<std::int32_t, 3>> adjacency;
   std::vector<Portal> portals;
 
-  // Throws unless indices are in range, triangles are counter-clockwise and non-degenerate,
-  // and adjacency is symmetric (t's neighbour across an edge has t across the same edge).
+  // Throws unless there is at least one triangle, indices are in range, triangles are
+  // counter-clockwise and non-degenerate, adjacency is symmetric (t's neighbour across an edge
+  // has t across the same edge), and every portal leads to another module 0 .. kMaxModuleId.
   void validate() const;
   friend bool operator==(const NavMesh&, const NavMesh&) = default;
 };

@@ -31,8 +31,8 @@ struct RayTableMeta {
   core::AngleBins angles{360};
   double max_range_m = 12.0;
   RangeEncoding encoding = RangeEncoding::U16;
-  double range_scale_m = 0.001;          // metres per stored unit
-  std::string grid_sha256;               // content_sha256() of the grid it was cast from
+  double range_scale_m = 0.001;  // metres per stored unit
+  std::string grid_sha256;       // content_sha256() of the grid it was cast from (its identity)
   std::string geometry_source = "grid";  // "grid" (cell boundaries) or "polygons"
   std::string border = "wall";           // "wall" or "max-range"
   std::string generator;                 // e.g. "raycast-gen 0.1.0"
@@ -41,14 +41,24 @@ struct RayTableMeta {
   std::size_t bytes_per_range() const { return encoding == RangeEncoding::U16 ? 2 : 1; }
   std::size_t entry_count() const { return geometry.cell_count() * std::size_t(angles.count()); }
   std::size_t table_bytes() const { return entry_count() * bytes_per_range(); }
-  // Throws unless every field is in range: max range > 0 and finite, the scale represents the
-  // max range, the strings are known values.
+  // Throws unless every field is physically plausible and consistent (core::limits): the max
+  // range 1 cm .. 1 km, the scale 0.1 mm .. 10 m with at least two units below the max range
+  // and the max range within the encoding's reach, bin 0 within one turn, the module
+  // -1 .. kMaxModuleId, the strings known values, the grid hash a SHA-256 hex digest.
   void validate() const;
+  // The metadata as exact text (17 significant digits), what metadata_crc32c covers.
+  std::string canonical_text(std::size_t cast_cells, std::size_t block_cells) const;
 };
 
 inline constexpr const char* kRaysFormat = "floorcast.rays";
-inline constexpr int kRaysFormatVersion = 1;
+// 2: block checksums (/range_crc32c), cast_mask_crc32c, metadata_crc32c.
+inline constexpr int kRaysFormatVersion = 2;
 inline constexpr std::size_t kRaysAlignment = 4096;
+// Cells per checksum block as written: 1024 cells = 720 KiB at 360 bins of uint16, about 0.1 ms
+// of CRC-32C on first touch (docs/performance.md "Table integrity"). A power of two, so a
+// lookup finds its block with a shift.
+inline constexpr std::size_t kRaysBlockCells = 1024;
+inline constexpr std::size_t kRaysMaxBlockCells = std::size_t{1} << 20;
 
 // Streams a table into a new file: rows are written in order, in slabs, then commit() renames
 // the temporary file over the target. Destroying it without commit() removes the temporary.
@@ -81,9 +91,11 @@ struct RayTableExpectation {
   std::optional<int> angle_count;
 };
 
-// A read-only memory map of a table. Opening reads the metadata with HDF5, finds the dataset's
-// byte offset (H5Dget_offset), closes HDF5 and maps the bytes; view() reads them with plain
-// loads.
+// A read-only memory map of a table. Opening reads and validates the metadata with HDF5 (every
+// attribute against its limits and against metadata_crc32c, the cast mask against its count and
+// checksum), finds the dataset's byte offset (H5Dget_offset), maps the bytes and keeps the file
+// descriptor; view() reads them with plain loads, each block verified against its CRC-32C (and
+// the file's size) on its first touch (mapping_fault.hpp).
 class RayTable {
  public:
   static RayTable open(const std::filesystem::path& path, const RayTableExpectation& expect = {});
@@ -98,15 +110,20 @@ class RayTable {
   const RayTableView& view() const { return *view_; }
   const std::vector<std::uint8_t>& cast_mask() const { return cast_mask_; }
 
+  // Verifies every block not verified yet (raycast-gen verify, verify-bundle); throws
+  // core::Error at the first bad one, naming its cells.
+  void verify_all() const;
+  std::size_t block_count() const;
+  std::size_t verified_block_count() const;
+
  private:
-  RayTable() = default;
-  void unmap();
+  struct Guard;
+  RayTable();
   std::filesystem::path path_;
   RayTableMeta meta_;
   std::vector<std::uint8_t> cast_mask_;
-  void* map_ = nullptr;
-  std::size_t map_len_ = 0;
-  std::optional<RayTableView> view_;  // over map_ and cast_mask_
+  std::unique_ptr<Guard> guard_;      // the mapping, its descriptor, checksums and flags
+  std::optional<RayTableView> view_;  // over the mapping and cast_mask_
 };
 
 }  // namespace floorcast::artifacts

@@ -8,6 +8,7 @@
 // compact tiled table) provides the same members the hot loops use, which CellRunTable names:
 // the sensor models touch a table once per particle (cell_of, was_cast, cell_run) and read the
 // run directly per beam, so a virtual call per particle would be affordable, one per beam not.
+#include <atomic>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -21,6 +22,18 @@
 #include "floorcast/core/range_source.hpp"
 
 namespace floorcast::artifacts {
+
+// First-touch verification of a stored table's blocks (RayTable's checksums, docs/formats.md):
+// block b holds cells [b << shift, (b + 1) << shift). The view asks for a block's check the first
+// time one of its cells is read; the flag it tests after that is one load per lookup, per
+// particle in the filter, not per beam.
+class BlockCheck {
+ public:
+  virtual ~BlockCheck() = default;
+  // Verifies block `block` and sets verified(block); throws core::Error naming the file and the
+  // cells when the block does not match its checksum or the file shrank.
+  virtual void verify_block(std::size_t block) const = 0;
+};
 
 class RayTableView final : public core::RangeSource {
  public:
@@ -45,14 +58,26 @@ class RayTableView final : public core::RangeSource {
   double max_range_m() const { return max_range_m_; }      // stored ranges are capped here
   bool is_u16() const { return u16_ != nullptr; }
 
+  // Makes every read of a cell's ranges verify its block first (RayTable does this). verified:
+  // one flag per block, owned with `check`, both outliving the view.
+  void check_blocks_on_first_touch(const BlockCheck* check,
+                                   const std::atomic<std::uint8_t>* verified,
+                                   unsigned block_shift) {
+    check_ = check;
+    verified_ = verified;
+    block_shift_ = block_shift;
+  }
+
   // --- Per cell -------------------------------------------------------------------------
   bool was_cast(std::size_t cell) const { return cast_mask_[cell] != 0; }
   const std::uint8_t* cast_mask() const { return cast_mask_; }
   // One cell's contiguous run of angle_count values (nullptr for the other encoding).
   const std::uint16_t* u16_cell(std::size_t cell) const {
+    touch(cell);
     return u16_ ? u16_ + cell * std::size_t(angles_.count()) : nullptr;
   }
   const std::uint8_t* u8_cell(std::size_t cell) const {
+    touch(cell);
     return u8_ ? u8_ + cell * std::size_t(angles_.count()) : nullptr;
   }
   // The run as T (uint16_t or uint8_t, the stored encoding: is_u16()). The hot loops dispatch
@@ -66,6 +91,7 @@ class RayTableView final : public core::RangeSource {
   }
   // Raw stored value and range in metres (no bounds checks: hot path).
   std::uint32_t raw(std::size_t cell, int k) const {
+    touch(cell);
     const std::size_t i = cell * std::size_t(angles_.count()) + std::size_t(k);
     return u16_ ? u16_[i] : u8_[i];
   }
@@ -111,6 +137,14 @@ class RayTableView final : public core::RangeSource {
   }
 
  private:
+  void touch(std::size_t cell) const {
+    if (verified_ != nullptr) {
+      const std::size_t b = cell >> block_shift_;
+      if (verified_[b].load(std::memory_order_acquire) == 0) [[unlikely]]
+        check_->verify_block(b);
+    }
+  }
+
   RayTableView(core::GridGeometry geometry, core::AngleBins angles, double range_scale_m,
                double max_range_m, const std::uint8_t* cast_mask)
       : geometry_(geometry),
@@ -132,6 +166,9 @@ class RayTableView final : public core::RangeSource {
   const std::uint16_t* u16_ = nullptr;  // exactly one of u16_ / u8_ is set
   const std::uint8_t* u8_ = nullptr;
   const std::uint8_t* cast_mask_;
+  const BlockCheck* check_ = nullptr;
+  const std::atomic<std::uint8_t>* verified_ = nullptr;  // null: nothing to check (test views)
+  unsigned block_shift_ = 0;
 };
 
 // What a table must offer the sensor models' hot loops (a later compact tiled table is a second
