@@ -18,6 +18,8 @@ floorcast_test(raycast_test
   SOURCES src/embree_scene_test.cpp src/cast_table_test.cpp src/verify_test.cpp src/cli_test.cpp
           src/real_map_test.cpp
   LIBS floorcast::raycast floorcast::casters_testing floorcast::hdf5)
+target_compile_definitions(raycast_test PRIVATE RAYCAST_GEN_EXE="$<TARGET_FILE:raycast-gen>")
+add_dependencies(raycast_test raycast-gen)
 
 # The benchmark's ray groupings (bench/packet_strategies.hpp) against the default's table.
 floorcast_test(raycast_strategies_test SOURCES bench/packet_strategies_test.cpp

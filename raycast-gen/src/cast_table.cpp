@@ -16,6 +16,7 @@
 #include "floorcast/casters/casters.hpp"
 #include "floorcast/casters/sweep.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/limits.hpp"
 #include "floorcast/core/version.hpp"
 
 namespace floorcast::raycast {
@@ -61,10 +62,17 @@ void validate(const CastOptions& o, const artifacts::OccupancyGrid& grid) {
   if (o.angle_count < 1 || o.angle_count > core::AngleBins::kMaxCount)
     core::fail("--angles ", o.angle_count, " is out of range: expected 1..",
                core::AngleBins::kMaxCount);
-  if (!std::isfinite(o.max_range_m) || o.max_range_m <= 0.0)
-    core::fail("--max-range ", o.max_range_m, " m is invalid: expected a finite length > 0");
+  core::limits::kMaxRange.check(o.max_range_m, "--max-range");
+  // 0 = the grid's cell size (CastOptions); anything else is a cell size of its own.
+  if (o.resolution_m != 0.0) core::limits::kCellSize.check(o.resolution_m, "--res");
   const double res = o.resolution_m == 0.0 ? grid.geometry().resolution_m() : o.resolution_m;
   const casters::TableLattice lat = casters::table_lattice(grid.geometry(), res);
+  // A max range below one stored unit would store every range as 0 (an all-zero table).
+  const double unit_m =
+      o.encoding == artifacts::RangeEncoding::U16 ? 0.001 : lat.geometry.resolution_m();
+  if (o.max_range_m < 2 * unit_m)
+    core::fail("--max-range ", o.max_range_m, " m is less than two stored units of ", unit_m,
+               " m (", to_string(o.encoding), "): every range would read 0 or 1 unit");
   if (o.encoding == artifacts::RangeEncoding::U16 && o.max_range_m / 0.001 > 65535.0)
     core::fail("--max-range ", o.max_range_m, " m exceeds uint16's reach of 65.535 m at 1 mm");
   if (o.encoding == artifacts::RangeEncoding::U8 &&

@@ -10,6 +10,8 @@
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/file_io.hpp"
+#include "floorcast/core/limits.hpp"
 #include "floorcast/core/units.hpp"
 #include "floorcast/core/version.hpp"
 #include "floorcast/raycast/cast_table.hpp"
@@ -21,6 +23,9 @@ namespace floorcast::raycast {
 namespace fs = std::filesystem;
 
 namespace {
+
+// verify recomputes each sample with the reference caster (about 1 us each): 1e8 is minutes.
+constexpr std::size_t kMaxVerifySamples = 100'000'000;
 
 artifacts::RangeEncoding encoding_from_cli(const std::string& s) {
   if (s == "uint16" || s == "u16") return artifacts::RangeEncoding::U16;
@@ -133,6 +138,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
   try {
     if (verify->parsed()) {
+      // 0 samples would check nothing and still say PASS.
+      if (samples < 1 || samples > kMaxVerifySamples)
+        core::fail("verify --samples ", samples, " is out of range: expected 1 .. ",
+                   kMaxVerifySamples);
       const artifacts::RayTable table = artifacts::RayTable::open(v_rays);
       const artifacts::OccupancyGrid grid = grid_for(v_rays, v_grid);
       const auto polys = polygons_for(table, v_rays, v_navmesh);
@@ -158,15 +167,20 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         core::fail("--cell '", p_cell, "' is not X,Y (two integers: column, row)");
       po.cell = {y, x};
       po.max_side_px = p_size;
+      core::refuse_output_over_input(p_out, "--out", {p_rays, p_grid, p_navmesh});
       plot_cell(table, grid, polys, po, p_out);
       out << "wrote " << p_out << "\n";
       return 0;
     }
     if (grid_path.empty()) core::fail("--grid is required (the occupancy grid to cast)");
     if (out_path.empty()) core::fail("--out is required (the ray table to write)");
+    core::refuse_output_over_input(out_path, "--out", {grid_path, navmesh});
     const artifacts::GridFile gf = artifacts::read_grid_file(grid_path);
     CastOptions o;
-    if (!res_text.empty()) o.resolution_m = core::parse_length_m(res_text, "--res");
+    // Absent means the grid's cell size; a given value, 0 included, must be a cell size.
+    if (!res_text.empty())
+      o.resolution_m =
+          core::limits::kCellSize.check(core::parse_length_m(res_text, "--res"), "--res");
     o.angle_count = angles;
     o.max_range_m = core::parse_length_m(max_range_text, "--max-range");
     o.border = casters::border_from_string(border);

@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "floorcast/artifacts/navmesh.hpp"
@@ -121,6 +126,104 @@ TEST_F(Cli, BadInputExitsOneWithAMessage) {
   fails({"--grid", (dir / "solid.h5").string(), "--out", rays()}, "no free cell");
 }
 
+// Values that used to be accepted with exit 0 and produced nonsense (issue 16).
+TEST_F(Cli, AbsurdValuesAreRefusedWithTheValidRange) {
+  auto fails = [&](std::vector<std::string> args, const std::string& needle) {
+    const Outcome r = run(std::move(args));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+  };
+  // An all-zero table that verify called PASS.
+  fails({"--grid", grid(), "--max-range", "1e-300", "--out", rays()}, "0.01 .. 1000 m");
+  fails({"--grid", grid(), "--max-range", "2000", "--out", rays()}, "0.01 .. 1000 m");
+  // uint8 at 5 cm: 0.06 m is one unit.
+  fails({"--grid", grid(), "--encoding", "uint8", "--max-range", "6cm", "--out", rays()},
+        "less than two stored units");
+  // 0 used to mean the grid's resolution silently.
+  fails({"--grid", grid(), "--res", "0", "--out", rays()}, "--res: 0 m is outside");
+  fails({"--grid", grid(), "--res", "1e-40", "--out", rays()}, "0.001 .. 10 m");
+  // The output over the input destroyed it.
+  const std::string before = floorcast::testing::read_text(grid());
+  fails({"--grid", grid(), "--out", grid()}, "would destroy the input");
+  fails({"--grid", grid(), "--out", (dir / "." / "grid.h5").string()}, "would destroy the input");
+  EXPECT_EQ(floorcast::testing::read_text(grid()), before);
+  EXPECT_EQ(floorcast::testing::count_files(dir.path()), 1);  // grid.h5 only
+  ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
+  fails({"verify", rays(), "--samples", "0"}, "--samples 0 is out of range: expected 1 .. ");
+  fails({"plot", rays(), "--cell", "10,10", "--out", rays()}, "would destroy the input");
+}
+
+TEST_F(Cli, VerifyChecksEveryBlockChecksum) {
+  ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
+  // One flipped bit in the last cell's ranges: no sample need hit it.
+  {
+    const hid_t f = H5Fopen(rays().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, "/ranges", H5P_DEFAULT);
+    std::vector<std::uint16_t> v(60 * 50 * 8);
+    H5Dread(d, H5T_NATIVE_UINT16, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    v.back() ^= 1;
+    H5Dwrite(d, H5T_NATIVE_UINT16, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  const Outcome v = run({"verify", rays(), "--samples", "1"});
+  EXPECT_EQ(v.code, 1);
+  EXPECT_NE(v.err.find("do not match their CRC-32C"), std::string::npos) << v.err;
+}
+
+// The real binary, as a user runs it.
+struct Proc {
+  int code = -1, signal = 0;
+  std::string err;
+};
+
+TEST_F(Cli, DiskFullIsOneLineNamingTheFile) {
+  // A file size limit stands in for a full disk: writes fail the same way (EFBIG instead of
+  // ENOSPC), with HDF5's 40-odd lines of error stack behind them.
+  const std::string err = (dir / "err.txt").string();
+  const std::string cmd = "trap '' XFSZ; ulimit -f 64; exec " + std::string(RAYCAST_GEN_EXE) +
+                          " --grid " + grid() + " --out " + rays() + " 2>" + err;
+  const int status = std::system(("sh -c \"" + cmd + "\"").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string text = floorcast::testing::read_text(err);
+  EXPECT_EQ(text.find('\n'), text.size() - 1) << "one line: " << text;
+  EXPECT_NE(text.find(rays()), std::string::npos) << text;
+  EXPECT_NE(text.find("File too large"), std::string::npos) << text;
+  EXPECT_EQ(text.find("HDF5-DIAG"), std::string::npos) << text;
+  EXPECT_EQ(floorcast::testing::count_files(dir.path()), 2);  // grid.h5 and err.txt
+}
+
+TEST(CliSignals, InterruptedCastLeavesNoTemporary) {
+  floorcast::testing::TempDir dir;
+  // Big enough to take a few seconds: 400 x 400 cells, 360 bins.
+  artifacts::write_grid_file(dir / "grid.h5", casters::testmaps::floor_plan(400, 400, 0.05, 4),
+                             {"test", "", "test", 3});
+  for (int sig : {SIGINT, SIGTERM}) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::execl(RAYCAST_GEN_EXE, RAYCAST_GEN_EXE, "--grid", (dir / "grid.h5").c_str(), "--out",
+              (dir / "rays.h5").c_str(), "--threads", "1", static_cast<char*>(nullptr));
+      std::_Exit(127);
+    }
+    ASSERT_GT(pid, 0);
+    // Wait for the temporary to appear (the cast has started writing).
+    bool seen = false;
+    for (int i = 0; i < 2000 && !seen; ++i) {
+      for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+        seen |= e.path().filename().string().find("rays.h5.tmp.") == 0;
+      if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_TRUE(seen);
+    ASSERT_EQ(::kill(pid, sig), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << status;
+    EXPECT_EQ(floorcast::testing::count_files(dir.path()), 1) << "left: rays.h5.tmp.*";
+  }
+}
+
 TEST_F(Cli, StaleTableIsRefused) {
   ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
   // The grid changes after the table was cast.
@@ -179,6 +282,9 @@ TEST_F(Cli, PolygonGeometryFromANavmesh) {
   room.outer = {{0.3, 0.3}, {2.2, 0.3}, {2.2, 2.7}, {0.3, 2.7}};
   mesh.free_space = {room};
   mesh.eroded = {room};
+  mesh.vertices = room.outer;
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  mesh.adjacency = {{-1, -1, 1}, {0, -1, -1}};
   artifacts::write_navmesh_file(dir / "navmesh.h5", mesh, {"test", "", "test"});
   const Outcome c = run({"--grid", grid(), "--geometry", "polygons", "--navmesh",
                          (dir / "navmesh.h5").string(), "--angles", "36", "--out", rays()});

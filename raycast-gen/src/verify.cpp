@@ -30,6 +30,9 @@ VerifyReport verify_table(const artifacts::RayTable& table, const artifacts::Occ
                           const std::vector<artifacts::PolygonWithHoles>& polygons,
                           const VerifyOptions& vo) {
   const artifacts::RayTableMeta& meta = table.meta();
+  // Every block against its CRC-32C (and its values against the max range) first: a corrupt
+  // table is an error, whatever the sampled entries say.
+  table.verify_all();
   if (grid.content_sha256() != meta.grid_sha256)
     throw core::StaleArtifactError(core::str_cat(
         table.path().string(), ": was cast from another grid (grid_sha256 ", meta.grid_sha256,

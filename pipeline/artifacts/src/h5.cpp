@@ -7,6 +7,15 @@
 namespace floorcast::h5 {
 
 void quiet() {
+  // No library shutdown at exit: HDF5 1.10's crashed (SIGSEGV in H5F__close_cb) on a file whose
+  // close had failed for lack of space, turning a clean "no space" exit 1 into 139. Every file
+  // floorcast opens is closed by its owner (h5::File); the OS reclaims the rest. Only effective
+  // before the first HDF5 call of the process, which this is for the tools.
+  static const bool no_atexit = [] {
+    H5dont_atexit();
+    return true;
+  }();
+  (void)no_atexit;
   // Per thread: a thread-safe HDF5 (Debian's) keeps one error stack, and one automatic printer,
   // per thread, so a writer thread silenced nothing when only the main thread had (the 42 lines
   // of diagnostics before a disk-full message, issue 16).
@@ -50,6 +59,10 @@ File File::create(const std::filesystem::path& path, const std::string& display_
   quiet();
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   if (alignment > 0) H5Pset_alignment(fapl.get(), alignment, alignment);
+  // Closing the file closes whatever is still open in it: after a failed write (disk full) a
+  // dataset whose close failed must not keep the file open until exit, where HDF5's library
+  // shutdown crashed on it.
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
   File f;
   f.name_ = display_name;
   f.file_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);

@@ -84,6 +84,25 @@ struct RayTableWriter::Impl {
 };
 
 namespace {
+// Reserves the table's blocks on disk before the first row is cast: a full disk is then one
+// clear error at the start, not a failed write an hour in, and every later write of HDF5 (rows,
+// its metadata at close, also when the table is abandoned) lands in reserved space. HDF5's
+// library shutdown crashed on a file whose close had failed for lack of space.
+void reserve_space(const std::filesystem::path& target, const std::filesystem::path& temp,
+                   h5::File& f, std::uint64_t end) {
+  if (H5Fflush(f.id(), H5F_SCOPE_GLOBAL) < 0)
+    core::fail(target.string(), ": writing failed: ", h5::last_error());
+  const std::uint64_t slack = std::uint64_t{1} << 20;  // checksums and metadata at commit
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0)
+    core::fail(target.string(), ": cannot open ", temp.string(), ": ", std::strerror(errno));
+  const int rc = ::fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, off_t(end + slack)) == 0 ? 0 : errno;
+  ::close(fd);
+  if (rc != 0 && rc != EOPNOTSUPP && rc != ENOSYS)
+    core::fail(target.string(), ": no room for the table (", (end + slack) >> 20,
+               " MiB): ", std::strerror(rc));
+}
+
 hid_t mem_type(RangeEncoding e) {
   return e == RangeEncoding::U16 ? H5T_NATIVE_UINT16 : H5T_NATIVE_UINT8;
 }
@@ -135,7 +154,10 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
   impl_->dataset = h5::Handle(H5Dcreate2(f.id(), "/ranges", mem_type(meta_.encoding), space.get(),
                                          H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                               H5Dclose);
-  if (impl_->dataset.get() < 0) core::fail(target.string(), ": cannot create /ranges (disk full?)");
+  if (impl_->dataset.get() < 0)
+    core::fail(target.string(), ": cannot create /ranges: ", h5::last_error());
+  reserve_space(target, impl_->file.temp_path(), f,
+                std::uint64_t(H5Dget_offset(impl_->dataset.get())) + meta_.table_bytes());
 }
 
 RayTableWriter::~RayTableWriter() = default;
