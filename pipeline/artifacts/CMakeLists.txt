@@ -11,3 +11,6 @@ floorcast_test(artifacts_test
   SOURCES src/occupancy_grid_test.cpp src/ray_table_test.cpp src/ray_table_view_test.cpp
           src/navmesh_test.cpp src/hostile_artifacts_test.cpp
   LIBS floorcast::artifacts floorcast::hdf5)
+
+floorcast_benchmark(ray_table_benchmark SOURCES bench/ray_table_benchmark.cpp
+  LIBS floorcast::artifacts)

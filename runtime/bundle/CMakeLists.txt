@@ -2,7 +2,7 @@
 add_library(floorcast_bundle STATIC src/bundle.cpp)
 add_library(floorcast::bundle ALIAS floorcast_bundle)
 target_include_directories(floorcast_bundle PUBLIC include)
-target_link_libraries(floorcast_bundle PUBLIC floorcast::core)
+target_link_libraries(floorcast_bundle PUBLIC floorcast::core PRIVATE floorcast::artifacts)
 floorcast_warnings(floorcast_bundle)
 
-floorcast_test(bundle_test SOURCES src/bundle_test.cpp LIBS floorcast::bundle)
+floorcast_test(bundle_test SOURCES src/bundle_test.cpp LIBS floorcast::bundle floorcast::artifacts)

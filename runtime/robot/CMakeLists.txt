@@ -11,6 +11,7 @@ target_link_libraries(floorcast_robot PUBLIC floorcast::io floorcast::mcl floorc
 floorcast_warnings(floorcast_robot)
 
 floorcast_test(robot_test SOURCES src/loop_test.cpp src/mcl_localizer_test.cpp src/status_test.cpp
+          src/module_tables_test.cpp
   LIBS floorcast::robot floorcast::io_testing floorcast::mcl_testing)
 
 # The cues helper's part of issue 12: the Jukebox (CuePlayer over aplay / espeak-ng) and the

@@ -4,6 +4,8 @@
 #include <set>
 #include <sstream>
 
+#include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/core/sha256.hpp"
@@ -122,12 +124,36 @@ Report verify_bundle(const fs::path& dir, Depth depth) {
     r.bytes += fs::file_size(p, ec);
     ++r.files;
   }
-  if (depth == Depth::Full)
+  if (depth == Depth::Full) {
     for (const auto& e : manifest)
       if (core::sha256_file(dir / e.path) != e.sha256)
         core::fail("verify-bundle: ", dir.string(), ": ", e.path,
                    " does not match MANIFEST.sha256 (modified or corrupt)");
+    // The manifest says the files are the ones bundled; these say they belong together.
+    for (const auto& e : manifest)
+      if (fs::path(e.path).filename() == "rays.h5") verify_table_against_grid(dir, e.path, depth);
+  }
   return r;
+}
+
+void verify_table_against_grid(const fs::path& dir, const std::string& rays_relative, Depth depth) {
+  const fs::path rays = dir / rays_relative;
+  const fs::path grid_rel = fs::path(rays_relative).parent_path() / "grid.h5";
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(dir / grid_rel, ec)))
+    core::fail("verify-bundle: ", dir.string(), ": ", grid_rel.string(), ", the grid ",
+               rays_relative, " was cast from, is not in the bundle");
+  const std::string grid_sha = artifacts::read_grid_file(dir / grid_rel).grid_sha256;
+  try {
+    const artifacts::RayTable table = artifacts::RayTable::open(rays, {grid_sha, {}, {}});
+    if (depth == Depth::Full) table.verify_all();
+  } catch (const core::StaleArtifactError& e) {
+    throw core::StaleArtifactError(core::str_cat("verify-bundle: ", dir.string(), ": ",
+                                                 rays_relative, " does not belong to ",
+                                                 grid_rel.string(), ": ", e.what()));
+  } catch (const core::Error& e) {
+    core::fail("verify-bundle: ", dir.string(), ": ", e.what());
+  }
 }
 
 }  // namespace floorcast::bundle

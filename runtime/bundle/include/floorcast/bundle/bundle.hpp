@@ -29,8 +29,16 @@ struct Report {
   std::uintmax_t bytes = 0;
 };
 
-// Throws floorcast::core::Error with the first problem found, naming the file.
+// Throws floorcast::core::Error with the first problem found, naming the file. Full also checks
+// every table (floors/NN/rays.h5) with verify_table_against_grid.
 Report verify_bundle(const std::filesystem::path& dir, Depth depth);
+
+// A table of the bundle against the grid beside it (floors/NN/grid.h5, required): the table's
+// recorded grid_sha256 must be the grid's verified content hash (a table cast from another grid
+// is refused, StaleArtifactError); with Depth::Full every block checksum is checked too
+// (Structure leaves them to the first touch).
+void verify_table_against_grid(const std::filesystem::path& dir, const std::string& rays_relative,
+                               Depth depth);
 
 // Checks one listed file's SHA-256 (e.g. the table the runtime is about to map).
 void verify_listed_file(const std::filesystem::path& dir,

@@ -1,0 +1,46 @@
+#include "floorcast/robot/module_tables.hpp"
+
+#include <gtest/gtest.h>
+
+#include "floorcast/artifacts/occupancy_grid.hpp"
+#include "floorcast/artifacts/ray_table.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/testing/testing.hpp"
+
+namespace floorcast::robot {
+namespace {
+
+artifacts::OccupancyGrid room(artifacts::Cell fill) {
+  return artifacts::OccupancyGrid(core::GridGeometry(20, 30, 0.05), fill);
+}
+
+// floors/00/grid.h5 and a rays.h5 recording `cast_from` as its grid.
+void write_module(const std::filesystem::path& floors, const artifacts::OccupancyGrid& cast_from) {
+  std::filesystem::create_directories(floors / "00");
+  artifacts::write_grid_file(floors / "00/grid.h5", room(artifacts::Cell::Free),
+                             {"test", "", "test", 0});
+  artifacts::RayTableMeta m;
+  m.geometry = cast_from.geometry();
+  m.angles = core::AngleBins(360);
+  m.grid_sha256 = cast_from.content_sha256();
+  m.generator = "test";
+  m.module = 0;
+  artifacts::RayTableWriter w(floors / "00/rays.h5", m,
+                              std::vector<std::uint8_t>(m.geometry.cell_count(), 1));
+  std::vector<std::uint16_t> v(m.entry_count(), 500);
+  w.write_rows(0, m.geometry.rows(), v.data());
+  w.commit();
+}
+
+TEST(ModuleTables, RefusesATableCastFromAnotherGridThanTheOneBesideIt) {
+  testing::TempDir dir;
+  write_module(dir / "floors", room(artifacts::Cell::Unknown));
+  ModuleTables tables(ModuleTables::floors_layout(dir / "floors"), mcl::MclConfig{});
+  EXPECT_THROW(tables.switch_to(0), core::StaleArtifactError);
+  write_module(dir / "floors", room(artifacts::Cell::Free));
+  EXPECT_NO_THROW(tables.switch_to(0));
+  EXPECT_EQ(tables.current_module(), 0);
+}
+
+}  // namespace
+}  // namespace floorcast::robot
