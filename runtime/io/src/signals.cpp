@@ -23,6 +23,8 @@ void install_stop_signals() {
 
 bool stop_requested() { return g_stop.load(); }
 
+void request_stop() { g_stop.store(true); }
+
 const std::atomic<bool>& stop_flag() { return g_stop; }
 
 }  // namespace floorcast::io

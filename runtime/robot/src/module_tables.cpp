@@ -3,7 +3,10 @@
 #include <cstdio>
 #include <utility>
 
+#include "floorcast/artifacts/mapping_fault.hpp"
+#include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/io/signals.hpp"
 
 namespace floorcast::robot {
 
@@ -22,6 +25,9 @@ ModuleTables::ModuleTables(PathOf path_of, mcl::MclConfig config, int bins)
       poses_(std::size_t(config_.capacity())),
       weights_(std::size_t(config_.capacity())) {
   config_.validate();
+  // A table truncated under its mapping ends the process (mapping_fault.hpp): first the stop
+  // flag, on which the Roomba driver's I/O thread stops the motors.
+  artifacts::set_mapping_fault_hook(&io::request_stop);
 }
 
 ModuleTables::~ModuleTables() {
@@ -43,7 +49,14 @@ ModuleMap& ModuleTables::current() {
 
 std::unique_ptr<ModuleMap> ModuleTables::open(int module) const {
   const std::filesystem::path path = path_of_(module);
-  artifacts::RayTable table = artifacts::RayTable::open(path);
+  // The grid beside the table (build/floors/NN, a bundle's floors/NN) is the one it must have
+  // been cast from: its verified content hash is the table's expected grid_sha256.
+  artifacts::RayTableExpectation expect;
+  const std::filesystem::path grid = path.parent_path() / "grid.h5";
+  std::error_code ec;
+  if (std::filesystem::exists(grid, ec))
+    expect.grid_sha256 = artifacts::read_grid_file(grid).grid_sha256;
+  artifacts::RayTable table = artifacts::RayTable::open(path, expect);
   if (table.meta().module >= 0 && table.meta().module != module)
     core::fail(path.string(), ": the table is module ", table.meta().module, "'s, expected ",
                module);

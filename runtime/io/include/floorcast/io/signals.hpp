@@ -10,6 +10,9 @@ namespace floorcast::io {
 
 void install_stop_signals();
 bool stop_requested();
+// Sets the flag as a signal would (async-signal-safe): e.g. from the SIGBUS handler of a table
+// that changed under its mapping (artifacts/mapping_fault.hpp), so the drivers stop the motors.
+void request_stop();
 // The flag itself, for loops that take a std::atomic<bool> to stop on.
 const std::atomic<bool>& stop_flag();
 
