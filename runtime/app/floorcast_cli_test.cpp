@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/logs/log.hpp"
 #include "floorcast/logs/track.hpp"
 #include "floorcast/mcl/config.hpp"
@@ -101,24 +102,37 @@ TEST(FloorcastCli, RefusesATamperedBundle) {
   for (const char* sub : {"bin", "data", "floors/00"}) std::filesystem::create_directories(b / sub);
   const auto g = replay::testing::small_room();
   const mcl::testing::InMemoryTable t(g, 360, 12.0, 0.001);
-  replay::testing::write_table_file(b / "floors/00/rays.h5", t);
+  const artifacts::OccupancyGrid grid = g.occupancy();
+  artifacts::write_grid_file(b / "floors/00/grid.h5", grid, {"test", "", "test", 0});
+  replay::testing::write_table_file(b / "floors/00/rays.h5", t, grid.content_sha256());
   std::filesystem::copy_file(FLOORCAST_EXE, b / "bin/floorcast");
   floorcast::testing::write_text(b / "data/building.yaml", "format_version: 1\n");
   floorcast::testing::write_text(b / "BUNDLE.txt", "test bundle\n");
   logs::write_floorcast_log_file(dir / "drive.log", replay::testing::drive_log(g));
   const std::string bd = b.string(), d = dir.path().string();
-  ASSERT_EQ(std::system(("cd " + bd +
-                         " && find . -type f ! -name MANIFEST.sha256 | sed 's|^./||' | sort | "
-                         "xargs sha256sum > MANIFEST.sha256")
-                            .c_str()),
-            0);
+  const std::string manifest = "cd " + bd +
+                               " && find . -type f ! -name MANIFEST.sha256 | sed 's|^./||' | "
+                               "sort | xargs sha256sum > MANIFEST.sha256";
+  ASSERT_EQ(std::system(manifest.c_str()), 0);
   CliRun r = run("verify-bundle " + bd, dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("OK (4 files"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("OK (5 files"), std::string::npos) << r.out;
   const std::string replay = "replay --bundle " + bd + " --rays floors/00/rays.h5 --log " + d +
                              "/drive.log --out " + d + "/track.csv --max-scans 3";
   r = run(replay, dir);
   ASSERT_EQ(r.code, 0) << r.err;
+  // A table cast from another grid, in a manifest that matches (issue 16: it passed).
+  replay::testing::write_table_file(b / "floors/00/rays.h5", t, std::string(64, 'e'));
+  ASSERT_EQ(std::system(manifest.c_str()), 0);
+  r = run("verify-bundle " + bd, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("floors/00/rays.h5 does not belong to floors/00/grid.h5"), std::string::npos)
+      << r.err;
+  r = run(replay, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("was cast from grid eeeeeeeeeeee"), std::string::npos) << r.err;
+  replay::testing::write_table_file(b / "floors/00/rays.h5", t, grid.content_sha256());
+  ASSERT_EQ(std::system(manifest.c_str()), 0);
   {
     std::fstream f(b / "floors/00/rays.h5", std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(-10, std::ios::end);

@@ -70,6 +70,7 @@ void run_replay(const ReplayArgs& a) {
     // always, and the SHA-256 of the table it is about to map.
     bundle::verify_bundle(a.bundle, bundle::Depth::Structure);
     bundle::verify_listed_file(a.bundle, bundle::read_manifest(a.bundle), a.rays);
+    bundle::verify_table_against_grid(a.bundle, a.rays, bundle::Depth::Structure);
     table_path = std::filesystem::path(a.bundle) / a.rays;
   }
   const auto table = artifacts::RayTable::open(table_path);
