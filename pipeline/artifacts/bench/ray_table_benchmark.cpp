@@ -1,9 +1,10 @@
 // The cost of a table's integrity checks (docs/performance.md "Table integrity"):
 // first touch of one checksum block, the full check (verify_all), and a lookup with and without
 // the per-particle verified-flag test, on a 1000 x 1000 @ 5 cm, 360-bin uint16 table (687 MiB),
-// page cache warm.
+// page cache warm. The table is written to the temp directory and removed at exit.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -30,6 +31,11 @@ const std::filesystem::path& table_path() {
     for (auto& v : rows) v = std::uint16_t(rng() % 12000);
     for (int r = 0; r < 1000; r += 10) w.write_rows(r, 10, rows.data());
     w.commit();
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove(std::filesystem::temp_directory_path() / "floorcast-bench-rays.h5",
+                              ec);
+    });
     return path;
   }();
   return p;
