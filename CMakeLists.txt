@@ -24,6 +24,14 @@ if(FLOORCAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(FLOORCAST_FUZZ)
+  # The fuzz build (clang, make fuzz) instruments every library the targets link, not just the
+  # targets' own files: libFuzzer's coverage feedback and ASan's bounds checks must reach the
+  # readers under test. UBSan stops at the first report, so libFuzzer saves it as a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Where the real test material lives (never copied into the repository). Tests that use it
 # skip with a message when it is absent. Overridable at test time with FLOORCAST_DATASETS.

@@ -34,21 +34,25 @@ function(floorcast_benchmark name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endfunction()
 
-# floorcast_fuzzer(NAME SOURCES fuzz.cpp ... LIBS lib ... CORPUS dir)
+# floorcast_fuzzer(NAME SOURCES fuzz.cpp ... LIBS lib ... [INCLUDES dir ...] CORPUS dir)
 # A libFuzzer target: the sources define LLVMFuzzerTestOneInput(data, size). Always built as
 # NAME_regression, a plain executable that feeds every file of CORPUS (the committed seeds and
 # every crash once found) through the target: a ctest entry of `make test`. With
 # -DFLOORCAST_FUZZ=ON (clang; `make fuzz`) it is also built as the real fuzzer NAME with
 # -fsanitize=fuzzer,address,undefined, in $(BUILD)/fuzz/, which `make fuzz` runs for a bounded time.
+# Both see cmake/fuzz/fuzz_files.hpp (scratch files for readers that take a path). Inputs that
+# crash a reader whose fix is still pending stay in a sibling folder (fuzz/pending/), which is
+# not under CORPUS and so not replayed.
 set(FLOORCAST_FUZZ_DRIVER ${CMAKE_CURRENT_LIST_DIR}/fuzz/regression_main.cpp)
 function(floorcast_fuzzer name)
-  cmake_parse_arguments(ARG "" "CORPUS" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "CORPUS" "SOURCES;LIBS;INCLUDES" ${ARGN})
   if(NOT ARG_CORPUS OR NOT IS_DIRECTORY ${ARG_CORPUS})
     message(FATAL_ERROR "floorcast_fuzzer(${name}): CORPUS '${ARG_CORPUS}' is not a directory")
   endif()
   if(FLOORCAST_FUZZ)
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/cmake/fuzz ${ARG_INCLUDES})
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
@@ -61,6 +65,7 @@ function(floorcast_fuzzer name)
   add_executable(${name}_regression ${ARG_SOURCES} ${FLOORCAST_FUZZ_DRIVER})
   floorcast_warnings(${name}_regression)
   target_link_libraries(${name}_regression PRIVATE ${ARG_LIBS})
+  target_include_directories(${name}_regression PRIVATE ${CMAKE_SOURCE_DIR}/cmake/fuzz ${ARG_INCLUDES})
   add_test(NAME fuzz_regression.${name} COMMAND ${name}_regression ${ARG_CORPUS})
 endfunction()
 

@@ -47,3 +47,15 @@ add_dependencies(maptools_test map-tools)
 
 floorcast_benchmark(maptools_bench SOURCES bench/maptools_bench.cpp
   LIBS floorcast::maptools floorcast::opencv)
+
+# Fuzz targets of the two file readers here (fuzz/): the print's decode path and the polyline
+# CSV with its ring fit. They compile the reader's own sources rather than link the whole
+# library, whose CGAL translation units would dominate the clang fuzz build.
+floorcast_fuzzer(image_decode_fuzz SOURCES fuzz/image_decode_fuzz.cpp src/plan_grid/decode.cpp
+  LIBS floorcast::rosmap floorcast::artifacts floorcast::opencv
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/image)
+floorcast_fuzzer(polyline_csv_fuzz SOURCES fuzz/polyline_csv_fuzz.cpp src/polyline_csv.cpp src/rings.cpp
+  LIBS floorcast::artifacts floorcast::core
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/include
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/polyline_csv)

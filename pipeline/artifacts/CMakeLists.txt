@@ -10,3 +10,14 @@ floorcast_test(artifacts_test
   SOURCES src/occupancy_grid_test.cpp src/ray_table_test.cpp src/ray_table_view_test.cpp
           src/navmesh_test.cpp
   LIBS floorcast::artifacts floorcast::hdf5)
+
+# Fuzz targets of the three artifact readers (fuzz/); their seeds are written by the project's
+# own writers: `artifact_fuzz_seeds pipeline/artifacts/fuzz/corpus` (outputs committed).
+add_executable(artifact_fuzz_seeds fuzz/make_artifact_seeds.cpp)
+target_link_libraries(artifact_fuzz_seeds PRIVATE floorcast::artifacts)
+floorcast_warnings(artifact_fuzz_seeds)
+foreach(kind grid rays navmesh)
+  floorcast_fuzzer(${kind}_h5_fuzz SOURCES fuzz/${kind}_h5_fuzz.cpp
+    LIBS floorcast::artifacts floorcast::hdf5
+    CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${kind})
+endforeach()

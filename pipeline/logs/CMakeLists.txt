@@ -11,3 +11,8 @@ floorcast_warnings(floorcast_logs)
 
 floorcast_test(logs_test SOURCES src/log_test.cpp src/track_test.cpp src/render_test.cpp
   LIBS floorcast::logs ZLIB::ZLIB)
+
+floorcast_fuzzer(carmen_log_fuzz SOURCES fuzz/carmen_log_fuzz.cpp LIBS floorcast::logs
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/carmen)
+floorcast_fuzzer(floorcast_log_fuzz SOURCES fuzz/floorcast_log_fuzz.cpp LIBS floorcast::logs
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/floorcast)

@@ -5,3 +5,6 @@ target_link_libraries(floorcast_manifest PUBLIC floorcast::core floorcast::artif
 floorcast_warnings(floorcast_manifest)
 
 floorcast_test(manifest_test SOURCES src/building_test.cpp LIBS floorcast::manifest)
+
+floorcast_fuzzer(building_yaml_fuzz SOURCES fuzz/building_yaml_fuzz.cpp LIBS floorcast::manifest
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)

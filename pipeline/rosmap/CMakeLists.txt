@@ -12,3 +12,6 @@ floorcast_test(rosmap_test
   LIBS floorcast::rosmap floorcast::opencv)
 target_compile_definitions(rosmap_test PRIVATE
   FLOORCAST_ROSMAP_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
+
+floorcast_fuzzer(ros_yaml_fuzz SOURCES fuzz/ros_yaml_fuzz.cpp LIBS floorcast::rosmap
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)

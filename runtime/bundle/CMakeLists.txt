@@ -6,3 +6,6 @@ target_link_libraries(floorcast_bundle PUBLIC floorcast::core)
 floorcast_warnings(floorcast_bundle)
 
 floorcast_test(bundle_test SOURCES src/bundle_test.cpp LIBS floorcast::bundle)
+
+floorcast_fuzzer(bundle_manifest_fuzz SOURCES fuzz/manifest_fuzz.cpp LIBS floorcast::bundle
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
