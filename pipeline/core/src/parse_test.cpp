@@ -49,6 +49,11 @@ TEST(Time, SecondsRoundTripToTheNanosecond) {
   EXPECT_DOUBLE_EQ(to_seconds(time_at(975.25)), 975.25);
   const TimePoint t = time_at(10.0) + seconds(0.015);
   EXPECT_NEAR(to_seconds(t), 10.015, 1e-12);
+  // Beyond int64 nanoseconds (or NaN): refused, not undefined behaviour.
+  EXPECT_EQ(to_seconds(time_at(-4e9)), -4e9);
+  EXPECT_THROW(time_at(1.43186e10), Error);
+  EXPECT_THROW(seconds(1e300), Error);
+  EXPECT_THROW(seconds(std::nan("")), Error);
 }
 
 TEST(UnionFind, SmallestMemberIsTheRoot) {
