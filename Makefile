@@ -31,20 +31,36 @@ asan: deps
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) --timeout 1200
 
-# libFuzzer targets (clang, ASan + UBSan), each run for FUZZ_SECONDS on a scratch copy of its
-# committed corpus; new inputs stay in $(FUZZ_BUILD)/corpus. A crash stops with the input saved
-# as $(FUZZ_BUILD)/crash-*: add it to the corpus folder, where `make test` replays it for good.
+# libFuzzer targets (clang, ASan + UBSan over the targets and every library they link), each run
+# for FUZZ_SECONDS on a scratch copy of its committed corpus; new inputs stay in
+# $(FUZZ_BUILD)/corpus. FUZZERS="a b" runs only those. A crash, leak, sanitizer report, input
+# slower than FUZZ_TIMEOUT s or above FUZZ_RSS_MB stops with the input saved as
+# $(FUZZ_BUILD)/artifacts/NAME-crash-* (or -leak-, -timeout-, -oom-): minimise it with
+# `$(FUZZ_BUILD)/fuzz/NAME -minimize_crash=1 -runs=10000 FILE` and add it to the corpus folder,
+# where `make test` replays it for good (docs/reliability.md). Every fuzzer runs even when one
+# fails; the make fails at the end naming them. cmake/fuzz/{asan,lsan}.supp: libhdf5's own
+# memory errors on corrupt files (documented there).
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 30
+FUZZ_TIMEOUT ?= 10
+FUZZ_RSS_MB  ?= 2048
+FUZZERS      ?=
+FUZZ_CCACHE  := $(if $(shell command -v ccache),-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fuzz:
 	@scripts/deps.sh clang
-	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOORCAST_FUZZ=ON -DFLOORCAST_BENCHMARKS=OFF
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOORCAST_FUZZ=ON -DFLOORCAST_BENCHMARKS=OFF $(FUZZ_CCACHE)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
-	@set -e; while IFS='=' read -r name corpus; do [ -n "$$name" ] || continue; \
+	@mkdir -p $(FUZZ_BUILD)/artifacts; failed=; \
+	export ASAN_OPTIONS=suppressions=$(CURDIR)/cmake/fuzz/asan.supp LSAN_OPTIONS=suppressions=$(CURDIR)/cmake/fuzz/lsan.supp; \
+	while IFS='=' read -r name corpus; do [ -n "$$name" ] || continue; \
+	  if [ -n "$(FUZZERS)" ]; then case " $(FUZZERS) " in *" $$name "*) ;; *) continue;; esac; fi; \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$name; cp -r "$$corpus"/. $(FUZZ_BUILD)/corpus/$$name/; \
 	  echo "== $$name ($(FUZZ_SECONDS) s)"; \
-	  (cd $(FUZZ_BUILD) && fuzz/$$name -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus/$$name); \
-	done < $(FUZZ_BUILD)/fuzz/fuzzers.txt
+	  (cd $(FUZZ_BUILD) && fuzz/$$name -max_total_time=$(FUZZ_SECONDS) -timeout=$(FUZZ_TIMEOUT) \
+	    -rss_limit_mb=$(FUZZ_RSS_MB) -print_final_stats=1 -artifact_prefix=artifacts/$$name- \
+	    corpus/$$name) || failed="$$failed $$name"; \
+	done < $(FUZZ_BUILD)/fuzz/fuzzers.txt; \
+	if [ -n "$$failed" ]; then echo "make fuzz: failed:$$failed (inputs in $(FUZZ_BUILD)/artifacts/)"; exit 1; fi
 
 # The robot from module 0 to module 14 in the world simulator, scored against its truth
 # (scripts/demo.sh, docs/running.md "make demo"): make demo [KIDNAP=1] [TIME_SCALE=4] [PEOPLE=4].

@@ -21,3 +21,6 @@ foreach(kind grid rays navmesh)
     LIBS floorcast::artifacts floorcast::hdf5
     CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${kind})
 endforeach()
+floorcast_fuzzer(artifact_fields_fuzz SOURCES fuzz/artifact_fields_fuzz.cpp
+  LIBS floorcast::artifacts floorcast::hdf5
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fields)
