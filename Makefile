@@ -51,7 +51,7 @@ fuzz:
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOORCAST_FUZZ=ON -DFLOORCAST_BENCHMARKS=OFF $(FUZZ_CCACHE)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
 	@mkdir -p $(FUZZ_BUILD)/artifacts; failed=; \
-	export ASAN_OPTIONS=suppressions=$(CURDIR)/cmake/fuzz/asan.supp LSAN_OPTIONS=suppressions=$(CURDIR)/cmake/fuzz/lsan.supp; \
+	export ASAN_OPTIONS=allocator_may_return_null=1:suppressions=$(CURDIR)/cmake/fuzz/asan.supp LSAN_OPTIONS=suppressions=$(CURDIR)/cmake/fuzz/lsan.supp; \
 	while IFS='=' read -r name corpus; do [ -n "$$name" ] || continue; \
 	  if [ -n "$(FUZZERS)" ]; then case " $(FUZZERS) " in *" $$name "*) ;; *) continue;; esac; fi; \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$name; cp -r "$$corpus"/. $(FUZZ_BUILD)/corpus/$$name/; \
