@@ -13,6 +13,13 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
+// Under `make asan` (ASan + LSan): a corpus file whose corrupt metadata makes libhdf5 ask
+// malloc for 2^60 bytes must get NULL, as in a normal build (HDF5 then reports an error), and
+// libhdf5's own leaks on such files are not ours (cmake/fuzz/asan.supp, lsan.supp explain both).
+// The sanitizer runtimes call these when present; other builds never do.
+extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
+extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial.so\n"; }
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: %s CORPUS_DIR\n", argv[0]);
