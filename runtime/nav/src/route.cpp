@@ -181,10 +181,11 @@ Route RouteGraph::plan(ModulePoint from, ModulePoint to) const {
     open.pop();
     if (d > dist[u]) continue;
     if (u == G) break;
-    auto relax = [&](std::size_t w, double c, int edge_index) {
-      if (dist[u] + c < dist[w]) {
-        dist[w] = dist[u] + c;
-        prev[w] = u;
+    // `from`, not `u`: clang before 16 cannot capture a structured binding (make fuzz).
+    auto relax = [&, from = u](std::size_t w, double c, int edge_index) {
+      if (dist[from] + c < dist[w]) {
+        dist[w] = dist[from] + c;
+        prev[w] = from;
         via[w] = edge_index;
         open.emplace(dist[w], w);
       }
