@@ -14,3 +14,17 @@ floorcast_test(artifacts_test
 
 floorcast_benchmark(ray_table_benchmark SOURCES bench/ray_table_benchmark.cpp
   LIBS floorcast::artifacts)
+
+# Fuzz targets of the three artifact readers (fuzz/); their seeds are written by the project's
+# own writers: `artifact_fuzz_seeds pipeline/artifacts/fuzz/corpus` (outputs committed).
+add_executable(artifact_fuzz_seeds fuzz/make_artifact_seeds.cpp)
+target_link_libraries(artifact_fuzz_seeds PRIVATE floorcast::artifacts)
+floorcast_warnings(artifact_fuzz_seeds)
+foreach(kind grid rays navmesh)
+  floorcast_fuzzer(${kind}_h5_fuzz SOURCES fuzz/${kind}_h5_fuzz.cpp
+    LIBS floorcast::artifacts floorcast::hdf5
+    CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${kind})
+endforeach()
+floorcast_fuzzer(artifact_fields_fuzz SOURCES fuzz/artifact_fields_fuzz.cpp
+  LIBS floorcast::artifacts floorcast::hdf5
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fields)
