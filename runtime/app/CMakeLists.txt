@@ -57,7 +57,7 @@ target_compile_definitions(report_commands_test PRIVATE FLOORCAST_EXE="$<TARGET_
 add_dependencies(report_commands_test floorcast)
 
 # `floorcast run` as a process on the simulated Roomba and UDP scans of a synthetic room.
-floorcast_test(run_command_test SOURCES run_command_test.cpp
+floorcast_test(run_command_test REAL_TIME SOURCES run_command_test.cpp
   LIBS floorcast::sim_roomba floorcast::lidar floorcast::robot floorcast::mcl_testing
        floorcast::nav_testing floorcast::replay_testing floorcast::testing)
 target_compile_definitions(run_command_test PRIVATE FLOORCAST_EXE="$<TARGET_FILE:floorcast>")

@@ -47,7 +47,7 @@ inline void write_seed_rays(const std::filesystem::path& out, const artifacts::O
   w.commit();
 }
 
-// Writes DIR/grid/{small,one_cell}.h5, DIR/rays/{u16,u8}.h5, DIR/navmesh/{room,empty}.h5.
+// Writes DIR/grid/{small,one_cell}.h5, DIR/rays/{u16,u8}.h5, DIR/navmesh/room.h5.
 inline void write_seed_artifacts(const std::filesystem::path& dir) {
   for (const char* sub : {"grid", "rays", "navmesh"})
     std::filesystem::create_directories(dir / sub);
@@ -76,9 +76,8 @@ inline void write_seed_artifacts(const std::filesystem::path& dir) {
                {"l02", artifacts::PortalKind::Lift, 7, {0.5, 0.5}, {1, 0.5}}};
   artifacts::write_navmesh_file(dir / "navmesh" / "room.h5", m,
                                 {"walls.csv", std::string(64, 'b'), "artifact_fuzz_seeds"});
-  artifacts::NavMesh empty;
-  empty.module = 0;
-  artifacts::write_navmesh_file(dir / "navmesh" / "empty.h5", empty, {});
+  // navmesh/empty.h5 (a mesh without triangles) was written by the writer before it refused
+  // such meshes (issue 16); it stays in the corpus as an input the reader must refuse.
 }
 
 }  // namespace floorcast::fuzz
