@@ -15,16 +15,7 @@ version=$(sed -n 's/^project(floorcast VERSION \([0-9.]*\).*/\1/p' "$repo/CMakeL
 arch=$(dpkg --print-architecture)
 runtime=$dist/floorcast-runtime_${version}_${arch}.deb
 tools=$dist/floorcast-tools_${version}_${arch}.deb
-fails=0
-check() {  # check DESCRIPTION COMMAND...
-  local what=$1
-  shift
-  if "$@"; then echo "ok   - $what"; else echo "FAIL - $what"; fails=$((fails + 1)); fi
-}
-finish() {
-  if [ "$fails" -ne 0 ]; then echo "$fails check(s) failed"; exit 1; fi
-  echo "all checks passed"
-}
+. "$(dirname "${BASH_SOURCE[0]}")/../check.sh"
 has_line() { grep -qxF -- "$2" <<< "$1"; }
 # The package names of a Depends field, alternatives included, without versions.
 dep_names() { tr ',|' '\n\n' <<< "$1" | sed 's/(.*)//; s/:.*//; s/[[:space:]]//g' | sed '/^$/d' | sort -u; }

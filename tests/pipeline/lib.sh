@@ -4,16 +4,7 @@ set -euo pipefail
 unset MAKEFLAGS MFLAGS MAKELEVEL MAKEOVERRIDES || true
 work=$(mktemp -d "${TMPDIR:-/tmp}/floorcast-pipeline-XXXXXX")
 trap 'rm -rf "$work"' EXIT
-fails=0
-check() {  # check DESCRIPTION COMMAND...
-  local what=$1
-  shift
-  if "$@"; then echo "ok   - $what"; else echo "FAIL - $what"; fails=$((fails + 1)); fi
-}
-finish() {
-  if [ "$fails" -ne 0 ]; then echo "$fails check(s) failed"; exit 1; fi
-  echo "all checks passed"
-}
+. "$(dirname "${BASH_SOURCE[0]}")/../check.sh"
 contains() { grep -qF -- "$2" "$1"; }
 lacks() { ! grep -qF -- "$2" "$1"; }
 count_lines() { grep -cF -- "$2" "$1" || true; }
