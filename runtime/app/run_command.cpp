@@ -277,11 +277,11 @@ void run(const RunArgs& a) {
   std::fprintf(
       stderr,
       "floorcast run: %s after %llu cycles (%llu scans, %llu updates, %llu lost, "
-      "%llu doors, %llu lifts), slowest cycle %.1f ms\n",
+      "%llu doors, %llu lifts), slowest cycle %.1f ms, beams through walls at most %.0f %%\n",
       robot::to_string(mission.state()), static_cast<unsigned long long>(st.cycles),
       static_cast<unsigned long long>(st.scans), static_cast<unsigned long long>(st.updates),
       static_cast<unsigned long long>(st.lost_events), static_cast<unsigned long long>(st.portals),
-      static_cast<unsigned long long>(st.lifts), st.max_cycle_ms);
+      static_cast<unsigned long long>(st.lifts), st.max_cycle_ms, 100 * st.max_through_share);
 }
 
 }  // namespace

@@ -46,6 +46,12 @@ void MissionConfig::validate() const {
   if (!(lost_threshold > 0 && lost_threshold < 1))
     core::fail("run.lost_threshold = ", lost_threshold, ": expected in (0, 1)");
   if (lost_scans < 1) core::fail("run.lost_scans = ", lost_scans, ": expected >= 1");
+  if (!(through_share > 0 && through_share <= 1))
+    core::fail("run.through_share = ", through_share, ": expected in (0, 1]");
+  positive(jump_m, "jump_m");
+  positive(jump_rad, "jump_deg");
+  if (verify_updates < 0) core::fail("run.verify_updates = ", verify_updates, ": expected >= 0");
+  if (max_rejections < 0) core::fail("run.max_rejections = ", max_rejections, ": expected >= 0");
   positive(relocalize_turn_radps, "relocalize_turn_radps");
   positive(start_sigma_xy_m, "start_sigma_xy_m");
   positive(start_sigma_theta_rad, "start_sigma_theta_deg");
@@ -93,6 +99,16 @@ const std::vector<FieldDef>& field_defs() {
         [](MissionConfig& c, double v) { c.lost_threshold = v; });
     add("lost_scans", "scans", "consecutive lost scans that stop and relocalize the robot",
         [](MissionConfig& c, double v) { c.lost_scans = int(v); });
+    add("through_share", "1", "beams reaching beyond the map's walls: above this share, lost",
+        [](MissionConfig& c, double v) { c.through_share = v; });
+    add("jump_m", "m", "an estimate this far from where odometry carries the last one: lost",
+        [](MissionConfig& c, double v) { c.jump_m = v; });
+    add("jump_deg", "deg", "... or turned this much more than odometry says: lost",
+        [](MissionConfig& c, double v) { c.jump_rad = v * kDeg; });
+    add("verify_updates", "updates", "a converged relocalization is accepted after this many",
+        [](MissionConfig& c, double v) { c.verify_updates = int(v); });
+    add("max_rejections", "1", "relocalizations rejected (the estimate jumped) before one is kept",
+        [](MissionConfig& c, double v) { c.max_rejections = int(v); });
     add("relocalize_turn_radps", "rad/s", "turn rate on the spot during global localization",
         [](MissionConfig& c, double v) { c.relocalize_turn_radps = v; });
     add("start_sigma_xy_m", "m", "--start: standard deviation of x and y",
@@ -184,6 +200,13 @@ Mission::Mission(MissionParts parts, const manifest::Building& building,
       scan_(config_.max_beams),
       spare_(config_.max_beams) {
   config_.validate();
+  for (const manifest::PortalSpec& p : building_.portals)
+    for (const manifest::PortalEnd* end : {&p.from, &p.to}) {
+      if (end->module < 0) continue;
+      if (std::size_t(end->module) >= openings_.size())
+        openings_.resize(std::size_t(end->module) + 1);
+      openings_[std::size_t(end->module)].push_back({end->a, end->b});
+    }
   out_.events.reserve(16);
   status_.particles.reserve(std::size_t(config_.status_particles));
   status_.scan.reserve(config_.max_beams);
@@ -246,6 +269,7 @@ void Mission::seed_fresh() {
   fresh_cloud_ = true;
   have_pose_ = true;
   lost_count_ = 0;
+  through_count_ = 0;
   scan_updates_ = true;
   if (base_ok_) {
     cloud_odom_ = est_odom_ = odom_now_;
@@ -287,11 +311,13 @@ void Mission::resume_from(const RobotState& s) {
 
 void Mission::start_global(int module) {
   tables_.switch_to(module);
+  rejections_ = 0;
   follower_.reset();
   begin_global(Mode::localizing);
 }
 
 void Mission::begin_global(Mode mode) {
+  verifying_ = false;
   tables_.current().localizer.filter().init_global();
   seed_fresh();
   mode_ = mode;
@@ -497,13 +523,25 @@ void Mission::localize(bool scan) {
                                             f.config().motion.min_translation_for_heading_m));
       fresh_cloud_ = false;
     }
+    // Where odometry alone carries the last estimate: the yardstick of a jump.
+    const core::Pose2 carried = est_pose_.compose(est_odom_.between(odo));
     const Estimate e = tables_.current().localizer.update(odo, scan_);
+    const double jump_m = std::hypot(e.pose.x - carried.x, e.pose.y - carried.y);
+    const double jump_rad = std::abs(core::wrap_angle(e.pose.theta - carried.theta));
     est_pose_ = e.pose;
     est_odom_ = odo;
     covariance_ = e.covariance;
     lost_ = e.lost;
     updated_ = e.updated;
     if (e.updated) {
+      const mcl::SensorConfig& sc = f.config().sensor;
+      AgreementConfig ac;
+      ac.mount_x_m = sc.mount_x_m;
+      ac.mount_y_m = sc.mount_y_m;
+      ac.max_range_m = sc.max_range_m;
+      if (std::size_t(module()) < openings_.size()) ac.openings = openings_[std::size_t(module())];
+      through_ = scan_agreement(tables_.current().table.view(), e.pose, f.selected_beams(), ac)
+                     .through_share();
       ++stats_.updates;
       cloud_odom_ = odo;
       if (parts_.record)
@@ -512,30 +550,86 @@ void Mission::localize(bool scan) {
                                                   e.covariance(2, 2), e.lost});
     }
     if (mode_ == Mode::localizing || mode_ == Mode::lost) {
-      if (e.updated && !f.global_mode()) converged();
+      if (e.updated && !f.global_mode()) verify(jump_m, jump_rad);
     } else if (mode_ == Mode::ready || mode_ == Mode::driving || mode_ == Mode::arrived) {
-      check_lost(e.updated);
+      check_lost(e.updated, jump_m, jump_rad);
     }
   }
   pose_now_ = est_pose_.compose(est_odom_.between(odom_now_));
 }
 
-void Mission::check_lost(bool updated) {
+void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
   if (!updated) return;
   lost_count_ = lost_ > config_.lost_threshold ? lost_count_ + 1 : 0;
-  if (lost_count_ < config_.lost_scans) return;
+  through_count_ = through_ > config_.through_share ? through_count_ + 1 : 0;
+  const bool jumped = jump_m > config_.jump_m || jump_rad > config_.jump_rad;
+  const bool through = through_count_ >= config_.lost_scans;
+  if (lost_count_ < config_.lost_scans && !jumped && !through) {
+    if (through_count_ == 0)
+      stats_.max_through_share = std::max(stats_.max_through_share, through_);
+    return;
+  }
   ++stats_.lost_events;
   say(Cue::lost, "lost");
-  std::snprintf(text_, sizeof text_, "lost %.2f at module %d %.2f %.2f", lost_, module(),
-                pose_now_.x, pose_now_.y);
+  if (jumped)
+    std::snprintf(text_, sizeof text_, "estimate jumped %.2f m, %.0f deg at module %d %.2f %.2f",
+                  jump_m, jump_rad / kDeg, module(), pose_now_.x, pose_now_.y);
+  else if (through)
+    std::snprintf(text_, sizeof text_,
+                  "%.0f %% of the beams pass through walls at module %d %.2f %.2f", 100 * through_,
+                  module(), pose_now_.x, pose_now_.y);
+  else
+    std::snprintf(text_, sizeof text_, "lost %.2f at module %d %.2f %.2f", lost_, module(),
+                  pose_now_.x, pose_now_.y);
   event("lost", text_);
+  rejections_ = 0;
   begin_global(Mode::lost);
+}
+
+// A converged global localization on probation: the converged cloud must hold for
+// run.verify_updates updates without its estimate jumping before the robot trusts it; a cloud
+// that collapsed early onto a look-alike place usually leaps to the right one within a turn on
+// the spot, and the global localization then starts again.
+void Mission::verify(double jump_m, double jump_rad) {
+  mcl::ParticleFilter& f = tables_.current().localizer.filter();
+  if (!verifying_) {
+    verifying_ = true;
+    verify_left_ = config_.verify_updates;
+    // The uniform cloud's averages say nothing of the converged one's fit: without this the
+    // slow average keeps the uniform cloud's poor fit and the lost value reads 0 for hundreds
+    // of updates, so that a second kidnap would go unnoticed.
+    f.forget_recovery_history();
+    if (verify_left_ == 0) converged();
+    return;
+  }
+  const bool jumped = jump_m > config_.jump_m || jump_rad > config_.jump_rad;
+  if (jumped && rejections_ < config_.max_rejections) {
+    ++rejections_;
+    std::snprintf(text_, sizeof text_, "rejected: the estimate jumped %.2f m, %.0f deg", jump_m,
+                  jump_rad / kDeg);
+    event("relocalizing", text_);
+    begin_global(mode_);
+    return;
+  }
+  if (--verify_left_ > 0) return;
+  if (through_ > config_.through_share && rejections_ < config_.max_rejections) {
+    ++rejections_;
+    std::snprintf(text_, sizeof text_,
+                  "rejected: module %d %.2f %.2f, %.0f %% of the beams pass through walls",
+                  module(), est_pose_.x, est_pose_.y, 100 * through_);
+    event("relocalizing", text_);
+    begin_global(mode_);
+    return;
+  }
+  verifying_ = false;
+  converged();
 }
 
 void Mission::converged() {
   const bool was_lost = mode_ == Mode::lost;
   mode_ = Mode::ready;
   lost_count_ = 0;
+  through_count_ = 0;
   std::snprintf(text_, sizeof text_, "module %d %.2f %.2f %.1f deg", module(), est_pose_.x,
                 est_pose_.y, est_pose_.theta / kDeg);
   if (was_lost) {

@@ -45,7 +45,12 @@ TEST(Mission, LocalizesAndDrivesToAGoalInOneModule) {
       },
       60);
   ASSERT_TRUE(arrived);
-  std::printf("lost value while tracking: at most %.3f; worst error %.3f m\n", lost, worst);
+  std::printf(
+      "lost value while tracking: at most %.3f; worst error %.3f m; beams through walls "
+      "at most %.0f %%\n",
+      lost, worst, 100 * rig.mission.stats().max_through_share);
+  EXPECT_LT(rig.mission.stats().max_through_share, MissionConfig{}.through_share);
+  EXPECT_EQ(rig.mission.stats().lost_events, 0u);
   EXPECT_LT(distance(rig.world.truth(), {4.8, 1.2}), 0.2);
   EXPECT_LT(worst, 0.15) << "the estimate strayed from the truth while driving";
   EXPECT_EQ(rig.events.count("start"), 1);
@@ -134,6 +139,9 @@ TEST(Mission, CarriesTheCloudAcrossADoor) {
         return rig.mission.state() == RunState::arrived;
       },
       90);
+  if (!arrived)
+    for (const auto& e : rig.events.events)
+      std::printf("%.1f %s %s\n", e.t, e.kind.c_str(), e.detail.c_str());
   ASSERT_TRUE(arrived);
   EXPECT_EQ(rig.mission.module(), 1);
   EXPECT_EQ(rig.mission.stats().portals, 1u);
@@ -239,6 +247,82 @@ TEST(Mission, AKidnapIsLostThenRelocalizedAndTheRouteReplanned) {
   EXPECT_LT(distance(rig.world.truth(), {5.0, 1.0}), 0.25);
   EXPECT_EQ(rig.mission.stats().lost_events, 1u);
   EXPECT_EQ(rig.events.count("start"), 2);  // the first plan and the replan
+}
+
+TEST(Mission, AnEstimateThatJumpsIsALossToo) {
+  // The lost value out of reach (0.95) and the through-wall share too: augmented MCL's injection
+  // finds the kidnapped robot by itself and the estimate leaps to it. A leap that odometry cannot
+  // explain means the loop drove on a wrong pose until then: it must stop and relocalize as for any
+  // loss, and accept the new pose only after the probation (run.verify_updates).
+  mcl::MclConfig mcl = testing::test_mcl_config();
+  mcl.particles.kld = true;
+  mcl.particles.min_count = 500;
+  mcl.particles.max_count = 6000;
+  MissionConfig config;
+  config.lost_threshold = 0.95;
+  config.through_share = 1.0;  // and the through-wall test (its own test below)
+  Rig rig(site(), {1.0, 1.0, 0.0}, config, mcl);
+  rig.mission.start_at(0, {1.0, 1.0, 0.0});
+  rig.mission.set_goal({0, {5.0, 1.0}});
+  rig.run_until([&] { return rig.clock.now() >= core::time_at(4.0); }, 10);
+  ASSERT_EQ(rig.mission.state(), RunState::driving);
+  rig.world.kidnap({3.5, 2.2, 2.0});
+  ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::lost; }, 20));
+  const auto* lost = rig.events.first("lost");
+  ASSERT_NE(lost, nullptr);
+  EXPECT_EQ(lost->detail.rfind("estimate jumped", 0), 0u) << lost->detail;
+  std::printf("%.1f s after the kidnap: %s\n", lost->t - 4.0, lost->detail.c_str());
+  ASSERT_TRUE(rig.run_until([&] { return rig.events.count("relocalized") == 1; }, 60));
+  EXPECT_LT(rig.error_m(), 0.3);
+  ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::arrived; }, 60));
+  EXPECT_LT(distance(rig.world.truth(), {5.0, 1.0}), 0.25);
+}
+
+TEST(Mission, ARelocalizationIsOnProbationBeforeTheRobotDrives) {
+  // After the kidnap the cloud converges; the robot keeps turning on the spot for
+  // run.verify_updates more updates before it says "relocalized" and drives.
+  mcl::MclConfig mcl = testing::test_mcl_config();
+  mcl.particles.kld = true;
+  mcl.particles.min_count = 500;
+  mcl.particles.max_count = 6000;
+  MissionConfig config;
+  config.verify_updates = 15;
+  Rig rig(site(), {1.0, 1.0, 0.0}, config, mcl);
+  rig.mission.start_at(0, {1.0, 1.0, 0.0});
+  rig.mission.set_goal({0, {5.0, 1.0}});
+  rig.run_until([&] { return rig.clock.now() >= core::time_at(4.0); }, 10);
+  rig.world.kidnap({3.5, 2.2, 2.0});
+  ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::lost; }, 20));
+  const std::uint64_t at_loss = rig.mission.stats().updates;
+  ASSERT_TRUE(rig.run_until([&] { return rig.events.count("relocalized") == 1; }, 60));
+  // The global localization's own updates plus the probation's.
+  EXPECT_GE(rig.mission.stats().updates - at_loss, 16u);
+  const auto* r = rig.events.first("relocalized");
+  std::printf("relocalized after %llu updates: %s\n",
+              static_cast<unsigned long long>(rig.mission.stats().updates - at_loss),
+              r->detail.c_str());
+  EXPECT_LT(rig.error_m(), 0.3);
+}
+
+TEST(Mission, AWrongStartIsFoundByTheBeamsThatPassThroughWalls) {
+  // Started 1.2 m and 40 degrees from the truth with the resume's tight sigmas, as a stale or
+  // wrong state file would: the cloud fits its first scans badly, and augmented MCL's lost value
+  // measures the fit against those first scans, so it reads 0 from then on. The beams that reach
+  // beyond the walls of the believed pose give it away (robot/scan_agreement.hpp).
+  mcl::MclConfig mcl = testing::test_mcl_config();
+  mcl.particles.kld = true;
+  mcl.particles.min_count = 500;
+  mcl.particles.max_count = 6000;
+  Rig rig(site(), {1.0, 1.0, 0.0}, {}, mcl);
+  const double s = 0.05, st = 2 * std::numbers::pi / 180;
+  rig.mission.start_at(0, {2.2, 1.4, 0.7}, Eigen::Vector3d(s * s, s * s, st * st).asDiagonal());
+  rig.mission.set_goal({0, {5.0, 1.0}});
+  ASSERT_TRUE(rig.run_until([&] { return rig.mission.stats().lost_events == 1; }, 20));
+  const auto* lost = rig.events.first("lost");
+  std::printf("found %.1f s after the start: %s\n", lost->t, lost->detail.c_str());
+  EXPECT_NE(lost->detail.find("through walls"), std::string::npos) << lost->detail;
+  ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::arrived; }, 90));
+  EXPECT_LT(distance(rig.world.truth(), {5.0, 1.0}), 0.25);
 }
 
 TEST(Mission, TheStopPathStopsTheRobotAndSavesAStateThatResumes) {

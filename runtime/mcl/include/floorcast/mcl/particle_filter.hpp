@@ -92,6 +92,11 @@ class ParticleFilter {
   std::span<const double> weights() const { return particles_.weights(); }
   double w_slow() const { return recovery_.w_slow(); }
   double w_fast() const { return recovery_.w_fast(); }
+  // Restart augmented MCL's averages from the next scan (RecoveryAverages::reset). After a
+  // global localization the slow average still holds the uniform cloud's poor fit, so the lost
+  // value would read 0 for hundreds of updates; the robot loop calls this when it accepts a
+  // converged cloud, so that a later kidnap is measured against the tracking fit.
+  void forget_recovery_history() { recovery_.reset(); }
   const SelectedBeams& selected_beams() const { return beams_; }
   // The model that weighs the particles (prepared for the beams of the last correct()).
   const SensorModel& sensor_model() const { return *sensor_; }

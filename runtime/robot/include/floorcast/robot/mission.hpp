@@ -39,6 +39,7 @@
 #include "floorcast/nav/route.hpp"
 #include "floorcast/robot/cues.hpp"
 #include "floorcast/robot/module_tables.hpp"
+#include "floorcast/robot/scan_agreement.hpp"
 #include "floorcast/robot/state_file.hpp"
 #include "floorcast/robot/status.hpp"
 #include "floorcast/robot/telemetry.hpp"
@@ -53,7 +54,7 @@ class TrackSink {
 };
 
 // `--events FILE.csv`: t, kind (issue 12's list: start, progress, arrived, portal, lift, lost,
-// relocalized, low_battery, blocked, no_scan, roomba, stopped, resumed), detail.
+// relocalized, relocalizing, low_battery, blocked, no_scan, roomba, stopped, resumed), detail.
 class EventSink {
  public:
   virtual ~EventSink() = default;
@@ -70,6 +71,22 @@ struct MissionConfig {
   // tracking on the test world, a peak of 0.33 within 13 scans after a kidnap.
   double lost_threshold = 0.2;
   int lost_scans = 3;
+  // An estimate that moves away from where odometry carries the last one by more than this in
+  // one update has jumped to another hypothesis (augmented MCL's injection found a better fit,
+  // or the best cluster changed): the robot was lost until then, whatever the lost value says
+  // (it reads 0 while a blocked robot stands still and the motion gate passes no scan).
+  // A pose whose scan passes through walls (robot/scan_agreement.hpp: the share of compared
+  // beams measured beyond the map's wall) above this share for `lost_scans` consecutive updates
+  // is lost too, whatever the lost value says; a relocalization whose pose does so at the end
+  // of its probation is rejected.
+  double through_share = 0.25;
+  double jump_m = 0.5;
+  double jump_rad = 0.5235987755982988;  // 30 degrees
+  // A converged global localization is accepted only after this many further updates in which
+  // the estimate does not jump (jump_m, jump_rad); after max_rejections rejections the next
+  // convergence is accepted as it is.
+  int verify_updates = 10;
+  int max_rejections = 2;
   // Global localization turns on the spot at this rate: a still robot hands the filter the
   // same scan again and again, and its motion gate (mcl gating.*) lets none through.
   double relocalize_turn_radps = 0.5;
@@ -132,7 +149,9 @@ struct MissionStats {
   std::uint64_t portals = 0, lifts = 0;
   std::uint64_t state_writes = 0;
   double max_cycle_ms = 0;
-  double last_switch_ms = 0;  // the newest door switch (ModuleTables::carry_to)
+  double last_switch_ms = 0;
+  double max_through_share = 0;  // the highest through-wall share of an accepted tracking pose  //
+                                 // the newest door switch (ModuleTables::carry_to)
 };
 
 class Mission {
@@ -164,6 +183,8 @@ class Mission {
   core::Pose2 pose() const { return pose_now_; }  // the newest cycle's estimate, now
   const Eigen::Matrix3d& covariance() const { return covariance_; }
   double lost() const { return lost_; }
+  // The share of the newest update's beams that reach beyond the map's walls at the estimate.
+  double through_share() const { return through_; }
   const std::optional<nav::RouteFollower>& route() const { return follower_; }
   const io::DriveCommand& last_command() const { return command_; }
   RobotState robot_state() const;
@@ -189,7 +210,8 @@ class Mission {
   void converged();
   void plan_route();
   void on_leg_change();
-  void check_lost(bool updated);
+  void check_lost(bool updated, double jump_m, double jump_rad);
+  void verify(double jump_m, double jump_rad);
   void check_battery();
   void record(bool scan);
   void publish_status();
@@ -238,6 +260,13 @@ class Mission {
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
   double lost_ = 0;
   int lost_count_ = 0;
+  double through_ = 0;
+  int through_count_ = 0;
+  std::vector<std::vector<Opening>> openings_;  // by module id: its portals (the constructor's)
+  // Relocalization (Mode::localizing, Mode::lost): a converged cloud on probation.
+  bool verifying_ = false;
+  int verify_left_ = 0;
+  int rejections_ = 0;
   bool updated_ = false;
 
   // Navigation.
