@@ -51,7 +51,10 @@ void MissionConfig::validate() const {
   positive(jump_m, "jump_m");
   positive(jump_rad, "jump_deg");
   if (verify_updates < 0) core::fail("run.verify_updates = ", verify_updates, ": expected >= 0");
-  if (max_rejections < 0) core::fail("run.max_rejections = ", max_rejections, ": expected >= 0");
+  if (relocalize_attempts < 1)
+    core::fail("run.relocalize_attempts = ", relocalize_attempts, ": expected >= 1");
+  if (tracked_updates_to_trust < 0)
+    core::fail("run.tracked_updates_to_trust = ", tracked_updates_to_trust, ": expected >= 0");
   positive(relocalize_turn_radps, "relocalize_turn_radps");
   positive(start_sigma_xy_m, "start_sigma_xy_m");
   positive(start_sigma_theta_rad, "start_sigma_theta_deg");
@@ -107,8 +110,12 @@ const std::vector<FieldDef>& field_defs() {
         [](MissionConfig& c, double v) { c.jump_rad = v * kDeg; });
     add("verify_updates", "updates", "a converged relocalization is accepted after this many",
         [](MissionConfig& c, double v) { c.verify_updates = int(v); });
-    add("max_rejections", "1", "relocalizations rejected (the estimate jumped) before one is kept",
-        [](MissionConfig& c, double v) { c.max_rejections = int(v); });
+    add("relocalize_attempts", "1",
+        "failed relocalizations in a row before the robot asks for its pose",
+        [](MissionConfig& c, double v) { c.relocalize_attempts = int(v); });
+    add("tracked_updates_to_trust", "updates",
+        "a loss sooner than this after a relocalization counts as its failure",
+        [](MissionConfig& c, double v) { c.tracked_updates_to_trust = int(v); });
     add("relocalize_turn_radps", "rad/s", "turn rate on the spot during global localization",
         [](MissionConfig& c, double v) { c.relocalize_turn_radps = v; });
     add("start_sigma_xy_m", "m", "--start: standard deviation of x and y",
@@ -266,6 +273,7 @@ void Mission::set_module_record() {
 // ----- starting points -----
 
 void Mission::seed_fresh() {
+  stranded_ = false;
   fresh_cloud_ = true;
   have_pose_ = true;
   lost_count_ = 0;
@@ -285,6 +293,8 @@ void Mission::start_at(int module, const core::Pose2& pose, const Eigen::Matrix3
   m.localizer.filter().init_gaussian(pose, covariance);
   follower_.reset();
   seed_fresh();
+  rejections_ = 0;
+  tracked_since_accept_ = config_.tracked_updates_to_trust;  // a given pose is trusted
   est_pose_ = pose_now_ = pose;
   covariance_ = covariance;
   mode_ = Mode::ready;
@@ -550,7 +560,7 @@ void Mission::localize(bool scan) {
                                                   e.covariance(2, 2), e.lost});
     }
     if (mode_ == Mode::localizing || mode_ == Mode::lost) {
-      if (e.updated && !f.global_mode()) verify(jump_m, jump_rad);
+      if (e.updated && !f.global_mode() && !stranded_) verify(jump_m, jump_rad);
     } else if (mode_ == Mode::ready || mode_ == Mode::driving || mode_ == Mode::arrived) {
       check_lost(e.updated, jump_m, jump_rad);
     }
@@ -560,6 +570,7 @@ void Mission::localize(bool scan) {
 
 void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
   if (!updated) return;
+  ++tracked_since_accept_;
   lost_count_ = lost_ > config_.lost_threshold ? lost_count_ + 1 : 0;
   through_count_ = through_ > config_.through_share ? through_count_ + 1 : 0;
   const bool jumped = jump_m > config_.jump_m || jump_rad > config_.jump_rad;
@@ -582,7 +593,13 @@ void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
     std::snprintf(text_, sizeof text_, "lost %.2f at module %d %.2f %.2f", lost_, module(),
                   pose_now_.x, pose_now_.y);
   event("lost", text_);
-  rejections_ = 0;
+  // A loss right after a relocalization says that relocalization was wrong.
+  if (tracked_since_accept_ >= config_.tracked_updates_to_trust)
+    rejections_ = 0;
+  else if (++rejections_ >= config_.relocalize_attempts) {
+    give_up();
+    return;
+  }
   begin_global(Mode::lost);
 }
 
@@ -603,29 +620,50 @@ void Mission::verify(double jump_m, double jump_rad) {
     return;
   }
   const bool jumped = jump_m > config_.jump_m || jump_rad > config_.jump_rad;
-  if (jumped && rejections_ < config_.max_rejections) {
-    ++rejections_;
+  if (jumped) {
     std::snprintf(text_, sizeof text_, "rejected: the estimate jumped %.2f m, %.0f deg", jump_m,
                   jump_rad / kDeg);
-    event("relocalizing", text_);
-    begin_global(mode_);
+    reject(text_);
     return;
   }
   if (--verify_left_ > 0) return;
-  if (through_ > config_.through_share && rejections_ < config_.max_rejections) {
-    ++rejections_;
+  if (through_ > config_.through_share) {
     std::snprintf(text_, sizeof text_,
                   "rejected: module %d %.2f %.2f, %.0f %% of the beams pass through walls",
                   module(), est_pose_.x, est_pose_.y, 100 * through_);
-    event("relocalizing", text_);
-    begin_global(mode_);
+    reject(text_);
     return;
   }
   verifying_ = false;
   converged();
 }
 
+void Mission::reject(const char* why) {
+  event("relocalizing", why);
+  if (++rejections_ >= config_.relocalize_attempts) {
+    give_up();
+    return;
+  }
+  begin_global(mode_);
+}
+
+// Turning on the spot found no pose that holds: stand still and ask (the console's start pose,
+// or a new `floorcast run --start`); driving on a guess would be worse than waiting.
+void Mission::give_up() {
+  verifying_ = false;
+  stranded_ = true;
+  mode_ = Mode::lost;
+  follower_.reset();
+  say(Cue::lost, "lost");
+  std::snprintf(text_, sizeof text_,
+                "%d attempts in module %d found no pose that holds: set the pose (console or "
+                "--start)",
+                rejections_, module());
+  event("relocalization_failed", text_);
+}
+
 void Mission::converged() {
+  tracked_since_accept_ = 0;
   const bool was_lost = mode_ == Mode::lost;
   mode_ = Mode::ready;
   lost_count_ = 0;
@@ -692,7 +730,7 @@ void Mission::navigate(bool scan) {
       return;
     case Mode::localizing:
     case Mode::lost:
-      command_ = {0.0, config_.relocalize_turn_radps};
+      if (!stranded_) command_ = {0.0, config_.relocalize_turn_radps};
       return;
     case Mode::driving:
       drive_route();

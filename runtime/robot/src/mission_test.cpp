@@ -325,6 +325,40 @@ TEST(Mission, AWrongStartIsFoundByTheBeamsThatPassThroughWalls) {
   EXPECT_LT(distance(rig.world.truth(), {5.0, 1.0}), 0.25);
 }
 
+TEST(Mission, ARobotThatCannotRelocalizeStandsStillAndAsksForItsPose) {
+  // No convergence holds (a jump of 1 mm rejects every probation at its first update): after
+  // run.relocalize_attempts failed probations the robot gives up, stands still, and says so;
+  // the console's start pose (a set_start request) puts it back on its route.
+  mcl::MclConfig mcl = testing::test_mcl_config();
+  mcl.particles.kld = true;
+  mcl.particles.min_count = 500;
+  mcl.particles.max_count = 6000;
+  MissionConfig config;
+  config.jump_m = 0.001;
+  config.relocalize_attempts = 2;
+  Rig rig(site(), {1.0, 1.0, 0.0}, config, mcl);
+  rig.mission.start_global(0);
+  rig.mission.set_goal({0, {5.0, 1.0}});
+  ASSERT_TRUE(rig.run_until([&] { return rig.events.count("relocalization_failed") == 1; }, 120));
+  EXPECT_EQ(rig.events.count("relocalizing"), 2);
+  EXPECT_EQ(rig.mission.state(), RunState::lost);
+  const core::Pose2 held = rig.world.truth();
+  rig.run_until([] { return false; }, 5);
+  EXPECT_LT(distance(rig.world.truth(), held.position()), 1e-9) << "it moved while stranded";
+  EXPECT_NEAR(rig.world.truth().theta, held.theta, 1e-9) << "it kept turning";
+  EXPECT_TRUE(rig.mission.last_command().is_stop());
+  Request start;
+  start.kind = Request::Kind::set_start;
+  start.module = 0;
+  start.pose = rig.world.truth();
+  rig.board.request(start);
+  // (Tracking with this jump limit would be lost again at its first update; the request's
+  // effect is what is tested: the pose is taken and the route planned from it.)
+  const int starts = rig.events.count("start");
+  ASSERT_TRUE(rig.run_until([&] { return rig.events.count("start_pose") == 1; }, 2));
+  EXPECT_EQ(rig.events.count("start"), starts + 1) << "no route planned from the given pose";
+}
+
 TEST(Mission, TheStopPathStopsTheRobotAndSavesAStateThatResumes) {
   floorcast::testing::TempDir dir;
   const auto state = dir / "state.txt";

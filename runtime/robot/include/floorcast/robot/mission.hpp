@@ -83,10 +83,14 @@ struct MissionConfig {
   double jump_m = 0.5;
   double jump_rad = 0.5235987755982988;  // 30 degrees
   // A converged global localization is accepted only after this many further updates in which
-  // the estimate does not jump (jump_m, jump_rad); after max_rejections rejections the next
-  // convergence is accepted as it is.
+  // the estimate does not jump (jump_m, jump_rad) and, at their end, does not see through walls
+  // (through_share). After relocalize_attempts failures in a row (a rejected probation, or a
+  // loss within tracked_updates_to_trust updates of an accepted one) the robot gives up, stands
+  // still and asks for its pose (event relocalization_failed): a place that looks like several
+  // others (a corridor of identical offices) cannot be told apart by turning on the spot.
   int verify_updates = 10;
-  int max_rejections = 2;
+  int relocalize_attempts = 4;
+  int tracked_updates_to_trust = 50;
   // Global localization turns on the spot at this rate: a still robot hands the filter the
   // same scan again and again, and its motion gate (mcl gating.*) lets none through.
   double relocalize_turn_radps = 0.5;
@@ -212,6 +216,8 @@ class Mission {
   void on_leg_change();
   void check_lost(bool updated, double jump_m, double jump_rad);
   void verify(double jump_m, double jump_rad);
+  void reject(const char* why);
+  void give_up();
   void check_battery();
   void record(bool scan);
   void publish_status();
@@ -266,7 +272,9 @@ class Mission {
   // Relocalization (Mode::localizing, Mode::lost): a converged cloud on probation.
   bool verifying_ = false;
   int verify_left_ = 0;
-  int rejections_ = 0;
+  int rejections_ = 0;            // failed relocalizations in a row
+  int tracked_since_accept_ = 0;  // updates tracked since the last accepted relocalization
+  bool stranded_ = false;         // gave up relocalizing: stands still until given a pose
   bool updated_ = false;
 
   // Navigation.
