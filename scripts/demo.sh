@@ -50,16 +50,43 @@ done
 epoch=$(sed -n 's/^epoch_ns=//p' "$out.tmp/ready")
 roomba=$(sed -n 's/^roomba=//p' "$out.tmp/ready")
 
+http_port=$((port + 1))
 "$floorcast" run --floors "$floors" --building "$building" --roomba "$roomba" \
   --lidar "udp://127.0.0.1:$port" --start "$start" --goal "$goal" --time-scale "$K" \
+  --http "127.0.0.1:$http_port" \
   --epoch-ns "$epoch" --quiet --exit-on-arrival --state "$out.tmp/state.txt" \
   --estimate "$out.tmp/estimate.csv" --events "$out.tmp/events.csv" \
   --telemetry "$out.tmp/telemetry.csv" --record "$out.tmp/run.flog" \
   2>&1 | tee "$out.tmp/run.log" &
 run_pid=$!
+# The operator at the console: when the robot gives up relocalizing and asks for its pose
+# (docs/running.md "Lost"; a kidnap into module 1's corridor of identical offices), they look at
+# the robot and click where it is: here the simulator's true pose, from its truth file as flushed
+# so far. Each answer is printed and counted in operator.txt.
+operator_answers=0
+answer_operator() {
+  command -v curl > /dev/null || return 0
+  local status truth row t m x y th
+  status=$(curl -s --max-time 2 "http://127.0.0.1:$http_port/api/status") || return 0
+  case $status in *"set the pose"*) ;; *) return 0 ;; esac
+  truth=$(ls "$out.tmp/sim"/truth.csv.tmp.* 2> /dev/null | head -n 1)
+  [ -n "$truth" ] || return 0
+  row=$(tail -n 1 "$truth")
+  IFS=, read -r t m x y th <<< "$row"
+  curl -s --max-time 2 -X POST -H 'Content-Type: application/json' \
+    -d "{\"kind\":\"set_start\",\"module\":$m,\"x\":$x,\"y\":$y,\"theta\":$th}" \
+    "http://127.0.0.1:$http_port/api/request" > /dev/null || return 0
+  operator_answers=$((operator_answers + 1))
+  echo "demo: the robot asked for its pose at t = $t s; the operator set module $m ($x, $y, $th rad)"
+  sleep 3
+}
 # The whole route is ~10 minutes of robot time; give up after 10 minutes of real time.
 limit=$((SECONDS + 600))
-while kill -0 "$run_pid" 2> /dev/null && [ $SECONDS -lt $limit ]; do sleep 1; done
+while kill -0 "$run_pid" 2> /dev/null && [ $SECONDS -lt $limit ]; do
+  sleep 1
+  answer_operator
+done
+echo "$operator_answers" > "$out.tmp/operator.txt"
 if kill -0 "$run_pid" 2> /dev/null; then
   echo "demo: not arrived after 10 minutes; stopping" >&2
   kill -TERM "$run_pid" || true

@@ -273,6 +273,7 @@ void Mission::set_module_record() {
 // ----- starting points -----
 
 void Mission::seed_fresh() {
+  if (stranded_) last_message_.clear();
   stranded_ = false;
   fresh_cloud_ = true;
   have_pose_ = true;
@@ -660,6 +661,7 @@ void Mission::give_up() {
                 "--start)",
                 rejections_, module());
   event("relocalization_failed", text_);
+  last_message_.assign(text_);  // what the console shows until a pose is given
 }
 
 void Mission::converged() {

@@ -347,6 +347,8 @@ TEST(Mission, ARobotThatCannotRelocalizeStandsStillAndAsksForItsPose) {
   EXPECT_LT(distance(rig.world.truth(), held.position()), 1e-9) << "it moved while stranded";
   EXPECT_NEAR(rig.world.truth().theta, held.theta, 1e-9) << "it kept turning";
   EXPECT_TRUE(rig.mission.last_command().is_stop());
+  EXPECT_NE(rig.board.latest().message.find("set the pose"), std::string::npos)
+      << "the console shows: " << rig.board.latest().message;
   Request start;
   start.kind = Request::Kind::set_start;
   start.module = 0;
