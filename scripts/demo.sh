@@ -103,6 +103,7 @@ cp "$out.tmp/sim/truth.csv" "$out.tmp/truth.csv"
   --telemetry "$out.tmp/telemetry.csv" --events "$out.tmp/events.csv" \
   --sim-events "$out.tmp/sim/events.csv" --floors "$floors" --building "$building" \
   --out "$out.tmp"
+echo "operator answers $operator_answers (the robot asked for its pose; operator.txt)"
 rm -rf "$out"
 mv "$out.tmp" "$out"
 echo "demo: written to $out (summary.json, truth.csv, estimate.csv, traj-NN.png, cycle.png, run.flog)"
