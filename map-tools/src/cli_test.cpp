@@ -79,6 +79,25 @@ TEST(MapToolsRunCli, FromLogWritesWhatGridWrites) {
   EXPECT_EQ(mount.code, 1);
   EXPECT_NE(mount.err.find("--mount"), std::string::npos) << mount.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad" / "grid.h5"));
+
+  // Issue 14, one unit convention: the mount takes units; a bare yaw is radians, and -20 (meant
+  // as degrees) is refused naming the slip.
+  const CliResult units =
+      run({"from-log", (dir / "room.log").string(), "--out", (dir / "units").string(), "--res",
+           "100mm", "--mount", "10cm, 0mm, 0deg"});
+  ASSERT_EQ(units.code, 0) << units.err;
+  EXPECT_EQ(core::read_file(dir / "units" / "grid.pgm"), core::read_file(dir / "out" / "grid.pgm"));
+  const CliResult slip = run({"from-log", (dir / "room.log").string(), "--out",
+                              (dir / "bad").string(), "--mount", "0.1,0,-20"});
+  EXPECT_EQ(slip.code, 1);
+  EXPECT_NE(slip.err.find("--mount theta: -20 rad is outside the plausible heading range"),
+            std::string::npos)
+      << slip.err;
+  EXPECT_NE(slip.err.find("write -20deg"), std::string::npos) << slip.err;
+  const CliResult wrong = run(
+      {"from-log", (dir / "room.log").string(), "--out", (dir / "bad").string(), "--res", "5deg"});
+  EXPECT_EQ(wrong.code, 1);
+  EXPECT_NE(wrong.err.find("--res: unknown length unit 'deg'"), std::string::npos) << wrong.err;
 }
 
 TEST(MapToolsRunCli, FitHasItsOwnCommand) {

@@ -1,6 +1,6 @@
 #pragma once
-// Internal: the one option form of map-tools that is not a plain number list (those parse with
-// floorcast/core/parse.hpp): "x,y" lengths, each part with an optional unit ("1.5m,300cm").
+// Internal: map-tools' option helpers over floorcast/core/parse.hpp and units.hpp (the one unit
+// convention of every tool, docs/conventions.md).
 #include <initializer_list>
 #include <new>
 #include <opencv2/core.hpp>
@@ -8,17 +8,15 @@
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/geometry.hpp"
+#include "floorcast/core/parse.hpp"
 #include "floorcast/core/units.hpp"
 #include "floorcast/manifest/building.hpp"
 
 namespace floorcast::maptools::cli {
 
-// "x,y" in metres (each part may carry a unit: "1.5m,300cm").
+// "x,y" in metres (each part may carry a unit: "1.5m,300cm"): core::parse_point.
 inline core::Vec2 parse_length_point(const std::string& text, const std::string& what) {
-  const auto comma = text.find(',');
-  if (comma == std::string::npos) core::fail(what, ": '", text, "' is not a point: expected x,y");
-  return {core::parse_length_m(text.substr(0, comma), what),
-          core::parse_length_m(text.substr(comma + 1), what)};
+  return core::parse_point(text, what);
 }
 
 // CSV units for --units: mm, cm or m (floorcast::core::unit_scale_m names the option on error).

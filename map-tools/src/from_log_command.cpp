@@ -36,7 +36,8 @@ void add_from_log_command(CLI::App& app, std::ostream& out) {
   cmd->add_option("--occupied-ratio", a->occupied_ratio,
                   "occupied when hits >= ratio * (hits + pass-throughs)")
       ->capture_default_str();
-  cmd->add_option("--mount", a->mount, "LIDAR pose on the robot x,y,yaw (m, m, rad)");
+  cmd->add_option("--mount", a->mount,
+                  "LIDAR pose on the robot x,y,yaw (m, m, rad unless suffixed: 10cm,0,180deg)");
   cmd->add_option("--module", a->module, "building module id to record");
   cmd->callback([a, &out] {
     cli::guarded("from-log", {a->log}, [&] {

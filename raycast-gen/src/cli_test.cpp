@@ -113,6 +113,8 @@ TEST_F(Cli, BadInputExitsOneWithAMessage) {
   fails({"--grid", grid(), "--res", "7cm", "--out", rays()}, "integer multiple");
   fails({"--grid", grid(), "--res", "1cm", "--out", rays()}, "finer");
   fails({"--grid", grid(), "--res", "5 parsecs", "--out", rays()}, "--res");
+  fails({"--grid", grid(), "--max-range", "90deg", "--out", rays()},
+        "--max-range: unknown length unit 'deg': expected mm, cm or m");
   fails({"--grid", grid(), "--out", (dir / "no" / "rays.h5").string()}, "no");
   fails({"--grid", (dir / "missing.h5").string(), "--out", rays()}, "missing.h5");
   fails({"--grid", grid()}, "--out");

@@ -2,12 +2,12 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <string>
 
 #include "commands.hpp"
 #include "config_options.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/units.hpp"
 #include "floorcast/logs/log.hpp"
 #include "floorcast/logs/track.hpp"
 #include "floorcast/replay/replay.hpp"
@@ -15,14 +15,13 @@
 namespace floorcast::app {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 struct EvalArgs {
   std::string track, reference;
   LogOptions log_options;
   logs::EvalOptions options;
   double max_dt_s = core::to_seconds(logs::EvalOptions{}.max_dt);
-  double converged_heading_deg = logs::EvalOptions{}.converged_heading_rad / kDeg;
+  // Lengths and angles with optional units (docs/conventions.md); bare: metres, radians.
+  std::string converged_position = "0.3m", converged_heading = "10deg", lost_position = "1m";
 };
 
 void run_eval(EvalArgs a) {
@@ -30,7 +29,11 @@ void run_eval(EvalArgs a) {
   // against its range: a window of -1 or NaN matched nothing and printed a perfect 0 RMSE.
   logs::kMaxDt.check(a.max_dt_s, "eval: --max-dt");
   a.options.max_dt = core::seconds(a.max_dt_s);
-  a.options.converged_heading_rad = a.converged_heading_deg * kDeg;
+  a.options.converged_position_m =
+      core::parse_length_m(a.converged_position, "eval: --converged-position");
+  a.options.converged_heading_rad =
+      core::parse_angle_rad(a.converged_heading, "eval: --converged-heading");
+  a.options.lost_position_m = core::parse_length_m(a.lost_position, "eval: --lost-position");
   a.options.validate();
   const auto track = logs::read_track_file(a.track);
   const std::string& r = a.reference;
@@ -61,17 +64,17 @@ void add_eval_command(CLI::App& app) {
   add_log_options(*cmd, a->log_options);
   cmd->add_option("--max-dt", a->max_dt_s, "match rows within this time (s)")
       ->capture_default_str();
-  cmd->add_option("--converged-position", eo.converged_position_m,
-                  "convergence: position error below (m)")
+  cmd->add_option("--converged-position", a->converged_position,
+                  "convergence: position error below (m unless suffixed)")
       ->capture_default_str();
-  cmd->add_option("--converged-heading", a->converged_heading_deg,
-                  "convergence: heading error below (deg)")
+  cmd->add_option("--converged-heading", a->converged_heading,
+                  "convergence: heading error below (rad unless suffixed)")
       ->capture_default_str();
   cmd->add_option("--converged-hold", eo.converged_hold,
                   "convergence: for this many consecutive rows")
       ->capture_default_str();
-  cmd->add_option("--lost-position", eo.lost_position_m,
-                  "after convergence, lost when error above (m)")
+  cmd->add_option("--lost-position", a->lost_position,
+                  "after convergence, lost when error above (m unless suffixed)")
       ->capture_default_str();
   cmd->callback([a] { run_eval(*a); });
 }

@@ -144,7 +144,7 @@ TEST_F(HostileInputs, ValuesOutsideTheirRangeAreRefusedWithTheRange) {
           "--odometry-noise alpha1: -0.02 is outside the plausible motion noise coefficient range");
   refused(replay("--initial-sigma=-0.1,0.1,3"),
           "--initial-sigma x: -0.1 m is outside the plausible length range 0 or 0.0001 .. 1000 m");
-  refused(replay("--initial-sigma 0.1,0.1,-3"), "--initial-sigma theta");
+  refused(replay("--initial-sigma 0.1,0.1,-3deg"), "--initial-sigma theta");
   refused(replay("--set particles.kld_bin_xy_m=0"),
           "particles.kld_bin_xy_m: 0 m is outside the plausible cell size range 0.001 .. 10 m");
   refused(replay("--set sensor.max_range_m=1e308"), "sensor.max_range_m: 1e+308 m is outside");
@@ -156,6 +156,61 @@ TEST_F(HostileInputs, ValuesOutsideTheirRangeAreRefusedWithTheRange) {
   // The same run with sane values works.
   const CliRun ok = run(replay("--initial 3,0,0 --max-scans 5"), dir);
   EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+// Issue 14: one unit convention (docs/conventions.md): lengths and angles may carry a unit, a
+// bare number is in metres or radians, and a value implausible in that unit names the slip.
+TEST_F(HostileInputs, LengthsAndAnglesTakeUnitsAndBareNumbersAreMetresAndRadians) {
+  CliRun ok =
+      run(replay("--initial 300cm,0mm,0deg --initial-sigma 10cm,0.1m,3deg --max-scans 5"), dir);
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const auto a = logs::read_track_file(dir / "track.csv");
+  std::filesystem::remove(dir / "track.csv");
+  ok = run(replay("--initial 3,0,0 --initial-sigma 0.1,0.1,0.05236 --max-scans 5"), dir);
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const auto b = logs::read_track_file(dir / "track.csv");
+  std::filesystem::remove(dir / "track.csv");
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_NEAR(a.front().pose.x, b.front().pose.x, 0.02);
+  refused(replay("--initial 3,0,-20"),
+          "--initial theta: -20 rad is outside the plausible heading range -6.283185307 .. "
+          "6.283185307 rad (was it given in degrees? write -20deg");
+  refused(replay("--initial-sigma 0.1,0.1,10"), "(was it given in degrees? write 10deg");
+  refused(replay("--initial-sigma 5000,0.1,0.05"),
+          "--initial-sigma x: 5000 m is outside the plausible length range");
+  refused(replay("--initial 3m,0,90cm"), "--initial theta: unknown angle unit 'cm'");
+  refused(replay("--initial 3deg,0,0"), "--initial x: unknown length unit 'deg'");
+}
+
+// Issue 14: replay --png draws the run, --covariance adds the optional track columns (which eval
+// reads as it reads the short form), and a global run says when and where it converged.
+TEST_F(HostileInputs, ReplayDrawsThePictureAndReportsConvergence) {
+  const CliRun r = run(replay("--global --set particles.count=3000 --set gating.min_distance_m=0 "
+                              "--covariance --png " +
+                              d + "/run.png --snapshots 0,20"),
+                       dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("floorcast replay: converged at scan "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("from the reference"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("floorcast replay: peak RSS "), std::string::npos) << r.err;
+  const std::string png = floorcast::testing::read_text(dir / "run.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  const std::string text = floorcast::testing::read_text(dir / "track.csv");
+  EXPECT_EQ(text.rfind("t,x,y,theta,cov_xx,cov_xy,cov_yy,cov_thth,lost\n", 0), 0u) << text;
+  const auto track = logs::read_track_file(dir / "track.csv");
+  ASSERT_EQ(track.size(), 60u);
+  ASSERT_TRUE(track.back().health);
+  EXPECT_GT(track.back().health->cov_xx, 0.0);
+  EXPECT_LT(track.back().health->cov_xx, 0.05);
+  const CliRun e = run("eval " + d + "/track.csv --reference " + d + "/drive.log", dir);
+  EXPECT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.out.find("converged: yes"), std::string::npos) << e.out;
+  // Snapshots are drawn into the picture, so they need --png, and name scans of the run.
+  std::filesystem::remove(dir / "track.csv");
+  refused(replay("--snapshots 3"), "--snapshots draws into --png");
+  refused(replay("--png " + d + "/x.png --snapshots 500"), "snapshot scan 500 is outside");
+  refused(replay("--png " + d + "/x.jpg"), "expected a .png name");
 }
 
 TEST_F(HostileInputs, BadLogsAreRefusedNamingFileAndLine) {

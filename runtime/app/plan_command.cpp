@@ -12,6 +12,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/core/parse.hpp"
+#include "floorcast/core/units.hpp"
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/nav/route.hpp"
 #include "floorcast/picture/picture.hpp"
@@ -107,6 +108,7 @@ void floorcast::app::add_plan_command(CLI::App& app) {
   struct Options {
     std::string floors, building, from, to, out, png;
     fc::nav::RouteOptions route;
+    std::string snap_tolerance = fc::core::str_cat(fc::nav::RouteOptions{}.snap_tolerance_m, "m");
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("plan", "plan a route across the building's modules to route.csv");
@@ -118,13 +120,14 @@ void floorcast::app::add_plan_command(CLI::App& app) {
   cmd->add_option("--to", o->to, "goal, MODULE:x,y")->required();
   cmd->add_option("--out", o->out, "route.csv to write")->required();
   cmd->add_option("--png", o->png, "picture of the route (one panel per module visited)");
-  cmd->add_option("--snap-tolerance", o->route.snap_tolerance_m,
-                  "start/goal this far off the mesh (m) are moved onto it")
+  cmd->add_option("--snap-tolerance", o->snap_tolerance,
+                  "start/goal this far off the mesh are moved onto it (m unless suffixed)")
       ->capture_default_str();
   cmd->add_option("--lift-wait", o->route.lift_wait_s, "waiting time at a lift (s)")
       ->capture_default_str();
   cmd->callback([o] {
     try {
+      o->route.snap_tolerance_m = fc::core::parse_length_m(o->snap_tolerance, "--snap-tolerance");
       const auto from = parse_module_point(o->from, "--from");
       const auto to = parse_module_point(o->to, "--to");
       const auto building = fc::manifest::load_building(o->building);

@@ -1,11 +1,13 @@
 // `floorcast replay`: a log through the robot loop (runtime/robot over runtime/replay's
 // log-backed sources), the track written to track.csv.
+#include <sys/resource.h>
+
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <string>
 
 #include "commands.hpp"
@@ -17,22 +19,30 @@
 #include "floorcast/core/parse.hpp"
 #include "floorcast/logs/log.hpp"
 #include "floorcast/logs/track.hpp"
+#include "floorcast/picture/picture.hpp"
 #include "floorcast/replay/replay.hpp"
+#include "floorcast/replay/replay_picture.hpp"
 
 namespace floorcast::app {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 struct ReplayArgs {
   ConfigOptions config;
   LogOptions log_options;
-  std::string rays, log, out, initial, bundle;
-  std::string sigma = "0.1,0.1,3", odometry = "log", odometry_noise = "0.02,0.002,0.01,0.001";
+  std::string rays, log, out, initial, bundle, png, snapshots;
+  bool health_columns = false;
+  std::string sigma = "0.1,0.1,3deg", odometry = "log", odometry_noise = "0.02,0.002,0.01,0.001";
   bool global = false;
   std::uint64_t odometry_seed = 7;
   std::size_t first_scan = 0, max_scans = 0;
 };
+
+// getrusage's ru_maxrss: KiB on Linux.
+double peak_rss_mib() {
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  return double(u.ru_maxrss) / 1024.0;
+}
 
 void run_replay(const ReplayArgs& a) {
   replay::ReplayOptions o;
@@ -54,8 +64,8 @@ void run_replay(const ReplayArgs& a) {
     core::fail("replay: --rays, --log and --out are required");
   o.global = a.global;
   if (!a.initial.empty()) o.initial = core::parse_pose(a.initial, "--initial");
-  const auto s = core::parse_number_list(a.sigma, "--initial-sigma", 3, 3);
-  o.initial_sigma = {s[0], s[1], s[2] * kDeg};
+  const core::PoseSigma s = core::parse_pose_sigma(a.sigma, "--initial-sigma");
+  o.initial_sigma = {s.x_m, s.y_m, s.theta_rad};
   o.odometry =
       a.odometry == "reference" ? replay::OdometrySource::Reference : replay::OdometrySource::Log;
   const auto n = core::parse_number_list(a.odometry_noise, "--odometry-noise", 4, 4);
@@ -66,6 +76,14 @@ void run_replay(const ReplayArgs& a) {
   o.odometry_seed = a.odometry_seed;
   o.first_scan = a.first_scan;
   o.max_scans = a.max_scans;
+  if (!a.snapshots.empty()) {
+    if (a.png.empty()) core::fail("replay: --snapshots draws into --png; give --png too");
+    for (const double scan : core::parse_number_list(a.snapshots, "--snapshots", 1, 64)) {
+      if (!(scan >= 0 && scan == std::floor(scan) && scan < 1e12))
+        core::fail("replay: --snapshots: ", scan, " is not a scan index");
+      o.snapshot_scans.push_back(std::size_t(scan));
+    }
+  }
   std::filesystem::path table_path = a.rays;
   if (!a.bundle.empty()) {
     // The runtime refuses a bundle whose files don't match its manifest: the structure
@@ -77,17 +95,31 @@ void run_replay(const ReplayArgs& a) {
   }
   // The track must not replace what it was computed from (replay --log X --out X).
   core::refuse_output_over_input(a.out, "--out", {a.log, table_path, a.config.file});
+  if (!a.png.empty()) {
+    core::refuse_output_over_input(a.png, "--png", {a.log, table_path, a.config.file, a.out});
+    if (std::filesystem::path(a.png).extension() != ".png")
+      core::fail("replay: --png ", a.png, ": expected a .png name");
+  }
   o.validate();  // before the table and the log are read
   const auto table = artifacts::RayTable::open(table_path);
   const auto log = a.log_options.read(a.log, "replay");
   const auto res = replay::replay_log(log, table.view(), o);
-  logs::write_track_file(a.out, res.track);
+  logs::write_track_file(
+      a.out, res.track,
+      a.health_columns ? logs::TrackColumns::WithHealth : logs::TrackColumns::Pose);
+  if (o.global) std::fputs(replay::describe_convergence(res).c_str(), stderr);
+  if (!a.png.empty()) {
+    picture::write_png(replay::draw_replay(table.view(), res, replay::reference_track(log)), a.png);
+    std::fprintf(stderr, "floorcast replay: picture -> %s\n", a.png.c_str());
+  }
   const mcl::UpdateCounts& counts = res.counts;
   std::fprintf(stderr,
                "floorcast replay: %zu scans: %zu updated, %zu gated (too little motion), %zu "
                "without a usable beam, %zu with weights reset; %.1f us per update -> %s\n",
                res.track.size(), counts.updated, counts.gated, counts.no_usable_beam,
                counts.weights_reset, res.mean_update_us, a.out.c_str());
+  // The table is mapped: its pages count once read, so this is what the run needed of it.
+  std::fprintf(stderr, "floorcast replay: peak RSS %.1f MiB\n", peak_rss_mib());
 }
 
 }  // namespace
@@ -103,10 +135,13 @@ void add_replay_command(CLI::App& app) {
                   "deployed bundle: verify it (docs/deployment.md) and the table's SHA-256 first");
   cmd->add_option("--log", a->log, "CARMEN or floorcast log (.gz accepted)");
   cmd->add_option("--out", a->out, "track.csv to write (t,x,y,theta per scan)");
-  auto* initial = cmd->add_option("--initial", a->initial, "initial pose x,y,theta (m, m, rad)");
+  auto* initial =
+      cmd->add_option("--initial", a->initial,
+                      "initial pose x,y,theta (bare numbers: m, m, rad; or 2m,150cm,90deg)");
   cmd->add_flag("--global", a->global, "global localization (uniform over free cells)")
       ->excludes(initial);
-  cmd->add_option("--initial-sigma", a->sigma, "initial standard deviations x,y,theta (m, m, deg)")
+  cmd->add_option("--initial-sigma", a->sigma,
+                  "initial standard deviations x,y,theta (m, m, rad unless suffixed)")
       ->capture_default_str();
   cmd->add_option("--odometry", a->odometry,
                   "log | reference (reference increments + motion noise)")
@@ -116,6 +151,12 @@ void add_replay_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--odometry-seed", a->odometry_seed, "seed of the synthetic odometry noise")
       ->capture_default_str();
+  cmd->add_option("--png", a->png,
+                  "draw the map, the estimate, the reference and the --snapshots clouds here");
+  cmd->add_option("--snapshots", a->snapshots,
+                  "with --png: draw the particle cloud after these scans (log indices: 0,50,200)");
+  cmd->add_flag("--covariance", a->health_columns,
+                "track.csv with cov_xx,cov_xy,cov_yy,cov_thth,lost columns (docs/formats.md)");
   cmd->add_option("--first-scan", a->first_scan, "first scan to replay")->capture_default_str();
   cmd->add_option("--max-scans", a->max_scans, "replay at most this many scans (0: all)")
       ->capture_default_str();

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/units.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/io/signals.hpp"
 #include "floorcast/roomba/config.hpp"
@@ -131,7 +132,7 @@ void drive(const RoombaOptions& o) {
   else if (o.radius == "cw")
     cmd = {0.0, -2 * v / b};
   else if (o.radius != "straight") {
-    const double r = parse_double(o.radius, "--radius");
+    const double r = fc::core::parse_length_m(o.radius, "--radius");
     if (r == 0 || std::abs(r) > 2.0)
       fc::core::fail("--radius ", r, " m outside -2..2 (not 0; or straight, cw, ccw)");
     cmd.omega_radps = v / r;  // positive radius turns left (counter-clockwise), as in the OI
@@ -189,7 +190,8 @@ void floorcast::app::add_roomba_command(CLI::App& app) {
   auto* dr = cmd->add_subcommand("drive", "drive for a while, then stop");
   dr->add_option("--velocity", o->velocity, "m/s, -0.5..0.5 (default 0.2)");
   dr->add_option("--radius", o->radius,
-                 "straight, cw, ccw (in place) or metres, + = left (default straight)");
+                 "straight, cw, ccw (in place) or a length (m unless suffixed: 50cm), + = left "
+                 "(default straight)");
   dr->add_option("--for", o->duration, "how long, e.g. 1s, 500ms (default 1s)");
   dr->callback(run(drive));
   cmd->add_subcommand("beep", "play a short song (Song 140 + Play 141)")->callback(run(beep));

@@ -296,10 +296,11 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--roomba", a->roomba, "the Roomba's serial port (e.g. /dev/roomba)")->required();
   cmd->add_option("--lidar", a->lidar, "udp://ADDR:PORT (lidar-bridge) or serial:PORT (RPLIDAR)")
       ->required();
-  cmd->add_option("--start", a->start, "start pose MODULE:x,y,theta (m, m, rad)");
+  cmd->add_option("--start", a->start,
+                  "start pose MODULE:x,y,theta (m, m, rad unless suffixed: 0:20m,10m,90deg)");
   cmd->add_option("--global", a->global, "global localization in MODULE");
   cmd->add_flag("--resume", a->resume, "start from the --state file");
-  cmd->add_option("--goal", a->goal, "goal MODULE:x,y (m), planned once localized");
+  cmd->add_option("--goal", a->goal, "goal MODULE:x,y (m unless suffixed), planned once localized");
   cmd->add_option("--http", a->http, "serve the browser console on ADDR:PORT (loopback)");
   cmd->add_flag("--http-allow-remote", a->http_allow_remote,
                 "let --http bind a non-loopback address (the console has no authentication)");

@@ -1,10 +1,11 @@
 # floorcast::replay: a log through the robot loop (log-backed ScanSource / BaseSource / Clock
 # over floorcast::robot) and sensor calibration, over a mapped table.
-add_library(floorcast_replay STATIC src/replay.cpp src/log_sources.cpp)
+add_library(floorcast_replay STATIC src/replay.cpp src/log_sources.cpp src/replay_picture.cpp)
 add_library(floorcast::replay ALIAS floorcast_replay)
 target_include_directories(floorcast_replay PUBLIC include)
 target_link_libraries(floorcast_replay
-  PUBLIC floorcast::robot floorcast::io floorcast::mcl floorcast::logs floorcast::artifacts)
+  PUBLIC floorcast::robot floorcast::io floorcast::mcl floorcast::logs floorcast::artifacts
+         floorcast::picture)
 floorcast_warnings(floorcast_replay)
 
 # Test-only helpers other components' tests use too (the floorcast CLI test, the from-log
@@ -16,6 +17,7 @@ target_link_libraries(floorcast_replay_testing
   INTERFACE floorcast::logs floorcast::artifacts floorcast::mcl_testing)
 
 floorcast_test(replay_test SOURCES src/replay_test.cpp src/log_sources_test.cpp src/intel_test.cpp
+  src/replay_picture_test.cpp
   LIBS floorcast::replay floorcast::replay_testing floorcast::mcl_testing)
 
 # Its own binary: it replaces the global operator new to count allocations.

@@ -8,10 +8,18 @@
 namespace floorcast::core {
 namespace {
 
-// The unit slips users make with metre-valued inputs: the value as if it had been meant in mm or
-// cm (too large by 1000 or 100) or in km (too small). Returns "" when none makes it plausible.
+// The unit slips users make: metre-valued inputs as if meant in mm or cm (too large by 1000 or
+// 100) or in km (too small); radian-valued ones typed in degrees (a heading of -20). Returns ""
+// when none makes the value plausible.
 std::string likely_slip(const Quantity& q, double value) {
-  if (q.unit != "m" || value == 0.0) return {};
+  if (value == 0.0) return {};
+  if (q.unit == "rad") {
+    const double v = value * 3.14159265358979323846 / 180.0;
+    if (v >= q.min && v <= q.max)
+      return str_cat(" (was it given in degrees? write ", value, "deg = ", v, " rad)");
+    return {};
+  }
+  if (q.unit != "m") return {};
   struct Slip {
     double to_m;
     std::string_view unit;

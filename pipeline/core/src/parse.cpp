@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/limits.hpp"
+#include "floorcast/core/units.hpp"
 
 namespace floorcast::core {
 namespace {
@@ -14,7 +16,32 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+// The element's label in messages: "--initial x" names the part of the option that is wrong.
+std::string part(std::string_view what, std::string_view name) { return str_cat(what, " ", name); }
+
 }  // namespace
+
+std::vector<std::string_view> split_list(std::string_view text, std::string_view what,
+                                         std::size_t min_count, std::size_t max_count) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view item =
+        trim(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start));
+    if (item.empty()) fail(what, ": '", text, "': element ", out.size() + 1, " is empty");
+    out.push_back(item);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() < min_count || out.size() > max_count) {
+    if (min_count == max_count)
+      fail(what, ": '", text, "' has ", out.size(), " values; expected ", min_count);
+    fail(what, ": '", text, "' has ", out.size(), " values; expected ", min_count, " to ",
+         max_count);
+  }
+  return out;
+}
 
 std::vector<double> parse_number_list(std::string_view text, std::string_view what,
                                       std::size_t min_count, std::size_t max_count) {
@@ -43,13 +70,24 @@ std::vector<double> parse_number_list(std::string_view text, std::string_view wh
 }
 
 Vec2 parse_point(std::string_view text, std::string_view what) {
-  const auto v = parse_number_list(text, what, 2, 2);
-  return {v[0], v[1]};
+  const auto v = split_list(text, what, 2, 2);
+  const std::string wx = part(what, "x"), wy = part(what, "y");
+  return {parse_length_m(v[0], wx), parse_length_m(v[1], wy)};
 }
 
 Pose2 parse_pose(std::string_view text, std::string_view what) {
-  const auto v = parse_number_list(text, what, 3, 3);
-  return {v[0], v[1], v[2]};
+  const auto v = split_list(text, what, 3, 3);
+  const std::string wx = part(what, "x"), wy = part(what, "y"), wt = part(what, "theta");
+  return {parse_length_m(v[0], wx), parse_length_m(v[1], wy),
+          limits::kHeading.check(parse_angle_rad(v[2], wt), wt)};
+}
+
+PoseSigma parse_pose_sigma(std::string_view text, std::string_view what) {
+  const auto v = split_list(text, what, 3, 3);
+  const std::string wx = part(what, "x"), wy = part(what, "y"), wt = part(what, "theta");
+  return {limits::kFloorLength.check(parse_length_m(v[0], wx), wx),
+          limits::kFloorLength.check(parse_length_m(v[1], wy), wy),
+          limits::kHeadingSigma.check(parse_angle_rad(v[2], wt), wt)};
 }
 
 }  // namespace floorcast::core

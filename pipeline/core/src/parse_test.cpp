@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+#include <string>
+
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/time.hpp"
 #include "floorcast/core/union_find.hpp"
@@ -42,6 +45,62 @@ TEST(ParsePose, PointAndPose) {
   const Pose2 q = parse_pose("1,2,0.5", "--initial");
   EXPECT_DOUBLE_EQ(q.theta, 0.5);
   EXPECT_THROW(parse_pose("1,2", "--initial"), Error);
+}
+
+TEST(ParsePose, UnitsOnEveryElement) {
+  const Vec2 p = parse_point("150cm, 2000mm", "--to");
+  EXPECT_DOUBLE_EQ(p.x, 1.5);
+  EXPECT_DOUBLE_EQ(p.y, 2.0);
+  const Pose2 q = parse_pose("1m,-30cm,90deg", "--initial");
+  EXPECT_DOUBLE_EQ(q.x, 1.0);
+  EXPECT_DOUBLE_EQ(q.y, -0.3);
+  EXPECT_DOUBLE_EQ(q.theta, std::numbers::pi / 2);
+  EXPECT_DOUBLE_EQ(parse_pose("0,0,-6.28", "--start").theta, -6.28);  // a full turn is fine
+}
+
+std::string error_of(auto&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(ParsePose, AHeadingImplausibleInRadiansNamesTheDegreesSlip) {
+  EXPECT_EQ(error_of([] { parse_pose("1,2,-20", "--initial"); }),
+            "--initial theta: -20 rad is outside the plausible heading range -6.283185307 .. "
+            "6.283185307 rad (was it given in degrees? write -20deg = -0.3490658504 rad)");
+  EXPECT_EQ(error_of([] { parse_pose("1,2,1000", "--initial"); }),
+            "--initial theta: 1000 rad is outside the plausible heading range -6.283185307 .. "
+            "6.283185307 rad");
+  EXPECT_EQ(error_of([] { parse_pose("1,2,3m", "--start"); }),
+            "--start theta: unknown angle unit 'm': expected deg or rad");
+  EXPECT_EQ(error_of([] { parse_point("1deg,2", "--goal"); }),
+            "--goal x: unknown length unit 'deg': expected mm, cm or m");
+  EXPECT_EQ(error_of([] { parse_pose("1,,2", "--start"); }), "--start: '1,,2': element 2 is empty");
+  EXPECT_EQ(error_of([] { parse_pose("1,2", "--start"); }),
+            "--start: '1,2' has 2 values; expected 3");
+}
+
+TEST(ParsePose, SigmasInTheirUnitsAndBounds) {
+  const PoseSigma s = parse_pose_sigma("10cm,0.1,3deg", "--initial-sigma");
+  EXPECT_DOUBLE_EQ(s.x_m, 0.1);
+  EXPECT_DOUBLE_EQ(s.y_m, 0.1);
+  EXPECT_DOUBLE_EQ(s.theta_rad, 3 * std::numbers::pi / 180);
+  EXPECT_DOUBLE_EQ(parse_pose_sigma("0,0,0", "s").theta_rad, 0.0);
+  // 5000 m for a robot's deviation, a heading deviation of 10 rad (10 degrees meant).
+  EXPECT_NE(error_of([] {
+              parse_pose_sigma("5000,0.1,0.05", "--initial-sigma");
+            }).find("--initial-sigma x: 5000 m is outside the plausible length range"),
+            std::string::npos);
+  EXPECT_EQ(error_of([] { parse_pose_sigma("0.1,0.1,10", "--initial-sigma"); }),
+            "--initial-sigma theta: 10 rad is outside the plausible heading deviation range 0 .. "
+            "3.141592654 rad (was it given in degrees? write 10deg = 0.1745329252 rad)");
+  EXPECT_NE(error_of([] {
+              parse_pose_sigma("0.1,-0.1,0", "--initial-sigma");
+            }).find("--initial-sigma y: -0.1 m"),
+            std::string::npos);
 }
 
 TEST(Time, SecondsRoundTripToTheNanosecond) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "floorcast/core/error.hpp"
 
 namespace floorcast::core {
@@ -23,6 +25,44 @@ TEST(ParseLength, RejectsGarbageNamingTheOption) {
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("--res"), std::string::npos) << e.what();
     }
+  }
+}
+
+TEST(ParseLength, PlusSignAndTabs) {
+  EXPECT_DOUBLE_EQ(parse_length_m("+30cm", "x"), 0.3);
+  EXPECT_DOUBLE_EQ(parse_length_m("\t-2mm\t", "x"), -0.002);
+}
+
+TEST(ParseAngle, BareNumbersAreRadians) {
+  EXPECT_DOUBLE_EQ(parse_angle_rad("1.5", "--initial theta"), 1.5);
+  EXPECT_DOUBLE_EQ(parse_angle_rad("0.5rad", "x"), 0.5);
+  EXPECT_DOUBLE_EQ(parse_angle_rad("90deg", "x"), std::numbers::pi / 2);
+  EXPECT_DOUBLE_EQ(parse_angle_rad(" -20 deg ", "x"), -20 * std::numbers::pi / 180);
+  EXPECT_DOUBLE_EQ(parse_angle_rad("+45\xC2\xB0", "x"), std::numbers::pi / 4);
+}
+
+TEST(ParseAngle, RejectsGarbageAndLengthUnitsNamingTheOption) {
+  for (const char* bad : {"", "deg", "90 degrees", "30cm", "1.5m", "inf", "1e400deg", "nan"}) {
+    try {
+      parse_angle_rad(bad, "--mount yaw");
+      FAIL() << "accepted '" << bad << "'";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("--mount yaw"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    parse_angle_rad("30cm", "--mount yaw");
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "--mount yaw: unknown angle unit 'cm': expected deg or rad");
+  }
+}
+
+TEST(ParseLength, AngleUnitsAreNotLengths) {
+  try {
+    parse_length_m("90deg", "--res");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "--res: unknown length unit 'deg': expected mm, cm or m");
   }
 }
 

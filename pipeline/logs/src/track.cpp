@@ -15,21 +15,28 @@
 
 namespace floorcast::logs {
 
-void write_track_row(std::ostream& out, const TrackRow& r) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f\n", core::to_seconds(r.stamp), r.pose.x,
-                r.pose.y, r.pose.theta);
-  out << buf;
+void write_track_row(std::ostream& out, const TrackRow& r, TrackColumns columns) {
+  char buf[320];
+  int n = std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f", core::to_seconds(r.stamp), r.pose.x,
+                        r.pose.y, r.pose.theta);
+  if (columns == TrackColumns::WithHealth) {
+    // Variances in %.9g: a converged cloud's 1e-6 m^2 would print as 0.000001 in %.6f.
+    const TrackHealth h = r.health.value_or(TrackHealth{});
+    n += std::snprintf(buf + n, sizeof buf - std::size_t(n), ",%.9g,%.9g,%.9g,%.9g,%.6f", h.cov_xx,
+                       h.cov_xy, h.cov_yy, h.cov_thth, h.lost);
+  }
+  out << std::string_view(buf, std::size_t(n)) << '\n';
 }
 
-void write_track(std::ostream& out, const std::vector<TrackRow>& rows) {
-  out << "t,x,y,theta\n";
-  for (const auto& r : rows) write_track_row(out, r);
+void write_track(std::ostream& out, const std::vector<TrackRow>& rows, TrackColumns columns) {
+  out << (columns == TrackColumns::WithHealth ? kTrackHealthHeader : kTrackHeader) << '\n';
+  for (const auto& r : rows) write_track_row(out, r, columns);
 }
 
-void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows) {
+void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows,
+                      TrackColumns columns) {
   std::ostringstream out;
-  write_track(out, rows);
+  write_track(out, rows, columns);
   core::write_file_atomically(path, out.str());
 }
 
@@ -41,24 +48,37 @@ std::vector<TrackRow> read_track(std::istream& in, std::string_view name) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   // A spreadsheet's "CSV UTF-8" starts with a byte-order mark.
   if (line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
-  if (line != "t,x,y,theta") core::fail(name, ":1: header is '", line, "', expected 't,x,y,theta'");
+  const bool long_form = line == kTrackHealthHeader;
+  if (line != kTrackHeader && !long_form)
+    core::fail(name, ":1: header is '", line, "', expected '", kTrackHeader, "' or '",
+               kTrackHealthHeader, "'");
+  const int columns = long_form ? 9 : 4;
   std::vector<TrackRow> rows;
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    double v[4];
+    double v[9];
     const char* p = line.data();
     const char* end = line.data() + line.size();
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < columns; ++k) {
       const auto [q, ec] = std::from_chars(p, end, v[k]);
-      if (ec != std::errc() || !std::isfinite(v[k]) || (k < 3 ? (q == end || *q != ',') : q != end))
-        core::fail(name, ":", n, ": expected four numbers t,x,y,theta, got '", line, "'");
+      if (ec != std::errc() || !std::isfinite(v[k]) ||
+          (k < columns - 1 ? (q == end || *q != ',') : q != end))
+        core::fail(name, ":", n, ": expected ", long_form ? "nine" : "four", " numbers ",
+                   long_form ? kTrackHealthHeader : kTrackHeader, ", got '", line, "'");
       if (k == 0 && !core::limits::kTimeStamp.contains(v[0]))
         core::limits::kTimeStamp.check(v[0], core::str_cat(name, ":", n, ": t"));
       p = q + 1;
     }
-    rows.push_back({core::time_at(v[0]), {v[1], v[2], v[3]}});
+    TrackRow row{core::time_at(v[0]), {v[1], v[2], v[3]}, std::nullopt};
+    if (long_form) {
+      // A variance is >= 0 and the health a probability: anything else is not a track of ours.
+      if (v[4] < 0 || v[6] < 0 || v[7] < 0 || !(v[8] >= 0 && v[8] <= 1))
+        core::fail(name, ":", n, ": negative variance or lost outside [0, 1] in '", line, "'");
+      row.health = TrackHealth{v[4], v[5], v[6], v[7], v[8]};
+    }
+    rows.push_back(row);
   }
   return rows;
 }

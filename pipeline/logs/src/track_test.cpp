@@ -32,6 +32,43 @@ TEST(Track, RoundTripsAndRefusesBadRows) {
   bad("t,x,y,theta\n1,nan,0,0\n");
 }
 
+// The optional columns (replay --covariance): written with their header, read back with the
+// health, and the short form still read as before (eval reads both).
+TEST(Track, TheLongFormCarriesCovarianceAndLost) {
+  std::vector<TrackRow> rows = {
+      {core::time_at(0.5), {1, 2, 0.25}, TrackHealth{1e-6, -2e-7, 4e-6, 3e-5, 0.125}},
+      {core::time_at(1.5), {-1, 2.125, -3}, std::nullopt}};
+  std::ostringstream out;
+  write_track(out, rows, TrackColumns::WithHealth);
+  EXPECT_EQ(out.str(),
+            "t,x,y,theta,cov_xx,cov_xy,cov_yy,cov_thth,lost\n"
+            "0.500000,1.000000,2.000000,0.250000,1e-06,-2e-07,4e-06,3e-05,0.125000\n"
+            "1.500000,-1.000000,2.125000,-3.000000,0,0,0,0,0.000000\n");
+  std::istringstream in(out.str());
+  const auto back = read_track(in, "t.csv");
+  ASSERT_EQ(back.size(), 2u);
+  ASSERT_TRUE(back[0].health);
+  EXPECT_DOUBLE_EQ(back[0].health->cov_xy, -2e-7);
+  EXPECT_DOUBLE_EQ(back[0].health->lost, 0.125);
+  EXPECT_DOUBLE_EQ(back[1].pose.theta, -3.0);
+  // The default stays the short form, whatever the rows carry.
+  std::ostringstream short_form;
+  write_track(short_form, rows);
+  EXPECT_EQ(short_form.str().substr(0, 12), "t,x,y,theta\n");
+  std::istringstream s2(short_form.str());
+  EXPECT_FALSE(read_track(s2, "s.csv")[0].health);
+  auto bad = [](const std::string& text) {
+    std::istringstream s(text);
+    EXPECT_THROW(read_track(s, "b.csv"), core::Error) << text;
+  };
+  const std::string h = "t,x,y,theta,cov_xx,cov_xy,cov_yy,cov_thth,lost\n";
+  bad(h + "1,2,3,4\n");                     // a short row under the long header
+  bad(h + "1,2,3,4,0,0,0,0,0,9\n");         // one too many
+  bad(h + "1,2,3,4,-1,0,0,0,0\n");          // a negative variance
+  bad(h + "1,2,3,4,0,0,0,0,1.5\n");         // lost beyond 1
+  bad("t,x,y,theta\n1,2,3,4,0,0,0,0,0\n");  // a long row under the short header
+}
+
 TEST(Track, AcceptsAByteOrderMarkAndRefusesStampsBeyondTheClock) {
   std::istringstream bom("\xEF\xBB\xBFt,x,y,theta\r\n1,2,3,0.5\r\n");
   const auto rows = read_track(bom, "bom.csv");

@@ -40,16 +40,14 @@ ParticleFilter::ParticleFilter(const MclConfig& config, const artifacts::RayTabl
       cdf_(std::size_t(config.capacity())),
       pick_(std::size_t(config.capacity())),
       injected_flag_(std::size_t(config.capacity()), 0),
+      free_cells_(table_),
       beams_(config.sensor.beams) {
-  const std::size_t cells = table_.geometry().cell_count();
-  for (std::size_t i = 0; i < cells; ++i)
-    if (table_.was_cast(i)) free_cells_.push_back(std::uint32_t(i));
-  if (free_cells_.empty()) core::fail("mcl: the ray table has no free (cast) cells");
+  if (free_cells_.count() == 0) core::fail("mcl: the ray table has no free (cast) cells");
 }
 
 core::Pose2 ParticleFilter::random_free_pose() {
   const core::GridGeometry& g = table_.geometry();
-  const std::uint32_t cell = free_cells_[rng_.below(free_cells_.size())];
+  const std::size_t cell = free_cells_.cell(rng_.below(free_cells_.count()));
   const core::Vec2 ll = g.cell_lower_left(g.cell_at(cell));
   const double res = g.resolution_m();
   return {ll.x + res * rng_.uniform(), ll.y + res * rng_.uniform(),
@@ -154,8 +152,10 @@ bool ParticleFilter::update(const core::Pose2& odometry, const ScanView& scan) {
   correct(scan);
   compute_estimate();
   estimate_.updated = true;
-  if (beams_.count == 0) ++counts_.no_usable_beam;
-  else ++counts_.updated;
+  if (beams_.count == 0)
+    ++counts_.no_usable_beam;
+  else
+    ++counts_.updated;
   updated_pose_ = estimate_.pose;
   if (global_mode_) {
     const auto& e = estimate_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/limits.hpp"
@@ -19,6 +20,27 @@ std::vector<logs::TrackRow> reference_track(const logs::Log& log) {
   return out;
 }
 
+std::string describe_convergence(const ReplayResult& r) {
+  if (!r.convergence)
+    return core::str_cat("floorcast replay: global localization did not converge in ",
+                         r.track.size(), " scans\n");
+  const Convergence& c = *r.convergence;
+  char buf[320];
+  int n = std::snprintf(
+      buf, sizeof buf,
+      "floorcast replay: converged at scan %zu (row %zu, t = %.3f s, %.3f s after "
+      "the start) at %.3f, %.3f, %.1f deg (best cluster %.0f %% of the weight)",
+      c.scan, c.row, core::to_seconds(c.stamp), core::to_seconds(c.after), c.pose.x, c.pose.y,
+      c.pose.theta * 180.0 / 3.14159265358979323846, 100.0 * c.best_cluster_weight);
+  if (c.reference)
+    n += std::snprintf(buf + n, sizeof buf - std::size_t(n),
+                       "; %.3f m and %.1f deg from the reference",
+                       std::hypot(c.pose.x - c.reference->x, c.pose.y - c.reference->y),
+                       std::abs(core::angle_diff(c.pose.theta, c.reference->theta)) * 180.0 /
+                           3.14159265358979323846);
+  return std::string(buf, std::size_t(n)) + "\n";
+}
+
 namespace {
 
 // The replay's estimate sink: the track (one row per scan) and the filter's health, kept in
@@ -30,7 +52,9 @@ class TrackRecorder final : public robot::EstimateSink {
     out_.lost.reserve(rows);
   }
   void publish(const robot::Estimate& e) override {
-    out_.track.push_back({e.stamp, e.pose});
+    const Eigen::Matrix3d& c = e.covariance;
+    out_.track.push_back(
+        {e.stamp, e.pose, logs::TrackHealth{c(0, 0), c(0, 1), c(1, 1), c(2, 2), e.lost}});
     out_.lost.push_back(e.lost);
   }
 
@@ -62,12 +86,11 @@ void check_start(const core::Pose2& start, const artifacts::RayTableView& table,
 }  // namespace
 
 void ReplayOptions::validate() const {
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  // Standard deviations of the start: lengths on the floor (0: exact) and up to a full turn.
-  constexpr core::Quantity kHeadingSigma{"angle", "deg", 0.0, 360.0, false};
+  // Standard deviations of the start: lengths on the floor (0: exact) and up to pi rad, the
+  // bounds parse_pose_sigma applies to the option (docs/conventions.md).
   core::limits::kFloorLength.check(initial_sigma.x(), "replay: --initial-sigma x");
   core::limits::kFloorLength.check(initial_sigma.y(), "replay: --initial-sigma y");
-  kHeadingSigma.check(initial_sigma.z() / kDeg, "replay: --initial-sigma theta");
+  core::limits::kHeadingSigma.check(initial_sigma.z(), "replay: --initial-sigma theta");
   // Where the start lies is checked against the table's map (replay_log): its extent says more
   // than the 100 km of limits::kCoordinate.
   if (initial &&
@@ -86,6 +109,10 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
                " scans");
   const std::size_t end =
       o.max_scans ? std::min(log.scans.size(), o.first_scan + o.max_scans) : log.scans.size();
+  for (const std::size_t s : o.snapshot_scans)
+    if (s < o.first_scan || s >= end)
+      core::fail("replay: snapshot scan ", s, " is outside the replayed scans ", o.first_scan,
+                 " .. ", end - 1);
   robot::MclLocalizer localizer(o.config, table);
   const auto& first = log.scans[o.first_scan];
   if (o.global) {
@@ -119,8 +146,33 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
   robot::LoopConfig lc;
   lc.max_beams = max_beams;
   robot::Loop loop({clock, scans, base, localizer, track, nullptr}, lc);
+  const mcl::ParticleFilter& filter = localizer.filter();
+  bool was_global = filter.global_mode();
+  std::size_t rows_seen = 0;
+  // A log-backed source has no scan only once the log has ended.
   while (loop.step() != robot::Cycle::NoScan) {
-    // A log-backed source has no scan only once the log has ended.
+    if (res.track.size() == rows_seen) continue;  // no estimate this cycle (no odometry)
+    rows_seen = res.track.size();
+    const std::size_t row = rows_seen - 1, scan = scans.current_index();
+    if (was_global && !filter.global_mode() && !res.convergence) {
+      const logs::TrackRow& r = res.track[row];
+      res.convergence = Convergence{scan,
+                                    row,
+                                    r.stamp,
+                                    r.stamp - res.track.front().stamp,
+                                    r.pose,
+                                    filter.estimate().best_cluster_weight,
+                                    log.scans[scan].reference};
+    }
+    was_global = filter.global_mode();
+    if (std::find(o.snapshot_scans.begin(), o.snapshot_scans.end(), scan) !=
+        o.snapshot_scans.end()) {
+      CloudSnapshot snap{scan, {}, {}};
+      snap.poses.reserve(std::size_t(filter.size()));
+      for (int i = 0; i < filter.size(); ++i) snap.poses.push_back(filter.particle(i));
+      snap.weights.assign(filter.weights().begin(), filter.weights().end());
+      res.snapshots.push_back(std::move(snap));
+    }
   }
   res.updates = loop.stats().updates;
   res.counts = localizer.filter().counts();

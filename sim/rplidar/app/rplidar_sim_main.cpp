@@ -5,11 +5,13 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
-#include <numbers>
 #include <string>
 #include <thread>
 
+#include "floorcast/core/error.hpp"
+#include "floorcast/core/limits.hpp"
 #include "floorcast/core/parse.hpp"
+#include "floorcast/core/units.hpp"
 #include "floorcast/core/version.hpp"
 #include "floorcast/io/serial_port.hpp"
 #include "floorcast/io/signals.hpp"
@@ -20,16 +22,18 @@ int main(int argc, char** argv) {
   namespace sim = floorcast::sim_rplidar;
   CLI::App app{"rplidar-sim: an RPLIDAR A1 on a pseudo-terminal"};
   app.set_version_flag("--version", std::string("rplidar-sim ") + fc::core::kVersion);
-  std::string room = "6,4", pose = "2,1,90", link;
+  std::string room = "6,4", pose = "2,1,90deg", noise, link;
   double health_error_after = 0;
   sim::SimOptions o;
-  app.add_option("--room", room, "room width,height in metres (corner at the origin)")
+  app.add_option("--room", room, "room width,height (m unless suffixed; corner at the origin)")
       ->capture_default_str();
-  app.add_option("--pose", pose, "the LIDAR's pose in the room: x,y (m),heading (deg)")
+  app.add_option("--pose", pose,
+                 "the LIDAR's pose in the room x,y,heading (m, m, rad unless suffixed: 2,1,90deg)")
       ->capture_default_str();
   app.add_option("--hz", o.scan_hz, "revolutions per second")->capture_default_str();
   app.add_option("--nodes", o.nodes_per_revolution, "nodes per revolution")->capture_default_str();
-  app.add_option("--noise", o.noise_sigma_m, "range noise sigma (m)")->capture_default_str();
+  noise = fc::core::str_cat(o.noise_sigma_m, "m");
+  app.add_option("--noise", noise, "range noise sigma (m unless suffixed)")->capture_default_str();
   app.add_option("--no-returns", o.no_return_probability, "probability of a no-return")
       ->capture_default_str();
   app.add_option("--broken", o.broken_node_probability, "probability of a broken node")
@@ -45,13 +49,15 @@ int main(int argc, char** argv) {
   }
   fc::io::install_stop_signals();
   try {
-    const auto size = fc::core::parse_number_list(room, "--room", 2, 2);
-    const auto p = fc::core::parse_number_list(pose, "--pose", 3, 3);
-    const sim::RectangleRoom world(0, 0, size[0], size[1], o.max_range_m);
+    const fc::core::Vec2 size = fc::core::parse_point(room, "--room");
+    const fc::core::Pose2 p = fc::core::parse_pose(pose, "--pose");
+    o.noise_sigma_m =
+        fc::core::limits::kNonNegative.check(fc::core::parse_length_m(noise, "--noise"), "--noise");
+    const sim::RectangleRoom world(0, 0, size.x, size.y, o.max_range_m);
     fc::io::SteadyClock clock;
     fc::io::Pty pty(clock);
     sim::RplidarSimulator lidar(pty, clock, world, o);
-    lidar.set_pose({p[0], p[1], p[2] * std::numbers::pi / 180.0});
+    lidar.set_pose(p);
     if (!link.empty()) pty.link(link);
     std::printf("%s\n", pty.slave_path().c_str());
     std::fflush(stdout);

@@ -23,7 +23,8 @@ int run_cli(int argc, char** argv) {
   app.add_option("--bundle", bundle, "a `make bundle` directory (its structure is verified)");
   app.add_option("--floors", floors, "a `make floors` output directory (with --building)");
   app.add_option("--building", building, "its building.yaml (with --floors)");
-  app.add_option("--start", start, "the robot's true start, MODULE:x,y,theta (m, m, rad)")
+  app.add_option("--start", start,
+                 "the robot's true start, MODULE:x,y,theta (m, m, rad unless suffixed)")
       ->required();
   app.add_option("--time-scale", o.time_scale, "run K times faster than real time")
       ->capture_default_str();

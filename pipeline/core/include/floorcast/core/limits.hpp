@@ -36,6 +36,11 @@ inline constexpr Quantity kFloorLength{"length", "m", 1e-4, 1e3, true};
 // A time stamp of a log, track or device in seconds since its epoch: |t| <= 4e9 s (a
 // core::TimePoint holds int64 nanoseconds, about +-292 years; Unix time reaches 4e9 in 2096).
 inline constexpr Quantity kTimeStamp{"time stamp", "s", -4e9, 4e9, false};
+// A heading or yaw typed as an option (poses, mounts): |theta| <= 2 pi rad, one turn either way.
+// A bare number is in radians (docs/conventions.md); -20 is refused with the hint "-20deg".
+inline constexpr Quantity kHeading{"heading", "rad", -6.283185307179586, 6.283185307179586, false};
+// A heading's standard deviation: 0 (exact) to pi rad (a wrapped angle spreads no further).
+inline constexpr Quantity kHeadingSigma{"heading deviation", "rad", 0.0, 3.141592653589793, false};
 // A standard deviation or noise parameter: >= 0, and finite.
 inline constexpr Quantity kNonNegative{"value", "", 0.0, 1e9, true};
 

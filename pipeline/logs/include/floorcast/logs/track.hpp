@@ -1,8 +1,11 @@
 #pragma once
 // track.csv (header `t,x,y,theta`, one row per scan: seconds, metres and radians in the map
-// frame) and the evaluation of a track against a reference.
+// frame; optionally followed by the estimate's covariance and health,
+// `cov_xx,cov_xy,cov_yy,cov_thth,lost` in m^2, m^2, m^2, rad^2 and [0, 1], docs/formats.md)
+// and the evaluation of a track against a reference.
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -12,14 +15,39 @@
 
 namespace floorcast::logs {
 
-struct TrackRow {
-  core::TimePoint stamp;  // the scan's
-  core::Pose2 pose;
+// The estimate's uncertainty and health at a row (the optional columns).
+struct TrackHealth {
+  double cov_xx = 0, cov_xy = 0, cov_yy = 0;  // m^2, of the position
+  double cov_thth = 0;                        // rad^2, of the heading
+  double lost = 0;                            // the filter's health in [0, 1] (1: lost)
 };
 
-void write_track(std::ostream& out, const std::vector<TrackRow>& rows);
-void write_track_row(std::ostream& out, const TrackRow& row);  // one line, as write_track
-void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows);
+struct TrackRow {
+  // A constructor, not an aggregate: the many `{stamp, pose}` rows need no third initializer.
+  TrackRow() = default;
+  TrackRow(core::TimePoint t, core::Pose2 p, std::optional<TrackHealth> h = std::nullopt)
+      : stamp(t), pose(p), health(h) {}
+  core::TimePoint stamp;  // the scan's
+  core::Pose2 pose;
+  std::optional<TrackHealth> health;  // written only with TrackColumns::WithHealth
+};
+
+enum class TrackColumns {
+  Pose,        // t,x,y,theta
+  WithHealth,  // t,x,y,theta,cov_xx,cov_xy,cov_yy,cov_thth,lost (a row without health: zeros)
+};
+inline constexpr std::string_view kTrackHeader = "t,x,y,theta";
+inline constexpr std::string_view kTrackHealthHeader =
+    "t,x,y,theta,cov_xx,cov_xy,cov_yy,cov_thth,lost";
+
+void write_track(std::ostream& out, const std::vector<TrackRow>& rows,
+                 TrackColumns columns = TrackColumns::Pose);
+// One line, as write_track.
+void write_track_row(std::ostream& out, const TrackRow& row,
+                     TrackColumns columns = TrackColumns::Pose);
+void write_track_file(const std::filesystem::path& path, const std::vector<TrackRow>& rows,
+                      TrackColumns columns = TrackColumns::Pose);
+// Reads either form (the header says which); rows of the long form carry their health.
 std::vector<TrackRow> read_track(std::istream& in, std::string_view name);
 std::vector<TrackRow> read_track_file(const std::filesystem::path& path);
 

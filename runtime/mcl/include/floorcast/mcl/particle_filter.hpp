@@ -24,6 +24,7 @@
 #include "floorcast/mcl/beam_model.hpp"
 #include "floorcast/mcl/cluster_estimate.hpp"
 #include "floorcast/mcl/config.hpp"
+#include "floorcast/mcl/free_cell_sampler.hpp"
 #include "floorcast/mcl/kld_sizer.hpp"
 #include "floorcast/mcl/motion_model.hpp"
 #include "floorcast/mcl/particle_set.hpp"
@@ -130,7 +131,7 @@ class ParticleFilter {
   std::vector<double> cdf_;                  // cumulative weights for the resampler
   std::vector<int> pick_;                    // the resampler's chosen particles
   std::vector<std::uint8_t> injected_flag_;  // 1: injected at the last resampling
-  std::vector<std::uint32_t> free_cells_;
+  FreeCellSampler free_cells_;  // uniform draws over free space without a list of its cells
   SelectedBeams beams_;
 
   bool initialised_ = false;

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "floorcast/artifacts/ray_table.hpp"
@@ -31,17 +32,43 @@ struct ReplayOptions {
   std::uint64_t odometry_seed = 7;
   std::size_t first_scan = 0;  // replay scans [first_scan, first_scan + max_scans)
   std::size_t max_scans = 0;   // 0: to the end
+  // Scans (indices into the log) after whose update the particle cloud is kept in
+  // ReplayResult::snapshots (replay --png --snapshots); indices outside the replayed range are
+  // refused by replay_log.
+  std::vector<std::size_t> snapshot_scans;
   // Throws naming the option (as `floorcast replay` spells it) and its valid range: sigmas
-  // 0 or 0.1 mm..1 km and 0..360 deg, |initial| <= 100 km, the odometry noise as motion.*.
+  // 0 or 0.1 mm..1 km and 0..pi rad, |initial| <= 100 km, the odometry noise as motion.*.
   void validate() const;
 };
 
+// When and where a global localization converged: the first scan after which the filter left
+// its global mode (its best cluster held the configured share of the weight, config
+// estimate.converged_*).
+struct Convergence {
+  std::size_t scan = 0;    // index into the log
+  std::size_t row = 0;     // index into the track
+  core::TimePoint stamp;   // the scan's
+  core::Duration after{};  // since the first replayed scan
+  core::Pose2 pose;        // the estimate then
+  double best_cluster_weight = 0.0;
+  std::optional<core::Pose2> reference;  // the scan's reference pose, when the log has one
+};
+
+// The particle cloud after the update of one scan.
+struct CloudSnapshot {
+  std::size_t scan = 0;  // index into the log
+  std::vector<core::Pose2> poses;
+  std::vector<double> weights;  // normalised
+};
+
 struct ReplayResult {
-  std::vector<logs::TrackRow> track;  // one row per scan
-  std::vector<double> lost;           // the filter's health per row
-  std::size_t updates = 0;            // scans that passed the gate
-  mcl::UpdateCounts counts;           // the filter's: updated, gated, no usable beam, reset
-  double mean_update_us = 0.0;        // wall time of the updates that ran
+  std::vector<logs::TrackRow> track;       // one row per scan, with its covariance and health
+  std::vector<double> lost;                // the filter's health per row
+  std::optional<Convergence> convergence;  // global runs that converged
+  std::vector<CloudSnapshot> snapshots;    // options.snapshot_scans, in the order replayed
+  std::size_t updates = 0;                 // scans that passed the gate
+  mcl::UpdateCounts counts;                // the filter's: updated, gated, no usable beam, reset
+  double mean_update_us = 0.0;             // wall time of the updates that ran
 };
 
 // The robot loop (robot::Loop) over the log's scans [first_scan, first_scan + max_scans) as
@@ -51,6 +78,10 @@ struct ReplayResult {
 // not cast is refused, naming the pose and the map's extent.
 ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& table,
                         const ReplayOptions& options);
+
+// For `replay --global`: "converged at scan S (t = T s, D s after the start) at x, y, theta
+// [, E m and F deg from the reference]" or "did not converge (N scans)", one line.
+std::string describe_convergence(const ReplayResult& result);
 
 // The reference poses of the log's scans as a track.
 std::vector<logs::TrackRow> reference_track(const logs::Log& log);
