@@ -69,8 +69,10 @@ pic::Canvas draw_replay(const artifacts::RayTableView& table, const ReplayResult
       canvas.set(x, y, kParticleColour);
       canvas.set(x + 1, y, kParticleColour);
     }
-  const double jump = 1.0;  // m
-  if (!reference.empty()) draw_path(m, reference, 0, reference.size(), kReferenceColour, jump, 2);
+  // Logs scan every 0.5 m or so (Intel: 0.7 m median, 1.2 m at most when tracked): a jump of more
+  // than 5 m is the estimate changing its mind, not the robot driving.
+  const double jump = 5.0;  // m
+  if (!reference.empty()) draw_path(m, reference, 0, reference.size(), kReferenceColour, 1e9, 2);
   const auto& track = result.track;
   const std::size_t converged = result.convergence ? result.convergence->row : 0;
   if (converged > 0)
