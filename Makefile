@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test bench asan fuzz format floors demo clean package
+.PHONY: all deps configure build test bench asan fuzz format floors demo clean package peer
 all: build
 
 deps:
@@ -27,6 +27,13 @@ test: build
 package: configure
 	cmake --build $(BUILD) -j $(JOBS) --target floorcast lidar-bridge map-tools raycast-gen
 	scripts/package.sh --build $(BUILD) --out $(DIST) --lintian
+
+# MRPT's pf-localization beside floorcast on the Intel log (scripts/peer-mrpt.sh,
+# docs/performance.md "Against the peer"); mrpt-apps comes with `scripts/deps.sh mrpt-apps`.
+peer: configure
+	@scripts/deps.sh mrpt-apps
+	cmake --build $(BUILD) -j $(JOBS) --target floorcast map-tools raycast-gen
+	scripts/peer-mrpt.sh $(BUILD)
 
 # Every Google Benchmark target lands in $(BUILD)/bench/; run them all, one after another.
 bench: build

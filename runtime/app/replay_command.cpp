@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "config_options.hpp"
@@ -38,13 +39,35 @@ void run_replay(const ReplayArgs& a) {
   replay::ReplayOptions o;
   o.config = a.config.build();
   if (a.config.print) {
-    // With a table, the values that come from it are shown resolved (sensor.max_range_m = 0
-    // is the table's max range).
+    // With a table (and a log), the values that come from the data are shown resolved and
+    // marked: sensor.max_range_m = 0 is the table's max range, a mount left at 0 the log's.
     if (!a.rays.empty() && a.bundle.empty()) {
       const auto table = artifacts::RayTable::open(a.rays);
       const bool from_table = o.config.sensor.max_range_m == 0;
-      std::cout << mcl::config_to_yaml(o.config.for_table(table.view().max_range_m()));
-      if (from_table) std::cout << "# sensor.max_range_m: from the table " << a.rays << "\n";
+      mcl::MclConfig c = o.config.for_table(table.view().max_range_m());
+      std::vector<std::string> notes;
+      if (from_table) notes.push_back("# sensor.max_range_m: from the table " + a.rays);
+      if (!a.log.empty()) {
+        const auto log = a.log_options.read(a.log, "replay");
+        const replay::MountFromLog m = replay::derive_mount(log);
+        const bool unset =
+            c.sensor.mount_x_m == 0 && c.sensor.mount_y_m == 0 && c.sensor.mount_yaw_rad == 0;
+        if (unset && m.rigid) {
+          c.sensor.mount_x_m = m.offset.x;
+          c.sensor.mount_y_m = m.offset.y;
+          c.sensor.mount_yaw_rad = m.offset.theta;
+          notes.push_back("# sensor.mount_x_m, mount_y_m, mount_yaw_deg: from the log " + a.log +
+                          ": " + m.describe());
+        } else {
+          notes.push_back("# sensor.mount_*: configured; the log " + a.log + ": " + m.describe());
+          if (const std::string w = replay::mount_contradiction(m, c.sensor); !w.empty())
+            notes.push_back("# warning: " + w);
+        }
+        notes.push_back("# beam bearings: from the log's scans: " +
+                        replay::beam_layout(log).describe());
+      }
+      std::cout << mcl::config_to_yaml(c);
+      for (const auto& n : notes) std::cout << n << "\n";
     } else {
       std::cout << mcl::config_to_yaml(o.config);
     }
@@ -82,12 +105,20 @@ void run_replay(const ReplayArgs& a) {
   const auto log = a.log_options.read(a.log, "replay");
   const auto res = replay::replay_log(log, table.view(), o);
   logs::write_track_file(a.out, res.track);
+  std::fprintf(stderr, "floorcast replay: LIDAR mount: %s%s\n", res.mount.describe().c_str(),
+               res.mount_derived ? " (used)" : "");
+  std::fprintf(
+      stderr,
+      "floorcast replay: %.0f %% of %zu readings of the first %zu scans agree with the table\n",
+      100.0 * res.agreement.share(), res.agreement.readings, res.agreement.scans);
+  for (const auto& w : res.warnings) std::fprintf(stderr, "floorcast replay: %s\n", w.c_str());
   const mcl::UpdateCounts& counts = res.counts;
-  std::fprintf(stderr,
-               "floorcast replay: %zu scans: %zu updated, %zu gated (too little motion), %zu "
-               "without a usable beam, %zu with weights reset; %.1f us per update -> %s\n",
-               res.track.size(), counts.updated, counts.gated, counts.no_usable_beam,
-               counts.weights_reset, res.mean_update_us, a.out.c_str());
+  std::fprintf(
+      stderr,
+      "floorcast replay: %zu scans: %zu updated, %zu gated (too little motion), %zu "
+      "without a usable beam, %zu with weights reset; %.1f us per update (%.1f us CPU) -> %s\n",
+      res.track.size(), counts.updated, counts.gated, counts.no_usable_beam, counts.weights_reset,
+      res.mean_update_us, res.mean_cpu_us, a.out.c_str());
 }
 
 }  // namespace

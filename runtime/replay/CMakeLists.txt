@@ -1,6 +1,6 @@
 # floorcast::replay: a log through the robot loop (log-backed ScanSource / BaseSource / Clock
 # over floorcast::robot) and sensor calibration, over a mapped table.
-add_library(floorcast_replay STATIC src/replay.cpp src/log_sources.cpp)
+add_library(floorcast_replay STATIC src/replay.cpp src/log_sources.cpp src/from_data.cpp)
 add_library(floorcast::replay ALIAS floorcast_replay)
 target_include_directories(floorcast_replay PUBLIC include)
 target_link_libraries(floorcast_replay
@@ -16,6 +16,7 @@ target_link_libraries(floorcast_replay_testing
   INTERFACE floorcast::logs floorcast::artifacts floorcast::mcl_testing)
 
 floorcast_test(replay_test SOURCES src/replay_test.cpp src/log_sources_test.cpp src/intel_test.cpp
+  src/from_data_test.cpp
   LIBS floorcast::replay floorcast::replay_testing floorcast::mcl_testing)
 
 # Its own binary: it replaces the global operator new to count allocations.

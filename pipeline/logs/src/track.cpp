@@ -82,6 +82,8 @@ void EvalOptions::validate() const {
                  "eval: --converged-heading");
   kHold.check(double(converged_hold), "eval: --converged-hold");
   positive_length.check(lost_position_m, "eval: --lost-position");
+  constexpr core::Quantity kFraction{"fraction", "", 0.0, 0.99, false};
+  kFraction.check(skip_fraction, "eval: skip_fraction");
 }
 
 EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<TrackRow>& ref_in,
@@ -126,6 +128,18 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
                     std::abs(core::angle_diff(row.pose.theta, best->pose.theta))});
   }
   r.matched = errs.size();
+  r.skip_fraction = o.skip_fraction;
+  r.skipped = std::size_t(std::floor(o.skip_fraction * double(errs.size())));
+  if (r.skipped < errs.size()) {
+    double sp = 0, sh = 0;
+    for (std::size_t i = r.skipped; i < errs.size(); ++i) {
+      sp += errs[i].pos * errs[i].pos;
+      sh += errs[i].head * errs[i].head;
+    }
+    r.evaluated_after_skip = errs.size() - r.skipped;
+    r.position_rmse_after_skip_m = std::sqrt(sp / double(r.evaluated_after_skip));
+    r.heading_rmse_after_skip_rad = std::sqrt(sh / double(r.evaluated_after_skip));
+  }
   std::size_t start = errs.size();
   for (std::size_t i = 0; i + std::size_t(o.converged_hold) <= errs.size(); ++i) {
     bool ok = true;
@@ -157,6 +171,29 @@ EvalResult evaluate_track(const std::vector<TrackRow>& track, const std::vector<
   return r;
 }
 
+namespace {
+
+// The RMSE after the first 10 % of the rows: the figure the goals and the MRPT peer's
+// README use. Printed even when the run never converged (it is then large, not absent).
+void print_after_skip(std::ostream& out, const EvalResult& r) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  char label[64], buf[384];
+  std::snprintf(label, sizeof label, "after_first_%gpct", r.skip_fraction * 100.0);
+  if (r.evaluated_after_skip == 0) {
+    std::snprintf(buf, sizeof buf,
+                  "%s_rows: 0\n%s_position_rmse_m: n/a\n%s_heading_rmse_deg: n/a\n", label, label,
+                  label);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "%s_rows: %zu\n%s_position_rmse_m: %.4f\n%s_heading_rmse_deg: %.3f\n", label,
+                  r.evaluated_after_skip, label, r.position_rmse_after_skip_m, label,
+                  r.heading_rmse_after_skip_rad * kDeg);
+  }
+  out << buf;
+}
+
+}  // namespace
+
 void print_eval(std::ostream& out, const EvalResult& r) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   char buf[512];
@@ -169,6 +206,7 @@ void print_eval(std::ostream& out, const EvalResult& r) {
     out << "scans_to_converge: n/a\ntime_to_converge_s: n/a\nevaluated: 0\n"
            "position_rmse_m: n/a\nheading_rmse_deg: n/a\nmax_position_error_m: n/a\n"
            "max_heading_error_deg: n/a\ntime_lost_s: n/a\nrows_lost: n/a\n";
+    print_after_skip(out, r);
     return;
   }
   std::snprintf(buf, sizeof buf,
@@ -180,6 +218,7 @@ void print_eval(std::ostream& out, const EvalResult& r) {
                 r.position_rmse_m, r.heading_rmse_rad * kDeg, r.max_position_error_m,
                 r.max_heading_error_rad * kDeg, core::to_seconds(r.time_lost), r.rows_lost);
   out << buf;
+  print_after_skip(out, r);
 }
 
 }  // namespace floorcast::logs

@@ -106,6 +106,24 @@ TEST(Track, EvaluatesConvergenceRmseAndLostTime) {
   EXPECT_EQ(r.rows_lost, 3u);
   EXPECT_NEAR(core::to_seconds(r.time_lost), 3.0, 1e-9);
   EXPECT_NEAR(r.heading_rmse_rad, std::sqrt(87 * 1e-4 / 90), 1e-9);
+  // After the first 10 % of the rows (here exactly the unconverged ones), whatever convergence.
+  EXPECT_EQ(r.skipped, 10u);
+  EXPECT_EQ(r.evaluated_after_skip, 90u);
+  EXPECT_NEAR(r.position_rmse_after_skip_m, r.position_rmse_m, 1e-12);
+  // With 20 % skipped, the lost rows 50..52 still count, the unconverged ones do not.
+  EvalOptions o20;
+  o20.skip_fraction = 0.2;
+  const EvalResult r20 = evaluate_track(track, ref, o20);
+  EXPECT_EQ(r20.evaluated_after_skip, 80u);
+  EXPECT_NEAR(r20.position_rmse_after_skip_m, std::sqrt((77 * 0.0025 + 3 * 4.0) / 80), 1e-9);
+  // A run that converges late is charged for it: the rows 10..19 far off count after 10 %.
+  std::vector<TrackRow> late = track;
+  for (int i = 10; i < 20; ++i) late[std::size_t(i)].pose.x += 3.0;
+  const EvalResult rl = evaluate_track(late, ref);
+  EXPECT_GT(rl.position_rmse_after_skip_m, 0.9);
+  EXPECT_LT(rl.position_rmse_m, 0.4);
+  o20.skip_fraction = 1.0;
+  EXPECT_THROW(evaluate_track(track, ref, o20), core::Error);
   // Nothing within max_dt: nothing matched, not converged.
   for (auto& t : track) t.stamp += core::seconds(10.5);
   const EvalResult none = evaluate_track(track, ref);

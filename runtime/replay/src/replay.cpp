@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/limits.hpp"
@@ -86,13 +87,31 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
                " scans");
   const std::size_t end =
       o.max_scans ? std::min(log.scans.size(), o.first_scan + o.max_scans) : log.scans.size();
-  robot::MclLocalizer localizer(o.config, table);
+  ReplayResult res;
+  res.config = o.config.for_table(table.max_range_m());
+  res.mount = derive_mount(log);
+  {
+    mcl::SensorConfig& sc = res.config.sensor;
+    const bool unset = sc.mount_x_m == 0 && sc.mount_y_m == 0 && sc.mount_yaw_rad == 0;
+    if (o.mount_from_log && unset && res.mount.rigid) {
+      sc.mount_x_m = res.mount.offset.x;
+      sc.mount_y_m = res.mount.offset.y;
+      sc.mount_yaw_rad = res.mount.offset.theta;
+      res.mount_derived = true;
+    }
+    if (std::string w = mount_contradiction(res.mount, sc); !w.empty())
+      res.warnings.push_back("warning: " + w);
+  }
+  const core::Pose2 mount{res.config.sensor.mount_x_m, res.config.sensor.mount_y_m,
+                          res.config.sensor.mount_yaw_rad};
+  robot::MclLocalizer localizer(res.config, table);
   const auto& first = log.scans[o.first_scan];
   if (o.global) {
     localizer.filter().init_global();
   } else {
     std::optional<core::Pose2> start = o.initial;
-    if (!start) start = first.reference;
+    // The reference is the laser's pose; the filter's is the robot's.
+    if (!start && first.reference) start = first.reference->compose(mount.inverse());
     if (!start)
       core::fail(
           "replay: no --initial pose and the first scan has no reference pose (use --global)");
@@ -111,7 +130,6 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
   io::BaseSource& base = o.odometry == OdometrySource::Reference
                              ? static_cast<io::BaseSource&>(reference_odometry)
                              : log_odometry;
-  ReplayResult res;
   TrackRecorder track(end - o.first_scan, res);
   std::size_t max_beams = 0;
   for (std::size_t i = o.first_scan; i < end; ++i)
@@ -119,15 +137,28 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
   robot::LoopConfig lc;
   lc.max_beams = max_beams;
   robot::Loop loop({clock, scans, base, localizer, track, nullptr}, lc);
+  // CPU time of this thread over the whole loop: the figure to read on a loaded machine,
+  // where the wall time of an update also holds the waits for other processes and for the
+  // table's pages coming from disk (a 1.4 GB table read cold made 22 ms "per update").
+  const auto thread_cpu_s = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+  };
+  const double cpu0 = thread_cpu_s();
   while (loop.step() != robot::Cycle::NoScan) {
     // A log-backed source has no scan only once the log has ended.
   }
+  const double cpu_s = thread_cpu_s() - cpu0;
   res.updates = loop.stats().updates;
   res.counts = localizer.filter().counts();
   res.mean_update_us =
       res.updates ? std::chrono::duration<double, std::micro>(loop.stats().update_time).count() /
                         double(res.updates)
                   : 0.0;
+  res.mean_cpu_us = res.updates ? 1e6 * cpu_s / double(res.updates) : 0.0;
+  res.agreement = scan_agreement(log, o.first_scan, res.track, table, res.config.sensor);
+  if (std::string w = agreement_warning(res.agreement); !w.empty()) res.warnings.push_back(w);
   return res;
 }
 

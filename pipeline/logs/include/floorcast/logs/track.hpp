@@ -33,6 +33,10 @@ struct EvalOptions {
   double converged_heading_rad = 0.1745329251994330;  // 10 degrees
   int converged_hold = 5;                             // ...for this many consecutive rows
   double lost_position_m = 1.0;  // after convergence, rows beyond this count as lost
+  // The headline figure (issue 14, and the MRPT peer's in the dataset README): the RMSE over
+  // the matched rows after the first skip_fraction of them, whether or not the filter had
+  // converged by then, so that a slow convergence costs rather than hides.
+  double skip_fraction = 0.1;
   // Throws floorcast::core::Error naming the option (as `floorcast eval` spells it) and its
   // valid range: max_dt 0..86400 s, positions 0.1 mm..1 km, heading 0.001..180 deg, hold >= 1.
   void validate() const;
@@ -52,9 +56,15 @@ struct EvalResult {
   double max_heading_error_rad = 0.0;
   core::Duration time_lost{};  // duration of rows with position error > lost_position_m
   std::size_t rows_lost = 0;
+  // Over the matched rows after the first skip_fraction of them (converged or not):
+  std::size_t skipped = 0;  // the rows left out, floor(skip_fraction * matched)
+  std::size_t evaluated_after_skip = 0;
+  double position_rmse_after_skip_m = 0.0;
+  double heading_rmse_after_skip_rad = 0.0;
+  double skip_fraction = 0.1;
 };
 
-// Validates `options` first.
+// Validates `options` first. eval exits non-zero when `evaluated` is 0 (nothing converged).
 EvalResult evaluate_track(const std::vector<TrackRow>& track,
                           const std::vector<TrackRow>& reference, const EvalOptions& options = {});
 void print_eval(std::ostream& out, const EvalResult& r);

@@ -13,6 +13,7 @@
 #include "floorcast/mcl/beam_model.hpp"
 #include "floorcast/mcl/config.hpp"
 #include "floorcast/mcl/particle_filter.hpp"
+#include "floorcast/replay/from_data.hpp"
 
 namespace floorcast::replay {
 
@@ -31,6 +32,9 @@ struct ReplayOptions {
   std::uint64_t odometry_seed = 7;
   std::size_t first_scan = 0;  // replay scans [first_scan, first_scan + max_scans)
   std::size_t max_scans = 0;   // 0: to the end
+  // Take the LIDAR mount from the log when it carries one rigid laser-to-robot offset and the
+  // configuration leaves the mount at 0 (the default): derive_mount.
+  bool mount_from_log = true;
   // Throws naming the option (as `floorcast replay` spells it) and its valid range: sigmas
   // 0 or 0.1 mm..1 km and 0..360 deg, |initial| <= 100 km, the odometry noise as motion.*.
   void validate() const;
@@ -42,6 +46,12 @@ struct ReplayResult {
   std::size_t updates = 0;            // scans that passed the gate
   mcl::UpdateCounts counts;           // the filter's: updated, gated, no usable beam, reset
   double mean_update_us = 0.0;        // wall time of the updates that ran
+  double mean_cpu_us = 0.0;  // the loop's thread CPU time (every scan) per update that ran
+  mcl::MclConfig config;              // as the filter ran it (max range, mount resolved)
+  MountFromLog mount;                 // what the log says about the mount
+  bool mount_derived = false;         // config's mount came from the log
+  Agreement agreement;                // the first scans against the table at the estimates
+  std::vector<std::string> warnings;  // one line each: contradicting mount, foreign log
 };
 
 // The robot loop (robot::Loop) over the log's scans [first_scan, first_scan + max_scans) as
