@@ -54,14 +54,32 @@ int BeamSensorModel::weigh_runs(const PoseArrays& poses, std::span<double> logli
   const double* bins = bins_.data();
   int n_outside = 0;
   const std::size_t n = poses.size();
-  for (std::size_t pi = 0; pi < n; ++pi) {
+  const auto laser_cell = [&](std::size_t pi) {
     double lx = poses.x[pi], ly = poses.y[pi];
     if (mounted) {
       const double c = std::cos(poses.theta[pi]), s = std::sin(poses.theta[pi]);
       lx += c * mx - s * my;
       ly += s * mx + c * my;
     }
-    const std::ptrdiff_t cell = table_.cell_of(lx, ly);
+    return table_.cell_of(lx, ly);
+  };
+  // A building's table does not fit in the cache (Intel: 404 MiB): each particle's run is a
+  // cache miss per line it reads, and the loop waited on them one particle at a time (629 us
+  // CPU per update at 500 particles on the Intel log against 90 us on the benchmark's 23 MB
+  // room). The cells of the next kAhead particles are computed ahead and their runs
+  // prefetched, so that the misses of several particles overlap.
+  constexpr std::size_t kAhead = 8;
+  std::ptrdiff_t ring[kAhead];
+  const std::size_t run_bytes = std::size_t(count) * sizeof(T);
+  const auto prefetch = [&](std::ptrdiff_t cell) {
+    if (cell < 0 || !table_.was_cast(std::size_t(cell))) return;
+    const char* p = reinterpret_cast<const char*>(table_.cell_run<T>(std::size_t(cell)));
+    for (std::size_t b = 0; b < run_bytes; b += 64) __builtin_prefetch(p + b);
+  };
+  for (std::size_t pi = 0; pi < kAhead && pi < n; ++pi) prefetch(ring[pi] = laser_cell(pi));
+  for (std::size_t pi = 0; pi < n; ++pi) {
+    const std::ptrdiff_t cell = ring[pi % kAhead];
+    if (pi + kAhead < n) prefetch(ring[pi % kAhead] = laser_cell(pi + kAhead));
     double l = outside;
     if (cell >= 0 && table_.was_cast(std::size_t(cell))) {
       const T* run = table_.cell_run<T>(std::size_t(cell));
