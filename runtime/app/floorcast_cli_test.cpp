@@ -67,9 +67,28 @@ TEST(FloorcastCli, ReplayEvalAndCalibrateEndToEnd) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto track = logs::read_track_file(dir / "track.csv");
   EXPECT_EQ(track.size(), 60u);
+  // What the data said (issue 14): the mount, the share of readings agreeing with the table.
+  EXPECT_NE(r.err.find("LIDAR mount: the log's scans carry no robot pose"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("readings of the first 50 scans agree with the table"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  {
+    const CliRun p =
+        run("replay --print-config --rays " + d + "/rays.h5 --log " + d + "/drive.log", dir);
+    ASSERT_EQ(p.code, 0) << p.err;
+    EXPECT_NE(p.out.find("# sensor.max_range_m: from the table"), std::string::npos) << p.out;
+    EXPECT_NE(p.out.find("# beam bearings: from the log's scans: 60 scans of 360 readings"),
+              std::string::npos)
+        << p.out;
+    EXPECT_NO_THROW(mcl::parse_config_yaml(p.out, "printed"));
+  }
   r = run("eval " + d + "/track.csv --reference " + d + "/drive.log", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("converged: yes"), std::string::npos) << r.out;
+  const auto after = r.out.find("after_first_10pct_position_rmse_m: ");
+  ASSERT_NE(after, std::string::npos) << r.out;
+  EXPECT_LT(std::stod(r.out.substr(after + 35)), 0.05) << r.out;
   const auto pos = r.out.find("position_rmse_m: ");
   ASSERT_NE(pos, std::string::npos);
   EXPECT_LT(std::stod(r.out.substr(pos + 17)), 0.05) << r.out;
@@ -86,6 +105,10 @@ TEST(FloorcastCli, ReplayEvalAndCalibrateEndToEnd) {
   EXPECT_NE(r.out.find("converged: no"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("position_rmse_m: n/a"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("never converged"), std::string::npos) << r.err;
+  // After the first 10 % the far rows are scored: 57 m off, not n/a.
+  const auto far_after = r.out.find("after_first_10pct_position_rmse_m: ");
+  ASSERT_NE(far_after, std::string::npos) << r.out;
+  EXPECT_GT(std::stod(r.out.substr(far_after + 35)), 30.0) << r.out;
   r = run("calibrate-sensor --rays " + d + "/rays.h5 --log " + d + "/drive.log --out " + d +
               "/calib.yaml",
           dir);
