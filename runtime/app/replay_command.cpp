@@ -103,20 +103,20 @@ void run_replay(const ReplayArgs& a) {
   core::refuse_output_over_input(a.out, "--out", {a.log, table_path, a.config.file});
   o.validate();  // before the table and the log are read
   const auto table = artifacts::RayTable::open(table_path);
-  {
-    // Every block's CRC and range check up front, not on first touch inside the updates: a
-    // replay sweeps most of the map anyway (a global start all of it at the first update), and
-    // the first-touch checks were 90 % of the loop's instructions on the Intel log (callgrind,
-    // docs/performance.md), so the time per update measured the table's integrity check.
-    const auto t0 = std::chrono::steady_clock::now();
-    table.verify_all();
-    std::fprintf(stderr, "floorcast replay: %zu table blocks verified in %.2f s\n",
-                 table.block_count(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
   const auto log = a.log_options.read(a.log, "replay");
+  // Every block's CRC and range check up front, not on first touch inside the updates: a
+  // replay sweeps most of the map anyway (a global start all of it at the first update), and
+  // the first-touch checks were 90 % of the loop's instructions on the Intel log (callgrind,
+  // docs/performance.md), so the time per update measured the table's integrity check. Said
+  // after the run: an error stays the one line of stderr.
+  const auto t0 = std::chrono::steady_clock::now();
+  table.verify_all();
+  const double verify_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto res = replay::replay_log(log, table.view(), o);
   logs::write_track_file(a.out, res.track);
+  std::fprintf(stderr, "floorcast replay: %zu table blocks verified in %.2f s\n",
+               table.block_count(), verify_s);
   std::fprintf(stderr, "floorcast replay: LIDAR mount: %s%s\n", res.mount.describe().c_str(),
                res.mount_derived ? " (used)" : "");
   std::fprintf(
