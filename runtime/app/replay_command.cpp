@@ -3,12 +3,14 @@
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "config_options.hpp"
@@ -48,13 +50,35 @@ void run_replay(const ReplayArgs& a) {
   replay::ReplayOptions o;
   o.config = a.config.build();
   if (a.config.print) {
-    // With a table, the values that come from it are shown resolved (sensor.max_range_m = 0
-    // is the table's max range).
+    // With a table (and a log), the values that come from the data are shown resolved and
+    // marked: sensor.max_range_m = 0 is the table's max range, a mount left at 0 the log's.
     if (!a.rays.empty() && a.bundle.empty()) {
       const auto table = artifacts::RayTable::open(a.rays);
       const bool from_table = o.config.sensor.max_range_m == 0;
-      std::cout << mcl::config_to_yaml(o.config.for_table(table.view().max_range_m()));
-      if (from_table) std::cout << "# sensor.max_range_m: from the table " << a.rays << "\n";
+      mcl::MclConfig c = o.config.for_table(table.view().max_range_m());
+      std::vector<std::string> notes;
+      if (from_table) notes.push_back("# sensor.max_range_m: from the table " + a.rays);
+      if (!a.log.empty()) {
+        const auto log = a.log_options.read(a.log, "replay");
+        const replay::MountFromLog m = replay::derive_mount(log);
+        const bool unset =
+            c.sensor.mount_x_m == 0 && c.sensor.mount_y_m == 0 && c.sensor.mount_yaw_rad == 0;
+        if (unset && m.rigid) {
+          c.sensor.mount_x_m = m.offset.x;
+          c.sensor.mount_y_m = m.offset.y;
+          c.sensor.mount_yaw_rad = m.offset.theta;
+          notes.push_back("# sensor.mount_x_m, mount_y_m, mount_yaw_deg: from the log " + a.log +
+                          ": " + m.describe());
+        } else {
+          notes.push_back("# sensor.mount_*: configured; the log " + a.log + ": " + m.describe());
+          if (const std::string w = replay::mount_contradiction(m, c.sensor); !w.empty())
+            notes.push_back("# warning: " + w);
+        }
+        notes.push_back("# beam bearings: from the log's scans: " +
+                        replay::beam_layout(log).describe());
+      }
+      std::cout << mcl::config_to_yaml(c);
+      for (const auto& n : notes) std::cout << n << "\n";
     } else {
       std::cout << mcl::config_to_yaml(o.config);
     }
@@ -103,21 +127,51 @@ void run_replay(const ReplayArgs& a) {
   o.validate();  // before the table and the log are read
   const auto table = artifacts::RayTable::open(table_path);
   const auto log = a.log_options.read(a.log, "replay");
+  // Every block's CRC and range check up front, not on first touch inside the updates: a
+  // replay sweeps most of the map anyway (a global start all of it at the first update), and
+  // the first-touch checks were 90 % of the loop's instructions on the Intel log (callgrind,
+  // docs/performance.md), so the time per update measured the table's integrity check. Said
+  // after the run: an error stays the one line of stderr.
+  // Not for a table larger than this machine should hold for the run (the 300 m map's 24.7 GiB:
+  // reading it all would make the whole table resident): there the blocks are verified on
+  // first touch as the runtime does.
+  constexpr std::size_t kVerifyUpFrontBytes = std::size_t{2} << 30;
+  const bool up_front = table.meta().table_bytes() <= kVerifyUpFrontBytes;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (up_front) table.verify_all();
+  const double verify_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto res = replay::replay_log(log, table.view(), o);
   logs::write_track_file(
       a.out, res.track,
       a.health_columns ? logs::TrackColumns::WithHealth : logs::TrackColumns::Pose);
+  if (up_front)
+    std::fprintf(stderr, "floorcast replay: %zu table blocks verified in %.2f s\n",
+                 table.block_count(), verify_s);
+  else
+    std::fprintf(stderr,
+                 "floorcast replay: %zu of %zu table blocks verified on first touch (table over "
+                 "2 GiB)\n",
+                 table.verified_block_count(), table.block_count());
+  std::fprintf(stderr, "floorcast replay: LIDAR mount: %s%s\n", res.mount.describe().c_str(),
+               res.mount_derived ? " (used)" : "");
+  std::fprintf(
+      stderr,
+      "floorcast replay: %.0f %% of %zu readings of the first %zu scans agree with the table\n",
+      100.0 * res.agreement.share(), res.agreement.readings, res.agreement.scans);
+  for (const auto& w : res.warnings) std::fprintf(stderr, "floorcast replay: %s\n", w.c_str());
   if (o.global) std::fputs(replay::describe_convergence(res).c_str(), stderr);
   if (!a.png.empty()) {
     picture::write_png(replay::draw_replay(table.view(), res, replay::reference_track(log)), a.png);
     std::fprintf(stderr, "floorcast replay: picture -> %s\n", a.png.c_str());
   }
   const mcl::UpdateCounts& counts = res.counts;
-  std::fprintf(stderr,
-               "floorcast replay: %zu scans: %zu updated, %zu gated (too little motion), %zu "
-               "without a usable beam, %zu with weights reset; %.1f us per update -> %s\n",
-               res.track.size(), counts.updated, counts.gated, counts.no_usable_beam,
-               counts.weights_reset, res.mean_update_us, a.out.c_str());
+  std::fprintf(
+      stderr,
+      "floorcast replay: %zu scans: %zu updated, %zu gated (too little motion), %zu "
+      "without a usable beam, %zu with weights reset; %.1f us per update (%.1f us CPU) -> %s\n",
+      res.track.size(), counts.updated, counts.gated, counts.no_usable_beam, counts.weights_reset,
+      res.mean_update_us, res.mean_cpu_us, a.out.c_str());
   // The table is mapped: its pages count once read, so this is what the run needed of it.
   std::fprintf(stderr, "floorcast replay: peak RSS %.1f MiB\n", peak_rss_mib());
 }

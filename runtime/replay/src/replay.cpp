@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/limits.hpp"
@@ -113,13 +114,31 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
     if (s < o.first_scan || s >= end)
       core::fail("replay: snapshot scan ", s, " is outside the replayed scans ", o.first_scan,
                  " .. ", end - 1);
-  robot::MclLocalizer localizer(o.config, table);
+  ReplayResult res;
+  res.config = o.config.for_table(table.max_range_m());
+  res.mount = derive_mount(log);
+  {
+    mcl::SensorConfig& sc = res.config.sensor;
+    const bool unset = sc.mount_x_m == 0 && sc.mount_y_m == 0 && sc.mount_yaw_rad == 0;
+    if (o.mount_from_log && unset && res.mount.rigid) {
+      sc.mount_x_m = res.mount.offset.x;
+      sc.mount_y_m = res.mount.offset.y;
+      sc.mount_yaw_rad = res.mount.offset.theta;
+      res.mount_derived = true;
+    }
+    if (std::string w = mount_contradiction(res.mount, sc); !w.empty())
+      res.warnings.push_back("warning: " + w);
+  }
+  const core::Pose2 mount{res.config.sensor.mount_x_m, res.config.sensor.mount_y_m,
+                          res.config.sensor.mount_yaw_rad};
+  robot::MclLocalizer localizer(res.config, table);
   const auto& first = log.scans[o.first_scan];
   if (o.global) {
     localizer.filter().init_global();
   } else {
     std::optional<core::Pose2> start = o.initial;
-    if (!start) start = first.reference;
+    // The reference is the laser's pose; the filter's is the robot's.
+    if (!start && first.reference) start = first.reference->compose(mount.inverse());
     if (!start)
       core::fail(
           "replay: no --initial pose and the first scan has no reference pose (use --global)");
@@ -138,7 +157,6 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
   io::BaseSource& base = o.odometry == OdometrySource::Reference
                              ? static_cast<io::BaseSource&>(reference_odometry)
                              : log_odometry;
-  ReplayResult res;
   TrackRecorder track(end - o.first_scan, res);
   std::size_t max_beams = 0;
   for (std::size_t i = o.first_scan; i < end; ++i)
@@ -150,6 +168,15 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
   bool was_global = filter.global_mode();
   std::size_t rows_seen = 0;
   // A log-backed source has no scan only once the log has ended.
+  // CPU time of this thread over the whole loop: the figure to read on a loaded machine,
+  // where the wall time of an update also holds the waits for other processes and for the
+  // table's pages coming from disk (a 1.4 GB table read cold made 22 ms "per update").
+  const auto thread_cpu_s = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+  };
+  const double cpu0 = thread_cpu_s();
   while (loop.step() != robot::Cycle::NoScan) {
     if (res.track.size() == rows_seen) continue;  // no estimate this cycle (no odometry)
     rows_seen = res.track.size();
@@ -174,12 +201,16 @@ ReplayResult replay_log(const logs::Log& log, const artifacts::RayTableView& tab
       res.snapshots.push_back(std::move(snap));
     }
   }
+  const double cpu_s = thread_cpu_s() - cpu0;
   res.updates = loop.stats().updates;
   res.counts = localizer.filter().counts();
   res.mean_update_us =
       res.updates ? std::chrono::duration<double, std::micro>(loop.stats().update_time).count() /
                         double(res.updates)
                   : 0.0;
+  res.mean_cpu_us = res.updates ? 1e6 * cpu_s / double(res.updates) : 0.0;
+  res.agreement = scan_agreement(log, o.first_scan, res.track, table, res.config.sensor);
+  if (std::string w = agreement_warning(res.agreement); !w.empty()) res.warnings.push_back(w);
   return res;
 }
 
