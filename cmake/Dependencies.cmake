@@ -19,6 +19,11 @@ if(NOT TARGET floorcast::hdf5)
   target_compile_definitions(floorcast::hdf5 INTERFACE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 endif()
 
+# libzstd (the compact ray table's tiles, docs/formats.md#raysh5): Debian's libzstd-dev ships a
+# pkg-config file, no CMake config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
 # Debian's per-module OpenCV -dev packages (core, imgproc, imgcodecs) ship no CMake config;
 # only the libopencv-dev metapackage (which pulls in all of OpenCV) does. Find the three we use.
 find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)

@@ -1,5 +1,7 @@
 #include "h5.hpp"
 
+#include <zstd.h>
+
 #include <cmath>
 
 #include "floorcast/core/error.hpp"
@@ -282,6 +284,29 @@ Handle File::open_dataset(const std::string& path) const {
   return ds;
 }
 
+Handle File::open_filtered_dataset(const std::string& path, int filter_id) const {
+  quiet();
+  check_hard_links(path);
+  Handle ds(H5Dopen2(file_.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) core::fail(name_, ": ", path, " is not a dataset");
+  Handle dcpl(H5Dget_create_plist(ds.get()), H5Pclose);
+  if (dcpl.get() < 0) core::fail(name_, ": cannot inspect dataset ", path);
+  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED)
+    core::fail(name_, ": dataset ", path, " is not chunked (expected tiles)");
+  if (H5Pget_external_count(dcpl.get()) != 0)
+    core::fail(name_, ": dataset ", path,
+               " has external storage (its data lives in other files): refused");
+  const int n = H5Pget_nfilters(dcpl.get());
+  unsigned flags = 0, config = 0;
+  std::size_t cd_n = 0;
+  char fname[64];
+  if (n != 1 || H5Pget_filter2(dcpl.get(), 0, &flags, &cd_n, nullptr, sizeof fname, fname,
+                               &config) != H5Z_filter_t(filter_id))
+    core::fail(name_, ": dataset ", path, " has ", n, " filters, expected exactly filter ",
+               filter_id);
+  return ds;
+}
+
 std::vector<hsize_t> File::dataset_shape(const std::string& path, H5T_class_t cls,
                                          std::size_t element_size, int rank) const {
   Handle ds = open_dataset(path);
@@ -313,4 +338,53 @@ void File::read_dataset(const std::string& path, hid_t mem_type, void* out) cons
                " (truncated or corrupt file): ", last_error());
 }
 
+}  // namespace floorcast::h5
+
+// ------------------------------------------------------------------ zstd filter
+namespace floorcast::h5 {
+namespace {
+// HDF5's filter callback: forward compresses *buf in place of itself, reverse decompresses.
+// Returns the new size, 0 on failure (HDF5's convention). A frame must declare its content size
+// and at most 1 GiB: a chunk cannot inflate without bound.
+std::size_t zstd_filter(unsigned flags, std::size_t cd_nelmts, const unsigned cd_values[],
+                        std::size_t nbytes, std::size_t* buf_size, void** buf) {
+  if (flags & H5Z_FLAG_REVERSE) {
+    const unsigned long long n = ZSTD_getFrameContentSize(*buf, nbytes);
+    if (n == ZSTD_CONTENTSIZE_ERROR || n == ZSTD_CONTENTSIZE_UNKNOWN || n > (1ull << 30)) return 0;
+    void* out = H5allocate_memory(std::size_t(n), false);
+    if (out == nullptr) return 0;
+    const std::size_t got = ZSTD_decompress(out, std::size_t(n), *buf, nbytes);
+    if (ZSTD_isError(got) || got != n) {
+      H5free_memory(out);
+      return 0;
+    }
+    H5free_memory(*buf);
+    *buf = out;
+    *buf_size = std::size_t(n);
+    return got;
+  }
+  const int level = cd_nelmts > 0 ? int(cd_values[0]) : 3;
+  const std::size_t bound = ZSTD_compressBound(nbytes);
+  void* out = H5allocate_memory(bound, false);
+  if (out == nullptr) return 0;
+  const std::size_t got = ZSTD_compress(out, bound, *buf, nbytes, level);
+  if (ZSTD_isError(got)) {
+    H5free_memory(out);
+    return 0;
+  }
+  H5free_memory(*buf);
+  *buf = out;
+  *buf_size = bound;
+  return got;
+}
+}  // namespace
+
+void register_zstd_filter() {
+  static const herr_t rc = [] {
+    static const H5Z_class2_t cls = {H5Z_CLASS_T_VERS, H5Z_filter_t(32015), 1, 1, "zstd", nullptr,
+                                     nullptr,          zstd_filter};
+    return H5Zregister(&cls);
+  }();
+  if (rc < 0) core::fail("cannot register the zstd filter with HDF5: ", last_error());
+}
 }  // namespace floorcast::h5

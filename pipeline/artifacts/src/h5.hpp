@@ -81,6 +81,9 @@ class File {
   // link level that is not a hard link (external or soft), a virtual dataset, external storage,
   // any filter (compression). Errors name the file and the object.
   Handle open_dataset(const std::string& path) const;
+  // The same, for a chunked dataset whose one filter must be `filter_id` (the compact ray table's
+  // zstd): any other filter, or more than one, is refused. Its shape is the caller's to bound.
+  Handle open_filtered_dataset(const std::string& path, int filter_id) const;
   void create_group(const std::string& path);
   bool exists(const std::string& path) const;
 
@@ -93,6 +96,10 @@ class File {
 // Silences HDF5's automatic error printing for the calling thread (errors are reported through
 // floorcast::core::Error instead). Idempotent and cheap: call it before any HDF5 call on a thread.
 void quiet();
+// Registers floorcast's zstd filter (HDF5 filter id 32015, the HDF Group's registered id, the
+// frame format of the zstd plugin) with HDF5 in this process, once: the compact ray table's
+// writer declares it and H5Dread can decode its chunks (the runtime reads them directly).
+void register_zstd_filter();
 // The reason of the last failure on this thread's HDF5 error stack, e.g. "No space left on
 // device", for one-line messages.
 std::string last_error();

@@ -60,14 +60,29 @@ std::string describe_artifact(const std::filesystem::path& path) {
     const auto& m = t.meta();
     std::size_t cast = 0;
     for (auto c : t.cast_mask()) cast += c != 0;
-    o << " v" << kRaysFormatVersion << "\n";
+    const bool compact = m.layout == RayTableLayout::Compact;
+    o << " v" << (compact ? kRaysCompactFormatVersion : kRaysFormatVersion) << "\n";
     geometry_lines(o, m.geometry);
+    const double mib = 1024.0 * 1024.0;
     o << "  angles:         " << m.angles.count() << " bins, bin 0 at " << m.angles.angle0_rad()
       << " rad, step " << m.angles.step_rad() << " rad\n"
       << "  ranges:         " << to_string(m.encoding) << " x " << m.range_scale_m
-      << " m per unit, max range " << m.max_range_m << " m, "
-      << double(m.table_bytes()) / (1024.0 * 1024.0) << " MiB (mapped)\n"
-      << "  cast cells:     " << cast << " of " << m.geometry.cell_count() << "\n"
+      << " m per unit, max range " << m.max_range_m << " m, " << double(m.table_bytes()) / mib
+      << " MiB raw\n";
+    if (compact) {
+      const TileCache& tc = *t.tiles();
+      o << "  layout:         compact, tiles " << m.tile_cells << " x " << m.tile_cells
+        << " cells (" << double(m.tile_bytes()) / mib << " MiB each), " << tc.stored_tiles()
+        << " of " << tc.tile_count() << " stored, zstd\n"
+        << "  stored:         " << double(tc.compressed_bytes()) / mib << " MiB compressed of "
+        << double(tc.stored_tiles() * m.tile_bytes()) / mib << " MiB in stored tiles ("
+        << double(tc.stored_tiles() * m.tile_bytes()) /
+               double(std::max<std::uint64_t>(1, tc.compressed_bytes()))
+        << " : 1)\n";
+    } else {
+      o << "  layout:         dense (mapped), " << double(m.table_bytes()) / mib << " MiB\n";
+    }
+    o << "  cast cells:     " << cast << " of " << m.geometry.cell_count() << "\n"
       << "  geometry:       " << m.geometry_source << ", border " << m.border << "\n"
       << "  module:         " << m.module << "\n"
       << "  grid_sha256:    " << m.grid_sha256 << "\n"

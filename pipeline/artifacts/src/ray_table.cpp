@@ -4,6 +4,7 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zstd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -30,7 +31,22 @@ RangeEncoding range_encoding_from_string(const std::string& s) {
   core::fail("range encoding '", s, "' is unknown: expected uint16 or uint8");
 }
 
+const char* to_string(RayTableLayout l) { return l == RayTableLayout::Dense ? "dense" : "compact"; }
+
+RayTableLayout ray_table_layout_from_string(const std::string& s) {
+  if (s == "dense") return RayTableLayout::Dense;
+  if (s == "compact") return RayTableLayout::Compact;
+  core::fail("layout '", s, "' is unknown: expected compact or dense");
+}
+
 void RayTableMeta::validate() const {
+  if (layout == RayTableLayout::Dense && tile_cells != 0)
+    core::fail("a dense table has no tiles (tile_cells ", tile_cells, ")");
+  if (layout == RayTableLayout::Compact &&
+      (tile_cells < kRaysMinTileCells || tile_cells > kRaysMaxTileCells ||
+       (tile_cells & (tile_cells - 1)) != 0))
+    core::fail("tile size ", tile_cells, " cells is not a power of two in ", kRaysMinTileCells,
+               " .. ", kRaysMaxTileCells);
   core::limits::kMaxRange.check(max_range_m, "max_range_m");
   // A stored unit from 0.1 mm (finer than any table needs) to a 10 m cell (uint8 tables).
   static constexpr core::Quantity kRangeScale{"range scale", "m", 1e-4, 10.0, false};
@@ -61,11 +77,15 @@ std::string RayTableMeta::canonical_text(std::size_t cast_cells, std::size_t blo
   std::snprintf(buf, sizeof buf,
                 "floorcast.rays/%d rows %d cols %d res %.17g origin %.17g %.17g angles %d angle0 "
                 "%.17g max_range %.17g dtype %s scale %.17g module %d cast %zu block %zu\n",
-                kRaysFormatVersion, geometry.rows(), geometry.cols(), geometry.resolution_m(),
-                geometry.origin_m().x, geometry.origin_m().y, angles.count(), angles.angle0_rad(),
-                max_range_m, to_string(encoding), range_scale_m, module, cast_cells, block_cells);
-  return core::str_cat(buf, "grid ", grid_sha256, " geometry ", geometry_source, " border ", border,
-                       " generator ", generator, "\n");
+                layout == RayTableLayout::Dense ? kRaysFormatVersion : kRaysCompactFormatVersion,
+                geometry.rows(), geometry.cols(), geometry.resolution_m(), geometry.origin_m().x,
+                geometry.origin_m().y, angles.count(), angles.angle0_rad(), max_range_m,
+                to_string(encoding), range_scale_m, module, cast_cells, block_cells);
+  std::string text = core::str_cat(buf, "grid ", grid_sha256, " geometry ", geometry_source,
+                                   " border ", border, " generator ", generator, "\n");
+  if (layout == RayTableLayout::Compact)
+    text += core::str_cat("layout compact tile ", tile_cells, " zstd\n");
+  return text;
 }
 
 // ---------------------------------------------------------------- writer
@@ -75,11 +95,16 @@ struct RayTableWriter::Impl {
   h5::File h5;
   h5::Handle dataset;
   int next_row = 0;
-  // The block checksums, accumulated as rows stream in: cells_in_block of the current block
-  // are in `crc`.
+  // Dense: the block checksums, accumulated as rows stream in: cells_in_block of the current
+  // block are in `crc`.
   std::vector<std::uint32_t> block_crc;
   std::uint32_t crc = 0;
   std::size_t cells_in_block = 0;
+  // Compact: the next band to store, each tile's checksum (0 where none is stored), bytes stored.
+  int next_band = 0;
+  std::vector<std::uint32_t> tile_crc;
+  std::uint64_t stored = 0;
+  const std::vector<std::uint8_t>* mask = nullptr;  // the caller's, outliving the writer
   explicit Impl(const std::filesystem::path& target) : file(target) {}
 };
 
@@ -106,7 +131,61 @@ void reserve_space(const std::filesystem::path& target, const std::filesystem::p
 hid_t mem_type(RangeEncoding e) {
   return e == RangeEncoding::U16 ? H5T_NATIVE_UINT16 : H5T_NATIVE_UINT8;
 }
+
+// Whether tile (tr, tc) of a compact table holds a cast cell.
+bool tile_has_cast(const RayTableMeta& m, const std::uint8_t* mask, int tr, int tc) {
+  const int t = m.tile_cells, rows = m.geometry.rows(), cols = m.geometry.cols();
+  const int r1 = std::min(rows, (tr + 1) * t), c0 = tc * t, c1 = std::min(cols, (tc + 1) * t);
+  for (int r = tr * t; r < r1; ++r) {
+    const std::uint8_t* row = mask + std::size_t(r) * std::size_t(cols);
+    for (int c = c0; c < c1; ++c)
+      if (row[c]) return true;
+  }
+  return false;
+}
 }  // namespace
+
+std::vector<EncodedTile> encode_tile_band(const RayTableMeta& m,
+                                          const std::vector<std::uint8_t>& cast_mask, int band,
+                                          const void* rows) {
+  if (m.layout != RayTableLayout::Compact) core::fail("encode_tile_band: the table is not compact");
+  if (band < 0 || band >= m.tile_rows())
+    core::fail("encode_tile_band: band ", band, " is outside the table's ", m.tile_rows());
+  if (cast_mask.size() != m.geometry.cell_count())
+    core::fail("encode_tile_band: cast mask has ", cast_mask.size(), " cells, expected ",
+               m.geometry.cell_count());
+  const int t = m.tile_cells, cols = m.geometry.cols();
+  const int band_rows = std::min(t, m.geometry.rows() - band * t);
+  const std::size_t cell_bytes = std::size_t(m.angles.count()) * m.bytes_per_range();
+  const std::size_t tile_bytes = m.tile_bytes();
+  std::vector<std::uint8_t> tile(tile_bytes);
+  std::vector<EncodedTile> out;
+  std::unique_ptr<ZSTD_CCtx, std::size_t (*)(ZSTD_CCtx*)> cctx(ZSTD_createCCtx(), ZSTD_freeCCtx);
+  if (!cctx) core::fail("cannot create a zstd compression context");
+  const auto* src = static_cast<const std::uint8_t*>(rows);
+  for (int tc = 0; tc < m.tile_cols(); ++tc) {
+    if (!tile_has_cast(m, cast_mask.data(), band, tc)) continue;
+    // Cells beyond the grid's last row or column pad the tile with zeros (HDF5 edge chunks
+    // are full-size too).
+    std::fill(tile.begin(), tile.end(), std::uint8_t(0));
+    const int c0 = tc * t, w = std::min(t, cols - c0);
+    for (int r = 0; r < band_rows; ++r)
+      std::memcpy(tile.data() + std::size_t(r) * std::size_t(t) * cell_bytes,
+                  src + (std::size_t(r) * std::size_t(cols) + std::size_t(c0)) * cell_bytes,
+                  std::size_t(w) * cell_bytes);
+    EncodedTile e;
+    e.index = std::size_t(band) * std::size_t(m.tile_cols()) + std::size_t(tc);
+    e.crc32c = core::crc32c(tile.data(), tile_bytes);
+    e.bytes.resize(ZSTD_compressBound(tile_bytes));
+    const std::size_t n = ZSTD_compressCCtx(cctx.get(), e.bytes.data(), e.bytes.size(), tile.data(),
+                                            tile_bytes, kRaysZstdLevel);
+    if (ZSTD_isError(n)) core::fail("zstd failed on tile ", e.index, ": ", ZSTD_getErrorName(n));
+    e.bytes.resize(n);
+    e.bytes.shrink_to_fit();
+    out.push_back(std::move(e));
+  }
+  return out;
+}
 
 RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
                                const std::vector<std::uint8_t>& cast_mask)
@@ -115,11 +194,15 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
   if (cast_mask.size() != meta_.geometry.cell_count())
     core::fail(target.string(), ": cast mask has ", cast_mask.size(), " cells, grid has ",
                meta_.geometry.cell_count());
+  const bool compact = meta_.layout == RayTableLayout::Compact;
   impl_ = std::make_unique<Impl>(target);
+  impl_->mask = &cast_mask;
   auto& f = impl_->h5;
-  // Page alignment lets the reader map /ranges directly (H5Pset_alignment).
-  f = h5::File::create(impl_->file.temp_path(), target.string(), kRaysAlignment);
-  detail::write_header(f, kRaysFormat, kRaysFormatVersion, meta_.generator);
+  // Dense: page alignment lets the reader map /ranges directly (H5Pset_alignment). Compact: the
+  // tiles are read, not mapped, and aligning each would pad it by 2 KiB on average.
+  f = h5::File::create(impl_->file.temp_path(), target.string(), compact ? 0 : kRaysAlignment);
+  detail::write_header(f, kRaysFormat, compact ? kRaysCompactFormatVersion : kRaysFormatVersion,
+                       meta_.generator);
   detail::write_geometry(f, meta_.geometry);
   f.set_int("angle_count", meta_.angles.count());
   f.set_double("angle0_rad", meta_.angles.angle0_rad());
@@ -137,9 +220,16 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
   }
   f.set_int("cast_cells", std::int64_t(cast));
   f.set_string("checksum", "crc32c");
-  f.set_int("checksum_block_cells", std::int64_t(kRaysBlockCells));
+  const std::size_t block_cells =
+      compact ? std::size_t(meta_.tile_cells) * std::size_t(meta_.tile_cells) : kRaysBlockCells;
+  f.set_int("checksum_block_cells", std::int64_t(block_cells));
+  if (compact) {
+    f.set_string("layout", "compact");
+    f.set_int("tile_cells", meta_.tile_cells);
+    f.set_string("compression", "zstd");
+  }
   f.set_int("cast_mask_crc32c", core::crc32c(cast_mask.data(), cast_mask.size()));
-  f.set_int("metadata_crc32c", core::crc32c(meta_.canonical_text(cast, kRaysBlockCells)));
+  f.set_int("metadata_crc32c", core::crc32c(meta_.canonical_text(cast, block_cells)));
   const auto& g = meta_.geometry;
   f.write_dataset("/cast_mask", H5T_NATIVE_UINT8, {hsize_t(g.rows()), hsize_t(g.cols())},
                   cast_mask.data());
@@ -147,20 +237,74 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
   const hsize_t dims[3] = {hsize_t(g.rows()), hsize_t(g.cols()), hsize_t(meta_.angles.count())};
   h5::Handle space(H5Screate_simple(3, dims, nullptr), H5Sclose);
   h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS);
-  // Allocate now so the offset is fixed, and skip the fill pass: every row gets written.
-  H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_EARLY);
-  H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
+  if (compact) {
+    h5::register_zstd_filter();
+    const hsize_t chunk[3] = {hsize_t(meta_.tile_cells), hsize_t(meta_.tile_cells),
+                              hsize_t(meta_.angles.count())};
+    H5Pset_chunk(dcpl.get(), 3, chunk);
+    const unsigned level = kRaysZstdLevel;
+    if (H5Pset_filter(dcpl.get(), kH5ZstdFilterId, H5Z_FLAG_MANDATORY, 1, &level) < 0)
+      core::fail(target.string(), ": cannot declare the zstd filter: ", h5::last_error());
+    // Tiles not written are not stored; they read as the fill value 0, like cells not cast.
+    H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_INCR);
+    impl_->tile_crc.assign(std::size_t(meta_.tile_rows()) * std::size_t(meta_.tile_cols()), 0);
+  } else {
+    H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS);
+    // Allocate now so the offset is fixed, and skip the fill pass: every row gets written.
+    H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_EARLY);
+    H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
+  }
   impl_->dataset = h5::Handle(H5Dcreate2(f.id(), "/ranges", mem_type(meta_.encoding), space.get(),
                                          H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                               H5Dclose);
   if (impl_->dataset.get() < 0)
     core::fail(target.string(), ": cannot create /ranges: ", h5::last_error());
-  reserve_space(target, impl_->file.temp_path(), f,
-                std::uint64_t(H5Dget_offset(impl_->dataset.get())) + meta_.table_bytes());
+  // The compact size is not known before the tiles are compressed: no reservation (a full disk
+  // fails the write that meets it).
+  if (!compact)
+    reserve_space(target, impl_->file.temp_path(), f,
+                  std::uint64_t(H5Dget_offset(impl_->dataset.get())) + meta_.table_bytes());
 }
 
 RayTableWriter::~RayTableWriter() = default;
+
+std::uint64_t RayTableWriter::stored_bytes() const {
+  if (meta_.layout == RayTableLayout::Dense) return meta_.table_bytes();
+  return impl_ ? impl_->stored : 0;
+}
+
+void RayTableWriter::write_encoded_band(int band, const std::vector<EncodedTile>& tiles) {
+  if (!impl_) core::fail("ray table writer: already committed");
+  if (meta_.layout != RayTableLayout::Compact)
+    core::fail(impl_->h5.name(), ": encoded tiles given to a dense table");
+  h5::quiet();
+  Impl& m = *impl_;
+  if (band != m.next_band)
+    core::fail(m.h5.name(), ": tile band ", band, " written out of order (next is ", m.next_band,
+               " of ", meta_.tile_rows(), ")");
+  // The band must hold exactly the tiles with a cast cell, in order: a reader derives which
+  // tiles are stored from the cast mask.
+  std::size_t i = 0;
+  for (int tc = 0; tc < meta_.tile_cols(); ++tc) {
+    if (!tile_has_cast(meta_, m.mask->data(), band, tc)) continue;
+    const std::size_t index = std::size_t(band) * std::size_t(meta_.tile_cols()) + std::size_t(tc);
+    if (i >= tiles.size() || tiles[i].index != index || tiles[i].bytes.empty() ||
+        tiles[i].bytes.size() > ZSTD_compressBound(meta_.tile_bytes()))
+      core::fail(m.h5.name(), ": tile band ", band, " does not hold tile ", index,
+                 " (it has cast cells) as its tile ", i);
+    const EncodedTile& e = tiles[i++];
+    const hsize_t offset[3] = {hsize_t(band) * hsize_t(meta_.tile_cells),
+                               hsize_t(tc) * hsize_t(meta_.tile_cells), 0};
+    if (H5Dwrite_chunk(m.dataset.get(), H5P_DEFAULT, 0, offset, e.bytes.size(), e.bytes.data()) < 0)
+      core::fail(m.h5.name(), ": writing tile ", index, " failed: ", h5::last_error());
+    m.tile_crc[index] = e.crc32c;
+    m.stored += e.bytes.size();
+  }
+  if (i != tiles.size())
+    core::fail(m.h5.name(), ": tile band ", band, " has ", tiles.size(), " tiles, expected ", i);
+  ++m.next_band;
+  m.next_row = std::min(meta_.geometry.rows(), m.next_band * meta_.tile_cells);
+}
 
 void RayTableWriter::write_rows(int row0, int row_count, const void* values) {
   if (!impl_) core::fail("ray table writer: already committed");
@@ -170,6 +314,19 @@ void RayTableWriter::write_rows(int row0, int row_count, const void* values) {
                " written out of order (next is ", impl_->next_row, " of ", meta_.geometry.rows(),
                ")");
   if (row_count == 0) return;
+  const std::size_t row_bytes = std::size_t(meta_.geometry.cols()) *
+                                std::size_t(meta_.angles.count()) * meta_.bytes_per_range();
+  if (meta_.layout == RayTableLayout::Compact) {
+    const int t = meta_.tile_cells;
+    if (row_count % t != 0 && row0 + row_count != meta_.geometry.rows())
+      core::fail(impl_->h5.name(), ": rows ", row0, "..", row0 + row_count,
+                 " are not whole bands of ", t, " rows (the compact layout's tiles)");
+    const auto* p = static_cast<const std::uint8_t*>(values);
+    for (int r = row0; r < row0 + row_count; r += t)
+      write_encoded_band(r / t, encode_tile_band(meta_, *impl_->mask, r / t,
+                                                 p + std::size_t(r - row0) * row_bytes));
+    return;
+  }
   const hsize_t start[3] = {hsize_t(row0), 0, 0};
   const hsize_t count[3] = {hsize_t(row_count), hsize_t(meta_.geometry.cols()),
                             hsize_t(meta_.angles.count())};
@@ -207,10 +364,15 @@ void RayTableWriter::commit() {
                " rows were written");
   h5::quiet();
   Impl& m = *impl_;
-  if (m.cells_in_block > 0) m.block_crc.push_back(m.crc);
   m.dataset.reset();
-  m.h5.write_dataset("/range_crc32c", H5T_NATIVE_UINT32, {hsize_t(m.block_crc.size())},
-                     m.block_crc.data());
+  if (meta_.layout == RayTableLayout::Compact) {
+    m.h5.write_dataset("/tile_crc32c", H5T_NATIVE_UINT32,
+                       {hsize_t(meta_.tile_rows()), hsize_t(meta_.tile_cols())}, m.tile_crc.data());
+  } else {
+    if (m.cells_in_block > 0) m.block_crc.push_back(m.crc);
+    m.h5.write_dataset("/range_crc32c", H5T_NATIVE_UINT32, {hsize_t(m.block_crc.size())},
+                       m.block_crc.data());
+  }
   m.h5.close();
   impl_->file.commit();
   impl_.reset();
@@ -278,12 +440,14 @@ RayTable& RayTable::operator=(RayTable&& o) noexcept {
   if (this != &o) {
     view_.reset();
     guard_.reset();
+    tiles_.reset();
     path_ = std::move(o.path_);
     meta_ = std::move(o.meta_);
     // The view's pointers stay valid: the guard (mapping, flags) moves as a pointer, and a
     // moved vector keeps its buffer.
     cast_mask_ = std::move(o.cast_mask_);
     guard_ = std::move(o.guard_);
+    tiles_ = std::move(o.tiles_);
     view_ = o.view_;
     o.view_.reset();
   }
@@ -293,11 +457,20 @@ RayTable& RayTable::operator=(RayTable&& o) noexcept {
 RayTable::~RayTable() {
   view_.reset();
   guard_.reset();
+  tiles_.reset();
 }
 
-std::size_t RayTable::block_count() const { return guard_ ? guard_->crc.size() : 0; }
+std::size_t RayTable::block_count() const {
+  if (tiles_) return tiles_->stored_tiles();
+  return guard_ ? guard_->crc.size() : 0;
+}
+
+std::uint64_t RayTable::stored_bytes() const {
+  return tiles_ ? tiles_->compressed_bytes() : meta_.table_bytes();
+}
 
 std::size_t RayTable::verified_block_count() const {
+  if (tiles_) return tiles_->checked_count();
   std::size_t n = 0;
   for (std::size_t b = 0; b < block_count(); ++b)
     n += guard_->verified[b].load(std::memory_order_relaxed);
@@ -305,6 +478,7 @@ std::size_t RayTable::verified_block_count() const {
 }
 
 void RayTable::verify_all() const {
+  if (tiles_) return tiles_->verify_all();
   for (std::size_t b = 0; b < block_count(); ++b)
     if (guard_->verified[b].load(std::memory_order_acquire) == 0) guard_->verify_block(b);
 }
@@ -320,17 +494,74 @@ std::int64_t int_in(const h5::File& f, const char* attr, std::int64_t lo, std::i
     core::fail(f.name(), ": attribute ", attr, " = ", v, " is out of range ", lo, " .. ", hi);
   return v;
 }
+// The compact table's tile index: for each tile, where its zstd frame is (HDF5's chunk index,
+// read once here so that no HDF5 call is made after open) and its checksum. A tile is stored
+// exactly when it holds a cast cell; every stored one must lie inside the file and be no larger
+// than zstd's bound for a tile.
+std::vector<TileExtent> read_tile_index(const h5::File& f, hid_t ds, const RayTableMeta& m,
+                                        const std::vector<std::uint8_t>& mask) {
+  const std::size_t n = std::size_t(m.tile_rows()) * std::size_t(m.tile_cols());
+  std::vector<std::uint32_t> crc(n);
+  f.read_dataset("/tile_crc32c", H5T_NATIVE_UINT32, crc.data());
+  hsize_t file_size = 0;
+  H5Fget_filesize(f.id(), &file_size);
+  const std::uint64_t bound = ZSTD_compressBound(m.tile_bytes());
+  std::vector<TileExtent> ext(n);
+  std::size_t stored = 0;
+  for (int tr = 0; tr < m.tile_rows(); ++tr)
+    for (int tc = 0; tc < m.tile_cols(); ++tc) {
+      const std::size_t i = std::size_t(tr) * std::size_t(m.tile_cols()) + std::size_t(tc);
+      if (!tile_has_cast(m, mask.data(), tr, tc)) {
+        if (crc[i] != 0)
+          core::fail(f.name(), ": tile ", i, " holds no cast cell but has a checksum");
+        continue;
+      }
+      const hsize_t offset[3] = {hsize_t(tr) * hsize_t(m.tile_cells),
+                                 hsize_t(tc) * hsize_t(m.tile_cells), 0};
+      unsigned filter_mask = 0;
+      haddr_t addr = HADDR_UNDEF;
+      hsize_t size = 0;
+      if (H5Dget_chunk_info_by_coord(ds, offset, &filter_mask, &addr, &size) < 0 ||
+          addr == HADDR_UNDEF)
+        core::fail(f.name(), ": tile ", i, " (rows ", offset[0], ", cols ", offset[1],
+                   ") holds cast cells but is not stored: incomplete file; rebuild it");
+      if (filter_mask != 0)
+        core::fail(f.name(), ": tile ", i, " skips the zstd filter (mask ", filter_mask, ")");
+      if (size == 0 || size > bound)
+        core::fail(f.name(), ": tile ", i, " is ", size, " bytes, expected 1 .. ", bound,
+                   " (zstd's bound for a tile of ", m.tile_bytes(), ")");
+      if (std::uint64_t(addr) > file_size || size > file_size - std::uint64_t(addr))
+        core::fail(f.name(), ": tile ", i, " points outside the file (", size, " bytes at ", addr,
+                   ", the file has ", file_size, ")");
+      ext[i] = {std::uint64_t(addr), std::uint32_t(size), crc[i]};
+      ++stored;
+    }
+  hsize_t chunks = 0;
+  h5::Handle space(H5Dget_space(ds), H5Sclose);
+  if (H5Dget_num_chunks(ds, space.get(), &chunks) < 0 || chunks != stored)
+    core::fail(f.name(), ": /ranges stores ", chunks, " tiles, the cast mask names ", stored);
+  return ext;
+}
 }  // namespace
 
-RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpectation& expect) {
+RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpectation& expect,
+                        std::size_t tile_cache_bytes) {
   RayTable t;
   t.path_ = path;
   auto g = std::make_unique<Guard>();
   g->path = path.string();
   haddr_t offset = HADDR_UNDEF;
+  std::vector<TileExtent> extents;  // compact
   {
     auto f = h5::File::open_read(path);
-    detail::check_header(f, kRaysFormat, kRaysFormatVersion, "raycast-gen; make floors");
+    // Format 2 is the dense layout, 3 the compact one; check_header names any other as stale.
+    if (!f.has_attr("format"))
+      core::fail(f.name(), ": not a floorcast artifact (no 'format' attribute); expected ",
+                 kRaysFormat);
+    const bool compact = f.get_string("format") == kRaysFormat && f.has_attr("format_version") &&
+                         f.get_int("format_version") == kRaysCompactFormatVersion;
+    detail::check_header(f, kRaysFormat, compact ? kRaysCompactFormatVersion : kRaysFormatVersion,
+                         "raycast-gen; make floors");
     RayTableMeta m;
     m.geometry = detail::read_geometry(f);
     const auto angle_count = int_in(f, "angle_count", 1, core::AngleBins::kMaxCount);
@@ -349,6 +580,15 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
     m.border = f.get_string("border");
     m.generator = f.get_string("generator");
     m.module = int(int_in(f, "module", -1, kMaxModuleId));
+    if (compact) {
+      if (f.get_string("layout") != "compact")
+        core::fail(f.name(), ": format 3 with layout '", f.get_string("layout"),
+                   "', expected compact");
+      if (f.get_string("compression") != "zstd")
+        core::fail(f.name(), ": compression '", f.get_string("compression"), "', expected zstd");
+      m.layout = RayTableLayout::Compact;
+      m.tile_cells = int(int_in(f, "tile_cells", kRaysMinTileCells, kRaysMaxTileCells));
+    }
     try {
       m.validate();
     } catch (const core::Error& e) {
@@ -364,35 +604,65 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
     if ((block_cells & (block_cells - 1)) != 0)
       core::fail(f.name(), ": attribute checksum_block_cells = ", block_cells,
                  " is not a power of two");
+    if (compact && block_cells != std::size_t(m.tile_cells) * std::size_t(m.tile_cells))
+      core::fail(f.name(), ": attribute checksum_block_cells = ", block_cells,
+                 ", expected one tile's ", m.tile_cells * m.tile_cells, " cells");
 
     const auto mask_shape = f.dataset_shape("/cast_mask", H5T_INTEGER, 1, 2);
     if (mask_shape[0] != hsize_t(m.geometry.rows()) || mask_shape[1] != hsize_t(m.geometry.cols()))
       core::fail(f.name(), ": /cast_mask is ", mask_shape[0], " x ", mask_shape[1], ", expected ",
                  m.geometry.rows(), " x ", m.geometry.cols());
-    const auto shape = f.dataset_shape("/ranges", H5T_INTEGER, m.bytes_per_range(), 3);
-    if (shape[0] != hsize_t(m.geometry.rows()) || shape[1] != hsize_t(m.geometry.cols()) ||
-        shape[2] != hsize_t(m.angles.count()))
-      core::fail(f.name(), ": /ranges is ", shape[0], " x ", shape[1], " x ", shape[2],
-                 ", expected ", m.geometry.rows(), " x ", m.geometry.cols(), " x ",
-                 m.angles.count());
-    const std::size_t blocks = (cells + block_cells - 1) / block_cells;
-    const auto crc_shape = f.dataset_shape("/range_crc32c", H5T_INTEGER, 4, 1);
-    if (crc_shape[0] != blocks)
-      core::fail(f.name(), ": /range_crc32c has ", crc_shape[0], " checksums, expected ", blocks,
-                 " (one per ", block_cells, " cells)");
-
-    h5::Handle ds = f.open_dataset("/ranges");
+    h5::Handle ds =
+        compact ? f.open_filtered_dataset("/ranges", kH5ZstdFilterId) : f.open_dataset("/ranges");
+    {
+      h5::Handle space(H5Dget_space(ds.get()), H5Sclose);
+      hsize_t shape[3] = {0, 0, 0};
+      if (H5Sget_simple_extent_ndims(space.get()) != 3)
+        core::fail(f.name(), ": /ranges has rank ", H5Sget_simple_extent_ndims(space.get()),
+                   ", expected 3");
+      H5Sget_simple_extent_dims(space.get(), shape, nullptr);
+      if (shape[0] != hsize_t(m.geometry.rows()) || shape[1] != hsize_t(m.geometry.cols()) ||
+          shape[2] != hsize_t(m.angles.count()))
+        core::fail(f.name(), ": /ranges is ", shape[0], " x ", shape[1], " x ", shape[2],
+                   ", expected ", m.geometry.rows(), " x ", m.geometry.cols(), " x ",
+                   m.angles.count());
+    }
     h5::Handle type(H5Dget_type(ds.get()), H5Tclose);
     const hid_t native = m.encoding == RangeEncoding::U16 ? H5T_NATIVE_UINT16 : H5T_NATIVE_UINT8;
     if (H5Tequal(type.get(), native) <= 0)
       core::fail(f.name(), ": /ranges is not stored as native ", to_string(m.encoding),
-                 " (byte order or sign differ): it cannot be mapped");
+                 " (byte order or sign differ): it cannot be ", compact ? "read" : "mapped");
     h5::Handle dcpl(H5Dget_create_plist(ds.get()), H5Pclose);
-    if (H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS)
-      core::fail(f.name(), ": /ranges is chunked: it cannot be mapped (rebuild with raycast-gen)");
-    offset = H5Dget_offset(ds.get());
-    if (offset == HADDR_UNDEF)
-      core::fail(f.name(), ": /ranges has no storage allocated (incomplete file)");
+    std::size_t blocks = 0;
+    if (compact) {
+      hsize_t chunk[3] = {0, 0, 0};
+      if (H5Pget_chunk(dcpl.get(), 3, chunk) != 3 || chunk[0] != hsize_t(m.tile_cells) ||
+          chunk[1] != hsize_t(m.tile_cells) || chunk[2] != hsize_t(m.angles.count()))
+        core::fail(f.name(), ": /ranges is not chunked in tiles of ", m.tile_cells, " x ",
+                   m.tile_cells, " x ", m.angles.count());
+      const auto crc_shape = f.dataset_shape("/tile_crc32c", H5T_INTEGER, 4, 2);
+      if (crc_shape[0] != hsize_t(m.tile_rows()) || crc_shape[1] != hsize_t(m.tile_cols()))
+        core::fail(f.name(), ": /tile_crc32c is ", crc_shape[0], " x ", crc_shape[1],
+                   ", expected one checksum per tile, ", m.tile_rows(), " x ", m.tile_cols());
+    } else {
+      if (H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS)
+        core::fail(f.name(),
+                   ": /ranges is chunked: it cannot be mapped (rebuild with raycast-gen)");
+      // Unfiltered data cannot be larger than the file: refuse before anything is sized from it.
+      hsize_t file_size = 0;
+      H5Fget_filesize(f.id(), &file_size);
+      if (std::uint64_t(m.table_bytes()) > std::uint64_t(file_size))
+        core::fail(f.name(), ": dataset /ranges declares ", m.table_bytes(),
+                   " bytes, more than the file's ", file_size);
+      blocks = (cells + block_cells - 1) / block_cells;
+      const auto crc_shape = f.dataset_shape("/range_crc32c", H5T_INTEGER, 4, 1);
+      if (crc_shape[0] != blocks)
+        core::fail(f.name(), ": /range_crc32c has ", crc_shape[0], " checksums, expected ", blocks,
+                   " (one per ", block_cells, " cells)");
+      offset = H5Dget_offset(ds.get());
+      if (offset == HADDR_UNDEF)
+        core::fail(f.name(), ": /ranges has no storage allocated (incomplete file)");
+    }
 
     t.cast_mask_.resize(cells);
     f.read_dataset("/cast_mask", H5T_NATIVE_UINT8, t.cast_mask_.data());
@@ -416,11 +686,15 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
     if (core::crc32c(t.cast_mask_.data(), cells) !=
         std::uint32_t(int_in(f, "cast_mask_crc32c", 0, 0xFFFFFFFFll)))
       core::fail(f.name(), ": /cast_mask does not match cast_mask_crc32c: corrupt; rebuild it");
-    g->crc.resize(blocks);
-    f.read_dataset("/range_crc32c", H5T_NATIVE_UINT32, g->crc.data());
-    g->cells = cells;
-    g->block_cells = block_cells;
-    while ((std::size_t{1} << g->block_shift) < block_cells) ++g->block_shift;
+    if (compact) {
+      extents = read_tile_index(f, ds.get(), m, t.cast_mask_);
+    } else {
+      g->crc.resize(blocks);
+      f.read_dataset("/range_crc32c", H5T_NATIVE_UINT32, g->crc.data());
+      g->cells = cells;
+      g->block_cells = block_cells;
+      while ((std::size_t{1} << g->block_shift) < block_cells) ++g->block_shift;
+    }
     t.meta_ = std::move(m);
   }
   const RayTableMeta& m = t.meta_;
@@ -439,6 +713,21 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
     throw core::StaleArtifactError(core::str_cat(
         path.string(), ": has ", m.angles.count(), " angles, expected ", *expect.angle_count,
         ": rebuild it with raycast-gen --angles ", *expect.angle_count));
+
+  const auto max_raw = std::uint32_t(std::ceil(m.max_range_m / m.range_scale_m * (1 - 1e-12)));
+  if (m.layout == RayTableLayout::Compact) {
+    TileCache::Layout l;
+    l.rows = m.geometry.rows();
+    l.cols = m.geometry.cols();
+    l.tile_cells = m.tile_cells;
+    l.cell_bytes = std::size_t(m.angles.count()) * m.bytes_per_range();
+    l.u16 = m.encoding == RangeEncoding::U16;
+    l.max_raw = max_raw;
+    t.tiles_ = std::make_unique<TileCache>(path.string(), l, std::move(extents), tile_cache_bytes);
+    t.view_.emplace(m.geometry, m.angles, m.range_scale_m, m.max_range_m, t.tiles_.get(),
+                    t.cast_mask_.data());
+    return t;
+  }
 
   g->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (g->fd < 0) core::fail(path.string(), ": cannot open: ", std::strerror(errno));
@@ -460,7 +749,7 @@ RayTable RayTable::open(const std::filesystem::path& path, const RayTableExpecta
   g->base = static_cast<const std::uint8_t*>(map) + skew;
   g->u16 = m.encoding == RangeEncoding::U16;
   g->cell_bytes = std::size_t(m.angles.count()) * m.bytes_per_range();
-  g->max_raw = std::uint32_t(std::ceil(m.max_range_m / m.range_scale_m * (1 - 1e-12)));
+  g->max_raw = max_raw;
   g->verified = std::make_unique<std::atomic<std::uint8_t>[]>(g->crc.size());
   for (std::size_t b = 0; b < g->crc.size(); ++b) g->verified[b].store(0);
   if (m.encoding == RangeEncoding::U16)

@@ -1,9 +1,12 @@
 #pragma once
 // The ray table artifact (rays.h5): for every cell of a grid and every angle bin, the range
-// from the cell's centre to the nearest obstacle. One contiguous dataset /ranges of shape
-// [rows][cols][angle_count] (theta innermost, so one cell's ranges are one contiguous run),
-// page-aligned in the file so the runtime maps it read-only with no HDF5 call per lookup.
-// Format: docs/formats.md#raysh5.
+// from the cell's centre to the nearest obstacle, in a dataset /ranges of shape
+// [rows][cols][angle_count] (theta innermost, so one cell's ranges are one contiguous run).
+// Two layouts (docs/formats.md#raysh5):
+// - dense (format 2): /ranges contiguous and page-aligned, mapped read-only by the runtime;
+// - compact (format 3): /ranges chunked in tiles of tile_cells x tile_cells cells, only the
+//   tiles holding a cast cell stored, each a zstd frame (HDF5 filter 32015), read by the runtime
+//   into a TileCache with no HDF5 call per lookup.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -23,6 +26,10 @@ namespace floorcast::artifacts {
 //         at 5 cm), half the memory.
 enum class RangeEncoding { U16, U8 };
 
+enum class RayTableLayout { Dense, Compact };
+const char* to_string(RayTableLayout l);  // "dense" | "compact"
+RayTableLayout ray_table_layout_from_string(const std::string& s);
+
 const char* to_string(RangeEncoding e);
 RangeEncoding range_encoding_from_string(const std::string& s);  // "uint16" | "uint8"
 
@@ -37,10 +44,19 @@ struct RayTableMeta {
   std::string border = "wall";           // "wall" or "max-range"
   std::string generator;                 // e.g. "raycast-gen 0.1.0"
   int module = -1;
+  RayTableLayout layout = RayTableLayout::Dense;
+  int tile_cells = 0;  // compact: side of a tile in cells (kRaysTileCells); dense: 0
 
   std::size_t bytes_per_range() const { return encoding == RangeEncoding::U16 ? 2 : 1; }
   std::size_t entry_count() const { return geometry.cell_count() * std::size_t(angles.count()); }
   std::size_t table_bytes() const { return entry_count() * bytes_per_range(); }
+  // Compact: tiles per row and per column of tiles, and a tile's decompressed bytes.
+  int tile_cols() const { return (geometry.cols() + tile_cells - 1) / tile_cells; }
+  int tile_rows() const { return (geometry.rows() + tile_cells - 1) / tile_cells; }
+  std::size_t tile_bytes() const {
+    return std::size_t(tile_cells) * std::size_t(tile_cells) * std::size_t(angles.count()) *
+           bytes_per_range();
+  }
   // Throws unless every field is physically plausible and consistent (core::limits): the max
   // range 1 cm .. 1 km, the scale 0.1 mm .. 10 m with at least two units below the max range
   // and the max range within the encoding's reach, bin 0 within one turn, the module
@@ -59,9 +75,38 @@ inline constexpr std::size_t kRaysAlignment = 4096;
 // lookup finds its block with a shift.
 inline constexpr std::size_t kRaysBlockCells = 1024;
 inline constexpr std::size_t kRaysMaxBlockCells = std::size_t{1} << 20;
+// 3: the compact layout (the dense one stays format 2, byte for byte).
+inline constexpr int kRaysCompactFormatVersion = 3;
+// The compact layout's tile side as written: 32 x 32 cells (720 KiB at 360 bins of uint16),
+// chosen by tile_size_benchmark (docs/performance.md "Compact ray tables").
+inline constexpr int kRaysTileCells = 32;
+inline constexpr int kRaysMinTileCells = 4, kRaysMaxTileCells = 256;
+// zstd's level: 3 (its default) compresses the campus at about 20:1 (docs/performance.md).
+inline constexpr int kRaysZstdLevel = 3;
+// HDF5's registered filter id of zstd (the HDF Group's list of third-party filters).
+inline constexpr int kH5ZstdFilterId = 32015;
+// A compact table's decompressed tiles held at most, unless the opener says otherwise.
+inline constexpr std::size_t kDefaultTileCacheBytes = std::size_t{512} << 20;
+
+// One compressed tile of a compact table, as the writer stores it (encode_tile).
+struct EncodedTile {
+  std::size_t index = 0;            // row-major among the table's tiles
+  std::uint32_t crc32c = 0;         // of the decompressed tile
+  std::vector<std::uint8_t> bytes;  // one zstd frame
+};
+// Encodes the tiles of the band of rows [band * tile_cells, ...) of `meta` (compact) from
+// `rows`: the band's values as write_rows takes them (band rows x cols x angle_count), only the
+// tiles holding a cast cell (cast_mask of the whole table). Deterministic: the same bytes
+// whatever process or thread encodes them (the MPI build relies on it).
+std::vector<EncodedTile> encode_tile_band(const RayTableMeta& meta,
+                                          const std::vector<std::uint8_t>& cast_mask, int band,
+                                          const void* rows);
 
 // Streams a table into a new file: rows are written in order, in slabs, then commit() renames
 // the temporary file over the target. Destroying it without commit() removes the temporary.
+// The layout is meta.layout's; a compact table takes slabs of whole tile bands (row0 and
+// row_count multiples of tile_cells but for the last band) and holds no more than one band's
+// compressed tiles, or takes bands already encoded (write_encoded_band).
 class RayTableWriter {
  public:
   // cast_mask: one byte per cell (row-major, row 0 at the bottom), 1 = cast, 0 = not cast
@@ -76,7 +121,11 @@ class RayTableWriter {
   // Writes rows [row0, row0 + row_count): row_count * cols * angle_count values of the
   // encoding's type (uint16_t or uint8_t), row-major, theta innermost. Rows must come in order.
   void write_rows(int row0, int row_count, const void* values);
+  // Compact only: band `band`'s tiles as encode_tile_band made them, bands in order.
+  void write_encoded_band(int band, const std::vector<EncodedTile>& tiles);
   void commit();
+  // Bytes of compressed tiles written so far (compact), or of the ranges (dense).
+  std::uint64_t stored_bytes() const;
 
  private:
   struct Impl;
@@ -91,14 +140,18 @@ struct RayTableExpectation {
   std::optional<int> angle_count;
 };
 
-// A read-only memory map of a table. Opening reads and validates the metadata with HDF5 (every
+// A read-only table. Dense: a memory map. Opening reads and validates the metadata with HDF5 (every
 // attribute against its limits and against metadata_crc32c, the cast mask against its count and
 // checksum), finds the dataset's byte offset (H5Dget_offset), maps the bytes and keeps the file
 // descriptor; view() reads them with plain loads, each block verified against its CRC-32C (and
-// the file's size) on its first touch (mapping_fault.hpp).
+// the file's size) on its first touch (mapping_fault.hpp). Compact: opening also reads the tile
+// index (H5Dget_chunk_info_by_coord: each stored tile's byte offset and size, checked against the
+// file), then view() reads through a TileCache of `tile_cache_bytes` (read with pread,
+// decompressed and checked on first touch).
 class RayTable {
  public:
-  static RayTable open(const std::filesystem::path& path, const RayTableExpectation& expect = {});
+  static RayTable open(const std::filesystem::path& path, const RayTableExpectation& expect = {},
+                       std::size_t tile_cache_bytes = kDefaultTileCacheBytes);
   RayTable(RayTable&&) noexcept;
   RayTable& operator=(RayTable&&) noexcept;
   ~RayTable();
@@ -115,6 +168,10 @@ class RayTable {
   void verify_all() const;
   std::size_t block_count() const;
   std::size_t verified_block_count() const;
+  // Compact: the tile cache (nullptr for a dense table).
+  const TileCache* tiles() const { return tiles_.get(); }
+  // Bytes the ranges take in the file: the compressed tiles, or the dense dataset.
+  std::uint64_t stored_bytes() const;
 
  private:
   struct Guard;
@@ -122,7 +179,8 @@ class RayTable {
   std::filesystem::path path_;
   RayTableMeta meta_;
   std::vector<std::uint8_t> cast_mask_;
-  std::unique_ptr<Guard> guard_;      // the mapping, its descriptor, checksums and flags
+  std::unique_ptr<Guard> guard_;      // dense: the mapping, its descriptor, checksums and flags
+  std::unique_ptr<TileCache> tiles_;  // compact
   std::optional<RayTableView> view_;  // over the mapping and cast_mask_
 };
 

@@ -3,11 +3,11 @@
 // the tests read, whatever owns the bytes. RayTable (the mmapped rays.h5) produces one; tests
 // build one over vectors they filled. Non-owning: the storage must outlive the view.
 //
-// Layout it describes: one contiguous run of angle_count stored values per cell (theta
-// innermost), row-major cells, plus one cast-mask byte per cell. A second storage scheme (e.g. a
-// compact tiled table) provides the same members the hot loops use, which CellRunTable names:
-// the sensor models touch a table once per particle (cell_of, was_cast, cell_run) and read the
-// run directly per beam, so a virtual call per particle would be affordable, one per beam not.
+// Layouts it describes: one contiguous run of angle_count stored values per cell (theta
+// innermost), plus one cast-mask byte per cell; the runs either row-major in one buffer (the
+// dense table, mapped) or in the decompressed tiles of a TileCache (the compact table). The
+// sensor models touch a table once per particle (cell_of, was_cast, cell_run) and read the run
+// directly per beam: the layout is one predictable branch per particle, no call per beam.
 #include <atomic>
 #include <cmath>
 #include <concepts>
@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "floorcast/artifacts/tile_cache.hpp"
 #include "floorcast/core/angle_bins.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/fast_math.hpp"
@@ -56,7 +57,22 @@ class RayTableView final : public core::RangeSource {
   const core::AngleBins& angles() const { return angles_; }
   double range_scale_m() const { return range_scale_m_; }  // metres per stored unit
   double max_range_m() const { return max_range_m_; }      // stored ranges are capped here
-  bool is_u16() const { return u16_ != nullptr; }
+  bool is_u16() const { return u16_ != nullptr || (tiles_ != nullptr && tiles_->layout().u16); }
+  bool is_compact() const { return tiles_ != nullptr; }
+  const TileCache* tiles() const { return tiles_; }
+
+  // The compact layout: runs come from `tiles` (outliving the view), in the encoding its layout
+  // names. Throws unless the cache's geometry and run size are the view's.
+  RayTableView(core::GridGeometry geometry, core::AngleBins angles, double range_scale_m,
+               double max_range_m, const TileCache* tiles, const std::uint8_t* cast_mask)
+      : RayTableView(geometry, angles, range_scale_m, max_range_m, cast_mask) {
+    if (tiles == nullptr) core::fail("ray table view: no tiles");
+    const TileCache::Layout& l = tiles->layout();
+    if (l.rows != geometry.rows() || l.cols != geometry.cols() ||
+        l.cell_bytes != std::size_t(angles.count()) * (l.u16 ? 2 : 1))
+      core::fail("ray table view: the tiles' layout does not match the table's geometry");
+    tiles_ = tiles;
+  }
 
   // Makes every read of a cell's ranges verify its block first (RayTable does this). verified:
   // one flag per block, owned with `check`, both outliving the view.
@@ -73,10 +89,14 @@ class RayTableView final : public core::RangeSource {
   const std::uint8_t* cast_mask() const { return cast_mask_; }
   // One cell's contiguous run of angle_count values (nullptr for the other encoding).
   const std::uint16_t* u16_cell(std::size_t cell) const {
+    if (tiles_ != nullptr)
+      return tiles_->layout().u16 ? reinterpret_cast<const std::uint16_t*>(tiles_->cell_bytes(cell))
+                                  : nullptr;
     touch(cell);
     return u16_ ? u16_ + cell * std::size_t(angles_.count()) : nullptr;
   }
   const std::uint8_t* u8_cell(std::size_t cell) const {
+    if (tiles_ != nullptr) return tiles_->layout().u16 ? nullptr : tiles_->cell_bytes(cell);
     touch(cell);
     return u8_ ? u8_ + cell * std::size_t(angles_.count()) : nullptr;
   }
@@ -91,6 +111,10 @@ class RayTableView final : public core::RangeSource {
   }
   // Raw stored value and range in metres (no bounds checks: hot path).
   std::uint32_t raw(std::size_t cell, int k) const {
+    if (tiles_ != nullptr) {
+      const std::uint8_t* run = tiles_->cell_bytes(cell);
+      return tiles_->layout().u16 ? reinterpret_cast<const std::uint16_t*>(run)[k] : run[k];
+    }
     touch(cell);
     const std::size_t i = cell * std::size_t(angles_.count()) + std::size_t(k);
     return u16_ ? u16_[i] : u8_[i];
@@ -163,16 +187,17 @@ class RayTableView final : public core::RangeSource {
   core::AngleBins angles_;
   double range_scale_m_;
   double max_range_m_;
-  const std::uint16_t* u16_ = nullptr;  // exactly one of u16_ / u8_ is set
+  const std::uint16_t* u16_ = nullptr;  // dense: exactly one of u16_ / u8_ is set
   const std::uint8_t* u8_ = nullptr;
   const std::uint8_t* cast_mask_;
+  const TileCache* tiles_ = nullptr;  // set: the compact layout (u16_ / u8_ unset)
   const BlockCheck* check_ = nullptr;
   const std::atomic<std::uint8_t>* verified_ = nullptr;  // null: nothing to check (test views)
   unsigned block_shift_ = 0;
 };
 
-// What a table must offer the sensor models' hot loops (a later compact tiled table is a second
-// model of this): per particle a cell and its run, per beam a plain load from the run.
+// What a table must offer the sensor models' hot loops: per particle a cell and its run, per beam
+// a plain load from the run.
 template <class T>
 concept CellRunTable = requires(const T& t, std::size_t cell, double x) {
   { t.geometry() } -> std::convertible_to<const core::GridGeometry&>;
