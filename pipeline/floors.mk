@@ -28,6 +28,8 @@ RAYS_RES       ?= 5cm
 RAYS_ANGLES    ?= 360
 RAYS_MAX_RANGE ?= 12m
 RAYS_ENCODING  ?= uint16
+# compact (tiles, zstd: the campus in about a seventh of the dense bytes) or dense (mapped).
+RAYS_LAYOUT    ?= compact
 MODULES        ?=
 
 FLOORS_MK      := $(lastword $(MAKEFILE_LIST))
@@ -83,8 +85,8 @@ FLOORS_SELECTED := $(if $(strip $(MODULES)),$(foreach m,$(MODULES),$(or $(FLOORS
 # Ray-table options: a stamp rewritten only when they change, so changing them rebuilds the tables.
 $(FLOORS_DIR)/rays.params: FORCE
 	@mkdir -p $(@D)
-	@printf 'res %s\nangles %s\nmax_range %s\nencoding %s\n' '$(RAYS_RES)' '$(RAYS_ANGLES)' \
-	  '$(RAYS_MAX_RANGE)' '$(RAYS_ENCODING)' > $@.new
+	@printf 'res %s\nangles %s\nmax_range %s\nencoding %s\nlayout %s\n' '$(RAYS_RES)' '$(RAYS_ANGLES)' \
+	  '$(RAYS_MAX_RANGE)' '$(RAYS_ENCODING)' '$(RAYS_LAYOUT)' > $@.new
 	@if cmp -s $@.new $@; then rm -f $@.new; else mv -f $@.new $@; fi
 
 # The tools' identity: their SHA-256, rewritten only when it changes, so relinking a tool into the
@@ -110,7 +112,8 @@ $(FLOORS_DIR)/$(1)/navmesh.h5: $(FLOORS_WALLS_$(1)) $(FLOORS_BOUNDARY_$(1)) $(FL
 $(FLOORS_DIR)/$(1)/rays.h5: $(FLOORS_DIR)/$(1)/grid.h5 $(FLOORS_DIR)/rays.params $(FLOORS_DIR)/raycast-gen.stamp
 	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) rays -- \
 	  $(RAYCAST_GEN) --grid $(FLOORS_DIR)/$(1)/grid.h5 --res $(RAYS_RES) --angles $(RAYS_ANGLES) \
-	  --max-range $(RAYS_MAX_RANGE) --encoding $(RAYS_ENCODING) --out $(FLOORS_DIR)/$(1)/rays.h5
+	  --max-range $(RAYS_MAX_RANGE) --encoding $(RAYS_ENCODING) --layout $(RAYS_LAYOUT) \
+	  --out $(FLOORS_DIR)/$(1)/rays.h5
 
 $(FLOORS_DIR)/$(1)/stats.txt: $(FLOORS_DIR)/$(1)/grid.h5 $(if $(FLOORS_WALLS_$(1)),$(FLOORS_DIR)/$(1)/navmesh.h5) $(FLOORS_DIR)/$(1)/rays.h5 $(FLOORS_TOOL)
 	@$(FLOORS_STEP) $(FLOORS_DIR)/$(1) $(1) stats --output $$@ -- $(FLOORS_TOOL) stats --dir $(FLOORS_DIR)/$(1)

@@ -28,3 +28,7 @@ endforeach()
 floorcast_fuzzer(artifact_fields_fuzz SOURCES fuzz/artifact_fields_fuzz.cpp
   LIBS floorcast::artifacts floorcast::hdf5
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/fields)
+
+# The compact layout's tile size: compression ratio and decompression time on a real table.
+floorcast_benchmark(tile_size_benchmark SOURCES bench/tile_size_benchmark.cpp
+  LIBS floorcast::artifacts PkgConfig::ZSTD)

@@ -12,6 +12,7 @@
 #include <future>
 #include <limits>
 #include <numbers>
+#include <numeric>
 
 #include "floorcast/casters/casters.hpp"
 #include "floorcast/casters/sweep.hpp"
@@ -55,7 +56,14 @@ std::string CastSummary::line() const {
   std::snprintf(buf, sizeof buf, "cells cast %zu/%zu, rays %llu, %.2f s, %.1f Mrays/s, %.1f MiB",
                 cells_cast, cells, static_cast<unsigned long long>(rays), seconds, mrays,
                 double(bytes) / (1024.0 * 1024.0));
-  return buf;
+  std::string text = buf;
+  if (layout == artifacts::RayTableLayout::Compact) {
+    std::snprintf(buf, sizeof buf, " compact (%.1f MiB raw, %.1f : 1)",
+                  double(raw_bytes) / (1024.0 * 1024.0),
+                  bytes > 0 ? double(raw_bytes) / double(bytes) : 0.0);
+    text += buf;
+  }
+  return text;
 }
 
 void validate(const CastOptions& o, const artifacts::OccupancyGrid& grid) {
@@ -112,6 +120,13 @@ artifacts::RayTableMeta table_meta(const artifacts::OccupancyGrid& grid, const C
   m.border = to_string(o.border);
   m.generator = std::string("raycast-gen ") + core::kVersion;
   m.module = o.module;
+  m.layout = o.layout;
+  m.tile_cells = o.layout == artifacts::RayTableLayout::Compact ? o.tile_cells : 0;
+  try {
+    m.validate();
+  } catch (const core::Error& e) {
+    core::fail("--layout ", to_string(o.layout), ": ", e.what());
+  }
   return m;
 }
 
@@ -340,8 +355,12 @@ CastSummary cast_table(const artifacts::OccupancyGrid& grid, const CastOptions& 
       std::size_t(meta.geometry.cols()) * meta.angles.count() * meta.bytes_per_range();
   // Slabs of about 8 MiB: big contiguous writes, little memory (two slabs in flight: one being
   // cast while the previous one is written). A multiple of the tile height, so that no packet
-  // tile is cut by a slab boundary.
-  const std::size_t th = std::size_t(options.tile_rows);
+  // tile is cut by a slab boundary; compact: of the table's tiles too (a band of tiles is
+  // compressed from one slab), so at least one band: 2 x tile_cells rows in memory.
+  const std::size_t th =
+      meta.layout == artifacts::RayTableLayout::Compact
+          ? std::lcm(std::size_t(options.tile_rows), std::size_t(meta.tile_cells))
+          : std::size_t(options.tile_rows);
   const int slab = int(
       std::clamp<std::size_t>((std::size_t{8} << 20) / row_bytes / th * th, th, std::size_t(rows)));
   std::vector<std::uint8_t> buf[2];
@@ -362,14 +381,17 @@ CastSummary cast_table(const artifacts::OccupancyGrid& grid, const CastOptions& 
                         std::chrono::duration<double>(Clock::now() - t0).count()});
   }
   if (pending.valid()) pending.get();
+  const std::uint64_t stored = writer.stored_bytes();
   writer.commit();
   CastSummary s;
+  s.layout = meta.layout;
+  s.raw_bytes = meta.table_bytes();
   s.cells = meta.geometry.cell_count();
   s.cells_cast = std::size_t(std::count(caster.cast_mask().begin(), caster.cast_mask().end(), 1));
   s.rays = caster.rays_cast();
   s.rays_settled_exactly = caster.rays_settled_exactly();
   s.segments = caster.segment_count();
-  s.bytes = meta.table_bytes();
+  s.bytes = stored;
   s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return s;
 }

@@ -81,7 +81,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.set_version_flag("--version", std::string("raycast-gen ") + core::kVersion);
   std::string grid_path, res_text, max_range_text = "12m", out_path, border = "wall",
                                    encoding = "uint16", geometry = "grid", navmesh,
-                                   caster = "embree";
+                                   caster = "embree", layout = "compact";
   int angles = 360, threads = 0;
   app.add_option("--grid", grid_path, "source occupancy grid (grid.h5)");
   app.add_option("--res", res_text, "table cell size: 5cm, 50mm, 0.05 (default: the grid's)");
@@ -99,6 +99,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                  "embree | dda (exact 2D grid traversal) | sweep (exact per-angle sweep)")
       ->capture_default_str();
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->capture_default_str();
+  app.add_option("--layout", layout,
+                 "compact (tiles of 64 x 64 cells, zstd: the runtime decompresses on first touch) "
+                 "| dense (one block the runtime maps)")
+      ->capture_default_str();
 
   auto* verify =
       app.add_subcommand("verify", "recompute sampled entries with the reference caster");
@@ -190,6 +194,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (o.caster == CasterKind::Reference)
       core::fail("--caster reference is for tests: use embree or dda");
     o.threads = threads;
+    o.layout = artifacts::ray_table_layout_from_string(layout);
     o.module = gf.provenance.module;
     if (o.geometry == GeometrySource::Polygons) {
       if (navmesh.empty()) core::fail("--geometry polygons needs --navmesh navmesh.h5");

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -155,7 +156,7 @@ TEST_F(Cli, AbsurdValuesAreRefusedWithTheValidRange) {
 }
 
 TEST_F(Cli, VerifyChecksEveryBlockChecksum) {
-  ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--out", rays()}).code, 0);
+  ASSERT_EQ(run({"--grid", grid(), "--angles", "8", "--layout", "dense", "--out", rays()}).code, 0);
   // One flipped bit in the last cell's ranges: no sample need hit it.
   {
     const hid_t f = H5Fopen(rays().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -172,6 +173,41 @@ TEST_F(Cli, VerifyChecksEveryBlockChecksum) {
   EXPECT_NE(v.err.find("do not match their CRC-32C"), std::string::npos) << v.err;
 }
 
+// Both layouts hold the same ranges; verify and plot read either; verify reads every tile.
+TEST_F(Cli, CompactIsTheDefaultAndHoldsTheDenseRanges) {
+  const std::string dense = (dir / "dense.h5").string();
+  const Outcome c = run({"--grid", grid(), "--angles", "90", "--out", rays()});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("compact"), std::string::npos) << c.out;
+  ASSERT_EQ(run({"--grid", grid(), "--angles", "90", "--layout", "dense", "--out", dense}).code, 0);
+  const artifacts::RayTable a = artifacts::RayTable::open(rays()),
+                            b = artifacts::RayTable::open(dense);
+  EXPECT_EQ(a.meta().layout, artifacts::RayTableLayout::Compact);
+  EXPECT_EQ(a.meta().tile_cells, artifacts::kRaysTileCells);
+  EXPECT_EQ(b.meta().layout, artifacts::RayTableLayout::Dense);
+  ASSERT_EQ(a.cast_mask(), b.cast_mask());
+  for (std::size_t cell = 0; cell < a.meta().geometry.cell_count(); ++cell)
+    for (int k = 0; k < 90; ++k) ASSERT_EQ(a.view().raw(cell, k), b.view().raw(cell, k)) << cell;
+  const Outcome v = run({"verify", rays(), "--samples", "2000"});
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  const auto png = (dir / "rays.png").string();
+  EXPECT_EQ(run({"plot", rays(), "--cell", "20,25", "--out", png}).code, 0);
+  EXPECT_EQ(run({"--grid", grid(), "--layout", "sparse", "--out", rays()}).code, 1);
+  // A flipped byte in the one stored tile: verify fails whichever entries it samples.
+  const auto e = a.tiles()->extents()[0];
+  ASSERT_GT(e.bytes, 0u);
+  {
+    std::string bytes = core::read_file(rays());
+    bytes[e.offset + e.bytes / 2] ^= 0x20;
+    FILE* f = std::fopen(rays().c_str(), "wb");
+    std::fwrite(bytes.data(), 1, bytes.size(), f);
+    std::fclose(f);
+  }
+  const Outcome bad = run({"verify", rays(), "--samples", "1"});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("tile 0"), std::string::npos) << bad.err;
+}
+
 // The real binary, as a user runs it.
 struct Proc {
   int code = -1, signal = 0;
@@ -183,7 +219,7 @@ TEST_F(Cli, DiskFullIsOneLineNamingTheFile) {
   // ENOSPC), with HDF5's 40-odd lines of error stack behind them.
   const std::string err = (dir / "err.txt").string();
   const std::string cmd = "trap '' XFSZ; ulimit -f 64; exec " + std::string(RAYCAST_GEN_EXE) +
-                          " --grid " + grid() + " --out " + rays() + " 2>" + err;
+                          " --grid " + grid() + " --layout dense --out " + rays() + " 2>" + err;
   const int status = std::system(("sh -c \"" + cmd + "\"").c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);

@@ -75,16 +75,27 @@ VerifyReport verify_table(const artifacts::RayTable& table, const artifacts::Occ
     int k;
     double error = 0;
     bool grazing = false;
+    double stored = 0;
   };
   std::vector<Sample> samples(vo.samples);
   for (auto& s : samples) s = {cast_cells[pick_cell(rng)], pick_k(rng)};
+  // The stored values on this thread, in cell order: a compact table's tile cache serves one
+  // thread, and in cell order each tile is decompressed once whatever the cache's budget.
+  {
+    std::vector<std::size_t> order(samples.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return samples[a].cell < samples[b].cell; });
+    for (std::size_t i : order)
+      samples[i].stored = table.view().range_m(samples[i].cell, samples[i].k);
+  }
   const auto ref = reference_caster(grid, o);
   tbb::parallel_for(std::size_t(0), samples.size(), [&](std::size_t i) {
     Sample& s = samples[i];
     const core::Vec2 p = meta.geometry.cell_center(meta.geometry.cell_at(s.cell));
     const double th = meta.angles.angle(s.k);
     const double exact = ref->range_m(p, th);
-    s.error = std::abs(double(table.view().range_m(s.cell, s.k)) - exact);
+    s.error = std::abs(s.stored - exact);
     if (s.error > rep.allowed_m) {
       const core::Vec2 side{-std::sin(th) * vo.graze_m, std::cos(th) * vo.graze_m};
       const double a = ref->range_m(p + side, th), b = ref->range_m(p - side, th);

@@ -235,7 +235,10 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
                   cast_mask.data());
 
   const hsize_t dims[3] = {hsize_t(g.rows()), hsize_t(g.cols()), hsize_t(meta_.angles.count())};
-  h5::Handle space(H5Screate_simple(3, dims, nullptr), H5Sclose);
+  // Compact: HDF5 takes chunks larger than a fixed extent only when the extent may grow, so the
+  // rows and columns are declared extensible (a grid smaller than a tile is one tile).
+  const hsize_t maxdims[3] = {H5S_UNLIMITED, H5S_UNLIMITED, dims[2]};
+  h5::Handle space(H5Screate_simple(3, dims, compact ? maxdims : nullptr), H5Sclose);
   h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   if (compact) {
     h5::register_zstd_filter();

@@ -89,6 +89,10 @@ struct CastOptions {
   bool merge_segments = true;  // merge unit boundary edges into maximal runs (benchmark: false)
   int threads = 0;             // 0 = all cores
   int module = -1;             // recorded in the table
+  // dense (mapped by the runtime) or compact (tiles of kRaysTileCells, zstd; raycast-gen's
+  // default, docs/formats.md#raysh5).
+  artifacts::RayTableLayout layout = artifacts::RayTableLayout::Dense;
+  int tile_cells = artifacts::kRaysTileCells;         // compact only
   std::function<void(const CastProgress&)> progress;  // called after each slab of rows
 };
 
@@ -98,7 +102,9 @@ struct CastSummary {
   std::uint64_t rays_settled_exactly = 0;  // by a fallback exact caster (Embree grazing a corner)
   std::size_t segments = 0;
   double seconds = 0;
-  std::uint64_t bytes = 0;  // the table's range data
+  std::uint64_t bytes = 0;      // the table's range data as stored (compressed when compact)
+  std::uint64_t raw_bytes = 0;  // the same, uncompressed (rows x cols x angles x encoding)
+  artifacts::RayTableLayout layout = artifacts::RayTableLayout::Dense;
   // "cells cast 512345/1000000, rays 184444200, 3.21 s, 57.5 Mrays/s, 686.6 MiB"
   std::string line() const;
 };

@@ -77,9 +77,9 @@ inline constexpr std::size_t kRaysBlockCells = 1024;
 inline constexpr std::size_t kRaysMaxBlockCells = std::size_t{1} << 20;
 // 3: the compact layout (the dense one stays format 2, byte for byte).
 inline constexpr int kRaysCompactFormatVersion = 3;
-// The compact layout's tile side as written: 32 x 32 cells (720 KiB at 360 bins of uint16),
+// The compact layout's tile side as written: 64 x 64 cells (2.8 MiB at 360 bins of uint16),
 // chosen by tile_size_benchmark (docs/performance.md "Compact ray tables").
-inline constexpr int kRaysTileCells = 32;
+inline constexpr int kRaysTileCells = 64;
 inline constexpr int kRaysMinTileCells = 4, kRaysMaxTileCells = 256;
 // zstd's level: 3 (its default) compresses the campus at about 20:1 (docs/performance.md).
 inline constexpr int kRaysZstdLevel = 3;
