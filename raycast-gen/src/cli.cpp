@@ -75,6 +75,11 @@ struct Progress {
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
             bool err_is_terminal) {
+  return run_cli(argc, argv, out, err, err_is_terminal, cast_table);
+}
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
+            bool err_is_terminal, const CastTableFn& cast) {
   CLI::App app{
       "raycast-gen: the ray table (range from every free cell's centre at every angle "
       "bin) of an occupancy grid, cast with Embree against the exact geometry"};
@@ -203,7 +208,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       core::fail("--navmesh is only used with --geometry polygons");
     }
     o.progress = Progress{err, err_is_terminal};
-    const CastSummary s = cast_table(gf.grid, o, out_path);
+    const CastSummary s = cast(gf.grid, o, out_path);
     out << "raycast-gen: " << out_path << ": " << s.line() << "\n";
     return 0;
   } catch (const std::exception& e) {

@@ -16,6 +16,7 @@
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/casters_testing/test_maps.hpp"
 #include "floorcast/core/file_io.hpp"
+#include "floorcast/core/sha256.hpp"
 #include "floorcast/testing/testing.hpp"
 
 namespace floorcast::raycast {
@@ -206,6 +207,34 @@ TEST_F(Cli, CompactIsTheDefaultAndHoldsTheDenseRanges) {
   const Outcome bad = run({"verify", rays(), "--samples", "1"});
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("tile 0"), std::string::npos) << bad.err;
+}
+
+// `mpirun -np 2 raycast-gen ...` (re-executed as raycast-gen-mpi: ranks cast alternate bands of
+// tiles, rank 0 writes) gives the one-process file byte for byte. About 3 s, mostly mpirun.
+TEST_F(Cli, MpiRunWithTwoRanksWritesTheSameBytes) {
+#ifndef RAYCAST_GEN_MPI
+  GTEST_SKIP() << "raycast-gen-mpi not built (no MPI found at configure time)";
+#else
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "mpirun is not installed (Debian: openmpi-bin)";
+  // A map of three bands of 64-row tiles (rows 0..191), so both ranks cast some.
+  artifacts::write_grid_file(dir / "big.h5", casters::testmaps::floor_plan(150, 190, 0.05, 5),
+                             {"test", "", "test", 3});
+  const std::string one = (dir / "one.h5").string(), two = (dir / "two.h5").string();
+  const std::string args = " --grid " + (dir / "big.h5").string() + " --angles 16 --threads 1";
+  ASSERT_EQ(std::system((std::string(RAYCAST_GEN_EXE) + args + " --out " + one + " > /dev/null")
+                            .c_str()),
+            0);
+  const std::string mpi = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                          "OMPI_MCA_rmaps_base_oversubscribe=1 mpirun -np 2 --oversubscribe " +
+                          std::string(RAYCAST_GEN_EXE) + args + " --out " + two + " > " +
+                          (dir / "mpi.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(mpi.c_str()), 0) << floorcast::testing::read_text(dir / "mpi.txt");
+  EXPECT_NE(floorcast::testing::read_text(dir / "mpi.txt").find("compact"), std::string::npos);
+  EXPECT_EQ(core::sha256_file(one), core::sha256_file(two));
+  const artifacts::RayTable t = artifacts::RayTable::open(two);
+  EXPECT_EQ(t.tiles()->tile_count(), 3u * 3u);
+#endif
 }
 
 // The real binary, as a user runs it.

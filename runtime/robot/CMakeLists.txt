@@ -42,3 +42,6 @@ if(TARGET module_switch_bench)
   target_compile_definitions(module_switch_bench PRIVATE
     FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors")
 endif()
+
+# Compact against dense tables under the filter and at a module switch (issue 13).
+floorcast_benchmark(compact_table_bench SOURCES src/compact_table_bench.cpp LIBS floorcast::robot)

@@ -57,8 +57,10 @@ std::string last_error() {
 }
 
 File File::create(const std::filesystem::path& path, const std::string& display_name,
-                  std::size_t alignment) {
+                  std::size_t alignment, bool track_times) {
   quiet();
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  if (!track_times) H5Pset_obj_track_times(fcpl.get(), 0);  // the root group's
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   if (alignment > 0) H5Pset_alignment(fapl.get(), alignment, alignment);
   // Closing the file closes whatever is still open in it: after a failed write (disk full) a
@@ -67,7 +69,8 @@ File File::create(const std::filesystem::path& path, const std::string& display_
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
   File f;
   f.name_ = display_name;
-  f.file_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+  f.track_times_ = track_times;
+  f.file_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose);
   if (f.file_.get() < 0)
     core::fail(display_name, ": cannot create HDF5 file ", path.string(), ": ", last_error());
   return f;
@@ -221,7 +224,9 @@ void File::write_dataset(const std::string& path, hid_t mem_type, const std::vec
   Handle space(H5Screate_simple(int(shape.size()), shape.data(), nullptr), H5Sclose);
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
-  Handle ds(H5Dcreate2(file_.get(), path.c_str(), mem_type, space.get(), lcpl.get(), H5P_DEFAULT,
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!track_times_) H5Pset_obj_track_times(dcpl.get(), 0);
+  Handle ds(H5Dcreate2(file_.get(), path.c_str(), mem_type, space.get(), lcpl.get(), dcpl.get(),
                        H5P_DEFAULT),
             H5Dclose);
   if (ds.get() < 0) core::fail(name_, ": cannot create dataset ", path, ": ", last_error());

@@ -49,8 +49,11 @@ class Handle {
 class File {
  public:
   // Creates (truncating) a file; alignment > 0 aligns objects of >= alignment bytes to it.
+  // track_times false: no creation/modification times in the file's object headers, so that
+  // the same content is the same bytes (the ray table: a one-process and an MPI build compare
+  // by SHA-256).
   static File create(const std::filesystem::path& path, const std::string& display_name,
-                     std::size_t alignment = 0);
+                     std::size_t alignment = 0, bool track_times = true);
   static File open_read(const std::filesystem::path& path);
   hid_t id() const { return file_.get(); }
   const std::string& name() const { return name_; }
@@ -91,6 +94,7 @@ class File {
   void check_hard_links(const std::string& path) const;
   Handle file_;
   std::string name_;
+  bool track_times_ = true;
 };
 
 // Silences HDF5's automatic error printing for the calling thread (errors are reported through

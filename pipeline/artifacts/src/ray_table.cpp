@@ -200,7 +200,9 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
   auto& f = impl_->h5;
   // Dense: page alignment lets the reader map /ranges directly (H5Pset_alignment). Compact: the
   // tiles are read, not mapped, and aligning each would pad it by 2 KiB on average.
-  f = h5::File::create(impl_->file.temp_path(), target.string(), compact ? 0 : kRaysAlignment);
+  // No timestamps in object headers: a table is a function of its inputs, byte for byte.
+  f = h5::File::create(impl_->file.temp_path(), target.string(), compact ? 0 : kRaysAlignment,
+                       false);
   detail::write_header(f, kRaysFormat, compact ? kRaysCompactFormatVersion : kRaysFormatVersion,
                        meta_.generator);
   detail::write_geometry(f, meta_.geometry);
@@ -240,6 +242,7 @@ RayTableWriter::RayTableWriter(std::filesystem::path target, RayTableMeta meta,
   const hsize_t maxdims[3] = {H5S_UNLIMITED, H5S_UNLIMITED, dims[2]};
   h5::Handle space(H5Screate_simple(3, dims, compact ? maxdims : nullptr), H5Sclose);
   h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_obj_track_times(dcpl.get(), 0);
   if (compact) {
     h5::register_zstd_filter();
     const hsize_t chunk[3] = {hsize_t(meta_.tile_cells), hsize_t(meta_.tile_cells),

@@ -1,0 +1,180 @@
+// raycast-gen-mpi: raycast-gen's command line, the table cast by the ranks of an MPI job
+// (docs/scaling.md). Every rank parses the same argv and builds the same TableCaster (grid, mask,
+// scene); band b of tiles (tile_cells rows) is cast and compressed by rank b mod N, and rank 0
+// writes the bands in order through the same RayTableWriter calls as one process makes
+// (write_encoded_band), so the file is byte-identical to raycast-gen's. The ranks send their
+// encoded bands to rank 0 with plain MPI_Send / MPI_Recv (one message per band: a header of
+// index, checksum and size per tile, then the frames), no file per rank, no join step.
+// Linked against OpenMPI in its own binary so that raycast-gen itself needs no MPI runtime;
+// raycast-gen re-executes this one when it finds itself started by mpirun (main.cpp).
+#include <mpi.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <limits>
+#include <iostream>
+#include <sstream>
+
+#include "floorcast/core/atomic_file.hpp"
+#include "floorcast/core/error.hpp"
+#include "floorcast/raycast/cli.hpp"
+
+namespace fc = floorcast;
+namespace fa = floorcast::artifacts;
+
+namespace {
+
+int g_rank = 0, g_size = 1;
+
+std::vector<std::uint8_t> pack(const std::vector<fa::EncodedTile>& tiles) {
+  std::size_t n = 8 + tiles.size() * 16;
+  for (const auto& t : tiles) n += t.bytes.size();
+  std::vector<std::uint8_t> out(n);
+  std::uint8_t* p = out.data();
+  const std::uint64_t count = tiles.size();
+  std::memcpy(p, &count, 8);
+  p += 8;
+  for (const auto& t : tiles) {
+    const std::uint64_t index = t.index;
+    const std::uint32_t crc = t.crc32c, size = std::uint32_t(t.bytes.size());
+    std::memcpy(p, &index, 8);
+    std::memcpy(p + 8, &crc, 4);
+    std::memcpy(p + 12, &size, 4);
+    p += 16;
+  }
+  for (const auto& t : tiles) {
+    std::memcpy(p, t.bytes.data(), t.bytes.size());
+    p += t.bytes.size();
+  }
+  return out;
+}
+
+std::vector<fa::EncodedTile> unpack(const std::vector<std::uint8_t>& in, int band) {
+  auto bad = [&] { fc::core::fail("MPI: the message of tile band ", band, " is malformed"); };
+  if (in.size() < 8) bad();
+  std::uint64_t count = 0;
+  std::memcpy(&count, in.data(), 8);
+  if (count > (in.size() - 8) / 16) bad();
+  std::vector<fa::EncodedTile> tiles(count);
+  std::size_t at = 8 + count * 16;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint8_t* h = in.data() + 8 + i * 16;
+    std::uint64_t index = 0;
+    std::uint32_t size = 0;
+    std::memcpy(&index, h, 8);
+    std::memcpy(&tiles[i].crc32c, h + 8, 4);
+    std::memcpy(&size, h + 12, 4);
+    if (size > in.size() - at) bad();
+    tiles[i].index = std::size_t(index);
+    tiles[i].bytes.assign(in.begin() + std::ptrdiff_t(at), in.begin() + std::ptrdiff_t(at + size));
+    at += size;
+  }
+  if (at != in.size()) bad();
+  return tiles;
+}
+
+fc::raycast::CastSummary cast_by_bands(const fa::OccupancyGrid& grid,
+                                       const fc::raycast::CastOptions& options,
+                                       const std::filesystem::path& out) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  if (options.layout != fa::RayTableLayout::Compact)
+    fc::core::fail("under MPI the table is cast by tiles: use --layout compact (the default)");
+  fc::raycast::TableCaster caster(grid, options);
+  const fa::RayTableMeta& meta = caster.meta();
+  const int T = meta.tile_cells, bands = meta.tile_rows(), rows = meta.geometry.rows();
+  const std::size_t row_bytes =
+      std::size_t(meta.geometry.cols()) * std::size_t(meta.angles.count()) * meta.bytes_per_range();
+  std::vector<std::uint8_t> buf(row_bytes * std::size_t(T));
+  auto cast_band = [&](int b) {
+    const int n = std::min(T, rows - b * T);
+    caster.cast_rows(b * T, n, buf.data());
+    return fa::encode_tile_band(meta, caster.cast_mask(), b, buf.data());
+  };
+  std::uint64_t stored = 0;
+  if (g_rank == 0) {
+    fa::RayTableWriter writer(out, meta, caster.cast_mask());
+    std::vector<std::uint8_t> msg;
+    for (int b = 0; b < bands; ++b) {
+      const int owner = b % g_size;
+      if (owner == 0) {
+        writer.write_encoded_band(b, cast_band(b));
+      } else {
+        MPI_Status st;
+        MPI_Probe(owner, b, MPI_COMM_WORLD, &st);
+        int bytes = 0;
+        MPI_Get_count(&st, MPI_BYTE, &bytes);
+        msg.resize(std::size_t(bytes));
+        MPI_Recv(msg.data(), bytes, MPI_BYTE, owner, b, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        writer.write_encoded_band(b, unpack(msg, b));
+      }
+      if (options.progress)
+        options.progress({std::min(rows, (b + 1) * T), rows, caster.rays_cast(),
+                          std::chrono::duration<double>(Clock::now() - t0).count()});
+    }
+    stored = writer.stored_bytes();
+    writer.commit();
+  } else {
+    for (int b = g_rank; b < bands; b += g_size) {
+      const std::vector<std::uint8_t> msg = pack(cast_band(b));
+      if (msg.size() > std::size_t(std::numeric_limits<int>::max()))
+        fc::core::fail("MPI: tile band ", b, " is ", msg.size(), " bytes, beyond one message");
+      MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, b, MPI_COMM_WORLD);
+    }
+  }
+  std::uint64_t mine[2] = {caster.rays_cast(), caster.rays_settled_exactly()}, all[2] = {0, 0};
+  MPI_Reduce(mine, all, 2, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
+  fc::raycast::CastSummary s;
+  s.layout = meta.layout;
+  s.cells = meta.geometry.cell_count();
+  s.cells_cast =
+      std::size_t(std::count(caster.cast_mask().begin(), caster.cast_mask().end(), 1));
+  s.rays = all[0];
+  s.rays_settled_exactly = all[1];
+  s.segments = caster.segment_count();
+  s.bytes = stored;
+  s.raw_bytes = meta.table_bytes();
+  s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return s;
+}
+
+// A rank failing while casting ends the job (MPI_Abort): the others would wait for its bands,
+// or it for theirs, forever. Rank 0's temporary file goes with its SIGTERM handler.
+fc::raycast::CastSummary mpi_cast_table(const fa::OccupancyGrid& grid,
+                                        const fc::raycast::CastOptions& options,
+                                        const std::filesystem::path& out) {
+  try {
+    return cast_by_bands(grid, options, out);
+  } catch (const std::exception& e) {
+    std::cerr << "raycast-gen: rank " << g_rank << " of " << g_size << ": " << e.what() << "\n";
+    std::cerr.flush();
+    MPI_Abort(MPI_COMM_WORLD, 1);
+    throw;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_size);
+  fc::core::install_temporary_cleanup();
+  // Rank 0 speaks for the job; the others' output is dropped unless they fail.
+  std::ostringstream quiet_out, quiet_err;
+  std::ostream& out = g_rank == 0 ? std::cout : quiet_out;
+  std::ostream& err = g_rank == 0 ? std::cerr : quiet_err;
+  int rc = fc::raycast::run_cli(argc, argv, out, err, g_rank == 0 && isatty(STDERR_FILENO) == 1,
+                                mpi_cast_table);
+  if (rc != 0 && g_rank != 0) std::cerr << "rank " << g_rank << ": " << quiet_err.str();
+  if (g_size > 1) {
+    // One failing rank fails the job: the others would wait for its bands forever.
+    int any = rc != 0, worst = 0;
+    MPI_Allreduce(&any, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (worst != 0 && rc == 0) rc = 1;
+  }
+  MPI_Finalize();
+  return rc;
+}
