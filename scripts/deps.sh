@@ -10,6 +10,8 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libembree-dev libtbb-dev
   libhdf5-dev libeigen3-dev libcli11-dev libyaml-cpp-dev
+  # The compact ray tables' tiles (libzstd); raycast-gen-mpi and its mpirun test (OpenMPI).
+  libzstd-dev libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev
   libcpp-httplib-dev

@@ -222,13 +222,14 @@ TEST_F(Cli, MpiRunWithTwoRanksWritesTheSameBytes) {
                              {"test", "", "test", 3});
   const std::string one = (dir / "one.h5").string(), two = (dir / "two.h5").string();
   const std::string args = " --grid " + (dir / "big.h5").string() + " --angles 16 --threads 1";
-  ASSERT_EQ(std::system((std::string(RAYCAST_GEN_EXE) + args + " --out " + one + " > /dev/null")
-                            .c_str()),
-            0);
-  const std::string mpi = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                          "OMPI_MCA_rmaps_base_oversubscribe=1 mpirun -np 2 --oversubscribe " +
-                          std::string(RAYCAST_GEN_EXE) + args + " --out " + two + " > " +
-                          (dir / "mpi.txt").string() + " 2>&1";
+  ASSERT_EQ(
+      std::system((std::string(RAYCAST_GEN_EXE) + args + " --out " + one + " > /dev/null").c_str()),
+      0);
+  const std::string mpi =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+      "OMPI_MCA_rmaps_base_oversubscribe=1 mpirun -np 2 --oversubscribe " +
+      std::string(RAYCAST_GEN_EXE) + args + " --out " + two + " > " + (dir / "mpi.txt").string() +
+      " 2>&1";
   ASSERT_EQ(std::system(mpi.c_str()), 0) << floorcast::testing::read_text(dir / "mpi.txt");
   EXPECT_NE(floorcast::testing::read_text(dir / "mpi.txt").find("compact"), std::string::npos);
   EXPECT_EQ(core::sha256_file(one), core::sha256_file(two));

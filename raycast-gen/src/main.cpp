@@ -10,9 +10,9 @@
 #include "floorcast/raycast/cli.hpp"
 
 namespace {
-// Started by mpirun (OpenMPI sets OMPI_COMM_WORLD_SIZE) or srun with PMIx (PMIX_SIZE is not set
-// by every launcher; SLURM_NTASKS is) with more than one rank: the job is raycast-gen-mpi's, the
-// MPI build beside this binary (docs/scaling.md); re-executed with the same arguments.
+// Started by mpirun (OpenMPI sets OMPI_COMM_WORLD_SIZE) or another PMI launcher (PMI_SIZE,
+// PMIX_SIZE) with more than one rank: the job is raycast-gen-mpi's, the MPI build beside this
+// binary (docs/scaling.md), re-executed with the same arguments.
 int mpi_world_size() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
     if (const char* s = std::getenv(v)) return std::atoi(s);

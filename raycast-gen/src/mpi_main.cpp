@@ -13,8 +13,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "floorcast/core/atomic_file.hpp"
@@ -129,8 +129,7 @@ fc::raycast::CastSummary cast_by_bands(const fa::OccupancyGrid& grid,
   fc::raycast::CastSummary s;
   s.layout = meta.layout;
   s.cells = meta.geometry.cell_count();
-  s.cells_cast =
-      std::size_t(std::count(caster.cast_mask().begin(), caster.cast_mask().end(), 1));
+  s.cells_cast = std::size_t(std::count(caster.cast_mask().begin(), caster.cast_mask().end(), 1));
   s.rays = all[0];
   s.rays_settled_exactly = all[1];
   s.segments = caster.segment_count();

@@ -13,11 +13,11 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <memory>
-#include <thread>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "floorcast/artifacts/ray_table.hpp"
@@ -63,7 +63,8 @@ Truth truth_of(const fc::artifacts::RayTableView& v) {
     }
   }
   for (int i = 0; i < 360; ++i)
-    t.scan.push_back(float(v.range_m({t.pose.x, t.pose.y}, t.pose.theta + i * std::numbers::pi / 180)));
+    t.scan.push_back(
+        float(v.range_m({t.pose.x, t.pose.y}, t.pose.theta + i * std::numbers::pi / 180)));
   return t;
 }
 
@@ -129,8 +130,8 @@ void switch_to(benchmark::State& state, const char* var) {
   for (auto _ : state) {
     // The next module opened in the background, as on the robot (ModuleTables::prepare).
     state.PauseTiming();
-    auto m = std::make_unique<fc::robot::ModuleTables>(
-        fc::robot::ModuleTables::floors_layout(*dir), config(500));
+    auto m = std::make_unique<fc::robot::ModuleTables>(fc::robot::ModuleTables::floors_layout(*dir),
+                                                       config(500));
     m->prepare(module_id());
     while (!m->ready(module_id())) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     state.ResumeTiming();
