@@ -15,7 +15,8 @@
 namespace floorcast::fuzz {
 
 inline void write_seed_rays(const std::filesystem::path& out, const artifacts::OccupancyGrid& grid,
-                            artifacts::RangeEncoding enc, int angles) {
+                            artifacts::RangeEncoding enc, int angles,
+                            artifacts::RayTableLayout layout = artifacts::RayTableLayout::Dense) {
   artifacts::RayTableMeta meta;
   meta.geometry = grid.geometry();
   meta.angles = core::AngleBins(angles, 0.25);
@@ -26,11 +27,15 @@ inline void write_seed_rays(const std::filesystem::path& out, const artifacts::O
   meta.grid_sha256 = grid.content_sha256();
   meta.generator = "artifact_fuzz_seeds";
   meta.module = 2;
+  meta.layout = layout;
+  meta.tile_cells = layout == artifacts::RayTableLayout::Compact ? artifacts::kRaysMinTileCells : 0;
   std::vector<std::uint8_t> mask(grid.cells().size());
   for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = grid.cells()[i] == 0 ? 1 : 0;
   artifacts::RayTableWriter w(out, meta, mask);
   const auto g = grid.geometry();
   const std::size_t n = std::size_t(g.cols()) * std::size_t(angles);
+  std::vector<std::uint16_t> all16;  // compact: the rows in one slab (whole bands of tiles)
+  std::vector<std::uint8_t> all8;
   for (int r = 0; r < g.rows(); ++r) {
     std::vector<std::uint16_t> v16(n);
     std::vector<std::uint8_t> v8(n);
@@ -39,15 +44,23 @@ inline void write_seed_rays(const std::filesystem::path& out, const artifacts::O
       v16[i] = mask[cell] ? std::uint16_t(50 + 10 * (i % 7)) : 0;
       v8[i] = mask[cell] ? std::uint8_t(1 + i % 5) : 0;
     }
-    if (enc == artifacts::RangeEncoding::U16)
+    if (layout == artifacts::RayTableLayout::Compact) {
+      all16.insert(all16.end(), v16.begin(), v16.end());
+      all8.insert(all8.end(), v8.begin(), v8.end());
+    } else if (enc == artifacts::RangeEncoding::U16) {
       w.write_rows(r, 1, v16.data());
-    else
+    } else {
       w.write_rows(r, 1, v8.data());
+    }
   }
+  if (layout == artifacts::RayTableLayout::Compact)
+    w.write_rows(0, g.rows(),
+                 enc == artifacts::RangeEncoding::U16 ? static_cast<const void*>(all16.data())
+                                                      : static_cast<const void*>(all8.data()));
   w.commit();
 }
 
-// Writes DIR/grid/{small,one_cell}.h5, DIR/rays/{u16,u8}.h5, DIR/navmesh/room.h5.
+// Writes DIR/grid/{small,one_cell}.h5, DIR/rays/{u16,u8,compact}.h5, DIR/navmesh/room.h5.
 inline void write_seed_artifacts(const std::filesystem::path& dir) {
   for (const char* sub : {"grid", "rays", "navmesh"})
     std::filesystem::create_directories(dir / sub);
@@ -61,6 +74,8 @@ inline void write_seed_artifacts(const std::filesystem::path& dir) {
 
   write_seed_rays(dir / "rays" / "u16.h5", grid, artifacts::RangeEncoding::U16, 8);
   write_seed_rays(dir / "rays" / "u8.h5", grid, artifacts::RangeEncoding::U8, 3);
+  write_seed_rays(dir / "rays" / "compact.h5", grid, artifacts::RangeEncoding::U16, 8,
+                  artifacts::RayTableLayout::Compact);
 
   // A 4 x 3 m room with a 1 m pillar, eroded by 0.2 m; the mesh is the eroded room's outer
   // square in two triangles (the mesh reader checks indices and adjacency, not the hole).
