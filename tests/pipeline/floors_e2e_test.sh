@@ -33,7 +33,9 @@ check "every stray mark was removed as a speck" grep -q "4 specks removed" "$flo
 check "the portal reached the navmesh" grep -q "1 portals" "$floors/00/polygons.log"
 free0=$(awk '{print $4}' "$floors/00/stats.txt")
 check "module 00 is mostly free (${free0} %)" awk -v f="$free0" 'BEGIN { exit !(f > 55 && f < 75) }'
-check "the table is 61 x 81 x 360 uint16 (>= 3.5 MB)" [ "$(awk '{print $8}' "$floors/00/stats.txt")" -ge $((61 * 81 * 360 * 2)) ]
+# Compact by default (RAYS_LAYOUT): tiles, zstd, well under the dense 61 x 81 x 360 uint16 bytes.
+check "the table is compact (> 0, < 61 x 81 x 360 uint16 = 3.5 MB)" awk -v b="$(awk '{print $8}' "$floors/00/stats.txt")" 'BEGIN { exit !(b > 0 && b < 61 * 81 * 360 * 2) }'
+check "the table's layout is compact" grep -q "^layout compact" "$floors/rays.params"
 agree=$(sed -n 's/.*IoU \([0-9.]*\).*/\1/p' "$floors/00/polygons.log")
 check "print and polygons agree (IoU ${agree} >= 0.9)" awk -v a="$agree" 'BEGIN { exit !(a >= 0.9) }'
 
