@@ -49,8 +49,11 @@ class Handle {
 class File {
  public:
   // Creates (truncating) a file; alignment > 0 aligns objects of >= alignment bytes to it.
+  // track_times false: no creation/modification times in the file's object headers, so that
+  // the same content is the same bytes (the ray table: a one-process and an MPI build compare
+  // by SHA-256).
   static File create(const std::filesystem::path& path, const std::string& display_name,
-                     std::size_t alignment = 0);
+                     std::size_t alignment = 0, bool track_times = true);
   static File open_read(const std::filesystem::path& path);
   hid_t id() const { return file_.get(); }
   const std::string& name() const { return name_; }
@@ -81,6 +84,9 @@ class File {
   // link level that is not a hard link (external or soft), a virtual dataset, external storage,
   // any filter (compression). Errors name the file and the object.
   Handle open_dataset(const std::string& path) const;
+  // The same, for a chunked dataset whose one filter must be `filter_id` (the compact ray table's
+  // zstd): any other filter, or more than one, is refused. Its shape is the caller's to bound.
+  Handle open_filtered_dataset(const std::string& path, int filter_id) const;
   void create_group(const std::string& path);
   bool exists(const std::string& path) const;
 
@@ -88,11 +94,16 @@ class File {
   void check_hard_links(const std::string& path) const;
   Handle file_;
   std::string name_;
+  bool track_times_ = true;
 };
 
 // Silences HDF5's automatic error printing for the calling thread (errors are reported through
 // floorcast::core::Error instead). Idempotent and cheap: call it before any HDF5 call on a thread.
 void quiet();
+// Registers floorcast's zstd filter (HDF5 filter id 32015, the HDF Group's registered id, the
+// frame format of the zstd plugin) with HDF5 in this process, once: the compact ray table's
+// writer declares it and H5Dread can decode its chunks (the runtime reads them directly).
+void register_zstd_filter();
 // The reason of the last failure on this thread's HDF5 error stack, e.g. "No space left on
 // device", for one-line messages.
 std::string last_error();
