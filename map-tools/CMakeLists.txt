@@ -11,7 +11,8 @@ add_library(floorcast_maptools STATIC
   src/plan_grid.cpp ${MAPTOOLS_PLAN_GRID_STEPS} src/polyline_csv.cpp src/rings.cpp
   src/navmesh_build.cpp src/jobs.cpp src/cgal_polygons.cpp src/cgal_triangulate.cpp
   src/cli.cpp src/grid_command.cpp src/polygons_command.cpp src/fit_command.cpp
-  src/info_command.cpp src/from_log_command.cpp)
+  src/info_command.cpp src/from_log_command.cpp
+  src/ink.cpp src/layers_job.cpp src/layers_command.cpp)
 add_library(floorcast::maptools ALIAS floorcast_maptools)
 target_include_directories(floorcast_maptools PUBLIC include)
 target_link_libraries(floorcast_maptools
@@ -44,6 +45,11 @@ target_compile_definitions(maptools_test PRIVATE
   FLOORCAST_MAPTOOLS_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/testdata"
   FLOORCAST_MAPTOOLS_EXE="$<TARGET_FILE:map-tools>")
 add_dependencies(maptools_test map-tools)
+
+# Coloured prints against the campus generator's architect's prints (tools/campus-gen).
+floorcast_test(maptools_ink_test SOURCES src/ink_test.cpp
+  LIBS floorcast::maptools campus_gen floorcast::opencv)
+target_include_directories(maptools_ink_test PRIVATE src)
 
 floorcast_benchmark(maptools_bench SOURCES bench/maptools_bench.cpp
   LIBS floorcast::maptools floorcast::opencv)

@@ -1,5 +1,6 @@
 // map-tools performance targets (issue 3), on this 2-core machine:
 //   BM_PlanToGrid:      a 9600 x 6784 px print (1 cm px) to a 5 cm grid, file to grid, <= 2 s
+//   BM_InkPrintToGrid:  the same floor as a multi-colour print with --ink (issue 15),  <= 2.5 s
 //   BM_PolygonsNavMesh: polygons + erosion + triangulation for 500 wall polygons,   <= 1 s
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -56,6 +57,56 @@ void BM_PlanToGrid(benchmark::State& state) {
   state.counters["free_cells"] = double(free);
 }
 BENCHMARK(BM_PlanToGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The same floor as an architect's print: walls blue, a door leaf and swing arc in red in every
+// room, furniture (green rectangles) and labels (purple text), all anti-aliased.
+std::filesystem::path make_colour_print(int w, int h) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("floorcast-bench-colour-" + std::to_string(w) + ".png");
+  if (std::filesystem::exists(path)) return path;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Scalar walls(160, 60, 30), doors(16, 16, 208), furniture(16, 144, 16),
+      text(160, 32, 160);
+  const int m = 100;
+  for (int x = m + 150; x + 200 < w - m; x += 600)
+    for (int y = m + 120; y + 200 < h - m; y += 500) {
+      cv::rectangle(img, {x, y}, {x + 140, y + 70}, furniture, 2, cv::LINE_AA);
+      cv::circle(img, {x + 300, y + 200}, 45, furniture, 2, cv::LINE_AA);
+      cv::putText(img, "R 1." + std::to_string(x % 97), {x, y + 300}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.8, text, 1, cv::LINE_AA);
+      cv::line(img, {x + 330, y + 380}, {x + 330, y + 290}, doors, 2, cv::LINE_AA);
+      cv::ellipse(img, {x + 330, y + 380}, {90, 90}, 0, -90, 0, doors, 1, cv::LINE_AA);
+    }
+  cv::rectangle(img, {m, m}, {w - m, h - m}, walls, 1, cv::LINE_AA);
+  for (int x = m + 600; x < w - m; x += 600)
+    for (int y = m; y < h - m; y += 500)
+      cv::line(img, {x, y}, {x, std::min(h - m, y + 400)}, walls, 1, cv::LINE_AA);
+  for (int y = m + 500; y < h - m; y += 500)
+    for (int x = m; x < w - m; x += 600)
+      cv::line(img, {x, y}, {std::min(w - m, x + 480), y}, walls, 1, cv::LINE_AA);
+  std::vector<std::uint8_t> buf;
+  cv::imencode(".png", img, buf);
+  core::write_file_atomically(path, std::string(buf.begin(), buf.end()));
+  return path;
+}
+
+void BM_InkPrintToGrid(benchmark::State& state) {
+  // 9600 x 6784 px colour print @ 1 cm, --ink '#1e3ca0' (the walls), -> 5 cm grid, seeded.
+  const auto path = make_colour_print(9600, 6784);
+  PlanGridOptions o;
+  o.pixel_size_m = 0.01;
+  o.resolution_m = 0.05;
+  o.seeds = {{3.0, 2.5}};
+  o.ink.colours = {{0x1e, 0x3c, 0xa0}};
+  std::size_t free = 0;
+  for (auto _ : state) {
+    const PlanGridResult r = build_plan_grid(path, o);
+    free = r.grid.count(artifacts::Cell::Free);
+    benchmark::DoNotOptimize(free);
+  }
+  state.counters["free_cells"] = double(free);
+}
+BENCHMARK(BM_InkPrintToGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PlanDecodeOnly(benchmark::State& state) {
   // The PNG decode alone (9600 x 6784 gray), the part no algorithm can save.

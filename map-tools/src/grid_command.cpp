@@ -11,7 +11,9 @@ namespace {
 
 struct GridArgs {
   std::string plan, building, from_ros, out, pixel_size, res, speck, gap_close, origin, boundary,
-      close_openings;
+      close_openings, ink;
+  double ink_tolerance = 0;
+  std::string fill_radius;
   std::string units = "m";
   std::vector<std::string> seeds;
   int module = -1;
@@ -42,6 +44,14 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
   cmd->add_option("--boundary", a->boundary, "CSV ring closing the outline");
   cmd->add_option("--close-openings", a->close_openings,
                   "close outer-wall openings up to this width (default: report them as leaks)");
+  cmd->add_option("--fill-radius", a->fill_radius,
+                  "with a boundary, enclosed regions holding a disc of this radius are free too "
+                  "(default: the robot's radius, 17cm or building.yaml's robot_radius_m; 0: off)");
+  cmd->add_option("--ink", a->ink,
+                  "coloured print: only these inks are walls ('#00ff00,#ff0000'), or 'auto' for "
+                  "the ink `map-tools layers` guesses to be walls (default: every non-white colour)");
+  cmd->add_option("--ink-tolerance", a->ink_tolerance,
+                  "RGB distance of an anti-aliased pixel from its ink's paper-ink line (default 48)");
   cmd->add_option("--units", a->units, "units of the --boundary CSV: mm, cm, m (default m)");
   cmd->add_flag("--no-crop", a->no_crop, "keep the whole image (origin at its lower-left corner)");
   cmd->add_option("--from-ros", a->from_ros, "import a ROS map_server YAML instead of a print");
@@ -56,6 +66,7 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
         const manifest::ModuleSpec& m = b.module(a->module);
         job.plan = m.plan;
         job.options = plan_grid_options(m);
+        job.options.fill_radius_m = b.robot_radius_m;
         job.module = m.id;
         job.inputs.push_back(a->building);
         if (m.boundary) job.inputs.push_back(*m.boundary);
@@ -70,6 +81,11 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
       PlanGridOptions& o = job.options;
       if (!a->pixel_size.empty())
         o.pixel_size_m = core::parse_length_m(a->pixel_size, "--pixel-size");
+      else if (!a->plan.empty() && a->building.empty())
+        // Read at a guessed scale, a print gives a grid of the wrong size without a word.
+        core::fail("grid ", a->plan,
+                   ": a print needs its scale: --pixel-size (metres per pixel, e.g. 0.01 or 1cm; "
+                   "building.yaml's pixel_size_m supplies it with --building)");
       if (!a->res.empty()) {
         o.resolution_m = core::parse_length_m(a->res, "--res");
         job.ros_resolution_m = o.resolution_m;
@@ -89,6 +105,17 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
       if (!a->close_openings.empty())
         o.close_openings_m = core::parse_length_m(a->close_openings, "--close-openings");
       if (a->no_crop) o.crop = false;
+      if (!a->fill_radius.empty())
+        o.fill_radius_m = core::parse_length_m(a->fill_radius, "--fill-radius");
+      if (!a->ink.empty()) {
+        o.ink.automatic = a->ink == "auto";
+        o.ink.colours.clear();
+        if (!o.ink.automatic) o.ink.colours = core::parse_ink_list(a->ink, "--ink");
+      }
+      if (cmd->count("--ink-tolerance")) {
+        if (!o.ink.active()) core::fail("--ink-tolerance needs --ink");
+        o.ink.tolerance = a->ink_tolerance;
+      }
       out << run_grid_job(job) << std::endl;
     });
   });

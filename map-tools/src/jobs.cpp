@@ -78,6 +78,9 @@ PlanGridOptions plan_grid_options(const manifest::ModuleSpec& m) {
   o.origin_m = m.origin_m.value_or(core::Vec2{});
   o.seeds = m.seeds;
   if (m.boundary) o.boundary = read_ring_csv(*m.boundary, m.csv_units);
+  o.ink.colours = m.ink;
+  o.ink.automatic = m.ink_auto;
+  o.ink.tolerance = m.ink_tolerance;
   return o;
 }
 
@@ -107,7 +110,28 @@ void write_grid_outputs(const std::filesystem::path& dir, const artifacts::Occup
   set.commit();
 }
 
+namespace {
+std::string run_grid_job_in(const GridJob& job);
+}  // namespace
+
 std::string run_grid_job(const GridJob& job) {
+  // A failed run leaves no directory it created (an empty --out looks like a result); one
+  // holding the leak's preview.png stays.
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(job.out_dir, ec);
+  try {
+    return run_grid_job_in(job);
+  } catch (...) {
+    if (!existed && std::filesystem::is_directory(job.out_dir, ec) &&
+        std::filesystem::is_empty(job.out_dir, ec))
+      std::filesystem::remove(job.out_dir, ec);
+    throw;
+  }
+}
+
+namespace {
+
+std::string run_grid_job_in(const GridJob& job) {
   const auto t0 = Clock::now();
   {
     std::vector<std::filesystem::path> inputs = job.inputs;
@@ -124,7 +148,7 @@ std::string run_grid_job(const GridJob& job) {
   prov.module = job.module;
   std::vector<core::Vec2> seeds;
   std::vector<ClosedOpening> closed;
-  std::string input;
+  std::string input, regions;
   if (job.from_ros) {
     rosmap::RosMap ros = rosmap::load_ros_map(*job.from_ros);
     grid = rosmap::to_occupancy_grid(ros, job.ignore_yaw);
@@ -153,13 +177,28 @@ std::string run_grid_job(const GridJob& job) {
     }
     grid = r.grid;
     seeds = r.seeds_m;
+    if (r.regions_added > 0)
+      regions += core::str_cat(", ", r.regions_added, " enclosed regions filled");
+    if (!r.disconnected.empty()) {
+      regions += core::str_cat(", ", r.disconnected.size(),
+                               " free regions not connected to the largest:");
+      for (std::size_t i = 0; i < r.disconnected.size() && i < 10; ++i)
+        regions += core::str_cat(i ? ";" : "", " (", fmt(2, r.disconnected[i].centre_m.x), ", ",
+                                 fmt(2, r.disconnected[i].centre_m.y), ") m ",
+                                 fmt(2, r.disconnected[i].area_m2), " m^2");
+      if (r.disconnected.size() > 10) regions += core::str_cat("; ...");
+    }
     closed = r.closed_openings;
     prov.source = job.plan.string();
     prov.source_sha256 = core::sha256_file(job.plan);
     prov.generator = core::str_cat("map-tools ", core::kVersion, " grid ", job.options.describe());
+    std::string inks;
+    for (const InkColour& k : r.inks_used) inks += core::str_cat(inks.empty() ? "" : ",", k.hex());
+    if (!inks.empty())
+      inks = core::str_cat(", ink ", job.options.ink.automatic ? "auto: walls " : "", inks);
     input = core::str_cat(job.plan.filename().string(), " ", r.image_width, "x", r.image_height,
                           " px (crop ", r.crop_width, "x", r.crop_height, " at ", r.crop_x, ",",
-                          r.crop_y, ", ", r.specks_removed, " specks removed)");
+                          r.crop_y, ", ", r.specks_removed, " specks removed", inks, ")");
   }
   if (grid.count(artifacts::Cell::Free) == 0)
     core::fail(prov.source, ": the grid has no free cell (", grid.geometry().cols(), " x ",
@@ -174,10 +213,24 @@ std::string run_grid_job(const GridJob& job) {
     closures += core::str_cat(closures.empty() ? ", closed outer openings at" : ",", " (",
                               fmt(2, o.centre_m.x), ", ", fmt(2, o.centre_m.y), ") ~",
                               fmt(2, o.width_m), " m");
+  // Plausibility (issue 15): a print read at the wrong scale gives a sliver of free space, or
+  // a "building" the size of a desk.
+  std::string warnings;
+  const double free_m2 = double(grid.count(artifacts::Cell::Free)) * g.resolution_m() *
+                         g.resolution_m();
+  if (free < 5.0)
+    warnings += core::str_cat("\nmap-tools grid: warning: free space is only ", fmt(1, free),
+                              " % of the drawing: check --pixel-size (", g.resolution_m(),
+                              " m cells), the seeds and --ink");
+  if (free_m2 < 2.0)
+    warnings += core::str_cat("\nmap-tools grid: warning: the free space is ", fmt(2, free_m2),
+                              " m^2, the size of a desk: check --pixel-size");
   return core::str_cat("map-tools grid: ", input, " -> ", g.cols(), "x", g.rows(), " cells @ ",
-                       g.resolution_m(), " m, free ", fmt(1, free), " %", closures, ", ",
-                       fmt(2, seconds_since(t0)), " s -> ", job.out_dir.string());
+                       g.resolution_m(), " m, free ", fmt(1, free), " %", closures, regions,
+                       ", ", fmt(2, seconds_since(t0)), " s -> ", job.out_dir.string(), warnings);
 }
+
+}  // namespace
 
 std::string run_polygons_job(const PolygonsJob& job) {
   const auto t0 = Clock::now();

@@ -7,6 +7,7 @@
 #include "floorcast/core/limits.hpp"
 #include "floorcast/core/sha256.hpp"
 #include "floorcast/maptools/bounds.hpp"
+#include "ink_image.hpp"
 #include "plan_grid/steps.hpp"
 
 namespace floorcast::maptools {
@@ -24,12 +25,15 @@ void PlanGridOptions::validate() const {
   bounds::kSpeck.check(speck_size_m, "speck size (--speck)");
   bounds::kGapClose.check(gap_close_m, "gap to close (--gap-close, gap_close_m)");
   core::limits::kFloorLength.check(close_openings_m, "opening width (--close-openings)");
+  if (!(fill_radius_m >= 0 && fill_radius_m <= 10))
+    core::fail("fill radius (--fill-radius) ", fill_radius_m, " m must lie in [0, 10]");
   kCoordinate.check(origin_m.x, "origin x (--origin, origin_m)");
   kCoordinate.check(origin_m.y, "origin y (--origin, origin_m)");
   for (const core::Vec2& s : seeds) {
     kCoordinate.check(s.x, "seed x (--seed, seeds)");
     kCoordinate.check(s.y, "seed y (--seed, seeds)");
   }
+  if (ink.active()) ink.validate();
   if (boundary && boundary->size() < 3)
     core::fail("boundary ring has ", boundary->size(), " points: a ring needs at least 3");
 }
@@ -50,6 +54,14 @@ std::string PlanGridOptions::describe() const {
     s += core::str_cat(" boundary=", boundary->size(), "pts:", core::sha256_hex(pts).substr(0, 16));
   }
   if (close_openings_m > 0) s += core::str_cat(" close_openings_m=", close_openings_m);
+  if (boundary) s += core::str_cat(" fill_radius_m=", fill_radius_m);
+  if (ink.active()) {
+    s += " ink=";
+    if (ink.automatic) s += "auto";
+    for (std::size_t i = 0; i < ink.colours.size(); ++i)
+      s += core::str_cat(i ? "," : "", ink.colours[i].hex());
+    s += core::str_cat(" ink_tolerance=", ink.tolerance);
+  }
   return s;
 }
 
@@ -61,10 +73,15 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   using namespace plan_grid;
   opt.validate();
   const std::string name = image.string();
-  Darkness darkness = read_darkness(image);  // 1
+  PlanGridResult res;
+  Darkness darkness;  // 1
+  if (opt.ink.active())
+    darkness.mat = ink::print_darkness(image, opt.ink, opt.pixel_size_m, res.inks_used);
+  else
+    darkness = read_darkness(image);
   cv::Mat ink = darkness.mat;
-  PlanGridResult res{
-      artifacts::OccupancyGrid(core::GridGeometry(1, 1, 1.0)), {}, {}, {}, ink.cols, ink.rows};
+  res.image_width = ink.cols;
+  res.image_height = ink.rows;
   threshold_ink(ink, opt.ink_threshold);  // 2
   // The options' bounds are absolute; these are relative to the print. Both are in pixels of at
   // most kSpeck / kCellSize.min = 1000 and kGapClose / kCellSize.min = 1000, so no int overflows.
@@ -132,6 +149,9 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
     }
   }
   if (leaks) res.leak = find_leak(fill, fr, seed_px, r);  // 7b
+  if (!leaks && opt.boundary && opt.fill_radius_m > 0)      // 7c
+    res.regions_added = flood_enclosed_regions(fill, fr, opt.fill_radius_m);
+  if (!leaks) res.disconnected = flooded_regions(fill, fr);
 
   const cv::Mat free = grow_flood(fill, ink, r);                     // 8
   res.grid = resample_free(free, fr, opt.effective_resolution_m());  // 9

@@ -1,6 +1,7 @@
 #include "floorcast/raycast/plot.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -75,8 +76,13 @@ void plot_cell(const artifacts::RayTable& table, const artifacts::OccupancyGrid&
                    cv::MARKER_CROSS, 2 * arm, 1);
   }
   cv::circle(img, fx(to_px(c)), 3 << shift, {200, 0, 0}, cv::FILLED, cv::LINE_AA, shift);
+  // The format the name says (a .jpg holding PNG bytes confuses every viewer), or refused.
+  std::string ext = out_png.extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+    core::fail(out_png.string(), ": --out must name a .png, .jpg or .jpeg file");
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", img, png)) core::fail(out_png.string(), ": cannot encode the PNG");
+  if (!cv::imencode(ext, img, png)) core::fail(out_png.string(), ": cannot encode the image");
   core::write_file_atomically(
       out_png, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }

@@ -1,4 +1,5 @@
 // Step 7: free space flooded from the seeds (or the largest enclosed region).
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "floorcast/core/error.hpp"
@@ -15,6 +16,58 @@ cv::Rect flood_from_seeds(cv::Mat& fill, const std::vector<cv::Point>& seeds) {
     flood_box = flood_box.area() ? (flood_box | box) : box;
   }
   return flood_box;
+}
+
+int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m) {
+  // The distance of each clear pixel to the nearest non-clear one: a region holds the disc when
+  // its largest distance reaches the radius (wall interiors between double lines do not).
+  cv::Mat clear, labels, stats, centroids, dist;
+  cv::compare(fill, 0, clear, cv::CMP_EQ);
+  const int n = cv::connectedComponentsWithStats(clear, labels, stats, centroids, 4, CV_32S);
+  if (n <= 1) return 0;
+  cv::distanceTransform(clear, dist, cv::DIST_L2, cv::DIST_MASK_3);
+  clear.release();
+  std::vector<float> reach(std::size_t(n), 0.f);
+  std::vector<cv::Point> at(std::size_t(n), {-1, -1});
+  for (int r = 0; r < fill.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    const float* d = dist.ptr<float>(r);
+    for (int c = 0; c < fill.cols; ++c)
+      if (l[c] > 0 && d[c] > reach[std::size_t(l[c])]) {
+        reach[std::size_t(l[c])] = d[c];
+        at[std::size_t(l[c])] = {c, r};
+      }
+  }
+  const float need = float(radius_m / fr.p);
+  int added = 0;
+  for (int k = 1; k < n; ++k) {
+    const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                       stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    if (fr.touches_edge(box) || reach[std::size_t(k)] < need) continue;
+    cv::floodFill(fill, at[std::size_t(k)], kFlood, nullptr, 0, 0, 4);
+    ++added;
+  }
+  return added;
+}
+
+std::vector<FreeRegion> flooded_regions(const cv::Mat& fill, const Frame& fr) {
+  cv::Mat flooded, labels, stats, centroids;
+  cv::compare(fill, kFlood, flooded, cv::CMP_EQ);
+  const int n = cv::connectedComponentsWithStats(flooded, labels, stats, centroids, 4, CV_32S);
+  std::vector<FreeRegion> out;
+  int largest = 0;
+  for (int k = 1; k < n; ++k)
+    if (largest == 0 ||
+        stats.at<int>(k, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA))
+      largest = k;
+  for (int k = 1; k < n; ++k) {
+    if (k == largest) continue;
+    out.push_back({fr.to_map(centroids.at<double>(k, 0) + 0.5, centroids.at<double>(k, 1) + 0.5),
+                   stats.at<int>(k, cv::CC_STAT_AREA) * fr.p * fr.p});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const FreeRegion& a, const FreeRegion& b) { return a.area_m2 > b.area_m2; });
+  return out;
 }
 
 cv::Point largest_enclosed_region(const cv::Mat& fill, const Frame& fr, const std::string& name) {

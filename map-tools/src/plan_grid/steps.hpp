@@ -83,6 +83,12 @@ cv::Rect flood_from_seeds(cv::Mat& fill, const std::vector<cv::Point>& seeds);
 // (4-connected, as the flood). Throws naming `name` when there is none.
 cv::Point largest_enclosed_region(const cv::Mat& fill, const Frame& fr, const std::string& name);
 
+// 7c. flood.cpp. With a boundary: floods every clear region off the drawing's edge that holds a
+// disc of radius_m (a room behind a closed door); returns how many. Then the flooded regions
+// (4-connected) other than the largest, by decreasing area.
+int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m);
+std::vector<FreeRegion> flooded_regions(const cv::Mat& fill, const Frame& fr);
+
 // 7a. openings.cpp, close_openings_m: the outside a ball of the opening's half-width rolled in
 // from the drawing's edge reaches, at pool_factor blocks; it is marked by apply_closure.
 cv::Mat outside_closure(const cv::Mat& fill, const Frame& fr, int gap_radius_px, double width_m);

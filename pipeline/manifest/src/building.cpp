@@ -172,6 +172,23 @@ void read_module_options(const Field& f, ModuleSpec& m, const fs::path& base) {
   if (f.has("origin_m")) m.origin_m = f["origin_m"].as_vec2();
   if (f.has("building_offset_m")) m.building_offset_m = f["building_offset_m"].as_vec2();
   if (f.has("floor")) m.floor = f["floor"].as_int(-100, 1000);
+  if (f.has("ink")) {
+    const std::string text = f["ink"].as_string();
+    m.ink_auto = text == "auto";
+    m.ink.clear();
+    if (!m.ink_auto) {
+      try {
+        m.ink = core::parse_ink_list(text, "ink");
+      } catch (const core::Error& e) {
+        f["ink"].error(core::str_cat(e.what(), " (or auto)"));
+      }
+    }
+  }
+  if (f.has("ink_tolerance")) {
+    m.ink_tolerance = f["ink_tolerance"].as_double();
+    if (!(m.ink_tolerance >= 1 && m.ink_tolerance <= 200))
+      f["ink_tolerance"].error("expected an RGB distance in [1, 200]");
+  }
   if (f.has("walls")) m.walls = f["walls"].as_existing_file(base);
   if (f.has("boundary")) m.boundary = f["boundary"].as_existing_file(base);
 }
@@ -246,7 +263,8 @@ Building load_building(const fs::path& path) {
   ModuleSpec defaults;
   if (top.has("defaults")) {
     const Field d = top["defaults"];
-    d.allow_only({"pixel_size_m", "resolution_m", "csv_units", "gap_close_m", "floor"});
+    d.allow_only({"pixel_size_m", "resolution_m", "csv_units", "gap_close_m", "floor", "ink",
+                  "ink_tolerance"});
     read_module_options(d, defaults, base);
   }
 
@@ -256,7 +274,8 @@ Building load_building(const fs::path& path) {
   for (std::size_t i = 0; i < mods.size(); ++i) {
     const Field f = mods.at(i);
     f.allow_only({"id", "name", "plan", "walls", "boundary", "pixel_size_m", "resolution_m",
-                  "csv_units", "origin_m", "building_offset_m", "floor", "seeds", "gap_close_m"});
+                  "csv_units", "origin_m", "building_offset_m", "floor", "seeds", "gap_close_m",
+                  "ink", "ink_tolerance"});
     ModuleSpec m = defaults;
     m.id = f["id"].as_int(0, 999);
     for (const auto& other : b.modules)

@@ -13,6 +13,13 @@ namespace floorcast::campus {
 
 enum class CsvForm { Plain, Keyed };
 
+// An opening cut into a wall: the wall spans [lo, hi] across its length (y for a horizontal
+// wall, x for a vertical one), the opening [a, b] along it. Geometry frame, metres.
+struct Opening {
+  bool horizontal = true;
+  double lo = 0, hi = 0, a = 0, b = 0;
+};
+
 struct ModuleDesign {
   int id = 0;
   std::string name;
@@ -22,6 +29,7 @@ struct ModuleDesign {
   std::vector<Rect> walls;        // wall solids (union traced exactly)
   std::vector<BulgeRing> curved;  // free-standing curved obstacles (pillars, bands)
   std::vector<core::Vec2> seeds;  // geometry frame
+  std::vector<Opening> openings;  // doorways and passages (the print shows gaps)
   // Print and export style: how the module's "CAD export" was made.
   CsvForm form = CsvForm::Plain;
   std::string csv_units = "m";  // mm | cm | m

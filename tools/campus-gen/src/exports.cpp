@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "architect.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
 
@@ -365,7 +366,16 @@ std::vector<std::pair<std::string, std::vector<Note>>> sound_cues() {
   };
 }
 
-void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::uint64_t seed) {
+void write_png(const std::filesystem::path& path, const cv::Mat& img) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9}))
+    core::fail("campus-gen: PNG encoding failed for ", path.string());
+  core::write_file_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::uint64_t seed,
+                  bool architect_prints) {
   for (const ModuleDesign& m : c.modules) {
     const RectilinearPlan plan = plan_of(m);
     validate(m, plan);
@@ -373,11 +383,12 @@ void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::
     std::filesystem::create_directories(dir);
     Rng rng(seed * 1000003ULL + std::uint64_t(m.id));  // per module: one module changes alone
     const cv::Mat img = render_print(m, plan, rng);
-    std::vector<unsigned char> png;
-    if (!cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9}))
-      core::fail("campus-gen: PNG encoding failed for module ", m.id);
-    core::write_file_atomically(
-        dir / "plan.png", std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    write_png(dir / "plan.png", img);
+    if (architect_prints) {
+      // Its own draws: the clean print's stay as they were without this option.
+      Rng arch_rng(seed * 1000003ULL + std::uint64_t(m.id) + 0x5eedULL);
+      write_png(dir / "architect.png", render_architect_print(m, plan, img, arch_rng));
+    }
     core::write_file_atomically(dir / "walls.csv", walls_csv(m));
     core::write_file_atomically(dir / "boundary.csv", boundary_csv(m));
   }

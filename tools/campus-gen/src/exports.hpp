@@ -54,8 +54,12 @@ std::string wav_notes(const std::vector<Note>& notes, int sample_rate = 22050);
 // name -> notes of the runtime's cues (progress-25/50/75/100, lost).
 std::vector<std::pair<std::string, std::vector<Note>>> sound_cues();
 
-// Writes building.yaml and modules/NN/{plan.png, walls.csv, boundary.csv} under `out`.
-void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::uint64_t seed);
+// Writes building.yaml and modules/NN/{plan.png, walls.csv, boundary.csv} under `out`, and with
+// `architect_prints` also modules/NN/architect.png (architect.hpp).
+void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::uint64_t seed,
+                  bool architect_prints = false);
+// An 8-bit image as PNG, written atomically.
+void write_png(const std::filesystem::path& path, const cv::Mat& img);
 void write_sounds(const std::filesystem::path& dir);
 // A colour picture of every floor, 10 px per metre, with module ids, doors and lifts.
 void write_overview(const CampusDesign& c, const std::filesystem::path& png);

@@ -27,9 +27,11 @@ struct Span {
   double a, b;
 };
 
-// Solid from lo to hi across [s0, s1] along the other axis, minus the openings.
-void cut(std::vector<Rect>& out, bool horizontal, double lo, double hi, double s0, double s1,
+// Solid from lo to hi across [s0, s1] along the other axis, minus the openings (recorded in
+// m.openings, where an architect's print draws its door symbols).
+void cut(ModuleDesign& m, bool horizontal, double lo, double hi, double s0, double s1,
          std::vector<Span> openings) {
+  std::vector<Rect>& out = m.walls;
   std::sort(openings.begin(), openings.end(), [](Span x, Span y) { return x.a < y.a; });
   double s = s0;
   auto emit = [&](double a, double b) {
@@ -37,6 +39,7 @@ void cut(std::vector<Rect>& out, bool horizontal, double lo, double hi, double s
     out.push_back(horizontal ? Rect{a, lo, b, hi} : Rect{lo, a, hi, b});
   };
   for (const Span& o : openings) {
+    m.openings.push_back({horizontal, lo, hi, o.a, o.b});
     emit(s, std::max(s, o.a));
     s = std::max(s, o.b);
   }
@@ -60,10 +63,10 @@ class Builder {
     std::vector<Span> left, right;
     if (door_left) left.push_back({kDoorY0, kDoorY1});
     if (door_right) right.push_back({kDoorY0, kDoorY1});
-    cut(m.walls, true, 0, kExt, 0, W, {});
-    cut(m.walls, true, H - kExt, H, 0, W, {});
-    cut(m.walls, false, 0, kExt, 0, H, left);
-    cut(m.walls, false, W - kExt, W, 0, H, right);
+    cut(m, true, 0, kExt, 0, W, {});
+    cut(m, true, H - kExt, H, 0, W, {});
+    cut(m, false, 0, kExt, 0, H, left);
+    cut(m, false, W - kExt, W, 0, H, right);
     m.seeds.push_back({W / 2, 0.5 * (kCy0 + kCy1)});
   }
 
@@ -86,9 +89,9 @@ class Builder {
       x = xe;
     }
     if (above) {
-      cut(m_.walls, true, kCy1, kCy1 + kInt, 0, m_.width_m, openings_);
+      cut(m_, true, kCy1, kCy1 + kInt, 0, m_.width_m, openings_);
     } else {
-      cut(m_.walls, true, kCy0 - kInt, kCy0, 0, m_.width_m, openings_);
+      cut(m_, true, kCy0 - kInt, kCy0, 0, m_.width_m, openings_);
     }
   }
 
@@ -194,11 +197,11 @@ class Builder {
     const double t = 0.2, s = kLiftSide;
     const Span door{ll.x + 0.6, ll.x + 1.6};
     if (r.above) {
-      cut(m_.walls, true, ll.y, ll.y + t, ll.x, ll.x + s, {door});
+      cut(m_, true, ll.y, ll.y + t, ll.x, ll.x + s, {door});
       m_.walls.push_back({ll.x, ll.y + s - t, ll.x + s, ll.y + s});
       lift_doors_.push_back({{door.a, ll.y}, {door.b, ll.y}});
     } else {
-      cut(m_.walls, true, ll.y + s - t, ll.y + s, ll.x, ll.x + s, {door});
+      cut(m_, true, ll.y + s - t, ll.y + s, ll.x, ll.x + s, {door});
       m_.walls.push_back({ll.x, ll.y, ll.x + s, ll.y + t});
       lift_doors_.push_back({{door.a, ll.y + s}, {door.b, ll.y + s}});
     }
@@ -455,10 +458,10 @@ CampusDesign make_tiny() {
     for (int& px : m.margin_px) px = 20 + 7 * id;
     const double W = m.width_m, H = m.height_m;
     std::vector<Span> door{{1.0, 2.0}};
-    cut(m.walls, true, 0, kExt, 0, W, {});
-    cut(m.walls, true, H - kExt, H, 0, W, {});
-    cut(m.walls, false, 0, kExt, 0, H, id == 1 ? door : std::vector<Span>{});
-    cut(m.walls, false, W - kExt, W, 0, H, id == 0 ? door : std::vector<Span>{});
+    cut(m, true, 0, kExt, 0, W, {});
+    cut(m, true, H - kExt, H, 0, W, {});
+    cut(m, false, 0, kExt, 0, H, id == 1 ? door : std::vector<Span>{});
+    cut(m, false, W - kExt, W, 0, H, id == 0 ? door : std::vector<Span>{});
     if (id == 0) {
       m.walls.push_back({1.8, 1.9, 2.2, 2.3});  // a square pillar
     } else {
@@ -492,16 +495,16 @@ CampusDesign make_lift() {
     for (int& px : m.margin_px) px = 20;
     const double W = m.width_m, H = m.height_m;
     const std::vector<Span> door{{1.0, 2.0}};
-    cut(m.walls, true, 0, kExt, 0, W, {});
-    cut(m.walls, true, H - kExt, H, 0, W, {});
-    cut(m.walls, false, 0, kExt, 0, H, id == 1 ? door : std::vector<Span>{});
-    cut(m.walls, false, W - kExt, W, 0, H, id == 0 ? door : std::vector<Span>{});
+    cut(m, true, 0, kExt, 0, W, {});
+    cut(m, true, H - kExt, H, 0, W, {});
+    cut(m, false, 0, kExt, 0, H, id == 1 ? door : std::vector<Span>{});
+    cut(m, false, W - kExt, W, 0, H, id == 0 ? door : std::vector<Span>{});
     if (id == 0) {
       m.walls.push_back({1.8, 1.9, 2.2, 2.3});  // a square pillar, as in the tiny fixture
       m.seeds.push_back({1.0, 0.8});
     } else {
       const double t = 0.2, side = kLiftSide;
-      cut(m.walls, true, kShaftY, kShaftY + t, kShaftX, kShaftX + side,
+      cut(m, true, kShaftY, kShaftY + t, kShaftX, kShaftX + side,
           {{kShaftX + 0.6, kShaftX + 1.6}});
       m.walls.push_back({kShaftX, kShaftY + side - t, kShaftX + side, kShaftY + side});
       m.walls.push_back({kShaftX, kShaftY, kShaftX + t, kShaftY + side});

@@ -21,13 +21,17 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "directory for building.yaml and modules/NN/")->required();
   app.add_option("--seed", seed, "seed of the print's stray marks and corner gaps");
   app.add_option("--sounds", sounds, "also write the runtime's sound cues (*.wav) here");
+  bool architect = false;
+  app.add_flag("--architect-prints", architect,
+               "also write modules/NN/architect.png: every layer in its own colour (walls, doors,\n"
+               "furniture, labels, dimensions), as an architect hands a plan over");
   app.add_option("--overview", overview, "also write an overview PNG of every floor here");
   CLI11_PARSE(app, argc, argv);
   try {
     const campus::CampusDesign c = layout == "campus" ? campus::make_campus()
                                    : layout == "tiny" ? campus::make_tiny()
                                                       : campus::make_lift();
-    campus::write_campus(c, out, seed);
+    campus::write_campus(c, out, seed, architect);
     if (!sounds.empty()) campus::write_sounds(sounds);
     if (!overview.empty()) campus::write_overview(c, overview);
     std::cout << "campus-gen: wrote " << c.modules.size() << " modules and " << c.portals.size()

@@ -79,6 +79,16 @@ struct PolygonsJob {
 // input; reports agreement with the grid when there is one.
 std::string run_polygons_job(const PolygonsJob& job);
 
+// `map-tools layers`: the inks of a coloured print with their shares and guesses (ink.hpp), and
+// with out_dir its contact sheet DIR/layers.png. A .dxf is the DXF branch's (not here yet).
+struct LayersJob {
+  std::filesystem::path plan;
+  std::optional<std::filesystem::path> out_dir;
+  double pixel_size_m = 0.01;  // scales the guess's lengths
+  double tolerance = 48;
+};
+std::string run_layers_job(const LayersJob& job);
+
 // `map-tools fit`: the fitted, repaired rings as a keyed CSV in metres (written atomically).
 std::string run_fit_job(const std::filesystem::path& walls, manifest::LengthUnit units,
                         bool units_explicit, const FitOptions& fit,

@@ -2,7 +2,8 @@
 // CAD print -> occupancy grid: the appendix VI workflow of the reference notes ("Preparing maps
 // for robotics": crop at the origin, close the polylines, fill obstacles with a paint bucket,
 // save a monochrome bitmap) done by a program. Steps, in order:
-//   1. decode (PNG/BMP/PGM; gray, palette, RGB, RGBA over white paper; 8/16 bit; 1-bit BMP),
+//   1. decode (PNG/BMP/PGM; gray, palette, RGB, RGBA over white paper; 8/16 bit; 1-bit BMP);
+//      with an ink selection only the selected inks of a coloured print count (ink.hpp),
 //   2. threshold the darkness of anti-aliased strokes into ink,
 //   3. remove specks (ink components smaller than speck_size_m),
 //   4. crop to the ink's extent; its lower-left corner is origin_m in the map frame,
@@ -10,7 +11,9 @@
 //   6. close breaks up to gap_close_m: the flood below runs on ink dilated by half the gap,
 //   7. flood free space from the seeds (or the largest enclosed region); a flood that reaches the
 //      drawing's edge is a leak, reported with the narrowest opening it passes,
-//      (optionally: close outer openings up to close_openings_m and flood again),
+//      (optionally: close outer openings up to close_openings_m and flood again); with a
+//      boundary, every other enclosed region that holds a disc of fill_radius_m is flooded too
+//      (rooms behind closed door leaves), and the regions not joined to the largest reported,
 //   8. grow the flood back by the dilation radius (minus ink) so rooms keep their true size,
 //   9. resample: a cell is occupied if any non-free pixel overlaps it.
 // Conventions: docs/map-preparation.md.
@@ -22,6 +25,7 @@
 #include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/core/geometry.hpp"
+#include "floorcast/maptools/ink.hpp"
 
 namespace floorcast::maptools {
 
@@ -39,6 +43,10 @@ struct PlanGridOptions {
   // Openings in the outer wall up to this width are closed automatically (0: never; a leak is
   // then reported). Interior doorways are never touched: only what the outside reaches is.
   double close_openings_m = 0.0;
+  // With a boundary: enclosed regions that hold a disc of this radius (the robot's footprint)
+  // are free too, not only the seeded or largest one; 0 = only those.
+  double fill_radius_m = 0.17;
+  InkSelection ink;  // coloured prints: which inks are walls (default: any non-white colour)
 
   void validate() const;  // throws naming the option
   double effective_resolution_m() const { return resolution_m > 0 ? resolution_m : pixel_size_m; }
@@ -59,14 +67,24 @@ struct ClosedOpening {
   double width_m;  // extent of the closure (about the opening's width)
 };
 
+// A free region not connected (through the print's free pixels) to the largest one: a room the
+// robot cannot reach on this grid.
+struct FreeRegion {
+  core::Vec2 centre_m;  // centroid, map frame
+  double area_m2;
+};
+
 struct PlanGridResult {
-  artifacts::OccupancyGrid grid;
+  artifacts::OccupancyGrid grid{core::GridGeometry(1, 1, 1.0)};
   std::optional<Leak> leak;         // when set, `grid` shows the leaking flood and must not be used
   std::vector<core::Vec2> seeds_m;  // the seeds used (the chosen one when none was given)
   std::vector<ClosedOpening> closed_openings;
   int image_width = 0, image_height = 0;                        // decoded print, pixels
   int crop_x = 0, crop_y = 0, crop_width = 0, crop_height = 0;  // kept window, image pixels
   long specks_removed = 0;
+  std::vector<InkColour> inks_used;
+  int regions_added = 0;                  // enclosed regions flooded by fill_radius_m
+  std::vector<FreeRegion> disconnected;  // by decreasing area  // with an ink selection: the colours that counted as ink
   double free_fraction() const;
 };
 

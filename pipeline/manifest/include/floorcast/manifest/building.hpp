@@ -9,6 +9,7 @@
 
 #include "floorcast/artifacts/navmesh.hpp"
 #include "floorcast/core/geometry.hpp"
+#include "floorcast/core/ink_colour.hpp"
 
 namespace floorcast::manifest {
 
@@ -30,6 +31,11 @@ struct ModuleSpec {
   int floor = 0;
   std::vector<core::Vec2> seeds;  // free-space seed points, map frame, metres
   double gap_close_m = 0.05;      // breaks up to this length in polylines are closed
+  // A coloured (architect's) print: `ink: "#1e3ca0"` (a list: walls in several colours) or
+  // `ink: auto`; empty and not auto = every non-white colour is ink (map-tools grid --ink).
+  std::vector<core::InkColour> ink;
+  bool ink_auto = false;
+  double ink_tolerance = 48;  // RGB distance (--ink-tolerance)
 };
 
 struct PortalEnd {
