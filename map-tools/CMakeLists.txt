@@ -48,7 +48,7 @@ add_dependencies(maptools_test map-tools)
 
 # Coloured prints against the campus generator's architect's prints (tools/campus-gen).
 floorcast_test(maptools_ink_test SOURCES src/ink_test.cpp
-  LIBS floorcast::maptools campus_gen floorcast::opencv)
+  LIBS floorcast::maptools floorcast::rosmap campus_gen floorcast::opencv)
 target_include_directories(maptools_ink_test PRIVATE src)
 
 floorcast_benchmark(maptools_bench SOURCES bench/maptools_bench.cpp

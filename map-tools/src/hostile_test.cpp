@@ -73,14 +73,14 @@ TEST_F(Hostile, ErosionLeavingNothingIsRefusedNotACrash) {
 }
 
 TEST_F(Hostile, LengthOptionsOfGridAreBounded) {
-  const std::string g = "grid " + plan().string();
+  const std::string g = "grid --pixel-size 0.01 " + plan().string();
   refuse(g + " --gap-close 100", {"--gap-close", "100 m", "0.0001 .. 1 m"});
   refuse(g + " --gap-close 1e9", {"--gap-close", "1000000000 m"});
   refuse(g + " --speck 1e9", {"--speck", "1000000000 m"});
   refuse(g + " --speck 5", {"--speck", "5 m"});
   refuse(g + " --res 1000", {"--res", "1000 m", "cell size"});
   refuse(g + " --res 1e-40", {"--res", "cell size"});
-  refuse(g + " --pixel-size 1e-300", {"--pixel-size"});
+  refuse("grid " + plan().string() + " --pixel-size 1e-300", {"--pixel-size"});
   refuse(g + " --origin 1e20,0", {"--origin", "1e+20 m"});
   refuse(g + " --seed 0,1e9", {"--seed"});
   // Relative to the print: a 4 m room at --res 10 is one cell, none of it free.
@@ -92,9 +92,9 @@ TEST_F(Hostile, ClosingDiscOrSpeckLargerThanThePrintIsRefused) {
   cv::Mat small(60, 60, CV_8UC1, cv::Scalar(255));
   cv::rectangle(small, cv::Point(5, 5), cv::Point(54, 54), cv::Scalar(0), 1);
   ASSERT_TRUE(cv::imwrite((dir / "small.png").string(), small));
-  refuse("grid " + (dir / "small.png").string() + " --gap-close 0.9",
+  refuse("grid --pixel-size 0.01 " + (dir / "small.png").string() + " --gap-close 0.9",
          {"small.png: --gap-close 0.9 m needs a closing disc of 91 px", "60 x 60 px"});
-  refuse("grid " + (dir / "small.png").string() + " --speck 0.9",
+  refuse("grid --pixel-size 0.01 " + (dir / "small.png").string() + " --speck 0.9",
          {"small.png: --speck 0.9 m (90 px) is larger than the whole print"});
   // Only dots of 5 px: a 10 cm speck size removes all of the drawing.
   cv::Mat dots(300, 300, CV_8UC1, cv::Scalar(255));
@@ -102,7 +102,7 @@ TEST_F(Hostile, ClosingDiscOrSpeckLargerThanThePrintIsRefused) {
     cv::rectangle(dots, cv::Point(40 + 50 * k, 100), cv::Point(44 + 50 * k, 104), cv::Scalar(0),
                   cv::FILLED);
   ASSERT_TRUE(cv::imwrite((dir / "dots.png").string(), dots));
-  refuse("grid " + (dir / "dots.png").string() + " --speck 0.1",
+  refuse("grid --pixel-size 0.01 " + (dir / "dots.png").string() + " --speck 0.1",
          {"dots.png: --speck 0.1 m removes all of the drawing (5 ink components"});
 }
 
@@ -148,7 +148,7 @@ TEST_F(Hostile, OutputNamingAnInputIsRefused) {
   EXPECT_EQ(floorcast::testing::read_text(walls()), before);
   // grid --from-ros DIR/grid.yaml --out DIR would overwrite the map it reads.
   const fs::path d = dir / "map";
-  ASSERT_EQ(run("grid " + plan().string() + " --out " + d.string()).status, 0);
+  ASSERT_EQ(run("grid --pixel-size 0.01 " + plan().string() + " --out " + d.string()).status, 0);
   const CliRun ros = run("grid --from-ros " + (d / "grid.yaml").string() + " --out " + d.string());
   EXPECT_EQ(ros.status, 1);
   EXPECT_NE(ros.out.find("is the input"), std::string::npos) << ros.out;
@@ -163,7 +163,7 @@ TEST_F(Hostile, GridOutputsAreCommittedTogetherOrNotAtAll) {
   // may appear without it, and no temporary is left.
   const fs::path out = dir / "set";
   fs::create_directories(out / "preview.png");
-  const CliRun r = run("grid " + plan().string() + " --out " + out.string());
+  const CliRun r = run("grid --pixel-size 0.01 " + plan().string() + " --out " + out.string());
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("preview.png"), std::string::npos) << r.out;
   const std::vector<std::string> left = files_in(out);

@@ -161,41 +161,40 @@ void per_pixel(const cv::Mat& bgr, cv::Mat& out, F&& f) {
 
 }  // namespace
 
-cv::Mat decode_colour(const std::string& bytes, const std::string& name) {
+ColourPrint decode_colour(const std::string& bytes, const std::string& name) {
   rosmap::DecodedImage d = rosmap::decode_image_checked(bytes, name);
   cv::Mat img(d.height(), d.width(),
               CV_MAKETYPE(d.bytes_per_sample() == 2 ? CV_16U : CV_8U, d.channels()), d.row(0),
               d.row_bytes());
   if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 257.0);
-  cv::Mat out;
+  ColourPrint out;
   switch (img.channels()) {
-    case 1:
-      cv::cvtColor(img, out, cv::COLOR_GRAY2BGR);
-      break;
+    case 1: cv::cvtColor(img, out.mat, cv::COLOR_GRAY2BGR); break;
     case 3:
-      out = img.clone();
+      out.mat = img;
+      if (d.bytes_per_sample() == 1) out.source = std::move(d);
       break;
     case 4:
-      out.create(img.size(), CV_8UC3);
+      out.mat.create(img.size(), CV_8UC3);
       // Over white paper: c' = 255 - (255 - c) a / 255, so a transparent pixel is paper.
       for (int r = 0; r < img.rows; ++r) {
         const std::uint8_t* p = img.ptr<std::uint8_t>(r);
-        std::uint8_t* o = out.ptr<std::uint8_t>(r);
+        std::uint8_t* o = out.mat.ptr<std::uint8_t>(r);
         for (int c = 0; c < img.cols; ++c, p += 4, o += 3)
-          for (int k = 0; k < 3; ++k) o[k] = std::uint8_t(255 - ((255 - p[k]) * p[3] + 127) / 255);
+          for (int k = 0; k < 3; ++k)
+            o[k] = std::uint8_t(255 - ((255 - p[k]) * p[3] + 127) / 255);
       }
       break;
-    default:
-      core::fail(name, ": unsupported channel count ", img.channels());
+    default: core::fail(name, ": unsupported channel count ", img.channels());
   }
   return out;
 }
 
-cv::Mat read_colour(const std::filesystem::path& path) {
+ColourPrint read_colour(const std::filesystem::path& path) {
   return decode_colour(core::read_file(path, std::size_t{1} << 32), path.string());
 }
 
-std::vector<InkColour> cluster_inks(const cv::Mat& bgr, double tolerance) {
+std::vector<InkColour> cluster_inks(const cv::Mat& bgr, double tolerance, int step) {
   constexpr int kBins = 1 << 15;
   struct Bin {
     long n = 0;
@@ -203,9 +202,10 @@ std::vector<InkColour> cluster_inks(const cv::Mat& bgr, double tolerance) {
   };
   std::vector<Bin> h(kBins);
   const double tol2 = tolerance * tolerance;
-  for (int r = 0; r < bgr.rows; ++r) {
+  step = std::max(1, step);
+  for (int r = 0; r < bgr.rows; r += step) {
     const std::uint8_t* p = bgr.ptr<std::uint8_t>(r);
-    for (int c = 0; c < bgr.cols; ++c, p += 3) {
+    for (int c = 0; c < bgr.cols; c += step, p += 3 * step) {
       if ((p[0] & p[1] & p[2]) == 255) continue;
       Bin& b = h[(p[0] >> 3) | (p[1] >> 3) << 5 | (p[2] >> 3) << 10];
       ++b.n;
@@ -538,7 +538,8 @@ PrintLayers analyse(const cv::Mat& bgr, double pixel_size_m, double tolerance,
 cv::Mat print_darkness(const std::filesystem::path& image, const InkSelection& sel,
                        double pixel_size_m, std::vector<InkColour>& chosen) {
   sel.validate();
-  const cv::Mat bgr = read_colour(image);
+  const ColourPrint print = read_colour(image);
+  const cv::Mat& bgr = print.mat;
   std::vector<InkColour> palette;
   if (sel.automatic) {
     const PrintLayers pl = analyse(bgr, pixel_size_m, sel.tolerance, nullptr);
@@ -546,7 +547,7 @@ cv::Mat print_darkness(const std::filesystem::path& image, const InkSelection& s
     for (const InkLayer& l : pl.layers) palette.push_back(l.colour);
   } else {
     chosen = sel.colours;
-    palette = cluster_inks(bgr, sel.tolerance);
+    palette = cluster_inks(bgr, sel.tolerance, 2);
   }
   return ink_darkness(bgr, chosen, palette, sel.tolerance);
 }
@@ -555,7 +556,8 @@ cv::Mat print_darkness(const std::filesystem::path& image, const InkSelection& s
 
 PrintLayers analyse_print_layers(const std::filesystem::path& image, double pixel_size_m,
                                  double tolerance, std::string* contact_sheet) {
-  const cv::Mat bgr = ink::read_colour(image);
+  const ink::ColourPrint print = ink::read_colour(image);
+  const cv::Mat& bgr = print.mat;
   cv::Mat labels;
   PrintLayers pl = ink::analyse(bgr, pixel_size_m, tolerance, &labels);
   if (contact_sheet) *contact_sheet = render_contact_sheet(bgr, labels, pl);

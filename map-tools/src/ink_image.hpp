@@ -5,19 +5,26 @@
 #include <vector>
 
 #include "floorcast/maptools/ink.hpp"
+#include "floorcast/rosmap/image_decode.hpp"
 
 namespace floorcast::maptools::ink {
 
 // The print as 8-bit BGR over white paper (gray expanded, alpha composited over white, 16 bit
-// scaled). Errors name `name`.
-cv::Mat decode_colour(const std::string& bytes, const std::string& name);
-cv::Mat read_colour(const std::filesystem::path& path);
+// scaled). An 8-bit BGR print is a view of the decoder's buffer, which `source` keeps alive (a
+// 9600 x 6784 print is 195 MB: no copy). Errors name `name`.
+struct ColourPrint {
+  cv::Mat mat;
+  rosmap::DecodedImage source;
+};
+ColourPrint decode_colour(const std::string& bytes, const std::string& name);
+ColourPrint read_colour(const std::filesystem::path& path);
 
 // The inks of a colour print: its colour histogram (5 bits a channel) walked from the most
 // frequent bin, each bin either a shade of an ink found (on its paper-ink segment, within
 // `tolerance`), a darker end of one (it replaces it), or a new ink; inks under 0.2 % of the
 // non-paper pixels are mixtures where strokes of two colours meet, and are dropped.
-std::vector<InkColour> cluster_inks(const cv::Mat& bgr, double tolerance);
+// `step` > 1 samples every step-th pixel of every step-th row (enough to know the palette).
+std::vector<InkColour> cluster_inks(const cv::Mat& bgr, double tolerance, int step = 1);
 
 // Per pixel: 1 + the index of the nearest ink's segment within `tolerance` whose coverage is at
 // least `min_coverage`, else 0 (CV_8UC1; at most 254 inks).

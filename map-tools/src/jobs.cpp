@@ -163,6 +163,20 @@ std::string run_grid_job_in(const GridJob& job) {
         core::str_cat(job.from_ros->filename().string(), " ", ros.width, "x", ros.height, " px");
   } else {
     const PlanGridResult r = build_plan_grid(job.plan, job.options);
+    if (r.no_region) {
+      core::write_file_atomically(job.out_dir / "preview.png",
+                                  render_grid_preview(r.grid, {}, std::nullopt, {}, r.candidates));
+      std::string list;
+      for (std::size_t i = 0; i < r.candidates.size() && i < 5; ++i)
+        list += core::str_cat(i ? "; " : "", "(", fmt(2, r.candidates[i].centre_m.x), ", ",
+                              fmt(2, r.candidates[i].centre_m.y), ") m ",
+                              fmt(2, r.candidates[i].area_m2), " m^2");
+      core::fail(job.plan.string(),
+                 ": no enclosed region: every clear pixel is connected to the drawing's edge; "
+                 "give seed points (--seed x,y) and close the outline (--boundary); the clear "
+                 "regions, largest first: ",
+                 list.empty() ? "none" : list, "; see ", (job.out_dir / "preview.png").string());
+    }
     if (r.leak) {
       core::write_file_atomically(job.out_dir / "preview.png",
                                   render_grid_preview(r.grid, r.seeds_m, r.leak));

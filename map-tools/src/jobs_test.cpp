@@ -134,7 +134,7 @@ TEST(MapToolsCli, BadInputExitsNonZeroAndWritesNothing) {
   };
   const std::string plan = (dir / "modules/03/plan.png").string();
   write_text(dir / "trunc.png", floorcast::core::read_file(plan).substr(0, 60));
-  refuse("grid " + (dir / "trunc.png").string(), "trunc.png");
+  refuse("grid --pixel-size 0.01 " + (dir / "trunc.png").string(), "trunc.png");
   {
     // A BMP header declaring 100000 x 100000 pixels and no pixel data.
     std::string bmp(54, '\0');
@@ -148,9 +148,15 @@ TEST(MapToolsCli, BadInputExitsNonZeroAndWritesNothing) {
     bmp[28] = 24;
     write_text(dir / "huge.bmp", bmp);
   }
-  refuse("grid " + (dir / "huge.bmp").string(), "100000 x 100000");
-  refuse("grid " + plan + " --seed 0.001,1", "inside a wall");
-  refuse("grid " + plan + " --res fast", "--res");
+  refuse("grid --pixel-size 0.01 " + (dir / "huge.bmp").string(), "100000 x 100000");
+  refuse("grid --pixel-size 0.01 " + plan + " --seed 0.001,1", "inside a wall");
+  refuse("grid --pixel-size 0.01 " + plan + " --res fast", "--res");
+  // A print without its scale is refused (read at a guessed 1 cm it gave a grid of the wrong
+  // size), and a failed run leaves no directory it created.
+  refuse("grid " + plan, "--pixel-size");
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+  refuse("grid --pixel-size 0.01 " + plan + " --res 10", "no free cell");
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
   write_text(dir / "two.csv", "x,y\n0,0\n1,1\n");
   refuse("polygons " + (dir / "two.csv").string(), "two.csv:2: polyline 1 has 2 distinct points");
   write_text(dir / "nan.csv", "x,y\n0,0\n1,nan\n");
@@ -163,10 +169,11 @@ TEST(MapToolsCli, BadInputExitsNonZeroAndWritesNothing) {
   cv::rectangle(img, cv::Point(0, 0), cv::Point(299, 199), cv::Scalar(0), 1);
   cv::line(img, cv::Point(100, 199), cv::Point(180, 199), cv::Scalar(255), 1);
   ASSERT_TRUE(cv::imwrite((dir / "leak.png").string(), img));
-  refuse("grid " + (dir / "leak.png").string() + " --seed 1,1", "leaks to the outside");
+  refuse("grid --pixel-size 0.01 " + (dir / "leak.png").string() + " --seed 1,1",
+         "leaks to the outside");
   EXPECT_TRUE(std::filesystem::exists(dir / "bad/preview.png"));
   // ... and closing outer openings up to 1 m seals the 0.8 m one.
-  const CliRun closed = run("grid " + (dir / "leak.png").string() +
+  const CliRun closed = run("grid --pixel-size 0.01 " + (dir / "leak.png").string() +
                             " --seed 1,1 --close-openings 1m --out " + (dir / "closed").string());
   EXPECT_EQ(closed.status, 0) << closed.out;
   EXPECT_NE(closed.out.find("closed outer openings at (1.4"), std::string::npos) << closed.out;

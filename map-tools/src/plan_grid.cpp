@@ -125,7 +125,18 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   std::vector<cv::Point> seed_px =
       place_seeds(opt.seeds, ink, fill, fr, r, crop.tl(), opt.gap_close_m, name);
   if (seed_px.empty()) {
-    seed_px.push_back(largest_enclosed_region(fill, fr, name));
+    const std::optional<cv::Point> best = largest_enclosed_region(fill, fr);
+    if (!best) {
+      // No region to choose: a preview of the clear space and the ink, with the candidates for
+      // a seed, instead of a grid.
+      res.no_region = true;
+      res.candidates = clear_regions(fill, fr, 10);
+      cv::Mat clear;
+      cv::compare(fill, 0, clear, cv::CMP_EQ);
+      res.grid = resample_free(clear, fr, opt.effective_resolution_m());
+      return res;
+    }
+    seed_px.push_back(*best);
     res.seeds_m.push_back(fr.pixel_centre(seed_px[0].x, seed_px[0].y));
   } else {
     res.seeds_m = opt.seeds;

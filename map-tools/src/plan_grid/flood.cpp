@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
-#include "floorcast/core/error.hpp"
 #include "steps.hpp"
 
 namespace floorcast::maptools::plan_grid {
@@ -38,12 +37,18 @@ int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m) {
         at[std::size_t(l[c])] = {c, r};
       }
   }
+  // A room also holds more than the robot standing still: at least the area of a disc of twice
+  // the radius (0.36 m^2 for the Roomba), so the outlines of pillars and columns (a 0.5 m square
+  // pillar encloses 0.23 m^2 between its strokes) stay obstacles.
   const float need = float(radius_m / fr.p);
+  const double min_px = 4.0 * 3.14159265358979 * need * need;
   int added = 0;
   for (int k = 1; k < n; ++k) {
     const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
                        stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
-    if (fr.touches_edge(box) || reach[std::size_t(k)] < need) continue;
+    if (fr.touches_edge(box) || reach[std::size_t(k)] < need ||
+        stats.at<int>(k, cv::CC_STAT_AREA) < min_px)
+      continue;
     cv::floodFill(fill, at[std::size_t(k)], kFlood, nullptr, 0, 0, 4);
     ++added;
   }
@@ -70,7 +75,7 @@ std::vector<FreeRegion> flooded_regions(const cv::Mat& fill, const Frame& fr) {
   return out;
 }
 
-cv::Point largest_enclosed_region(const cv::Mat& fill, const Frame& fr, const std::string& name) {
+std::optional<cv::Point> largest_enclosed_region(const cv::Mat& fill, const Frame& fr) {
   // Label the clear pixels once (4-connected, as the flood), keep the largest component whose
   // bounding box stays off the drawing's edge (a component touches the edge exactly when its
   // box does), and return a pixel of its top row.
@@ -90,11 +95,23 @@ cv::Point largest_enclosed_region(const cv::Mat& fill, const Frame& fr, const st
     const int y = stats.at<int>(best_label, cv::CC_STAT_TOP);
     const int* row = labels.ptr<int>(y);
     for (int c = stats.at<int>(best_label, cv::CC_STAT_LEFT); c < fr.w; ++c)
-      if (row[c] == best_label) return {c, y};
+      if (row[c] == best_label) return cv::Point{c, y};
   }
-  core::fail(name,
-             ": no enclosed region: every clear pixel is connected to the drawing's edge; give "
-             "seed points and close the outline (--boundary)");
+  return std::nullopt;
+}
+
+std::vector<FreeRegion> clear_regions(const cv::Mat& fill, const Frame& fr, std::size_t max) {
+  cv::Mat clear, labels, stats, centroids;
+  cv::compare(fill, 0, clear, cv::CMP_EQ);
+  const int n = cv::connectedComponentsWithStats(clear, labels, stats, centroids, 4, CV_32S);
+  std::vector<FreeRegion> out;
+  for (int k = 1; k < n; ++k)
+    out.push_back({fr.to_map(centroids.at<double>(k, 0) + 0.5, centroids.at<double>(k, 1) + 0.5),
+                   stats.at<int>(k, cv::CC_STAT_AREA) * fr.p * fr.p});
+  std::sort(out.begin(), out.end(),
+            [](const FreeRegion& a, const FreeRegion& b) { return a.area_m2 > b.area_m2; });
+  if (out.size() > max) out.resize(max);
+  return out;
 }
 
 }  // namespace floorcast::maptools::plan_grid

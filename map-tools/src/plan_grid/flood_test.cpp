@@ -29,9 +29,38 @@ TEST(PlanGridSteps, LargestEnclosedRegionSkipsRegionsTouchingTheEdge) {
   cv::rectangle(fill, {2, 2}, {10, 10}, cv::Scalar(kWall));   // small room
   cv::rectangle(fill, {14, 2}, {30, 20}, cv::Scalar(kWall));  // large room
   const Frame fr{0.01, 40, 30, {0.0, 0.0}};
-  EXPECT_EQ(largest_enclosed_region(fill, fr, "p.png"), cv::Point(15, 3));  // its top row
-  EXPECT_THROW(largest_enclosed_region(cv::Mat(5, 5, CV_8UC1, cv::Scalar(0)), fr, "p.png"),
-               core::Error);
+  EXPECT_EQ(largest_enclosed_region(fill, fr), cv::Point(15, 3));  // its top row
+  const Frame small{0.01, 5, 5, {0.0, 0.0}};
+  EXPECT_FALSE(largest_enclosed_region(cv::Mat(5, 5, CV_8UC1, cv::Scalar(0)), small));
+  // The candidates for a seed: the two rooms and the outside, largest first.
+  const std::vector<FreeRegion> c = clear_regions(fill, fr, 10);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_NEAR(c[1].area_m2, 15 * 17 * 1e-4, 1e-9);  // the large room's interior
+  EXPECT_NEAR(c[2].area_m2, 7 * 7 * 1e-4, 1e-9);
+  EXPECT_NEAR(c[2].centre_m.x, 0.065, 1e-9);
+  EXPECT_EQ(clear_regions(fill, fr, 1).size(), 1u);
+}
+
+TEST(PlanGridSteps, EnclosedRegionsHoldingTheFootprintAreFilled) {
+  // Two rooms 60 x 60 px, a wall interior 4 px wide and a pillar's interior 31 x 31 px: at 1 cm,
+  // a disc of 15 cm fits the rooms and the pillar, but the pillar covers less than a disc of
+  // 30 cm; the seeded room is flooded, the other one joins, the wall and the pillar stay.
+  cv::Mat fill(120, 150, CV_8UC1, cv::Scalar(kWall));
+  cv::rectangle(fill, {5, 5}, {64, 64}, cv::Scalar(0), cv::FILLED);
+  cv::rectangle(fill, {80, 5}, {139, 64}, cv::Scalar(0), cv::FILLED);
+  cv::rectangle(fill, {5, 70}, {139, 73}, cv::Scalar(0), cv::FILLED);
+  cv::rectangle(fill, {20, 80}, {50, 110}, cv::Scalar(0), cv::FILLED);
+  const Frame fr{0.01, 150, 120, {0.0, 0.0}};
+  flood_from_seeds(fill, {{20, 20}});
+  EXPECT_EQ(flood_enclosed_regions(fill, fr, 0.15), 1);
+  EXPECT_EQ(fill.at<std::uint8_t>(30, 100), kFlood);
+  EXPECT_EQ(fill.at<std::uint8_t>(71, 50), 0);
+  EXPECT_EQ(fill.at<std::uint8_t>(95, 35), 0);
+  const std::vector<FreeRegion> apart = flooded_regions(fill, fr);
+  ASSERT_EQ(apart.size(), 1u);  // the second room, not connected to the first
+  EXPECT_NEAR(apart[0].area_m2, 0.36, 1e-9);
+  EXPECT_NEAR(apart[0].centre_m.x, 1.10, 1e-9);
+  EXPECT_EQ(flood_enclosed_regions(fill, fr, 0.35), 0);  // nothing more fits a 35 cm disc
 }
 
 }  // namespace

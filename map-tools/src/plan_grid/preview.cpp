@@ -1,5 +1,6 @@
 // preview.png of a grid (and of a leaking flood).
 #include <algorithm>
+#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,7 +12,8 @@ namespace floorcast::maptools {
 std::string render_grid_preview(const artifacts::OccupancyGrid& grid,
                                 const std::vector<core::Vec2>& seeds,
                                 const std::optional<Leak>& leak,
-                                const std::vector<ClosedOpening>& closed) {
+                                const std::vector<ClosedOpening>& closed,
+                                const std::vector<FreeRegion>& candidates) {
   const core::GridGeometry& g = grid.geometry();
   const int longest = std::max(g.rows(), g.cols());
   const int s = std::clamp(800 / std::max(1, longest), 1, 16);  // small grids are magnified
@@ -41,6 +43,15 @@ std::string render_grid_preview(const artifacts::OccupancyGrid& grid,
     cv::circle(img, to_px(o.centre_m),
                std::max(mark * 2, int(o.width_m / g.resolution_m() * s / 2)), {200, 0, 200},
                std::max(2, mark / 2));
+  for (const FreeRegion& c : candidates) {
+    const cv::Point p = to_px(c.centre_m);
+    cv::circle(img, p, mark, {0, 140, 255}, cv::FILLED);
+    char label[48];
+    std::snprintf(label, sizeof label, "%.1f m2 (%.1f, %.1f)", c.area_m2, c.centre_m.x,
+                  c.centre_m.y);
+    cv::putText(img, label, {p.x + mark + 2, p.y + mark / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                {0, 100, 220}, 1, cv::LINE_AA);
+  }
   std::vector<std::uint8_t> buf;
   if (!cv::imencode(".png", img, buf)) core::fail("preview: PNG encoding failed");
   return std::string(buf.begin(), buf.end());

@@ -80,14 +80,18 @@ std::vector<cv::Point> place_seeds(const std::vector<core::Vec2>& seeds, const c
 // union of the flooded boxes.
 cv::Rect flood_from_seeds(cv::Mat& fill, const std::vector<cv::Point>& seeds);
 // Without seeds: a pixel of the largest clear region that stays off the drawing's edge
-// (4-connected, as the flood). Throws naming `name` when there is none.
-cv::Point largest_enclosed_region(const cv::Mat& fill, const Frame& fr, const std::string& name);
+// (4-connected, as the flood), or none.
+std::optional<cv::Point> largest_enclosed_region(const cv::Mat& fill, const Frame& fr);
 
 // 7c. flood.cpp. With a boundary: floods every clear region off the drawing's edge that holds a
-// disc of radius_m (a room behind a closed door); returns how many. Then the flooded regions
+// disc of radius_m and covers a disc of 2 radius_m (a room behind a closed door, not a pillar's
+// interior); returns how many. Then the flooded regions
 // (4-connected) other than the largest, by decreasing area.
 int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m);
 std::vector<FreeRegion> flooded_regions(const cv::Mat& fill, const Frame& fr);
+// Without seeds, when largest_enclosed_region finds none: the clear regions (4-connected, the
+// edge-touching ones included), largest first, at most `max`.
+std::vector<FreeRegion> clear_regions(const cv::Mat& fill, const Frame& fr, std::size_t max);
 
 // 7a. openings.cpp, close_openings_m: the outside a ball of the opening's half-width rolled in
 // from the drawing's edge reaches, at pool_factor blocks; it is marked by apply_closure.

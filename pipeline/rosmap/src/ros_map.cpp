@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
@@ -67,6 +68,24 @@ double yaml_double(const std::filesystem::path& file, const YAML::Node& n, const
 }  // namespace
 
 RosMapMetadata read_ros_map_yaml(const std::filesystem::path& yaml_path) {
+  {
+    // The image given where its YAML is expected (`--from-ros map.pgm`): say so, with a minimal
+    // YAML, instead of a YAML parse error on a raw byte (or a size error on a large image).
+    std::ifstream f(yaml_path, std::ios::binary);
+    char head[8] = {};
+    f.read(head, sizeof head);
+    const std::string h(head, std::size_t(f.gcount()));
+    const bool image = h.rfind("P5", 0) == 0 || h.rfind("P2", 0) == 0 ||
+                       h.rfind("\x89PNG", 0) == 0 || h.rfind("BM", 0) == 0 ||
+                       h.find('\0') != std::string::npos;
+    if (image)
+      core::fail(yaml_path.string(),
+                 ": this is an image, not a map_server YAML: give the map's YAML, which names "
+                 "the image; a minimal one (docs/ros-maps.md):\n  image: ",
+                 yaml_path.filename().string(),
+                 "\n  resolution: 0.05\n  origin: [0.0, 0.0, 0.0]\n  negate: 0\n"
+                 "  occupied_thresh: 0.65\n  free_thresh: 0.196");
+  }
   const std::string text = core::read_file(yaml_path, std::size_t{1} << 20);
   YAML::Node root;
   try {

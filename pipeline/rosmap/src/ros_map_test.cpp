@@ -149,6 +149,19 @@ TEST(RosMap, BadYamlNamesFileLineAndKey) {
   expect_error("[1, 2", "bad.yaml");
 }
 
+TEST(RosMap, TheImageGivenForItsYamlIsRecognised) {
+  TempDir dir;
+  write_text(dir / "map.pgm", std::string("P5\n2 1\n255\n\x00\xfe", 13));
+  try {
+    read_ros_map_yaml(dir / "map.pgm");
+    FAIL() << "an image was read as YAML";
+  } catch (const core::Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("not a map_server YAML"), std::string::npos) << m;
+    EXPECT_NE(m.find("image: map.pgm"), std::string::npos) << m;
+  }
+}
+
 TEST(RosMap, ImplausibleResolutionAndOriginAreRefused) {
   TempDir dir;
   ASSERT_TRUE(cv::imwrite((dir / "m.pgm").string(), cv::Mat(2, 2, CV_8UC1, cv::Scalar(255))));

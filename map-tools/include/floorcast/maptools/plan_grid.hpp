@@ -83,6 +83,10 @@ struct PlanGridResult {
   int crop_x = 0, crop_y = 0, crop_width = 0, crop_height = 0;  // kept window, image pixels
   long specks_removed = 0;
   std::vector<InkColour> inks_used;
+  // No seed and no enclosed region: `grid` shows the clear space free and the ink occupied, for
+  // picking a seed; candidates are the clear regions (largest first, at most 10). Not a result.
+  bool no_region = false;
+  std::vector<FreeRegion> candidates;
   int regions_added = 0;                  // enclosed regions flooded by fill_radius_m
   std::vector<FreeRegion> disconnected;  // by decreasing area  // with an ink selection: the colours that counted as ink
   double free_fraction() const;
@@ -98,10 +102,12 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
 artifacts::OccupancyGrid resample_grid(const artifacts::OccupancyGrid& grid, double resolution_m);
 
 // preview.png: free white, occupied dark grey, unknown mid grey, seeds green, a leak red (circle
-// at the opening, line to where it reaches the edge), closed openings magenta. PNG bytes.
+// at the opening, line to where it reaches the edge), closed openings magenta, candidate regions
+// orange with their areas. PNG bytes.
 std::string render_grid_preview(const artifacts::OccupancyGrid& grid,
                                 const std::vector<core::Vec2>& seeds,
                                 const std::optional<Leak>& leak,
-                                const std::vector<ClosedOpening>& closed = {});
+                                const std::vector<ClosedOpening>& closed = {},
+                                const std::vector<FreeRegion>& candidates = {});
 
 }  // namespace floorcast::maptools
