@@ -45,8 +45,9 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
   cmd->add_option("--close-openings", a->close_openings,
                   "close outer-wall openings up to this width (default: report them as leaks)");
   cmd->add_option("--fill-radius", a->fill_radius,
-                  "with a boundary, enclosed regions holding a disc of this radius are free too "
-                  "(default: the robot's radius, 17cm or building.yaml's robot_radius_m; 0: off)");
+                  "with a boundary, enclosed regions holding a disc of this radius (the robot's, "
+                  "17cm) and covering one of twice it are free too: rooms behind closed doors "
+                  "(default 0: off; tables and pillars drawn as outlines would be filled too)");
   cmd->add_option("--ink", a->ink,
                   "coloured print: only these inks are walls ('#00ff00,#ff0000'), or 'auto' for "
                   "the ink `map-tools layers` guesses to be walls (default: every non-white colour)");
@@ -66,7 +67,6 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
         const manifest::ModuleSpec& m = b.module(a->module);
         job.plan = m.plan;
         job.options = plan_grid_options(m);
-        job.options.fill_radius_m = b.robot_radius_m;
         job.module = m.id;
         job.inputs.push_back(a->building);
         if (m.boundary) job.inputs.push_back(*m.boundary);

@@ -54,7 +54,7 @@ std::string PlanGridOptions::describe() const {
     s += core::str_cat(" boundary=", boundary->size(), "pts:", core::sha256_hex(pts).substr(0, 16));
   }
   if (close_openings_m > 0) s += core::str_cat(" close_openings_m=", close_openings_m);
-  if (boundary) s += core::str_cat(" fill_radius_m=", fill_radius_m);
+  if (boundary && fill_radius_m > 0) s += core::str_cat(" fill_radius_m=", fill_radius_m);
   if (ink.active()) {
     s += " ink=";
     if (ink.automatic) s += "auto";

@@ -40,8 +40,9 @@ int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m) {
   // A room also holds more than the robot standing still: at least the area of a disc of twice
   // the radius (0.36 m^2 for the Roomba), so the outlines of pillars and columns (a 0.5 m square
   // pillar encloses 0.23 m^2 between its strokes) stay obstacles.
-  const float need = float(radius_m / fr.p);
-  const double min_px = 4.0 * 3.14159265358979 * need * need;
+  const double r_px = radius_m / fr.p;
+  const float need = float(r_px);
+  const double min_px = 4.0 * 3.14159265358979 * r_px * r_px;
   int added = 0;
   for (int k = 1; k < n; ++k) {
     const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),

@@ -121,6 +121,28 @@ TEST_F(BuildingTest, BadValuesAreNamed) {
             std::string::npos);
   EXPECT_NE(with("name: test campus\n", "").find("missing key 'name'"), std::string::npos);
   EXPECT_NE(error_of("modules: [\n").find("YAML syntax error"), std::string::npos);
+  // The ink of a coloured print: #rrggbb (a list) or auto.
+  EXPECT_NE(with("pixel_size_m: 0.01", "pixel_size_m: 0.01\n  ink: '#00ff0'").find("defaults.ink"),
+            std::string::npos);
+  EXPECT_NE(with("pixel_size_m: 0.01", "pixel_size_m: 0.01\n  ink: '#ffffff'").find("paper"),
+            std::string::npos);
+  EXPECT_NE(with("pixel_size_m: 0.01", "pixel_size_m: 0.01\n  ink_tolerance: 500").find("[1, 200]"),
+            std::string::npos);
+}
+
+TEST_F(BuildingTest, InkKeysAreRead) {
+  std::string y = kGood;
+  y.replace(y.find("pixel_size_m: 0.01"), 18,
+            "pixel_size_m: 0.01\n  ink: '#1e3ca0, #000000'\n  ink_tolerance: 30");
+  const Building b = load_building(write(y));
+  const ModuleSpec& m = b.module(0);
+  ASSERT_EQ(m.ink.size(), 2u);
+  EXPECT_EQ(m.ink[0].hex(), "#1e3ca0");
+  EXPECT_FALSE(m.ink_auto);
+  EXPECT_EQ(m.ink_tolerance, 30);
+  std::string a = kGood;
+  a.replace(a.find("pixel_size_m: 0.01"), 18, "pixel_size_m: 0.01\n  ink: auto");
+  EXPECT_TRUE(load_building(write(a)).module(0).ink_auto);
 }
 
 TEST_F(BuildingTest, DuplicateKeyIsRefusedNamingBothLines) {

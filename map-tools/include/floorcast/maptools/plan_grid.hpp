@@ -43,9 +43,11 @@ struct PlanGridOptions {
   // Openings in the outer wall up to this width are closed automatically (0: never; a leak is
   // then reported). Interior doorways are never touched: only what the outside reaches is.
   double close_openings_m = 0.0;
-  // With a boundary: enclosed regions that hold a disc of this radius (the robot's footprint)
-  // are free too, not only the seeded or largest one; 0 = only those.
-  double fill_radius_m = 0.17;
+  // With a boundary: enclosed regions that hold a disc of this radius (the robot's footprint,
+  // e.g. 0.17) and cover a disc of twice it are free too, not only the seeded or largest one.
+  // 0 (the default) = only those: a table or pillar drawn as an outline encloses such a region
+  // as well, and topology alone cannot tell it from a room behind a closed door.
+  double fill_radius_m = 0.0;
   InkSelection ink;  // coloured prints: which inks are walls (default: any non-white colour)
 
   void validate() const;  // throws naming the option
