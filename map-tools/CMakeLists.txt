@@ -1,6 +1,10 @@
 # map-tools: a library (tests link it; the command line is floorcast::maptools::run_cli, one file
 # per subcommand) and a main that only forwards. OpenCV, CGAL, CLI11 and the log reader are
 # PRIVATE; CGAL lives in exactly two translation units (src/cgal_*.cpp) because it compiles slowly.
+# DXF drawings are read with dxflib (Debian libdxflib-dev; docs/map-preparation.md#dxf-drawings),
+# private to map-tools: the runtime never sees it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(dxflib REQUIRED IMPORTED_TARGET dxflib)
 # build_plan_grid runs one step per file (src/plan_grid/, listed in plan_grid.hpp).
 set(MAPTOOLS_PLAN_GRID_STEPS
   src/plan_grid/decode.cpp src/plan_grid/threshold.cpp src/plan_grid/specks.cpp
@@ -11,12 +15,14 @@ add_library(floorcast_maptools STATIC
   src/plan_grid.cpp ${MAPTOOLS_PLAN_GRID_STEPS} src/polyline_csv.cpp src/rings.cpp
   src/navmesh_build.cpp src/jobs.cpp src/cgal_polygons.cpp src/cgal_triangulate.cpp
   src/cli.cpp src/grid_command.cpp src/polygons_command.cpp src/fit_command.cpp
-  src/info_command.cpp src/from_log_command.cpp)
+  src/info_command.cpp src/from_log_command.cpp
+  src/dxf_read.cpp src/dxf_plan.cpp src/dxf_jobs.cpp src/dxf_layers.cpp src/dxf_command.cpp)
 add_library(floorcast::maptools ALIAS floorcast_maptools)
 target_include_directories(floorcast_maptools PUBLIC include)
 target_link_libraries(floorcast_maptools
   PUBLIC floorcast::core floorcast::artifacts floorcast::manifest
-  PRIVATE floorcast::rosmap floorcast::logs floorcast::opencv CGAL::CGAL CLI11::CLI11)
+  PRIVATE floorcast::rosmap floorcast::logs floorcast::opencv floorcast::picture CGAL::CGAL
+          CLI11::CLI11 PkgConfig::dxflib)
 floorcast_warnings(floorcast_maptools)
 if(FLOORCAST_SANITIZE)
   # CGAL's arrangement iterators downcast list nodes in a way UBSan's vptr check reports

@@ -22,9 +22,11 @@ struct FreeSpace {
 // with rounded corners: the complement is dilated (Minkowski sum, CGAL reduced convolution)
 // with a regular polygon circumscribing the disc, so every point kept is truly >= radius
 // away; the polygon's sides stay within `tolerance_m` of the circle. Rings must be simple.
+// With `regions` (rooms of a zone layer), the drawn free space is their union minus the
+// obstacles, and the outline is not used.
 FreeSpace build_free_space(const std::optional<artifacts::Ring>& outline,
                            const std::vector<artifacts::Ring>& obstacles, double radius_m,
-                           double tolerance_m);
+                           double tolerance_m, const std::vector<artifacts::Ring>& regions = {});
 
 // The number of sides of a regular polygon circumscribing a circle of `radius_m` whose
 // vertices lie at most `tolerance_m` outside it (at least 8).

@@ -63,7 +63,7 @@ int disc_sides(double radius_m, double tolerance_m) {
 
 FreeSpace build_free_space(const std::optional<artifacts::Ring>& outer,
                            const std::vector<artifacts::Ring>& obstacles, double radius_m,
-                           double tolerance_m) {
+                           double tolerance_m, const std::vector<artifacts::Ring>& regions) {
   std::vector<Polygon> holes;
   holes.reserve(obstacles.size());
   for (const artifacts::Ring& r : obstacles) holes.push_back(to_cgal(r, true));
@@ -71,7 +71,11 @@ FreeSpace build_free_space(const std::optional<artifacts::Ring>& outer,
   if (!holes.empty()) blocked.join(holes.begin(), holes.end());
 
   PolySet drawn;
-  if (outer) {
+  if (!regions.empty()) {
+    std::vector<Polygon> rooms;
+    for (const artifacts::Ring& r : regions) rooms.push_back(to_cgal(r, true));
+    drawn.join(rooms.begin(), rooms.end());
+  } else if (outer) {
     drawn = PolySet(to_cgal(*outer, true));
   } else {
     // What the obstacles enclose: every hole of their union, as a region.

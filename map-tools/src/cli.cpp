@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "dxf_command.hpp"
 #include "floorcast/core/version.hpp"
 
 namespace floorcast::maptools {
@@ -17,6 +18,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_fit_command(app, out);
   add_info_command(app, out);
   add_from_log_command(app, out);
+  cli::add_layers_command(app, out);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

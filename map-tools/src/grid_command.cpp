@@ -3,6 +3,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "dxf_command.hpp"
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/maptools/jobs.hpp"
 
@@ -26,6 +27,8 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
       "grid",
       "CAD print (PNG/BMP/PGM) or ROS map -> DIR/grid.h5, grid.pgm, grid.yaml, preview.png");
   auto a = std::make_shared<GridArgs>();
+  auto dxf = std::make_shared<cli::DxfArgs>();
+  cli::add_dxf_options(cmd, *dxf, true);
   cmd->add_option("PLAN", a->plan, "CAD print (omit with --building or --from-ros)");
   cmd->add_option("--building", a->building, "building.yaml supplying the module's options");
   cmd->add_option("--module", a->module, "module id in building.yaml");
@@ -46,7 +49,13 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
   cmd->add_flag("--no-crop", a->no_crop, "keep the whole image (origin at its lower-left corner)");
   cmd->add_option("--from-ros", a->from_ros, "import a ROS map_server YAML instead of a print");
   cmd->add_flag("--ignore-yaw", a->ignore_yaw, "with --from-ros: take the image axes as map axes");
-  cmd->callback([a, cmd, &out] {
+  cmd->callback([a, dxf, cmd, &out] {
+    if (!dxf->dxf.empty()) {
+      out << cli::run_dxf_grid(*dxf, a->out, a->res, a->seeds, a->boundary,
+                               cmd->count("--units") ? a->units : "", a->module)
+          << std::endl;
+      return;
+    }
     cli::guarded("grid", {a->plan, a->from_ros, a->building}, [&] {
       GridJob job;
       job.out_dir = a->out;

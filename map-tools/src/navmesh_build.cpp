@@ -100,8 +100,12 @@ NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMesh
   NavMeshBuild out;
   out.ring_count = rings.size();
   std::optional<artifacts::Ring> outline;
-  std::vector<artifacts::Ring> obstacles;
-  if (opt.boundary) {
+  std::vector<artifacts::Ring> obstacles, regions;
+  for (const Polyline& pl : opt.regions) regions.push_back(fit_ring(pl, opt.fit, source).ring);
+  if (!regions.empty()) {
+    out.outline = core::str_cat("union of ", regions.size(), " regions");
+    for (NamedRing& r : rings) obstacles.push_back(std::move(r.ring));
+  } else if (opt.boundary) {
     Polyline b{"boundary", *opt.boundary, {}, {}};
     outline = fit_ring(b, opt.fit, "boundary").ring;
     out.outline = "boundary";
@@ -124,7 +128,7 @@ NavMeshBuild build_navmesh(const std::vector<Polyline>& polylines, const NavMesh
   }
 
   cgal::FreeSpace fs =
-      cgal::build_free_space(outline, obstacles, opt.erosion_m, opt.fit.tolerance_m);
+      cgal::build_free_space(outline, obstacles, opt.erosion_m, opt.fit.tolerance_m, regions);
   if (!opt.seeds.empty()) {
     // Keep the regions that hold a seed, and the eroded parts inside them.
     std::vector<artifacts::PolygonWithHoles> kept;

@@ -3,6 +3,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "dxf_command.hpp"
 #include "fit_options.hpp"
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/maptools/jobs.hpp"
@@ -23,6 +24,8 @@ void add_polygons_command(CLI::App& app, std::ostream& out) {
   auto* cmd =
       app.add_subcommand("polygons", "Polyline CSV -> DIR/navmesh.h5 and navmesh.png (CGAL)");
   auto a = std::make_shared<PolygonArgs>();
+  auto dxf = std::make_shared<cli::DxfArgs>();
+  cli::add_dxf_options(cmd, *dxf, false);
   cmd->add_option("WALLS", a->walls, "polyline CSV (omit with --building)");
   cmd->add_option("--building", a->building, "building.yaml supplying the module's options");
   cmd->add_option("--module", a->module, "module id in building.yaml");
@@ -34,7 +37,13 @@ void add_polygons_command(CLI::App& app, std::ostream& out) {
   cmd->add_option("--seed", a->seeds,
                   "keep only free regions holding these x,y points (repeatable)");
   cmd->add_option("--grid", a->grid, "grid.h5 to compare with (default DIR/grid.h5 when present)");
-  cmd->callback([a, &out] {
+  cmd->callback([a, dxf, &out] {
+    if (!dxf->dxf.empty()) {
+      out << cli::run_dxf_polygons(*dxf, a->out, a->fit, a->radius, a->boundary, a->seeds,
+                                   a->grid, a->module)
+          << std::endl;
+      return;
+    }
     cli::guarded("polygons", {a->walls, a->building}, [&] {
       PolygonsJob job;
       job.out_dir = a->out;

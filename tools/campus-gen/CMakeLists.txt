@@ -1,6 +1,6 @@
 # The deterministic campus generator (docs/campus.md). A tool for people who extend the campus;
 # the pipeline never runs it.
-add_library(campus_gen STATIC src/shapes.cpp src/layouts.cpp src/exports.cpp)
+add_library(campus_gen STATIC src/shapes.cpp src/layouts.cpp src/exports.cpp src/dxf_export.cpp)
 target_include_directories(campus_gen PUBLIC src)
 target_link_libraries(campus_gen PUBLIC floorcast::core floorcast::opencv)
 floorcast_warnings(campus_gen)

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "dxf_export.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
 
@@ -380,6 +381,7 @@ void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::
         dir / "plan.png", std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
     core::write_file_atomically(dir / "walls.csv", walls_csv(m));
     core::write_file_atomically(dir / "boundary.csv", boundary_csv(m));
+    core::write_file_atomically(dir / "plan.dxf", module_dxf(m, plan));
   }
   core::write_file_atomically(out / "building.yaml", building_yaml(c));
 }

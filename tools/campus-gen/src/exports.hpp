@@ -54,7 +54,8 @@ std::string wav_notes(const std::vector<Note>& notes, int sample_rate = 22050);
 // name -> notes of the runtime's cues (progress-25/50/75/100, lost).
 std::vector<std::pair<std::string, std::vector<Note>>> sound_cues();
 
-// Writes building.yaml and modules/NN/{plan.png, walls.csv, boundary.csv} under `out`.
+// Writes building.yaml and modules/NN/{plan.png, walls.csv, boundary.csv, plan.dxf} under `out`
+// (plan.dxf: dxf_export.hpp).
 void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::uint64_t seed);
 void write_sounds(const std::filesystem::path& dir);
 // A colour picture of every floor, 10 px per metre, with module ids, doors and lifts.

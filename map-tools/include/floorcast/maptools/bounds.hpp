@@ -36,4 +36,12 @@ inline constexpr std::size_t kMaxDenseVertices = 2'000'000;
 // about 9 CPU-s and 0.4 GB.
 inline constexpr std::size_t kMaxFittedVertices = 15'000;
 
+// Entities of one DXF drawing, on every layer, blocks expanded (an INSERT of a block of 100
+// entities counts 100): a floor plan holds 10^4 to 10^5 (text, hatching and dimensions
+// included); reading 500 000 takes about a second and a few hundred MB. More is a whole
+// site in one file, or a block array exploding.
+inline constexpr std::size_t kMaxDxfEntities = 500'000;
+// Blocks inserted in blocks: CAD libraries nest 3 or 4 deep; deeper is a cycle in disguise.
+inline constexpr int kMaxDxfBlockDepth = 16;
+
 }  // namespace floorcast::maptools::bounds

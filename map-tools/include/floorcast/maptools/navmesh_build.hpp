@@ -18,6 +18,9 @@ struct NavMeshOptions {
   std::optional<artifacts::Ring>
       boundary;                   // the building outline (map frame); else see build_navmesh
   std::vector<core::Vec2> seeds;  // if given, keep only the free regions holding a seed
+  // Rooms or zones (closed polylines, e.g. a DXF's zone layer): if given, the free space is
+  // their union minus the obstacles, and no outline is looked for.
+  std::vector<Polyline> regions;
   int module = -1;
   std::vector<artifacts::Portal> portals;
 };
