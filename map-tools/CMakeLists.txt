@@ -44,7 +44,8 @@ floorcast_test(maptools_test
           src/plan_grid/preview_test.cpp
           src/polyline_csv_test.cpp src/rings_test.cpp src/navmesh_build_test.cpp
           src/jobs_test.cpp src/cli_test.cpp src/floorplans_test.cpp src/hostile_test.cpp
-  LIBS floorcast::maptools floorcast::rosmap floorcast::opencv yaml-cpp)
+          src/dxf_test.cpp src/dxf_campus_test.cpp
+  LIBS floorcast::maptools floorcast::rosmap floorcast::opencv yaml-cpp campus_gen)
 target_include_directories(maptools_test PRIVATE src)
 target_compile_definitions(maptools_test PRIVATE
   FLOORCAST_MAPTOOLS_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/testdata"

@@ -258,7 +258,7 @@ class Reader : public DL_CreationAdapter {
   void addLine(const DL_LineData& d) override { add("LINE", Line{{d.x1, d.y1}, {d.x2, d.y2}}); }
   void addArc(const DL_ArcData& d) override {
     double sweep = std::fmod(d.angle2 - d.angle1, 360.0);
-    if (sweep <= 0) sweep += 360.0;  // counter-clockwise from angle1 to angle2
+    if (sweep <= 1e-9) sweep += 360.0;  // counter-clockwise from angle1 to angle2
     Arc a{{d.cx, d.cy}, d.radius, d.angle1 * kPi / 180, sweep * kPi / 180};
     positive_radius("ARC", d.radius);
     if (mirrored()) a = mirror(a);
@@ -277,6 +277,7 @@ class Reader : public DL_CreationAdapter {
                  "): expected a ratio in (0, 1] and a non-zero axis");
     double t1 = d.angle2;
     while (t1 <= d.angle1) t1 += 2 * kPi;
+    if (t1 - d.angle1 >= 2 * kPi - 1e-6) t1 = d.angle1 + 2 * kPi;
     Ellipse e{{d.cx, d.cy}, {d.mx, d.my}, d.ratio, d.angle1, std::min(t1, d.angle1 + 2 * kPi)};
     // ELLIPSE points are in world coordinates; an extrusion of -z runs the parameter clockwise.
     if (mirrored()) e.ratio = -e.ratio;
@@ -512,7 +513,8 @@ class Expander {
       const auto f = [&](double u) {
         return el->c + std::cos(u) * el->major + std::sin(u) * minor;
       };
-      const bool full = el->t1 - el->t0 >= 2 * kPi - 1e-12;
+      // Files write 2 pi with 6 to 10 digits: within 1e-6 rad the ellipse is whole.
+      const bool full = el->t1 - el->t0 >= 2 * kPi - 1e-6;
       p.closed = full;
       const int n = 32;
       pts.push_back(f(el->t0));
