@@ -54,6 +54,7 @@ add_dependencies(maptools_test map-tools)
 
 floorcast_benchmark(maptools_bench SOURCES bench/maptools_bench.cpp
   LIBS floorcast::maptools floorcast::opencv)
+floorcast_benchmark(dxf_bench SOURCES bench/dxf_bench.cpp LIBS floorcast::maptools)
 
 # Fuzz targets of the two file readers here (fuzz/): the print's decode path and the polyline
 # CSV with its ring fit. They compile the reader's own sources rather than link the whole

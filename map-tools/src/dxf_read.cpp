@@ -208,7 +208,10 @@ class Reader : public DL_CreationAdapter {
     }
   }
 
-  void count(const std::string& type) {
+  std::set<std::string> used_;  // layers entities are on (a drawing may have no LAYER table)
+  void count(const std::string& type) { count(type, layer()); }
+  void count(const std::string& type, const std::string& on) {
+    used_.insert(on);
     if (++raw_entities_ > bounds::kMaxDxfEntities)
       core::fail(name_, ": more than ", bounds::kMaxDxfEntities, " entities (", type, " at line ",
                  line(), " on layer ", layer(),
@@ -320,7 +323,7 @@ class Reader : public DL_CreationAdapter {
       for (Vec2& v : p.pts) v.x = -v.x;
       for (double& b : p.bulges) b = -b;
     }
-    count(e.type);
+    count(e.type, e.layer);
     target_->entities.push_back(std::move(e));
   }
   bool poly_mirrored_ = false;
@@ -689,6 +692,9 @@ DxfDrawing read_dxf(const std::filesystem::path& path, const DxfReadOptions& opt
                "give --units to say what one drawing unit is");
   }
 
+  // A layer entities use without a LAYER table entry exists, and is on (nothing says it is off).
+  for (const std::string& n : r.used_)
+    if (!r.layers.count(n)) r.layers[n].name = n;
   for (const auto& [n, l] : r.layers) out.layers[n] = l;
   std::set<std::string> keep;
   if (opt.layers.empty()) {
@@ -710,15 +716,7 @@ DxfDrawing read_dxf(const std::filesystem::path& path, const DxfReadOptions& opt
       keep.insert(n);
     }
   }
-  // Entities on layers missing from the LAYER table are kept when no layer was named (and the
-  // layer is not off: it has no table entry to say so).
   Expander x(r, out, keep, opt.tolerance_m / out.unit_m);
-  if (opt.layers.empty()) {
-    std::set<std::string> used;
-    for (const Entity& e : r.model.entities)
-      if (!r.layers.count(e.layer)) used.insert(e.layer);
-    keep.insert(used.begin(), used.end());
-  }
   x.space(r.model, Affine{}, "", 0, "");
   for (const std::string& n : opt.layers)
     if (out.layers[n].paths == 0)

@@ -418,5 +418,52 @@ TEST_F(Dxf, FailedJobsWriteNothing) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+struct CliRun {
+  int status;
+  std::string out;
+};
+CliRun run_cli(const std::string& args) {
+  const std::string cmd = std::string(FLOORCAST_MAPTOOLS_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t k = fread(buf, 1, sizeof buf, p)) out.append(buf, k);
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+TEST_F(Dxf, CommandLine) {
+  Drawing d;
+  d.layer("WALLS");
+  d.layer("FURN");
+  d.insunits = 5;  // cm
+  d.entities = rect("WALLS", 0, 0, 800, 600) + rect("WALLS", 300, 200, 340, 240) +
+               rect("FURN", 100, 100, 160, 130) + circle("FURN", {500, 400}, 30);
+  const fs::path p = write(d);
+  const std::string out = (dir / "out").string();
+  CliRun r = run_cli("grid --dxf " + p.string() + " --layers WALLS --res 5cm --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("$INSUNITS 5 (cm)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("160x120 cells @ 0.05 m"), std::string::npos) << r.out;
+  r = run_cli("polygons --dxf " + p.string() + " --layers WALLS --erode 10cm --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("agrees with grid.h5: IoU"), std::string::npos) << r.out;
+  r = run_cli("layers " + p.string() + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("WALLS: 2 entities (LWPOLYLINE:2)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FURN: 2 entities (CIRCLE:1 LWPOLYLINE:1)"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "out" / "layers.png"));
+  // Refusals: one line naming the layer, exit 1, nothing written.
+  const std::string bad = (dir / "bad").string();
+  r = run_cli("grid --dxf " + p.string() + " --layers WALS --res 5cm --out " + bad);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("layer WALS is not in the drawing"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  r = run_cli("polygons --dxf " + p.string() + " --layers WALLS --units furlong --out " + bad);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("unknown unit 'furlong'"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
 }  // namespace
 }  // namespace floorcast::maptools
