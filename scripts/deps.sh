@@ -12,6 +12,8 @@ packages=(
   libhdf5-dev libeigen3-dev libcli11-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev
+  # map-tools: DXF drawings (dxflib, QCAD's reader; docs/map-preparation.md#dxf-drawings).
+  libdxflib-dev
   libcpp-httplib-dev
   rsync
   # The cues' players (runtime/robot jukebox: aplay, espeak-ng); their test runs the real ones.
