@@ -67,3 +67,7 @@ floorcast_fuzzer(polyline_csv_fuzz SOURCES fuzz/polyline_csv_fuzz.cpp src/polyli
   LIBS floorcast::artifacts floorcast::core
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/include
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/polyline_csv)
+floorcast_fuzzer(dxf_read_fuzz SOURCES fuzz/dxf_read_fuzz.cpp src/dxf_read.cpp src/dxf_plan.cpp
+  LIBS floorcast::artifacts floorcast::core PkgConfig::dxflib
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/include
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/dxf)

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <numbers>
 #include <set>
+#include <sstream>
 #include <variant>
 
 #include "floorcast/core/error.hpp"
@@ -634,36 +635,17 @@ std::optional<std::pair<double, std::string>> insunits(int code) {
   }
 }
 
-}  // namespace
-
-std::size_t DxfLayer::entity_count() const {
-  std::size_t n = 0;
-  for (const auto& [type, k] : entities) n += k;
-  return n;
+void refuse_binary_or_empty(std::string_view head, const std::string& name) {
+  if (head.starts_with("AutoCAD Binary DXF"))
+    core::fail(name, ": a binary DXF; dxflib reads ASCII DXF only: save the drawing as ASCII ",
+               "DXF (AutoCAD: SAVEAS, DXF, Options: ASCII; LibreCAD and QCAD write ASCII)");
+  if (head.empty()) core::fail(name, ": the file is empty, not a DXF drawing");
 }
 
-double dxf_unit_m(const std::string& name, const std::string& what) {
-  for (int code : {4, 5, 14, 6, 1, 2})
-    if (insunits(code)->second == name) return insunits(code)->first;
-  core::fail(what, ": unknown unit '", name, "': expected mm, cm, dm, m, in or ft");
-}
-
-DxfDrawing read_dxf(const std::filesystem::path& path, const DxfReadOptions& opt) {
-  const std::string name = path.string();
-  bounds::kTolerance.check(opt.tolerance_m, "DXF flattening tolerance (--tolerance)");
-  {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) core::fail(name, ": cannot open the DXF drawing");
-    char head[22] = {};
-    f.read(head, sizeof head);
-    if (std::string_view(head, std::size_t(f.gcount())).starts_with("AutoCAD Binary DXF"))
-      core::fail(name, ": a binary DXF; dxflib reads ASCII DXF only: save the drawing as ASCII ",
-                 "DXF (AutoCAD: SAVEAS, DXF, Options: ASCII; LibreCAD and QCAD write ASCII)");
-    if (f.gcount() == 0) core::fail(name, ": the file is empty, not a DXF drawing");
-  }
-  Reader r(name);
-  DL_Dxf dxf;
-  if (!dxf.in(name, &r)) core::fail(name, ": cannot open the DXF drawing");
+// After dxflib has read every group: the checks of the whole file, the units, the layers, and
+// the expansion of the model space.
+DxfDrawing finish_read(Reader& r, const DxfReadOptions& opt) {
+  const std::string& name = r.name_;
   r.flush_poly();
   if (!r.eof_)
     core::fail(name, ": the drawing ends at line ", 2 * r.pairs_, " without its EOF group",
@@ -728,6 +710,46 @@ DxfDrawing read_dxf(const std::filesystem::path& path, const DxfReadOptions& opt
                                      "or SPLINE"),
                  "): choose the layer the walls are drawn on (`map-tools layers ", name, "`)");
   return out;
+}
+
+}  // namespace
+
+std::size_t DxfLayer::entity_count() const {
+  std::size_t n = 0;
+  for (const auto& [type, k] : entities) n += k;
+  return n;
+}
+
+double dxf_unit_m(const std::string& name, const std::string& what) {
+  for (int code : {4, 5, 14, 6, 1, 2})
+    if (insunits(code)->second == name) return insunits(code)->first;
+  core::fail(what, ": unknown unit '", name, "': expected mm, cm, dm, m, in or ft");
+}
+
+DxfDrawing read_dxf(const std::filesystem::path& path, const DxfReadOptions& opt) {
+  const std::string name = path.string();
+  bounds::kTolerance.check(opt.tolerance_m, "DXF flattening tolerance (--tolerance)");
+  {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) core::fail(name, ": cannot open the DXF drawing");
+    char head[22] = {};
+    f.read(head, sizeof head);
+    refuse_binary_or_empty(std::string_view(head, std::size_t(f.gcount())), name);
+  }
+  Reader r(name);
+  DL_Dxf dxf;
+  if (!dxf.in(name, &r)) core::fail(name, ": cannot open the DXF drawing");
+  return finish_read(r, opt);
+}
+
+DxfDrawing parse_dxf(std::string_view text, const std::string& name, const DxfReadOptions& opt) {
+  bounds::kTolerance.check(opt.tolerance_m, "DXF flattening tolerance (--tolerance)");
+  refuse_binary_or_empty(text.substr(0, 22), name);
+  Reader r(name);
+  DL_Dxf dxf;
+  std::istringstream in{std::string(text)};
+  if (!dxf.in(in, &r)) core::fail(name, ": cannot read the DXF drawing");
+  return finish_read(r, opt);
 }
 
 }  // namespace floorcast::maptools

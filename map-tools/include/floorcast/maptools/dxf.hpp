@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "floorcast/core/geometry.hpp"
@@ -63,6 +64,8 @@ struct DxfDrawing {
 // or bounds::kMaxDenseVertices vertices, a coordinate outside core::limits::kCoordinate, a block
 // inserted in itself or nested deeper than bounds::kMaxDxfBlockDepth.
 DxfDrawing read_dxf(const std::filesystem::path& path, const DxfReadOptions& options);
+// The same on the drawing's text (`name` stands for the file in messages).
+DxfDrawing parse_dxf(std::string_view text, const std::string& name, const DxfReadOptions& options);
 
 // Metres per drawing unit for the DXF unit names --units takes: mm, cm, dm, m, in, ft.
 double dxf_unit_m(const std::string& name, const std::string& what);
