@@ -14,6 +14,8 @@ packages=(
   libzstd-dev libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev
+  # map-tools: DXF drawings (dxflib, QCAD's reader; docs/map-preparation.md#dxf-drawings).
+  libdxflib-dev
   libcpp-httplib-dev
   rsync
   # The cues' players (runtime/robot jukebox: aplay, espeak-ng); their test runs the real ones.

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "dxf_command.hpp"
 #include "floorcast/core/version.hpp"
 
 namespace floorcast::maptools {

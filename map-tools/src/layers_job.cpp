@@ -6,6 +6,8 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/core/limits.hpp"
+#include "floorcast/maptools/dxf.hpp"
+#include "floorcast/maptools/dxf_maps.hpp"
 #include "floorcast/maptools/ink.hpp"
 #include "floorcast/maptools/jobs.hpp"
 
@@ -22,13 +24,7 @@ bool has_extension(const std::filesystem::path& p, const char* ext) {
 
 std::string run_layers_job(const LayersJob& job) {
   core::limits::kCellSize.check(job.pixel_size_m, "pixel size (--pixel-size)");
-  if (has_extension(job.plan, ".dxf")) {
-    // The DXF branch (layers with entity counts, extents and guesses) belongs here, beside the
-    // image branch below; until the DXF reader lands it is refused.
-    core::fail(job.plan.string(),
-               ": DXF drawings are not supported by `map-tools layers` yet; give a print "
-               "(PNG/BMP/PGM)");
-  }
+  if (has_extension(job.plan, ".dxf")) return run_dxf_layers_job(job.plan, job.unit_m, job.out_dir);
   std::optional<std::filesystem::path> sheet_path;
   if (job.out_dir) {
     sheet_path = *job.out_dir / "layers.png";

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "architect.hpp"
+#include "dxf_export.hpp"
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
 
@@ -391,6 +392,7 @@ void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::
     }
     core::write_file_atomically(dir / "walls.csv", walls_csv(m));
     core::write_file_atomically(dir / "boundary.csv", boundary_csv(m));
+    core::write_file_atomically(dir / "plan.dxf", module_dxf(m, plan));
   }
   core::write_file_atomically(out / "building.yaml", building_yaml(c));
 }

@@ -86,7 +86,9 @@ struct LayersJob {
   std::optional<std::filesystem::path> out_dir;
   double pixel_size_m = 0.01;  // scales the guess's lengths
   double tolerance = 48;
+  std::optional<double> unit_m;  // a .dxf drawing: metres per drawing unit ($INSUNITS when unset)
 };
+// A print: its ink colours (ink.hpp); a .dxf drawing: its layers (dxf_maps.hpp).
 std::string run_layers_job(const LayersJob& job);
 
 // `map-tools fit`: the fitted, repaired rings as a keyed CSV in metres (written atomically).
