@@ -53,6 +53,26 @@ struct RunSite {
 
 namespace {
 
+// A --start off the module's free space (a typo, another module's coordinates, a pose 40 m
+// outside the map) is refused before any device is opened, naming the map's extent: otherwise the
+// cloud is seeded in a wall and the robot turns on the spot to relocalize from nothing.
+void check_start_on_free_space(const std::filesystem::path& floors, int module,
+                               const core::Pose2& pose) {
+  const auto table = artifacts::RayTable::open(robot::ModuleTables::floors_layout(floors)(module));
+  const artifacts::RayTableView& view = table.view();
+  const core::GridGeometry& g = view.geometry();
+  const core::Vec2 o = g.origin_m();
+  const std::ptrdiff_t cell = view.cell_of(pose.x, pose.y);
+  if (cell < 0)
+    core::fail("--start ", module, ":", pose.x, ",", pose.y, ": outside module ", module,
+               "'s map, which covers x ", o.x, " .. ", o.x + g.width_m(), " m, y ", o.y, " .. ",
+               o.y + g.height_m(), " m (use --global ", module, " when the start is unknown)");
+  if (!view.was_cast(std::size_t(cell)))
+    core::fail("--start ", module, ":", pose.x, ",", pose.y, ": not on module ", module,
+               "'s free space (an occupied or unknown cell; use --global ", module,
+               " when the start is unknown)");
+}
+
 struct RunArgs {
   std::string bundle, floors, building, roomba, lidar;
   std::string start, global, goal, http, sounds;
@@ -176,6 +196,7 @@ void run(const RunArgs& a) {
     start_module = resumed->module;
   }
   site.building.module(start_module);  // throws naming an unknown module
+  if (start_pose) check_start_on_free_space(site.floors_dir, start_module, *start_pose);
   std::optional<nav::ModulePoint> goal;
   if (!a.goal.empty()) {
     const auto [m, rest] = split_module(a.goal, "--goal", "MODULE:x,y (m)");

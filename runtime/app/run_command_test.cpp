@@ -171,6 +171,25 @@ TEST(RunCommand, AMissingDeviceIsAnErrorAtTheStart) {
   EXPECT_NE(r.err.find("no such device"), std::string::npos) << r.err;
 }
 
+// A start off the free space is refused before any device is opened (the port named here does
+// not exist: the error must be the start's).
+TEST(RunCommand, AStartOffTheFreeSpaceIsRefused) {
+  Room room;
+  const auto d = room.dir.path();
+  for (const auto& [start, says] :
+       {std::pair{"0:20,1.5,0", "outside module 0's map"}, {"0:2.2,3.0,0", "free space"}}) {
+    const auto r = fc::testing::run_command(
+        FLOORCAST_EXE,
+        "run --floors " + (d / "floors").string() + " --building " +
+            (d / "building.yaml").string() +
+            " --roomba /dev/floorcast-no-such-port --lidar udp://127.0.0.1:1 --start " + start,
+        room.dir);
+    EXPECT_EQ(r.code, 1) << start;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("no such device"), std::string::npos) << r.err;
+  }
+}
+
 // An output naming an input of the run (issue 16) is refused before any device is opened, and
 // the input is kept.
 TEST(RunCommand, AnOutputNamingAnInputIsRefused) {
