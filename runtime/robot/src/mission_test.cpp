@@ -22,6 +22,16 @@ using testing::Site;
 
 double distance(const core::Pose2& a, core::Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
+// The test configuration with the particles a global localization needs (KLD, 500 .. 6000):
+// the uniform cloud over a module must hold enough of them.
+mcl::MclConfig global_mcl_config() {
+  mcl::MclConfig mcl = testing::test_mcl_config();
+  mcl.particles.kld = true;
+  mcl.particles.min_count = 500;
+  mcl.particles.max_count = 6000;
+  return mcl;
+}
+
 Site& site() {
   static Site s;  // the tables take a second to cast: once per binary
   return s;
@@ -212,10 +222,7 @@ TEST(Mission, ASilentLidarStopsTheRobotAndItResumes) {
 }
 
 TEST(Mission, AKidnapIsLostThenRelocalizedAndTheRouteReplanned) {
-  mcl::MclConfig mcl = testing::test_mcl_config();
-  mcl.particles.kld = true;  // the global localization needs the uniform cloud's particles
-  mcl.particles.min_count = 500;
-  mcl.particles.max_count = 6000;
+  const mcl::MclConfig mcl = global_mcl_config();
   Rig rig(site(), {1.0, 1.0, 0.0}, {}, mcl);
   rig.mission.start_at(0, {1.0, 1.0, 0.0});
   rig.mission.set_goal({0, {5.0, 1.0}});
@@ -254,10 +261,7 @@ TEST(Mission, AnEstimateThatJumpsIsALossToo) {
   // finds the kidnapped robot by itself and the estimate leaps to it. A leap that odometry cannot
   // explain means the loop drove on a wrong pose until then: it must stop and relocalize as for any
   // loss, and accept the new pose only after the probation (run.verify_updates).
-  mcl::MclConfig mcl = testing::test_mcl_config();
-  mcl.particles.kld = true;
-  mcl.particles.min_count = 500;
-  mcl.particles.max_count = 6000;
+  const mcl::MclConfig mcl = global_mcl_config();
   MissionConfig config;
   config.lost_threshold = 0.95;
   config.through_share = 1.0;  // and the through-wall test (its own test below)
@@ -281,10 +285,7 @@ TEST(Mission, AnEstimateThatJumpsIsALossToo) {
 TEST(Mission, ARelocalizationIsOnProbationBeforeTheRobotDrives) {
   // After the kidnap the cloud converges; the robot keeps turning on the spot for
   // run.verify_updates more updates before it says "relocalized" and drives.
-  mcl::MclConfig mcl = testing::test_mcl_config();
-  mcl.particles.kld = true;
-  mcl.particles.min_count = 500;
-  mcl.particles.max_count = 6000;
+  const mcl::MclConfig mcl = global_mcl_config();
   MissionConfig config;
   config.verify_updates = 15;
   Rig rig(site(), {1.0, 1.0, 0.0}, config, mcl);
@@ -309,10 +310,7 @@ TEST(Mission, AWrongStartIsFoundByTheBeamsThatPassThroughWalls) {
   // wrong state file would: the cloud fits its first scans badly, and augmented MCL's lost value
   // measures the fit against those first scans, so it reads 0 from then on. The beams that reach
   // beyond the walls of the believed pose give it away (robot/scan_agreement.hpp).
-  mcl::MclConfig mcl = testing::test_mcl_config();
-  mcl.particles.kld = true;
-  mcl.particles.min_count = 500;
-  mcl.particles.max_count = 6000;
+  const mcl::MclConfig mcl = global_mcl_config();
   Rig rig(site(), {1.0, 1.0, 0.0}, {}, mcl);
   const double s = 0.05, st = 2 * std::numbers::pi / 180;
   rig.mission.start_at(0, {2.2, 1.4, 0.7}, Eigen::Vector3d(s * s, s * s, st * st).asDiagonal());
@@ -329,10 +327,7 @@ TEST(Mission, ARobotThatCannotRelocalizeStandsStillAndAsksForItsPose) {
   // No convergence holds (a jump of 1 mm rejects every probation at its first update): after
   // run.relocalize_attempts failed probations the robot gives up, stands still, and says so;
   // the console's start pose (a set_start request) puts it back on its route.
-  mcl::MclConfig mcl = testing::test_mcl_config();
-  mcl.particles.kld = true;
-  mcl.particles.min_count = 500;
-  mcl.particles.max_count = 6000;
+  const mcl::MclConfig mcl = global_mcl_config();
   MissionConfig config;
   config.jump_m = 0.001;
   config.relocalize_attempts = 2;
@@ -426,10 +421,7 @@ TEST(Mission, ARecordedRunReadsBackAndReplays) {
 }
 
 TEST(Mission, GlobalStartLocalizesOnTheSpotThenDrives) {
-  mcl::MclConfig mcl = testing::test_mcl_config();
-  mcl.particles.kld = true;
-  mcl.particles.min_count = 500;
-  mcl.particles.max_count = 6000;
+  const mcl::MclConfig mcl = global_mcl_config();
   Rig rig(site(), {4.0, 1.5, 1.0}, {}, mcl);
   rig.mission.start_global(0);
   rig.mission.set_goal({0, {1.0, 1.0}});
