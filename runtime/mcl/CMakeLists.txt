@@ -5,7 +5,7 @@ add_library(floorcast_mcl STATIC
   src/config.cpp src/motion_model.cpp src/beam_model.cpp src/likelihood_field.cpp
   src/beam_sensor_model.cpp src/likelihood_field_model.cpp src/recovery.cpp
   src/cluster_estimate.cpp src/kld_sizer.cpp src/resampling.cpp src/particle_filter.cpp
-  src/free_cell_sampler.cpp)
+  src/free_cell_sampler.cpp src/place_search.cpp)
 add_library(floorcast::mcl ALIAS floorcast_mcl)
 target_include_directories(floorcast_mcl PUBLIC include)
 target_link_libraries(floorcast_mcl PUBLIC floorcast::core floorcast::artifacts Eigen3::Eigen PRIVATE yaml-cpp)
@@ -22,7 +22,7 @@ floorcast_test(mcl_test
           src/likelihood_field_test.cpp src/resampling_test.cpp src/particle_filter_test.cpp
           src/test_table_test.cpp src/sensor_model_test.cpp src/recovery_test.cpp
           src/cluster_estimate_test.cpp src/kld_sizer_test.cpp src/finite_estimate_test.cpp
-          src/free_cell_sampler_test.cpp
+          src/free_cell_sampler_test.cpp src/place_search_test.cpp
   LIBS floorcast::mcl floorcast::mcl_testing)
 
 

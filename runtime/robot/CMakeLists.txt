@@ -46,3 +46,10 @@ endif()
 
 # Compact against dense tables under the filter and at a module switch (issue 13).
 floorcast_benchmark(compact_table_bench SOURCES src/compact_table_bench.cpp LIBS floorcast::robot)
+
+# The place search that seeds a global localization, on campus module 01 (docs/performance.md).
+floorcast_benchmark(place_search_bench SOURCES src/place_search_bench.cpp LIBS floorcast::robot)
+if(TARGET place_search_bench)
+  target_compile_definitions(place_search_bench PRIVATE
+    FLOORCAST_FLOORS_DIR="${CMAKE_BINARY_DIR}/floors")
+endif()

@@ -65,6 +65,34 @@ void ParticleFilter::init_global() {
   start_fresh_cloud();
 }
 
+std::span<const PlaceHypothesis> ParticleFilter::init_global(const ScanView& scan,
+                                                             PlaceSearch& search) {
+  select_beams(scan, config_.sensor, beams_);
+  if (beams_.count == 0) {
+    init_global();
+    return {};
+  }
+  const std::span<const PlaceHypothesis> seeds = search.run(table_, beams_, config_.sensor);
+  if (seeds.empty()) {
+    init_global();
+    return {};
+  }
+  const int n = config_.particles.kld ? config_.particles.max_count : config_.particles.count;
+  const double res = table_.geometry().resolution_m();
+  const double sxy = 0.5 * std::max(1.0, std::round(search.config().stride_m / res)) * res;
+  const double sth = table_.angles().step_rad();
+  particles_.resize(n);
+  global_mode_ = true;
+  for (int i = 0; i < n; ++i) {
+    const core::Pose2& s = seeds[std::size_t(i) % seeds.size()].pose;
+    particles_.set_pose(i, {s.x + sxy * rng_.normal(), s.y + sxy * rng_.normal(),
+                            core::wrap_angle(s.theta + sth * rng_.normal())});
+    particles_.weight(i) = 1.0 / n;
+  }
+  start_fresh_cloud();
+  return seeds;
+}
+
 // After a (re)initialisation with uniform weights: forget odometry, recovery averages and
 // injections, and publish the new cloud's estimate.
 void ParticleFilter::start_fresh_cloud() {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "floorcast/core/error.hpp"
+
 namespace floorcast::mcl {
 
 double RecoveryAverages::mean_likelihood(std::span<const double> loglik,
@@ -33,6 +35,14 @@ void RecoveryAverages::observe(double w_avg) {
 
 double RecoveryAverages::lost() const {
   return w_slow_ > 0 ? std::max(0.0, 1.0 - w_fast_ / w_slow_) : 0.0;
+}
+
+void RecoveryAverages::restore(double w_slow, double w_fast) {
+  if (!(w_slow >= 0) || !(w_fast >= 0) || !std::isfinite(w_slow) || !std::isfinite(w_fast))
+    core::fail("mcl: recovery averages ", w_slow, " and ", w_fast,
+               ": expected non-negative and finite");
+  w_slow_ = w_slow;
+  w_fast_ = w_fast;
 }
 
 }  // namespace floorcast::mcl

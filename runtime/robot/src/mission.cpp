@@ -56,6 +56,13 @@ void MissionConfig::validate() const {
   if (tracked_updates_to_trust < 0)
     core::fail("run.tracked_updates_to_trust = ", tracked_updates_to_trust, ": expected >= 0");
   positive(relocalize_turn_radps, "relocalize_turn_radps");
+  if (search.stride_m != 0) {
+    try {
+      search.validate();
+    } catch (const core::Error& e) {
+      core::fail("run.search_*: ", e.what());
+    }
+  }
   positive(start_sigma_xy_m, "start_sigma_xy_m");
   positive(start_sigma_theta_rad, "start_sigma_theta_deg");
   positive(resume_min_sigma_xy_m, "resume_min_sigma_xy_m");
@@ -118,6 +125,11 @@ const std::vector<FieldDef>& field_defs() {
         [](MissionConfig& c, double v) { c.tracked_updates_to_trust = int(v); });
     add("relocalize_turn_radps", "rad/s", "turn rate on the spot during global localization",
         [](MissionConfig& c, double v) { c.relocalize_turn_radps = v; });
+    add("search_stride_m", "m",
+        "global localization: lattice spacing of the place search (0: a uniform cloud)",
+        [](MissionConfig& c, double v) { c.search.stride_m = v; });
+    add("search_hypotheses", "1", "global localization: distinct poses the place search keeps",
+        [](MissionConfig& c, double v) { c.search.hypotheses = int(v); });
     add("start_sigma_xy_m", "m", "--start: standard deviation of x and y",
         [](MissionConfig& c, double v) { c.start_sigma_xy_m = v; });
     add("start_sigma_theta_deg", "deg", "--start: standard deviation of the heading",
@@ -207,6 +219,7 @@ Mission::Mission(MissionParts parts, const manifest::Building& building,
       scan_(config_.max_beams),
       spare_(config_.max_beams) {
   config_.validate();
+  if (config_.search.stride_m != 0) search_.emplace(config_.search);
   for (const manifest::PortalSpec& p : building_.portals)
     for (const manifest::PortalEnd* end : {&p.from, &p.to}) {
       if (end->module < 0) continue;
@@ -329,7 +342,9 @@ void Mission::start_global(int module) {
 
 void Mission::begin_global(Mode mode) {
   verifying_ = false;
+  // The uniform cloud stands until the next scan, which the place search then seeds from.
   tables_.current().localizer.filter().init_global();
+  search_pending_ = search_.has_value();
   seed_fresh();
   mode_ = mode;
   follower_.reset();
@@ -527,6 +542,7 @@ void Mission::localize(bool scan) {
   }
   if (scan) {
     const core::Pose2 odo = odometry_at(scan_.stamp);
+    if (search_pending_) search_places(odo);
     if (fresh_cloud_) {
       // A new cloud has no odometry reference in the filter (its first update takes the one it
       // is given): move it by what the base did since it was seeded.
@@ -594,6 +610,12 @@ void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
     std::snprintf(text_, sizeof text_, "lost %.2f at module %d %.2f %.2f", lost_, module(),
                   pose_now_.x, pose_now_.y);
   event("lost", text_);
+  // The tracking's fit before the loss, which the relocalized cloud is measured against once
+  // accepted (verify()). A loss soon after an accepted relocalization keeps the older one.
+  if (tracked_since_accept_ >= config_.tracked_updates_to_trust || !tracked_fit_) {
+    const mcl::ParticleFilter& f = tables_.current().localizer.filter();
+    if (f.w_slow() > 0) tracked_fit_ = std::array<double, 2>{f.w_slow(), f.w_fast()};
+  }
   // A loss right after a relocalization says that relocalization was wrong.
   if (tracked_since_accept_ >= config_.tracked_updates_to_trust)
     rejections_ = 0;
@@ -602,6 +624,22 @@ void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
     return;
   }
   begin_global(Mode::lost);
+}
+
+// The global localization's first scan: the cloud is drawn around the best poses of the
+// exhaustive search (mcl/place_search.hpp) at the scan's time, so it needs no odometry since
+// it was seeded.
+void Mission::search_places(const core::Pose2& odo) {
+  search_pending_ = false;
+  MclLocalizer& localizer = tables_.current().localizer;
+  const auto seeds = localizer.filter().init_global(localizer.view_of(scan_), *search_);
+  fresh_cloud_ = false;
+  cloud_odom_ = odo;
+  if (seeds.empty()) return;
+  const core::Pose2& b = seeds.front().pose;
+  std::snprintf(text_, sizeof text_, "%zu poses scored, best module %d %.2f %.2f %.1f deg",
+                search_->scored(), module(), b.x, b.y, b.theta / kDeg);
+  event("place_search", text_);
 }
 
 // A converged global localization on probation: the converged cloud must hold for
@@ -615,8 +653,16 @@ void Mission::verify(double jump_m, double jump_rad) {
     verify_left_ = config_.verify_updates;
     // The uniform cloud's averages say nothing of the converged one's fit: without this the
     // slow average keeps the uniform cloud's poor fit and the lost value reads 0 for hundreds
-    // of updates, so that a second kidnap would go unnoticed.
-    f.forget_recovery_history();
+    // of updates, so that a second kidnap would go unnoticed. They continue from the
+    // tracking's before the loss (its slow average is the fit of hundreds of scans here; both
+    // set to it: "fits as usual"). With none (a global start) they restart from the next scan,
+    // whose fit then stands for the usual one until the slow average has learnt better: in the
+    // kidnap demo a doorway 30 scans after such a restart read 25 % worse than the corridor
+    // the probation had turned in, and the correct estimate was declared lost.
+    if (tracked_fit_)
+      f.restore_recovery_history((*tracked_fit_)[0], (*tracked_fit_)[0]);
+    else
+      f.forget_recovery_history();
     if (verify_left_ == 0) converged();
     return;
   }

@@ -235,6 +235,7 @@ TEST(Mission, AKidnapIsLostThenRelocalizedAndTheRouteReplanned) {
       10);
   ASSERT_EQ(rig.mission.state(), RunState::driving);
   std::printf("lost value while tracking: at most %.3f\n", tracking_lost);
+  const double tracked_w_slow = rig.tables.current().localizer.filter().w_slow();
   rig.world.kidnap({3.5, 2.2, 2.0});
   double after = 0;
   ASSERT_TRUE(rig.run_until(
@@ -250,6 +251,12 @@ TEST(Mission, AKidnapIsLostThenRelocalizedAndTheRouteReplanned) {
   ASSERT_TRUE(rig.run_until([&] { return rig.events.count("relocalized") == 1; }, 60));
   EXPECT_LT(rig.error_m(), 0.3);
   EXPECT_TRUE(rig.cues.heard(Cue::relocalized));
+  // Seeded by the place search, from the first scan after the loss.
+  EXPECT_EQ(rig.events.count("place_search"), 1);
+  // The accepted cloud is measured against the tracking's fit from before the kidnap (its slow
+  // average moves by alpha_slow per update: 1e-3), not against the probation's first scan.
+  const double w_slow = rig.tables.current().localizer.filter().w_slow();
+  EXPECT_NEAR(w_slow / tracked_w_slow, 1.0, 0.05) << w_slow << " against " << tracked_w_slow;
   ASSERT_TRUE(rig.run_until([&] { return rig.mission.state() == RunState::arrived; }, 60));
   EXPECT_LT(distance(rig.world.truth(), {5.0, 1.0}), 0.25);
   EXPECT_EQ(rig.mission.stats().lost_events, 1u);

@@ -28,6 +28,7 @@
 #include "floorcast/mcl/kld_sizer.hpp"
 #include "floorcast/mcl/motion_model.hpp"
 #include "floorcast/mcl/particle_set.hpp"
+#include "floorcast/mcl/place_search.hpp"
 #include "floorcast/mcl/recovery.hpp"
 #include "floorcast/mcl/rng.hpp"
 #include "floorcast/mcl/sensor_model.hpp"
@@ -69,6 +70,12 @@ class ParticleFilter {
   // Global localization: uniform over the free (cast) cells, uniform heading. Draws
   // particles.max_count particles with KLD (the uniform belief needs them all), else count.
   void init_global();
+  // Global localization from one scan (place_search.hpp): the same number of particles, in
+  // global mode as after init_global(), drawn evenly around the search's best distinct lattice
+  // poses (each a Gaussian of half the lattice stride and one table bin), instead of uniformly.
+  // A scan with no usable beam, or a search that finds no pose, falls back to init_global().
+  // Returns the hypotheses seeded (empty on the fallback), valid until the search runs again.
+  std::span<const PlaceHypothesis> init_global(const ScanView& scan, PlaceSearch& search);
   // Initial pose: Gaussian with the given 3x3 covariance (x, y, theta), particles.count.
   void init_gaussian(const core::Pose2& mean, const Eigen::Matrix3d& covariance);
   // Sets particles (and normalised weights) directly, e.g. for tests. Size <= capacity.
@@ -98,6 +105,10 @@ class ParticleFilter {
   // value would read 0 for hundreds of updates; the robot loop calls this when it accepts a
   // converged cloud, so that a later kidnap is measured against the tracking fit.
   void forget_recovery_history() { recovery_.reset(); }
+  // Continue augmented MCL's averages from values read before (w_slow(), w_fast()): the robot
+  // loop restores the tracking's averages from before a loss when it accepts the relocalized
+  // cloud, so the lost value compares with a long history, not with the probation's first scan.
+  void restore_recovery_history(double w_slow, double w_fast) { recovery_.restore(w_slow, w_fast); }
   const SelectedBeams& selected_beams() const { return beams_; }
   // The model that weighs the particles (prepared for the beams of the last correct()).
   const SensorModel& sensor_model() const { return *sensor_; }

@@ -29,6 +29,8 @@ class RecoveryAverages {
   void observe(double w_avg);
   // Forget the history (a new cloud).
   void reset() { w_slow_ = w_fast_ = 0.0; }
+  // Continue from averages measured before (non-negative, finite; 0 and 0 is reset()).
+  void restore(double w_slow, double w_fast);
 
   double w_slow() const { return w_slow_; }
   double w_fast() const { return w_fast_; }

@@ -34,6 +34,7 @@
 #include "floorcast/io/clock.hpp"
 #include "floorcast/io/scan.hpp"
 #include "floorcast/logs/log.hpp"
+#include "floorcast/mcl/place_search.hpp"
 #include "floorcast/manifest/building.hpp"
 #include "floorcast/nav/follower.hpp"
 #include "floorcast/nav/route.hpp"
@@ -94,6 +95,10 @@ struct MissionConfig {
   // Global localization turns on the spot at this rate: a still robot hands the filter the
   // same scan again and again, and its motion gate (mcl gating.*) lets none through.
   double relocalize_turn_radps = 0.5;
+  // A global localization starts from the first scan by the exhaustive search of
+  // mcl/place_search.hpp (the cloud drawn around its best distinct lattice poses) instead of a
+  // uniform cloud; search.stride_m = 0 (`run.search_stride_m=0`) turns it off.
+  mcl::PlaceSearchConfig search;
   // Start pose (--start) standard deviations.
   double start_sigma_xy_m = 0.1;
   double start_sigma_theta_rad = 0.08726646259971647;  // 5 degrees
@@ -211,6 +216,7 @@ class Mission {
   void enter_lift_wait(const std::string& portal_id);
   void lift_reseed();
   void begin_global(Mode mode);
+  void search_places(const core::Pose2& odo);
   void converged();
   void plan_route();
   void on_leg_change();
@@ -275,6 +281,11 @@ class Mission {
   int rejections_ = 0;            // failed relocalizations in a row
   int tracked_since_accept_ = 0;  // updates tracked since the last accepted relocalization
   bool stranded_ = false;         // gave up relocalizing: stands still until given a pose
+  bool search_pending_ = false;   // a global localization waits for a scan to search with
+  // w_slow, w_fast of the tracking before the last loss (restored when a relocalization is
+  // accepted); unset before the first tracked loss.
+  std::optional<std::array<double, 2>> tracked_fit_;
+  std::optional<mcl::PlaceSearch> search_;  // unset: run.search_stride_m = 0
   bool updated_ = false;
 
   // Navigation.
