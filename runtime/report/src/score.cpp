@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <ostream>
 #include <set>
@@ -98,6 +99,29 @@ Resampled resample_truth(const std::vector<PoseRow>& truth, double t, int module
   return {Resampled::Kind::module_error, {}};
 }
 
+namespace {
+
+// The first estimate row after t_kidnap within o.recovered_m of the truth from which every
+// row (with a pose, truth matched) stays within it for o.recovered_hold_s; none: not recovered.
+std::optional<double> recovery_time(const ScoreInputs& in, double t_kidnap, const ScoreOptions& o) {
+  std::optional<double> since;
+  for (const auto& e : in.estimate) {
+    if (e.t_s <= t_kidnap || !e.has_pose) continue;
+    const Resampled t = resample_truth(in.truth, e.t_s, e.module, o.max_gap_s);
+    const bool near = t.kind == Resampled::Kind::matched &&
+                      std::hypot(e.pose.x - t.pose.x, e.pose.y - t.pose.y) <= o.recovered_m;
+    if (!near) {
+      if (t.kind != Resampled::Kind::outside) since.reset();
+      continue;
+    }
+    if (!since) since = e.t_s;
+    if (e.t_s - *since >= o.recovered_hold_s) return since;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 Score score_run(const ScoreInputs& in, const ScoreOptions& o) {
   Score s;
   std::set<int> modules;
@@ -170,6 +194,40 @@ Score score_run(const ScoreInputs& in, const ScoreOptions& o) {
     for (const auto& e : *in.sim_events) n += e.kind == "bump";
     s.bumps = n;
   }
+  // Kidnaps: each one's recovery, and the losses no kidnap explains.
+  std::vector<std::pair<double, double>> explained;  // kidnap to recovery (or to the end)
+  bool all_recovered = true;
+  double slowest = 0;
+  std::size_t slowest_scans = 0;
+  if (in.sim_events) {
+    for (const auto& k : *in.sim_events) {
+      if (k.kind != "kidnap") continue;
+      ++s.kidnaps;
+      const std::optional<double> back = recovery_time(in, k.t_s, o);
+      explained.emplace_back(k.t_s, back.value_or(std::numeric_limits<double>::infinity()));
+      if (!back) {
+        all_recovered = false;
+        continue;
+      }
+      std::size_t scans = 0;
+      if (in.telemetry)
+        for (const auto& r : *in.telemetry) scans += r.scan && r.t_s > k.t_s && r.t_s <= *back;
+      if (*back - k.t_s >= slowest) {
+        slowest = *back - k.t_s;
+        slowest_scans = scans;
+      }
+    }
+  }
+  if (s.kidnaps > 0 && all_recovered) {
+    s.kidnap_recovery_s = slowest;
+    if (in.telemetry) s.kidnap_recovery_scans = slowest_scans;
+  }
+  if (in.events)
+    for (const auto& e : *in.events)
+      if (e.kind == "lost" && std::none_of(explained.begin(), explained.end(), [&](auto& w) {
+            return e.t_s >= w.first && e.t_s <= w.second;
+          }))
+        ++s.lost_events_unexplained;
   if (in.telemetry && !in.telemetry->empty()) {
     std::vector<double> total;
     for (const auto& r : *in.telemetry) total.push_back(r.ms[kStages - 1]);
@@ -210,6 +268,11 @@ std::string summary_json(const Score& s) {
   add("module_errors", std::to_string(s.module_errors));
   add("rows_outside_truth", std::to_string(s.outside_truth));
   add("median_error_m", num(s.median_error_m, 4));
+  add("kidnaps", std::to_string(s.kidnaps));
+  add("kidnap_recovery_s", num(s.kidnap_recovery_s, 3));
+  add("kidnap_recovery_scans",
+      s.kidnap_recovery_scans ? std::to_string(*s.kidnap_recovery_scans) : "null");
+  add("lost_events_unexplained", std::to_string(s.lost_events_unexplained));
   std::string m = "[";
   for (std::size_t i = 0; i < s.modules.size(); ++i)
     m += (i ? ", " : "") + std::to_string(s.modules[i]);
@@ -234,6 +297,17 @@ void print_score(std::ostream& out, const Score& s) {
   row("rmse_deg", opt(s.rmse_deg, 3));
   row("max_error_m", opt(s.max_error_m, 4));
   row("lost_events", std::to_string(s.lost_events));
+  if (s.kidnaps > 0) {
+    row("kidnaps", std::to_string(s.kidnaps));
+    row("kidnap_recovery",
+        s.kidnap_recovery_s
+            ? core::str_cat(num(s.kidnap_recovery_s, 2), " s",
+                            s.kidnap_recovery_scans
+                                ? core::str_cat(", ", *s.kidnap_recovery_scans, " scans")
+                                : std::string())
+            : std::string("not recovered"));
+    row("lost_unexplained", std::to_string(s.lost_events_unexplained));
+  }
   row("bumps", s.bumps ? std::to_string(*s.bumps) : "- (no simulator events)");
   row("cycle_p50_ms", opt(s.cycle_p50_ms, 3));
   row("cycle_p99_ms", opt(s.cycle_p99_ms, 3));

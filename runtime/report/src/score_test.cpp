@@ -244,6 +244,59 @@ TEST(Score, ArrivalDurationDistanceLostBumpsAndCycles) {
   EXPECT_NE(table.str().find("arrived          yes"), std::string::npos) << table.str();
 }
 
+// A kidnap at 5 s carries the truth 4 m; the estimate follows the old track until 6 s, is
+// absent while relocalizing, and is right again from 7.2 s. Recovery: 2.2 s and the scans the
+// telemetry saw from 5 to 7.2 s; the loss at 5.5 s is the kidnap's, the one at 9 s is not.
+TEST(Score, AKidnapsRecoveryIsTimedInSecondsAndScans) {
+  ScoreInputs in;
+  const auto truth_x = [](double t) { return t < 5.0 ? 0.1 * t : 0.1 * t + 4.0; };
+  for (int i = 0; i <= 150; ++i)
+    in.truth.push_back({0.1 * i, 0, true, {truth_x(0.1 * i), 1.0, 0.0}});
+  for (int i = 0; i <= 150; ++i) {
+    const double t = 0.1 * i;
+    if (t > 6.05 && t < 7.15) {
+      in.estimate.push_back({t, 0, false, {}});  // relocalizing: no pose
+      continue;
+    }
+    const double x = t < 6.05 ? 0.1 * t : truth_x(t) + 0.05;
+    in.estimate.push_back({t, 0, true, {x, 1.0, 0.0}});
+  }
+  in.sim_events = std::vector<EventRow>{{5.0, "kidnap", "0 4.5 1 0"}};
+  in.events = std::vector<EventRow>{{5.5, "lost", ""}, {7.2, "relocalized", ""}, {9.0, "lost", ""}};
+  in.telemetry = std::vector<TelemetryRow>{};
+  for (int i = 0; i <= 150; ++i) {
+    TelemetryRow r;
+    r.t_s = 0.1 * i;
+    r.scan = i % 2 == 0;  // a scan every other cycle
+    in.telemetry->push_back(r);
+  }
+  Score s = score_run(in);
+  EXPECT_EQ(s.kidnaps, 1u);
+  ASSERT_TRUE(s.kidnap_recovery_s);
+  EXPECT_NEAR(*s.kidnap_recovery_s, 2.2, 1e-9);
+  ASSERT_TRUE(s.kidnap_recovery_scans);
+  EXPECT_EQ(*s.kidnap_recovery_scans, 11u);  // cycles 5.2, 5.4, ..., 7.2 s
+  EXPECT_EQ(s.lost_events, 2u);
+  EXPECT_EQ(s.lost_events_unexplained, 1u);
+  const std::string j = summary_json(s);
+  for (const char* key : {"\"kidnaps\": 1", "\"kidnap_recovery_s\": 2.200",
+                          "\"kidnap_recovery_scans\": 11", "\"lost_events_unexplained\": 1"})
+    EXPECT_NE(j.find(key), std::string::npos) << key << "\n" << j;
+
+  // Never right again: not recovered, and every loss after the kidnap is its.
+  for (auto& e : in.estimate)
+    if (e.t_s > 6.05 && e.has_pose) e.pose.x += 3.0;
+  s = score_run(in);
+  EXPECT_EQ(s.kidnaps, 1u);
+  EXPECT_FALSE(s.kidnap_recovery_s);
+  EXPECT_FALSE(s.kidnap_recovery_scans);
+  EXPECT_EQ(s.lost_events_unexplained, 0u);
+  EXPECT_NE(summary_json(s).find("\"kidnap_recovery_s\": null"), std::string::npos);
+  std::ostringstream table;
+  print_score(table, s);
+  EXPECT_NE(table.str().find("not recovered"), std::string::npos) << table.str();
+}
+
 TEST(Score, ReadersRefuseMalformedFilesNamingLineAndColumn) {
   testing::TempDir tmp;
   const auto p = tmp / "x.csv";

@@ -607,8 +607,8 @@ void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
                   "%.0f %% of the beams pass through walls at module %d %.2f %.2f", 100 * through_,
                   module(), pose_now_.x, pose_now_.y);
   else
-    std::snprintf(text_, sizeof text_, "lost %.2f at module %d %.2f %.2f", lost_, module(),
-                  pose_now_.x, pose_now_.y);
+    std::snprintf(text_, sizeof text_, "lost %.2f at module %d %.2f %.2f (%.0f %% through walls)",
+                  lost_, module(), pose_now_.x, pose_now_.y, 100 * through_);
   event("lost", text_);
   // The tracking's fit before the loss, which the relocalized cloud is measured against once
   // accepted (verify()). A loss soon after an accepted relocalization keeps the older one.

@@ -60,6 +60,14 @@ std::unique_ptr<ModuleMap> ModuleTables::open(int module) const {
   if (table.meta().module >= 0 && table.meta().module != module)
     core::fail(path.string(), ": the table is module ", table.meta().module, "'s, expected ",
                module);
+  // A compact table whose tiles all fit the cache is decompressed here, off the cycle (open()
+  // runs on the background thread of prepare(), or before the loop starts): otherwise every
+  // first touch decompresses in the cycle that makes it, and a cloud that spreads (augmented
+  // MCL's injection while a kidnapped robot is still believed tracked, a global localization)
+  // touched new tiles for several updates in a row, 0.3-0.9 s each on campus module 01 in
+  // `make demo KIDNAP=1`.
+  if (const artifacts::TileCache* tiles = table.view().tiles(); tiles && tiles->holds_all())
+    tiles->verify_all();
   return std::make_unique<ModuleMap>(module, std::move(table), config_, bins_);
 }
 

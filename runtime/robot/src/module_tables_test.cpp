@@ -15,7 +15,8 @@ artifacts::OccupancyGrid room(artifacts::Cell fill) {
 }
 
 // floors/00/grid.h5 and a rays.h5 recording `cast_from` as its grid.
-void write_module(const std::filesystem::path& floors, const artifacts::OccupancyGrid& cast_from) {
+void write_module(const std::filesystem::path& floors, const artifacts::OccupancyGrid& cast_from,
+                  artifacts::RayTableLayout layout = artifacts::RayTableLayout::Dense) {
   std::filesystem::create_directories(floors / "00");
   artifacts::write_grid_file(floors / "00/grid.h5", room(artifacts::Cell::Free),
                              {"test", "", "test", 0});
@@ -25,6 +26,8 @@ void write_module(const std::filesystem::path& floors, const artifacts::Occupanc
   m.grid_sha256 = cast_from.content_sha256();
   m.generator = "test";
   m.module = 0;
+  m.layout = layout;
+  if (layout == artifacts::RayTableLayout::Compact) m.tile_cells = 16;  // 2 x 2 tiles
   artifacts::RayTableWriter w(floors / "00/rays.h5", m,
                               std::vector<std::uint8_t>(m.geometry.cell_count(), 1));
   std::vector<std::uint16_t> v(m.entry_count(), 500);
@@ -40,6 +43,20 @@ TEST(ModuleTables, RefusesATableCastFromAnotherGridThanTheOneBesideIt) {
   write_module(dir / "floors", room(artifacts::Cell::Free));
   EXPECT_NO_THROW(tables.switch_to(0));
   EXPECT_EQ(tables.current_module(), 0);
+}
+
+// A compact table whose tiles all fit the cache is decompressed when the module is opened (on
+// prepare()'s thread), so that no cycle decompresses a tile on first touch.
+TEST(ModuleTables, ACompactTableThatFitsTheCacheIsDecompressedWhenOpened) {
+  testing::TempDir dir;
+  write_module(dir / "floors", room(artifacts::Cell::Free), artifacts::RayTableLayout::Compact);
+  ModuleTables tables(ModuleTables::floors_layout(dir / "floors"), mcl::MclConfig{});
+  const artifacts::TileCache* tiles = tables.switch_to(0).table.view().tiles();
+  ASSERT_NE(tiles, nullptr);
+  ASSERT_TRUE(tiles->holds_all());
+  EXPECT_EQ(tiles->stored_tiles(), 4u);
+  EXPECT_EQ(tiles->loads(), 4u);
+  EXPECT_EQ(tiles->checked_count(), 4u);
 }
 
 }  // namespace

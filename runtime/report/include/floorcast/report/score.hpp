@@ -62,6 +62,10 @@ struct ScoreOptions {
   double min_estimated_share = 0.5;
   double min_matched_share = 0.5;
   double converged_median_m = 0.5;
+  // A kidnap (the simulator's `kidnap` event) is recovered at the first estimate row after it
+  // within recovered_m of the truth from which every row stays within for recovered_hold_s.
+  double recovered_m = 0.3;
+  double recovered_hold_s = 5.0;
 };
 
 struct ScoreInputs {
@@ -84,6 +88,13 @@ struct Score {
   std::size_t rows = 0, estimated = 0, matched = 0, module_errors = 0, outside_truth = 0;
   std::optional<double> median_error_m;  // over the matched rows, converged or not
   std::vector<int> modules;              // in truth or estimate, ascending
+  // The simulator's kidnaps: how many, and the slowest recovery (null when one never
+  // recovered or there was none): seconds and the scans the telemetry saw meanwhile.
+  std::size_t kidnaps = 0;
+  std::optional<double> kidnap_recovery_s;
+  std::optional<std::size_t> kidnap_recovery_scans;
+  // The run's `lost` events outside every kidnap's interval to its recovery (the goal: none).
+  std::size_t lost_events_unexplained = 0;
 };
 
 Score score_run(const ScoreInputs& in, const ScoreOptions& options = {});
