@@ -656,9 +656,8 @@ void Mission::verify(double jump_m, double jump_rad) {
     // of updates, so that a second kidnap would go unnoticed. They continue from the
     // tracking's before the loss (its slow average is the fit of hundreds of scans here; both
     // set to it: "fits as usual"). With none (a global start) they restart from the next scan,
-    // whose fit then stands for the usual one until the slow average has learnt better: in the
-    // kidnap demo a doorway 30 scans after such a restart read 25 % worse than the corridor
-    // the probation had turned in, and the correct estimate was declared lost.
+    // whose fit then stands for the usual one until the slow average has learnt better (its
+    // rate is alpha_slow: hundreds of updates).
     if (tracked_fit_)
       f.restore_recovery_history((*tracked_fit_)[0], (*tracked_fit_)[0]);
     else
