@@ -190,31 +190,60 @@ struct TableCaster::Impl {
     return T(std::min(r / scale + 0.5, kMax));
   }
 
-  // Casts table rows [row0, row0 + h) into out (h rows, theta innermost). The band's castable
-  // cells are listed tile by tile (tile_rows x 16 / tile_rows cells), so 16 consecutive list
-  // entries are neighbours: one coherent packet.
-  template <class T>
-  void cast_band(int row0, int h, const std::vector<std::uint8_t>& mask, T* out) {
+  // Whether the band lists cell c (the cells whose rays are cast).
+  bool listed(const std::vector<std::uint8_t>& mask, core::CellIndex c) const {
+    return mask[lattice.geometry.linear(c)] ||
+           (scene && opt.packets && opt.packets->cast_blocked_cells());
+  }
+
+  // The cells of the band of rows [row0, row0 + h) (h <= tile_rows) in the order packets are cut
+  // from: column groups of tw = 16 / tile_rows columns left to right, rows then columns within a
+  // group. Packets are runs of `g` consecutive entries of this list over the whole width. A
+  // column block [c0, c1) (c0 a multiple of tw) casts the packets that hold one of its cells,
+  // the same packets a cast of the whole width makes (so the same rays in the same calls), and
+  // keeps the entries inside the block: the packet that straddles a block's edge is cast by
+  // both blocks. `before` = the number of listed cells left of c0 (prefix_before).
+  void list_block(const std::vector<std::uint8_t>& mask, int row0, int h, int c0, int c1,
+                  std::size_t before, int g, std::vector<core::CellIndex>& cells) const {
     const core::GridGeometry& tg = lattice.geometry;
-    const int cols = tg.cols(), A = opt.angle_count;
-    const int th = opt.tile_rows, tw = 16 / opt.tile_rows;
-    const bool all_cells = scene && opt.packets && opt.packets->cast_blocked_cells();
-    std::fill(out, out + std::size_t(h) * std::size_t(cols) * std::size_t(A), T(0));
+    const int cols = tg.cols(), tw = 16 / opt.tile_rows;
+    cells.clear();
+    // The start of the packet holding the block's first cell: `skip` listed cells left of c0,
+    // walked back group by group.
+    std::size_t skip = before % std::size_t(g);
+    std::vector<core::CellIndex> back;
+    for (int gc = c0 - tw; gc >= 0 && back.size() < skip; gc -= tw)
+      for (int r = row0 + h - 1; r >= row0 && back.size() < skip; --r)
+        for (int c = std::min(cols, gc + tw) - 1; c >= gc && back.size() < skip; --c)
+          if (listed(mask, {r, c})) back.push_back({r, c});
+    cells.assign(back.rbegin(), back.rend());
+    for (int gc = c0; gc < cols; gc += tw) {
+      // Past the block, only to finish the packet that holds its last cell.
+      if (gc >= c1 && cells.size() % std::size_t(g) == 0) break;
+      for (int r = row0; r < row0 + h; ++r)
+        for (int c = gc; c < std::min(cols, gc + tw); ++c)
+          if (listed(mask, {r, c}) && (gc < c1 || cells.size() % std::size_t(g) != 0))
+            cells.push_back({r, c});
+    }
+  }
+
+  // Casts the cells [c0, c1) of table rows [row0, row0 + h) (h <= tile_rows) into out (h rows of
+  // c1 - c0 cells, theta innermost).
+  template <class T>
+  void cast_band(int row0, int h, int c0, int c1, std::size_t before,
+                 const std::vector<std::uint8_t>& mask, T* out) {
+    const core::GridGeometry& tg = lattice.geometry;
+    const int A = opt.angle_count, w = c1 - c0;
+    const int g = scene && opt.packets ? opt.packets->cells_per_call() : 16;
+    std::fill(out, out + std::size_t(h) * std::size_t(w) * std::size_t(A), T(0));
     std::vector<core::CellIndex> cells;
-    for (int c0 = 0; c0 < cols; c0 += tw)
-      for (int r = row0; r < row0 + std::min(h, th); ++r)
-        for (int c = c0; c < std::min(cols, c0 + tw); ++c)
-          if (mask[tg.linear({r, c})] || all_cells) cells.push_back({r, c});
-    for (int r0 = row0 + th; r0 < row0 + h; r0 += th)  // h > th only for tile_rows == 1
-      for (int c0 = 0; c0 < cols; c0 += tw)
-        for (int r = r0; r < std::min(row0 + h, r0 + th); ++r)
-          for (int c = c0; c < std::min(cols, c0 + tw); ++c)
-            if (mask[tg.linear({r, c})] || all_cells) cells.push_back({r, c});
+    list_block(mask, row0, h, c0, c1, before, g, cells);
     auto store = [&](core::CellIndex c, int k, double r) {
       if (mask[tg.linear(c)])
-        out[(std::size_t(c.row - row0) * std::size_t(cols) + std::size_t(c.col)) * A + k] =
+        out[(std::size_t(c.row - row0) * std::size_t(w) + std::size_t(c.col - c0)) * A + k] =
             encode<T>(r);
     };
+    auto outside = [&](core::CellIndex c) { return c.col < c0 || c.col >= c1; };
     std::uint64_t n_settled = 0;
     auto settle = [&](core::Vec2 o, core::Vec2 d, double r) {
       if (r != kUnsettled) return r;
@@ -222,8 +251,11 @@ struct TableCaster::Impl {
       return exact(o, d);
     };
     const int n = int(cells.size());
+    std::uint64_t n_cast = 0;  // the block's own cells: a straddling packet counts once in all
+    for (core::CellIndex c : cells) n_cast += !outside(c);
     if (!scene) {
       for (core::CellIndex c : cells) {
+        if (outside(c)) continue;
         const core::Vec2 o = tg.cell_center(c);
         for (int k = 0; k < A; ++k) store(c, k, exact(o, dirs[k]));
       }
@@ -235,11 +267,11 @@ struct TableCaster::Impl {
         for (int i = 0; i < m; ++i) origins[i] = tg.cell_center(cells[i0 + i]);
         scene->cast_tile16(origins, m, dirs.data(), A, opt.max_range_m, r.data());
         for (int i = 0; i < m; ++i)
-          for (int k = 0; k < A; ++k)
-            store(cells[i0 + i], k, settle(origins[i], dirs[k], r[std::size_t(k) * 16 + i]));
+          if (!outside(cells[i0 + i]))
+            for (int k = 0; k < A; ++k)
+              store(cells[i0 + i], k, settle(origins[i], dirs[k], r[std::size_t(k) * 16 + i]));
       }
     } else {
-      const int g = opt.packets->cells_per_call();
       std::vector<core::Vec2> origins(static_cast<std::size_t>(g));
       std::vector<double> r(std::size_t(A) * std::size_t(g));
       for (int i0 = 0; i0 < n; i0 += g) {
@@ -249,13 +281,14 @@ struct TableCaster::Impl {
                           std::span(origins).first(std::size_t(m)), dirs, opt.max_range_m,
                           r.data());
         for (int i = 0; i < m; ++i)
-          for (int k = 0; k < A; ++k)
-            store(cells[i0 + i], k,
-                  settle(origins[std::size_t(i)], dirs[k],
-                         r[std::size_t(i) * std::size_t(A) + std::size_t(k)]));
+          if (!outside(cells[i0 + i]))
+            for (int k = 0; k < A; ++k)
+              store(cells[i0 + i], k,
+                    settle(origins[std::size_t(i)], dirs[k],
+                           r[std::size_t(i) * std::size_t(A) + std::size_t(k)]));
       }
     }
-    rays += std::uint64_t(n) * std::uint64_t(A);
+    rays += n_cast * std::uint64_t(A);
     settled += n_settled;
   }
 };
@@ -302,10 +335,39 @@ void tbb_for(int n, const std::function<void(int)>& body) { tbb::parallel_for(0,
 }  // namespace
 
 void TableCaster::cast_rows(int row0, int n, void* out) {
+  cast_block(row0, n, 0, meta_.geometry.cols(), out);
+}
+
+void TableCaster::count_listed_to(int row0, int h, int col0) {
+  // Blocks come left to right along a band (cast_table): the count carries on from the last
+  // block's end instead of recounting from column 0 (quadratic in the width).
+  if (row0 != prefix_row0_ || h != prefix_rows_ || col0 < prefix_col_) {
+    prefix_row0_ = row0;
+    prefix_rows_ = h;
+    prefix_col_ = 0;
+    prefix_.assign(std::size_t(h + impl_->opt.tile_rows - 1) / std::size_t(impl_->opt.tile_rows),
+                   0);
+  }
+  const int cols = meta_.geometry.cols(), th = impl_->opt.tile_rows;
+  for (std::size_t b = 0; b < prefix_.size(); ++b)
+    for (int r = row0 + int(b) * th; r < std::min(row0 + h, row0 + (int(b) + 1) * th); ++r) {
+      const std::uint8_t* m = mask_.data() + std::size_t(r) * std::size_t(cols);
+      prefix_[b] += std::size_t(std::count(m + prefix_col_, m + col0, std::uint8_t(1)));
+    }
+  prefix_col_ = col0;
+}
+
+void TableCaster::cast_block(int row0, int n, int col0, int ncols, void* out) {
   if (row0 < 0 || n < 0 || row0 + n > meta_.geometry.rows())
     core::fail("rows [", row0, ", ", row0 + n, ") outside the table's ", meta_.geometry.rows(),
                " rows");
-  const std::size_t row_values = std::size_t(meta_.geometry.cols()) * meta_.angles.count();
+  const int cols = meta_.geometry.cols();
+  const int tw = 16 / impl_->opt.tile_rows;
+  if (col0 < 0 || ncols < 0 || col0 + ncols > cols || col0 % tw != 0)
+    core::fail("columns [", col0, ", ", col0 + ncols, ") outside the table's ", cols,
+               " columns or not starting at a packet tile's column (a multiple of ", tw, ")");
+  const std::size_t A = meta_.angles.count();
+  const std::size_t row_values = std::size_t(ncols) * A;
   if (impl_->opt.caster == CasterKind::Sweep) {
     Impl& m = *impl_;
     if (!m.whole) {
@@ -320,26 +382,52 @@ void TableCaster::cast_rows(int row0, int n, void* out) {
       for (std::uint8_t c : mask_) cast += c;
       m.rays += std::uint64_t(cast) * std::uint64_t(meta_.angles.count());
     }
-    const std::size_t row_bytes = row_values * meta_.bytes_per_range();
-    std::memcpy(out, m.whole.get() + std::size_t(row0) * row_bytes, std::size_t(n) * row_bytes);
+    const std::size_t bpr = meta_.bytes_per_range();
+    for (int r = 0; r < n; ++r)
+      std::memcpy(static_cast<std::uint8_t*>(out) + std::size_t(r) * row_values * bpr,
+                  m.whole.get() +
+                      ((std::size_t(row0 + r) * std::size_t(cols)) + std::size_t(col0)) * A * bpr,
+                  row_values * bpr);
     return;
   }
   const int th = impl_->opt.tile_rows;
   const int bands = (n + th - 1) / th;
+  count_listed_to(row0, n, col0);
+  const bool all = impl_->scene && impl_->opt.packets && impl_->opt.packets->cast_blocked_cells();
   // One task per band of tile_rows rows: packets are formed within a band from the band alone,
-  // so the output cannot depend on how TBB splits the range.
+  // so the output cannot depend on how TBB splits the range (nor on the column blocks:
+  // list_block).
   tbb::parallel_for(
       tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& range) {
         for (int b = range.begin(); b < range.end(); ++b) {
           const int r = b * th, h = std::min(th, n - r);
+          const std::size_t before =
+              all ? std::size_t(h) * std::size_t(col0) : prefix_[std::size_t(b)];
           if (meta_.encoding == artifacts::RangeEncoding::U16)
-            impl_->cast_band(row0 + r, h, mask_,
+            impl_->cast_band(row0 + r, h, col0, col0 + ncols, before, mask_,
                              static_cast<std::uint16_t*>(out) + std::size_t(r) * row_values);
           else
-            impl_->cast_band(row0 + r, h, mask_,
+            impl_->cast_band(row0 + r, h, col0, col0 + ncols, before, mask_,
                              static_cast<std::uint8_t*>(out) + std::size_t(r) * row_values);
         }
       });
+  count_listed_to(row0, n, col0 + ncols);  // the next block along these rows starts here
+}
+
+int column_block_tiles(const artifacts::RayTableMeta& meta, const CastOptions& options) {
+  if (meta.layout != artifacts::RayTableLayout::Compact)
+    core::fail("column blocks are of a compact table's tiles");
+  const int T = meta.tile_cells, slab = int(std::lcm(options.tile_rows, T));
+  // Several bands per slab (tiles smaller than packet tiles) must reach the writer band after
+  // band: the whole width then (a table of such small tiles is a test's).
+  if (slab > T) return meta.tile_cols();
+  // A block starts on a packet tile's column too (cast_block).
+  const int unit = std::max(1, 16 / options.tile_rows / T);
+  const std::size_t tile_col_bytes =
+      std::size_t(slab) * std::size_t(T) * meta.angles.count() * meta.bytes_per_range();
+  const int fit = int(std::min<std::size_t>(std::size_t(meta.tile_cols()),
+                                            options.buffer_budget_bytes / 2 / tile_col_bytes));
+  return std::min(meta.tile_cols(), std::max(unit, fit / unit * unit));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -353,32 +441,66 @@ CastSummary cast_table(const artifacts::OccupancyGrid& grid, const CastOptions& 
   const int rows = meta.geometry.rows();
   const std::size_t row_bytes =
       std::size_t(meta.geometry.cols()) * meta.angles.count() * meta.bytes_per_range();
-  // Slabs of about 8 MiB: big contiguous writes, little memory (two slabs in flight: one being
-  // cast while the previous one is written). A multiple of the tile height, so that no packet
-  // tile is cut by a slab boundary; compact: of the table's tiles too (a band of tiles is
-  // compressed from one slab), so at least one band: 2 x tile_cells rows in memory.
-  const std::size_t th =
-      meta.layout == artifacts::RayTableLayout::Compact
-          ? std::lcm(std::size_t(options.tile_rows), std::size_t(meta.tile_cells))
-          : std::size_t(options.tile_rows);
-  const int slab = int(
-      std::clamp<std::size_t>((std::size_t{8} << 20) / row_bytes / th * th, th, std::size_t(rows)));
   std::vector<std::uint8_t> buf[2];
-  buf[0].resize(row_bytes * std::size_t(slab));
-  buf[1].resize(row_bytes * std::size_t(slab));
   std::future<void> pending;
   int which = 0;
-  for (int row0 = 0; row0 < rows; row0 += slab) {
-    const int n = std::min(slab, rows - row0);
-    caster.cast_rows(row0, n, buf[which].data());
-    if (pending.valid()) pending.get();
-    pending = std::async(std::launch::async, [&writer, row0, n, data = buf[which].data()] {
-      writer.write_rows(row0, n, data);
-    });
-    which ^= 1;
+  auto report = [&](int rows_done) {
     if (options.progress)
-      options.progress({row0 + n, rows, caster.rays_cast(),
+      options.progress({rows_done, rows, caster.rays_cast(),
                         std::chrono::duration<double>(Clock::now() - t0).count()});
+  };
+  if (meta.layout == artifacts::RayTableLayout::Compact) {
+    // A slab of whole tile bands (and of packet tiles: no packet is cut by its edge), cast and
+    // compressed in column blocks of whole tiles: the buffers hold two blocks (one cast while
+    // the other is compressed and written), of a size set by the budget, not by the map's
+    // width (a band of 64 rows was 1.8 GB at 20 000 columns in two slabs).
+    const int T = meta.tile_cells, cols = meta.geometry.cols();
+    const int slab = int(std::lcm(options.tile_rows, T));
+    const int block = column_block_tiles(meta, options);
+    const std::size_t tile_col_bytes =
+        std::size_t(slab) * std::size_t(T) * meta.angles.count() * meta.bytes_per_range();
+    buf[0].resize(tile_col_bytes * std::size_t(block));
+    buf[1].resize(tile_col_bytes * std::size_t(block));
+    for (int row0 = 0; row0 < rows; row0 += slab) {
+      const int n = std::min(slab, rows - row0);
+      for (int tc0 = 0; tc0 < meta.tile_cols(); tc0 += block) {
+        const int tc1 = std::min(meta.tile_cols(), tc0 + block);
+        const int c0 = tc0 * T, w = std::min(cols, tc1 * T) - c0;
+        caster.cast_block(row0, n, c0, w, buf[which].data());
+        if (pending.valid()) pending.get();
+        pending =
+            std::async(std::launch::async, [&, row0, n, tc0, tc1, w, data = buf[which].data()] {
+              const std::size_t band_bytes =
+                  std::size_t(T) * std::size_t(w) * meta.angles.count() * meta.bytes_per_range();
+              for (int r = row0; r < row0 + n; r += T)
+                writer.write_encoded_tiles(
+                    r / T, tc0, tc1,
+                    artifacts::encode_tile_block(meta, caster.cast_mask(), r / T, tc0, tc1,
+                                                 data + std::size_t((r - row0) / T) * band_bytes));
+            });
+        which ^= 1;
+      }
+      report(row0 + n);
+    }
+  } else {
+    // Slabs of about 8 MiB: big contiguous writes, little memory (two slabs in flight: one being
+    // cast while the previous one is written). A multiple of the tile height, so that no packet
+    // tile is cut by a slab boundary.
+    const std::size_t th = std::size_t(options.tile_rows);
+    const int slab = int(std::clamp<std::size_t>((std::size_t{8} << 20) / row_bytes / th * th, th,
+                                                 std::size_t(rows)));
+    buf[0].resize(row_bytes * std::size_t(slab));
+    buf[1].resize(row_bytes * std::size_t(slab));
+    for (int row0 = 0; row0 < rows; row0 += slab) {
+      const int n = std::min(slab, rows - row0);
+      caster.cast_rows(row0, n, buf[which].data());
+      if (pending.valid()) pending.get();
+      pending = std::async(std::launch::async, [&writer, row0, n, data = buf[which].data()] {
+        writer.write_rows(row0, n, data);
+      });
+      which ^= 1;
+      report(row0 + n);
+    }
   }
   if (pending.valid()) pending.get();
   const std::uint64_t stored = writer.stored_bytes();
@@ -392,6 +514,7 @@ CastSummary cast_table(const artifacts::OccupancyGrid& grid, const CastOptions& 
   s.rays_settled_exactly = caster.rays_settled_exactly();
   s.segments = caster.segment_count();
   s.bytes = stored;
+  s.buffer_bytes = buf[0].size() + buf[1].size();
   s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return s;
 }

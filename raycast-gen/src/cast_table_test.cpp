@@ -11,6 +11,7 @@
 #include "floorcast/casters/casters.hpp"
 #include "floorcast/casters_testing/test_maps.hpp"
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/sha256.hpp"
 #include "floorcast/core/version.hpp"
 #include "floorcast/testing/testing.hpp"
 
@@ -100,6 +101,42 @@ TEST(CastTable, IdenticalWhateverTheThreadCount) {
       off += std::abs(int(a.view().u16_cell(0)[i]) - int(d.view().u16_cell(0)[i])) > 1;
     EXPECT_EQ(off, 0) << tile_rows;
   }
+}
+
+// A compact band is cast and compressed in column blocks of whole tiles: the file is the same
+// byte for byte whatever the block width (the packets straddling a block's edge are cast as
+// from the whole width), and the buffers are set by the budget, not by the map's width.
+TEST(CastTable, CompactColumnBlocksKeepTheBytesAndBoundTheBuffers) {
+  TempDir dir;
+  CastOptions o;
+  o.angle_count = 24;
+  o.layout = artifacts::RayTableLayout::Compact;
+  o.tile_cells = 16;
+  o.threads = 2;
+  // One tile column of a band: 16 rows x 16 cells x 24 bins x 2 bytes.
+  const std::size_t tile_col = 16 * 16 * 24 * 2;
+  const artifacts::OccupancyGrid grid = casters::testmaps::floor_plan(40, 450, 0.05, 7);
+  o.buffer_budget_bytes = std::size_t{1} << 30;  // the whole width in one block
+  const CastSummary whole = cast_table(grid, o, dir / "whole.h5");
+  EXPECT_EQ(whole.buffer_bytes, 2 * 29 * tile_col);  // 450 cells = 29 tiles wide
+  EXPECT_EQ(whole.rays, std::uint64_t(whole.cells_cast) * 24);
+  for (std::size_t tiles : {1, 3, 5}) {
+    o.buffer_budget_bytes = 2 * tiles * tile_col;
+    const CastSummary s = cast_table(grid, o, dir / "blocks.h5");
+    EXPECT_EQ(core::sha256_file(dir / "blocks.h5"), core::sha256_file(dir / "whole.h5")) << tiles;
+    EXPECT_EQ(s.buffer_bytes, o.buffer_budget_bytes) << tiles;
+    EXPECT_EQ(s.rays, whole.rays) << tiles;  // a straddling packet's cells are counted once
+    EXPECT_EQ(s.bytes, whole.bytes) << tiles;
+  }
+  // Four times as wide, the same budget: the same buffers.
+  o.buffer_budget_bytes = 2 * 3 * tile_col;
+  const CastSummary wide =
+      cast_table(casters::testmaps::floor_plan(40, 1800, 0.05, 7), o, dir / "wide.h5");
+  EXPECT_EQ(wide.buffer_bytes, 2 * 3 * tile_col);
+  // Below one tile per block, one tile per block.
+  o.buffer_budget_bytes = 1;
+  EXPECT_EQ(cast_table(grid, o, dir / "tiny.h5").buffer_bytes, 2 * tile_col);
+  EXPECT_EQ(core::sha256_file(dir / "tiny.h5"), core::sha256_file(dir / "whole.h5"));
 }
 
 // >= 99.9% of entries within 1 mm of the exact range (all entries checked on a small map, the

@@ -88,6 +88,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                                    encoding = "uint16", geometry = "grid", navmesh,
                                    caster = "embree", layout = "compact";
   int angles = 360, threads = 0;
+  double buffer_mib = double(CastOptions{}.buffer_budget_bytes) / double(1 << 20);
   app.add_option("--grid", grid_path, "source occupancy grid (grid.h5)");
   app.add_option("--res", res_text, "table cell size: 5cm, 50mm, 0.05 (default: the grid's)");
   app.add_option("--angles", angles, "angle bins (1..3600), bin k at k*360/N degrees")
@@ -107,6 +108,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("--layout", layout,
                  "compact (tiles of 64 x 64 cells, zstd: the runtime decompresses on first touch) "
                  "| dense (one block the runtime maps)")
+      ->capture_default_str();
+  app.add_option("--buffer-mib", buffer_mib,
+                 "compact: MiB of ranges held between casting and compression, whatever the "
+                 "map's size (at least two tiles' worth is used)")
       ->capture_default_str();
 
   auto* verify =
@@ -200,6 +205,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       core::fail("--caster reference is for tests: use embree or dda");
     o.threads = threads;
     o.layout = artifacts::ray_table_layout_from_string(layout);
+    if (!(buffer_mib > 0.0 && buffer_mib <= 1 << 20))
+      core::fail("--buffer-mib ", buffer_mib, " is out of range: expected (0, 1048576] MiB");
+    o.buffer_budget_bytes = std::size_t(buffer_mib * double(1 << 20));
     o.module = gf.provenance.module;
     if (o.geometry == GeometrySource::Polygons) {
       if (navmesh.empty()) core::fail("--geometry polygons needs --navmesh navmesh.h5");

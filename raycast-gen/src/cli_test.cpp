@@ -223,7 +223,10 @@ TEST_F(Cli, MpiRunWithTwoRanksWritesTheSameBytes) {
   artifacts::write_grid_file(dir / "big.h5", casters::testmaps::floor_plan(150, 190, 0.05, 5),
                              {"test", "", "test", 3});
   const std::string one = (dir / "one.h5").string(), two = (dir / "two.h5").string();
-  const std::string args = " --grid " + (dir / "big.h5").string() + " --angles 16 --threads 1";
+  // --buffer-mib 0.25: one 64 x 64 x 16 tile per column block, so the ranks cast and send
+  // every band in three blocks.
+  const std::string args =
+      " --grid " + (dir / "big.h5").string() + " --angles 16 --threads 1 --buffer-mib 0.25";
   ASSERT_EQ(
       std::system((std::string(RAYCAST_GEN_EXE) + args + " --out " + one + " > /dev/null").c_str()),
       0);
@@ -235,6 +238,13 @@ TEST_F(Cli, MpiRunWithTwoRanksWritesTheSameBytes) {
   ASSERT_EQ(std::system(mpi.c_str()), 0) << floorcast::testing::read_text(dir / "mpi.txt");
   EXPECT_NE(floorcast::testing::read_text(dir / "mpi.txt").find("compact"), std::string::npos);
   EXPECT_EQ(core::sha256_file(one), core::sha256_file(two));
+  // And the same bytes as one process casting whole bands.
+  const std::string whole = (dir / "whole.h5").string();
+  ASSERT_EQ(std::system((std::string(RAYCAST_GEN_EXE) + " --grid " + (dir / "big.h5").string() +
+                         " --angles 16 --threads 1 --out " + whole + " > /dev/null")
+                            .c_str()),
+            0);
+  EXPECT_EQ(core::sha256_file(whole), core::sha256_file(two));
   const artifacts::RayTable t = artifacts::RayTable::open(two);
   EXPECT_EQ(t.tiles()->tile_count(), 3u * 3u);
 #endif

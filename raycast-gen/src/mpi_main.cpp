@@ -1,9 +1,10 @@
 // raycast-gen-mpi: raycast-gen's command line, the table cast by the ranks of an MPI job
 // (docs/scaling.md). Every rank parses the same argv and builds the same TableCaster (grid, mask,
-// scene); band b of tiles (tile_cells rows) is cast and compressed by rank b mod N, and rank 0
-// writes the bands in order through the same RayTableWriter calls as one process makes
-// (write_encoded_band), so the file is byte-identical to raycast-gen's. The ranks send their
-// encoded bands to rank 0 with plain MPI_Send / MPI_Recv (one message per band: a header of
+// scene); band b of tiles (tile_cells rows) is cast and compressed, in column blocks of bounded
+// size, by rank b mod N, and rank 0 writes the blocks in order through the same RayTableWriter
+// calls as one process makes (write_encoded_tiles), so the file is byte-identical to
+// raycast-gen's. The ranks send their
+// encoded blocks to rank 0 with plain MPI_Send / MPI_Recv (one message per block: a header of
 // index, checksum and size per tile, then the frames), no file per rank, no join step.
 // Linked against OpenMPI in its own binary so that raycast-gen itself needs no MPI runtime;
 // raycast-gen re-executes this one when it finds itself started by mpirun (main.cpp).
@@ -85,13 +86,17 @@ fc::raycast::CastSummary cast_by_bands(const fa::OccupancyGrid& grid,
   fc::raycast::TableCaster caster(grid, options);
   const fa::RayTableMeta& meta = caster.meta();
   const int T = meta.tile_cells, bands = meta.tile_rows(), rows = meta.geometry.rows();
-  const std::size_t row_bytes =
-      std::size_t(meta.geometry.cols()) * std::size_t(meta.angles.count()) * meta.bytes_per_range();
-  std::vector<std::uint8_t> buf(row_bytes * std::size_t(T));
-  auto cast_band = [&](int b) {
-    const int n = std::min(T, rows - b * T);
-    caster.cast_rows(b * T, n, buf.data());
-    return fa::encode_tile_band(meta, caster.cast_mask(), b, buf.data());
+  const int cols = meta.geometry.cols(), tile_cols = meta.tile_cols();
+  // A band is cast and encoded in column blocks (as cast_table does), so a rank's memory does not
+  // grow with the map's width; a block's tiles are one message, tagged with the band (messages
+  // of one sender and tag arrive in order, MPI-3.1 §3.5).
+  const int block = fc::raycast::column_block_tiles(meta, options);
+  const std::size_t cell_bytes = std::size_t(meta.angles.count()) * meta.bytes_per_range();
+  std::vector<std::uint8_t> buf(std::size_t(T) * std::size_t(block) * std::size_t(T) * cell_bytes);
+  auto cast_block = [&](int b, int tc0, int tc1) {
+    const int n = std::min(T, rows - b * T), c0 = tc0 * T, w = std::min(cols, tc1 * T) - c0;
+    caster.cast_block(b * T, n, c0, w, buf.data());
+    return fa::encode_tile_block(meta, caster.cast_mask(), b, tc0, tc1, buf.data());
   };
   std::uint64_t stored = 0;
   if (g_rank == 0) {
@@ -99,16 +104,19 @@ fc::raycast::CastSummary cast_by_bands(const fa::OccupancyGrid& grid,
     std::vector<std::uint8_t> msg;
     for (int b = 0; b < bands; ++b) {
       const int owner = b % g_size;
-      if (owner == 0) {
-        writer.write_encoded_band(b, cast_band(b));
-      } else {
-        MPI_Status st;
-        MPI_Probe(owner, b, MPI_COMM_WORLD, &st);
-        int bytes = 0;
-        MPI_Get_count(&st, MPI_BYTE, &bytes);
-        msg.resize(std::size_t(bytes));
-        MPI_Recv(msg.data(), bytes, MPI_BYTE, owner, b, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        writer.write_encoded_band(b, unpack(msg, b));
+      for (int tc0 = 0; tc0 < tile_cols; tc0 += block) {
+        const int tc1 = std::min(tile_cols, tc0 + block);
+        if (owner == 0) {
+          writer.write_encoded_tiles(b, tc0, tc1, cast_block(b, tc0, tc1));
+        } else {
+          MPI_Status st;
+          MPI_Probe(owner, b, MPI_COMM_WORLD, &st);
+          int bytes = 0;
+          MPI_Get_count(&st, MPI_BYTE, &bytes);
+          msg.resize(std::size_t(bytes));
+          MPI_Recv(msg.data(), bytes, MPI_BYTE, owner, b, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+          writer.write_encoded_tiles(b, tc0, tc1, unpack(msg, b));
+        }
       }
       if (options.progress)
         options.progress({std::min(rows, (b + 1) * T), rows, caster.rays_cast(),
@@ -117,16 +125,20 @@ fc::raycast::CastSummary cast_by_bands(const fa::OccupancyGrid& grid,
     stored = writer.stored_bytes();
     writer.commit();
   } else {
-    for (int b = g_rank; b < bands; b += g_size) {
-      const std::vector<std::uint8_t> msg = pack(cast_band(b));
-      if (msg.size() > std::size_t(std::numeric_limits<int>::max()))
-        fc::core::fail("MPI: tile band ", b, " is ", msg.size(), " bytes, beyond one message");
-      MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, b, MPI_COMM_WORLD);
-    }
+    for (int b = g_rank; b < bands; b += g_size)
+      for (int tc0 = 0; tc0 < tile_cols; tc0 += block) {
+        const std::vector<std::uint8_t> msg =
+            pack(cast_block(b, tc0, std::min(tile_cols, tc0 + block)));
+        if (msg.size() > std::size_t(std::numeric_limits<int>::max()))
+          fc::core::fail("MPI: a block of tile band ", b, " is ", msg.size(),
+                         " bytes, beyond one message");
+        MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, b, MPI_COMM_WORLD);
+      }
   }
   std::uint64_t mine[2] = {caster.rays_cast(), caster.rays_settled_exactly()}, all[2] = {0, 0};
   MPI_Reduce(mine, all, 2, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
   fc::raycast::CastSummary s;
+  s.buffer_bytes = buf.size();
   s.layout = meta.layout;
   s.cells = meta.geometry.cell_count();
   s.cells_cast = std::size_t(std::count(caster.cast_mask().begin(), caster.cast_mask().end(), 1));

@@ -192,6 +192,37 @@ TEST_F(CompactTable, EncodingIsDeterministicAndWriterChecksBands) {
   EXPECT_THROW(w.commit(), core::Error);                   // rows missing
 }
 
+// A band written in column blocks (encode_tile_block, write_encoded_tiles: how raycast-gen
+// bounds its memory on wide maps) makes the file whole bands make, byte for byte.
+TEST_F(CompactTable, ColumnBlocksWriteTheSameFile) {
+  const RayTableMeta m = meta(RayTableLayout::Compact);
+  const int T = 16, cols = 45, A = 24;
+  const auto blocks = dir / "blocks.h5";
+  {
+    RayTableWriter w(blocks, m, mask);
+    for (int b = 0; b < m.tile_rows(); ++b) {
+      const int band_rows = std::min(T, m.geometry.rows() - b * T);
+      // Blocks of one and two tile columns: [0, 1), [1, 3).
+      for (auto [tc0, tc1] : {std::pair{0, 1}, std::pair{1, 3}}) {
+        const int c0 = tc0 * T, w_cols = std::min(cols, tc1 * T) - c0;
+        std::vector<std::uint16_t> block(std::size_t(band_rows) * std::size_t(w_cols) * A);
+        for (int r = 0; r < band_rows; ++r)
+          std::copy_n(values.data() + (std::size_t(b * T + r) * cols + std::size_t(c0)) * A,
+                      std::size_t(w_cols) * A, block.data() + std::size_t(r) * w_cols * A);
+        const auto tiles = encode_tile_block(m, mask, b, tc0, tc1, block.data());
+        if (b == 0 && tc0 == 1) {
+          EXPECT_THROW(w.write_encoded_tiles(0, 2, 3, tiles), core::Error);  // skips tile 1
+          EXPECT_THROW(w.write_encoded_tiles(1, 0, 1, tiles), core::Error);  // band 0 unfinished
+          EXPECT_THROW(w.commit(), core::Error);
+        }
+        w.write_encoded_tiles(b, tc0, tc1, tiles);
+      }
+    }
+    w.commit();
+  }
+  EXPECT_EQ(testing::read_text(blocks), testing::read_text(compact));
+}
+
 TEST_F(CompactTable, InfoNamesTheLayoutTileAndSizes) {
   const std::string d = describe_artifact(compact);
   EXPECT_NE(d.find("compact"), std::string::npos) << d;

@@ -101,7 +101,7 @@ struct RayTableWriter::Impl {
   std::uint32_t crc = 0;
   std::size_t cells_in_block = 0;
   // Compact: the next band to store, each tile's checksum (0 where none is stored), bytes stored.
-  int next_band = 0;
+  int next_band = 0, next_tile_col = 0;
   std::vector<std::uint32_t> tile_crc;
   std::uint64_t stored = 0;
   const std::vector<std::uint8_t>* mask = nullptr;  // the caller's, outliving the writer
@@ -149,12 +149,24 @@ std::vector<EncodedTile> encode_tile_band(const RayTableMeta& m,
                                           const std::vector<std::uint8_t>& cast_mask, int band,
                                           const void* rows) {
   if (m.layout != RayTableLayout::Compact) core::fail("encode_tile_band: the table is not compact");
+  return encode_tile_block(m, cast_mask, band, 0, m.tile_cols(), rows);
+}
+
+std::vector<EncodedTile> encode_tile_block(const RayTableMeta& m,
+                                           const std::vector<std::uint8_t>& cast_mask, int band,
+                                           int tile_col0, int tile_col1, const void* values) {
+  if (m.layout != RayTableLayout::Compact)
+    core::fail("encode_tile_block: the table is not compact");
   if (band < 0 || band >= m.tile_rows())
-    core::fail("encode_tile_band: band ", band, " is outside the table's ", m.tile_rows());
+    core::fail("encode_tile_block: band ", band, " is outside the table's ", m.tile_rows());
+  if (tile_col0 < 0 || tile_col0 > tile_col1 || tile_col1 > m.tile_cols())
+    core::fail("encode_tile_block: tile columns [", tile_col0, ", ", tile_col1,
+               ") outside the table's ", m.tile_cols());
   if (cast_mask.size() != m.geometry.cell_count())
-    core::fail("encode_tile_band: cast mask has ", cast_mask.size(), " cells, expected ",
+    core::fail("encode_tile_block: cast mask has ", cast_mask.size(), " cells, expected ",
                m.geometry.cell_count());
   const int t = m.tile_cells, cols = m.geometry.cols();
+  const int block_c0 = tile_col0 * t, block_cols = std::min(cols, tile_col1 * t) - block_c0;
   const int band_rows = std::min(t, m.geometry.rows() - band * t);
   const std::size_t cell_bytes = std::size_t(m.angles.count()) * m.bytes_per_range();
   const std::size_t tile_bytes = m.tile_bytes();
@@ -162,16 +174,16 @@ std::vector<EncodedTile> encode_tile_band(const RayTableMeta& m,
   std::vector<EncodedTile> out;
   std::unique_ptr<ZSTD_CCtx, std::size_t (*)(ZSTD_CCtx*)> cctx(ZSTD_createCCtx(), ZSTD_freeCCtx);
   if (!cctx) core::fail("cannot create a zstd compression context");
-  const auto* src = static_cast<const std::uint8_t*>(rows);
-  for (int tc = 0; tc < m.tile_cols(); ++tc) {
+  const auto* src = static_cast<const std::uint8_t*>(values);
+  for (int tc = tile_col0; tc < tile_col1; ++tc) {
     if (!tile_has_cast(m, cast_mask.data(), band, tc)) continue;
     // Cells beyond the grid's last row or column pad the tile with zeros (HDF5 edge chunks
     // are full-size too).
     std::fill(tile.begin(), tile.end(), std::uint8_t(0));
-    const int c0 = tc * t, w = std::min(t, cols - c0);
+    const int c0 = tc * t - block_c0, w = std::min(t, block_cols - c0);
     for (int r = 0; r < band_rows; ++r)
       std::memcpy(tile.data() + std::size_t(r) * std::size_t(t) * cell_bytes,
-                  src + (std::size_t(r) * std::size_t(cols) + std::size_t(c0)) * cell_bytes,
+                  src + (std::size_t(r) * std::size_t(block_cols) + std::size_t(c0)) * cell_bytes,
                   std::size_t(w) * cell_bytes);
     EncodedTile e;
     e.index = std::size_t(band) * std::size_t(m.tile_cols()) + std::size_t(tc);
@@ -280,18 +292,25 @@ std::uint64_t RayTableWriter::stored_bytes() const {
 }
 
 void RayTableWriter::write_encoded_band(int band, const std::vector<EncodedTile>& tiles) {
+  write_encoded_tiles(band, 0, meta_.tile_cols(), tiles);
+}
+
+void RayTableWriter::write_encoded_tiles(int band, int tile_col0, int tile_col1,
+                                         const std::vector<EncodedTile>& tiles) {
   if (!impl_) core::fail("ray table writer: already committed");
   if (meta_.layout != RayTableLayout::Compact)
     core::fail(impl_->h5.name(), ": encoded tiles given to a dense table");
   h5::quiet();
   Impl& m = *impl_;
-  if (band != m.next_band)
-    core::fail(m.h5.name(), ": tile band ", band, " written out of order (next is ", m.next_band,
+  if (band != m.next_band || tile_col0 != m.next_tile_col || tile_col1 < tile_col0 ||
+      tile_col1 > meta_.tile_cols())
+    core::fail(m.h5.name(), ": tiles [", tile_col0, ", ", tile_col1, ") of band ", band,
+               " written out of order (next is tile ", m.next_tile_col, " of band ", m.next_band,
                " of ", meta_.tile_rows(), ")");
-  // The band must hold exactly the tiles with a cast cell, in order: a reader derives which
+  // The block must hold exactly the tiles with a cast cell, in order: a reader derives which
   // tiles are stored from the cast mask.
   std::size_t i = 0;
-  for (int tc = 0; tc < meta_.tile_cols(); ++tc) {
+  for (int tc = tile_col0; tc < tile_col1; ++tc) {
     if (!tile_has_cast(meta_, m.mask->data(), band, tc)) continue;
     const std::size_t index = std::size_t(band) * std::size_t(meta_.tile_cols()) + std::size_t(tc);
     if (i >= tiles.size() || tiles[i].index != index || tiles[i].bytes.empty() ||
@@ -307,9 +326,14 @@ void RayTableWriter::write_encoded_band(int band, const std::vector<EncodedTile>
     m.stored += e.bytes.size();
   }
   if (i != tiles.size())
-    core::fail(m.h5.name(), ": tile band ", band, " has ", tiles.size(), " tiles, expected ", i);
-  ++m.next_band;
-  m.next_row = std::min(meta_.geometry.rows(), m.next_band * meta_.tile_cells);
+    core::fail(m.h5.name(), ": tiles [", tile_col0, ", ", tile_col1, ") of band ", band, " are ",
+               tiles.size(), " tiles, expected ", i);
+  m.next_tile_col = tile_col1;
+  if (m.next_tile_col == meta_.tile_cols()) {
+    m.next_tile_col = 0;
+    ++m.next_band;
+    m.next_row = std::min(meta_.geometry.rows(), m.next_band * meta_.tile_cells);
+  }
 }
 
 void RayTableWriter::write_rows(int row0, int row_count, const void* values) {

@@ -92,7 +92,12 @@ struct CastOptions {
   // dense (mapped by the runtime) or compact (tiles of kRaysTileCells, zstd; raycast-gen's
   // default, docs/formats.md#raysh5).
   artifacts::RayTableLayout layout = artifacts::RayTableLayout::Dense;
-  int tile_cells = artifacts::kRaysTileCells;         // compact only
+  int tile_cells = artifacts::kRaysTileCells;  // compact only
+  // Compact only: the ranges held in memory between casting and compression (two column
+  // blocks of one band of tiles, one being cast while the other is compressed and written),
+  // whatever the map's width and height. A block is at least one tile wide (2 x 2.8 MiB at 64
+  // cells and 360 bins of uint16), so a budget below two tiles holds two tiles.
+  std::size_t buffer_budget_bytes = std::size_t{64} << 20;
   std::function<void(const CastProgress&)> progress;  // called after each slab of rows
 };
 
@@ -105,6 +110,9 @@ struct CastSummary {
   std::uint64_t bytes = 0;      // the table's range data as stored (compressed when compact)
   std::uint64_t raw_bytes = 0;  // the same, uncompressed (rows x cols x angles x encoding)
   artifacts::RayTableLayout layout = artifacts::RayTableLayout::Dense;
+  // The ranges held in memory at once while casting (the slab or column-block buffers): bounded
+  // by CastOptions::buffer_budget_bytes when compact.
+  std::uint64_t buffer_bytes = 0;
   // "cells cast 512345/1000000, rays 184444200, 3.21 s, 57.5 Mrays/s, 686.6 MiB"
   std::string line() const;
 };
@@ -130,15 +138,29 @@ class TableCaster {
   const std::vector<std::uint8_t>& cast_mask() const { return mask_; }
   std::size_t segment_count() const;
   void cast_rows(int row0, int n, void* out);
+  // Table rows [row0, row0 + n), columns [col0, col0 + ncols) into out (n rows of ncols cells,
+  // theta innermost): the same values cast_rows gives those cells (the same packets are cast).
+  // col0 a multiple of 16 / tile_rows. Blocks along the same rows are cheapest left to right.
+  void cast_block(int row0, int n, int col0, int ncols, void* out);
   std::uint64_t rays_cast() const;
   std::uint64_t rays_settled_exactly() const;
 
  private:
   struct Impl;
+  // prefix_[b] = the cells listed for casting in columns [0, col0) of the b-th band of tile_rows
+  // rows from row0 (where a block's first packet starts).
+  void count_listed_to(int row0, int n, int col0);
   artifacts::RayTableMeta meta_;
   std::vector<std::uint8_t> mask_;
+  int prefix_row0_ = -1, prefix_rows_ = 0, prefix_col_ = 0;
+  std::vector<std::size_t> prefix_;
   std::unique_ptr<Impl> impl_;
 };
+
+// Compact: how many tile columns one block of a band holds, so that two blocks fit
+// options.buffer_budget_bytes (at least one tile; the whole width when tiles are smaller than
+// the packet tiles). cast_table and raycast-gen-mpi cast and encode a band block by block.
+int column_block_tiles(const artifacts::RayTableMeta& meta, const CastOptions& options);
 
 // Casts the whole table and writes it atomically to `out` (no partial file on any error).
 CastSummary cast_table(const artifacts::OccupancyGrid& grid, const CastOptions& options,

@@ -101,12 +101,20 @@ struct EncodedTile {
 std::vector<EncodedTile> encode_tile_band(const RayTableMeta& meta,
                                           const std::vector<std::uint8_t>& cast_mask, int band,
                                           const void* rows);
+// The same tiles for tile columns [tile_col0, tile_col1) of the band only, from `values`: the
+// band's rows of those columns' cells (band rows x min(cols, tile_col1 * tile_cells) - tile_col0
+// * tile_cells cells x angle_count), so a band can be cast and encoded in column blocks of
+// bounded size whatever the width. Each tile's bytes are encode_tile_band's.
+std::vector<EncodedTile> encode_tile_block(const RayTableMeta& meta,
+                                           const std::vector<std::uint8_t>& cast_mask, int band,
+                                           int tile_col0, int tile_col1, const void* values);
 
 // Streams a table into a new file: rows are written in order, in slabs, then commit() renames
 // the temporary file over the target. Destroying it without commit() removes the temporary.
 // The layout is meta.layout's; a compact table takes slabs of whole tile bands (row0 and
 // row_count multiples of tile_cells but for the last band) and holds no more than one band's
-// compressed tiles, or takes bands already encoded (write_encoded_band).
+// compressed tiles, or takes tiles already encoded, by bands or column blocks of a band
+// (write_encoded_band, write_encoded_tiles: each tile goes to the file as it comes).
 class RayTableWriter {
  public:
   // cast_mask: one byte per cell (row-major, row 0 at the bottom), 1 = cast, 0 = not cast
@@ -123,6 +131,11 @@ class RayTableWriter {
   void write_rows(int row0, int row_count, const void* values);
   // Compact only: band `band`'s tiles as encode_tile_band made them, bands in order.
   void write_encoded_band(int band, const std::vector<EncodedTile>& tiles);
+  // Compact only: tile columns [tile_col0, tile_col1) of band `band` as encode_tile_block made
+  // them; blocks in order (a band's blocks left to right, then the next band). The file is the
+  // same as from write_encoded_band of the whole band.
+  void write_encoded_tiles(int band, int tile_col0, int tile_col1,
+                           const std::vector<EncodedTile>& tiles);
   void commit();
   // Bytes of compressed tiles written so far (compact), or of the ranges (dense).
   std::uint64_t stored_bytes() const;
