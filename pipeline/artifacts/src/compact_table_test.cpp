@@ -96,6 +96,8 @@ class CompactTable : public ::testing::Test {
   std::vector<std::uint16_t> values;
 };
 
+std::size_t small_tile_bytes() { return 16 * 16 * 24 * 2; }
+
 void expect_same_ranges(const RayTable& a, const RayTable& b, std::mt19937* shuffle) {
   const std::size_t cells = a.meta().geometry.cell_count();
   std::vector<std::size_t> order(cells);
@@ -221,6 +223,29 @@ TEST_F(CompactTable, ColumnBlocksWriteTheSameFile) {
     w.commit();
   }
   EXPECT_EQ(testing::read_text(blocks), testing::read_text(compact));
+}
+
+// The read-ahead of a module switch (ModuleTables::prepare): the tiles round a point are
+// decompressed before any lookup, once, never more than the cache's slots less one.
+TEST_F(CompactTable, WarmDecompressesTheTilesRoundAPointOnce) {
+  const RayTable t = RayTable::open(compact);
+  // Cell (56, 38), inside tile (3, 2): a 10 cm disc stays within it.
+  const core::Vec2 p = t.meta().geometry.cell_center({56, 38});
+  EXPECT_EQ(t.warm(p, 0.1), 1u);
+  EXPECT_EQ(t.tiles()->loads(), 1u);
+  EXPECT_EQ(t.warm(p, 0.1), 0u);  // already there
+  // 1 m round it: tile rows 2 .. 4, tile columns 1 .. 2 (20 cells each way), less tiles (2, 1)
+  // (no cast cell: not stored) and (3, 2) (loaded).
+  EXPECT_EQ(t.warm(p, 1.0), 4u);
+  EXPECT_EQ(t.view().raw(t.meta().geometry.linear({56, 38}), 3),
+            values[t.meta().geometry.linear({56, 38}) * 24 + 3]);
+  EXPECT_EQ(t.warm({100.0, 100.0}, 1.0), 0u);  // off the map: nothing
+  EXPECT_THROW(t.warm(p, -1.0), core::Error);
+  EXPECT_THROW(t.warm({std::nan(""), 0.0}, 1.0), core::Error);
+  // Two slots: one tile at most, the other slot kept for the lookup that follows.
+  const RayTable small = RayTable::open(compact, {}, 2 * small_tile_bytes());
+  ASSERT_EQ(small.tiles()->slot_count(), 2u);
+  EXPECT_EQ(small.warm(p, 10.0), 1u);
 }
 
 TEST_F(CompactTable, InfoNamesTheLayoutTileAndSizes) {

@@ -499,6 +499,48 @@ std::uint64_t RayTable::stored_bytes() const {
   return tiles_ ? tiles_->compressed_bytes() : meta_.table_bytes();
 }
 
+std::size_t RayTable::warm(core::Vec2 centre_m, double radius_m) const {
+  if (!std::isfinite(centre_m.x) || !std::isfinite(centre_m.y) || !(radius_m >= 0.0) ||
+      !std::isfinite(radius_m))
+    core::fail(path_.string(), ": warm-up around (", centre_m.x, ", ", centre_m.y, ") radius ",
+               radius_m, " m: expected a finite point and radius");
+  const core::GridGeometry& g = meta_.geometry;
+  const double res = g.resolution_m();
+  const core::Vec2 o = g.origin_m();
+  // The box of cells the disc overlaps, clipped to the grid (a point off the map warms nothing).
+  const auto lo = [&](double v, double origin, int n) {
+    return int(std::clamp(std::floor((v - radius_m - origin) / res), 0.0, double(n)));
+  };
+  const auto hi = [&](double v, double origin, int n) {
+    return int(std::clamp(std::floor((v + radius_m - origin) / res) + 1.0, 0.0, double(n)));
+  };
+  const int r0 = lo(centre_m.y, o.y, g.rows()), r1 = hi(centre_m.y, o.y, g.rows());
+  const int c0 = lo(centre_m.x, o.x, g.cols()), c1 = hi(centre_m.x, o.x, g.cols());
+  if (r0 >= r1 || c0 >= c1) return 0;
+  const RayTableView& v = *view_;
+  if (tiles_) {
+    const int t = meta_.tile_cells;
+    const std::uint64_t before = tiles_->loads();
+    std::size_t budget = tiles_->slot_count() - 1;
+    for (int tr = r0 / t; tr <= (r1 - 1) / t; ++tr)
+      for (int tc = c0 / t; tc <= (c1 - 1) / t && budget > 0; ++tc) {
+        const std::size_t tile = std::size_t(tr) * std::size_t(meta_.tile_cols()) + std::size_t(tc);
+        if (tiles_->extents()[tile].bytes == 0) continue;
+        v.raw(g.linear({tr * t, tc * t}), 0);
+        --budget;
+      }
+    return std::size_t(tiles_->loads() - before);
+  }
+  const std::size_t before = verified_block_count();
+  // Blocks are runs of kRaysBlockCells cells in row-major order: one lookup per block a row of
+  // the box crosses.
+  for (int r = r0; r < r1; ++r) {
+    for (int c = c0; c < c1; c += int(kRaysBlockCells)) v.raw(g.linear({r, c}), 0);
+    v.raw(g.linear({r, c1 - 1}), 0);
+  }
+  return verified_block_count() - before;
+}
+
 std::size_t RayTable::verified_block_count() const {
   if (tiles_) return tiles_->checked_count();
   std::size_t n = 0;

@@ -119,7 +119,9 @@ void BM_GlobalCompact(benchmark::State& s) { global(s, "FLOORCAST_BENCH_COMPACT"
 BENCHMARK(BM_GlobalDense)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GlobalCompact)->Unit(benchmark::kMillisecond);
 
-void switch_to(benchmark::State& state, const char* var) {
+// warm: prepare is told where the robot comes in (the truth pose stands for the door), so the
+// tiles round it are decompressed in the background open, not by the first update.
+void switch_to(benchmark::State& state, const char* var, bool warm) {
   const auto dir = floors(var);
   if (!dir) return state.SkipWithError("set FLOORCAST_BENCH_DENSE / _COMPACT to floors dirs");
   Truth t;
@@ -132,7 +134,8 @@ void switch_to(benchmark::State& state, const char* var) {
     state.PauseTiming();
     auto m = std::make_unique<fc::robot::ModuleTables>(fc::robot::ModuleTables::floors_layout(*dir),
                                                        config(500));
-    m->prepare(module_id());
+    m->prepare(module_id(), warm ? std::optional(fc::core::Vec2{t.pose.x, t.pose.y})
+                                 : std::optional<fc::core::Vec2>());
     while (!m->ready(module_id())) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     state.ResumeTiming();
     auto& map = m->switch_to(module_id());
@@ -141,14 +144,20 @@ void switch_to(benchmark::State& state, const char* var) {
     f.update(t.pose, fc::mcl::ScanView{0.0, std::numbers::pi / 180, t.scan});
     benchmark::DoNotOptimize(f.estimate());
     state.PauseTiming();
+    state.counters["warmed"] = double(m->warmed_count());
+    if (map.table.tiles()) state.counters["tiles_loaded"] = double(map.table.tiles()->loads());
     m.reset();  // the unmapping, untimed
     state.ResumeTiming();
   }
 }
-void BM_SwitchDense(benchmark::State& s) { switch_to(s, "FLOORCAST_BENCH_DENSE"); }
-void BM_SwitchCompact(benchmark::State& s) { switch_to(s, "FLOORCAST_BENCH_COMPACT"); }
+void BM_SwitchDense(benchmark::State& s) { switch_to(s, "FLOORCAST_BENCH_DENSE", false); }
+void BM_SwitchCompact(benchmark::State& s) { switch_to(s, "FLOORCAST_BENCH_COMPACT", false); }
+void BM_SwitchDenseWarm(benchmark::State& s) { switch_to(s, "FLOORCAST_BENCH_DENSE", true); }
+void BM_SwitchCompactWarm(benchmark::State& s) { switch_to(s, "FLOORCAST_BENCH_COMPACT", true); }
 BENCHMARK(BM_SwitchDense)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK(BM_SwitchCompact)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(BM_SwitchDenseWarm)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(BM_SwitchCompactWarm)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 // The open itself (what the background prepare does): attributes, mask, and for the compact
 // table the tile index.

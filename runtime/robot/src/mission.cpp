@@ -707,7 +707,11 @@ void Mission::on_leg_change() {
   if (!follower_) return;
   const auto& legs = follower_->route().legs;
   const std::size_t leg = follower_->leg();
-  if (leg + 1 < legs.size()) tables_.prepare(legs[leg + 1].module);
+  // The next leg starts at its entry door: the table round it is read ahead with the open.
+  if (leg + 1 < legs.size())
+    tables_.prepare(legs[leg + 1].module, legs[leg + 1].points.empty()
+                                              ? std::nullopt
+                                              : std::optional(legs[leg + 1].points.front()));
 }
 
 void Mission::check_battery() {

@@ -47,7 +47,7 @@ ModuleMap& ModuleTables::current() {
   return *current_;
 }
 
-std::unique_ptr<ModuleMap> ModuleTables::open(int module) const {
+std::unique_ptr<ModuleMap> ModuleTables::open(int module, std::optional<core::Vec2> entry) {
   const std::filesystem::path path = path_of_(module);
   // The grid beside the table (build/floors/NN, a bundle's floors/NN) is the one it must have
   // been cast from: its verified content hash is the table's expected grid_sha256.
@@ -60,6 +60,7 @@ std::unique_ptr<ModuleMap> ModuleTables::open(int module) const {
   if (table.meta().module >= 0 && table.meta().module != module)
     core::fail(path.string(), ": the table is module ", table.meta().module, "'s, expected ",
                module);
+  if (entry) warmed_ = table.warm(*entry, kWarmRadiusM);
   return std::make_unique<ModuleMap>(module, std::move(table), config_, bins_);
 }
 
@@ -106,7 +107,7 @@ ModuleMap& ModuleTables::carry_to(int module, const core::Pose2& frame_change) {
   return *current_;
 }
 
-void ModuleTables::prepare(int module) {
+void ModuleTables::prepare(int module, std::optional<core::Vec2> entry) {
   if ((current_ && current_->module == module) || next_module_ == module) return;
   if (next_.valid()) {
     try {
@@ -115,7 +116,8 @@ void ModuleTables::prepare(int module) {
     }
   }
   next_module_ = module;
-  next_ = std::async(std::launch::async, [this, module] { return open(module); });
+  warmed_ = 0;
+  next_ = std::async(std::launch::async, [this, module, entry] { return open(module, entry); });
 }
 
 bool ModuleTables::ready(int module) const {

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "floorcast/artifacts/occupancy_grid.hpp"
 #include "floorcast/artifacts/ray_table.hpp"
 #include "floorcast/core/error.hpp"
@@ -40,6 +43,19 @@ TEST(ModuleTables, RefusesATableCastFromAnotherGridThanTheOneBesideIt) {
   write_module(dir / "floors", room(artifacts::Cell::Free));
   EXPECT_NO_THROW(tables.switch_to(0));
   EXPECT_EQ(tables.current_module(), 0);
+}
+
+// prepare with the entry door reads the table round it ahead, in the background open.
+TEST(ModuleTables, PrepareWithAnEntryReadsTheTableRoundItAhead) {
+  testing::TempDir dir;
+  write_module(dir / "floors", room(artifacts::Cell::Free));
+  ModuleTables tables(ModuleTables::floors_layout(dir / "floors"), mcl::MclConfig{});
+  tables.prepare(0, core::Vec2{0.5, 0.5});
+  while (!tables.ready(0)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  // 20 x 30 cells of 360 bins: 600 cells, one checksum block, verified by the read-ahead.
+  EXPECT_EQ(tables.warmed_count(), 1u);
+  ModuleMap& m = tables.switch_to(0);
+  EXPECT_EQ(m.table.verified_block_count(), 1u);
 }
 
 }  // namespace

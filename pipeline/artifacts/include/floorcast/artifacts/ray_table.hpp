@@ -185,6 +185,13 @@ class RayTable {
   const TileCache* tiles() const { return tiles_.get(); }
   // Bytes the ranges take in the file: the compressed tiles, or the dense dataset.
   std::uint64_t stored_bytes() const;
+  // Reads ahead the cells within radius_m of centre_m (metres, the table's frame) as a lookup
+  // would: compact, decompresses their stored tiles into the cache (never more than its slots
+  // less one, so a warm-up evicts nothing it loaded); dense, verifies their checksum blocks. So
+  // the first filter update there finds them ready (ModuleTables::prepare: the tiles round the
+  // entry door, off the control cycle). Not concurrently with lookups: before the table is
+  // handed to the filter. Returns the tiles decompressed (compact) or blocks verified (dense).
+  std::size_t warm(core::Vec2 centre_m, double radius_m) const;
 
  private:
   struct Guard;

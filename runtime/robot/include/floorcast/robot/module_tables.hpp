@@ -6,10 +6,12 @@
 // the ≤ 5 ms switch of docs/performance.md); after a lift the caller re-seeds it. The next
 // module is opened in the background (prepare) while the robot drives the current one, so the
 // switch itself only moves particles; the table left behind is unmapped in the background.
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <future>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "floorcast/artifacts/ray_table.hpp"
@@ -56,8 +58,17 @@ class ModuleTables {
   // odometry reference, so its next update takes the odometry it is given as the reference.
   ModuleMap& carry_to(int module, const core::Pose2& frame_change);
   // Opens `module` in the background (the next one on the route); no-op when it is current
-  // or already prepared. A different pending module is dropped once it has opened.
-  void prepare(int module);
+  // or already prepared. A different pending module is dropped once it has opened. With
+  // `entry` (the door the robot will come in by, in the module's frame), the table round it
+  // (kWarmRadiusM) is read ahead too, still in the background: a compact table's tiles there
+  // are decompressed, so the first update after the switch finds them in the cache
+  // (RayTable::warm; docs/performance.md, the switch to a compact table).
+  void prepare(int module, std::optional<core::Vec2> entry = std::nullopt);
+  // The cloud carried through a door lies within a metre or so of it; a 64-cell tile at 5 cm is
+  // 3.2 m: a disc of 2 m takes the 1 … 4 tiles (9 at a corner of four) it can reach.
+  static constexpr double kWarmRadiusM = 2.0;
+  // Tiles decompressed (or dense blocks verified) by the last prepare's read-ahead.
+  std::size_t warmed_count() const { return warmed_; }
   bool prepared(int module) const { return next_module_ == module; }
   // Prepared and opened: switching to it waits for nothing.
   bool ready(int module) const;
@@ -65,7 +76,7 @@ class ModuleTables {
   int mapped_count() const;
 
  private:
-  std::unique_ptr<ModuleMap> open(int module) const;
+  std::unique_ptr<ModuleMap> open(int module, std::optional<core::Vec2> entry = std::nullopt);
   std::unique_ptr<ModuleMap> take_prepared(int module);
 
   PathOf path_of_;
@@ -73,6 +84,7 @@ class ModuleTables {
   int bins_;
   std::unique_ptr<ModuleMap> current_;
   int next_module_ = -1;
+  std::atomic<std::size_t> warmed_{0};
   std::future<std::unique_ptr<ModuleMap>> next_;
   // The table left behind at a switch is unmapped (and its filter freed: tens of MiB) on a
   // background thread, so that the switch itself does not wait for the pages to be returned.
