@@ -22,7 +22,8 @@ build: configure
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --timeout 600
 
-# The Debian packages floorcast-runtime and floorcast-tools in $(DIST)/, lintian-checked
+# The Debian packages floorcast-runtime, floorcast-tools (and floorcast-tools-mpi when MPI was
+# found) in $(DIST)/, lintian-checked
 # (scripts/package.sh, docs/deployment.md#make-package). Builds only the four packaged programs.
 package: configure
 	cmake --build $(BUILD) -j $(JOBS) --target floorcast lidar-bridge map-tools raycast-gen

@@ -38,6 +38,17 @@ install(FILES ${PROJECT_SOURCE_DIR}/docs/deployment.md ${PROJECT_SOURCE_DIR}/doc
 
 # floorcast-tools
 install(TARGETS map-tools raycast-gen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
+# floorcast-tools-mpi: raycast-gen-mpi, the MPI build raycast-gen re-executes under mpirun
+# (docs/scaling.md), in /usr/bin beside it. A package of its own so that floorcast-tools (and
+# `make floors` on a workstation) does not pull in OpenMPI.
+if(TARGET raycast-gen-mpi)
+  set_target_properties(raycast-gen-mpi PROPERTIES SKIP_BUILD_RPATH ON)
+  target_link_options(raycast-gen-mpi PRIVATE -Wl,-z,relro -Wl,-z,now)
+  install(TARGETS raycast-gen-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+    COMPONENT tools-mpi)
+  install(FILES ${PROJECT_SOURCE_DIR}/docs/scaling.md
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/floorcast-tools-mpi COMPONENT tools-mpi)
+endif()
 install(FILES ${PROJECT_SOURCE_DIR}/docs/map-preparation.md ${PROJECT_SOURCE_DIR}/docs/raycast.md
   ${PROJECT_SOURCE_DIR}/docs/ros-maps.md ${PROJECT_SOURCE_DIR}/docs/campus.md
   DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/floorcast-tools COMPONENT tools)

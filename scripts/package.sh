@@ -18,12 +18,16 @@ while [ $# -gt 0 ]; do
     --build) build=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --lintian) lint=1; shift ;;
-    runtime | tools) components+=("$1"); shift ;;
-    *) die "unknown argument $1 (usage: package.sh --build BUILD --out DIST [--lintian] [runtime|tools ...])" ;;
+    runtime | tools | tools-mpi) components+=("$1"); shift ;;
+    *) die "unknown argument $1 (usage: package.sh --build BUILD --out DIST [--lintian] [runtime|tools|tools-mpi ...])" ;;
   esac
 done
 [ -n "$build" ] && [ -n "$out" ] || die "--build and --out are required"
-[ ${#components[@]} -gt 0 ] || components=(runtime tools)
+if [ ${#components[@]} -eq 0 ]; then
+  components=(runtime tools)
+  # floorcast-tools-mpi when the build has raycast-gen-mpi (CMake found MPI: libopenmpi-dev).
+  [ -x "$build/raycast-gen/raycast-gen-mpi" ] && components+=(tools-mpi)
+fi
 here=$(cd "$(dirname "$0")/.." && pwd)
 pk=$here/packaging
 [ -f "$build/CMakeCache.txt" ] || die "$build is not a configured build directory: run make"
@@ -43,17 +47,22 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)  # dpkg-shlibdeps runs in a scratch directory below it
 
 # Per package: the binaries, extra control fields, description.
-declare -A binaries=([runtime]="floorcast lidar-bridge" [tools]="map-tools raycast-gen")
+declare -A binaries=([runtime]="floorcast lidar-bridge" [tools]="map-tools raycast-gen"
+  [tools-mpi]="raycast-gen-mpi")
 # systemd: the units, systemd-sysusers and systemd-tmpfiles (postinst).
-declare -A depends_extra=([runtime]=", systemd" [tools]="")
+# raycast-gen-mpi is started by raycast-gen (the same version) under mpirun (openmpi-bin).
+declare -A depends_extra=([runtime]=", systemd" [tools]=""
+  [tools-mpi]=", floorcast-tools (= $version), openmpi-bin")
 # The cue players and rsync (make deploy copies bundles with it) are recommended: the runtime
 # runs without them.
 declare -A extra=(
   [runtime]="Recommends: alsa-utils, espeak-ng, rsync"
-  [tools]="Suggests: floorcast-runtime")
+  [tools]="Suggests: floorcast-runtime, floorcast-tools-mpi"
+  [tools-mpi]="Enhances: floorcast-tools")
 declare -A summary=(
   [runtime]="robot runtime for a Roomba with an RPLIDAR: localization and navigation"
-  [tools]="map preparation tools for floorcast: occupancy grids and ray tables")
+  [tools]="map preparation tools for floorcast: occupancy grids and ray tables"
+  [tools-mpi]="MPI build of raycast-gen: ray tables cast by the ranks of an MPI job")
 declare -A long=(
   [runtime]=" floorcast localizes an iRobot Roomba 500/600 with a Slamtec RPLIDAR A1
  by Monte Carlo Localization over precomputed, memory-mapped ray tables,
@@ -66,7 +75,12 @@ declare -A long=(
  come as a separate, verified data bundle (make deploy)."
   [tools]=" The offline toolchain of floorcast: map-tools turns CAD prints and
  polyline exports into occupancy grids and navigation polygons;
- raycast-gen precomputes the ray table that the runtime maps (Embree).")
+ raycast-gen precomputes the ray table that the runtime maps (Embree)."
+  [tools-mpi]=" raycast-gen-mpi is raycast-gen linked with OpenMPI: started as
+ mpirun -np N raycast-gen ..., raycast-gen re-executes it, the ranks cast
+ the bands of tiles of a compact table and rank 0 writes one rays.h5, the
+ same bytes as one process writes. For sites that outgrow one machine;
+ see /usr/share/doc/floorcast-tools-mpi/scaling.md.")
 
 debs=()
 for comp in "${components[@]}"; do
@@ -86,7 +100,8 @@ for comp in "${components[@]}"; do
       --name="$(sed -n "s/^$b: *//p" <<< "floorcast: the floorcast robot runtime (subcommands: run, service, ports, ...)
 lidar-bridge: send RPLIDAR A1 scans as UDP datagrams to the floorcast runtime
 map-tools: prepare floorcast maps: occupancy grids, navigation polygons, ROS maps
-raycast-gen: precompute the floorcast ray table of an occupancy grid")" \
+raycast-gen: precompute the floorcast ray table of an occupancy grid
+raycast-gen-mpi: raycast-gen's MPI build, which raycast-gen runs under mpirun")" \
       "$stage/usr/bin/$b" > "$stage/usr/share/man/man1/$b.1" 2> "$out/.help2man.log" ||
       die "help2man $b failed: $(cat "$out/.help2man.log")"
     gzip -9n "$stage/usr/share/man/man1/$b.1"

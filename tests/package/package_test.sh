@@ -15,6 +15,9 @@ version=$(sed -n 's/^project(floorcast VERSION \([0-9.]*\).*/\1/p' "$repo/CMakeL
 arch=$(dpkg --print-architecture)
 runtime=$dist/floorcast-runtime_${version}_${arch}.deb
 tools=$dist/floorcast-tools_${version}_${arch}.deb
+# floorcast-tools-mpi: only from a build with raycast-gen-mpi (MPI found at configure time).
+mpi=$dist/floorcast-tools-mpi_${version}_${arch}.deb
+with_mpi() { [ -x "$build/raycast-gen/raycast-gen-mpi" ]; }
 . "$(dirname "${BASH_SOURCE[0]}")/../check.sh"
 has_line() { grep -qxF -- "$2" <<< "$1"; }
 # The package names of a Depends field, alternatives included, without versions.
@@ -51,6 +54,7 @@ case $step in
     "$repo/scripts/package.sh" --build "$build" --out "$dist"
     check "floorcast-runtime was built" test -f "$runtime"
     check "floorcast-tools was built" test -f "$tools"
+    if with_mpi; then check "floorcast-tools-mpi was built" test -f "$mpi"; fi
     ;;
 
   lintian)
@@ -60,7 +64,7 @@ case $step in
       exit 1
     fi
     check "lintian: no error or warning, every other tag overridden with its reason" \
-      lintian --fail-on error,warning,info "$runtime" "$tools"
+      lintian --fail-on error,warning,info "$runtime" "$tools" $(with_mpi && echo "$mpi")
     ;;
 
   contents)
@@ -120,6 +124,21 @@ case $step in
     for d in libembree3-3 libopencv-core406 libhdf5-103-1 libtbb12; do
       check "floorcast-tools Depends on $d" has_line "$depends" "$d"
     done
+    check "floorcast-tools Depends on no MPI (raycast-gen runs without it)" \
+      bash -c "! grep -q 'mpi' <<< \"\$1\"" _ "$depends"
+    if with_mpi; then
+      files=$(dpkg-deb -c "$mpi" | awk '$1 !~ /^d/ { print $6 }' | sed 's|^\.||')
+      for f in /usr/bin/raycast-gen-mpi /usr/share/man/man1/raycast-gen-mpi.1.gz \
+        /usr/share/doc/floorcast-tools-mpi/scaling.md; do
+        check "floorcast-tools-mpi holds $f" has_line "$files" "$f"
+      done
+      depends=$(dep_names "$(dpkg-deb -f "$mpi" Depends)")
+      for d in floorcast-tools openmpi-bin libopenmpi3; do
+        check "floorcast-tools-mpi Depends on $d" has_line "$depends" "$d"
+      done
+      check "floorcast-tools-mpi needs the same floorcast-tools" \
+        bash -c "grep -qF 'floorcast-tools (= $version)' <<< \"\$1\"" _ "$(dpkg-deb -f "$mpi" Depends)"
+    fi
     ;;
 
   install)
