@@ -17,6 +17,7 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "floorcast/core/atomic_file.hpp"
 #include "floorcast/core/error.hpp"
@@ -28,6 +29,19 @@ namespace fa = floorcast::artifacts;
 namespace {
 
 int g_rank = 0, g_size = 1;
+
+// OpenMPI waits for a message by polling, a core at 100 % (measured: two ranks on this 2-core
+// machine each took more CPU than the one-process cast, the waiting rank's share spent polling),
+// which takes the CPU that the casting ranks need wherever ranks outnumber idle cores. The ranks
+// wait by testing every millisecond instead; a band takes seconds, so the latency is nothing.
+void wait_for(MPI_Request& request) {
+  int done = 0;
+  MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+  while (!done) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+  }
+}
 
 std::vector<std::uint8_t> pack(const std::vector<fa::EncodedTile>& tiles) {
   std::size_t n = 8 + tiles.size() * 16;
@@ -110,7 +124,11 @@ fc::raycast::CastSummary cast_by_bands(const fa::OccupancyGrid& grid,
           writer.write_encoded_tiles(b, tc0, tc1, cast_block(b, tc0, tc1));
         } else {
           MPI_Status st;
-          MPI_Probe(owner, b, MPI_COMM_WORLD, &st);
+          for (int there = 0;;) {
+            MPI_Iprobe(owner, b, MPI_COMM_WORLD, &there, &st);
+            if (there) break;
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          }
           int bytes = 0;
           MPI_Get_count(&st, MPI_BYTE, &bytes);
           msg.resize(std::size_t(bytes));
@@ -132,11 +150,15 @@ fc::raycast::CastSummary cast_by_bands(const fa::OccupancyGrid& grid,
         if (msg.size() > std::size_t(std::numeric_limits<int>::max()))
           fc::core::fail("MPI: a block of tile band ", b, " is ", msg.size(),
                          " bytes, beyond one message");
-        MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, b, MPI_COMM_WORLD);
+        MPI_Request sent;
+        MPI_Isend(msg.data(), int(msg.size()), MPI_BYTE, 0, b, MPI_COMM_WORLD, &sent);
+        wait_for(sent);
       }
   }
   std::uint64_t mine[2] = {caster.rays_cast(), caster.rays_settled_exactly()}, all[2] = {0, 0};
-  MPI_Reduce(mine, all, 2, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
+  MPI_Request reduced;
+  MPI_Ireduce(mine, all, 2, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD, &reduced);
+  wait_for(reduced);
   fc::raycast::CastSummary s;
   s.buffer_bytes = buf.size();
   s.layout = meta.layout;
@@ -183,7 +205,9 @@ int main(int argc, char** argv) {
   if (g_size > 1) {
     // One failing rank fails the job: the others would wait for its bands forever.
     int any = rc != 0, worst = 0;
-    MPI_Allreduce(&any, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Request reduced;
+    MPI_Iallreduce(&any, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &reduced);
+    wait_for(reduced);
     if (worst != 0 && rc == 0) rc = 1;
   }
   MPI_Finalize();
