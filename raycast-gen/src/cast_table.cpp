@@ -202,7 +202,7 @@ struct TableCaster::Impl {
   // column block [c0, c1) (c0 a multiple of tw) casts the packets that hold one of its cells,
   // the same packets a cast of the whole width makes (so the same rays in the same calls), and
   // keeps the entries inside the block: the packet that straddles a block's edge is cast by
-  // both blocks. `before` = the number of listed cells left of c0 (prefix_before).
+  // both blocks. `before` = the number of listed cells left of c0 (count_listed_to).
   void list_block(const std::vector<std::uint8_t>& mask, int row0, int h, int c0, int c1,
                   std::size_t before, int g, std::vector<core::CellIndex>& cells) const {
     const core::GridGeometry& tg = lattice.geometry;
