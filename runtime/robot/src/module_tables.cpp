@@ -47,7 +47,7 @@ ModuleMap& ModuleTables::current() {
   return *current_;
 }
 
-std::unique_ptr<ModuleMap> ModuleTables::open(int module) const {
+std::unique_ptr<ModuleMap> ModuleTables::open(int module, std::optional<core::Vec2> entry) {
   const std::filesystem::path path = path_of_(module);
   // The grid beside the table (build/floors/NN, a bundle's floors/NN) is the one it must have
   // been cast from: its verified content hash is the table's expected grid_sha256.
@@ -65,9 +65,11 @@ std::unique_ptr<ModuleMap> ModuleTables::open(int module) const {
   // first touch decompresses in the cycle that makes it, and a cloud that spreads (augmented
   // MCL's injection while a kidnapped robot is still believed tracked, a global localization)
   // touched new tiles for several updates in a row, 0.3-0.9 s each on campus module 01 in
-  // `make demo KIDNAP=1`.
+  // `make demo KIDNAP=1`. Otherwise the tiles round the entry door are read ahead.
   if (const artifacts::TileCache* tiles = table.view().tiles(); tiles && tiles->holds_all())
     tiles->verify_all();
+  else if (entry)
+    warmed_ = table.warm(*entry, kWarmRadiusM);
   return std::make_unique<ModuleMap>(module, std::move(table), config_, bins_);
 }
 
@@ -114,7 +116,7 @@ ModuleMap& ModuleTables::carry_to(int module, const core::Pose2& frame_change) {
   return *current_;
 }
 
-void ModuleTables::prepare(int module) {
+void ModuleTables::prepare(int module, std::optional<core::Vec2> entry) {
   if ((current_ && current_->module == module) || next_module_ == module) return;
   if (next_.valid()) {
     try {
@@ -123,7 +125,8 @@ void ModuleTables::prepare(int module) {
     }
   }
   next_module_ = module;
-  next_ = std::async(std::launch::async, [this, module] { return open(module); });
+  warmed_ = 0;
+  next_ = std::async(std::launch::async, [this, module, entry] { return open(module, entry); });
 }
 
 bool ModuleTables::ready(int module) const {
