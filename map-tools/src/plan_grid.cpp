@@ -142,7 +142,9 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
     res.seeds_m = opt.seeds;
   }
 
-  bool leaks = fr.touches_edge(flood_from_seeds(fill, seed_px));  // 7
+  // 7. Each flood is logged, so that the regions it made are reported without labelling the print.
+  FloodLog floods;
+  bool leaks = fr.touches_edge(flood_from_seeds(fill, seed_px, &floods));
   if (leaks && opt.close_openings_m > 0) {
     // 7a. Close the outer openings, then flood again from the seeds. If the rolling ball
     // reaches a seed, an opening is wider than close_openings_m: nothing is closed, the leak
@@ -154,15 +156,16 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
     });
     if (!reaches_seed) {
       fill.setTo(0, fill == kFlood);
+      floods.clear();
       apply_closure(fill, ink, outside, fr);
-      leaks = fr.touches_edge(flood_from_seeds(fill, seed_px));
+      leaks = fr.touches_edge(flood_from_seeds(fill, seed_px, &floods));
       if (!leaks) res.closed_openings = closed_openings(fill, fr);
     }
   }
   if (leaks) res.leak = find_leak(fill, fr, seed_px, r);  // 7b
-  if (!leaks && opt.boundary && opt.fill_radius_m > 0)      // 7c
-    res.regions_added = flood_enclosed_regions(fill, fr, opt.fill_radius_m);
-  if (!leaks) res.disconnected = flooded_regions(fill, fr);
+  if (!leaks && opt.boundary && opt.fill_radius_m > 0)    // 7c
+    res.regions_added = flood_enclosed_regions(fill, fr, opt.fill_radius_m, &floods);
+  if (!leaks) res.disconnected = flooded_regions(floods, fr);
 
   const cv::Mat free = grow_flood(fill, ink, r);                     // 8
   res.grid = resample_free(free, fr, opt.effective_resolution_m());  // 9

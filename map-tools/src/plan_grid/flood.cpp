@@ -6,18 +6,52 @@
 
 namespace floorcast::maptools::plan_grid {
 
-cv::Rect flood_from_seeds(cv::Mat& fill, const std::vector<cv::Point>& seeds) {
+namespace {
+
+// A value the fill mask never holds otherwise: the pixels of the flood being measured.
+constexpr std::uint8_t kMarking = 64;
+
+// Floods kFlood from `s`; with a log, through kMarking, so that one pass over the flood's box
+// measures exactly this flood's pixels (other regions may lie inside its box).
+cv::Rect flood_one(cv::Mat& fill, cv::Point s, FloodLog* log) {
+  cv::Rect box;
+  if (!log) {
+    cv::floodFill(fill, s, kFlood, &box, 0, 0, 4);
+    return box;
+  }
+  cv::floodFill(fill, s, kMarking, &box, 0, 0, 4);
+  FloodRecord rec;
+  for (int r = box.y; r < box.y + box.height; ++r) {
+    std::uint8_t* px = fill.ptr<std::uint8_t>(r);
+    long long n = 0, sx = 0;
+    for (int c = box.x; c < box.x + box.width; ++c)
+      if (px[c] == kMarking) {
+        px[c] = kFlood;
+        ++n;
+        sx += c;
+        if (rec.first.x < 0) rec.first = {c, r};
+      }
+    rec.area += n;
+    rec.sum_x += sx;
+    rec.sum_y += n * r;
+  }
+  log->push_back(rec);
+  return box;
+}
+
+}  // namespace
+
+cv::Rect flood_from_seeds(cv::Mat& fill, const std::vector<cv::Point>& seeds, FloodLog* log) {
   cv::Rect flood_box;
   for (const cv::Point& s : seeds) {
     if (fill.at<std::uint8_t>(s) == kFlood) continue;
-    cv::Rect box;
-    cv::floodFill(fill, s, kFlood, &box, 0, 0, 4);
+    const cv::Rect box = flood_one(fill, s, log);
     flood_box = flood_box.area() ? (flood_box | box) : box;
   }
   return flood_box;
 }
 
-int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m) {
+int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m, FloodLog* log) {
   // The distance of each clear pixel to the nearest non-clear one: a region holds the disc when
   // its largest distance reaches the radius (wall interiors between double lines do not).
   cv::Mat clear, labels, stats, centroids, dist;
@@ -50,7 +84,7 @@ int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m) {
     if (fr.touches_edge(box) || reach[std::size_t(k)] < need ||
         stats.at<int>(k, cv::CC_STAT_AREA) < min_px)
       continue;
-    cv::floodFill(fill, at[std::size_t(k)], kFlood, nullptr, 0, 0, 4);
+    flood_one(fill, at[std::size_t(k)], log);
     ++added;
   }
   return added;
@@ -70,6 +104,29 @@ std::vector<FreeRegion> flooded_regions(const cv::Mat& fill, const Frame& fr) {
     if (k == largest) continue;
     out.push_back({fr.to_map(centroids.at<double>(k, 0) + 0.5, centroids.at<double>(k, 1) + 0.5),
                    stats.at<int>(k, cv::CC_STAT_AREA) * fr.p * fr.p});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const FreeRegion& a, const FreeRegion& b) { return a.area_m2 > b.area_m2; });
+  return out;
+}
+
+std::vector<FreeRegion> flooded_regions(const FloodLog& log, const Frame& fr) {
+  // The floods in the labelling's order (by first pixel in raster order), then the same choice of
+  // the largest and the same sort as above, so that the report is the same, ties included. The
+  // centroid is the labelling's: the coordinate sums (exact integers) over the area.
+  FloodLog floods = log;
+  std::sort(floods.begin(), floods.end(), [](const FloodRecord& a, const FloodRecord& b) {
+    return a.first.y != b.first.y ? a.first.y < b.first.y : a.first.x < b.first.x;
+  });
+  std::size_t largest = 0;
+  for (std::size_t k = 1; k < floods.size(); ++k)
+    if (floods[k].area > floods[largest].area) largest = k;
+  std::vector<FreeRegion> out;
+  for (std::size_t k = 0; k < floods.size(); ++k) {
+    if (k == largest) continue;
+    const int area = int(floods[k].area);
+    const double cx = double(floods[k].sum_x) / area, cy = double(floods[k].sum_y) / area;
+    out.push_back({fr.to_map(cx + 0.5, cy + 0.5), area * fr.p * fr.p});
   }
   std::sort(out.begin(), out.end(),
             [](const FreeRegion& a, const FreeRegion& b) { return a.area_m2 > b.area_m2; });

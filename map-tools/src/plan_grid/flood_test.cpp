@@ -63,5 +63,40 @@ TEST(PlanGridSteps, EnclosedRegionsHoldingTheFootprintAreFilled) {
   EXPECT_EQ(flood_enclosed_regions(fill, fr, 0.35), 0);  // nothing more fits a 35 cm disc
 }
 
+TEST(PlanGridSteps, TheFloodLogReportsWhatALabellingOfTheMaskDoes) {
+  // Rooms of equal size (ties), a room inside the corridor's box, and regions flooded from seeds
+  // and from the fill: the report from the log must be the labelling's, order included.
+  cv::Mat fill(200, 300, CV_8UC1, cv::Scalar(kWall));
+  cv::rectangle(fill, {5, 5}, {294, 20}, cv::Scalar(0), cv::FILLED);     // corridor, top
+  cv::rectangle(fill, {5, 21}, {20, 194}, cv::Scalar(0), cv::FILLED);    // corridor, left
+  cv::rectangle(fill, {5, 180}, {294, 194}, cv::Scalar(0), cv::FILLED);  // corridor, bottom
+  std::vector<cv::Point> rooms;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const cv::Point tl(30 + 42 * i, 28 + 50 * j);
+      const cv::Point br = tl + cv::Point(35 - (i == 2 ? 7 : 0), 40);
+      cv::rectangle(fill, tl, br, cv::Scalar(0), cv::FILLED);
+      rooms.push_back(tl + cv::Point(3, 3));
+    }
+  const Frame fr{0.01, 300, 200, {1.0, -2.0}};
+  FloodLog log;
+  cv::Mat logged = fill.clone();
+  flood_from_seeds(logged, {{10, 100}, rooms[7], rooms[4]}, &log);
+  EXPECT_EQ(flood_enclosed_regions(logged, fr, 0.05, &log), 16);
+  ASSERT_EQ(log.size(), 19u);
+  cv::Mat plain = fill.clone();
+  flood_from_seeds(plain, {{10, 100}, rooms[7], rooms[4]});
+  flood_enclosed_regions(plain, fr, 0.05);
+  EXPECT_EQ(cv::countNonZero(logged != plain), 0);  // the same mask, through the marking
+  const std::vector<FreeRegion> a = flooded_regions(plain, fr), b = flooded_regions(log, fr);
+  ASSERT_EQ(a.size(), 18u);
+  ASSERT_EQ(b.size(), a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].centre_m.x, b[k].centre_m.x) << k;
+    EXPECT_EQ(a[k].centre_m.y, b[k].centre_m.y) << k;
+    EXPECT_EQ(a[k].area_m2, b[k].area_m2) << k;
+  }
+}
+
 }  // namespace
 }  // namespace floorcast::maptools::plan_grid

@@ -76,19 +76,32 @@ std::vector<cv::Point> place_seeds(const std::vector<core::Vec2>& seeds, const c
                                    const cv::Point& crop_offset, double gap_close_m,
                                    const std::string& name);
 
-// 7. flood.cpp. Floods kFlood from each seed not yet flooded (4-connected) and returns the
-// union of the flooded boxes.
-cv::Rect flood_from_seeds(cv::Mat& fill, const std::vector<cv::Point>& seeds);
+// 7. flood.cpp. One flood of the fill mask as flooded_regions needs it: its pixel count, the sums
+// of its pixels' columns and rows (the centroid), and its first pixel in raster order (the order
+// in which a connected-component labelling of the flooded pixels would number it).
+struct FloodRecord {
+  long long area = 0, sum_x = 0, sum_y = 0;
+  cv::Point first{-1, -1};
+};
+using FloodLog = std::vector<FloodRecord>;
+// Floods kFlood from each seed not yet flooded (4-connected) and returns the union of the
+// flooded boxes; each flood is appended to `log` when one is given.
+cv::Rect flood_from_seeds(cv::Mat& fill, const std::vector<cv::Point>& seeds,
+                          FloodLog* log = nullptr);
 // Without seeds: a pixel of the largest clear region that stays off the drawing's edge
 // (4-connected, as the flood), or none.
 std::optional<cv::Point> largest_enclosed_region(const cv::Mat& fill, const Frame& fr);
 
 // 7c. flood.cpp. With a boundary: floods every clear region off the drawing's edge that holds a
 // disc of radius_m and covers a disc of 2 radius_m (a room behind a closed door, not a pillar's
-// interior); returns how many. Then the flooded regions
-// (4-connected) other than the largest, by decreasing area.
-int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m);
+// interior); returns how many, each appended to `log` when one is given. Then the flooded
+// regions (4-connected) other than the largest, by decreasing area: from the mask (a labelling
+// of the whole print), or from the log of every flood that made the mask's kFlood pixels (the
+// same regions, since each flood fills a whole clear component, without the labelling).
+int flood_enclosed_regions(cv::Mat& fill, const Frame& fr, double radius_m,
+                           FloodLog* log = nullptr);
 std::vector<FreeRegion> flooded_regions(const cv::Mat& fill, const Frame& fr);
+std::vector<FreeRegion> flooded_regions(const FloodLog& log, const Frame& fr);
 // Without seeds, when largest_enclosed_region finds none: the clear regions (4-connected, the
 // edge-touching ones included), largest first, at most `max`.
 std::vector<FreeRegion> clear_regions(const cv::Mat& fill, const Frame& fr, std::size_t max);
