@@ -7,7 +7,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(dxflib REQUIRED IMPORTED_TARGET dxflib)
 # build_plan_grid runs one step per file (src/plan_grid/, listed in plan_grid.hpp).
 set(MAPTOOLS_PLAN_GRID_STEPS
-  src/plan_grid/decode.cpp src/plan_grid/threshold.cpp src/plan_grid/specks.cpp
+  src/plan_grid/decode.cpp src/plan_grid/threshold.cpp src/plan_grid/specks.cpp src/plan_grid/doors.cpp
   src/plan_grid/crop.cpp src/plan_grid/boundary.cpp src/plan_grid/gaps.cpp
   src/plan_grid/flood.cpp src/plan_grid/openings.cpp src/plan_grid/leak.cpp
   src/plan_grid/grow.cpp src/plan_grid/resample.cpp src/plan_grid/preview.cpp)
@@ -39,7 +39,7 @@ floorcast_warnings(map-tools)
 floorcast_test(maptools_test
   SOURCES src/plan_grid_test.cpp
           src/plan_grid/decode_test.cpp src/plan_grid/pooling_test.cpp
-          src/plan_grid/specks_test.cpp src/plan_grid/crop_test.cpp src/plan_grid/boundary_test.cpp
+          src/plan_grid/specks_test.cpp src/plan_grid/doors_test.cpp src/plan_grid/crop_test.cpp src/plan_grid/boundary_test.cpp
           src/plan_grid/gaps_test.cpp src/plan_grid/flood_test.cpp src/plan_grid/openings_test.cpp
           src/plan_grid/leak_test.cpp src/plan_grid/grow_test.cpp src/plan_grid/resample_test.cpp
           src/plan_grid/preview_test.cpp

@@ -15,6 +15,7 @@ struct GridArgs {
       close_openings, ink;
   double ink_tolerance = 0;
   std::string fill_radius;
+  bool open_doors = false;
   std::string units = "m";
   std::vector<std::string> seeds;
   int module = -1;
@@ -51,11 +52,16 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
                   "with a boundary, enclosed regions holding a disc of this radius (the robot's, "
                   "17cm) and covering one of twice it are free too: rooms behind closed doors "
                   "(default 0: off; tables and pillars drawn as outlines would be filled too)");
-  cmd->add_option("--ink", a->ink,
-                  "coloured print: only these inks are walls ('#00ff00,#ff0000'), or 'auto' for "
-                  "the ink `map-tools layers` guesses to be walls (default: every non-white colour)");
-  cmd->add_option("--ink-tolerance", a->ink_tolerance,
-                  "RGB distance of an anti-aliased pixel from its ink's paper-ink line (default 48)");
+  cmd->add_flag("--open-doors", a->open_doors,
+                "erase door symbols drawn in the wall colour (a quarter arc about a hinge on a "
+                "wall end and its leaf), so that rooms connect through their doorways");
+  cmd->add_option(
+      "--ink", a->ink,
+      "coloured print: only these inks are walls ('#00ff00,#ff0000'), or 'auto' for "
+      "the ink `map-tools layers` guesses to be walls (default: every non-white colour)");
+  cmd->add_option(
+      "--ink-tolerance", a->ink_tolerance,
+      "RGB distance of an anti-aliased pixel from its ink's paper-ink line (default 48)");
   cmd->add_option("--units", a->units, "units of the --boundary CSV: mm, cm, m (default m)");
   cmd->add_flag("--no-crop", a->no_crop, "keep the whole image (origin at its lower-left corner)");
   cmd->add_option("--from-ros", a->from_ros, "import a ROS map_server YAML instead of a print");
@@ -116,6 +122,7 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
       if (a->no_crop) o.crop = false;
       if (!a->fill_radius.empty())
         o.fill_radius_m = core::parse_length_m(a->fill_radius, "--fill-radius");
+      if (a->open_doors) o.open_doors = true;
       if (!a->ink.empty()) {
         o.ink.automatic = a->ink == "auto";
         o.ink.colours.clear();

@@ -143,6 +143,72 @@ TEST(ArchitectPrints, InkAndInkAutoRecoverTheCleanGrid) {
   }
 }
 
+// Doors drawn in the wall colour (campus-gen --wall-colour-doors): with the wall ink alone, leaf
+// and arc close every room off; --open-doors finds and erases them, and the grid is the clean
+// print's again, the rooms joined to the corridor. On the clean print the option changes nothing.
+// Module 1 is the office wing (single and double doors), 11 the research offices.
+TEST(ArchitectPrints, OpenDoorsConnectsRoomsBehindWallColouredDoors) {
+  const campus::CampusDesign c = campus::make_campus();
+  TempDir dir;
+  for (int id : {1, 11}) {
+    const campus::ModuleDesign& m = c.modules[std::size_t(id)];
+    const campus::RectilinearPlan plan = campus::plan_of(m);
+    campus::Rng rng(2026 * 1000003ULL + std::uint64_t(id)), arch_rng(7 + std::uint64_t(id));
+    const cv::Mat clean = campus::render_print(m, plan, rng);
+    const cv::Mat arch = campus::render_architect_print(m, plan, clean, arch_rng, true);
+    const auto clean_png = dir / ("clean" + std::to_string(id) + ".png");
+    const auto arch_png = dir / ("doors" + std::to_string(id) + ".png");
+    save(clean_png, clean);
+    save(arch_png, arch);
+
+    PlanGridOptions o;
+    o.pixel_size_m = 0.01;
+    o.resolution_m = 0.05;
+    for (core::Vec2 s : m.seeds) o.seeds.push_back(campus::to_map(s));
+    o.boundary =
+        artifacts::Ring{campus::to_map({0, 0}), campus::to_map({m.width_m, 0}),
+                        campus::to_map({m.width_m, m.height_m}), campus::to_map({0, m.height_m})};
+    o.fill_radius_m = 0.17;  // rooms that are closed off are filled, and reported
+    const PlanGridResult want = build_plan_grid(clean_png, o);
+    ASSERT_FALSE(want.leak);
+
+    // The clean print has no door symbols: the option leaves it as it is.
+    PlanGridOptions od = o;
+    od.open_doors = true;
+    const PlanGridResult same = build_plan_grid(clean_png, od);
+    EXPECT_EQ(same.doors_opened, 0) << "module " << id;
+    EXPECT_TRUE(same.grid == want.grid) << "module " << id;
+
+    const campus::InkRgb w = campus::arch_palette(m)[campus::ArchLayer::Walls];
+    PlanGridOptions oi = o;
+    oi.ink.colours = {{w.r, w.g, w.b}};
+    const PlanGridResult closed = build_plan_grid(arch_png, oi);
+    ASSERT_FALSE(closed.leak) << "module " << id;
+    // Closed off: the rooms are regions of their own, each cut by a door's quarter disc.
+    EXPECT_GE(closed.disconnected.size(), want.disconnected.size() + 5) << "module " << id;
+    oi.fill_radius_m = 0;
+    const double iou_closed = free_iou(want.grid, build_plan_grid(arch_png, oi).grid);
+    EXPECT_LT(iou_closed, 0.9) << "module " << id;
+
+    oi.fill_radius_m = o.fill_radius_m;
+    oi.open_doors = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanGridResult open = build_plan_grid(arch_png, oi);
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_FALSE(open.leak) << "module " << id;
+    EXPECT_GT(open.doors_opened, 0);
+    EXPECT_EQ(open.disconnected.size(), want.disconnected.size()) << "module " << id;
+    const double iou = free_iou(want.grid, open.grid);
+    EXPECT_GE(iou, 0.98) << "module " << id;
+    std::cout << "module " << id << " (" << m.name << "): " << open.doors_opened
+              << " doors opened; IoU without --open-doors " << iou_closed << " ("
+              << closed.disconnected.size() << " regions apart), with it " << iou << " ("
+              << open.disconnected.size() << " apart, clean print " << want.disconnected.size()
+              << "), " << secs << " s\n";
+  }
+}
+
 // The layers' guesses on an architect's print: every layer found, each guessed right.
 TEST(ArchitectPrints, LayersAreFoundAndGuessed) {
   const campus::CampusDesign c = campus::make_campus();

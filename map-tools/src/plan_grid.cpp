@@ -54,6 +54,7 @@ std::string PlanGridOptions::describe() const {
     s += core::str_cat(" boundary=", boundary->size(), "pts:", core::sha256_hex(pts).substr(0, 16));
   }
   if (close_openings_m > 0) s += core::str_cat(" close_openings_m=", close_openings_m);
+  if (open_doors) s += " open_doors=1";
   if (boundary && fill_radius_m > 0) s += core::str_cat(" fill_radius_m=", fill_radius_m);
   if (ink.active()) {
     s += " ink=";
@@ -118,7 +119,8 @@ PlanGridResult build_plan_grid(const std::filesystem::path& image, const PlanGri
   res.crop_height = crop.height;
   const Frame fr{opt.pixel_size_m, ink.cols, ink.rows, opt.origin_m};
 
-  if (opt.boundary) draw_boundary(ink, *opt.boundary, fr);  // 5
+  if (opt.open_doors) res.doors_opened = open_doors(ink, fr);  // 4a
+  if (opt.boundary) draw_boundary(ink, *opt.boundary, fr);     // 5
 
   const int r = gap_px;  // 6
   cv::Mat fill = close_gaps(ink, r);

@@ -62,6 +62,16 @@ long remove_specks(cv::Mat& ink, int speck_px);
 cv::Rect drawing_window(const cv::Mat& ink, bool crop, const std::string& name,
                         double ink_threshold, long specks_removed);
 
+// 4a. doors.cpp, open_doors: door symbols drawn in the wall colour (a leaf from the hinge on a
+// wall end, a quarter arc about the hinge from the leaf's end to the far jamb), in print pixels
+// of the (cropped) ink; open_doors erases their ink and returns how many.
+struct DoorSymbol {
+  cv::Point2d hinge, leaf_end, arc_end;
+  double radius;  // px, the leaf's length
+};
+std::vector<DoorSymbol> find_doors(const cv::Mat& ink, const Frame& fr);
+int open_doors(cv::Mat& ink, const Frame& fr);
+
 // 5. boundary.cpp. Everything outside `ring` (map frame) becomes ink, and the ring itself.
 void draw_boundary(cv::Mat& ink, const artifacts::Ring& ring, const Frame& fr);
 

@@ -138,7 +138,7 @@ ArchPalette arch_palette(const ModuleDesign& m) {
 }
 
 cv::Mat render_architect_print(const ModuleDesign& m, const RectilinearPlan& plan,
-                               const cv::Mat& clean, Rng& rng) {
+                               const cv::Mat& clean, Rng& rng, bool doors_in_wall_colour) {
   if (clean.type() != CV_8UC1) core::fail("campus-gen: the clean print must be 8-bit gray");
   std::array<cv::Mat, kArchLayers> cov;
   for (cv::Mat& c : cov) c = cv::Mat(clean.size(), CV_32FC1, cv::Scalar(0));
@@ -171,14 +171,15 @@ cv::Mat render_architect_print(const ModuleDesign& m, const RectilinearPlan& pla
       if (!clear) continue;
       taken.push_back(swing);
       // Angles in the (u, v) plane: along the wall is 0 (u), across it is side * 90 degrees.
+      cv::Mat& pen = layer(doors_in_wall_colour ? ArchLayer::Walls : ArchLayer::Doors);
       auto draw_leaf = [&](double hinge_u, double dir) {  // dir: +1 closes towards +u
         const core::Vec2 h = at(hinge_u, face);
-        strokes(layer(ArchLayer::Doors), m, {h, at(hinge_u, face + side * leaf)}, 1.0);
+        strokes(pen, m, {h, at(hinge_u, face + side * leaf)}, 1.0);
         std::vector<core::Vec2> a;
         // Drawn for side +1 (v >= 0) and mirrored across the wall's face for side -1.
         for (core::Vec2 q : arc({0, 0}, leaf, dir > 0 ? 0 : kPi, kPi / 2))
           a.push_back(at(hinge_u + q.x, face + side * q.y));
-        strokes(layer(ArchLayer::Doors), m, a, 0.6);
+        strokes(pen, m, a, 0.6);
       };
       draw_leaf(o.a, +1);
       if (pair) draw_leaf(o.b, -1);

@@ -35,8 +35,10 @@ ArchPalette arch_palette(const ModuleDesign& m);
 
 // The colour print (8-bit BGR, the clean print's size and margins). `clean` is the module's clean
 // print (render_print), whose darkness becomes the wall layer's coverage; `rng` places the
-// furniture and labels.
+// furniture and labels. With `doors_in_wall_colour`, the door leaves and swing arcs are drawn in
+// the wall colour (as many offices print them: the door layer shares the walls' pen), the test
+// material of `map-tools grid --open-doors`; everything else is as without it.
 cv::Mat render_architect_print(const ModuleDesign& m, const RectilinearPlan& plan,
-                               const cv::Mat& clean, Rng& rng);
+                               const cv::Mat& clean, Rng& rng, bool doors_in_wall_colour = false);
 
 }  // namespace floorcast::campus

@@ -376,7 +376,7 @@ void write_png(const std::filesystem::path& path, const cv::Mat& img) {
 }
 
 void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::uint64_t seed,
-                  bool architect_prints) {
+                  bool architect_prints, bool wall_colour_doors) {
   for (const ModuleDesign& m : c.modules) {
     const RectilinearPlan plan = plan_of(m);
     validate(m, plan);
@@ -388,7 +388,11 @@ void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::
     if (architect_prints) {
       // Its own draws: the clean print's stay as they were without this option.
       Rng arch_rng(seed * 1000003ULL + std::uint64_t(m.id) + 0x5eedULL);
+      Rng doors_rng = arch_rng;  // the same furniture and labels
       write_png(dir / "architect.png", render_architect_print(m, plan, img, arch_rng));
+      if (wall_colour_doors)
+        write_png(dir / "architect-doors.png",
+                  render_architect_print(m, plan, img, doors_rng, true));
     }
     core::write_file_atomically(dir / "walls.csv", walls_csv(m));
     core::write_file_atomically(dir / "boundary.csv", boundary_csv(m));

@@ -56,9 +56,10 @@ std::vector<std::pair<std::string, std::vector<Note>>> sound_cues();
 
 // Writes building.yaml and modules/NN/{plan.png, walls.csv, boundary.csv, plan.dxf} under `out`
 // (plan.dxf: dxf_export.hpp), and with `architect_prints` also modules/NN/architect.png
-// (architect.hpp).
+// (architect.hpp), and with `wall_colour_doors` also modules/NN/architect-doors.png, the same
+// print with the doors drawn in the wall colour.
 void write_campus(const CampusDesign& c, const std::filesystem::path& out, std::uint64_t seed,
-                  bool architect_prints = false);
+                  bool architect_prints = false, bool wall_colour_doors = false);
 // An 8-bit image as PNG, written atomically.
 void write_png(const std::filesystem::path& path, const cv::Mat& img);
 void write_sounds(const std::filesystem::path& dir);

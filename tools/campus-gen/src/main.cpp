@@ -25,13 +25,17 @@ int main(int argc, char** argv) {
   app.add_flag("--architect-prints", architect,
                "also write modules/NN/architect.png: every layer in its own colour (walls, doors,\n"
                "furniture, labels, dimensions), as an architect hands a plan over");
+  bool wall_colour_doors = false;
+  app.add_flag("--wall-colour-doors", wall_colour_doors,
+               "with --architect-prints, also write modules/NN/architect-doors.png: the doors'\n"
+               "leaves and swing arcs in the wall colour (test material of grid --open-doors)");
   app.add_option("--overview", overview, "also write an overview PNG of every floor here");
   CLI11_PARSE(app, argc, argv);
   try {
     const campus::CampusDesign c = layout == "campus" ? campus::make_campus()
                                    : layout == "tiny" ? campus::make_tiny()
                                                       : campus::make_lift();
-    campus::write_campus(c, out, seed, architect);
+    campus::write_campus(c, out, seed, architect || wall_colour_doors, wall_colour_doors);
     if (!sounds.empty()) campus::write_sounds(sounds);
     if (!overview.empty()) campus::write_overview(c, overview);
     std::cout << "campus-gen: wrote " << c.modules.size() << " modules and " << c.portals.size()

@@ -7,6 +7,8 @@
 //   2. threshold the darkness of anti-aliased strokes into ink,
 //   3. remove specks (ink components smaller than speck_size_m),
 //   4. crop to the ink's extent; its lower-left corner is origin_m in the map frame,
+//   4a. optionally (open_doors) erase door symbols drawn in the wall colour: a quarter arc about
+//      a hinge on a wall end and the leaf from the hinge to the arc's end (plan_grid/doors.cpp),
 //   5. draw the optional boundary ring (everything outside it becomes obstacle),
 //   6. close breaks up to gap_close_m: the flood below runs on ink dilated by half the gap,
 //   7. flood free space from the seeds (or the largest enclosed region); a flood that reaches the
@@ -48,6 +50,9 @@ struct PlanGridOptions {
   // 0 (the default) = only those: a table or pillar drawn as an outline encloses such a region
   // as well, and topology alone cannot tell it from a room behind a closed door.
   double fill_radius_m = 0.0;
+  // Door symbols in the wall colour (leaf + swing arc) are found and erased, so that rooms
+  // connect through their doorways (step 4a). Off by default: it alters the drawing.
+  bool open_doors = false;
   InkSelection ink;  // coloured prints: which inks are walls (default: any non-white colour)
 
   void validate() const;  // throws naming the option
@@ -89,8 +94,10 @@ struct PlanGridResult {
   // picking a seed; candidates are the clear regions (largest first, at most 10). Not a result.
   bool no_region = false;
   std::vector<FreeRegion> candidates;
-  int regions_added = 0;                  // enclosed regions flooded by fill_radius_m
-  std::vector<FreeRegion> disconnected;  // by decreasing area  // with an ink selection: the colours that counted as ink
+  int regions_added = 0;                 // enclosed regions flooded by fill_radius_m
+  int doors_opened = 0;                  // door symbols erased by open_doors
+  std::vector<FreeRegion> disconnected;  // by decreasing area  // with an ink selection: the
+                                         // colours that counted as ink
   double free_fraction() const;
 };
 
