@@ -1,6 +1,7 @@
 // map-tools performance targets (issue 3), on this 2-core machine:
 //   BM_PlanToGrid:      a 9600 x 6784 px print (1 cm px) to a 5 cm grid, file to grid, <= 2 s
 //   BM_InkPrintToGrid:  the same floor as a multi-colour print with --ink (issue 15),  <= 2.5 s
+//   BM_InkOpenDoorsPrintToGrid: the same with the doors in the wall colour, --open-doors
 //   BM_PolygonsNavMesh: polygons + erosion + triangulation for 500 wall polygons,   <= 1 s
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -60,20 +61,22 @@ BENCHMARK(BM_PlanToGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The same floor as an architect's print: walls blue, a door leaf and swing arc in red in every
 // room, furniture (green rectangles) and labels (purple text), all anti-aliased.
-std::filesystem::path make_colour_print(int w, int h) {
+// With `doors_in_wall_colour`, leaves and arcs share the walls' colour (for --open-doors).
+std::filesystem::path make_colour_print(int w, int h, bool doors_in_wall_colour = false) {
   const auto path = std::filesystem::temp_directory_path() /
-                    ("floorcast-bench-colour-" + std::to_string(w) + ".png");
+                    ("floorcast-bench-colour-" + std::string(doors_in_wall_colour ? "doors-" : "") +
+                     std::to_string(w) + ".png");
   if (std::filesystem::exists(path)) return path;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Scalar walls(160, 60, 30), doors(16, 16, 208), furniture(16, 144, 16),
-      text(160, 32, 160);
+  const cv::Scalar walls(160, 60, 30), furniture(16, 144, 16), text(160, 32, 160);
+  const cv::Scalar doors = doors_in_wall_colour ? walls : cv::Scalar(16, 16, 208);
   const int m = 100;
   for (int x = m + 150; x + 200 < w - m; x += 600)
     for (int y = m + 120; y + 200 < h - m; y += 500) {
       cv::rectangle(img, {x, y}, {x + 140, y + 70}, furniture, 2, cv::LINE_AA);
       cv::circle(img, {x + 300, y + 200}, 45, furniture, 2, cv::LINE_AA);
-      cv::putText(img, "R 1." + std::to_string(x % 97), {x, y + 300}, cv::FONT_HERSHEY_SIMPLEX,
-                  0.8, text, 1, cv::LINE_AA);
+      cv::putText(img, "R 1." + std::to_string(x % 97), {x, y + 300}, cv::FONT_HERSHEY_SIMPLEX, 0.8,
+                  text, 1, cv::LINE_AA);
       cv::line(img, {x + 330, y + 380}, {x + 330, y + 290}, doors, 2, cv::LINE_AA);
       cv::ellipse(img, {x + 330, y + 380}, {90, 90}, 0, -90, 0, doors, 1, cv::LINE_AA);
     }
@@ -107,6 +110,29 @@ void BM_InkPrintToGrid(benchmark::State& state) {
   state.counters["free_cells"] = double(free);
 }
 BENCHMARK(BM_InkPrintToGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_InkOpenDoorsPrintToGrid(benchmark::State& state) {
+  // The same print with the doors in the wall colour, --ink '#1e3ca0' --open-doors: one door
+  // symbol per room found and erased (issue 15 item 4).
+  const auto path = make_colour_print(9600, 6784, true);
+  PlanGridOptions o;
+  o.pixel_size_m = 0.01;
+  o.resolution_m = 0.05;
+  o.seeds = {{3.0, 2.5}};
+  o.ink.colours = {{0x1e, 0x3c, 0xa0}};
+  o.open_doors = true;
+  std::size_t free = 0;
+  int doors = 0;
+  for (auto _ : state) {
+    const PlanGridResult r = build_plan_grid(path, o);
+    free = r.grid.count(artifacts::Cell::Free);
+    doors = r.doors_opened;
+    benchmark::DoNotOptimize(free);
+  }
+  state.counters["free_cells"] = double(free);
+  state.counters["doors_opened"] = doors;
+}
+BENCHMARK(BM_InkOpenDoorsPrintToGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PlanDecodeOnly(benchmark::State& state) {
   // The PNG decode alone (9600 x 6784 gray), the part no algorithm can save.

@@ -60,8 +60,15 @@ TEST(Floorplans, GridAndPolygonsMatchTheGroundTruth) {
     EXPECT_GE(a.iou, 0.95) << "floor " << id;
     EXPECT_LE(a.largest_offset_m, 0.5) << "floor " << id;
     RecordProperty("iou_" + id, std::to_string(a.iou));
+    // --open-doors on a real plan: whatever it takes for a door must not cost the IoU.
+    go.open_doors = true;
+    const PlanGridResult opened = build_plan_grid(image, go);
+    ASSERT_FALSE(opened.leak) << "floor " << id;
+    const Agreement ao = compare_free_space(opened.grid, mesh.mesh.free_space);
+    EXPECT_GE(ao.iou, 0.95) << "floor " << id << " with open_doors";
     std::cout << "floor " << id << ": IoU " << a.iou << ", largest offset " << a.largest_offset_m
-              << " m\n";
+              << " m; with open_doors " << opened.doors_opened << " doors opened, IoU " << ao.iou
+              << "\n";
     ++floors;
   }
   EXPECT_EQ(floors, 2);

@@ -110,7 +110,25 @@ std::vector<DoorSymbol> find_doors(const cv::Mat& ink, const Frame& fr) {
     const cv::Point2d a(l[0] + 0.5, l[1] + 0.5), b(l[2] + 0.5, l[3] + 0.5);
     const double len = cv::norm(b - a);
     for (int end = 0; end < 2; ++end) {
-      const cv::Point2d t = end ? b : a, u = ((end ? a : b) - t) / len;
+      cv::Point2d u = ((end ? a : b) - (end ? b : a)) / len;
+      // The transform's segments may stop short of a stroke's end: T walks on to the last ink.
+      cv::Point2d t = end ? b : a;
+      for (int k = 0; k < int(r_min) && p.ink_at(t.x - u.x, t.y - u.y); ++k) t -= u;
+      // A short segment's direction is a few degrees off on the blocks: the leaf runs where the
+      // ink from T runs longest (within 6 degrees).
+      {
+        const double a0 = std::atan2(u.y, u.x);
+        int best_run = -1;
+        cv::Point2d best_u = u;
+        for (int k = -6; k <= 6; ++k) {
+          const double ak = a0 + k * std::numbers::pi / 180;
+          const cv::Point2d d(std::cos(ak), std::sin(ak));
+          int run = 0;
+          while (run < int(r_max) && p.ink_at(t.x + (run + 1) * d.x, t.y + (run + 1) * d.y)) ++run;
+          if (run > best_run) best_run = run, best_u = d;
+        }
+        u = best_u;
+      }
       double best_score = 0, best_r = 0;
       cv::Point2d best_w;
       for (double r = r_min; r <= r_max + 1e-9; r += 1) {
