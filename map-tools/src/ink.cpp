@@ -169,7 +169,9 @@ ColourPrint decode_colour(const std::string& bytes, const std::string& name) {
   if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 257.0);
   ColourPrint out;
   switch (img.channels()) {
-    case 1: cv::cvtColor(img, out.mat, cv::COLOR_GRAY2BGR); break;
+    case 1:
+      cv::cvtColor(img, out.mat, cv::COLOR_GRAY2BGR);
+      break;
     case 3:
       out.mat = img;
       if (d.bytes_per_sample() == 1) out.source = std::move(d);
@@ -181,11 +183,11 @@ ColourPrint decode_colour(const std::string& bytes, const std::string& name) {
         const std::uint8_t* p = img.ptr<std::uint8_t>(r);
         std::uint8_t* o = out.mat.ptr<std::uint8_t>(r);
         for (int c = 0; c < img.cols; ++c, p += 4, o += 3)
-          for (int k = 0; k < 3; ++k)
-            o[k] = std::uint8_t(255 - ((255 - p[k]) * p[3] + 127) / 255);
+          for (int k = 0; k < 3; ++k) o[k] = std::uint8_t(255 - ((255 - p[k]) * p[3] + 127) / 255);
       }
       break;
-    default: core::fail(name, ": unsupported channel count ", img.channels());
+    default:
+      core::fail(name, ": unsupported channel count ", img.channels());
   }
   return out;
 }
@@ -385,7 +387,7 @@ void long_runs(const cv::Mat& mask, int len, int lo, int hi, cv::Mat& runs, cv::
 
 }  // namespace
 
-InkLayer describe_layer(const cv::Mat& mask, double p) {
+InkLayer describe_layer(const cv::Mat& mask, double p, bool shapes) {
   InkLayer l;
   l.pixels = cv::countNonZero(mask);
   if (l.pixels == 0) return l;
@@ -404,6 +406,13 @@ InkLayer describe_layer(const cv::Mat& mask, double p) {
   const double runs = cv::countNonZero(hr);
   l.long_runs = runs / n;
   l.paired = runs > 0 ? cv::countNonZero(hp) / runs : 0;
+  l.wall_score = l.long_runs * l.paired;
+  if (!shapes) {
+    l.guess = l.long_runs >= 0.5 && l.paired >= 0.5 ? LayerGuess::Walls
+              : l.long_runs >= 0.3                  ? LayerGuess::Dimensions
+                                                    : LayerGuess::Unknown;
+    return l;
+  }
 
   // Components (8-connected) and the holes they enclose (4-connected background not touching
   // the border).
@@ -444,7 +453,6 @@ InkLayer describe_layer(const cv::Mat& mask, double p) {
   l.small = small / n;
   l.open_mid = open_mid / n;
   l.closed = closed_small / n;
-  l.wall_score = l.long_runs * l.paired;
   l.guess = l.long_runs >= 0.5 && l.paired >= 0.5 ? LayerGuess::Walls
             : l.small >= 0.6                      ? LayerGuess::Text
             : l.closed >= 0.5                     ? LayerGuess::Furniture
@@ -498,8 +506,8 @@ std::string render_contact_sheet(const cv::Mat& bgr, const cv::Mat& labels, cons
 
 namespace ink {
 
-PrintLayers analyse(const cv::Mat& bgr, double pixel_size_m, double tolerance,
-                    cv::Mat* labels_out) {
+PrintLayers analyse(const cv::Mat& bgr, double pixel_size_m, double tolerance, cv::Mat* labels_out,
+                    bool shapes) {
   InkSelection{{}, false, tolerance}.validate();
   PrintLayers pl;
   pl.width = bgr.cols;
@@ -509,7 +517,7 @@ PrintLayers analyse(const cv::Mat& bgr, double pixel_size_m, double tolerance,
   for (std::size_t k = 0; k < inks.size(); ++k) {
     cv::Mat m;
     cv::compare(labels, int(k + 1), m, cv::CMP_EQ);
-    InkLayer l = describe_layer(m, pixel_size_m);
+    InkLayer l = describe_layer(m, pixel_size_m, shapes);
     l.colour = inks[k];
     pl.ink_pixels += l.pixels;
     pl.layers.push_back(l);
@@ -542,7 +550,13 @@ cv::Mat print_darkness(const std::filesystem::path& image, const InkSelection& s
   const cv::Mat& bgr = print.mat;
   std::vector<InkColour> palette;
   if (sel.automatic) {
-    const PrintLayers pl = analyse(bgr, pixel_size_m, sel.tolerance, nullptr);
+    // The wall guess needs only the runs; the shapes (two labellings of the whole print per
+    // ink, most of --ink auto's time) only when no ink looks like walls, for the message that
+    // names every ink's guess.
+    PrintLayers pl = analyse(bgr, pixel_size_m, sel.tolerance, nullptr, false);
+    if (std::none_of(pl.layers.begin(), pl.layers.end(),
+                     [](const InkLayer& l) { return l.guess == LayerGuess::Walls; }))
+      pl = analyse(bgr, pixel_size_m, sel.tolerance, nullptr, true);
     chosen = {pl.walls(image.string()).colour};
     for (const InkLayer& l : pl.layers) palette.push_back(l.colour);
   } else {

@@ -37,11 +37,15 @@ cv::Mat ink_darkness(const cv::Mat& bgr, const std::vector<InkColour>& selected,
                      const std::vector<InkColour>& palette, double tolerance);
 
 // The measures and guess of one ink's mask (255 = its pixels), lengths scaled by pixel_size_m.
-InkLayer describe_layer(const cv::Mat& mask, double pixel_size_m);
+// Without `shapes`, only the runs are measured (no component labelling, the costly part on a
+// large print): the walls guess and wall_score are the same, the other guesses are not made
+// (dimensions or unknown).
+InkLayer describe_layer(const cv::Mat& mask, double pixel_size_m, bool shapes = true);
 
 // The whole analysis of a colour print (analyse_print_layers without the file); with
-// `labels`, the label image whose label k + 1 is layers[k].
-PrintLayers analyse(const cv::Mat& bgr, double pixel_size_m, double tolerance, cv::Mat* labels);
+// `labels`, the label image whose label k + 1 is layers[k]; `shapes` as describe_layer's.
+PrintLayers analyse(const cv::Mat& bgr, double pixel_size_m, double tolerance, cv::Mat* labels,
+                    bool shapes = true);
 
 // Step 1 of build_plan_grid for a selection: the print's darkness counting only the selected
 // inks (or the wall guess); `chosen` receives the colours used.
