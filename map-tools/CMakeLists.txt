@@ -15,7 +15,7 @@ add_library(floorcast_maptools STATIC
   src/plan_grid.cpp ${MAPTOOLS_PLAN_GRID_STEPS} src/polyline_csv.cpp src/rings.cpp
   src/navmesh_build.cpp src/jobs.cpp src/cgal_polygons.cpp src/cgal_triangulate.cpp
   src/cli.cpp src/grid_command.cpp src/polygons_command.cpp src/fit_command.cpp
-  src/info_command.cpp src/from_log_command.cpp
+  src/info_command.cpp src/from_log_command.cpp src/huge_pages.cpp
   src/ink.cpp src/layers_job.cpp src/layers_command.cpp
   src/dxf_read.cpp src/dxf_plan.cpp src/dxf_jobs.cpp src/dxf_layers.cpp src/dxf_command.cpp)
 add_library(floorcast::maptools ALIAS floorcast_maptools)

@@ -15,12 +15,16 @@
 #include <random>
 
 #include "floorcast/core/atomic_file.hpp"
+#include "floorcast/maptools/huge_pages.hpp"
 #include "floorcast/maptools/navmesh_build.hpp"
 #include "floorcast/maptools/plan_grid.hpp"
 #include "floorcast/maptools/polyline_csv.hpp"
 
 namespace floorcast::maptools {
 namespace {
+
+// As map-tools' main does (huge_pages.hpp), before the first image is allocated.
+const bool kHugePages = (use_huge_pages_for_images(), true);
 
 // A synthetic floor: outer wall, a grid of rooms with doorways, anti-aliased 1 px strokes.
 std::filesystem::path make_print(int w, int h) {

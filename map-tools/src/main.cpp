@@ -3,7 +3,9 @@
 #include <iostream>
 
 #include "floorcast/maptools/cli.hpp"
+#include "floorcast/maptools/huge_pages.hpp"
 
 int main(int argc, char** argv) {
+  floorcast::maptools::use_huge_pages_for_images();
   return floorcast::maptools::run_cli(argc, argv, std::cout, std::cerr);
 }
