@@ -79,8 +79,8 @@ std::filesystem::path make_colour_print(int w, int h, bool doors_in_wall_colour 
     for (int y = m + 120; y + 200 < h - m; y += 500) {
       cv::rectangle(img, {x, y}, {x + 140, y + 70}, furniture, 2, cv::LINE_AA);
       cv::circle(img, {x + 300, y + 200}, 45, furniture, 2, cv::LINE_AA);
-      cv::putText(img, "R 1." + std::to_string(x % 97), {x, y + 300}, cv::FONT_HERSHEY_SIMPLEX, 0.8,
-                  text, 1, cv::LINE_AA);
+      cv::putText(img, "R 1." + std::to_string(x % 97), {x, y + 300}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.8, text, 1, cv::LINE_AA);
       cv::line(img, {x + 330, y + 380}, {x + 330, y + 290}, doors, 2, cv::LINE_AA);
       cv::ellipse(img, {x + 330, y + 380}, {90, 90}, 0, -90, 0, doors, 1, cv::LINE_AA);
     }

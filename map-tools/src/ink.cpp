@@ -169,9 +169,7 @@ ColourPrint decode_colour(const std::string& bytes, const std::string& name) {
   if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 257.0);
   ColourPrint out;
   switch (img.channels()) {
-    case 1:
-      cv::cvtColor(img, out.mat, cv::COLOR_GRAY2BGR);
-      break;
+    case 1: cv::cvtColor(img, out.mat, cv::COLOR_GRAY2BGR); break;
     case 3:
       out.mat = img;
       if (d.bytes_per_sample() == 1) out.source = std::move(d);
@@ -183,11 +181,11 @@ ColourPrint decode_colour(const std::string& bytes, const std::string& name) {
         const std::uint8_t* p = img.ptr<std::uint8_t>(r);
         std::uint8_t* o = out.mat.ptr<std::uint8_t>(r);
         for (int c = 0; c < img.cols; ++c, p += 4, o += 3)
-          for (int k = 0; k < 3; ++k) o[k] = std::uint8_t(255 - ((255 - p[k]) * p[3] + 127) / 255);
+          for (int k = 0; k < 3; ++k)
+            o[k] = std::uint8_t(255 - ((255 - p[k]) * p[3] + 127) / 255);
       }
       break;
-    default:
-      core::fail(name, ": unsupported channel count ", img.channels());
+    default: core::fail(name, ": unsupported channel count ", img.channels());
   }
   return out;
 }

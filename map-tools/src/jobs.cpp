@@ -195,8 +195,8 @@ std::string run_grid_job_in(const GridJob& job) {
     if (r.regions_added > 0)
       regions += core::str_cat(", ", r.regions_added, " enclosed regions filled");
     if (!r.disconnected.empty()) {
-      regions +=
-          core::str_cat(", ", r.disconnected.size(), " free regions not connected to the largest:");
+      regions += core::str_cat(", ", r.disconnected.size(),
+                               " free regions not connected to the largest:");
       for (std::size_t i = 0; i < r.disconnected.size() && i < 10; ++i)
         regions += core::str_cat(i ? ";" : "", " (", fmt(2, r.disconnected[i].centre_m.x), ", ",
                                  fmt(2, r.disconnected[i].centre_m.y), ") m ",
@@ -231,8 +231,8 @@ std::string run_grid_job_in(const GridJob& job) {
   // Plausibility (issue 15): a print read at the wrong scale gives a sliver of free space, or
   // a "building" the size of a desk.
   std::string warnings;
-  const double free_m2 =
-      double(grid.count(artifacts::Cell::Free)) * g.resolution_m() * g.resolution_m();
+  const double free_m2 = double(grid.count(artifacts::Cell::Free)) * g.resolution_m() *
+                         g.resolution_m();
   if (free < 5.0)
     warnings += core::str_cat("\nmap-tools grid: warning: free space is only ", fmt(1, free),
                               " % of the drawing: check --pixel-size (", g.resolution_m(),
@@ -241,8 +241,8 @@ std::string run_grid_job_in(const GridJob& job) {
     warnings += core::str_cat("\nmap-tools grid: warning: the free space is ", fmt(2, free_m2),
                               " m^2, the size of a desk: check --pixel-size");
   return core::str_cat("map-tools grid: ", input, " -> ", g.cols(), "x", g.rows(), " cells @ ",
-                       g.resolution_m(), " m, free ", fmt(1, free), " %", closures, regions, ", ",
-                       fmt(2, seconds_since(t0)), " s -> ", job.out_dir.string(), warnings);
+                       g.resolution_m(), " m, free ", fmt(1, free), " %", closures, regions,
+                       ", ", fmt(2, seconds_since(t0)), " s -> ", job.out_dir.string(), warnings);
 }
 
 }  // namespace

@@ -89,15 +89,14 @@ struct PlanGridResult {
   int image_width = 0, image_height = 0;                        // decoded print, pixels
   int crop_x = 0, crop_y = 0, crop_width = 0, crop_height = 0;  // kept window, image pixels
   long specks_removed = 0;
-  std::vector<InkColour> inks_used;
+  std::vector<InkColour> inks_used;  // with an ink selection: the colours that counted as ink
   // No seed and no enclosed region: `grid` shows the clear space free and the ink occupied, for
   // picking a seed; candidates are the clear regions (largest first, at most 10). Not a result.
   bool no_region = false;
   std::vector<FreeRegion> candidates;
   int regions_added = 0;                 // enclosed regions flooded by fill_radius_m
   int doors_opened = 0;                  // door symbols erased by open_doors
-  std::vector<FreeRegion> disconnected;  // by decreasing area  // with an ink selection: the
-                                         // colours that counted as ink
+  std::vector<FreeRegion> disconnected;  // by decreasing area
   double free_fraction() const;
 };
 
