@@ -95,9 +95,13 @@ std::vector<DoorSymbol> find_doors(const cv::Mat& ink, const Frame& fr) {
   const Pooled p{pooled};
   const double block_m = fr.p * f;
   const double r_min = kMinLeafM / block_m, r_max = kMaxLeafM / block_m;
+  // A leaf shorter than a few blocks cannot be told from a stroke's end (a print coarser than
+  // 15 cm per pixel): nothing to find.
+  if (r_max < 9) return {};
   std::vector<cv::Vec4i> lines;
   // Pieces of a leaf count too (the transform may split a stroke where others cross it).
-  cv::HoughLinesP(pooled, lines, 1, std::numbers::pi / 180, int(0.2 / block_m), r_min / 2, 2);
+  cv::HoughLinesP(pooled, lines, 1, std::numbers::pi / 180, std::max(2, int(0.2 / block_m)),
+                  r_min / 2, 2);
 
   std::vector<DoorSymbol> doors;
   auto seen = [&](cv::Point2d c, double r) {
