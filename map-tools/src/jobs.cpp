@@ -191,6 +191,7 @@ std::string run_grid_job_in(const GridJob& job) {
     }
     grid = r.grid;
     seeds = r.seeds_m;
+    if (r.doors_opened > 0) regions += core::str_cat(", ", r.doors_opened, " doors opened");
     if (r.regions_added > 0)
       regions += core::str_cat(", ", r.regions_added, " enclosed regions filled");
     if (!r.disconnected.empty()) {
