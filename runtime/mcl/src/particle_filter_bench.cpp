@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "filter_fixture.hpp"
+#include "floorcast/mcl/cluster_estimate.hpp"
 
 namespace floorcast::mcl {
 namespace {
@@ -63,6 +64,33 @@ BENCHMARK(BM_MclUpdate)
 BENCHMARK(BM_MclUpdateLikelihoodField)
     ->Args({500, 36})
     ->Args({10000, 360})
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// BM_ClusterEstimate/particles/spread: the estimate alone (bins, clusters, means, covariances).
+// spread 0: a tracking cloud, N((3, 2, 1 rad), 0.1 m, 3 degrees); spread 1: a global one,
+// uniform over 40 m x 40 m and all headings.
+void BM_ClusterEstimate(benchmark::State& state) {
+  const int n = int(state.range(0));
+  ParticleSet p(n);
+  p.resize(n);
+  Rng rng(3);
+  for (int i = 0; i < n; ++i) {
+    if (state.range(1) == 0)
+      p.set_pose(i, {3 + 0.1 * rng.normal(), 2 + 0.1 * rng.normal(), 1 + 0.05 * rng.normal()});
+    else
+      p.set_pose(i, {rng.uniform(0, 40), rng.uniform(0, 40),
+                     rng.uniform(-std::numbers::pi, std::numbers::pi)});
+    p.weight(i) = 1.0 / n;
+  }
+  ClusterEstimator est(EstimateConfig{}, n);
+  for (auto _ : state) benchmark::DoNotOptimize(est.estimate(p));
+}
+
+BENCHMARK(BM_ClusterEstimate)
+    ->Args({500, 0})
+    ->Args({10000, 1})
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

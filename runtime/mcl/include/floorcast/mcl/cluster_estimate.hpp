@@ -3,7 +3,9 @@
 // the heaviest cluster, where clusters are connected groups of occupied (x, y, heading) bins
 // (26-neighbourhood, heading wraps), as ROS AMCL's pf_cluster_stats does. Headings are circular
 // means (atan2 of the weighted mean unit vector). Sized for a capacity: estimate() allocates
-// nothing.
+// nothing. Agrees with the direct computation (a sine and cosine per particle, the covariance
+// about angle_diff; kept in cluster_estimate_test.cpp as the reference) to rounding: 1e-12 in
+// the means and covariances on the tests' clouds.
 #include <Eigen/Core>
 #include <vector>
 
@@ -39,9 +41,12 @@ class ClusterEstimator {
   double inv_theta_;
   BinSet bins_;
   core::UnionFind sets_;           // over the occupied bins
-  std::vector<int> particle_bin_;  // per particle: its bin, then its cluster's root bin
+  std::vector<int> particle_bin_;  // per particle: its bin
   std::vector<int> ix_, iy_, it_;  // per bin: its integer coordinates
+  std::vector<int> root_;          // per bin: its cluster (root bin)
+  std::vector<Sums> bin_sums_;     // per bin; sin and cos about the heading bin's centre
   std::vector<Sums> sums_;         // per root bin
+  std::vector<double> centre_sin_, centre_cos_;  // per heading bin
 };
 
 }  // namespace floorcast::mcl
