@@ -20,10 +20,12 @@ struct MotionConfig {
   // sample_motion_model_odometry (Thrun et al. 2005, p. 136). The argument of sample() is a
   // variance: rotation variance = alpha1 rot^2 + alpha2 trans^2, translation variance =
   // alpha3 trans^2 + alpha4 (rot1^2 + rot2^2).
-  double alpha1 = 0.05;   // rad^2/rad^2: rotation noise from rotation
-  double alpha2 = 0.005;  // rad^2/m^2: rotation noise from translation
-  double alpha3 = 0.05;   // m^2/m^2: translation noise from translation
-  double alpha4 = 0.005;  // m^2/rad^2: translation noise from rotation
+  // Defaults tuned on the Intel log and checked on CSAIL and on noisy odometry
+  // (docs/parameters.md "Built-in defaults"; were 0.05, 0.005, 0.05, 0.005).
+  double alpha1 = 0.03;   // rad^2/rad^2: rotation noise from rotation
+  double alpha2 = 0.002;  // rad^2/m^2: rotation noise from translation
+  double alpha3 = 0.02;   // m^2/m^2: translation noise from translation
+  double alpha4 = 0.002;  // m^2/rad^2: translation noise from rotation
   MotionNoise noise = MotionNoise::Gaussian;
   // Below this translation delta_rot1 is taken as 0: the direction of a millimetre of
   // odometry is noise, and turning in place must not become a 180-degree spin.
@@ -33,8 +35,9 @@ struct MotionConfig {
   // its direction, and so the split into rot1 and rot2, is noise: the true increment may have had
   // |rot1| up to 90 degrees (the largest after the backward flip) with the rotation noise that
   // goes with it. With this switch both rotations are perturbed as if |rot1| and |rot2| were at
-  // least 90 degrees in that case (docs/mcl.md, "Motion"). Off: Table 5.6 as printed.
-  bool uncertain_short_direction = false;
+  // least 90 degrees in that case (docs/mcl.md, "Motion"). Off: Table 5.6 as printed. On by
+  // default: with the smaller alphas above it is what keeps the Intel log with noisy odometry.
+  bool uncertain_short_direction = true;
 
   // The motion.* rules of MclConfig::validate() for a MotionConfig used on its own (replay's
   // --odometry-noise): throws naming `what` and the coefficient ("--odometry-noise alpha1").
@@ -104,7 +107,12 @@ struct RecoveryConfig {
   // always run (they give the published "lost" value); inject = false only stops the injection.
   double alpha_slow = 0.001;
   double alpha_fast = 0.1;
-  bool inject = true;
+  // Off by default (as ROS amcl's recovery_alpha_slow = 0): on the shared logs w_fast / w_slow
+  // sits at 0.3..0.6 while the pose is right, so injection replaced up to half the cloud every
+  // update, raised KLD's count, and lost the Intel log with noisy odometry (171 cm). The robot
+  // relocalizes by its own rule (runtime/robot Mission: lost scans -> global init); `lost`
+  // is published from the averages either way.
+  bool inject = false;
 };
 
 struct GatingConfig {

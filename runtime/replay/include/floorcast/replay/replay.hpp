@@ -29,7 +29,14 @@ struct ReplayOptions {
   std::optional<core::Pose2> initial;  // scan's reference pose when initial is unset)
   Eigen::Vector3d initial_sigma{0.1, 0.1, 0.05};  // m, m, rad
   OdometrySource odometry = OdometrySource::Log;
-  mcl::MotionConfig odometry_noise;  // for OdometrySource::Reference (alphas, noise kind)
+  // For OdometrySource::Reference (alphas, noise kind): Table 5.6 as printed, whatever the
+  // filter's default for uncertain_short_direction, so that the synthetic odometry does not
+  // change with the filter's defaults.
+  mcl::MotionConfig odometry_noise = [] {
+    mcl::MotionConfig m;
+    m.uncertain_short_direction = false;
+    return m;
+  }();
   std::uint64_t odometry_seed = 7;
   std::size_t first_scan = 0;  // replay scans [first_scan, first_scan + max_scans)
   std::size_t max_scans = 0;   // 0: to the end
