@@ -217,6 +217,7 @@ TEST(ParticleFilter, RecoversFromAKidnapping) {
   const auto truth = room_drive({-1.0, -2.0}, 2);
   MclConfig c = base_config();
   c.particles.count = 2000;
+  c.recovery.inject = true;  // augmented MCL's injection is what finds the robot (off by default)
   ParticleFilter f(c, room_world().table.view);
   init_near(f, truth[0]);
   // Two laps; carried a quarter lap ahead (round a corner: another wall, another heading)

@@ -12,6 +12,7 @@ TEST(RecoveryAverages, StartAtTheFirstMeasurementThenFollowTheirRates) {
   RecoveryConfig c;
   c.alpha_slow = 0.1;
   c.alpha_fast = 0.5;
+  c.inject = true;  // off by default; the injection probability is lost() only when on
   RecoveryAverages r(c);
   EXPECT_EQ(r.lost(), 0.0);  // before any scan
   r.observe(0.8);

@@ -261,7 +261,8 @@ TEST(Mission, AnEstimateThatJumpsIsALossToo) {
   // finds the kidnapped robot by itself and the estimate leaps to it. A leap that odometry cannot
   // explain means the loop drove on a wrong pose until then: it must stop and relocalize as for any
   // loss, and accept the new pose only after the probation (run.verify_updates).
-  const mcl::MclConfig mcl = global_mcl_config();
+  mcl::MclConfig mcl = global_mcl_config();
+  mcl.recovery.inject = true;  // off by default since issue 14; this test is about its leaps
   MissionConfig config;
   config.lost_threshold = 0.95;
   config.through_share = 1.0;  // and the through-wall test (its own test below)

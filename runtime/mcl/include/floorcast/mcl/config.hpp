@@ -21,8 +21,8 @@ struct MotionConfig {
   // variance: rotation variance = alpha1 rot^2 + alpha2 trans^2, translation variance =
   // alpha3 trans^2 + alpha4 (rot1^2 + rot2^2).
   // Defaults tuned on the Intel log and checked on CSAIL and on noisy odometry
-  // (docs/parameters.md "Built-in defaults"; were 0.05, 0.005, 0.05, 0.005).
-  double alpha1 = 0.03;   // rad^2/rad^2: rotation noise from rotation
+  // (docs/parameters.md "Built-in defaults"; alpha2..4 were 0.005, 0.05, 0.005).
+  double alpha1 = 0.05;   // rad^2/rad^2: rotation noise from rotation
   double alpha2 = 0.002;  // rad^2/m^2: rotation noise from translation
   double alpha3 = 0.02;   // m^2/m^2: translation noise from translation
   double alpha4 = 0.002;  // m^2/rad^2: translation noise from rotation
@@ -35,9 +35,11 @@ struct MotionConfig {
   // its direction, and so the split into rot1 and rot2, is noise: the true increment may have had
   // |rot1| up to 90 degrees (the largest after the backward flip) with the rotation noise that
   // goes with it. With this switch both rotations are perturbed as if |rot1| and |rot2| were at
-  // least 90 degrees in that case (docs/mcl.md, "Motion"). Off: Table 5.6 as printed. On by
-  // default: with the smaller alphas above it is what keeps the Intel log with noisy odometry.
-  bool uncertain_short_direction = true;
+  // least 90 degrees in that case (docs/mcl.md, "Motion"). Off: Table 5.6 as printed. Off by
+  // default: with the gate's 5 cm updates most of a slow robot's increments count as short
+  // (below 10 cm with these alphas), and the widened 15-degree heading noise per update lost
+  // the simulated robot in runtime/robot's door and lift missions.
+  bool uncertain_short_direction = false;
 
   // The motion.* rules of MclConfig::validate() for a MotionConfig used on its own (replay's
   // --odometry-noise): throws naming `what` and the coefficient ("--odometry-noise alpha1").
