@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -12,6 +13,7 @@
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
 #include "floorcast/core/limits.hpp"
+#include "floorcast/core/units.hpp"
 
 namespace floorcast::mcl {
 namespace {
@@ -274,7 +276,22 @@ void apply_config_override(MclConfig& config, std::string_view assignment) {
   const std::string key(assignment.substr(0, eq));
   const Field* f = find_field(key);
   if (!f) core::fail("--set: unknown key '", key, "' (known: ", known_keys(), ")");
-  set_field(config, *f, YAML::Node(std::string(assignment.substr(eq + 1))), "--set");
+  const std::string_view value = assignment.substr(eq + 1);
+  // A length or angle key (named *_m, *_deg) also takes a unit suffix, as every tool's options
+  // do (core/units.hpp, docs/conventions.md): --set sensor.sigma_hit_m=7cm,
+  // --set gating.min_angle_deg=0.1rad. A bare number stays in the key's own unit.
+  const auto* number = std::get_if<DoubleRef>(&f->ref);
+  const bool suffixed = !value.empty() && std::isalpha(static_cast<unsigned char>(value.back()));
+  const std::string what = "--set " + key;
+  if (number && suffixed && key.ends_with("_m")) {
+    (*number)(config) = core::parse_length_m(value, what) * f->scale;
+    return;
+  }
+  if (number && suffixed && key.ends_with("_deg")) {
+    (*number)(config) = core::parse_angle_rad(value, what) * (180.0 / std::numbers::pi) * f->scale;
+    return;
+  }
+  set_field(config, *f, YAML::Node(std::string(value)), "--set");
 }
 
 std::string config_to_yaml(const MclConfig& config) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "floorcast/core/error.hpp"
@@ -82,6 +83,35 @@ TEST(Config, ValidationNamesTheKey) {
         apply_config_override(c, "nope=1");
       },
       core::Error);
+}
+
+// --set takes the unit suffixes of every tool's options on length and angle keys (issue 14);
+// a bare number stays in the key's unit, and a suffix of the wrong kind is refused by name.
+TEST(Config, SetTakesUnitSuffixesOnLengthAndAngleKeys) {
+  MclConfig c;
+  apply_config_override(c, "sensor.sigma_hit_m=7cm");
+  EXPECT_DOUBLE_EQ(c.sensor.sigma_hit_m, 0.07);
+  apply_config_override(c, "gating.min_distance_m=30mm");
+  EXPECT_DOUBLE_EQ(c.gating.min_distance_m, 0.03);
+  apply_config_override(c, "sensor.max_range_m=12");
+  EXPECT_DOUBLE_EQ(c.sensor.max_range_m, 12.0);
+  apply_config_override(c, "gating.min_angle_deg=10deg");
+  EXPECT_NEAR(c.gating.min_angle_rad, 10 * std::numbers::pi / 180, 1e-15);
+  apply_config_override(c, "gating.min_angle_deg=0.1rad");
+  EXPECT_NEAR(c.gating.min_angle_rad, 0.1, 1e-15);
+  apply_config_override(c, "gating.min_angle_deg=4");  // bare: degrees, the key's unit
+  EXPECT_NEAR(c.gating.min_angle_rad, 4 * std::numbers::pi / 180, 1e-15);
+  for (const char* bad : {"sensor.sigma_hit_m=7deg", "gating.min_angle_deg=5cm",
+                          "sensor.sigma_hit_m=7furlong", "sensor.sigma_hit_m=inf"}) {
+    try {
+      apply_config_override(c, bad);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const core::Error& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(apply_config_override(c, "sensor.beams=36deg"), core::Error);  // not a length
 }
 
 // Every numeric key has a valid range (issue 16: a KLD bin of 0, sensor.max_range_m = 1e308,

@@ -168,7 +168,8 @@ const std::vector<ConfigField>& config_fields();
 MclConfig parse_config_yaml(std::string_view yaml, std::string_view source,
                             const MclConfig& base = {});
 MclConfig load_config_file(const std::string& path, const MclConfig& base = {});
-// Applies "section.key=value" (value in the YAML file's unit).
+// Applies "section.key=value" (value in the YAML file's unit; a length or angle key, *_m or
+// *_deg, also takes a unit suffix: "sensor.sigma_hit_m=7cm", "gating.min_angle_deg=0.1rad").
 void apply_config_override(MclConfig& config, std::string_view assignment);
 // The effective values as YAML, each with a comment giving unit and meaning.
 std::string config_to_yaml(const MclConfig& config);
