@@ -29,11 +29,15 @@ struct ReplayOptions {
   std::optional<core::Pose2> initial;  // scan's reference pose when initial is unset)
   Eigen::Vector3d initial_sigma{0.1, 0.1, 0.05};  // m, m, rad
   OdometrySource odometry = OdometrySource::Log;
-  // For OdometrySource::Reference (alphas, noise kind): Table 5.6 as printed, whatever the
-  // filter's default for uncertain_short_direction, so that the synthetic odometry does not
-  // change with the filter's defaults.
+  // For OdometrySource::Reference (alphas, noise kind): Table 5.6 as printed with replay
+  // --odometry-noise's default alphas, not the filter's defaults, so that the synthetic
+  // odometry does not change when the filter's defaults do.
   mcl::MotionConfig odometry_noise = [] {
     mcl::MotionConfig m;
+    m.alpha1 = 0.02;
+    m.alpha2 = 0.002;
+    m.alpha3 = 0.01;
+    m.alpha4 = 0.001;
     m.uncertain_short_direction = false;
     return m;
   }();
