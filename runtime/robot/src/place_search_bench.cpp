@@ -28,6 +28,10 @@ void BM_PlaceSearchModule01(benchmark::State& state) {
   }
   const fc::artifacts::RayTable table = fc::artifacts::RayTable::open(rays);
   const fc::artifacts::RayTableView& view = table.view();
+  // The run loop decompresses a table that fits its cache when it opens the module
+  // (ModuleTables): so here, before the timing.
+  if (const fc::artifacts::TileCache* tiles = view.tiles(); tiles && tiles->holds_all())
+    tiles->verify_all();
   fc::mcl::MclConfig config;  // the run's defaults: KLD, 10 000 particles for a global start
   config = config.for_table(view.max_range_m());
   fc::mcl::ParticleFilter filter(config, view);
