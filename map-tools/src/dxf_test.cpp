@@ -462,6 +462,14 @@ TEST_F(Dxf, CommandLine) {
   r = run_cli("polygons --dxf " + p.string() + " --layers WALLS --units furlong --out " + bad);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("unknown unit 'furlong'"), std::string::npos) << r.out;
+  // A print's option with a drawing is refused by name, not ignored.
+  r = run_cli("grid --dxf " + p.string() + " --layers WALLS --open-doors --res 5cm --out " + bad);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("grid --dxf: --open-doors is an option for prints"), std::string::npos)
+      << r.out;
+  r = run_cli("grid --dxf " + p.string() + " --layers WALLS --ink auto --res 5cm --out " + bad);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("--ink is an option for prints"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 

@@ -55,17 +55,29 @@ void add_grid_command(CLI::App& app, std::ostream& out) {
   cmd->add_flag("--open-doors", a->open_doors,
                 "erase door symbols drawn in the wall colour (a quarter arc about a hinge on a "
                 "wall end and its leaf), so that rooms connect through their doorways");
-  cmd->add_option("--ink", a->ink,
-                  "coloured print: only these inks are walls ('#00ff00,#ff0000'), or 'auto' for "
-                  "the ink `map-tools layers` guesses to be walls (default: every non-white colour)");
-  cmd->add_option("--ink-tolerance", a->ink_tolerance,
-                  "RGB distance of an anti-aliased pixel from its ink's paper-ink line (default 48)");
+  cmd->add_option(
+      "--ink", a->ink,
+      "coloured print: only these inks are walls ('#00ff00,#ff0000'), or 'auto' for "
+      "the ink `map-tools layers` guesses to be walls (default: every non-white colour)");
+  cmd->add_option(
+      "--ink-tolerance", a->ink_tolerance,
+      "RGB distance of an anti-aliased pixel from its ink's paper-ink line (default 48)");
   cmd->add_option("--units", a->units, "units of the --boundary CSV: mm, cm, m (default m)");
   cmd->add_flag("--no-crop", a->no_crop, "keep the whole image (origin at its lower-left corner)");
   cmd->add_option("--from-ros", a->from_ros, "import a ROS map_server YAML instead of a print");
   cmd->add_flag("--ignore-yaw", a->ignore_yaw, "with --from-ros: take the image axes as map axes");
   cmd->callback([a, dxf, cmd, &out] {
     if (!dxf->dxf.empty()) {
+      // The print's options mean nothing to a drawing: refused, not silently ignored (a door
+      // in a DXF is its own entity: leave its layer out of --layers).
+      for (const char* opt :
+           {"--building", "--pixel-size", "--threshold", "--speck", "--gap-close", "--origin",
+            "--close-openings", "--no-crop", "--fill-radius", "--open-doors", "--ink",
+            "--ink-tolerance", "--from-ros", "--ignore-yaw"})
+        if (cmd->count(opt) > 0)
+          core::fail("grid --dxf: ", opt,
+                     " is an option for prints; a drawing is read from its vectors (--layers, "
+                     "--free-layers, --units, --res, --seed, --boundary)");
       out << cli::run_dxf_grid(*dxf, a->out, a->res, a->seeds, a->boundary,
                                cmd->count("--units") ? a->units : "", a->module)
           << std::endl;
