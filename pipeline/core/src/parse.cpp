@@ -19,53 +19,49 @@ std::string_view trim(std::string_view s) {
 // The element's label in messages: "--initial x" names the part of the option that is wrong.
 std::string part(std::string_view what, std::string_view name) { return str_cat(what, " ", name); }
 
-}  // namespace
-
-std::vector<std::string_view> split_list(std::string_view text, std::string_view what,
-                                         std::size_t min_count, std::size_t max_count) {
+// The comma-separated items of text, trimmed, empty ones included (the callers name them).
+std::vector<std::string_view> comma_items(std::string_view text) {
   std::vector<std::string_view> out;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string_view item =
-        trim(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start));
-    if (item.empty()) fail(what, ": '", text, "': element ", out.size() + 1, " is empty");
-    out.push_back(item);
-    if (comma == std::string_view::npos) break;
+    out.push_back(
+        trim(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start)));
+    if (comma == std::string_view::npos) return out;
     start = comma + 1;
   }
-  if (out.size() < min_count || out.size() > max_count) {
-    if (min_count == max_count)
-      fail(what, ": '", text, "' has ", out.size(), " values; expected ", min_count);
-    fail(what, ": '", text, "' has ", out.size(), " values; expected ", min_count, " to ",
-         max_count);
-  }
+}
+
+void check_count(std::string_view text, std::string_view what, std::size_t n, std::size_t min_count,
+                 std::size_t max_count) {
+  if (n >= min_count && n <= max_count) return;
+  if (min_count == max_count) fail(what, ": '", text, "' has ", n, " values; expected ", min_count);
+  fail(what, ": '", text, "' has ", n, " values; expected ", min_count, " to ", max_count);
+}
+
+}  // namespace
+
+std::vector<std::string_view> split_list(std::string_view text, std::string_view what,
+                                         std::size_t min_count, std::size_t max_count) {
+  std::vector<std::string_view> out = comma_items(text);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (out[i].empty()) fail(what, ": '", text, "': element ", i + 1, " is empty");
+  check_count(text, what, out.size(), min_count, max_count);
   return out;
 }
 
 std::vector<double> parse_number_list(std::string_view text, std::string_view what,
                                       std::size_t min_count, std::size_t max_count) {
   std::vector<double> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string_view item =
-        trim(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start));
+  for (const std::string_view item : comma_items(text)) {
     double v = 0;
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
     if (item.empty() || ec != std::errc() || end != item.data() + item.size() || !std::isfinite(v))
       fail(what, ": '", text, "': element ", out.size() + 1, " ('", item,
            "') is not a finite number");
     out.push_back(v);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
   }
-  if (out.size() < min_count || out.size() > max_count) {
-    if (min_count == max_count)
-      fail(what, ": '", text, "' has ", out.size(), " values; expected ", min_count);
-    fail(what, ": '", text, "' has ", out.size(), " values; expected ", min_count, " to ",
-         max_count);
-  }
+  check_count(text, what, out.size(), min_count, max_count);
   return out;
 }
 

@@ -168,26 +168,20 @@ ClusterSummary ClusterEstimator::estimate(const ParticleSet& p) {
   const core::Pose2 m{t.x / t.w, t.y / t.w, std::atan2(t.sin, t.cos)};
   // Upper triangles of the weighted scatter matrices: xx, xy, xt, yy, yt, tt.
   double mc[6] = {0, 0, 0, 0, 0, 0}, bc[6] = {0, 0, 0, 0, 0, 0};
+  const auto scatter = [](double(&c)[6], double w, double dx, double dy, double dt) {
+    const double wx = w * dx, wy = w * dy;
+    c[0] += wx * dx;
+    c[1] += wx * dy;
+    c[2] += wx * dt;
+    c[3] += wy * dy;
+    c[4] += wy * dt;
+    c[5] += w * dt * dt;
+  };
   for (int i = 0; i < n; ++i) {
     const double w = p.weight(i), x = p.x(i), y = p.y(i), th = p.theta(i);
-    const double dx = x - m.x, dy = y - m.y, dt = heading_diff(th, m.theta);
-    const double wx = w * dx, wy = w * dy;
-    mc[0] += wx * dx;
-    mc[1] += wx * dy;
-    mc[2] += wx * dt;
-    mc[3] += wy * dy;
-    mc[4] += wy * dt;
-    mc[5] += w * dt * dt;
-    if (root_[std::size_t(particle_bin_[std::size_t(i)])] == best) {
-      const double ex = x - cm.x, ey = y - cm.y, et = heading_diff(th, cm.theta);
-      const double vx = w * ex, vy = w * ey;
-      bc[0] += vx * ex;
-      bc[1] += vx * ey;
-      bc[2] += vx * et;
-      bc[3] += vy * ey;
-      bc[4] += vy * et;
-      bc[5] += w * et * et;
-    }
+    scatter(mc, w, x - m.x, y - m.y, heading_diff(th, m.theta));
+    if (root_[std::size_t(particle_bin_[std::size_t(i)])] == best)
+      scatter(bc, w, x - cm.x, y - cm.y, heading_diff(th, cm.theta));
   }
   auto matrix = [](const double(&u)[6], double scale) {
     Eigen::Matrix3d a;

@@ -55,7 +55,7 @@ core::Pose2 ParticleFilter::random_free_pose() {
 }
 
 void ParticleFilter::init_global() {
-  const int n = config_.particles.kld ? config_.particles.max_count : config_.particles.count;
+  const int n = config_.capacity();
   particles_.resize(n);
   global_mode_ = true;
   for (int i = 0; i < n; ++i) {
@@ -77,7 +77,7 @@ std::span<const PlaceHypothesis> ParticleFilter::init_global(const ScanView& sca
     init_global();
     return {};
   }
-  const int n = config_.particles.kld ? config_.particles.max_count : config_.particles.count;
+  const int n = config_.capacity();
   const double res = table_.geometry().resolution_m();
   const double sxy = 0.5 * std::max(1.0, std::round(search.config().stride_m / res)) * res;
   const double sth = table_.angles().step_rad();

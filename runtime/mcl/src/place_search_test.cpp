@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "filter_fixture.hpp"
@@ -209,33 +210,45 @@ Estimate turn_on_the_spot(ParticleFilter& f, const CorridorWorld& w, core::Pose2
 }
 
 // In the corridor of offices, seeded by the search, the filter finds the robot at each of five
-// places within 12 scans of turning on the spot. A uniform cloud of the same 4000 particles
-// (init_global(), measured with this test's places and seeds) found 3 of the 5 and converged
-// 3.3 m and 5.3 m off, at look-alike offices, at the other two.
+// places within 12 scans of turning on the spot. The test also runs a uniform cloud of the same
+// 4000 particles (init_global()) from the same places and seeds and prints how many it found,
+// the comparison docs/mcl.md quotes (2 of 5 with the current defaults); not asserted: it is the
+// uniform start's luck, not the search, that it measures.
 TEST(PlaceSearch, FindsTheRobotInACorridorOfLookAlikeOffices) {
   const CorridorWorld& w = corridor();
   const core::Pose2 places[] = {
       {12.0, 4.25, 0.0}, {17.3, 4.2, M_PI}, {8.6, 4.3, 1.2}, {20.4, 4.25, -0.3}, {14.9, 4.3, 2.5}};
-  int seeded_right = 0;
-  for (const core::Pose2& truth : places) {
+  const auto found = [&](const core::Pose2& truth, bool seeded) {
     Rng rng(11);
     ParticleFilter f(corridor_config(), w.table.view);
     PlaceSearch search({});
     const auto ranges =
         testing::simulate_scan(w.grid, truth, {}, 360, 0.0, 2 * M_PI / 360, 12.0, 0.02, rng);
-    const auto seeds = f.init_global(view(ranges), search);
-    ASSERT_FALSE(seeds.empty());
+    if (seeded) {
+      EXPECT_FALSE(f.init_global(view(ranges), search).empty());
+    } else {
+      f.init_global();
+    }
     EXPECT_TRUE(f.global_mode());
     EXPECT_EQ(f.size(), corridor_config().particles.max_count);
     const Estimate e = turn_on_the_spot(f, w, truth, 12, rng);
     const bool right =
         std::hypot(e.pose.x - truth.x, e.pose.y - truth.y) < 0.3 &&
         heading_error(e.pose.theta, core::wrap_angle(truth.theta + 11 * 0.2)) < 5 * kDeg;
-    seeded_right += right;
-    EXPECT_TRUE(right) << "truth " << truth.x << ", " << truth.y << ": estimate " << e.pose.x
-                       << ", " << e.pose.y << ", " << e.pose.theta;
+    if (seeded) {
+      EXPECT_TRUE(right) << "truth " << truth.x << ", " << truth.y << ": estimate " << e.pose.x
+                         << ", " << e.pose.y << ", " << e.pose.theta;
+    }
+    return right;
+  };
+  int seeded_right = 0, uniform_right = 0;
+  for (const core::Pose2& truth : places) {
+    seeded_right += found(truth, true);
+    uniform_right += found(truth, false);
   }
   EXPECT_EQ(seeded_right, 5);
+  std::printf("found at %d of 5 places seeded by the search, %d of 5 from a uniform cloud\n",
+              seeded_right, uniform_right);
 }
 
 TEST(PlaceSearch, AScanWithoutUsableBeamsFallsBackToTheUniformCloud) {

@@ -614,7 +614,7 @@ void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
   // accepted (verify()). A loss soon after an accepted relocalization keeps the older one.
   if (tracked_since_accept_ >= config_.tracked_updates_to_trust || !tracked_fit_) {
     const mcl::ParticleFilter& f = tables_.current().localizer.filter();
-    if (f.w_slow() > 0) tracked_fit_ = std::array<double, 2>{f.w_slow(), f.w_fast()};
+    if (f.w_slow() > 0) tracked_fit_ = f.w_slow();
   }
   // A loss right after a relocalization says that relocalization was wrong.
   if (tracked_since_accept_ >= config_.tracked_updates_to_trust)
@@ -659,7 +659,7 @@ void Mission::verify(double jump_m, double jump_rad) {
     // whose fit then stands for the usual one until the slow average has learnt better (its
     // rate is alpha_slow: hundreds of updates).
     if (tracked_fit_)
-      f.restore_recovery_history((*tracked_fit_)[0], (*tracked_fit_)[0]);
+      f.restore_recovery_history(*tracked_fit_, *tracked_fit_);
     else
       f.forget_recovery_history();
     if (verify_left_ == 0) converged();

@@ -16,9 +16,9 @@
 //
 // The score is the beam model's log-likelihood (Thrun et al. 2005, Table 6.1, p. 158) with the
 // global localization's sigma_hit, summed over the selected beams, on a coarser lattice of
-// expected ranges than the filter's (kStepM): its 36 columns fit in the L2 cache, where the
-// filter's millimetre table made every lookup a miss (109 ns per pose on module 01 against
-// ~40 ns). The filter weighs the seeded particles with its own table afterwards.
+// expected ranges than the filter's (kStepM): one beam's column (2.4 KB at 12 m) stays in the
+// L1 cache while all headings of a cell add from it, where the filter's millimetre table spreads
+// each column over 48 KB. The filter weighs the seeded particles with its own table afterwards.
 // Cost: one lattice pose = one sum over the beams; campus module 01 (991 x 401 cells, 88 %
 // free) at a 0.2 m stride is 7.8 M poses (docs/performance.md#place-search).
 #include <cstddef>

@@ -282,9 +282,9 @@ class Mission {
   int tracked_since_accept_ = 0;  // updates tracked since the last accepted relocalization
   bool stranded_ = false;         // gave up relocalizing: stands still until given a pose
   bool search_pending_ = false;   // a global localization waits for a scan to search with
-  // w_slow, w_fast of the tracking before the last loss (restored when a relocalization is
-  // accepted); unset before the first tracked loss.
-  std::optional<std::array<double, 2>> tracked_fit_;
+  // The tracking's slow average (w_slow) before the last loss, restored as both averages when
+  // a relocalization is accepted; unset before the first tracked loss.
+  std::optional<double> tracked_fit_;
   std::optional<mcl::PlaceSearch> search_;  // unset: run.search_stride_m = 0
   bool updated_ = false;
 
