@@ -2,7 +2,7 @@
 # A subcommand is <name>_command.cpp with add_<name>_command(CLI::App&) (commands.hpp).
 add_library(floorcast_app STATIC
   cli.cpp config_options.cpp
-  replay_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
+  replay_command.cpp noisy_log_command.cpp eval_command.cpp calibrate_sensor_command.cpp verify_bundle_command.cpp
   roomba_command.cpp lidar_command.cpp ports_command.cpp plan_command.cpp
   telemetry_command.cpp score_command.cpp run_command.cpp follow_sim_command.cpp
   robot_yaml.cpp service_command.cpp udev_rules.cpp)

@@ -15,6 +15,7 @@ int run_cli(int argc, const char* const* argv) {
   app.set_version_flag("--version", std::string("floorcast ") + core::kVersion);
   app.require_subcommand(1);
   add_replay_command(app);
+  add_noisy_log_command(app);
   add_eval_command(app);
   add_calibrate_sensor_command(app);
   add_verify_bundle_command(app);

@@ -25,11 +25,18 @@ void add_config_options(CLI::App& cmd, ConfigOptions& options);
 // --max-log-mib for the commands that read a log (replay, eval, calibrate-sensor).
 struct LogOptions {
   std::uint64_t max_mib = logs::kDefaultMaxLogBytes >> 20;
+  // The cap in bytes; throws naming `command` when --max-log-mib is out of 1 .. 65536.
+  std::uint64_t max_bytes(std::string_view command) const;
   // Reads the log under the cap; a note on its time order (logs::time_order_note) goes to
   // stderr once, prefixed "floorcast COMMAND: note: ".
   logs::Log read(const std::string& path, std::string_view command) const;
 };
 
 void add_log_options(CLI::App& cmd, LogOptions& options);
+
+// --odometry-noise a1,a2,a3,a4 (replay, noisy-log): the synthetic odometry's noise,
+// replay::default_odometry_noise() with these alphas; validated by the caller's use.
+inline constexpr const char* kDefaultOdometryNoise = "0.02,0.002,0.01,0.001";
+mcl::MotionConfig parse_odometry_noise(const std::string& text);
 
 }  // namespace floorcast::app

@@ -268,6 +268,47 @@ TEST_F(HostileInputs, BadLogsAreRefusedNamingFileAndLine) {
   EXPECT_EQ(r.code, 1);
 }
 
+// floorcast noisy-log, as scripts/peer-mrpt.sh runs it: the replay of its output with the log's
+// odometry writes the same track.csv as the replay of its input with --odometry reference and
+// the same noise and seed (the printed decimals equal), and bad options are refused by name.
+TEST_F(HostileInputs, NoisyLogReplaysAsTheReferenceOdometryReplay) {
+  floorcast::testing::write_text(dir / "carmen.log", replay::testing::drive_carmen_text(
+                                                         logs::read_log_file(dir / "drive.log")));
+  const std::string noise = " --odometry-noise 0.03,0.002,0.01,0.001 --odometry-seed 5";
+  CliRun r = run("noisy-log --log " + d + "/carmen.log --out " + d + "/noisy.log" + noise, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("60 of "), std::string::npos) << r.err;
+  r = run("replay --rays " + d + "/rays.h5 --log " + d + "/carmen.log --out " + d +
+              "/reference.csv --odometry reference" + noise,
+          dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("replay --rays " + d + "/rays.h5 --log " + d + "/noisy.log --out " + d + "/log.csv", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(floorcast::testing::read_text(dir / "log.csv"),
+            floorcast::testing::read_text(dir / "reference.csv"));
+  // Another seed: another track (the comparison can fail).
+  r = run("replay --rays " + d + "/rays.h5 --log " + d + "/carmen.log --out " + d +
+              "/other.csv --odometry reference --odometry-seed 6",
+          dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(floorcast::testing::read_text(dir / "other.csv"),
+            floorcast::testing::read_text(dir / "log.csv"));
+
+  const auto refused_here = [&](const std::string& args, const std::string& want) {
+    const CliRun bad = run("noisy-log " + args, dir);
+    EXPECT_NE(bad.code, 0) << args << bad.err;
+    EXPECT_NE(bad.err.find(want), std::string::npos) << args << "\n" << bad.err;
+  };
+  refused_here("--log " + d + "/carmen.log --out " + d + "/carmen.log", "would destroy the input");
+  refused_here("--log " + d + "/carmen.log --out " + d + "/x.log --odometry-noise 0.1,0.1",
+               "--odometry-noise");
+  refused_here("--log " + d + "/carmen.log --out " + d + "/x.log --odometry-noise -1,0,0,0",
+               "noisy-log: --odometry-noise alpha1");
+  refused_here("--log " + d + "/drive.log --out " + d + "/x.log", "is a floorcast log");
+  refused_here("--out " + d + "/x.log", "--log is required");
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.log"));
+}
+
 // A CARMEN log whose stamps all repeat (as the CSAIL log's) replays, with one note that says so.
 TEST_F(HostileInputs, RepeatedCarmenStampsAreReportedOnce) {
   const logs::Log drive = logs::read_log_file(dir / "drive.log");

@@ -33,7 +33,7 @@ struct ReplayArgs {
   LogOptions log_options;
   std::string rays, log, out, initial, bundle, png, snapshots;
   bool health_columns = false;
-  std::string sigma = "0.1,0.1,3deg", odometry = "log", odometry_noise = "0.02,0.002,0.01,0.001";
+  std::string sigma = "0.1,0.1,3deg", odometry = "log", odometry_noise = kDefaultOdometryNoise;
   bool global = false;
   std::uint64_t odometry_seed = 7;
   std::size_t first_scan = 0, max_scans = 0;
@@ -92,11 +92,7 @@ void run_replay(const ReplayArgs& a) {
   o.initial_sigma = {s.x_m, s.y_m, s.theta_rad};
   o.odometry =
       a.odometry == "reference" ? replay::OdometrySource::Reference : replay::OdometrySource::Log;
-  const auto n = core::parse_number_list(a.odometry_noise, "--odometry-noise", 4, 4);
-  o.odometry_noise.alpha1 = n[0];
-  o.odometry_noise.alpha2 = n[1];
-  o.odometry_noise.alpha3 = n[2];
-  o.odometry_noise.alpha4 = n[3];
+  o.odometry_noise = parse_odometry_noise(a.odometry_noise);
   o.odometry_seed = a.odometry_seed;
   o.first_scan = a.first_scan;
   o.max_scans = a.max_scans;

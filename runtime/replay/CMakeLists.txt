@@ -1,7 +1,7 @@
 # floorcast::replay: a log through the robot loop (log-backed ScanSource / BaseSource / Clock
 # over floorcast::robot) and sensor calibration, over a mapped table.
 add_library(floorcast_replay STATIC src/replay.cpp src/log_sources.cpp src/replay_picture.cpp
-  src/from_data.cpp)
+  src/from_data.cpp src/noisy_log.cpp)
 add_library(floorcast::replay ALIAS floorcast_replay)
 target_include_directories(floorcast_replay PUBLIC include)
 target_link_libraries(floorcast_replay
@@ -17,10 +17,11 @@ target_include_directories(floorcast_replay_testing INTERFACE testing/include)
 target_link_libraries(floorcast_replay_testing
   INTERFACE floorcast::logs floorcast::artifacts floorcast::mcl_testing)
 
+find_package(ZLIB REQUIRED)  # noisy_log_test writes a .gz log
 floorcast_test(replay_test SOURCES src/replay_test.cpp src/log_sources_test.cpp src/intel_test.cpp
   src/replay_picture_test.cpp
-  src/from_data_test.cpp
-  LIBS floorcast::replay floorcast::replay_testing floorcast::mcl_testing)
+  src/from_data_test.cpp src/noisy_log_test.cpp
+  LIBS floorcast::replay floorcast::replay_testing floorcast::mcl_testing ZLIB::ZLIB)
 
 # Its own binary: it replaces the global operator new to count allocations.
 floorcast_test(replay_allocation_test SOURCES src/loop_allocation_test.cpp

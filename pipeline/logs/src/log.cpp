@@ -625,6 +625,21 @@ Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m) 
   return read_log_file(path, o);
 }
 
+std::string read_log_text(const std::filesystem::path& path, std::uint64_t max_text_bytes) {
+  if (max_text_bytes < 1)
+    core::fail(path.string(), ": the cap on a log's size must be at least 1 byte");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    core::fail(path.string(), ": is a directory, not a log");
+  LogTextBuf text(path, max_text_bytes);
+  std::string out;
+  char buf[1 << 16];
+  std::istream in(&text);
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) out.append(buf, std::size_t(in.gcount()));
+  if (!text.error().empty()) core::fail(text.error());
+  return out;
+}
+
 core::Pose2 odometry_at(const std::vector<OdometryRecord>& odo, core::TimePoint t) {
   if (odo.empty()) core::fail("odometry_at: the log has no odometry");
   if (t <= odo.front().stamp) return odo.front().pose;

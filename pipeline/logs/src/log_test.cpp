@@ -259,6 +259,32 @@ TEST(Logs, CapsTheInflatedText) {
   EXPECT_THROW(read_log_file(dir / "zeros.log.gz"), core::Error);
 }
 
+// read_log_text (floorcast noisy-log rewrites a log line by line): the bytes as they are, a
+// .gz inflated, the same cap and message as read_log_file.
+TEST(Logs, ReadsALogsTextByteForByte) {
+  testing::TempDir dir;
+  const std::string text = "# comment\r\nODOM 0 0 0 0 0 0 1.0 h 1.0\n\tlast line without newline";
+  {
+    std::ofstream f(dir / "x.log", std::ios::binary);
+    f << text;
+  }
+  write_gzip(dir / "x.log.gz", text, 1);
+  EXPECT_EQ(read_log_text(dir / "x.log"), text);
+  EXPECT_EQ(read_log_text(dir / "x.log.gz"), text);
+  const std::string line = "ODOM 0.5 0.25 -0.1 0.3 0.01 0 12.5 pippo 12.5\n";
+  write_gzip(dir / "bomb.log.gz", line, (2u << 20) / line.size());
+  try {
+    read_log_text(dir / "bomb.log.gz", std::uint64_t{1} << 20);
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bomb.log.gz: inflates to more than 1 MiB of text"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(read_log_text(dir / "missing.log"), core::Error);
+  EXPECT_THROW(read_log_text(dir.path()), core::Error);  // a directory
+}
+
 TEST(Logs, RefusesATruncatedGzipAndAMissingFile) {
   testing::TempDir dir;
   std::string text;

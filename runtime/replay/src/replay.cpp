@@ -14,6 +14,16 @@
 
 namespace floorcast::replay {
 
+mcl::MotionConfig default_odometry_noise() {
+  mcl::MotionConfig m;
+  m.alpha1 = 0.02;
+  m.alpha2 = 0.002;
+  m.alpha3 = 0.01;
+  m.alpha4 = 0.001;
+  m.uncertain_short_direction = false;
+  return m;
+}
+
 std::vector<logs::TrackRow> reference_track(const logs::Log& log) {
   std::vector<logs::TrackRow> out;
   for (const auto& s : log.scans)

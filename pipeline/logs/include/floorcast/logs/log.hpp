@@ -190,6 +190,12 @@ struct LogReadOptions {
 Log read_log_file(const std::filesystem::path& path, const LogReadOptions& options);
 Log read_log_file(const std::filesystem::path& path, double carmen_no_return_m = 81.0);
 
+// A log file's text as read_log_file reads it: inflated when gzip-compressed (by its magic
+// bytes), refused past `max_text_bytes` with read_log_file's message. For tools that rewrite a
+// log line by line and must keep what they do not change byte for byte (floorcast noisy-log).
+std::string read_log_text(const std::filesystem::path& path,
+                          std::uint64_t max_text_bytes = kDefaultMaxLogBytes);
+
 // The odometry pose at time t, linearly interpolated (heading along the shorter arc) between
 // the records around t; clamped to the first/last record. Throws when there is none.
 core::Pose2 odometry_at(const std::vector<OdometryRecord>& odometry, core::TimePoint t);

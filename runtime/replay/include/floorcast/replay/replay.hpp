@@ -23,24 +23,20 @@ enum class OdometrySource {
   Reference,  // increments of the reference poses, perturbed by the motion model's noise
 };
 
+// The noise of the synthetic odometry (OdometrySource::Reference, floorcast noisy-log): Table
+// 5.6 as printed with alpha 0.02, 0.002, 0.01, 0.001 (replay --odometry-noise's default), not
+// the filter's defaults, so that the synthetic odometry does not change when the filter's
+// defaults do.
+mcl::MotionConfig default_odometry_noise();
+
 struct ReplayOptions {
   mcl::MclConfig config;
   bool global = false;                 // uniform over free cells, else initial (or the first
   std::optional<core::Pose2> initial;  // scan's reference pose when initial is unset)
   Eigen::Vector3d initial_sigma{0.1, 0.1, 0.05};  // m, m, rad
   OdometrySource odometry = OdometrySource::Log;
-  // For OdometrySource::Reference (alphas, noise kind): Table 5.6 as printed with replay
-  // --odometry-noise's default alphas, not the filter's defaults, so that the synthetic
-  // odometry does not change when the filter's defaults do.
-  mcl::MotionConfig odometry_noise = [] {
-    mcl::MotionConfig m;
-    m.alpha1 = 0.02;
-    m.alpha2 = 0.002;
-    m.alpha3 = 0.01;
-    m.alpha4 = 0.001;
-    m.uncertain_short_direction = false;
-    return m;
-  }();
+  // For OdometrySource::Reference (alphas, noise kind).
+  mcl::MotionConfig odometry_noise = default_odometry_noise();
   std::uint64_t odometry_seed = 7;
   std::size_t first_scan = 0;  // replay scans [first_scan, first_scan + max_scans)
   std::size_t max_scans = 0;   // 0: to the end

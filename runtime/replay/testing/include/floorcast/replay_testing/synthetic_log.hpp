@@ -3,6 +3,8 @@
 // frame, 360-reading scans at 2 cm noise with reference poses).
 #include <cmath>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "floorcast/logs/log.hpp"
 #include "floorcast/mcl/rng.hpp"
@@ -51,6 +53,34 @@ inline logs::Log drive_log(const SyntheticGrid& g) {
     log.scans.push_back(s);
   }
   return log;
+}
+
+// drive_log as a CARMEN log, as the corrected Intel log is written: one FLASER line per scan
+// (its 180 readings from -90 degrees: every reading 90 .. 269 of the 360 from -180; a no-return
+// as CARMEN's 81.83 m), the laser pose and the odometry fields both the reference pose, and
+// between the scans the ODOM lines of drive_log's odometry, a PARAM line and a comment.
+inline std::string drive_carmen_text(const logs::Log& drive) {
+  std::ostringstream f;
+  f.precision(9);
+  f << "# a CARMEN log from drive_log\nPARAM robot_front_laser_max 81.83\n";
+  std::size_t o = 0;
+  for (const auto& s : drive.scans) {
+    for (; o < drive.odometry.size() && drive.odometry[o].stamp <= s.stamp; ++o) {
+      const logs::OdometryRecord& r = drive.odometry[o];
+      f << "ODOM " << r.pose.x << " " << r.pose.y << " " << r.pose.theta << " " << r.v_mps << " "
+        << r.w_radps << " 0 " << core::to_seconds(r.stamp) << " host " << core::to_seconds(r.stamp)
+        << "\n";
+    }
+    f << "FLASER 180";
+    for (std::size_t i = 90; i < 270; ++i) {
+      const double r = double(s.ranges[i]);
+      f << " " << (r > 0 ? r : 81.83);
+    }
+    const core::Pose2 p = *s.reference;
+    f << " " << p.x << " " << p.y << " " << p.theta << " " << p.x << " " << p.y << " " << p.theta
+      << " " << core::to_seconds(s.stamp) << " host " << core::to_seconds(s.stamp) << "\n";
+  }
+  return f.str();
 }
 
 }  // namespace floorcast::replay::testing
