@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <set>
 
 #include "floorcast/console/api.hpp"
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
+#include "floorcast/core/units.hpp"
 #include "floorcast/io/udp_socket.hpp"
 
 namespace floorcast::app {
@@ -44,14 +46,6 @@ struct Field {
       }
     fail("expected true or false");
   }
-  double number() const {
-    if (node.IsScalar()) try {
-        const double d = node.as<double>();
-        if (std::isfinite(d)) return d;
-      } catch (const YAML::Exception&) {
-      }
-    fail("expected a finite number");
-  }
   int module_id() const {
     if (node.IsScalar()) try {
         const long long v = node.as<long long>();
@@ -60,13 +54,29 @@ struct Field {
       }
     fail("expected a module id (an integer >= 0)");
   }
-  std::vector<double> numbers(std::size_t count, const char* form) const {
-    if (!node.IsSequence() || node.size() != count) fail("expected ", form);
+  // A number in `unit` (m, rad): bare, or with a unit of its kind (150cm, 90deg), the
+  // convention of --start, --goal and --set (core::parse_in_unit, docs/conventions.md).
+  double quantity(std::string_view unit) const {
+    double d = 0;
+    if (node.IsScalar() && YAML::convert<double>::decode(node, d)) {
+      if (!std::isfinite(d)) fail("expected a finite number");
+      return d;
+    }
+    if (!node.IsScalar()) fail("expected a number (", unit, ")");
+    return core::parse_in_unit(node.Scalar(), unit, core::str_cat(source, ":", line, ": ", key));
+  }
+  // A sequence of quantities, one unit each.
+  std::vector<double> quantities(std::initializer_list<std::string_view> units,
+                                 const char* form) const {
+    if (!node.IsSequence() || node.size() != units.size()) fail("expected ", form);
     std::vector<double> out;
-    for (std::size_t i = 0; i < count; ++i)
+    std::size_t i = 0;
+    for (const std::string_view unit : units) {
       out.push_back(
           Field{node[i], source, key + "[" + std::to_string(i) + "]", node[i].Mark().line + 1}
-              .number());
+              .quantity(unit));
+      ++i;
+    }
     return out;
   }
 };
@@ -153,7 +163,9 @@ RobotYaml parse_robot_yaml(std::string_view text, std::string_view source) {
                             }},
                            {"module", [&](const Field& m) { r.module = m.module_id(); }},
                            {"pose", [&](const Field& m) {
-                              const auto v = m.numbers(3, "[x, y, theta] (m, m, rad)");
+                              const auto v = m.quantities(
+                                  {"m", "m", "rad"},
+                                  "[x, y, theta] (m, m, rad, or with units: [2m, 150cm, 90deg])");
                               r.pose = core::Pose2{v[0], v[1], v[2]};
                             }}});
            }},
@@ -169,7 +181,8 @@ RobotYaml parse_robot_yaml(std::string_view text, std::string_view source) {
                               has_module = true;
                             }},
                            {"point", [&](const Field& m) {
-                              const auto v = m.numbers(2, "[x, y] (m)");
+                              const auto v = m.quantities({"m", "m"},
+                                                          "[x, y] (m, or with units: [2m, 150cm])");
                               g.point = {v[0], v[1]};
                               has_point = true;
                             }}});

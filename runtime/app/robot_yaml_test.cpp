@@ -115,7 +115,7 @@ TEST(RobotYaml, RefusesNamingFileLineAndKey) {
   EXPECT_THAT(error_of(kMinimal + "start: {mode: pose, module: 1, pose: [1, 2]}\n"),
               HasSubstr("start.pose: expected [x, y, theta]"));
   EXPECT_THAT(error_of(kMinimal + "start: {mode: pose, module: 1, pose: [1, 2, x]}\n"),
-              HasSubstr("start.pose[2]: expected a finite number"));
+              HasSubstr("start.pose[2]: 'x' is not a number (rad, or with a unit"));
   EXPECT_THAT(error_of(kMinimal + start + "quiet: maybe\n"),
               HasSubstr("robot.yaml:5: quiet: expected true or false"));
   EXPECT_THAT(error_of(kMinimal + start + "state: state.txt\n"),
@@ -136,6 +136,28 @@ TEST(RobotYaml, RefusesNamingFileLineAndKey) {
   EXPECT_THAT(error_of(kMinimal + start + "set: [particles.count]\n"),
               HasSubstr("set[0]: 'particles.count': expected section.key=value"));
   EXPECT_THAT(error_of(kMinimal + start + "bundle: [\n"), HasSubstr("robot.yaml:"));
+}
+
+// The start pose and the goal take the unit suffixes of --start and --goal (issue 14): bare
+// numbers are metres and radians; a unit of another kind is refused naming line and key.
+TEST(RobotYaml, PoseAndGoalTakeUnits) {
+  const RobotYaml r = parse_robot_yaml(kMinimal +
+                                           "start:\n  mode: pose\n  module: 3\n"
+                                           "  pose: [2m, 150cm, 90deg]\n"
+                                           "goal:\n  module: 4\n  point: [1500mm, 2.5]\n",
+                                       "robot.yaml");
+  ASSERT_TRUE(r.pose && r.goal);
+  EXPECT_DOUBLE_EQ(r.pose->x, 2.0);
+  EXPECT_DOUBLE_EQ(r.pose->y, 1.5);
+  EXPECT_NEAR(r.pose->theta, 3.14159265358979 / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(r.goal->point.x, 1.5);
+  EXPECT_DOUBLE_EQ(r.goal->point.y, 2.5);
+  EXPECT_EQ(error_of(kMinimal + "start:\n  mode: pose\n  module: 3\n  pose: [2deg, 1, 0]\n"),
+            "robot.yaml:7: start.pose[0]: '2deg' is an angle, but the key is a length in m (a "
+            "bare number, or mm, cm, m)");
+  EXPECT_EQ(error_of(kMinimal + "start:\n  mode: pose\n  module: 3\n  pose: [2, 1, 5cm]\n"),
+            "robot.yaml:7: start.pose[2]: '5cm' is a length, but the key is an angle in rad (a "
+            "bare number, or rad, deg)");
 }
 
 TEST(RobotYaml, RefusesIncompleteFiles) {

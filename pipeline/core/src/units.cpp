@@ -60,4 +60,96 @@ double parse_angle_rad(std::string_view text, std::string_view what) {
                          [&](std::string_view u) { return unit_scale_rad(u, what); });
 }
 
+namespace {
+
+enum class Kind { length, angle, duration, speed, turn_rate };
+
+struct UnitDef {
+  std::string_view name;
+  Kind kind;
+  double scale;  // in the kind's SI unit (m, rad, s, m/s, rad/s)
+};
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+constexpr UnitDef kUnits[] = {
+    {"mm", Kind::length, 0.001},      {"cm", Kind::length, 0.01},
+    {"m", Kind::length, 1.0},         {"rad", Kind::angle, 1.0},
+    {"deg", Kind::angle, kRadPerDeg}, {"\xC2\xB0", Kind::angle, kRadPerDeg},
+    {"ms", Kind::duration, 0.001},    {"s", Kind::duration, 1.0},
+    {"mm/s", Kind::speed, 0.001},     {"cm/s", Kind::speed, 0.01},
+    {"m/s", Kind::speed, 1.0},        {"deg/s", Kind::turn_rate, kRadPerDeg},
+    {"rad/s", Kind::turn_rate, 1.0},
+};
+
+const UnitDef* find_unit(std::string_view name) {
+  for (const UnitDef& u : kUnits)
+    if (u.name == name) return &u;
+  return nullptr;
+}
+
+std::string_view kind_name(Kind k) {
+  switch (k) {
+    case Kind::length:
+      return "a length";
+    case Kind::angle:
+      return "an angle";
+    case Kind::duration:
+      return "a duration";
+    case Kind::speed:
+      return "a speed";
+    case Kind::turn_rate:
+      return "a turn rate";
+  }
+  return "a quantity";
+}
+
+std::string units_of(Kind k) {
+  std::string s;
+  for (const UnitDef& u : kUnits)
+    if (u.kind == k && u.name != "\xC2\xB0") s += (s.empty() ? "" : ", ") + std::string(u.name);
+  return s;
+}
+
+}  // namespace
+
+std::string_view unit_of_key(std::string_view key) {
+  // A rate per metre (lambda_short_per_m) ends in _m but is not a length.
+  if (key.ends_with("_per_m")) return "";
+  if (key.ends_with("_radps")) return "rad/s";
+  if (key.ends_with("_mps")) return "m/s";
+  if (key.ends_with("_deg")) return "deg";
+  if (key.ends_with("_rad")) return "rad";
+  if (key.ends_with("_m")) return "m";
+  if (key.ends_with("_s")) return "s";
+  return "";
+}
+
+double parse_in_unit(std::string_view text, std::string_view key_unit, std::string_view what) {
+  const UnitDef* key = find_unit(key_unit);
+  const std::string_view s = trim(text);
+  double value = 0;
+  const std::size_t skip = !s.empty() && s.front() == '+' ? 1 : 0;
+  const auto [end, ec] = std::from_chars(s.data() + skip, s.data() + s.size(), value);
+  if (ec != std::errc() || end == s.data() + skip)
+    fail(what, ": '", text, "' is not a number",
+         key ? str_cat(" (", key_unit, ", or with a unit: ", units_of(key->kind), ")")
+             : std::string(key_unit.empty() ? "" : str_cat(" (", key_unit, ")")));
+  const std::string_view unit = trim(std::string_view(end, std::size_t(s.data() + s.size() - end)));
+  if (!std::isfinite(value)) fail(what, ": '", text, "' is not a finite number");
+  if (unit.empty()) return value;
+  if (!key)
+    fail(what, ": '", text, "': this key takes a bare number",
+         key_unit.empty() ? std::string() : str_cat(" (", key_unit, ")"), ", without a unit");
+  const UnitDef* given = find_unit(unit);
+  if (!given)
+    fail(what, ": '", text, "': unknown unit '", unit, "' for ", kind_name(key->kind), " (",
+         units_of(key->kind), "; a bare number is in ", key_unit, ")");
+  if (given->kind != key->kind)
+    fail(what, ": '", text, "' is ", kind_name(given->kind), ", but the key is ",
+         kind_name(key->kind), " in ", key_unit, " (a bare number, or ", units_of(key->kind), ")");
+  const double result = value * given->scale / key->scale;
+  if (!std::isfinite(result)) fail(what, ": '", text, "' is not finite in ", key_unit);
+  return result;
+}
+
 }  // namespace floorcast::core

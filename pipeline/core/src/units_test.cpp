@@ -66,5 +66,64 @@ TEST(ParseLength, AngleUnitsAreNotLengths) {
   }
 }
 
+// Configuration keys (issue 14 "Units disagree between tools"): the unit is the key's, a bare
+// number is in it, a unit of the same kind converts, any other unit is refused by name.
+TEST(UnitOfKey, ReadsTheUnitFromTheName) {
+  EXPECT_EQ(unit_of_key("sensor.max_range_m"), "m");
+  EXPECT_EQ(unit_of_key("mount_yaw_deg"), "deg");
+  EXPECT_EQ(unit_of_key("watchdog_s"), "s");
+  EXPECT_EQ(unit_of_key("max_wheel_speed_mps"), "m/s");
+  EXPECT_EQ(unit_of_key("max_turn_rate_radps"), "rad/s");
+  EXPECT_EQ(unit_of_key("sensor.lambda_short_per_m"), "");  // a rate per metre, not a length
+  EXPECT_EQ(unit_of_key("max_accel_mps2"), "");
+  EXPECT_EQ(unit_of_key("particles.count"), "");
+}
+
+TEST(ParseInUnit, BareNumbersAreInTheKeysUnitAndUnitsOfItsKindConvert) {
+  EXPECT_DOUBLE_EQ(parse_in_unit("0.3", "m", "k"), 0.3);
+  EXPECT_DOUBLE_EQ(parse_in_unit("30cm", "m", "k"), 0.3);
+  EXPECT_DOUBLE_EQ(parse_in_unit(" 300 mm ", "m", "k"), 0.3);
+  EXPECT_DOUBLE_EQ(parse_in_unit("+2m", "m", "k"), 2.0);
+  EXPECT_DOUBLE_EQ(parse_in_unit("30", "deg", "k"), 30.0);
+  EXPECT_NEAR(parse_in_unit("0.5rad", "deg", "k"), 0.5 * 180 / std::numbers::pi, 1e-12);
+  EXPECT_DOUBLE_EQ(parse_in_unit("90\xC2\xB0", "deg", "k"), 90.0);
+  EXPECT_NEAR(parse_in_unit("90deg", "rad", "k"), std::numbers::pi / 2, 1e-15);
+  EXPECT_DOUBLE_EQ(parse_in_unit("500ms", "s", "k"), 0.5);
+  EXPECT_DOUBLE_EQ(parse_in_unit("2s", "s", "k"), 2.0);
+  EXPECT_DOUBLE_EQ(parse_in_unit("200mm/s", "m/s", "k"), 0.2);
+  EXPECT_NEAR(parse_in_unit("30deg/s", "rad/s", "k"), std::numbers::pi / 6, 1e-15);
+  EXPECT_DOUBLE_EQ(parse_in_unit("3", "scans", "k"), 3.0);  // a count: bare numbers only
+  EXPECT_DOUBLE_EQ(parse_in_unit("0.7", "", "k"), 0.7);
+}
+
+TEST(ParseInUnit, RefusesAnotherKindAnUnknownUnitAndUnitsOnCountsNamingKeyAndValue) {
+  const auto error_of = [](std::string_view text, std::string_view unit) {
+    try {
+      parse_in_unit(text, unit, "--set run.jump_m");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(error_of("30deg", "m"),
+            "--set run.jump_m: '30deg' is an angle, but the key is a length in m (a bare number, "
+            "or mm, cm, m)");
+  EXPECT_EQ(error_of("5cm", "deg"),
+            "--set run.jump_m: '5cm' is a length, but the key is an angle in deg (a bare number, "
+            "or rad, deg)");
+  EXPECT_EQ(error_of("2m/s", "s"),
+            "--set run.jump_m: '2m/s' is a speed, but the key is a duration in s (a bare number, "
+            "or ms, s)");
+  EXPECT_EQ(error_of("3ft", "m"),
+            "--set run.jump_m: '3ft': unknown unit 'ft' for a length (mm, cm, m; a bare number is "
+            "in m)");
+  EXPECT_EQ(error_of("3m", "scans"),
+            "--set run.jump_m: '3m': this key takes a bare number (scans), without a unit");
+  EXPECT_EQ(error_of("abc", "m"),
+            "--set run.jump_m: 'abc' is not a number (m, or with a unit: mm, cm, m)");
+  for (const char* bad : {"", "m", "inf", "nan", "1e999m"})
+    EXPECT_NE(error_of(bad, "m").find("--set run.jump_m: '"), std::string::npos) << bad;
+}
+
 }  // namespace
 }  // namespace floorcast::core

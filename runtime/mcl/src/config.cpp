@@ -176,7 +176,16 @@ void set_field(MclConfig& c, const Field& f, const YAML::Node& node, std::string
       [&](const auto& ref) {
         using R = std::decay_t<decltype(ref)>;
         if constexpr (std::is_same_v<R, DoubleRef>) {
-          const double v = scalar_as<double>(node, source, key, "a number");
+          // A length or angle key (*_m, *_deg) also takes a value with a unit of its kind
+          // (7cm, 0.1rad), as --set and every tool's options do (core::parse_in_unit); a bare
+          // number stays in the key's unit.
+          const std::string_view unit = core::unit_of_key(key);
+          double v = 0;
+          if (!unit.empty() && !YAML::convert<double>::decode(node, v))
+            v = core::parse_in_unit(node.Scalar(), unit,
+                                    core::str_cat(source, ":", node.Mark().line + 1, ": ", key));
+          else
+            v = scalar_as<double>(node, source, key, "a number");
           if (!std::isfinite(v)) core::fail(source, ": ", key, ": value is not finite");
           ref(c) = v * f.scale;
         } else if constexpr (std::is_same_v<R, IntRef>) {
@@ -279,16 +288,12 @@ void apply_config_override(MclConfig& config, std::string_view assignment) {
   const std::string_view value = assignment.substr(eq + 1);
   // A length or angle key (named *_m, *_deg) also takes a unit suffix, as every tool's options
   // do (core/units.hpp, docs/conventions.md): --set sensor.sigma_hit_m=7cm,
-  // --set gating.min_angle_deg=0.1rad. A bare number stays in the key's own unit.
+  // --set gating.min_angle_deg=0.1rad. A bare number stays in the key's own unit; a unit of
+  // another kind (sensor.max_range_m=30deg) is refused naming the key and the value.
   const auto* number = std::get_if<DoubleRef>(&f->ref);
-  const bool suffixed = !value.empty() && std::isalpha(static_cast<unsigned char>(value.back()));
-  const std::string what = "--set " + key;
-  if (number && suffixed && key.ends_with("_m")) {
-    (*number)(config) = core::parse_length_m(value, what) * f->scale;
-    return;
-  }
-  if (number && suffixed && key.ends_with("_deg")) {
-    (*number)(config) = core::parse_angle_rad(value, what) * (180.0 / std::numbers::pi) * f->scale;
+  const std::string_view unit = core::unit_of_key(key);
+  if (number && !unit.empty()) {
+    (*number)(config) = core::parse_in_unit(value, unit, "--set " + key) * f->scale;
     return;
   }
   set_field(config, *f, YAML::Node(std::string(value)), "--set");

@@ -114,6 +114,40 @@ TEST(Config, SetTakesUnitSuffixesOnLengthAndAngleKeys) {
   EXPECT_THROW(apply_config_override(c, "sensor.beams=36deg"), core::Error);  // not a length
 }
 
+// The YAML file takes the same values as --set (issue 14): a length or angle key with a unit of
+// its kind, a bare number in the key's unit; another kind is refused naming file, line and key.
+// sensor.lambda_short_per_m ends in _m but is a rate per metre: it takes a bare number only.
+TEST(Config, YamlLengthAndAngleKeysTakeUnits) {
+  const MclConfig c = parse_config_yaml(
+      "sensor:\n  sigma_hit_m: 7cm\n  mount_x_m: -50mm\n  mount_yaw_deg: 0.5rad\n"
+      "  max_range_m: 12\ngating:\n  min_angle_deg: 4\n",
+      "c.yaml");
+  EXPECT_DOUBLE_EQ(c.sensor.sigma_hit_m, 0.07);
+  EXPECT_DOUBLE_EQ(c.sensor.mount_x_m, -0.05);
+  EXPECT_NEAR(c.sensor.mount_yaw_rad, 0.5, 1e-15);
+  EXPECT_DOUBLE_EQ(c.sensor.max_range_m, 12.0);
+  EXPECT_NEAR(c.gating.min_angle_rad, 4 * std::numbers::pi / 180, 1e-15);
+  const auto error_of = [](const std::string& yaml) {
+    try {
+      parse_config_yaml(yaml, "c.yaml");
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(error_of("sensor:\n  max_range_m: 30deg\n"),
+            "c.yaml:2: sensor.max_range_m: '30deg' is an angle, but the key is a length in m (a "
+            "bare number, or mm, cm, m)");
+  EXPECT_EQ(error_of("sensor:\n  mount_yaw_deg: 3cm\n"),
+            "c.yaml:2: sensor.mount_yaw_deg: '3cm' is a length, but the key is an angle in deg (a "
+            "bare number, or rad, deg)");
+  EXPECT_NE(error_of("sensor:\n  lambda_short_per_m: 5cm\n").find("sensor.lambda_short_per_m"),
+            std::string::npos);
+  MclConfig d;
+  EXPECT_THROW(apply_config_override(d, "sensor.lambda_short_per_m=5cm"), core::Error);
+  EXPECT_THROW(apply_config_override(d, "sensor.max_range_m=30deg"), core::Error);
+}
+
 // Every numeric key has a valid range (issue 16: a KLD bin of 0, sensor.max_range_m = 1e308,
 // which became "-2147483647 entries", negative noise), given in the message, and the same rule
 // applies whether the value came from a file or from --set.

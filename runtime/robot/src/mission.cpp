@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "floorcast/core/error.hpp"
+#include "floorcast/core/units.hpp"
 #include "floorcast/mcl/motion_model.hpp"
 #include "floorcast/nav/detour.hpp"
 
@@ -195,12 +196,12 @@ void apply_mission_override(MissionConfig& config, std::string_view assignment) 
   const std::string_view key = assignment.substr(4, eq - 4);
   for (const auto& d : field_defs()) {
     if (d.doc.key != key) continue;
-    const std::string value(assignment.substr(eq + 1));
-    char* end = nullptr;
-    const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(v))
-      core::fail("--set run.", key, ": '", value, "' is not a number (", d.doc.unit, ")");
-    d.set(config, v);
+    // A key in m, deg, s, m/s or rad/s also takes a value with a unit of its kind (30cm,
+    // 0.2rad, 500ms, 200mm/s, 30deg/s), the convention of --set on the localization keys and
+    // of every tool's options (core::parse_in_unit, docs/conventions.md); a bare number stays
+    // in the key's unit, and a count or a share takes a bare number only.
+    d.set(config, core::parse_in_unit(assignment.substr(eq + 1), d.doc.unit,
+                                      core::str_cat("--set run.", key)));
     return;
   }
   core::fail("--set run.", key, ": unknown key (docs/parameters.md#run lists them)");

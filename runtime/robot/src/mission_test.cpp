@@ -458,6 +458,48 @@ TEST(Mission, CsvSinksWriteTheContractsColumns) {
             "2.000000,refused,\"a, \"\"quoted\"\" reason\"\n");
 }
 
+// run.* keys in m, deg, s, m/s and rad/s take the unit suffixes of --set on the localization
+// keys and of every tool's options (issue 14); a bare number stays in the key's unit, a unit of
+// another kind is refused naming the key and the value.
+TEST(MissionConfig, OverridesTakeUnitsOfTheKeysKind) {
+  MissionConfig c;
+  apply_mission_override(c, "run.jump_m=30cm");
+  EXPECT_DOUBLE_EQ(c.jump_m, 0.3);
+  apply_mission_override(c, "run.jump_m=0.4");  // bare: metres, the key's unit
+  EXPECT_DOUBLE_EQ(c.jump_m, 0.4);
+  apply_mission_override(c, "run.jump_deg=0.5rad");
+  EXPECT_NEAR(c.jump_rad, 0.5, 1e-15);
+  apply_mission_override(c, "run.jump_deg=20");  // bare: degrees
+  EXPECT_NEAR(c.jump_rad, 20 * std::numbers::pi / 180, 1e-15);
+  apply_mission_override(c, "run.period_s=50ms");
+  EXPECT_EQ(c.period, std::chrono::milliseconds(50));
+  apply_mission_override(c, "run.max_v_mps=200mm/s");
+  EXPECT_DOUBLE_EQ(c.follower.max_v_mps, 0.2);
+  apply_mission_override(c, "run.relocalize_turn_radps=30deg/s");
+  EXPECT_NEAR(c.relocalize_turn_radps, std::numbers::pi / 6, 1e-15);
+  apply_mission_override(c, "run.lost_scans=4");
+  EXPECT_EQ(c.lost_scans, 4);
+  const auto error_of = [&](const char* assignment) {
+    try {
+      apply_mission_override(c, assignment);
+    } catch (const core::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(error_of("run.jump_m=30deg"),
+            "--set run.jump_m: '30deg' is an angle, but the key is a length in m (a bare number, "
+            "or mm, cm, m)");
+  EXPECT_EQ(error_of("run.period_s=2m"),
+            "--set run.period_s: '2m' is a length, but the key is a duration in s (a bare "
+            "number, or ms, s)");
+  EXPECT_EQ(error_of("run.lost_scans=3s"),
+            "--set run.lost_scans: '3s': this key takes a bare number (scans), without a unit");
+  EXPECT_EQ(error_of("run.jump_m=abc"),
+            "--set run.jump_m: 'abc' is not a number (m, or with a unit: mm, cm, m)");
+  EXPECT_DOUBLE_EQ(c.jump_m, 0.4);  // a refused override changes nothing
+}
+
 TEST(MissionConfig, OverridesByKeyAndRefusesUnknownOnes) {
   MissionConfig c;
   apply_mission_override(c, "run.lost_threshold=0.7");

@@ -9,17 +9,23 @@
 
 #include "floorcast/core/error.hpp"
 #include "floorcast/core/file_io.hpp"
+#include "floorcast/core/units.hpp"
 
 namespace floorcast::roomba {
 namespace {
 
+// A key's number: bare in the unit its name carries (wheel_base_m, watchdog_s), or with a unit
+// of that kind (23.5cm, 500ms, 200mm/s), as --set and the other YAML files take them
+// (core::parse_in_unit, docs/conventions.md).
 double number(const YAML::Node& v, std::string_view source, const std::string& key) {
   if (!v.IsScalar())
     core::fail(source, ":", v.Mark().line + 1, ": roomba.", key, ": expected a number");
-  try {
-    const double d = v.as<double>();
+  double d = 0;
+  if (YAML::convert<double>::decode(v, d)) {
     if (std::isfinite(d)) return d;
-  } catch (const YAML::Exception&) {
+  } else if (const std::string_view unit = core::unit_of_key(key); !unit.empty()) {
+    return core::parse_in_unit(v.Scalar(), unit,
+                               core::str_cat(source, ":", v.Mark().line + 1, ": roomba.", key));
   }
   core::fail(source, ":", v.Mark().line + 1, ": roomba.", key, ": '", v.Scalar(),
              "' is not a finite number");

@@ -48,6 +48,31 @@ TEST(RoombaConfig, CalibratedConstantsLimitsAndTimeouts) {
   EXPECT_EQ(c.driver.watchdog, core::seconds(0.25));
 }
 
+// The unit convention of --set and the other YAML files (issue 14): a key's bare number is in
+// the unit its name carries, a value with a unit of that kind converts, another kind is refused.
+TEST(RoombaConfig, ValuesTakeUnitsOfTheKeysKind) {
+  const RoombaConfig c = parse_roomba_config(R"(roomba:
+  wheel_base_m: 23.6cm
+  wheel_diameter_m: 72mm
+  max_wheel_speed_mps: 400mm/s
+  max_turn_rate_radps: 90deg/s
+  watchdog_s: 700ms
+  stream_timeout_s: 2
+)",
+                                             "robot.yaml");
+  EXPECT_DOUBLE_EQ(c.driver.wheels.wheel_base_m, 0.236);
+  EXPECT_DOUBLE_EQ(c.driver.wheels.wheel_diameter_m, 0.072);
+  EXPECT_DOUBLE_EQ(c.driver.max_wheel_speed_mps, 0.4);
+  EXPECT_NEAR(c.driver.max_turn_rate_radps, 3.14159265358979 / 2, 1e-12);
+  EXPECT_EQ(c.driver.watchdog, core::seconds(0.7));
+  EXPECT_EQ(c.driver.stream_timeout, core::seconds(2.0));
+  EXPECT_EQ(refusal("roomba:\n  wheel_base_m: 23deg\n"),
+            "robot.yaml:2: roomba.wheel_base_m: '23deg' is an angle, but the key is a length in m "
+            "(a bare number, or mm, cm, m)");
+  EXPECT_EQ(refusal("roomba:\n  counts_per_rev: 508cm\n"),
+            "robot.yaml:2: roomba.counts_per_rev: '508cm' is not a finite number");
+}
+
 TEST(RoombaConfig, RefusalsNameTheLineAndTheKey) {
   EXPECT_NE(
       refusal("roomba:\n  wheel_bas_m: 0.2\n").find("robot.yaml:2: unknown key roomba.wheel_bas_m"),
