@@ -1,5 +1,6 @@
 #include "floorcast/replay/noisy_log.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <sstream>
 #include <system_error>
@@ -35,6 +36,39 @@ void split(std::string_view line, std::vector<Field>& out) {
   }
 }
 
+// One line of the text: all its bytes (with the line end, if any), its fields (`f`, positions
+// in the line after a first line's byte-order mark, which starts `offset` bytes into `whole`)
+// and its first field.
+struct Line {
+  std::size_t number = 0;  // 1-based
+  std::string_view whole;
+  std::size_t offset = 0;
+  std::string_view type;
+};
+
+template <class Fn>
+void for_each_line(std::string_view text, std::vector<Field>& f, Fn&& fn) {
+  std::size_t pos = 0, number = 0;
+  while (pos < text.size()) {
+    const std::size_t eol = std::min(text.find('\n', pos), text.size());
+    const std::size_t next = std::min(eol + 1, text.size());
+    Line l;
+    l.number = ++number;
+    l.whole = text.substr(pos, next - pos);
+    std::string_view line = text.substr(pos, eol - pos);
+    if (l.number == 1 && line.starts_with(kBom)) {
+      line.remove_prefix(kBom.size());
+      l.offset = kBom.size();
+    }
+    split(line, f);
+    l.type = f.empty() ? std::string_view() : line.substr(f[0].begin, f[0].size);
+    fn(static_cast<const Line&>(l));
+    pos = next;
+  }
+}
+
+bool is_scan(std::string_view type) { return type == "FLASER" || type == "RLASER"; }
+
 // The shortest decimal (no exponent: CARMEN logs print none in poses) that parses back to `v`
 // exactly, so the reader gets the double ReferenceOdometry produced.
 std::string exact_decimal(double v) {
@@ -61,94 +95,63 @@ std::vector<core::Pose2> noisy_odometry(const logs::Log& log, const mcl::MotionC
 NoisyLogResult noisy_carmen_log(std::string_view text, std::string_view name,
                                 const mcl::MotionConfig& noise, std::uint64_t seed) {
   noise.validate("noisy-log: --odometry-noise");
-  // The format as read_log_file detects it: floorcast's when the first field that is not a
-  // comment is its header.
-  {
-    std::istringstream in{std::string(text.substr(0, std::min<std::size_t>(text.size(), 4096)))};
-    std::string word;
-    while (in >> word) {
-      if (word.starts_with(kBom)) word.erase(0, kBom.size());
-      if (word.empty()) continue;
-      if (word[0] == '#') {
-        std::getline(in, word);
-        continue;
-      }
-      if (word == "floorcast-log")
-        core::fail("noisy-log: ", name,
-                   " is a floorcast log: noisy-log rewrites CARMEN logs (replay --odometry "
-                   "reference reads floorcast logs as they are)");
-      break;
-    }
-  }
+  // First what the rewrite refuses, before the log is parsed: a floorcast log (its header is
+  // the first line that is not blank or a comment, as read_log_file detects it) would otherwise
+  // fail on its first ODOM record's field count, which says nothing useful.
+  std::vector<Field> f;
+  std::size_t scan_lines = 0;
+  bool format_known = false;
+  for_each_line(text, f, [&](const Line& l) {
+    if (l.type.empty() || l.type[0] == '#') return;
+    if (!format_known && l.type == "floorcast-log")
+      core::fail("noisy-log: ", name,
+                 " is a floorcast log: noisy-log rewrites CARMEN logs (replay --odometry "
+                 "reference reads floorcast logs as they are)");
+    format_known = true;
+    if (l.type == "ROBOTLASER1")
+      core::fail(name, ":", l.number,
+                 ": ROBOTLASER1: its one robot pose is the scan's reference and its odometry both, "
+                 "so a noisy copy would lose the reference; noisy-log rewrites FLASER and RLASER "
+                 "lines only");
+    if (is_scan(l.type)) ++scan_lines;
+  });
   std::istringstream in{std::string(text)};
   const logs::Log log = logs::read_carmen(in, name);
   if (log.scans.empty())
     core::fail("noisy-log: ", name, " has no scans (FLASER or RLASER lines) to rewrite");
+  // read_carmen makes one scan of each FLASER / RLASER line, in file order: scan k is the k-th.
+  if (scan_lines != log.scans.size())
+    core::fail("noisy-log: ", name, ": ", scan_lines, " scan lines but ", log.scans.size(),
+               " scans read (the reader and the rewriter disagree: please report)");
 
   NoisyLogResult res;
   res.input_mount = derive_mount(log);
-  std::vector<core::Pose2> odometry;  // computed once the lines have been checked
-  std::vector<Field> f;
-  // Two passes over the lines: the first refuses what cannot be rewritten before any noise is
-  // drawn, the second writes.
-  for (int pass = 0; pass < 2; ++pass) {
-    std::size_t pos = 0, line_no = 0, scan = 0;
-    while (pos < text.size()) {
-      std::size_t eol = text.find('\n', pos);
-      const std::size_t next = eol == std::string_view::npos ? text.size() : eol + 1;
-      if (eol == std::string_view::npos) eol = text.size();
-      std::string_view line = text.substr(pos, eol - pos);
-      ++line_no;
-      std::size_t offset = 0;  // of `line` in the line as it stands in the text
-      if (line_no == 1 && line.starts_with(kBom)) {
-        line.remove_prefix(kBom.size());
-        offset = kBom.size();
-      }
-      split(line, f);
-      const std::string_view type = f.empty() ? "" : line.substr(f[0].begin, f[0].size);
-      if (type == "ROBOTLASER1")
-        core::fail(name, ":", line_no,
-                   ": ROBOTLASER1: its one robot pose is the scan's reference and its odometry "
-                   "both, so a noisy copy would lose the reference; noisy-log rewrites FLASER and "
-                   "RLASER lines only");
-      if (pass == 1) {
-        if (type == "FLASER" || type == "RLASER") {
-          // FLASER n r1..rn x y theta odom_x odom_y odom_theta ...: read_carmen has checked the
-          // counts, so the odometry fields are 2 + n + 3 .. 2 + n + 5.
-          const std::size_t n = log.scans[scan].ranges.size();
-          const core::Pose2& p = odometry[scan];
-          const std::string value[3] = {exact_decimal(p.x), exact_decimal(p.y),
-                                        exact_decimal(p.theta)};
-          std::size_t kept = 0;  // bytes of `line` written so far
-          res.text.append(text.substr(pos, offset));
-          for (int k = 0; k < 3; ++k) {
-            const Field& field = f[2 + n + 3 + std::size_t(k)];
-            res.text.append(line.substr(kept, field.begin - kept));
-            res.text.append(value[k]);
-            kept = field.begin + field.size;
-          }
-          res.text.append(line.substr(kept));
-          res.text.append(text.substr(eol, next - eol));  // the line end, if any
-          ++scan;
-        } else {
-          res.text.append(text.substr(pos, next - pos));
-        }
-      } else if (type == "FLASER" || type == "RLASER") {
-        ++scan;
-      }
-      pos = next;
-      res.lines = line_no;
+  res.scans = log.scans.size();
+  const std::vector<core::Pose2> odometry = noisy_odometry(log, noise, seed);
+  res.text.reserve(text.size() + text.size() / 8);  // the odometry is printed longer
+  std::size_t scan = 0;
+  for_each_line(text, f, [&](const Line& l) {
+    res.lines = l.number;
+    if (!is_scan(l.type)) {
+      res.text.append(l.whole);
+      return;
     }
-    // read_carmen made one scan of each FLASER / RLASER line, in file order.
-    if (scan != log.scans.size())
-      core::fail("noisy-log: ", name, ": ", scan, " scan lines but ", log.scans.size(),
-                 " scans read (a reader and rewriter disagreement: please report)");
-    res.scans = scan;
-    if (pass == 0) {
-      odometry = noisy_odometry(log, noise, seed);
-      res.text.reserve(text.size() + text.size() / 8);
+    // FLASER n r1..rn x y theta odom_x odom_y odom_theta ...: read_carmen has checked the
+    // counts, so the odometry fields are 2 + n + 3 .. 2 + n + 5. The bytes between and around
+    // them are copied as they are.
+    const std::size_t first = 2 + log.scans[scan].ranges.size() + 3;
+    const core::Pose2& p = odometry[scan++];
+    const std::string value[3] = {exact_decimal(p.x), exact_decimal(p.y), exact_decimal(p.theta)};
+    std::size_t kept = 0;  // bytes of l.whole copied so far
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Field& field = f[first + k];
+      const std::size_t begin = l.offset + field.begin;
+      res.text.append(l.whole.substr(kept, begin - kept));
+      res.text.append(value[k]);
+      kept = begin + field.size;
     }
-  }
+    res.text.append(l.whole.substr(kept));  // the rest, and the line end if there is one
+  });
   return res;
 }
 

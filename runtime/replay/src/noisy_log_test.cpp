@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -116,6 +117,21 @@ TEST(NoisyLog, ReplacesTheScansOdometryFieldsAndKeepsEveryOtherByte) {
   }
   EXPECT_GT(largest_noise_m, 0.02);  // the noise is there: the odometry is not the reference
   EXPECT_EQ(after.odometry.size(), before.odometry.size());
+
+  // A byte-order mark before a first line that is a scan stays, and the fields after it are
+  // found where the reader finds them.
+  const std::string flaser =
+      in[std::size_t(std::find_if(in.begin(), in.end(),
+                                  [](const auto& l) { return l.starts_with("FLASER 180 "); }) -
+                     in.begin())];
+  const std::string bom = "\xEF\xBB\xBF";
+  const NoisyLogResult b =
+      noisy_carmen_log(bom + flaser + "\n", "bom.log", default_odometry_noise(), 7);
+  ASSERT_TRUE(b.text.starts_with(bom + "FLASER 180 ")) << b.text.substr(0, 20);
+  const auto bf = fields_of(b.text.substr(bom.size()));
+  EXPECT_EQ(bf[185], "0");  // the synthetic odometry starts at 0, 0, 0
+  EXPECT_EQ(bf[187], "0");
+  EXPECT_EQ(bf[184], fields_of(flaser)[184]);
 
   // Another seed, other odometry; the same seed, the same bytes.
   EXPECT_NE(noisy_carmen_log(text, "drive.log", default_odometry_noise(), 8).text, r.text);
