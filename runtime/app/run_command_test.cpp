@@ -171,6 +171,32 @@ TEST(RunCommand, AMissingDeviceIsAnErrorAtTheStart) {
   EXPECT_NE(r.err.find("no such device"), std::string::npos) << r.err;
 }
 
+// `--set` takes units of the key's kind on run.* and localization keys alike (issue 14); a
+// wrong kind is refused naming the key and the value, before any device is opened (the port
+// named here does not exist: the error must be the override's).
+TEST(RunCommand, SetOverridesTakeUnitsAndAWrongKindIsRefusedFirst) {
+  Room room;
+  const auto d = room.dir.path();
+  const std::string base = "run --floors " + (d / "floors").string() + " --building " +
+                           (d / "building.yaml").string() +
+                           " --roomba /dev/floorcast-no-such-port --lidar udp://127.0.0.1:1 "
+                           "--start 0:2,1.5,0";
+  for (const auto& [set, says] :
+       {std::pair{"run.jump_m=30deg", "--set run.jump_m: '30deg' is an angle"},
+        {"run.period_s=2m", "--set run.period_s: '2m' is a length"},
+        {"sensor.max_range_m=12deg", "--set sensor.max_range_m: '12deg' is an angle"}}) {
+    const auto r = fc::testing::run_command(FLOORCAST_EXE, base + " --set " + set, room.dir);
+    EXPECT_EQ(r.code, 1) << set;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+  }
+  // Accepted: the run gets as far as the missing port.
+  const auto ok = fc::testing::run_command(
+      FLOORCAST_EXE, base + " --set run.jump_m=30cm --set run.relocalize_turn_radps=30deg/s",
+      room.dir);
+  EXPECT_EQ(ok.code, 1);
+  EXPECT_NE(ok.err.find("no such device"), std::string::npos) << ok.err;
+}
+
 // A start off the free space is refused before any device is opened (the port named here does
 // not exist: the error must be the start's).
 TEST(RunCommand, AStartOffTheFreeSpaceIsRefused) {
