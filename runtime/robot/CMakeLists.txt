@@ -3,7 +3,7 @@
 # The loop itself sees only the seams; `floorcast replay` feeds it log-backed sources.
 # Mission is `floorcast run`'s loop (route, modules, lifts, lost, cues, status, state file).
 add_library(floorcast_robot STATIC src/loop.cpp src/mcl_localizer.cpp src/module_tables.cpp
-  src/mission.cpp src/scan_agreement.cpp src/state_file.cpp src/run_csv.cpp)
+  src/mission.cpp src/scan_agreement.cpp src/scan_motion.cpp src/state_file.cpp src/run_csv.cpp)
 add_library(floorcast::robot ALIAS floorcast_robot)
 target_include_directories(floorcast_robot PUBLIC include)
 target_link_libraries(floorcast_robot PUBLIC floorcast::io floorcast::mcl floorcast::nav
@@ -11,7 +11,7 @@ target_link_libraries(floorcast_robot PUBLIC floorcast::io floorcast::mcl floorc
 floorcast_warnings(floorcast_robot)
 
 floorcast_test(robot_test SOURCES src/loop_test.cpp src/mcl_localizer_test.cpp src/status_test.cpp
-          src/scan_agreement_test.cpp
+          src/scan_agreement_test.cpp src/scan_motion_test.cpp
           src/module_tables_test.cpp
   LIBS floorcast::robot floorcast::io_testing floorcast::mcl_testing)
 

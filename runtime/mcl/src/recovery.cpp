@@ -25,12 +25,10 @@ double RecoveryAverages::mean_likelihood(std::span<const double> loglik,
 }
 
 void RecoveryAverages::observe(double w_avg) {
-  if (w_slow_ == 0.0) {
-    w_slow_ = w_fast_ = w_avg;
-  } else {
-    w_slow_ += config_.alpha_slow * (w_avg - w_slow_);
-    w_fast_ += config_.alpha_fast * (w_avg - w_fast_);
-  }
+  seen_ = std::min(seen_ + 1, 1e9);
+  const double mean_step = 1.0 / seen_;  // 1 at the first scan: both start there
+  w_slow_ += std::max(config_.alpha_slow, mean_step) * (w_avg - w_slow_);
+  w_fast_ += std::max(config_.alpha_fast, mean_step) * (w_avg - w_fast_);
 }
 
 double RecoveryAverages::lost() const {
@@ -43,6 +41,7 @@ void RecoveryAverages::restore(double w_slow, double w_fast) {
                ": expected non-negative and finite");
   w_slow_ = w_slow;
   w_fast_ = w_fast;
+  seen_ = w_slow > 0 || w_fast > 0 ? 1e9 : 0;
 }
 
 }  // namespace floorcast::mcl

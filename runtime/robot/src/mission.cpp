@@ -10,6 +10,7 @@
 #include "floorcast/core/units.hpp"
 #include "floorcast/mcl/motion_model.hpp"
 #include "floorcast/nav/detour.hpp"
+#include "floorcast/robot/scan_motion.hpp"
 
 namespace floorcast::robot {
 namespace {
@@ -47,6 +48,7 @@ void MissionConfig::validate() const {
   if (!(lost_threshold > 0 && lost_threshold < 1))
     core::fail("run.lost_threshold = ", lost_threshold, ": expected in (0, 1)");
   if (lost_scans < 1) core::fail("run.lost_scans = ", lost_scans, ": expected >= 1");
+  if (through_scans < 1) core::fail("run.through_scans = ", through_scans, ": expected >= 1");
   if (!(through_share > 0 && through_share <= 1))
     core::fail("run.through_share = ", through_share, ": expected in (0, 1]");
   positive(jump_m, "jump_m");
@@ -112,6 +114,8 @@ const std::vector<FieldDef>& field_defs() {
         [](MissionConfig& c, double v) { c.lost_scans = int(v); });
     add("through_share", "1", "beams reaching beyond the map's walls: above this share, lost",
         [](MissionConfig& c, double v) { c.through_share = v; });
+    add("through_scans", "scans", "consecutive scans above through_share that mean lost",
+        [](MissionConfig& c, double v) { c.through_scans = int(v); });
     add("jump_m", "m", "an estimate this far from where odometry carries the last one: lost",
         [](MissionConfig& c, double v) { c.jump_m = v; });
     add("jump_deg", "deg", "... or turned this much more than odometry says: lost",
@@ -218,7 +222,8 @@ Mission::Mission(MissionParts parts, const manifest::Building& building,
       tables_(tables),
       config_(std::move(config)),
       scan_(config_.max_beams),
-      spare_(config_.max_beams) {
+      spare_(config_.max_beams),
+      wall_beams_(config_.scan_bins) {
   config_.validate();
   if (config_.search.stride_m != 0) search_.emplace(config_.search);
   for (const manifest::PortalSpec& p : building_.portals)
@@ -458,6 +463,7 @@ void Mission::cycle() {
   if (scan) {
     ++stats_.scans;
     last_scan_at_ = now_;
+    compensate_scan_motion();
     if (scan_silent_) {
       scan_silent_ = false;
       event("resumed", "lidar");
@@ -528,6 +534,24 @@ core::Pose2 Mission::odometry_at(core::TimePoint t) const {
   return after->pose;  // older than every sample: the oldest
 }
 
+// The scan as if measured at its stamp (robot/scan_motion.hpp): the revolution time is the
+// spacing of consecutive stamps, kept through a dropped revolution (a gap of two or more) and
+// unknown before the second scan, which is then used as it came.
+void Mission::compensate_scan_motion() {
+  const core::Duration gap = scan_.stamp - prev_scan_stamp_;
+  const bool first = prev_scan_stamp_ == core::TimePoint{};
+  prev_scan_stamp_ = scan_.stamp;
+  if (first || gap <= core::Duration::zero()) return;
+  if (revolution_ == core::Duration::zero() || gap < revolution_ * 3 / 2) revolution_ = gap;
+  // Slower than 3 revolutions a second, the spacing is more likely lost revolutions than one.
+  if (revolution_ > std::chrono::milliseconds(330) || odom_count_ == 0 || !tables_.has_current())
+    return;
+  const mcl::SensorConfig& sc = tables_.current().localizer.filter().config().sensor;
+  const core::Pose2 end = odometry_at(scan_.stamp);
+  const core::Pose2 start = odometry_at(scan_.stamp - revolution_);
+  compensate_motion(scan_, end.between(start), {sc.mount_x_m, sc.mount_y_m, sc.mount_yaw_rad});
+}
+
 void Mission::localize(bool scan) {
   updated_ = false;
   if (!have_pose_ || !base_ok_ || odom_pending_) return;
@@ -561,15 +585,8 @@ void Mission::localize(bool scan) {
     covariance_ = e.covariance;
     lost_ = e.lost;
     updated_ = e.updated;
+    check_walls(e.pose);
     if (e.updated) {
-      const mcl::SensorConfig& sc = f.config().sensor;
-      AgreementConfig ac;
-      ac.mount_x_m = sc.mount_x_m;
-      ac.mount_y_m = sc.mount_y_m;
-      ac.max_range_m = sc.max_range_m;
-      if (std::size_t(module()) < openings_.size()) ac.openings = openings_[std::size_t(module())];
-      through_ = scan_agreement(tables_.current().table.view(), e.pose, f.selected_beams(), ac)
-                     .through_share();
       ++stats_.updates;
       cloud_odom_ = odo;
       if (parts_.record)
@@ -586,16 +603,42 @@ void Mission::localize(bool scan) {
   pose_now_ = est_pose_.compose(est_odom_.between(odom_now_));
 }
 
-void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
-  if (!updated) return;
-  ++tracked_since_accept_;
-  lost_count_ = lost_ > config_.lost_threshold ? lost_count_ + 1 : 0;
+// The check of the pose against the walls (robot/scan_agreement.hpp), on every scan and every
+// beam of it (the scan as the localizer bins it, at most scan_bins bearings): the estimate of an
+// update, or the last one carried by odometry when the motion gate passed the scan by, so that
+// a robot standing still after a kidnap is checked too. A scan with no beam to compare (the
+// LIDAR outside the module's free space, as for a cycle or two at a door, the cloud carried
+// into the next module's frame ahead of the robot) says nothing and leaves the count as it is.
+void Mission::check_walls(const core::Pose2& pose) {
+  mcl::ParticleFilter& f = tables_.current().localizer.filter();
+  const mcl::SensorConfig& sc = f.config().sensor;
+  mcl::SensorConfig every = sc;
+  every.beams = int(wall_beams_.bearing_rad.size());
+  mcl::select_beams(tables_.current().localizer.view_of(scan_), every, wall_beams_);
+  AgreementConfig ac;
+  ac.mount_x_m = sc.mount_x_m;
+  ac.mount_y_m = sc.mount_y_m;
+  ac.max_range_m = sc.max_range_m;
+  if (std::size_t(module()) < openings_.size()) ac.openings = openings_[std::size_t(module())];
+  const ScanAgreement a = scan_agreement(tables_.current().table.view(), pose, wall_beams_, ac);
+  if (a.usable == 0) return;
+  through_ = a.through_share();
   through_count_ = through_ > config_.through_share ? through_count_ + 1 : 0;
-  const bool jumped = jump_m > config_.jump_m || jump_rad > config_.jump_rad;
-  const bool through = through_count_ >= config_.lost_scans;
+}
+
+void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
+  const bool through = through_count_ >= config_.through_scans;
+  if (!updated && !through) return;
+  if (updated) {
+    ++tracked_since_accept_;
+    lost_count_ = lost_ > config_.lost_threshold ? lost_count_ + 1 : 0;
+  }
+  const bool jumped = updated && (jump_m > config_.jump_m || jump_rad > config_.jump_rad);
   if (lost_count_ < config_.lost_scans && !jumped && !through) {
     if (through_count_ == 0)
       stats_.max_through_share = std::max(stats_.max_through_share, through_);
+    if (updated && lost_count_ == 0 && through_count_ == 0)
+      clean_fit_ = tables_.current().localizer.filter().w_slow();
     return;
   }
   ++stats_.lost_events;
@@ -613,10 +656,9 @@ void Mission::check_lost(bool updated, double jump_m, double jump_rad) {
   event("lost", text_);
   // The tracking's fit before the loss, which the relocalized cloud is measured against once
   // accepted (verify()). A loss soon after an accepted relocalization keeps the older one.
-  if (tracked_since_accept_ >= config_.tracked_updates_to_trust || !tracked_fit_) {
-    const mcl::ParticleFilter& f = tables_.current().localizer.filter();
-    if (f.w_slow() > 0) tracked_fit_ = f.w_slow();
-  }
+  if ((tracked_since_accept_ >= config_.tracked_updates_to_trust || !tracked_fit_) &&
+      clean_fit_ > 0)
+    tracked_fit_ = clean_fit_;
   // A loss right after a relocalization says that relocalization was wrong.
   if (tracked_since_accept_ >= config_.tracked_updates_to_trust)
     rejections_ = 0;
@@ -674,7 +716,7 @@ void Mission::verify(double jump_m, double jump_rad) {
     return;
   }
   if (--verify_left_ > 0) return;
-  if (through_ > config_.through_share) {
+  if (through_count_ >= config_.through_scans) {
     std::snprintf(text_, sizeof text_,
                   "rejected: module %d %.2f %.2f, %.0f %% of the beams pass through walls",
                   module(), est_pose_.x, est_pose_.y, 100 * through_);

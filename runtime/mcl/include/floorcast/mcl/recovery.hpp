@@ -23,13 +23,23 @@ class RecoveryAverages {
   static double mean_likelihood(std::span<const double> loglik,
                                 std::span<const std::uint8_t> injected, int beams);
 
-  // Folds in one scan's w_avg. Both averages start at the first measurement, not at 0 (Table
-  // 8.3 leaves this open; starting at 0 makes w_fast / w_slow = alpha_fast / alpha_slow for the
-  // first hundreds of updates, which disables recovery exactly when a bad start needs it).
+  // Folds in one scan's w_avg. Each average is the plain mean of the scans so far until it
+  // has seen 1 / alpha of them, and the exponential average with its alpha from then on: the
+  // step of the k-th scan is max(alpha, 1 / k). Table 8.3 leaves the start open; starting at 0
+  // makes w_fast / w_slow = alpha_fast / alpha_slow for the first hundreds of updates, and
+  // starting at the first scan (ROS amcl) leaves w_slow near that one scan for about
+  // 1 / alpha_slow = 1000 updates: on the campus demo the first scan of a module, taken by a
+  // cloud still spread over the door, fitted 4 times worse than the tracking did, so w_slow
+  // sat at a quarter of the usual fit and a kidnap showed as lost only once the fit had fallen
+  // below that, 4 s later (the mean is the bias-corrected start of an exponential average).
   void observe(double w_avg);
   // Forget the history (a new cloud).
-  void reset() { w_slow_ = w_fast_ = 0.0; }
-  // Continue from averages measured before (non-negative, finite; 0 and 0 is reset()).
+  void reset() {
+    w_slow_ = w_fast_ = 0.0;
+    seen_ = 0;
+  }
+  // Continue from averages measured before (non-negative, finite; 0 and 0 is reset()), as
+  // averages of a long history: both continue at their alpha.
   void restore(double w_slow, double w_fast);
 
   double w_slow() const { return w_slow_; }
@@ -44,6 +54,7 @@ class RecoveryAverages {
  private:
   RecoveryConfig config_;
   double w_slow_ = 0.0, w_fast_ = 0.0;
+  double seen_ = 0;  // scans folded in since the reset (a restore counts as a long history)
 };
 
 }  // namespace floorcast::mcl

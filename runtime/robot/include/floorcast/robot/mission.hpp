@@ -34,8 +34,8 @@
 #include "floorcast/io/clock.hpp"
 #include "floorcast/io/scan.hpp"
 #include "floorcast/logs/log.hpp"
-#include "floorcast/mcl/place_search.hpp"
 #include "floorcast/manifest/building.hpp"
+#include "floorcast/mcl/place_search.hpp"
 #include "floorcast/nav/follower.hpp"
 #include "floorcast/nav/route.hpp"
 #include "floorcast/robot/cues.hpp"
@@ -67,20 +67,26 @@ struct MissionConfig {
   core::Duration period = std::chrono::milliseconds(100);  // one cycle
   // No scan for this long: the LIDAR is silent; stop until scans come again.
   core::Duration scan_silence = std::chrono::milliseconds(600);
-  // Lost: the filter's `lost` (mcl::Estimate::lost, 0..1) above this for `lost_scans`
-  // consecutive updates. Default from the measurement of docs/parameters.md#lost: 0.000 while
-  // tracking on the test world, a peak of 0.33 within 13 scans after a kidnap.
-  double lost_threshold = 0.2;
+  // Lost: the filter's `lost` (mcl::Estimate::lost, 0..1: how much worse the scans fit than
+  // they usually do) above this for `lost_scans` consecutive updates. The fit varies with the
+  // place (by 30-40 % at the campus doors, where beams leave the module's map), so this is the
+  // slow backstop; the wall check below is the fast one. docs/parameters.md#lost has the
+  // measurement.
+  double lost_threshold = 0.6;
   int lost_scans = 3;
   // An estimate that moves away from where odometry carries the last one by more than this in
   // one update has jumped to another hypothesis (augmented MCL's injection found a better fit,
   // or the best cluster changed): the robot was lost until then, whatever the lost value says
   // (it reads 0 while a blocked robot stands still and the motion gate passes no scan).
   // A pose whose scan passes through walls (robot/scan_agreement.hpp: the share of compared
-  // beams measured beyond the map's wall) above this share for `lost_scans` consecutive updates
-  // is lost too, whatever the lost value says; a relocalization whose pose does so at the end
-  // of its probation is rejected.
-  double through_share = 0.25;
+  // beams measured beyond the map's wall, every beam of every scan) above this share for
+  // `through_scans` consecutive scans is lost too, whatever the lost value says; a
+  // relocalization whose pose does so at the end of its probation is rejected. On the campus
+  // demo a right pose reads 0.6 % (median) and 5 % (99th percentile) and never more than 10 %
+  // for 5 scans running; a kidnap 17 m along module 1's corridor of identical offices reads
+  // 9-29 % from its first scan on.
+  double through_share = 0.1;
+  int through_scans = 5;
   double jump_m = 0.5;
   double jump_rad = 0.5235987755982988;  // 30 degrees
   // A converged global localization is accepted only after this many further updates in which
@@ -94,7 +100,9 @@ struct MissionConfig {
   int tracked_updates_to_trust = 50;
   // Global localization turns on the spot at this rate: a still robot hands the filter the
   // same scan again and again, and its motion gate (mcl gating.*) lets none through.
-  double relocalize_turn_radps = 0.5;
+  // 1 rad/s turns 5.7 degrees between scans at 10 Hz, past the filter's 5 degree gate, so that
+  // every scan updates (the scans are motion-compensated: robot/scan_motion.hpp).
+  double relocalize_turn_radps = 1.0;
   // A global localization starts from the first scan by the exhaustive search of
   // mcl/place_search.hpp (the cloud drawn around its best distinct lattice poses) instead of a
   // uniform cloud; search.stride_m = 0 (`run.search_stride_m=0`) turns it off.
@@ -205,6 +213,7 @@ class Mission {
   void cycle();
   void take_requests();
   bool take_scan();
+  void compensate_scan_motion();
   void localize(bool scan);
   void seed_fresh();
   void navigate(bool scan);
@@ -220,6 +229,7 @@ class Mission {
   void converged();
   void plan_route();
   void on_leg_change();
+  void check_walls(const core::Pose2& pose);
   void check_lost(bool updated, double jump_m, double jump_rad);
   void verify(double jump_m, double jump_rad);
   void reject(const char* why);
@@ -249,6 +259,9 @@ class Mission {
   core::TimePoint last_scan_at_{};
   io::Scan scan_, spare_;
   bool have_scan_ = false;
+  // The LIDAR's revolution time, from the stamps of consecutive scans (motion compensation).
+  core::TimePoint prev_scan_stamp_{};
+  core::Duration revolution_{};
   // The base's recent odometry (a small ring), to read it at a scan's stamp.
   struct OdomSample {
     core::TimePoint t;
@@ -274,6 +287,7 @@ class Mission {
   int lost_count_ = 0;
   double through_ = 0;
   int through_count_ = 0;
+  mcl::SelectedBeams wall_beams_;               // every beam of the scan, for check_walls
   std::vector<std::vector<Opening>> openings_;  // by module id: its portals (the constructor's)
   // Relocalization (Mode::localizing, Mode::lost): a converged cloud on probation.
   bool verifying_ = false;
@@ -285,6 +299,10 @@ class Mission {
   // The tracking's slow average (w_slow) before the last loss, restored as both averages when
   // a relocalization is accepted; unset before the first tracked loss.
   std::optional<double> tracked_fit_;
+  // w_slow at the last update with no sign of a loss (no lost, through-wall or jump count): the
+  // averages run on while the evidence of a kidnap builds up, and the poor fits of those
+  // updates are not the tracking's.
+  double clean_fit_ = 0;
   std::optional<mcl::PlaceSearch> search_;  // unset: run.search_stride_m = 0
   bool updated_ = false;
 
