@@ -82,10 +82,10 @@ struct MissionConfig {
   // beams measured beyond the map's wall, every beam of every scan) above this share for
   // `through_scans` consecutive scans is lost too, whatever the lost value says; a
   // relocalization whose pose does so at the end of its probation is rejected. On the campus
-  // demo a right pose reads 0.6 % (median) and 5 % (99th percentile) and never more than 10 %
+  // demo a right pose reads 0.6 % (median) and 5 % (99th percentile) and never more than 5 %
   // for 5 scans running; a kidnap 17 m along module 1's corridor of identical offices reads
-  // 9-29 % from its first scan on.
-  double through_share = 0.1;
+  // 6-16 % from its first scan on (docs/parameters.md#lost).
+  double through_share = 0.05;
   int through_scans = 5;
   double jump_m = 0.5;
   double jump_rad = 0.5235987755982988;  // 30 degrees
