@@ -126,7 +126,7 @@ Score score_run(const ScoreInputs& in, const ScoreOptions& o) {
   Score s;
   std::set<int> modules;
   for (const auto& r : in.truth) modules.insert(r.module);
-  std::vector<double> pos, head;
+  std::vector<double> pos, head, at;  // per matched row: errors and time
   for (const auto& e : in.estimate) {
     ++s.rows;
     if (!e.has_pose) continue;
@@ -138,6 +138,7 @@ Score score_run(const ScoreInputs& in, const ScoreOptions& o) {
         ++s.matched;
         pos.push_back(std::hypot(e.pose.x - t.pose.x, e.pose.y - t.pose.y));
         head.push_back(std::abs(core::angle_diff(e.pose.theta, t.pose.theta)));
+        at.push_back(e.t_s);
         break;
       case Resampled::Kind::module_error:
         ++s.module_errors;
@@ -153,17 +154,25 @@ Score score_run(const ScoreInputs& in, const ScoreOptions& o) {
                 double(s.estimated) >= o.min_estimated_share * double(s.rows) &&
                 double(s.matched) >= o.min_matched_share * double(s.estimated) &&
                 *s.median_error_m <= o.converged_median_m;
-  if (s.converged) {
+  // RMSE of position and heading, and the largest position error, over the matched rows that
+  // `take` keeps (none kept: nothing).
+  const auto statistics = [&](auto take, std::optional<double>& rmse_m,
+                              std::optional<double>& rmse_deg, std::optional<double>& max_m) {
     double sp = 0, sh = 0, mx = 0;
+    std::size_t n = 0;
     for (std::size_t i = 0; i < pos.size(); ++i) {
+      if (!take(at[i])) continue;
       sp += pos[i] * pos[i];
       sh += head[i] * head[i];
       mx = std::max(mx, pos[i]);
+      ++n;
     }
-    s.rmse_m = std::sqrt(sp / double(pos.size()));
-    s.rmse_deg = std::sqrt(sh / double(head.size())) * kDeg;
-    s.max_error_m = mx;
-  }
+    if (n == 0) return;
+    rmse_m = std::sqrt(sp / double(n));
+    rmse_deg = std::sqrt(sh / double(n)) * kDeg;
+    max_m = mx;
+  };
+  if (s.converged) statistics([](double) { return true; }, s.rmse_m, s.rmse_deg, s.max_error_m);
 
   // The run's interval: its start event (or first estimate row) to its arrival (or last row).
   std::optional<double> t0, t1;
@@ -222,12 +231,15 @@ Score score_run(const ScoreInputs& in, const ScoreOptions& o) {
     s.kidnap_recovery_s = slowest;
     if (in.telemetry) s.kidnap_recovery_scans = slowest_scans;
   }
+  const auto outside_kidnaps = [&](double t) {
+    return std::none_of(explained.begin(), explained.end(),
+                        [&](auto& w) { return t >= w.first && t <= w.second; });
+  };
   if (in.events)
     for (const auto& e : *in.events)
-      if (e.kind == "lost" && std::none_of(explained.begin(), explained.end(), [&](auto& w) {
-            return e.t_s >= w.first && e.t_s <= w.second;
-          }))
-        ++s.lost_events_unexplained;
+      if (e.kind == "lost" && outside_kidnaps(e.t_s)) ++s.lost_events_unexplained;
+  if (s.converged && s.kidnaps > 0)
+    statistics(outside_kidnaps, s.tracked_rmse_m, s.tracked_rmse_deg, s.tracked_max_error_m);
   if (in.telemetry && !in.telemetry->empty()) {
     std::vector<double> total;
     for (const auto& r : *in.telemetry) total.push_back(r.ms[kStages - 1]);
@@ -273,6 +285,9 @@ std::string summary_json(const Score& s) {
   add("kidnap_recovery_scans",
       s.kidnap_recovery_scans ? std::to_string(*s.kidnap_recovery_scans) : "null");
   add("lost_events_unexplained", std::to_string(s.lost_events_unexplained));
+  add("tracked_rmse_m", num(s.tracked_rmse_m, 4));
+  add("tracked_rmse_deg", num(s.tracked_rmse_deg, 3));
+  add("tracked_max_error_m", num(s.tracked_max_error_m, 4));
   std::string m = "[";
   for (std::size_t i = 0; i < s.modules.size(); ++i)
     m += (i ? ", " : "") + std::to_string(s.modules[i]);
@@ -307,6 +322,11 @@ void print_score(std::ostream& out, const Score& s) {
                                 : std::string())
             : std::string("not recovered"));
     row("lost_unexplained", std::to_string(s.lost_events_unexplained));
+    row("tracked_rmse",
+        s.tracked_rmse_m
+            ? core::str_cat(num(s.tracked_rmse_m, 4), " m, ", num(s.tracked_rmse_deg, 3),
+                            " deg, max ", num(s.tracked_max_error_m, 4), " m (outside kidnaps)")
+            : std::string("-"));
   }
   row("bumps", s.bumps ? std::to_string(*s.bumps) : "- (no simulator events)");
   row("cycle_p50_ms", opt(s.cycle_p50_ms, 3));

@@ -278,6 +278,17 @@ TEST(Score, AKidnapsRecoveryIsTimedInSecondsAndScans) {
   EXPECT_EQ(*s.kidnap_recovery_scans, 11u);  // cycles 5.2, 5.4, ..., 7.2 s
   EXPECT_EQ(s.lost_events, 2u);
   EXPECT_EQ(s.lost_events_unexplained, 1u);
+  // Outside the kidnap's 5.0-7.2 s: exact before it, 5 cm off after it.
+  ASSERT_TRUE(s.tracked_rmse_m && s.rmse_m);
+  std::size_t before = 0, after = 0;
+  for (const auto& e : in.estimate) {
+    before += e.has_pose && e.t_s < 5.0 - 1e-9;
+    after += e.has_pose && e.t_s > 7.2 + 1e-9;
+  }
+  EXPECT_NEAR(*s.tracked_rmse_m, std::sqrt(0.05 * 0.05 * double(after) / double(before + after)),
+              1e-9);
+  EXPECT_NEAR(*s.tracked_max_error_m, 0.05, 1e-9);
+  EXPECT_GT(*s.max_error_m, 3.9);  // the rows on the old track count in the whole run's
   const std::string j = summary_json(s);
   for (const char* key : {"\"kidnaps\": 1", "\"kidnap_recovery_s\": 2.200",
                           "\"kidnap_recovery_scans\": 11", "\"lost_events_unexplained\": 1"})

@@ -95,6 +95,10 @@ struct Score {
   std::optional<std::size_t> kidnap_recovery_scans;
   // The run's `lost` events outside every kidnap's interval to its recovery (the goal: none).
   std::size_t lost_events_unexplained = 0;
+  // With kidnaps and converged: the error statistics over the rows outside every kidnap's
+  // interval to its recovery (the tracking's accuracy; rmse_m above includes the rows that
+  // followed the old track until the loss was noticed, metres off by the kidnap's distance).
+  std::optional<double> tracked_rmse_m, tracked_rmse_deg, tracked_max_error_m;
 };
 
 Score score_run(const ScoreInputs& in, const ScoreOptions& options = {});
