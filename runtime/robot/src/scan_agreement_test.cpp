@@ -8,23 +8,12 @@
 #include <limits>
 #include <numbers>
 
+#include "analytic_room.hpp"
+
 namespace floorcast::robot {
 namespace {
 
-// The room [0, w] x [0, h]; 0 outside it (inside a wall), capped at max_range.
-struct Room : core::RangeSource {
-  double w = 6, h = 4, max_range = 12;
-  double range_m(core::Vec2 o, double theta) const override {
-    if (o.x <= 0 || o.x >= w || o.y <= 0 || o.y >= h) return 0.0;
-    const double dx = std::cos(theta), dy = std::sin(theta);
-    double t = std::numeric_limits<double>::infinity();
-    if (dx > 1e-12) t = std::min(t, (w - o.x) / dx);
-    if (dx < -1e-12) t = std::min(t, -o.x / dx);
-    if (dy > 1e-12) t = std::min(t, (h - o.y) / dy);
-    if (dy < -1e-12) t = std::min(t, -o.y / dy);
-    return std::min(t, max_range);
-  }
-};
+using analytic::Room;
 
 // 360 beams of 1 degree as the room gives them at `truth` (robot frame bearings).
 mcl::SelectedBeams scan_at(const Room& room, const core::Pose2& truth) {

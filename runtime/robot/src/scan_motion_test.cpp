@@ -11,21 +11,15 @@
 #include <limits>
 #include <numbers>
 
+#include "analytic_room.hpp"
+
 namespace floorcast::robot {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double room_range(core::Vec2 o, double theta) {  // the room [0, 8] x [0, 5]
-  const double w = 8, h = 5;
-  const double dx = std::cos(theta), dy = std::sin(theta);
-  double t = std::numeric_limits<double>::infinity();
-  if (dx > 1e-12) t = std::min(t, (w - o.x) / dx);
-  if (dx < -1e-12) t = std::min(t, -o.x / dx);
-  if (dy > 1e-12) t = std::min(t, (h - o.y) / dy);
-  if (dy < -1e-12) t = std::min(t, -o.y / dy);
-  return t;
-}
+// The room [0, 8] x [0, 5].
+double room_range(core::Vec2 o, double theta) { return analytic::Room(8, 5).range_m(o, theta); }
 
 // The pose after moving s of the way along the arc of forward speed v and turn rate w for time T.
 core::Pose2 along_arc(const core::Pose2& start, double v, double w, double T, double s) {
