@@ -213,7 +213,12 @@ Score score_run(const ScoreInputs& in, const ScoreOptions& o) {
       if (k.kind != "kidnap") continue;
       ++s.kidnaps;
       const std::optional<double> back = recovery_time(in, k.t_s, o);
-      explained.emplace_back(k.t_s, back.value_or(std::numeric_limits<double>::infinity()));
+      // From the last truth row before the kidnap: an estimate row between it and the first
+      // row after is scored against a truth interpolated across the jump.
+      const auto after = std::lower_bound(in.truth.begin(), in.truth.end(), k.t_s,
+                                          [](const PoseRow& r, double t) { return r.t_s < t; });
+      const double from = after == in.truth.begin() ? k.t_s : std::prev(after)->t_s;
+      explained.emplace_back(from, back.value_or(std::numeric_limits<double>::infinity()));
       if (!back) {
         all_recovered = false;
         continue;

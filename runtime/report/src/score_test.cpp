@@ -260,6 +260,9 @@ TEST(Score, AKidnapsRecoveryIsTimedInSecondsAndScans) {
     }
     const double x = t < 6.05 ? 0.1 * t : truth_x(t) + 0.05;
     in.estimate.push_back({t, 0, true, {x, 1.0, 0.0}});
+    // Between the truth's last row before the kidnap and its first after: scored against a
+    // truth interpolated across the 4 m jump (2 m off), so it belongs to the kidnap.
+    if (i == 49) in.estimate.push_back({4.95, 0, true, {0.495, 1.0, 0.0}});
   }
   in.sim_events = std::vector<EventRow>{{5.0, "kidnap", "0 4.5 1 0"}};
   in.events = std::vector<EventRow>{{5.5, "lost", ""}, {7.2, "relocalized", ""}, {9.0, "lost", ""}};
@@ -282,7 +285,7 @@ TEST(Score, AKidnapsRecoveryIsTimedInSecondsAndScans) {
   ASSERT_TRUE(s.tracked_rmse_m && s.rmse_m);
   std::size_t before = 0, after = 0;
   for (const auto& e : in.estimate) {
-    before += e.has_pose && e.t_s < 5.0 - 1e-9;
+    before += e.has_pose && e.t_s < 4.9 - 1e-9;  // the truth's last row before: 4.9 s
     after += e.has_pose && e.t_s > 7.2 + 1e-9;
   }
   EXPECT_NEAR(*s.tracked_rmse_m, std::sqrt(0.05 * 0.05 * double(after) / double(before + after)),

@@ -577,6 +577,9 @@ void Mission::localize(bool scan) {
     }
     // Where odometry alone carries the last estimate: the yardstick of a jump.
     const core::Pose2 carried = est_pose_.compose(est_odom_.between(odo));
+    if (mode_ == Mode::ready || mode_ == Mode::driving || mode_ == Mode::arrived) {
+      if (crossed_door_off_route(est_pose_, carried)) return;  // updates in the next module
+    }
     const Estimate e = tables_.current().localizer.update(odo, scan_);
     const double jump_m = std::hypot(e.pose.x - carried.x, e.pose.y - carried.y);
     const double jump_rad = std::abs(core::wrap_angle(e.pose.theta - carried.theta));
@@ -923,23 +926,64 @@ void Mission::cross_door(const std::string& portal_id) {
   const std::size_t leg = follower_->leg();
   const nav::HandOver& h = follower_->route().handovers.at(leg - 1);
   const core::Vec2 d = graph_.to_module_frame({0, 0}, h.from_module, h.to_module);
-  const core::Pose2 change{d.x, d.y, 0.0};
+  carry_cloud(h.to_module, {d.x, d.y, 0.0}, portal_id);
+  on_leg_change();
+}
+
+void Mission::carry_cloud(int to_module, const core::Pose2& change, const std::string& portal_id) {
   // Bring the cloud to now (it sits at the last update's odometry), then carry it over.
   mcl::ParticleFilter& f = tables_.current().localizer.filter();
   f.predict(mcl::OdometryDelta::between(cloud_odom_, odom_now_,
                                         f.config().motion.min_translation_for_heading_m));
   const auto t0 = std::chrono::steady_clock::now();
-  tables_.carry_to(h.to_module, change);
+  tables_.carry_to(to_module, change);
   stats_.last_switch_ms = ms_between(t0, std::chrono::steady_clock::now());
   fresh_cloud_ = true;
   cloud_odom_ = est_odom_ = odom_now_;
   est_pose_ = pose_now_ = change.compose(pose_now_);
   ++stats_.portals;
-  std::snprintf(text_, sizeof text_, "%s to module %d (%.2f ms)", portal_id.c_str(), h.to_module,
+  std::snprintf(text_, sizeof text_, "%s to module %d (%.2f ms)", portal_id.c_str(), to_module,
                 stats_.last_switch_ms);
   event("portal", text_);
   set_module_record();
-  on_leg_change();
+}
+
+// A door the estimate passed through off the route: the base drove on while the runtime could
+// not see it (a Roomba in Safe mode keeps its last drive command when the serial port vanishes;
+// odometry brings the motion when it comes back) or was pushed through. The cloud is carried
+// into the module beyond, as at a door of the route, and the route is planned again from there
+// (an estimate left behind in this module's frame, outside its map, finds only the poses inside
+// and jumps back to the wrong side of the door: issue 12's port-drop test).
+bool Mission::crossed_door_off_route(const core::Pose2& from, const core::Pose2& to) {
+  const auto side = [](core::Vec2 a, core::Vec2 b, core::Vec2 p) {
+    return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+  };
+  const core::Vec2 p = from.position(), q = to.position();
+  // A module's doors lie on its edge, its map on their inner side: the side of its grid's
+  // centre. Only a step from that side to the other leaves the module (the step into it right
+  // after a door of the route, which the follower hands over a little before the line, does not).
+  const core::GridGeometry& g = tables_.current().table.view().geometry();
+  const core::Vec2 centre{g.origin_m().x + g.width_m() / 2, g.origin_m().y + g.height_m() / 2};
+  for (const manifest::PortalSpec& portal : building_.portals) {
+    if (portal.kind != artifacts::PortalKind::Door) continue;
+    const bool forward = portal.from.module == module();
+    if (!forward && portal.to.module != module()) continue;
+    const manifest::PortalEnd& here = forward ? portal.from : portal.to;
+    const manifest::PortalEnd& there = forward ? portal.to : portal.from;
+    if (there.module < 0) continue;
+    // The step from -> to crosses the door's segment (strictly: both ends on opposite sides),
+    // from the module's side.
+    const double sp = side(here.a, here.b, p), sq = side(here.a, here.b, q);
+    if (sp * sq >= 0 || sp * side(here.a, here.b, centre) <= 0 ||
+        side(p, q, here.a) * side(p, q, here.b) >= 0)
+      continue;
+    const core::Vec2 d = graph_.to_module_frame({0, 0}, module(), there.module);
+    pose_now_ = est_pose_.compose(est_odom_.between(odom_now_));  // the estimate carried to now
+    carry_cloud(there.module, {d.x, d.y, 0.0}, portal.id);
+    if (goal_ && mode_ == Mode::driving) plan_route();
+    return true;
+  }
+  return false;
 }
 
 void Mission::enter_lift_wait(const std::string& portal_id) {

@@ -172,6 +172,9 @@ class FakeWorld final : public io::BaseSource, public io::DriveSink, public io::
   // Scans are not produced in [silent_from, silent_to).
   core::TimePoint silent_from{core::Duration::max()}, silent_to{core::Duration::max()};
   bool base_valid = true;
+  // The base keeps its last drive command and ignores new ones (a Roomba in Safe mode whose
+  // serial port has vanished).
+  bool deaf = false;
   std::vector<io::DriveCommand> commands;  // reserved by the test when it counts allocations
   bool keep_commands = true;
 
@@ -193,7 +196,7 @@ class FakeWorld final : public io::BaseSource, public io::DriveSink, public io::
   }
   void drive(const io::DriveCommand& c) override {
     advance_to(clock_.now());
-    command_ = c;
+    if (!deaf) command_ = c;
     if (keep_commands) commands.push_back(c);
   }
   bool next(core::TimePoint, io::Scan& out) override {

@@ -168,6 +168,37 @@ TEST(Mission, CarriesTheCloudAcrossADoor) {
   EXPECT_EQ(rig.tables.mapped_count(), 1);
 }
 
+// The Roomba's port vanishes 0.45 m before the door and the base drives on through it (its
+// last command); when the port comes back, odometry carries the estimate past the door line:
+// the cloud is carried into module 1 and the route planned again from there, without a loss
+// (before, the estimate stayed in module 0's frame outside its map, jumped back inside, and the
+// robot relocalized in the wrong module: the e2e port-drop test).
+TEST(Mission, ADoorPassedWhileTheBaseWasOutOfReachIsCrossedToo) {
+  Rig rig(site(), {4.6, 2.0, 0.0});
+  rig.mission.start_at(0, {4.6, 2.0, 0.0});
+  rig.mission.set_goal({1, {4.0, 2.0}});  // building (9.5, 2.0)
+  ASSERT_TRUE(rig.tables.prepared(1));
+  while (!rig.tables.ready(1)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(rig.run_until([&] { return rig.world.truth().x >= 5.6; }, 20));
+  ASSERT_EQ(rig.events.count("portal"), 0);
+  rig.world.base_valid = false;
+  rig.world.deaf = true;
+  const core::TimePoint back = rig.clock.now() + std::chrono::milliseconds(2500);
+  rig.run_until([&] { return rig.clock.now() >= back; }, 5);
+  EXPECT_GT(rig.world.truth().x, 6.3) << "the base should have driven through the door";
+  rig.world.base_valid = true;
+  rig.world.deaf = false;
+  const bool arrived = rig.run_until([&] { return rig.mission.state() == RunState::arrived; }, 60);
+  if (!arrived)
+    for (const auto& e : rig.events.events)
+      std::printf("%.1f %s %s\n", e.t, e.kind.c_str(), e.detail.c_str());
+  ASSERT_TRUE(arrived);
+  EXPECT_EQ(rig.events.count("portal"), 1);
+  EXPECT_EQ(rig.mission.stats().lost_events, 0u);
+  EXPECT_EQ(rig.mission.module(), 1);
+  EXPECT_LT(distance(rig.world.truth(), {9.5, 2.0}), 0.25);
+}
+
 TEST(Mission, RidesALiftAsTheContractSays) {
   testing::LiftSite lift;
   MissionConfig config;

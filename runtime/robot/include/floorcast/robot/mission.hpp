@@ -222,6 +222,8 @@ class Mission {
   bool doorway_clear() const;
   void go_around();
   void cross_door(const std::string& portal_id);
+  bool crossed_door_off_route(const core::Pose2& from, const core::Pose2& to);
+  void carry_cloud(int to_module, const core::Pose2& change, const std::string& portal_id);
   void enter_lift_wait(const std::string& portal_id);
   void lift_reseed();
   void begin_global(Mode mode);
