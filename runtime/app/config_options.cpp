@@ -1,5 +1,7 @@
 #include "config_options.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <iostream>
 
 #include "floorcast/core/error.hpp"
@@ -42,6 +44,15 @@ void add_log_options(CLI::App& cmd, LogOptions& o) {
   cmd.add_option("--max-log-mib", o.max_mib,
                  "refuse a log whose text (inflated, for .gz) exceeds this many MiB")
       ->capture_default_str();
+}
+
+std::uint64_t parse_seed(const std::string& text, std::string_view what) {
+  const bool digits =
+      !text.empty() && text.size() <= 20 &&
+      std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+  if (!digits || (text.size() == 20 && text > "18446744073709551615"))
+    core::fail(what, " '", text, "': expected an integer 0 .. 18446744073709551615");
+  return std::stoull(text);
 }
 
 mcl::MotionConfig parse_odometry_noise(const std::string& text) {

@@ -39,4 +39,8 @@ void add_log_options(CLI::App& cmd, LogOptions& options);
 inline constexpr const char* kDefaultOdometryNoise = "0.02,0.002,0.01,0.001";
 mcl::MotionConfig parse_odometry_noise(const std::string& text);
 
+// --odometry-seed (replay, noisy-log): an unsigned 64-bit seed, read from its text (an
+// unsigned option of CLI11 wraps "-1" to 2^64 - 1 without a word).
+std::uint64_t parse_seed(const std::string& text, std::string_view what);
+
 }  // namespace floorcast::app

@@ -176,6 +176,8 @@ TEST_F(HostileInputs, ValuesOutsideTheirRangeAreRefusedWithTheRange) {
           "covers x 2 .. 9 m, y -1 .. 4 m");
   refused(replay("--initial 2.05,-0.95,0"), "that the table did not cast");  // the wall
   refused(replay("--max-log-mib 0"), "--max-log-mib 0: expected 1 .. 65536");
+  // A negative seed wrapped to 2^64 - 1 without a word.
+  refused(replay("--odometry reference --odometry-seed -1"), "--odometry-seed");
   // The same run with sane values works.
   const CliRun ok = run(replay("--initial 3,0,0 --max-scans 5"), dir);
   EXPECT_EQ(ok.code, 0) << ok.err;
@@ -306,6 +308,8 @@ TEST_F(HostileInputs, NoisyLogReplaysAsTheReferenceOdometryReplay) {
                "noisy-log: --odometry-noise alpha1");
   refused_here("--log " + d + "/drive.log --out " + d + "/x.log", "is a floorcast log");
   refused_here("--out " + d + "/x.log", "--log is required");
+  refused_here("--log " + d + "/carmen.log --out " + d + "/x.log --odometry-seed -1",
+               "--odometry-seed");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.log"));
 }
 

@@ -19,20 +19,20 @@ namespace {
 struct NoisyLogArgs {
   LogOptions log_options;
   std::string log, out, odometry_noise = kDefaultOdometryNoise;
-  std::uint64_t odometry_seed = 7;
+  std::string odometry_seed = "7";
 };
 
 void run_noisy_log(const NoisyLogArgs& a) {
   replay::NoisyLogOptions o;
   o.noise = parse_odometry_noise(a.odometry_noise);
-  o.seed = a.odometry_seed;
+  o.seed = parse_seed(a.odometry_seed, "noisy-log: --odometry-seed");
   o.max_text_bytes = a.log_options.max_bytes("noisy-log");
   const replay::NoisyLogResult r = replay::write_noisy_log(a.log, a.out, o);
   std::fprintf(stderr,
                "floorcast noisy-log: %zu of %zu lines rewritten (the odometry of every scan), "
                "noise %s, seed %llu -> %s\n",
-               r.scans, r.lines, a.odometry_noise.c_str(),
-               static_cast<unsigned long long>(a.odometry_seed), a.out.c_str());
+               r.scans, r.lines, a.odometry_noise.c_str(), static_cast<unsigned long long>(o.seed),
+               a.out.c_str());
   // The input's rigid mount showed in the difference of its two poses; the noisy odometry
   // hides it, so a replay of the output would not derive it (replay --set restores it).
   const replay::MountFromLog& m = r.input_mount;

@@ -35,7 +35,7 @@ struct ReplayArgs {
   bool health_columns = false;
   std::string sigma = "0.1,0.1,3deg", odometry = "log", odometry_noise = kDefaultOdometryNoise;
   bool global = false;
-  std::uint64_t odometry_seed = 7;
+  std::string odometry_seed = "7";
   std::size_t first_scan = 0, max_scans = 0;
 };
 
@@ -93,7 +93,7 @@ void run_replay(const ReplayArgs& a) {
   o.odometry =
       a.odometry == "reference" ? replay::OdometrySource::Reference : replay::OdometrySource::Log;
   o.odometry_noise = parse_odometry_noise(a.odometry_noise);
-  o.odometry_seed = a.odometry_seed;
+  o.odometry_seed = parse_seed(a.odometry_seed, "replay: --odometry-seed");
   o.first_scan = a.first_scan;
   o.max_scans = a.max_scans;
   if (!a.snapshots.empty()) {
