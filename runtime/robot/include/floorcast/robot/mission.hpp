@@ -70,9 +70,10 @@ struct MissionConfig {
   // Lost: the filter's `lost` (mcl::Estimate::lost, 0..1: how much worse the scans fit than
   // they usually do) above this for `lost_scans` consecutive updates. The fit varies with the
   // place (by 30-40 % at the campus doors, where beams leave the module's map), so this is the
-  // slow backstop; the wall check below is the fast one. docs/parameters.md#lost has the
-  // measurement.
-  double lost_threshold = 0.6;
+  // slow backstop; the wall check below is the fast one. A person walking past the robot at
+  // module 1's x = 23 raised it to 0.60-0.66 in four demo runs out of four, the doors to 0.63:
+  // docs/parameters.md#lost has the measurement.
+  double lost_threshold = 0.75;
   int lost_scans = 3;
   // An estimate that moves away from where odometry carries the last one by more than this in
   // one update has jumped to another hypothesis (augmented MCL's injection found a better fit,
