@@ -320,15 +320,8 @@ TEST_F(HostileInputs, RepeatedCarmenStampsAreReportedOnce) {
     std::ofstream f(dir / "same.log");
     f << "\xEF\xBB\xBF# a CARMEN log with a byte-order mark and one stamp for every scan\n";
     for (const auto& s : drive.scans) {
-      // FLASER's 180 bearings from -90 degrees: take every other reading of the 360 from -180.
-      f << "FLASER 180";
-      for (std::size_t i = 90; i < 270; ++i) {
-        const double r = double(s.ranges[i]);
-        f << " " << (r > 0 ? r : 81.83);
-      }
-      const core::Pose2 p = *s.reference;
-      f << " " << p.x << " " << p.y << " " << p.theta << " " << p.x << " " << p.y << " " << p.theta
-        << " 1.13486e+09 host 1.13486e+09\n";
+      replay::testing::write_flaser_fields(f, s);
+      f << " 1.13486e+09 host 1.13486e+09\n";
     }
   }
   const CliRun r = run(replay("--max-scans 10", "same.log"), dir);

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "floorcast/core/error.hpp"
@@ -16,21 +17,32 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-// A finite number followed by an optional unit (spaces between allowed), scaled by
-// `scale(unit)`; `article`, `noun` and `examples` word the error.
-template <class Scale>
-double parse_with_unit(std::string_view text, std::string_view what, std::string_view article,
-                       std::string_view noun, std::string_view examples, Scale&& scale) {
+// A number and the unit text after it (spaces around either allowed; the unit may be empty),
+// or nothing when `text` does not start with a number.
+struct NumberAndUnit {
+  double value;
+  std::string_view unit;
+};
+std::optional<NumberAndUnit> split_number(std::string_view text) {
   const std::string_view s = trim(text);
   double value = 0;
   // from_chars takes no leading '+'; users type "+90deg".
   const std::size_t skip = !s.empty() && s.front() == '+' ? 1 : 0;
   const auto [end, ec] = std::from_chars(s.data() + skip, s.data() + s.size(), value);
-  if (ec != std::errc() || end == s.data() + skip)
+  if (ec != std::errc() || end == s.data() + skip) return std::nullopt;
+  return NumberAndUnit{value, trim(std::string_view(end, std::size_t(s.data() + s.size() - end)))};
+}
+
+// A finite number followed by an optional unit (spaces between allowed), scaled by
+// `scale(unit)`; `article`, `noun` and `examples` word the error.
+template <class Scale>
+double parse_with_unit(std::string_view text, std::string_view what, std::string_view article,
+                       std::string_view noun, std::string_view examples, Scale&& scale) {
+  const std::optional<NumberAndUnit> n = split_number(text);
+  if (!n)
     fail(what, ": '", text, "' is not ", article, " ", noun,
          ": expected a number with an optional unit (", examples, ")");
-  const std::string_view unit = trim(std::string_view(end, std::size_t(s.data() + s.size() - end)));
-  const double result = value * (unit.empty() ? 1.0 : scale(unit));
+  const double result = n->value * (n->unit.empty() ? 1.0 : scale(n->unit));
   if (!std::isfinite(result)) fail(what, ": '", text, "' is not a finite ", noun);
   return result;
 }
@@ -126,15 +138,13 @@ std::string_view unit_of_key(std::string_view key) {
 
 double parse_in_unit(std::string_view text, std::string_view key_unit, std::string_view what) {
   const UnitDef* key = find_unit(key_unit);
-  const std::string_view s = trim(text);
-  double value = 0;
-  const std::size_t skip = !s.empty() && s.front() == '+' ? 1 : 0;
-  const auto [end, ec] = std::from_chars(s.data() + skip, s.data() + s.size(), value);
-  if (ec != std::errc() || end == s.data() + skip)
+  const std::optional<NumberAndUnit> n = split_number(text);
+  if (!n)
     fail(what, ": '", text, "' is not a number",
          key ? str_cat(" (", key_unit, ", or with a unit: ", units_of(key->kind), ")")
              : std::string(key_unit.empty() ? "" : str_cat(" (", key_unit, ")")));
-  const std::string_view unit = trim(std::string_view(end, std::size_t(s.data() + s.size() - end)));
+  const double value = n->value;
+  const std::string_view unit = n->unit;
   if (!std::isfinite(value)) fail(what, ": '", text, "' is not a finite number");
   if (unit.empty()) return value;
   if (!key)

@@ -955,8 +955,9 @@ void Mission::carry_cloud(int to_module, const core::Pose2& change, const std::s
 // (an estimate left behind in this module's frame, outside its map, finds only the poses inside
 // and jumps back to the wrong side of the door: issue 12's port-drop test).
 bool Mission::crossed_door_off_route(const core::Pose2& from, const core::Pose2& to) {
+  // > 0 when p lies left of a -> b.
   const auto side = [](core::Vec2 a, core::Vec2 b, core::Vec2 p) {
-    return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+    return core::cross(b - a, p - a);
   };
   const core::Vec2 p = from.position(), q = to.position();
   // A module's doors lie on its edge, its map on their inner side: the side of its grid's

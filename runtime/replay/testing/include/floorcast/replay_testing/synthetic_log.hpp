@@ -3,6 +3,7 @@
 // frame, 360-reading scans at 2 cm noise with reference poses).
 #include <cmath>
 #include <numbers>
+#include <ostream>
 #include <sstream>
 #include <string>
 
@@ -55,6 +56,19 @@ inline logs::Log drive_log(const SyntheticGrid& g) {
   return log;
 }
 
+// One of drive_log's scans as a CARMEN FLASER line up to its stamps: its 180 readings from -90
+// degrees (every reading 90 .. 269 of the 360 from -180; a no-return as CARMEN's 81.83 m), then
+// the laser pose and the odometry fields, both the reference pose. The caller writes the stamps.
+inline void write_flaser_fields(std::ostream& f, const logs::ScanRecord& s) {
+  f << "FLASER 180";
+  for (std::size_t i = 90; i < 270; ++i) {
+    const double r = double(s.ranges[i]);
+    f << " " << (r > 0 ? r : 81.83);
+  }
+  const core::Pose2 p = *s.reference;
+  f << " " << p.x << " " << p.y << " " << p.theta << " " << p.x << " " << p.y << " " << p.theta;
+}
+
 // drive_log as a CARMEN log, as the corrected Intel log is written: one FLASER line per scan
 // (its 180 readings from -90 degrees: every reading 90 .. 269 of the 360 from -180; a no-return
 // as CARMEN's 81.83 m), the laser pose and the odometry fields both the reference pose, and
@@ -71,14 +85,8 @@ inline std::string drive_carmen_text(const logs::Log& drive) {
         << r.w_radps << " 0 " << core::to_seconds(r.stamp) << " host " << core::to_seconds(r.stamp)
         << "\n";
     }
-    f << "FLASER 180";
-    for (std::size_t i = 90; i < 270; ++i) {
-      const double r = double(s.ranges[i]);
-      f << " " << (r > 0 ? r : 81.83);
-    }
-    const core::Pose2 p = *s.reference;
-    f << " " << p.x << " " << p.y << " " << p.theta << " " << p.x << " " << p.y << " " << p.theta
-      << " " << core::to_seconds(s.stamp) << " host " << core::to_seconds(s.stamp) << "\n";
+    write_flaser_fields(f, s);
+    f << " " << core::to_seconds(s.stamp) << " host " << core::to_seconds(s.stamp) << "\n";
   }
   return f.str();
 }
