@@ -77,9 +77,10 @@ fuzz:
 	if [ -n "$$failed" ]; then echo "make fuzz: failed:$$failed (inputs in $(FUZZ_BUILD)/artifacts/)"; exit 1; fi
 
 # The robot from module 0 to module 14 in the world simulator, scored against its truth
-# (scripts/demo.sh, docs/running.md "make demo"): make demo [KIDNAP=1] [TIME_SCALE=4] [PEOPLE=4].
+# (scripts/demo.sh, docs/running.md "make demo"): make demo [KIDNAP=1] [KIDNAP_AT=T:M:x,y,th]
+# [TIME_SCALE=4] [PEOPLE=4].
 demo: floors
-	KIDNAP=$(KIDNAP) TIME_SCALE=$(TIME_SCALE) PEOPLE=$(PEOPLE) scripts/demo.sh $(BUILD)
+	KIDNAP=$(KIDNAP) KIDNAP_AT=$(KIDNAP_AT) TIME_SCALE=$(TIME_SCALE) PEOPLE=$(PEOPLE) scripts/demo.sh $(BUILD)
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

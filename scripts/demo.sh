@@ -2,7 +2,8 @@
 # `make demo`: the robot drives the campus from module 0 to module 14 (doors 0-1-2, the lift
 # 2-7-12, doors 12-13-14) in the world simulator with people walking, and the run is scored
 # against the simulator's truth. docs/running.md "make demo".
-#   scripts/demo.sh BUILD_DIR   (env: KIDNAP=1, TIME_SCALE=K, PEOPLE=N, DEMO_OUT=DIR)
+#   scripts/demo.sh BUILD_DIR   (env: KIDNAP=1, KIDNAP_AT=T:MODULE:x,y,theta, TIME_SCALE=K,
+#                                PEOPLE=N, DEMO_OUT=DIR)
 set -euo pipefail
 build=${1:-build}
 out=${DEMO_OUT:-$build/demo}
@@ -24,8 +25,13 @@ done
 rm -rf "$out.tmp"
 mkdir -p "$out.tmp/sim"
 sim_args=()
-if [ "${KIDNAP:-0}" = 1 ]; then
-  # Carried 6 m along module 1's corridor without a word, 150 s (robot time) into the run.
+if [ -n "${KIDNAP_AT:-}" ]; then
+  # Another kidnap (robot seconds, module, pose in its frame: metres, radians).
+  KIDNAP=1
+  sim_args+=(--kidnap "$KIDNAP_AT")
+elif [ "${KIDNAP:-0}" = 1 ]; then
+  # Carried about 17 m back along module 1's corridor of identical offices without a word,
+  # 150 s (robot time) into the run.
   sim_args+=(--kidnap "150:1:12.0,10.0,0")
 fi
 
